@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(tripla VERSION 0.1.0 LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# x86-64-v3 (AVX2 + FMA) is the ISA floor: SIMD kernels need no runtime dispatch and
+# std::fma is one instruction. The bench preset sets "native".
+set(TRIPLA_ARCH "x86-64-v3" CACHE STRING "Value passed to -march")
+option(TRIPLA_ASSERTS "Enable TRIPLA_ASSERT checks" OFF)
+option(TRIPLA_SANITIZE "Build with ASan and UBSan" OFF)
+
+add_library(tripla_warnings INTERFACE)
+target_compile_options(tripla_warnings INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wfloat-conversion
+    -Wimplicit-fallthrough)
+
+# -ffp-contract=off: GCC fuses a*b+c into FMA whenever -march allows it, so results would
+# depend on the CPU flag (shared/numerics/README.md, fact 1). std::fma is written where an
+# algorithm wants it. Never -ffast-math: the intersectors rely on NaN semantics.
+add_library(tripla_fp INTERFACE)
+target_compile_options(tripla_fp INTERFACE -ffp-contract=off -march=${TRIPLA_ARCH})
+if(TRIPLA_ASSERTS)
+    target_compile_definitions(tripla_fp INTERFACE TRIPLA_ENABLE_ASSERTS=1)
+endif()
+if(TRIPLA_SANITIZE)
+    target_compile_options(tripla_fp INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(tripla_fp INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx gmp)
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
+find_package(embree 3 CONFIG QUIET)
+
+add_subdirectory(core)
+add_subdirectory(app)
+add_subdirectory(tools)
+
+include(CTest)
+if(BUILD_TESTING)
+    find_package(GTest CONFIG REQUIRED)
+    add_subdirectory(tests)
+endif()

@@ -1,0 +1,7 @@
+target_sources(tripla_core PRIVATE
+    triangle_geometry.cpp
+    tri_planes.cpp
+    tri_projection.cpp
+    tri_vertices.cpp
+    tri_exact.cpp)
+target_link_libraries(tripla_core PRIVATE PkgConfig::GMPXX PkgConfig::MPFR)

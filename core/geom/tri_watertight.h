@@ -1,0 +1,99 @@
+#pragma once
+/// Watertight ray-triangle test (Woop, Benthin & Wald, JCGT 2(1), 2013, sec. 3 and
+/// Appendix A): the robustness yardstick. Vertices are translated to the ray origin,
+/// permuted so that the dominant direction axis is z and sheared so the ray is the +z axis;
+/// the 2D edge functions U, V, W then decide hit or miss by their signs alone, and an edge
+/// shared by two triangles is evaluated with the same operands in both, so no ray passes
+/// between them. U, V, W that round to exactly 0 are recomputed in double (sec. 3.3), where
+/// the float products are exact and the difference rounds once, so the sign is right.
+///
+/// Per ray (prepare): kz = argmax |D|, kx, ky the next axes (swapped when D_kz < 0 to keep
+/// the winding), S = (D_kx / D_kz, D_ky / D_kz, 1 / D_kz) (eq. (2)).
+/// NaN rejects: the t-range test is ordered so a NaN fails. Requires -ffp-contract=off
+/// (shared/numerics/README.md, fact 1) — tests/hard/shared_edge_test.cpp.
+#include <cmath>
+#include <string_view>
+
+#include "geom/hit.h"
+#include "geom/ray.h"
+#include "geom/triangle.h"
+#include "math/vec.h"
+
+namespace tripla {
+
+struct WatertightRay {
+    Vec3f o;
+    int kx, ky, kz;
+    float sx, sy, sz;
+    float t_min;
+};
+
+struct WatertightTri {
+    Triangle tri;
+
+    using RayPrep = WatertightRay;
+    static constexpr std::string_view name() { return "watertight"; }
+    static WatertightTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
+
+    static WatertightRay prepare(const Ray& ray) noexcept {
+        const int kz = max_dimension(abs(ray.d));
+        int kx = (kz + 1) % 3;
+        int ky = (kx + 1) % 3;
+        if (ray.d[kz] < 0.0f) {
+            const int swap = kx;
+            kx = ky;
+            ky = swap;
+        }
+        return WatertightRay{ray.o,
+                             kx,
+                             ky,
+                             kz,
+                             ray.d[kx] / ray.d[kz],
+                             ray.d[ky] / ray.d[kz],
+                             1.0f / ray.d[kz],
+                             ray.t_min};
+    }
+
+    bool intersect(const WatertightRay& ray, float t_max, TriHit& hit) const noexcept {
+        const Vec3f a = tri.v0 - ray.o;
+        const Vec3f b = tri.v1 - ray.o;
+        const Vec3f c = tri.v2 - ray.o;
+        const float ax = a[ray.kx] - ray.sx * a[ray.kz];
+        const float ay = a[ray.ky] - ray.sy * a[ray.kz];
+        const float bx = b[ray.kx] - ray.sx * b[ray.kz];
+        const float by = b[ray.ky] - ray.sy * b[ray.kz];
+        const float cx = c[ray.kx] - ray.sx * c[ray.kz];
+        const float cy = c[ray.ky] - ray.sy * c[ray.kz];
+        float u = cx * by - cy * bx;
+        float v = ax * cy - ay * cx;
+        float w = bx * ay - by * ax;
+        if (u == 0.0f || v == 0.0f || w == 0.0f) {
+            // Products of two floats are exact in double; the difference rounds once.
+            const auto exact_dop = [](float p, float q, float r, float s) {
+                return static_cast<float>(static_cast<double>(p) * static_cast<double>(q) -
+                                          static_cast<double>(r) * static_cast<double>(s));
+            };
+            u = exact_dop(cx, by, cy, bx);
+            v = exact_dop(ax, cy, ay, cx);
+            w = exact_dop(bx, ay, by, ax);
+        }
+        if ((u < 0.0f || v < 0.0f || w < 0.0f) && (u > 0.0f || v > 0.0f || w > 0.0f))
+            return false;
+        const float det = u + v + w;
+        if (det == 0.0f) return false;
+        const float az = ray.sz * a[ray.kz];
+        const float bz = ray.sz * b[ray.kz];
+        const float cz = ray.sz * c[ray.kz];
+        const float t_scaled = u * az + v * bz + w * cz;
+        const float sign = std::copysign(1.0f, det);
+        const float abs_det = std::abs(det);
+        const float tt = t_scaled * sign;
+        if (!(tt >= ray.t_min * abs_det && tt <= t_max * abs_det)) return false;
+        const float inv_det = 1.0f / det;
+        hit = TriHit{t_scaled * inv_det, v * inv_det, w * inv_det};
+        return true;
+    }
+};
+static_assert(sizeof(WatertightTri) == 36);
+
+}  // namespace tripla

@@ -1,0 +1,28 @@
+#pragma once
+/// Double-precision edge vectors and normal of a float triangle, the common start of every
+/// record precomputation, with an exact degeneracy decision.
+#include <optional>
+
+#include "geom/triangle.h"
+#include "math/vec.h"
+
+namespace tripla {
+
+struct TriangleGeometry {
+    Vec3d a;   ///< vertex 0
+    Vec3d e1;  ///< v1 - v0
+    Vec3d e2;  ///< v2 - v0
+    Vec3d n;   ///< e1 x e2 (length = twice the area)
+};
+
+/// Returns nullopt when the triangle is degenerate: a non-finite vertex, or a cross product
+/// that is exactly zero (repeated or collinear vertices). The double cross product is
+/// trusted when one component exceeds its rounding bound; otherwise the decision is made
+/// exactly (GMP), so exactly collinear float vertices are always caught and nearly
+/// collinear ones are never mistaken for degenerate.
+std::optional<TriangleGeometry> triangle_geometry(Vec3f v0, Vec3f v1, Vec3f v2);
+
+/// Exact test of (v1 - v0) x (v2 - v0) == 0 for float vertices (GMP integers).
+bool exactly_collinear(Vec3f v0, Vec3f v1, Vec3f v2);
+
+}  // namespace tripla

@@ -1,0 +1,31 @@
+#pragma once
+/// Bit-level float helpers: next float up/down, ulp distance, and a float rounding that the
+/// GCC 12 SLP vectorizer cannot undo. All functions are pure and thread safe.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+namespace tripla {
+
+/// Rounds a double to float and returns it as a value the optimiser must treat as opaque.
+/// GCC 12.2 at -O3 may reuse the unrounded double after `f = (float)x; y = (double)f;`
+/// (shared/numerics/README.md, fact 2), so every deliberate float rounding whose result is
+/// used again in double arithmetic goes through this barrier —
+/// tests/unit/math/float_bits_test.cpp, RoundToFloat.SurvivesReuseAsDouble.
+inline float round_to_float(double x) noexcept {
+    float f = static_cast<float>(x);
+    asm volatile("" : "+x"(f));
+    return f;
+}
+
+/// Smallest float greater than v (+inf stays +inf, NaN stays NaN, -0 and +0 give the
+/// smallest positive subnormal).
+float next_float_up(float v) noexcept;
+/// Largest float smaller than v.
+float next_float_down(float v) noexcept;
+
+/// Number of representable floats between a and b (0 when equal; +0 and -0 are equal).
+/// Saturates at UINT32_MAX for a NaN argument.
+std::uint32_t ulp_distance(float a, float b) noexcept;
+
+}  // namespace tripla

@@ -1,0 +1,5 @@
+foreach(tool study_isect bench_rays gen_scenes image_diff)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+        add_subdirectory(${tool})
+    endif()
+endforeach()

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The one installer of tripla's build and test dependencies, all from Debian 12 packages.
+# Idempotent: it installs only what is missing and does nothing when all is present.
+set -euo pipefail
+
+packages=(
+    cmake ninja-build g++ pkg-config
+    libtinygltf-dev libopenimageio-dev openimageio-tools libopenexr-dev
+    libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+    libgmp-dev libmpfr-dev libembree-dev
+    python3 python3-matplotlib
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+    echo "install_deps: all ${#packages[@]} packages present"
+    exit 0
+fi
+
+echo "install_deps: installing ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
