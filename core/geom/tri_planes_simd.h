@@ -1,0 +1,253 @@
+#pragma once
+/// SIMD forms of the three-plane test (tri_planes.h; Havel 2008, sec. 3.1, eqs. (1), (2);
+/// Havel & Herout, IEEE TVCG 16(3), 2010, sec. 4):
+///
+/// - `PlanesDppsTri`: the 48-byte PlanesTri record read as three __m128 rows and dotted with
+///   the ray by SSE4.1 `dpps`, the instruction the 2010 paper's listing is built on. A
+///   TriangleRecord ("planes-dpps"), so the study times it beside the scalar forms.
+/// - `PlanesPack<W>` (W = 4 SSE, W = 8 AVX): one ray against W records stored SoA, what the
+///   wide BVH leaves hold. `PlanesPack8` / `PlanesPack4`.
+///
+/// dpps row layout (the PlanesTri record itself, offsets in bytes):
+///   0: (n.x, n.y, n.z, d)      dotted with (O, 1) -> n.O + d, with (D, 0) -> det = n.D
+///  16: (nb.x, nb.y, nb.z, d_b) dotted with (P, 1) -> beta
+///  32: (ng.x, ng.y, ng.z, d_g) dotted with (P, 1) -> gamma
+/// `dpps` adds the four products as (p0 + p1) + (p2 + p3) (Intel SDM, DPPS), the scalar code
+/// as ((p0 + p1) + p2) + p3. det has a zero fourth product, so it is bit-identical to the
+/// scalar det; n.O + d, beta and gamma differ by the summation order only, which
+/// tests/unit/simd/tri_planes_simd_test.cpp bounds (DppsAgreesWithScalar*).
+///
+/// Pack layout (SoA, W floats per row, byte offsets for W = 8 / W = 4; 48 bytes per
+/// triangle, 384 / 192 bytes = 6 / 3 cache lines per pack, 64-byte aligned):
+///   row  0..3  at   0 /   0: n_x, n_y, n_z, d                  (offset 32 r / 16 r)
+///   row  4..7  at 128 /  64: nb_x, nb_y, nb_z, d_beta
+///   row  8..11 at 256 / 128: ng_x, ng_y, ng_z, d_gamma
+/// Lane i holds exactly the coefficients of the i-th scalar record. Each lane evaluates the
+/// scalar PlanesTri::intersect with the same operations in the same order (no FMA: the build
+/// has -ffp-contract=off and the kernel writes none), so a pack lane and PlanesTri agree
+/// bit for bit on hit/miss and t, beta, gamma — tests/unit/simd/tri_planes_simd_test.cpp,
+/// PackMatchesScalar*. Lanes past the last triangle hold PlanesCoefficients::never_hit().
+///
+/// NaN: all comparisons are ordered (_CMP_GE_OQ, _CMP_LE_OQ, or `!(a >= b && ...)` in
+/// scalar), false for a NaN operand, so a NaN anywhere in a lane rejects that lane.
+/// Thread safety: records and packs are immutable values.
+#include <immintrin.h>
+
+#include <bit>
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+#include "geom/hit.h"
+#include "geom/ray.h"
+#include "geom/record_concept.h"
+#include "geom/tri_planes.h"
+#include "geom/triangle.h"
+
+namespace tripla {
+
+namespace detail {
+
+/// W float lanes in one SSE (W = 4) or AVX (W = 8) register, with the few operations the
+/// packs use. Each is a single correctly rounded IEEE instruction, so a lane computes what
+/// the scalar code computes when the order of operations is the same.
+template <int W>
+struct Lanes;
+
+template <>
+struct Lanes<4> {
+    using F = __m128;
+    static F load(const float* p) noexcept { return _mm_load_ps(p); }
+    static F broadcast(const float* p) noexcept { return _mm_broadcast_ss(p); }
+    static F set1(float v) noexcept { return _mm_set1_ps(v); }
+    static F add(F a, F b) noexcept { return _mm_add_ps(a, b); }
+    static F sub(F a, F b) noexcept { return _mm_sub_ps(a, b); }
+    static F mul(F a, F b) noexcept { return _mm_mul_ps(a, b); }
+    static F div(F a, F b) noexcept { return _mm_div_ps(a, b); }
+    /// Flips the sign bit, like scalar unary minus.
+    static F neg(F a) noexcept { return _mm_xor_ps(a, _mm_set1_ps(-0.0f)); }
+    /// Ordered, quiet predicates: false when either operand is NaN.
+    static F ge(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_GE_OQ); }
+    static F le(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_LE_OQ); }
+    static F both(F a, F b) noexcept { return _mm_and_ps(a, b); }
+    static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm_movemask_ps(m)); }
+    static void store(float* p, F a) noexcept { _mm_store_ps(p, a); }
+};
+
+template <>
+struct Lanes<8> {
+    using F = __m256;
+    static F load(const float* p) noexcept { return _mm256_load_ps(p); }
+    static F broadcast(const float* p) noexcept { return _mm256_broadcast_ss(p); }
+    static F set1(float v) noexcept { return _mm256_set1_ps(v); }
+    static F add(F a, F b) noexcept { return _mm256_add_ps(a, b); }
+    static F sub(F a, F b) noexcept { return _mm256_sub_ps(a, b); }
+    static F mul(F a, F b) noexcept { return _mm256_mul_ps(a, b); }
+    static F div(F a, F b) noexcept { return _mm256_div_ps(a, b); }
+    static F neg(F a) noexcept { return _mm256_xor_ps(a, _mm256_set1_ps(-0.0f)); }
+    static F ge(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
+    static F le(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
+    static F both(F a, F b) noexcept { return _mm256_and_ps(a, b); }
+    static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm256_movemask_ps(m)); }
+    static void store(float* p, F a) noexcept { _mm256_store_ps(p, a); }
+};
+
+}  // namespace detail
+
+/// Per-lane results of a pack test: valid only in the lanes whose bit is set in the mask
+/// returned with them.
+template <int W>
+struct alignas(32) PackHits {
+    float t[W];
+    float beta[W];
+    float gamma[W];
+};
+
+/// Of the lanes set in `mask`, the one with the smallest t (the lowest lane on ties), or -1
+/// when the mask is empty; writes `hit` only for a lane. The scalar loop over the set bits
+/// is cheaper than a horizontal minimum for the one or two hits a leaf usually has.
+template <int W>
+inline int closest_lane(unsigned mask, const PackHits<W>& lanes, TriHit& hit) noexcept {
+    if (mask == 0) return -1;
+    int best = std::countr_zero(mask);
+    for (unsigned rest = mask & (mask - 1); rest != 0; rest &= rest - 1) {
+        const int i = std::countr_zero(rest);
+        if (lanes.t[i] < lanes.t[best]) best = i;
+    }
+    hit = TriHit{lanes.t[best], lanes.beta[best], lanes.gamma[best]};
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------
+// dpps form
+
+/// The ray as the two dpps operands: (O, 1) and (D, 0).
+struct DppsRay {
+    __m128 o1;
+    __m128 d0;
+    float t_min;
+};
+
+struct PlanesDppsTri : PlanesCoefficients {
+    using RayPrep = DppsRay;
+    static constexpr std::string_view name() { return "planes-dpps"; }
+    static PlanesDppsTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate) {
+        return PlanesDppsTri{compute(a, b, c, degenerate)};
+    }
+    static DppsRay prepare(const Ray& ray) noexcept {
+        return DppsRay{_mm_setr_ps(ray.o.x, ray.o.y, ray.o.z, 1.0f),
+                       _mm_setr_ps(ray.d.x, ray.d.y, ray.d.z, 0.0f), ray.t_min};
+    }
+
+    bool intersect(const DppsRay& ray, float t_max, TriHit& hit) const noexcept {
+        const auto* bytes = reinterpret_cast<const char*>(this);
+        const __m128 plane = _mm_load_ps(reinterpret_cast<const float*>(bytes));
+        // dpps immediate: high nibble = which products enter the sum, low nibble = which
+        // result lanes receive it. 0x71 leaves out the fourth product, 0xF1 keeps it.
+        const __m128 det = _mm_dp_ps(plane, ray.d0, 0x71);
+        const __m128 dist = _mm_dp_ps(plane, ray.o1, 0xF1);
+        const __m128 t = _mm_div_ss(_mm_xor_ps(dist, _mm_set_ss(-0.0f)), det);
+        const float t_s = _mm_cvtss_f32(t);
+        // det == 0 gives t = +-inf or NaN, rejected here or by the barycentric test below
+        // (P then has an infinite or NaN component, w = 1 + inf * 0 = NaN), as in PlanesTri.
+        if (!(t_s >= ray.t_min && t_s <= t_max)) return false;
+        const __m128 p1 = _mm_add_ps(ray.o1, _mm_mul_ps(_mm_set1_ps(t_s), ray.d0));
+        const __m128 plane_beta = _mm_load_ps(reinterpret_cast<const float*>(bytes + 16));
+        const __m128 plane_gamma = _mm_load_ps(reinterpret_cast<const float*>(bytes + 32));
+        const float beta = _mm_cvtss_f32(_mm_dp_ps(plane_beta, p1, 0xF1));
+        const float gamma = _mm_cvtss_f32(_mm_dp_ps(plane_gamma, p1, 0xF1));
+        if (!(beta >= 0.0f && gamma >= 0.0f && beta + gamma <= 1.0f)) return false;
+        hit = TriHit{t_s, beta, gamma};
+        return true;
+    }
+};
+static_assert(sizeof(PlanesDppsTri) == 48 && alignof(PlanesDppsTri) == 16);
+static_assert(offsetof(PlanesCoefficients, d) == 12);
+static_assert(offsetof(PlanesCoefficients, n_beta) == 16);
+static_assert(offsetof(PlanesCoefficients, n_gamma) == 32);
+static_assert(TriangleRecord<PlanesDppsTri>);
+
+// ---------------------------------------------------------------------------------------
+// SoA packs
+
+template <int W>
+struct alignas(64) PlanesPack {
+    static_assert(W == 4 || W == 8);
+    static constexpr int width = W;
+    using Record = PlanesTri;
+    /// The scalar ray: each component is broadcast from memory, one load per operand.
+    using RayPrep = Ray;
+
+    float n_x[W], n_y[W], n_z[W], d[W];
+    float nb_x[W], nb_y[W], nb_z[W], d_beta[W];
+    float ng_x[W], ng_y[W], ng_z[W], d_gamma[W];
+
+    /// Up to W records in lanes 0..size-1; the rest never hit.
+    static PlanesPack from_records(std::span<const PlanesTri> records) noexcept;
+    /// Up to W triangles through PlanesTri::from_vertices (same coefficients, same count of
+    /// degenerate triangles).
+    static PlanesPack from_vertices(std::span<const Triangle> tris, DegenerateCount& degenerate);
+    /// The scalar record in lane i.
+    PlanesTri lane(int i) const noexcept;
+
+    static Ray prepare(const Ray& ray) noexcept { return ray; }
+
+    /// Bit i set iff lane i hits with t in [ray.t_min, t_max]; fills `out` for those lanes.
+    unsigned intersect_lanes(const Ray& ray, float t_max, PackHits<W>& out) const noexcept;
+    /// Closest hit: the lane with the smallest t (lowest lane on ties) and its hit, or -1.
+    int intersect(const Ray& ray, float t_max, TriHit& hit) const noexcept {
+        PackHits<W> lanes;
+        return closest_lane<W>(intersect_lanes(ray, t_max, lanes), lanes, hit);
+    }
+    /// Any hit: the mask of hitting lanes (nonzero = occluded).
+    unsigned hit_mask(const Ray& ray, float t_max) const noexcept {
+        PackHits<W> lanes;
+        return intersect_lanes(ray, t_max, lanes);
+    }
+};
+
+using PlanesPack4 = PlanesPack<4>;
+using PlanesPack8 = PlanesPack<8>;
+static_assert(sizeof(PlanesPack4) == 192 && sizeof(PlanesPack8) == 384);
+static_assert(offsetof(PlanesPack8, nb_x) == 128 && offsetof(PlanesPack8, ng_x) == 256);
+static_assert(offsetof(PlanesPack4, nb_x) == 64 && offsetof(PlanesPack4, ng_x) == 128);
+
+template <int W>
+inline unsigned PlanesPack<W>::intersect_lanes(const Ray& ray, float t_max,
+                                               PackHits<W>& out) const noexcept {
+    using L = detail::Lanes<W>;
+    using F = typename L::F;
+    const F ox = L::broadcast(&ray.o.x), oy = L::broadcast(&ray.o.y), oz = L::broadcast(&ray.o.z);
+    const F dx = L::broadcast(&ray.d.x), dy = L::broadcast(&ray.d.y), dz = L::broadcast(&ray.d.z);
+    // PlanesTri::intersect term by term: det = n.D, t = -(n.O + d) / det, with dot(a, b)
+    // evaluated as (a.x b.x + a.y b.y) + a.z b.z.
+    const F nx = L::load(n_x), ny = L::load(n_y), nz = L::load(n_z);
+    const F det = L::add(L::add(L::mul(nx, dx), L::mul(ny, dy)), L::mul(nz, dz));
+    const F dist =
+        L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(d));
+    const F t = L::div(L::neg(dist), det);
+    const F in_range = L::both(L::ge(t, L::broadcast(&ray.t_min)), L::le(t, L::broadcast(&t_max)));
+    if (L::mask(in_range) == 0) return 0;
+    // P = O + t D; an infinite or NaN t (det == 0) makes beta or gamma infinite or NaN,
+    // which the ordered tests below reject, as in the scalar form.
+    const F px = L::add(ox, L::mul(t, dx));
+    const F py = L::add(oy, L::mul(t, dy));
+    const F pz = L::add(oz, L::mul(t, dz));
+    const F beta = L::add(L::add(L::add(L::mul(L::load(nb_x), px), L::mul(L::load(nb_y), py)),
+                                 L::mul(L::load(nb_z), pz)),
+                          L::load(d_beta));
+    const F gamma = L::add(L::add(L::add(L::mul(L::load(ng_x), px), L::mul(L::load(ng_y), py)),
+                                  L::mul(L::load(ng_z), pz)),
+                           L::load(d_gamma));
+    const F zero = L::set1(0.0f);
+    const F one = L::set1(1.0f);
+    const F inside =
+        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
+    const unsigned m = L::mask(L::both(in_range, inside));
+    L::store(out.t, t);
+    L::store(out.beta, beta);
+    L::store(out.gamma, gamma);
+    return m;
+}
+
+}  // namespace tripla
