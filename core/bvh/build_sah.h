@@ -1,0 +1,59 @@
+#pragma once
+/// Binned SAH BVH builder (Wald 2007, "On fast Construction of SAH-based Bounding Volume
+/// Hierarchies", sec. 3), parallel with TBB, with an optional exact full-sweep SAH for small
+/// nodes (MacDonald & Booth 1990; Wald 2007 sec. 2).
+///
+/// Contract:
+/// - Degenerate triangles (triangle_geometry() says so: non-finite vertex, zero area) are
+///   left out; every other triangle lands in exactly one leaf.
+/// - A node becomes a leaf when that is cheaper under the SAH than its best split (and it has
+///   at most `max_leaf_size` triangles), not at a fixed size.
+/// - Deterministic: the same input and options give a bit-identical Bvh on every run and for
+///   any number of TBB threads (bins merge by min/max/integer sums, which are exact and
+///   order-free; partitions run sequentially per node; node slots are fixed by the ranges).
+/// - Depth <= bvh_max_depth: when the remaining depth could not absorb a balanced subtree,
+///   the node is split at the object median instead; coincident centroids (no SAH split
+///   exists) are split at the object median too.
+/// - O(n log n) time, about 100 bytes per triangle of transient memory.
+/// Thread safety: reentrant; uses the calling thread's TBB arena.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "bvh/bvh.h"
+#include "geom/triangle.h"
+#include "math/bounds.h"
+
+namespace tripla {
+
+struct SahBuildOptions {
+    /// Bins per axis. 16: tools/bench_rays --bins sweep (README, "BVH build"): 8 bins cost
+    /// ~2 % in SAH, 32 bins gain < 0.5 % at ~1.4x the build time.
+    int bins = 16;
+    /// SAH cost of visiting an inner node (two box tests) and of one triangle test, in the
+    /// same unit. Ratio 1:1 (see bench_rays --sah-traversal-cost; README, "BVH build").
+    float traversal_cost = 1.0f;
+    float triangle_cost = 1.0f;
+    /// Leaves never hold more triangles than this (8 = one AVX2 SoA pack for the wide BVH).
+    std::uint32_t max_leaf_size = 8;
+    /// Nodes with at most this many triangles use the exact sweep instead of bins (0 = off).
+    std::uint32_t sweep_below = 0;
+};
+
+struct SahBuildReport {
+    double build_ms = 0.0;          ///< wall time, degeneracy filter included
+    std::size_t triangles = 0;      ///< input triangles
+    std::size_t degenerate = 0;     ///< left out
+    std::size_t median_splits = 0;  ///< nodes split at the object median (depth guard, ties)
+};
+
+/// Builds from triangles, leaving out degenerate ones. primIDs are the span indices.
+Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& options = {},
+              SahBuildReport* report = nullptr);
+
+/// Builds from primitive boxes: `boxes[i]` bounds primitive `ids[i]`. Boxes must be
+/// non-empty and finite.
+Bvh build_sah(std::span<const Bounds3f> boxes, std::span<const std::uint32_t> ids,
+              const SahBuildOptions& options = {}, SahBuildReport* report = nullptr);
+
+}  // namespace tripla
