@@ -19,7 +19,10 @@ option(TRIPLA_SANITIZE "Build with ASan and UBSan" OFF)
 add_library(tripla_warnings INTERFACE)
 target_compile_options(tripla_warnings INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wdouble-promotion -Wfloat-conversion
-    -Wimplicit-fallthrough)
+    -Wimplicit-fallthrough
+    # GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at -O3
+    # (GCC bug 105329), which would fail every warnings-as-errors build that joins strings.
+    -Wno-restrict)
 
 # -ffp-contract=off: GCC fuses a*b+c into FMA whenever -march allows it, so results would
 # depend on the CPU flag (shared/numerics/README.md, fact 1). std::fma is written where an
@@ -46,6 +49,10 @@ pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 find_package(embree 3 CONFIG QUIET)
 
 add_subdirectory(core)
+# The seeded geometry helpers and the named hard-case generators are shared by the tests and
+# by tools/study_isect, so they are built even without tests.
+add_subdirectory(tests/support)
+add_subdirectory(tests/hard/cases)
 add_subdirectory(app)
 add_subdirectory(tools)
 

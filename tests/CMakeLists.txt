@@ -13,7 +13,6 @@ function(tripla_add_tests name)
         DISCOVERY_TIMEOUT 60)
 endfunction()
 
-add_subdirectory(support)
 add_subdirectory(hard)
 foreach(area math geom bvh scene sampling shading render image)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)

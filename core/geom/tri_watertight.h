@@ -12,6 +12,7 @@
 /// NaN rejects: the t-range test is ordered so a NaN fails. Requires -ffp-contract=off
 /// (shared/numerics/README.md, fact 1) — tests/hard/shared_edge_test.cpp.
 #include <cmath>
+#include <limits>
 #include <string_view>
 
 #include "geom/hit.h"
@@ -44,6 +45,9 @@ struct WatertightTri {
             kx = ky;
             ky = swap;
         }
+        // An infinite direction component would shear to S = 0 and "hit" at t = 0; a NaN
+        // t_min makes every range test of such a ray fail instead.
+        const bool finite = is_finite(ray.d) && is_finite(ray.o);
         return WatertightRay{ray.o,
                              kx,
                              ky,
@@ -51,7 +55,7 @@ struct WatertightTri {
                              ray.d[kx] / ray.d[kz],
                              ray.d[ky] / ray.d[kz],
                              1.0f / ray.d[kz],
-                             ray.t_min};
+                             finite ? ray.t_min : std::numeric_limits<float>::quiet_NaN()};
     }
 
     bool intersect(const WatertightRay& ray, float t_max, TriHit& hit) const noexcept {

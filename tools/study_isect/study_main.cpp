@@ -1,0 +1,106 @@
+// tripla_study: the speed-vs-error study of the ray-triangle intersectors. Reproduces and
+// extends Havel 2008, Table 1: million tests per second per method (single thread), the
+// memory cost of 48-byte records against 36-byte vertex triples, and the errors and
+// misclassifications of every method against the exact reference on every named hard case.
+// Writes study.json, study.md and speed_vs_error.png to the output folder.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "study.h"
+
+namespace {
+
+std::string read_cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+std::string command_output(const std::string& command) {
+    std::string out;
+    if (FILE* p = popen(command.c_str(), "r")) {
+        char buf[256];
+        while (std::fgets(buf, sizeof buf, p)) out += buf;
+        pclose(p);
+    }
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    return out;
+}
+
+/// Writes `text` to `path` through a temporary file and a rename, so a reader never sees
+/// a partial file.
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+    const std::filesystem::path tmp = path.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        out << text;
+        if (!out) throw std::runtime_error("cannot write " + tmp.string());
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"tripla_study: speed against error of the ray-triangle intersectors"};
+    std::string out_dir = "out/study";
+    tripla::study::SpeedOptions speed;
+    bool quick = false, no_plot = false;
+    std::uint64_t seed = 1;
+    app.add_option("-o,--out", out_dir, "output folder for study.json, study.md, the plot")
+        ->capture_default_str();
+    app.add_option("--runs", speed.runs, "timed runs per method (median reported)")
+        ->check(CLI::Range(5, 1000))->capture_default_str();
+    app.add_option("--seed", seed, "seed of the random triangles and rays")->capture_default_str();
+    app.add_flag("--quick", quick, "fewer rays and shorter runs (a smoke test, not for the README)");
+    app.add_flag("--no-plot", no_plot, "skip the matplotlib plot");
+    CLI11_PARSE(app, argc, argv);
+    if (quick) {
+        speed.min_seconds = 0.02;
+        speed.large_rays = 1 << 14;
+    }
+
+    try {
+        std::filesystem::create_directories(out_dir);
+        nlohmann::json study;
+        study["machine"] = {
+            {"cpu", read_cpu_model()},
+            {"hardware_threads", std::thread::hardware_concurrency()},
+            {"compiler", std::string("g++ ") + __VERSION__},
+            {"flags", "-O3 -march=" TRIPLA_ARCH_NAME " -ffp-contract=off"},
+            {"git_revision", command_output("git -C " TRIPLA_SOURCE_DIR " rev-parse --short HEAD 2>/dev/null")},
+            {"git_dirty", !command_output("git -C " TRIPLA_SOURCE_DIR " status --porcelain --untracked-files=no 2>/dev/null").empty()}};
+        study["settings"] = {{"runs", speed.runs}, {"seed", seed}, {"quick", quick},
+                             {"tris_per_ray", speed.tris_per_ray},
+                             {"min_seconds_per_run", speed.min_seconds}};
+        std::cerr << "tripla_study: accuracy against the exact reference...\n";
+        study["accuracy"] = tripla::study::run_accuracy(quick, seed);
+        std::cerr << "tripla_study: timing (" << speed.runs << " runs per method)...\n";
+        study["speed"] = tripla::study::run_speed(speed, seed);
+
+        const std::filesystem::path dir(out_dir);
+        write_atomically(dir / "study.json", study.dump(2) + "\n");
+        write_atomically(dir / "study.md", tripla::study::markdown_report(study));
+        std::cout << tripla::study::markdown_report(study);
+        if (!no_plot) {
+            const std::string cmd = "python3 " TRIPLA_SOURCE_DIR "/tools/study_isect/plot.py '" +
+                                    (dir / "study.json").string() + "' '" +
+                                    (dir / "speed_vs_error.png").string() + "'";
+            if (std::system(cmd.c_str()) != 0)
+                std::cerr << "tripla_study: the plot failed (is python3-matplotlib installed?)\n";
+        }
+        std::cerr << "tripla_study: wrote " << (dir / "study.json").string() << ", study.md"
+                  << (no_plot ? "" : ", speed_vs_error.png") << "\n";
+    } catch (const std::exception& e) {
+        std::cerr << "tripla_study: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
