@@ -14,7 +14,7 @@ function(tripla_add_tests name)
 endfunction()
 
 add_subdirectory(hard)
-foreach(area math geom bvh scene sampling shading render image)
+foreach(area math geom bvh scene sampling shading render image simd)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
         add_subdirectory(unit/${area})
     endif()
