@@ -1,0 +1,23 @@
+target_sources(tripla_core PRIVATE
+    accessor_reader.cpp
+    camera.cpp
+    gltf_load.cpp
+    gltf_materials.cpp
+    gltf_nodes.cpp
+    texture.cpp)
+
+# Debian 12's OpenImageIOTargets.cmake lists /usr/include/opencv4 among the include
+# directories of OpenImageIO::OpenImageIO, although libopenimageio-dev does not depend on
+# libopencv-dev; CMake refuses a non-existent include path, so it is filtered out here.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+set(_oiio_existing "")
+foreach(_dir IN LISTS _oiio_includes)
+    if(EXISTS "${_dir}")
+        list(APPEND _oiio_existing "${_dir}")
+    endif()
+endforeach()
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
+
+# PRIVATE: no public scene header includes tinygltf or OpenImageIO.
+target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)

@@ -1,0 +1,77 @@
+#pragma once
+/// Internal to the glTF loader (gltf_load.cpp, gltf_materials.cpp): the state of one load
+/// and the checked accessors into tinygltf's model. Not a public header.
+#include <tiny_gltf.h>
+
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "scene/accessor_reader.h"
+#include "scene/gltf_load.h"
+
+namespace tripla::detail {
+
+[[noreturn]] inline void fail(const std::string& msg) { throw SceneError(msg); }
+
+/// obj[key] as a finite number, `fallback` when obj is not an object or lacks the key.
+inline double number_or(const tinygltf::Value& obj, const char* key, double fallback,
+                        const std::string& what) {
+    if (!obj.IsObject() || !obj.Has(key)) return fallback;
+    const tinygltf::Value& v = obj.Get(key);
+    if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble()))
+        fail(what + ": " + key + " must be a finite number");
+    return v.GetNumberAsDouble();
+}
+
+class GltfContext {
+  public:
+    GltfContext(const tinygltf::Model& m, const LoadOptions& o, Scene& s)
+        : model(m), options(o), scene(s) {}
+
+    const tinygltf::Model& model;
+    const LoadOptions& options;
+    Scene& scene;
+    std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
+
+    /// Records a warning once (repeats of the same text are dropped).
+    void warn(const std::string& w) {
+        if (warned_.insert(w).second) scene.warnings.push_back(w);
+    }
+
+    /// Converts every material of the file (gltf_materials.cpp).
+    void load_materials();
+    /// Scene material index for a primitive's `material` (-1 = the default material).
+    std::uint32_t material_index(int gltf_material, const std::string& what);
+    bool material_needs_uv(std::uint32_t material) const;
+    void add_camera(int camera, const Mat4d& world_from_camera, const std::string& what);
+    void add_light(const tinygltf::Value& node_extension, const Mat4d& world_from_light,
+                   const std::string& what);
+    /// Appends the default material if used and drops uvs when no material reads them.
+    void finish();
+
+  private:
+    std::int32_t texture_index(const tinygltf::TextureInfo& info, bool srgb,
+                               const std::string& what);
+
+    std::set<std::string> warned_;
+    bool default_material_used_ = false;
+    std::map<std::pair<int, bool>, std::int32_t> textures_;  // (glTF texture, sRGB) -> index
+};
+
+enum class AllowNormalized { no, yes };
+
+/// Checked AccessorLayout of accessor `index` (array indices, buffer view inside its
+/// buffer, the size guard of LoadOptions); the reader checks the rest.
+AccessorLayout layout_of(const GltfContext& cx, int index);
+
+/// Reads an attribute accessor that must be a VEC<components> of float, or (with
+/// AllowNormalized::yes) normalized u8/u16.
+std::vector<double> read_attribute(const GltfContext& cx, int index, int components,
+                                   const char* semantic, AllowNormalized allow);
+
+}  // namespace tripla::detail

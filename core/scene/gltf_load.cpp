@@ -1,0 +1,503 @@
+// glTF 2.0 -> Scene. tinygltf parses the JSON and resolves buffers; everything it leaves
+// unchecked (indices into arrays, byte ranges, value ranges, the node graph) is checked here
+// before use, so a malformed file becomes one SceneError. Images are not decoded by
+// tinygltf (its stb build): a loader callback keeps the encoded bytes and
+// scene/gltf_materials.cpp decodes them with OpenImageIO.
+#include "scene/gltf_load.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <sstream>
+
+#include "geom/triangle_geometry.h"
+#include "scene/accessor_reader.h"
+#include "scene/gltf_context.h"
+
+namespace tripla {
+
+namespace detail {
+
+namespace {
+
+// The bytes of buffer view `index`, checked to lie inside their buffer.
+std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
+                                          const std::string& user, std::size_t* stride) {
+    const tinygltf::Model& m = cx.model;
+    if (index < 0 || static_cast<std::size_t>(index) >= m.bufferViews.size())
+        fail(user + " refers to bufferView " + std::to_string(index) + ", but the file has " +
+             std::to_string(m.bufferViews.size()) + " buffer views");
+    const tinygltf::BufferView& v = m.bufferViews[static_cast<std::size_t>(index)];
+    const std::string what = "bufferView " + std::to_string(index);
+    if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m.buffers.size())
+        fail(what + " refers to buffer " + std::to_string(v.buffer) + ", but the file has " +
+             std::to_string(m.buffers.size()) + " buffers");
+    const std::vector<unsigned char>& data = m.buffers[static_cast<std::size_t>(v.buffer)].data;
+    std::size_t end = 0;
+    if (v.byteLength == 0) fail(what + ": byteLength is 0");
+    if (__builtin_add_overflow(v.byteOffset, v.byteLength, &end) || end > data.size())
+        fail(what + ": bytes [" + std::to_string(v.byteOffset) + ", " +
+             std::to_string(v.byteOffset) + " + " + std::to_string(v.byteLength) +
+             ") are outside buffer " + std::to_string(v.buffer) + " of " +
+             std::to_string(data.size()) + " bytes");
+    if (stride != nullptr) *stride = v.byteStride;
+    return {data.data() + v.byteOffset, v.byteLength};
+}
+
+int components_of(int type) noexcept {
+    switch (type) {
+        case TINYGLTF_TYPE_SCALAR:
+            return 1;
+        case TINYGLTF_TYPE_VEC2:
+            return 2;
+        case TINYGLTF_TYPE_VEC3:
+            return 3;
+        case TINYGLTF_TYPE_VEC4:
+            return 4;
+        default:
+            return 0;  // matrices and invalid codes: the reader rejects them
+    }
+}
+
+}  // namespace
+
+AccessorLayout layout_of(const GltfContext& cx, int index) {
+    const tinygltf::Model& m = cx.model;
+    if (index < 0 || static_cast<std::size_t>(index) >= m.accessors.size())
+        fail("accessor " + std::to_string(index) + " does not exist (the file has " +
+             std::to_string(m.accessors.size()) + " accessors)");
+    const tinygltf::Accessor& acc = m.accessors[static_cast<std::size_t>(index)];
+    const std::string what = "accessor " + std::to_string(index);
+    AccessorLayout a;
+    a.index = index;
+    a.component_type = acc.componentType;
+    a.components = components_of(acc.type);
+    a.normalized = acc.normalized;
+    a.count = acc.count;
+    a.byte_offset = acc.byteOffset;
+    std::size_t values = 0;
+    if (__builtin_mul_overflow(acc.count, static_cast<std::size_t>(std::max(a.components, 1)),
+                               &values) ||
+        values > cx.options.max_accessor_bytes / sizeof(double))
+        fail(what + ": count " + std::to_string(acc.count) + " is too large");
+    if (acc.bufferView >= 0) {
+        a.has_view = true;
+        a.view = view_bytes(cx, acc.bufferView, what, &a.byte_stride);
+    } else if (acc.bufferView < -1) {
+        fail(what + ": bufferView " + std::to_string(acc.bufferView) + " is negative");
+    }
+    if (acc.sparse.isSparse) {
+        if (acc.sparse.count <= 0 || acc.sparse.indices.byteOffset < 0 ||
+            acc.sparse.values.byteOffset < 0)
+            fail(what + ": sparse count and byte offsets must be positive");
+        SparseLayout s;
+        s.count = static_cast<std::size_t>(acc.sparse.count);
+        s.index_component_type = acc.sparse.indices.componentType;
+        s.indices_view = view_bytes(cx, acc.sparse.indices.bufferView, what + " sparse indices",
+                                    nullptr);
+        s.indices_offset = static_cast<std::size_t>(acc.sparse.indices.byteOffset);
+        s.values_view =
+            view_bytes(cx, acc.sparse.values.bufferView, what + " sparse values", nullptr);
+        s.values_offset = static_cast<std::size_t>(acc.sparse.values.byteOffset);
+        a.sparse = s;
+    }
+    return a;
+}
+
+std::vector<double> read_attribute(const GltfContext& cx, int index, int components,
+                                   const char* semantic, AllowNormalized allow) {
+    const AccessorLayout a = layout_of(cx, index);
+    const std::string what = "accessor " + std::to_string(index) + " (" + semantic + ")";
+    if (a.components != components)
+        fail(what + ": must be VEC" + std::to_string(components));
+    const auto t = static_cast<ComponentType>(a.component_type);
+    const bool normalized_ok = allow == AllowNormalized::yes && a.normalized &&
+                               (t == ComponentType::u8 || t == ComponentType::u16);
+    if (t != ComponentType::f32 && !normalized_ok)
+        fail(what + (allow == AllowNormalized::yes
+                         ? ": must be FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT"
+                         : ": must be FLOAT"));
+    return read_accessor(a);
+}
+
+}  // namespace detail
+
+namespace {
+
+constexpr std::array<std::string_view, 3> kSupportedExtensions = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular"};
+
+bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+    // Decoding is deferred to OpenImageIO (gltf_materials.cpp) and done only for images a
+    // material uses, with the colour space that use implies.
+    image->image.assign(bytes, bytes + size);
+    image->width = image->height = image->component = 0;
+    image->as_is = true;
+    return true;
+}
+
+// tinygltf joins its messages with '\n'; one line each, without the trailing newline.
+std::vector<std::string> split_lines(const std::string& s) {
+    std::vector<std::string> out;
+    std::istringstream in(s);
+    for (std::string line; std::getline(in, line);)
+        if (!line.empty()) out.push_back(line);
+    return out;
+}
+
+void check_extensions(detail::GltfContext& cx) {
+    const auto supported = [](const std::string& e) {
+        return std::find(kSupportedExtensions.begin(), kSupportedExtensions.end(), e) !=
+               kSupportedExtensions.end();
+    };
+    for (const std::string& e : cx.model.extensionsRequired)
+        if (!supported(e))
+            detail::fail("extensionsRequired names '" + e + "', which tripla does not support");
+    for (const std::string& e : cx.model.extensionsUsed)
+        if (!supported(e)) cx.warn("extension '" + e + "' is used but not supported; ignored");
+}
+
+// Local transform of a node: `matrix` when present, else T·R·S.
+Mat4d local_transform(const tinygltf::Node& n, int index) {
+    const auto finite = [](const std::vector<double>& v) {
+        return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    const std::string what = "node " + std::to_string(index) + ": ";
+    if (!n.matrix.empty()) {
+        if (n.matrix.size() != 16 || !finite(n.matrix))
+            detail::fail(what + "matrix must be 16 finite numbers");
+        std::array<double, 16> m{};
+        std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
+        return Mat4d::from_column_major(m);
+    }
+    Mat4d t, r, s;
+    if (!n.translation.empty()) {
+        if (n.translation.size() != 3 || !finite(n.translation))
+            detail::fail(what + "translation must be 3 finite numbers");
+        t = translation({n.translation[0], n.translation[1], n.translation[2]});
+    }
+    if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4 || !finite(n.rotation))
+            detail::fail(what + "rotation must be 4 finite numbers");
+        r = rotation(n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]);
+    }
+    if (!n.scale.empty()) {
+        if (n.scale.size() != 3 || !finite(n.scale))
+            detail::fail(what + "scale must be 3 finite numbers");
+        s = scaling({n.scale[0], n.scale[1], n.scale[2]});
+    }
+    return compose(t, compose(r, s));
+}
+
+// The vertex indices of a primitive's triangles, three per triangle, from its index list
+// (or 0..n-1) and its mode. Strip and fan follow the glTF 2.0 spec, section 3.7.2.1:
+// strip triangle i = (i, i + 1 + i%2, i + 2 - i%2), fan triangle i = (i + 1, i + 2, 0).
+std::vector<std::uint32_t> triangle_corners(std::vector<std::uint32_t> idx, int mode,
+                                            int accessor, const std::string& what) {
+    const std::size_t n = idx.size();
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+        if (n % 3 != 0)
+            detail::fail(what + ": " + std::to_string(n) + " vertices" +
+                         (accessor >= 0 ? " (accessor " + std::to_string(accessor) + ")" : "") +
+                         " is not a multiple of 3 for TRIANGLES");
+        return idx;
+    }
+    std::vector<std::uint32_t> out;
+    if (n < 3) return out;
+    out.reserve(3 * (n - 2));
+    for (std::size_t i = 0; i + 2 < n; ++i) {
+        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+            out.push_back(idx[i]);
+            out.push_back(idx[i + 1 + i % 2]);
+            out.push_back(idx[i + 2 - i % 2]);
+        } else {
+            out.push_back(idx[i + 1]);
+            out.push_back(idx[i + 2]);
+            out.push_back(idx[0]);
+        }
+    }
+    return out;
+}
+
+Vec3d vec3_at(const std::vector<double>& v, std::size_t i) {
+    return {v[3 * i], v[3 * i + 1], v[3 * i + 2]};
+}
+
+// Appends the triangles of one primitive of one mesh instance.
+void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int mesh_index,
+                   int prim_index) {
+    const tinygltf::Primitive& p =
+        cx.model.meshes[static_cast<std::size_t>(mesh_index)].primitives[static_cast<std::size_t>(
+            prim_index)];
+    const std::string what =
+        "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(prim_index);
+    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    if (mode >= TINYGLTF_MODE_POINTS && mode <= TINYGLTF_MODE_LINE_STRIP) {
+        ++cx.scene.skipped_primitives;
+        cx.warn("points and lines are not rendered; primitives skipped");
+        return;
+    }
+    if (mode < TINYGLTF_MODE_TRIANGLES || mode > TINYGLTF_MODE_TRIANGLE_FAN)
+        detail::fail(what + ": mode " + std::to_string(p.mode) + " is not a glTF mode");
+    if (!p.targets.empty()) cx.warn("morph targets are not supported; base shapes used");
+
+    const auto attribute = [&](const char* name) {
+        const auto it = p.attributes.find(name);
+        return it == p.attributes.end() ? -1 : it->second;
+    };
+    const int pos_acc = attribute("POSITION");
+    if (pos_acc < 0) {
+        cx.warn(what + " has no POSITION; skipped");
+        return;
+    }
+    const std::uint32_t material = cx.material_index(p.material, what);
+    const bool needs_uv = cx.material_needs_uv(material);
+
+    const std::vector<double> pos =
+        detail::read_attribute(cx, pos_acc, 3, "POSITION", detail::AllowNormalized::no);
+    const std::size_t vertex_count = pos.size() / 3;
+
+    std::vector<std::uint32_t> idx;
+    if (p.indices >= 0) {
+        idx = read_indices(detail::layout_of(cx, p.indices));
+        for (const std::uint32_t i : idx)
+            if (i >= vertex_count)
+                detail::fail("accessor " + std::to_string(p.indices) + ": index " +
+                             std::to_string(i) + " out of range for " +
+                             std::to_string(vertex_count) + " vertices");
+    } else if (p.indices < -1) {
+        detail::fail(what + ": indices " + std::to_string(p.indices) + " is not an accessor");
+    } else {
+        idx.resize(vertex_count);
+        for (std::size_t i = 0; i < vertex_count; ++i) idx[i] = static_cast<std::uint32_t>(i);
+    }
+    const std::vector<std::uint32_t> corners = triangle_corners(std::move(idx), mode, p.indices, what);
+    const std::size_t tri_count = corners.size() / 3;
+
+    std::vector<double> normals;
+    if (const int a = attribute("NORMAL"); a >= 0) {
+        normals = detail::read_attribute(cx, a, 3, "NORMAL", detail::AllowNormalized::no);
+        if (normals.size() != pos.size())
+            detail::fail(what + ": NORMAL has " + std::to_string(normals.size() / 3) +
+                         " vertices, POSITION " + std::to_string(vertex_count));
+    }
+    std::vector<double> uvs;
+    if (needs_uv) {
+        if (const int a = attribute("TEXCOORD_0"); a >= 0) {
+            uvs = detail::read_attribute(cx, a, 2, "TEXCOORD_0", detail::AllowNormalized::yes);
+            if (uvs.size() / 2 != vertex_count)
+                detail::fail(what + ": TEXCOORD_0 has " + std::to_string(uvs.size() / 2) +
+                             " vertices, POSITION " + std::to_string(vertex_count));
+        } else {
+            cx.warn(what + ": its material has textures but there is no TEXCOORD_0; uv (0, 0) "
+                           "used");
+        }
+    }
+
+    // Positions in double, then rounded once to float (shared/RAYS.md).
+    std::vector<Vec3f> world(vertex_count);
+    for (std::size_t i = 0; i < vertex_count; ++i) {
+        const Vec3d o = vec3_at(pos, i);
+        const Vec3d w = transform_point(world_from_object, o);
+        const auto wf = static_cast<Vec3f>(w);
+        if (!is_finite(o) || !is_finite(wf))
+            detail::fail("accessor " + std::to_string(pos_acc) + ": POSITION of vertex " +
+                         std::to_string(i) + " is not finite" +
+                         (is_finite(o) ? " after the node transform" : ""));
+        world[i] = wf;
+    }
+
+    // glTF 2.0 spec 3.7.2.1: a negative determinant of the world matrix flips the winding,
+    // so the computed face normal is negated to stay on the front side.
+    const bool mirrored = determinant3(world_from_object) < 0;
+    const std::optional<Mat4d> object_from_world = inverse(world_from_object);
+
+    Scene& s = cx.scene;
+    const std::size_t first_vertex = s.vertex_normal.size();
+    const bool shared_vertices = !normals.empty();
+    const std::size_t new_vertices = shared_vertices ? vertex_count : corners.size();
+    if (first_vertex + new_vertices > std::numeric_limits<std::uint32_t>::max() ||
+        s.triangles.size() + tri_count >= kNoRaysPrimId)
+        detail::fail(what + ": the scene exceeds 2^32 vertices or triangles");
+
+    const auto push_vertex = [&](Vec3d n, std::size_t src) {
+        const double len = length(n);
+        s.vertex_normal.push_back(len > 0 && std::isfinite(len) ? static_cast<Vec3f>(n / len)
+                                                                : Vec3f{0, 0, 0});
+        TexCoord uv;
+        if (!uvs.empty()) {
+            uv.u = static_cast<float>(uvs[2 * src]);
+            uv.v = static_cast<float>(uvs[2 * src + 1]);
+        }
+        s.vertex_uv.push_back(uv);
+    };
+    if (shared_vertices) {
+        for (std::size_t i = 0; i < vertex_count; ++i) {
+            const Vec3d n = object_from_world ? transform_normal(*object_from_world,
+                                                                 vec3_at(normals, i))
+                                              : Vec3d{0, 0, 0};
+            push_vertex(n, i);
+        }
+    }
+
+    for (std::size_t t = 0; t < tri_count; ++t) {
+        const std::uint32_t c0 = corners[3 * t], c1 = corners[3 * t + 1], c2 = corners[3 * t + 2];
+        const Triangle tri{world[c0], world[c1], world[c2]};
+        const auto tri_index = static_cast<std::uint32_t>(s.triangles.size());
+        s.triangles.push_back(tri);
+        s.triangle_material.push_back(material);
+        s.raysmd_prim_id.push_back(mode == TINYGLTF_MODE_TRIANGLES ? cx.rays_prim_id++
+                                                                   : kNoRaysPrimId);
+        const std::optional<TriangleGeometry> g = triangle_geometry(tri.v0, tri.v1, tri.v2);
+        if (!g) ++s.degenerate_triangles;
+        if (shared_vertices) {
+            const auto base = static_cast<std::uint32_t>(first_vertex);
+            s.triangle_vertices.push_back({base + c0, base + c1, base + c2});
+        } else {
+            const Vec3d n = g ? (mirrored ? -g->n : g->n) : Vec3d{0, 0, 0};
+            const auto base = static_cast<std::uint32_t>(s.vertex_normal.size());
+            push_vertex(n, c0);
+            push_vertex(n, c1);
+            push_vertex(n, c2);
+            s.triangle_vertices.push_back({base, base + 1, base + 2});
+        }
+        if (g && s.materials.size() > material && s.materials[material].is_emissive())
+            s.emissive_triangles.push_back(tri_index);
+        s.bounds = expand(expand(expand(s.bounds, tri.v0), tri.v1), tri.v2);
+    }
+    if (mode != TINYGLTF_MODE_TRIANGLES) s.strip_fan_triangles += tri_count;
+}
+
+// Depth-first, pre-order walk of one scene (shared/RAYS.md, "primID order"), with an
+// explicit stack so that a deep or cyclic hierarchy in a hostile file cannot overflow the
+// call stack.
+void walk_scene(detail::GltfContext& cx, int scene_index) {
+    const tinygltf::Model& m = cx.model;
+    const std::size_t node_count = m.nodes.size();
+    std::vector<bool> visited(node_count, false);
+    std::vector<bool> mesh_used(m.meshes.size(), false);
+    struct Item {
+        int node;
+        Mat4d world_from_parent;
+    };
+    std::vector<Item> stack;
+    const auto push_children = [&](const std::vector<int>& children, const Mat4d& world,
+                                   const std::string& owner) {
+        for (auto it = children.rbegin(); it != children.rend(); ++it) {
+            if (*it < 0 || static_cast<std::size_t>(*it) >= node_count)
+                detail::fail(owner + " refers to node " + std::to_string(*it) + ", but the file has " +
+                             std::to_string(node_count) + " nodes");
+            stack.push_back({*it, world});
+        }
+    };
+    push_children(m.scenes[static_cast<std::size_t>(scene_index)].nodes, Mat4d::identity(),
+                  "scene " + std::to_string(scene_index));
+    while (!stack.empty()) {
+        const Item item = stack.back();
+        stack.pop_back();
+        const auto ni = static_cast<std::size_t>(item.node);
+        if (visited[ni])
+            detail::fail("node " + std::to_string(item.node) +
+                         " is reached twice (a cycle, or a node with two parents)");
+        visited[ni] = true;
+        const tinygltf::Node& n = m.nodes[ni];
+        const Mat4d world = compose(item.world_from_parent, local_transform(n, item.node));
+        const std::string what = "node " + std::to_string(item.node);
+
+        if (n.camera >= 0 || n.camera < -1) cx.add_camera(n.camera, world, what);
+        if (const auto ext = n.extensions.find("KHR_lights_punctual"); ext != n.extensions.end())
+            cx.add_light(ext->second, world, what);
+        if (n.skin >= 0) cx.warn("skins are not supported; meshes are drawn in bind pose");
+        if (n.mesh >= 0 || n.mesh < -1) {
+            if (n.mesh < 0 || static_cast<std::size_t>(n.mesh) >= m.meshes.size())
+                detail::fail(what + " refers to mesh " + std::to_string(n.mesh) +
+                             ", but the file has " + std::to_string(m.meshes.size()) + " meshes");
+            const auto mi = static_cast<std::size_t>(n.mesh);
+            if (!mesh_used[mi]) ++cx.scene.mesh_count;
+            mesh_used[mi] = true;
+            ++cx.scene.instance_count;
+            for (std::size_t p = 0; p < m.meshes[mi].primitives.size(); ++p)
+                add_primitive(cx, world, n.mesh, static_cast<int>(p));
+        }
+        push_children(n.children, world, what);
+    }
+}
+
+Scene build_scene(const tinygltf::Model& model, const LoadOptions& options) {
+    Scene scene;
+    detail::GltfContext cx(model, options, scene);
+    check_extensions(cx);
+    if (model.scenes.empty()) detail::fail("the file has no scene");
+    int scene_index = model.defaultScene;
+    if (scene_index < 0) scene_index = 0;
+    if (static_cast<std::size_t>(scene_index) >= model.scenes.size())
+        detail::fail("default scene " + std::to_string(model.defaultScene) +
+                     " does not exist (the file has " + std::to_string(model.scenes.size()) +
+                     " scenes)");
+    cx.load_materials();
+    walk_scene(cx, scene_index);
+    if (scene.triangles.empty())
+        detail::fail("scene " + std::to_string(scene_index) + " contains no triangles");
+    cx.finish();
+    return scene;
+}
+
+}  // namespace
+
+std::span<const std::string_view> supported_extensions() noexcept { return kSupportedExtensions; }
+
+Scene load_gltf_from_memory(std::span<const unsigned char> bytes, const std::string& name,
+                            const std::filesystem::path& base_dir, const LoadOptions& options) {
+    try {
+        if (bytes.size() > std::numeric_limits<unsigned int>::max())
+            detail::fail("larger than 4 GiB, which tinygltf cannot read");
+        tinygltf::TinyGLTF loader;
+        loader.SetImageLoader(&keep_image_bytes, nullptr);
+        tinygltf::Model model;
+        std::string err, warn;
+        const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
+        const auto size = static_cast<unsigned int>(bytes.size());
+        const bool ok =
+            glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size,
+                                              base_dir.string())
+                : loader.LoadASCIIFromString(&model, &err, &warn,
+                                             reinterpret_cast<const char*>(bytes.data()), size,
+                                             base_dir.string());
+        const std::vector<std::string> errors = split_lines(err);
+        if (!ok || !errors.empty()) {
+            std::string msg;
+            for (const std::string& e : errors) msg += (msg.empty() ? "" : "; ") + e;
+            detail::fail(msg.empty() ? "tinygltf could not parse the file" : msg);
+        }
+        Scene scene = build_scene(model, options);
+        std::vector<std::string> parse_warnings = split_lines(warn);
+        scene.warnings.insert(scene.warnings.begin(), parse_warnings.begin(),
+                              parse_warnings.end());
+        scene.source = name;
+        return scene;
+    } catch (const SceneError& e) {
+        throw SceneError(name + ": " + e.what());
+    } catch (const std::bad_alloc&) {
+        throw SceneError(name + ": out of memory while loading");
+    } catch (const std::length_error& e) {
+        throw SceneError(name + ": too large to load (" + e.what() + ")");
+    }
+}
+
+Scene load_gltf(const std::filesystem::path& file, const LoadOptions& options) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw SceneError(file.string() + ": cannot open the file");
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                           std::istreambuf_iterator<char>());
+    if (in.bad()) throw SceneError(file.string() + ": cannot read the file");
+    return load_gltf_from_memory(bytes, file.string(), file.parent_path(), options);
+}
+
+}  // namespace tripla

@@ -1,0 +1,221 @@
+// Materials and textures of the glTF loader: glTF 2.0 spec section 3.9 plus
+// KHR_materials_emissive_strength and KHR_materials_specular (factors). Factors outside
+// their ranges are clamped with a warning; non-finite ones are errors.
+#include <algorithm>
+#include <string>
+
+#include "scene/gltf_context.h"
+
+namespace tripla::detail {
+
+namespace {
+
+// v as n finite numbers (the default when empty, as tinygltf leaves absent arrays empty).
+std::vector<double> factors(const std::vector<double>& v, std::vector<double> fallback,
+                            const std::string& what) {
+    if (v.empty()) return fallback;
+    if (v.size() != fallback.size() ||
+        !std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }))
+        fail(what + " must be " + std::to_string(fallback.size()) + " finite numbers");
+    return v;
+}
+
+Wrap wrap_mode(int code, const std::string& what) {
+    switch (code) {
+        case TINYGLTF_TEXTURE_WRAP_REPEAT:
+            return Wrap::repeat;
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+            return Wrap::clamp_to_edge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+            return Wrap::mirrored_repeat;
+        default:
+            fail(what + ": wrap mode " + std::to_string(code) + " is not a glTF wrap mode");
+    }
+}
+
+}  // namespace
+
+std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool srgb,
+                                        const std::string& what) {
+    if (info.index == -1) return -1;
+    if (info.index < 0 || static_cast<std::size_t>(info.index) >= model.textures.size())
+        fail(what + " refers to texture " + std::to_string(info.index) + ", but the file has " +
+             std::to_string(model.textures.size()) + " textures");
+    if (!options.load_textures) return -1;
+    if (info.texCoord != 0) {
+        warn(what + " uses TEXCOORD_" + std::to_string(info.texCoord) +
+             ", only TEXCOORD_0 is supported; the factor is used alone");
+        return -1;
+    }
+    const auto key = std::make_pair(info.index, srgb);
+    if (const auto it = textures_.find(key); it != textures_.end()) return it->second;
+    std::int32_t& slot = textures_[key];
+    slot = -1;
+
+    const tinygltf::Texture& tex = model.textures[static_cast<std::size_t>(info.index)];
+    const std::string tname = "texture " + std::to_string(info.index);
+    if (tex.source == -1) {
+        warn(tname + " has no PNG/JPEG source; the factor is used alone");
+        return -1;
+    }
+    if (tex.source < 0 || static_cast<std::size_t>(tex.source) >= model.images.size())
+        fail(tname + " refers to image " + std::to_string(tex.source) + ", but the file has " +
+             std::to_string(model.images.size()) + " images");
+    Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;
+    Filter filter = Filter::linear;
+    if (tex.sampler != -1) {
+        if (tex.sampler < 0 || static_cast<std::size_t>(tex.sampler) >= model.samplers.size())
+            fail(tname + " refers to sampler " + std::to_string(tex.sampler) +
+                 ", but the file has " + std::to_string(model.samplers.size()) + " samplers");
+        const tinygltf::Sampler& smp = model.samplers[static_cast<std::size_t>(tex.sampler)];
+        const std::string sname = "sampler " + std::to_string(tex.sampler);
+        wrap_s = wrap_mode(smp.wrapS, sname);
+        wrap_t = wrap_mode(smp.wrapT, sname);
+        if (smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST)
+            filter = Filter::nearest;
+        else if (smp.magFilter != -1 && smp.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
+            fail(sname + ": magFilter " + std::to_string(smp.magFilter) +
+                 " is not NEAREST or LINEAR");
+    }
+    const tinygltf::Image& img = model.images[static_cast<std::size_t>(tex.source)];
+    const std::string iname = "image " + std::to_string(tex.source) +
+                              (img.uri.empty() || img.uri.rfind("data:", 0) == 0
+                                   ? std::string()
+                                   : " ('" + img.uri + "')");
+    if (img.image.empty()) {
+        warn(iname + " is missing or empty; the factor is used alone");
+        return -1;
+    }
+    Texture t;
+    try {
+        t = decode_texture(img.image, srgb, iname);
+    } catch (const SceneError& e) {
+        warn(std::string(e.what()) + "; the factor is used alone");
+        return -1;
+    }
+    t.wrap_s = wrap_s;
+    t.wrap_t = wrap_t;
+    t.filter = filter;
+    t.name = img.name.empty() ? iname : img.name;
+    slot = static_cast<std::int32_t>(scene.textures.size());
+    scene.textures.push_back(std::move(t));
+    return slot;
+}
+
+void GltfContext::load_materials() {
+    const auto unit = [&](double x, const std::string& what) {
+        if (x < 0 || x > 1) warn(what + " " + std::to_string(x) + " is outside [0, 1]; clamped");
+        return static_cast<float>(std::clamp(x, 0.0, 1.0));
+    };
+    const auto non_negative = [&](double x, const std::string& what) {
+        if (x < 0) warn(what + " " + std::to_string(x) + " is negative; clamped to 0");
+        return static_cast<float>(std::max(x, 0.0));
+    };
+    for (std::size_t i = 0; i < model.materials.size(); ++i) {
+        const tinygltf::Material& gm = model.materials[i];
+        const tinygltf::PbrMetallicRoughness& pbr = gm.pbrMetallicRoughness;
+        const std::string what = "material " + std::to_string(i);
+        Material m;
+        m.name = gm.name;
+
+        const auto base = factors(pbr.baseColorFactor, {1, 1, 1, 1}, what + " baseColorFactor");
+        m.base_color = {unit(base[0], what + " baseColorFactor"),
+                        unit(base[1], what + " baseColorFactor"),
+                        unit(base[2], what + " baseColorFactor")};
+        m.alpha = unit(base[3], what + " baseColorFactor");
+        if (!std::isfinite(pbr.metallicFactor) || !std::isfinite(pbr.roughnessFactor))
+            fail(what + ": metallicFactor and roughnessFactor must be finite");
+        m.metallic = unit(pbr.metallicFactor, what + " metallicFactor");
+        m.roughness = unit(pbr.roughnessFactor, what + " roughnessFactor");
+
+        const auto emissive = factors(gm.emissiveFactor, {0, 0, 0}, what + " emissiveFactor");
+        double strength = 1;
+        if (const auto it = gm.extensions.find("KHR_materials_emissive_strength");
+            it != gm.extensions.end())
+            strength = non_negative(
+                number_or(it->second, "emissiveStrength", 1, what + " KHR_materials_emissive_strength"),
+                what + " emissiveStrength");
+        m.emissive = {non_negative(emissive[0], what + " emissiveFactor") * static_cast<float>(strength),
+                      non_negative(emissive[1], what + " emissiveFactor") * static_cast<float>(strength),
+                      non_negative(emissive[2], what + " emissiveFactor") * static_cast<float>(strength)};
+
+        if (const auto it = gm.extensions.find("KHR_materials_specular");
+            it != gm.extensions.end()) {
+            const tinygltf::Value& ext = it->second;
+            const std::string ewhat = what + " KHR_materials_specular";
+            m.specular = unit(number_or(ext, "specularFactor", 1, ewhat), ewhat + " specularFactor");
+            if (ext.IsObject() && ext.Has("specularColorFactor")) {
+                const tinygltf::Value& c = ext.Get("specularColorFactor");
+                if (!c.IsArray() || c.ArrayLen() != 3)
+                    fail(ewhat + ": specularColorFactor must be 3 numbers");
+                float rgb[3];
+                for (int k = 0; k < 3; ++k) {
+                    if (!c.Get(k).IsNumber() || !std::isfinite(c.Get(k).GetNumberAsDouble()))
+                        fail(ewhat + ": specularColorFactor must be 3 finite numbers");
+                    rgb[k] = non_negative(c.Get(k).GetNumberAsDouble(),
+                                          ewhat + " specularColorFactor");
+                }
+                m.specular_color = {rgb[0], rgb[1], rgb[2]};
+            }
+            if (ext.IsObject() && (ext.Has("specularTexture") || ext.Has("specularColorTexture")))
+                warn(ewhat + ": specular textures are not supported; the factors are used alone");
+        }
+
+        m.double_sided = gm.doubleSided;
+        if (gm.alphaMode == "MASK") {
+            m.alpha_mode = AlphaMode::mask;
+        } else if (gm.alphaMode == "BLEND") {
+            warn(what + ": alphaMode BLEND is not supported; rendered as OPAQUE");
+        } else if (gm.alphaMode != "OPAQUE") {
+            fail(what + ": alphaMode '" + gm.alphaMode + "' is not OPAQUE, MASK or BLEND");
+        }
+        if (!std::isfinite(gm.alphaCutoff) || gm.alphaCutoff < 0)
+            fail(what + ": alphaCutoff must be a finite number >= 0");
+        m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
+        if (gm.normalTexture.index >= 0)
+            warn("normal textures are not supported; geometric shading normals are used");
+        if (gm.occlusionTexture.index >= 0)
+            warn("occlusion textures are not used (a path tracer computes occlusion)");
+
+        m.base_color_texture = texture_index(pbr.baseColorTexture, true, what + " baseColorTexture");
+        m.metallic_roughness_texture =
+            texture_index(pbr.metallicRoughnessTexture, false, what + " metallicRoughnessTexture");
+        m.emissive_texture = texture_index(gm.emissiveTexture, true, what + " emissiveTexture");
+        scene.materials.push_back(std::move(m));
+    }
+}
+
+std::uint32_t GltfContext::material_index(int gltf_material, const std::string& what) {
+    if (gltf_material == -1) {
+        default_material_used_ = true;
+        return static_cast<std::uint32_t>(model.materials.size());
+    }
+    if (gltf_material < 0 || static_cast<std::size_t>(gltf_material) >= model.materials.size())
+        fail(what + " refers to material " + std::to_string(gltf_material) +
+             ", but the file has " + std::to_string(model.materials.size()) + " materials");
+    return static_cast<std::uint32_t>(gltf_material);
+}
+
+bool GltfContext::material_needs_uv(std::uint32_t material) const {
+    if (material >= scene.materials.size()) return false;
+    const Material& m = scene.materials[material];
+    return m.base_color_texture >= 0 || m.metallic_roughness_texture >= 0 ||
+           m.emissive_texture >= 0;
+}
+
+void GltfContext::finish() {
+    if (default_material_used_) {
+        Material m;  // glTF 2.0 spec 3.9.6: all factors at their defaults, no textures
+        m.name = "default";
+        scene.materials.push_back(m);
+    }
+    bool any_texture = false;
+    for (std::uint32_t i = 0; i < scene.materials.size(); ++i)
+        any_texture = any_texture || material_needs_uv(i);
+    if (!any_texture) {
+        scene.vertex_uv.clear();
+        scene.vertex_uv.shrink_to_fit();
+    }
+}
+
+}  // namespace tripla::detail

@@ -1,0 +1,62 @@
+#pragma once
+/// The flattened scene tripla renders: world-space float triangles in the primID order of
+/// shared/RAYS.md (TRIANGLE_STRIP and TRIANGLE_FAN primitives converted and placed in the
+/// same walk), plus what shading needs after a hit, materials, textures, lights and cameras.
+/// Built once by `load_gltf`, immutable afterwards: concurrent reads are thread safe.
+///
+/// Invariants (checked by tests/unit/scene/gltf_load_test.cpp):
+/// - triangles, triangle_material, triangle_vertices and raysmd_prim_id have one entry per
+///   triangle; every vertex is finite (the loader rejects NaN/Inf positions).
+/// - Degenerate triangles (zero area, repeated vertices) are kept in place, never dropped
+///   or reordered, and counted in `degenerate_triangles`; the BVH leaves them out.
+/// - vertex_normal is unit length, or zero where the triangle that owns it is degenerate;
+///   vertex_uv is either empty (no material reads a texture) or as long as vertex_normal.
+/// - triangle_material indexes `materials`; texture fields of a material index `textures`.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geom/triangle.h"
+#include "math/bounds.h"
+#include "scene/camera.h"
+#include "scene/light.h"
+#include "scene/material.h"
+#include "scene/mesh.h"
+#include "scene/texture.h"
+
+namespace tripla {
+
+/// raysmd_prim_id of a triangle that has no RAYS.md primID (it came from a strip or fan).
+inline constexpr std::uint32_t kNoRaysPrimId = 0xFFFFFFFFu;
+
+struct Scene {
+    std::vector<Triangle> triangles;
+    std::vector<std::uint32_t> triangle_material;
+    /// RAYS.md primID of each triangle (RAYS.md counts only mode-4 primitives), or
+    /// kNoRaysPrimId. Equal to the triangle index when the file has no strips or fans.
+    std::vector<std::uint32_t> raysmd_prim_id;
+    std::vector<TriangleVertices> triangle_vertices;
+    std::vector<Vec3f> vertex_normal;  // world space
+    std::vector<TexCoord> vertex_uv;   // TEXCOORD_0
+
+    std::vector<Material> materials;  // the file's materials, then the default one if used
+    std::vector<Texture> textures;
+    std::vector<PunctualLight> lights;
+    /// Area lights: non-degenerate triangles whose material is emissive, ascending.
+    std::vector<std::uint32_t> emissive_triangles;
+    std::vector<Camera> cameras;  // in walk order (node order), one per camera node
+    Bounds3f bounds;              // world bounds of the (finite) vertices
+
+    // What the load found, for `tripla --info` and the tests.
+    std::size_t mesh_count = 0;            // meshes referenced by the walked nodes
+    std::size_t instance_count = 0;        // nodes with a mesh visited by the walk
+    std::size_t degenerate_triangles = 0;  // zero-area triangles (geom/triangle_geometry.h)
+    std::size_t strip_fan_triangles = 0;   // triangles converted from strips and fans
+    std::size_t skipped_primitives = 0;    // points and lines
+    std::vector<std::string> warnings;     // one line each, without the file name
+    std::filesystem::path source;
+};
+
+}  // namespace tripla

@@ -1,0 +1,137 @@
+#include "scene/texture.h"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "scene/scene_error.h"
+
+namespace tripla {
+
+namespace {
+
+// Texel coordinate i (possibly outside [0, n)) mapped into [0, n) by the wrap mode.
+int wrap_index(int i, int n, Wrap w) noexcept {
+    switch (w) {
+        case Wrap::clamp_to_edge:
+            return std::clamp(i, 0, n - 1);
+        case Wrap::mirrored_repeat: {
+            const int period = 2 * n;
+            int m = i % period;
+            if (m < 0) m += period;
+            return m < n ? m : period - 1 - m;
+        }
+        case Wrap::repeat:
+            break;
+    }
+    int m = i % n;
+    return m < 0 ? m + n : m;
+}
+
+// floor(x) as int for texel coordinates. Texture coordinates beyond ±2^30 texels carry no
+// meaningful position (float has 24 bits), so they are clamped to keep the int cast defined;
+// NaN maps to 0.
+int floor_to_int(float x) noexcept {
+    if (!(x == x)) return 0;  // NaN
+    const float limit = 1073741824.0f;  // 2^30
+    return static_cast<int>(std::floor(std::clamp(x, -limit, limit)));
+}
+
+Rgba texel(const Texture& t, int x, int y) noexcept {
+    x = wrap_index(x, t.width, t.wrap_s);
+    y = wrap_index(y, t.height, t.wrap_t);
+    return t.texels[static_cast<std::size_t>(y) * static_cast<std::size_t>(t.width) +
+                    static_cast<std::size_t>(x)];
+}
+
+Rgba lerp(const Rgba& a, const Rgba& b, float s) noexcept {
+    return {a.r + (b.r - a.r) * s, a.g + (b.g - a.g) * s, a.b + (b.b - a.b) * s,
+            a.a + (b.a - a.a) * s};
+}
+
+}  // namespace
+
+float srgb_to_linear(float c) noexcept {
+    // IEC 61966-2-1: linear segment below 0.04045, then a 2.4 power with offset 0.055.
+    if (c <= 0.04045f) return c / 12.92f;
+    return std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+Rgba sample_texture(const Texture& t, float u, float v) noexcept {
+    if (t.width <= 0 || t.height <= 0) return {};
+    const float x = u * static_cast<float>(t.width);
+    const float y = v * static_cast<float>(t.height);
+    if (t.filter == Filter::nearest) return texel(t, floor_to_int(x), floor_to_int(y));
+    // Bilinear between the four texel centres around (x, y); centres sit at i + 0.5.
+    const float xs = x - 0.5f, ys = y - 0.5f;
+    const int x0 = floor_to_int(xs), y0 = floor_to_int(ys);
+    const float fx = (xs == xs) ? xs - std::floor(xs) : 0.0f;
+    const float fy = (ys == ys) ? ys - std::floor(ys) : 0.0f;
+    const Rgba top = lerp(texel(t, x0, y0), texel(t, x0 + 1, y0), fx);
+    const Rgba bottom = lerp(texel(t, x0, y0 + 1), texel(t, x0 + 1, y0 + 1), fx);
+    return lerp(top, bottom, fy);
+}
+
+Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what) {
+    // OpenImageIO picks the reader from the file name's extension, so the in-memory bytes
+    // get a name from their magic number. Only PNG and JPEG are glTF 2.0 core image types.
+    const char* name = nullptr;
+    if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' &&
+        bytes[3] == 'G')
+        name = "image.png";
+    else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
+        name = "image.jpg";
+    if (name == nullptr) throw SceneError(what + ": not a PNG or JPEG image");
+
+    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
+    auto in = OIIO::ImageInput::open(name, nullptr, &reader);
+    if (!in) throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
+    const OIIO::ImageSpec& spec = in->spec();
+    const int channels = spec.nchannels;
+    // 8192 per side: the largest textures glTF assets ship (8K); it also bounds what a
+    // hostile header can make us allocate, 8192² texels × 16 bytes = 1 GiB.
+    constexpr int kMaxSide = 8192;
+    if (spec.width <= 0 || spec.height <= 0 || spec.width > kMaxSide ||
+        spec.height > kMaxSide || spec.depth != 1 || channels < 1)
+        throw SceneError(what + ": unsupported image size " + std::to_string(spec.width) +
+                         "x" + std::to_string(spec.height) + "x" +
+                         std::to_string(channels) + " channels");
+    const auto w = static_cast<std::size_t>(spec.width);
+    const auto h = static_cast<std::size_t>(spec.height);
+    const auto nc = static_cast<std::size_t>(channels);
+    std::vector<float> pixels(w * h * nc);
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
+        throw SceneError(what + ": cannot decode image: " + in->geterror());
+    in->close();
+
+    Texture t;
+    t.width = spec.width;
+    t.height = spec.height;
+    t.srgb = srgb;
+    t.texels.resize(w * h);
+    for (std::size_t i = 0; i < w * h; ++i) {
+        const float* p = &pixels[i * nc];
+        Rgba c;
+        if (nc <= 2) {
+            c.r = c.g = c.b = p[0];
+            if (nc == 2) c.a = p[1];
+        } else {
+            c.r = p[0];
+            c.g = p[1];
+            c.b = p[2];
+            if (nc >= 4) c.a = p[3];
+        }
+        if (srgb) {
+            c.r = srgb_to_linear(c.r);
+            c.g = srgb_to_linear(c.g);
+            c.b = srgb_to_linear(c.b);
+        }
+        t.texels[i] = c;
+    }
+    return t;
+}
+
+}  // namespace tripla
