@@ -1,0 +1,110 @@
+// The pair hard cases (sliver, far_origin, tiny, grazing, zero_dir_component, t_range_ends,
+// degenerate, nan_input) run through every record against the exact reference.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "case_eval.h"
+#include "geom/all_records.h"
+#include "math/error_bounds.h"
+
+namespace tripla {
+namespace {
+
+struct PairFixture {
+    hard::PairCase c;
+    std::vector<ExactResult> truth;
+};
+
+const std::vector<PairFixture>& cases() {
+    static std::vector<PairFixture> all = [] {
+        std::vector<hard::PairCase> list;
+        std::uint64_t seed = 200;
+        const int n = 2000;
+        for (double aspect : {1e2, 1e4, 1e7}) list.push_back(hard::sliver(aspect, n, seed++));
+        for (double offset : {1e3, 1e4, 1e5, 1e7}) list.push_back(hard::far_origin(offset, n, seed++));
+        list.push_back(hard::tiny(1e-6, false, n, seed++));
+        list.push_back(hard::tiny(1e-6, true, n, seed++));
+        for (double angle : {1e-2, 1e-4, 1e-7}) list.push_back(hard::grazing(angle, n, seed++));
+        list.push_back(hard::zero_dir_component(n, seed++));
+        list.push_back(hard::t_range_ends(n, seed++));
+        list.push_back(hard::degenerate(n, seed++));
+        list.push_back(hard::nan_input(n, seed++));
+        std::vector<PairFixture> out;
+        for (auto& c : list) {
+            auto truth = hard::exact_truth(c);
+            out.push_back({std::move(c), std::move(truth)});
+        }
+        return out;
+    }();
+    return all;
+}
+
+const PairFixture& find(const std::string& name, const std::string& param) {
+    for (const auto& f : cases())
+        if (f.c.name == name && f.c.param == param) return f;
+    throw std::runtime_error("no case " + name + " " + param);
+}
+
+template <class R>
+class PairCaseTest : public ::testing::Test {};
+using Records = ::testing::Types<PlanesTri, PlanesDeferredTri, ProjectionTri, MollerTri, WatertightTri>;
+TYPED_TEST_SUITE(PairCaseTest, Records);
+
+// No method returns a non-finite hit, and every misclassification lies within 16 u of a
+// classification boundary relative to the coordinates (case_eval.h boundary_margin): the
+// errors are rounding errors of the stated size, not a formula or sign mistake (those give
+// margins of 1e-3 .. 1).
+TYPED_TEST(PairCaseTest, MisclassifiesOnlyWithinSixteenUlpsOfABoundary) {
+    using R = TypeParam;
+    for (const auto& f : cases()) {
+        const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
+        EXPECT_EQ(s.nan_results, 0u) << f.c.name << " " << f.c.param;
+        EXPECT_LE(s.max_misclassified_margin, 16.0 * static_cast<double>(float_unit_roundoff))
+            << f.c.name << " " << f.c.param << ": " << s.misclassified() << " misclassified";
+    }
+}
+
+TYPED_TEST(PairCaseTest, ExactlyDecidableCasesAreNeverMisclassified) {
+    using R = TypeParam;
+    // Well-conditioned: axis-aligned with zero direction components, tiny at the origin
+    // (pure scaling), moderate slivers and angles, degenerate and non-finite input.
+    for (const auto& [name, param] :
+         {std::pair{"zero_dir_component", "axis-aligned"}, {"tiny", "size=1e-06,at=0"}, {"sliver", "aspect=1e+02"},
+          {"grazing", "angle=1e-02"}, {"degenerate", "all kinds"}, {"nan_input", "rays"}}) {
+        const PairFixture& f = find(name, param);
+        const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
+        EXPECT_EQ(s.misclassified(), 0u) << name << " " << param;
+    }
+}
+
+TYPED_TEST(PairCaseTest, TRangeEndsAreDecidedWithinAFewUlps) {
+    using R = TypeParam;
+    const PairFixture& f = find("t_range_ends", "ulps=0..3");
+    const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
+    // The regime is reached: rays end within 0..3 ulps of their hit, so some are decided
+    // wrongly by every float method...
+    EXPECT_GT(s.misclassified(), 50u);
+    // ...but only within 16 u of the end (checked above); rays 3 ulps or more off are
+    // never wrong: 16 u relative is about 8 ulps of t, so this bounds the count instead.
+    EXPECT_LT(s.misclassified(), f.c.rays.size() / 3);
+}
+
+// Far from the origin: the precomputed records store offsets d = -n.A whose rounding error
+// grows with |A| / size (issue 7), while the vertex-based tests subtract O - A first.
+TYPED_TEST(PairCaseTest, FarFromOriginErrorGrowsOnlyForPrecomputedRecords) {
+    using R = TypeParam;
+    const PairFixture& f = find("far_origin", "offset=1e+04");
+    const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
+    const double p99 = hard::quantiles(s.beta_err).p99;
+    if constexpr (std::is_same_v<R, MollerTri> || std::is_same_v<R, WatertightTri>) {
+        EXPECT_LT(p99, 1e-5);
+        EXPECT_EQ(s.misclassified(), 0u);
+    } else {
+        EXPECT_GT(p99, 1e-3);  // measured 4e-3 .. 5e-3: about 1e4 * 2^-24 * |n_beta| |A|
+    }
+}
+
+}  // namespace
+}  // namespace tripla
