@@ -76,7 +76,7 @@ inline BoxRay prepare_box_ray(const Ray& ray) noexcept {
 /// distance (b - o) * inv_d carries three roundings (the reciprocal, the difference, the
 /// product), so it is within a factor 1 +- gamma_3 of the exact one; widening the far end by
 /// (1 + 2 gamma_3) keeps every box the exact ray meets —
-/// tests/unit/bvh/traverse_test.cpp, GrazingRaysAlongSharedBoxFacesHit.
+/// tests/unit/bvh/traverse_test.cpp, RaysTouchingABoxEdgeHit.
 inline constexpr float slab_far_scale = 1.0f + 2.0f * higham_gamma(3);
 
 /// Returns true if the ray meets the closed box within [t_min, t_max] and writes the entry

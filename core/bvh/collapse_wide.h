@@ -1,0 +1,142 @@
+#pragma once
+/// The wide BVH: the binary Bvh collapsed into nodes of W = 4 or 8 children, whose leaves
+/// hold the triangle records as SoA packs of W lanes (geom/tri_planes_simd.h,
+/// geom/tri_projection_simd.h), so traverse_wide.h tests one ray against W boxes and then
+/// against W triangles per instruction. The binary Bvh stays the simple reference.
+///
+/// Collapse (SAH-driven, greedy): every binary node x gets a cost bottom-up,
+///   as a leaf:  pack_cost * A(x) * ceil(n(x) / W)               (n(x) <= max_leaf_packs W)
+///   as a node:  node_cost * A(x) + sum of the costs of its children, where the children are
+///               found by repeatedly opening the child of largest area that is an inner node
+///               not itself chosen as a leaf, until there are W (Wald, Benthin & Boulos 2008,
+///               "Getting Rid of Packets", sec. 3; the surface-area greedy opening of
+///               Dammertz et al. 2008),
+/// and becomes a leaf when that is not more expensive. The wide tree is then laid out top
+/// down with those choices. Not the optimal dynamic programme of Ylitie, Karras & Laine
+/// 2017; a binary leaf with more than max_leaf_packs W triangles becomes a leaf of several
+/// packs.
+///
+/// Topology is record-independent (`WideBvh<W>`: nodes plus, per lane, the binary leaf slot
+/// it holds), so one collapse serves planes and projection alike; `make_wide_leaves<R>`
+/// then writes the packs of record type R in the same lane order.
+///
+/// Invariants (tests/unit/simd/wide_bvh_simd_test.cpp): every binary leaf slot is in exactly
+/// one lane; every child box contains the boxes of everything below it (they are binary
+/// node boxes); a lane's record equals the binary LeafRecords record of its slot; depth
+/// <= bvh_max_depth (collapsing never deepens the tree). Deterministic (sequential, no
+/// floating-point choice depends on anything but the Bvh). Thread safety: immutable after
+/// the collapse; any number of threads may traverse.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "bvh/bvh.h"
+#include "bvh/cache_aligned.h"
+#include "bvh/leaf_records.h"
+#include "geom/record_concept.h"
+#include "geom/tri_planes_simd.h"
+#include "geom/tri_projection_simd.h"
+
+namespace tripla {
+
+/// W child boxes SoA, then W child references (byte offsets for W = 8 / W = 4):
+///   0 / 0: lo_x, lo_y, lo_z, hi_x, hi_y, hi_z   (W floats each)
+///   192 / 96: child   inner: wide node index; leaf: first pack index
+///   224 / 112: packs  0 = inner child, k > 0 = leaf of k packs, `empty_slot` = no child
+/// An empty slot has the empty box lo = +inf, hi = -inf, which the slab test rejects for
+/// every finite ray (its distances are +-inf, never NaN), and `packs == empty_slot`.
+/// 256 / 128 bytes: 4 / 2 cache lines.
+template <int W>
+struct alignas(64) WideNode {
+    static constexpr std::uint32_t empty_slot = 0xFFFFFFFFu;
+    float lo_x[W], lo_y[W], lo_z[W];
+    float hi_x[W], hi_y[W], hi_z[W];
+    std::uint32_t child[W];
+    std::uint32_t packs[W];
+};
+static_assert(sizeof(WideNode<8>) == 256 && sizeof(WideNode<4>) == 128);
+
+struct WideCollapseOptions {
+    /// SAH cost of one wide node test (W boxes) and of one pack test (W triangles), same
+    /// unit. 1 : 2 by operation count: the 8-wide box test is 18 vector sub/mul/min/max and
+    /// a compare; the three-plane pack test is 17 mul/add for t, a division, 6 for P and 14
+    /// for beta, gamma and the compares — not yet swept by tools/bench_rays (issue 4).
+    float node_cost = 1.0f;
+    float pack_cost = 2.0f;
+    /// A subtree with at most max_leaf_packs * W triangles may become one leaf.
+    std::uint32_t max_leaf_packs = 1;
+};
+
+template <int W>
+struct WideBvh {
+    static_assert(W == 4 || W == 8);
+    static constexpr int width = W;
+    /// nodes[0] is the root (empty vector for an empty Bvh).
+    CacheAlignedVector<WideNode<W>> nodes;
+    /// lane_slots[p * W + i]: the binary leaf slot (index into Bvh::tri_ids and
+    /// LeafRecords) held by lane i of pack p, or TraceHit-style no_slot for a padding lane.
+    std::vector<std::uint32_t> lane_slots;
+    std::size_t pack_count() const noexcept { return lane_slots.size() / W; }
+    bool empty() const noexcept { return nodes.empty(); }
+
+    static constexpr std::uint32_t no_slot = 0xFFFFFFFFu;
+};
+
+/// Collapses `bvh` (built by build_sah) into a W-wide BVH. O(number of binary nodes * W).
+template <int W>
+WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options = {});
+
+/// The pack type of record R at width W: the SoA form the wide leaves store.
+template <class R, int W>
+struct WidePackOf;
+template <int W>
+struct WidePackOf<PlanesTri, W> {
+    using type = PlanesPack<W>;
+};
+template <int W>
+struct WidePackOf<ProjectionTri, W> {
+    using type = ProjectionPack<W>;
+};
+template <class R, int W>
+using WidePack = typename WidePackOf<R, W>::type;
+
+/// The wide leaves of record type R: packs in the lane order of WideBvh::lane_slots.
+template <TriangleRecord R, int W>
+struct WideLeaves {
+    CacheAlignedVector<WidePack<R, W>> packs;
+};
+
+/// Gathers the records of `leaves` (make_leaf_records over the same Bvh) into packs, so a
+/// lane holds bit for bit the record of its slot; padding lanes get the never-hit record.
+template <TriangleRecord R, int W>
+WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, const LeafRecords<R>& leaves) {
+    using Pack = WidePack<R, W>;
+    WideLeaves<R, W> out;
+    out.packs.resize(wide.pack_count());
+    for (std::size_t p = 0; p < out.packs.size(); ++p) {
+        R lanes[W];
+        std::size_t count = 0;
+        // Real lanes come first in every pack (collapse_wide fills packs from lane 0).
+        while (count < static_cast<std::size_t>(W) &&
+               wide.lane_slots[p * W + count] != WideBvh<W>::no_slot) {
+            lanes[count] = leaves.records[wide.lane_slots[p * W + count]];
+            ++count;
+        }
+        out.packs[p] = Pack::from_records(std::span<const R>(lanes, count));
+    }
+    return out;
+}
+
+/// Bytes the wide traversal reads per triangle: nodes, packs and the lane-to-slot map,
+/// divided by the scene's triangle count (compare bytes_per_tri in leaf_records.h).
+template <TriangleRecord R, int W>
+double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves,
+                          std::size_t triangles) {
+    if (triangles == 0) return 0.0;
+    const double bytes = static_cast<double>(wide.nodes.size() * sizeof(WideNode<W>) +
+                                             leaves.packs.size() * sizeof(WidePack<R, W>) +
+                                             wide.lane_slots.size() * sizeof(std::uint32_t));
+    return bytes / static_cast<double>(triangles);
+}
+
+}  // namespace tripla

@@ -1,0 +1,234 @@
+// The traversal against brute force over all records (built directly from the triangles in
+// primID order, without the BVH), typed over every record, for closest and any hit; rays
+// with zero direction components and rays in the planes of box faces.
+#include "bvh/traverse.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "bvh/build_sah.h"
+#include "bvh/leaf_records.h"
+#include "geom/all_records.h"
+#include "test_meshes.h"
+
+namespace tripla {
+namespace {
+
+template <class R>
+class Traverse : public ::testing::Test {};
+using Records = ::testing::Types<PlanesTri, ProjectionTri, MollerTri, WatertightTri>;
+TYPED_TEST_SUITE(Traverse, Records);
+
+template <class R>
+std::vector<R> direct_records(const std::vector<Triangle>& tris) {
+    std::vector<R> records;
+    DegenerateCount degenerate;
+    for (const auto& t : tris) records.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
+    return records;
+}
+
+struct Outcome {
+    std::size_t rays = 0, hits = 0, ties = 0;
+};
+
+/// Closest: same hit/miss and bit-identical t; the same primID unless another triangle has
+/// exactly the same t (a shared edge or vertex), which brute force and the BVH may order
+/// differently. Any: hit iff brute force hits, and the reported hit is a real hit.
+template <class R>
+void check_against_brute_force(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
+                               const char* what, const SahBuildOptions& options,
+                               Outcome& out) {
+    const Bvh bvh = build_sah(tris, options);
+    const LeafRecords<R> leaves = make_leaf_records<R>(bvh, tris);
+    const std::vector<R> direct = direct_records<R>(tris);
+    const std::span<const R> all(direct);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Ray& ray = rays[i];
+        TraversalCounters counters;
+        TraceHit bvh_hit, ref_hit;
+        const bool got = trace<R, Query::Closest, Stats::On>(bvh, leaves, ray, bvh_hit, counters);
+        const bool want = trace_brute_force<R, Query::Closest>(all, ray, ref_hit);
+        ++out.rays;
+        ASSERT_EQ(got, want) << what << " ray " << i << ": " << test::hex(ray);
+        if (got) {
+            ++out.hits;
+            ASSERT_EQ(bvh_hit.t, ref_hit.t) << what << " ray " << i << ": " << test::hex(ray);
+            const std::uint32_t prim = leaves.tri_ids[bvh_hit.slot];
+            if (prim != ref_hit.slot) {
+                ++out.ties;
+                TriHit h;
+                ASSERT_TRUE(direct[prim].intersect(R::prepare(ray), ray.t_max, h));
+                ASSERT_EQ(h.t, ref_hit.t) << what << " ray " << i;
+            } else {
+                EXPECT_EQ(bvh_hit.beta, ref_hit.beta);
+                EXPECT_EQ(bvh_hit.gamma, ref_hit.gamma);
+            }
+        }
+        TraceHit any_hit;
+        const bool any = trace<R, Query::Any, Stats::Off>(bvh, leaves, ray, any_hit, counters);
+        ASSERT_EQ(any, want) << what << " any-hit ray " << i << ": " << test::hex(ray);
+        if (any) {
+            TriHit h;
+            EXPECT_TRUE(leaves.records[any_hit.slot].intersect(R::prepare(ray), ray.t_max, h));
+        }
+    }
+}
+
+template <class R>
+Outcome expect_matches_brute_force(const std::vector<Triangle>& tris,
+                                   const std::vector<Ray>& rays, const char* what,
+                                   const SahBuildOptions& options = {}) {
+    Outcome out;
+    check_against_brute_force<R>(tris, rays, what, options, out);
+    return out;
+}
+
+TYPED_TEST(Traverse, MatchesBruteForceOnRandomSoup) {
+    const auto tris = test::random_soup(3000, 0.15, 11);
+    const auto rays = test::random_rays(3000, 12);
+    const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "soup");
+    EXPECT_GT(o.hits, o.rays / 5) << "a fair share of random rays must hit the soup";
+    EXPECT_LT(o.hits, o.rays) << "some must miss";
+}
+
+TYPED_TEST(Traverse, MatchesBruteForceOnSphereCameraRays) {
+    const auto tris = test::uv_sphere(40, 64, 1.0);
+    // Outside, framing the sphere (hits and misses), and inside (every ray hits).
+    const auto outside = test::camera_rays({0.3, 0.7, 3.0}, {0, 0, 0}, 0.9, 64, 48);
+    const Outcome o = expect_matches_brute_force<TypeParam>(tris, outside, "sphere outside");
+    EXPECT_GT(o.hits, o.rays / 4);
+    EXPECT_LT(o.hits, o.rays);
+    const auto inside = test::camera_rays({0.1, -0.2, 0.05}, {1, 0.3, 0.2}, 2.0, 48, 36);
+    const Outcome in = expect_matches_brute_force<TypeParam>(tris, inside, "sphere inside");
+    EXPECT_EQ(in.hits, in.rays) << "a closed sphere must be hit from inside";
+}
+
+TYPED_TEST(Traverse, MatchesBruteForceWithFullSweepAndLargeLeaves) {
+    const auto tris = test::random_soup(2000, 0.1, 13);
+    const auto rays = test::random_rays(2000, 14);
+    SahBuildOptions options;
+    options.sweep_below = 64;
+    options.traversal_cost = 4.0f;
+    options.max_leaf_size = 16;
+    expect_matches_brute_force<TypeParam>(tris, rays, "sweep", options);
+}
+
+TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
+    // A flat grid in z = 0 with integer vertices: every leaf box is flat in z and has faces
+    // on integer x and y planes. Rays straight down (d = (+-0, +-0, -1)) from origins on
+    // those planes put 0 * inf into the slab test; rays in the plane z = 0 itself
+    // (d_z = +-0) graze every flat box.
+    const int n = 16;
+    const auto tris = test::flat_grid(n);
+    std::vector<Ray> rays;
+    const float inf = std::numeric_limits<float>::infinity();
+    std::size_t on_planes = 0;
+    for (int i = 0; i <= 4 * n; ++i)
+        for (int j = 0; j <= 4 * n; ++j) {
+            const float x = 0.25f * static_cast<float>(i);
+            const float y = 0.25f * static_cast<float>(j);
+            const bool on_plane = (i % 4 == 0) || (j % 4 == 0);
+            on_planes += on_plane;
+            for (const float zero : {0.0f, -0.0f}) {
+                rays.push_back(Ray{{x, y, 5.0f}, 0.0f, {zero, zero, -1.0f}, inf});
+                rays.push_back(Ray{{x, y, -5.0f}, 0.0f, {zero, -zero, 1.0f}, inf});
+            }
+        }
+    // In-plane rays along x and y at z = +-0: the ray lies in every box's z faces.
+    for (int j = 0; j <= 2 * n; ++j) {
+        const float y = 0.5f * static_cast<float>(j);
+        for (const float z : {0.0f, -0.0f}) {
+            rays.push_back(Ray{{-1.0f, y, z}, 0.0f, {1.0f, 0.0f, z}, inf});
+            rays.push_back(Ray{{y, -1.0f, z}, 0.0f, {-0.0f, 1.0f, 0.0f}, inf});
+        }
+    }
+    ASSERT_GT(on_planes, 4u * n * n / 2) << "most origins must lie on slab planes";
+    const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "flat grid");
+    // Every vertical ray over the grid must hit: x, y in [0, n] lie in the closed grid.
+    EXPECT_GE(o.hits, 4u * (4 * n + 1) * (4 * n + 1));
+
+    // The same grid turned into the plane x = 0, crossed along -x: the 0 * inf now arises
+    // on the z axis, the last one the slab test folds in, where nothing later can mask it.
+    std::vector<Triangle> wall;
+    for (const auto& t : tris)
+        wall.push_back({{0, t.v0.x, t.v0.y}, {0, t.v1.x, t.v1.y}, {0, t.v2.x, t.v2.y}});
+    std::vector<Ray> across;
+    for (int i = 0; i <= 4 * n; ++i)
+        for (int j = 0; j <= 4 * n; ++j)
+            for (const float zero : {0.0f, -0.0f})
+                across.push_back(Ray{{5.0f, 0.25f * static_cast<float>(i),
+                                      0.25f * static_cast<float>(j)},
+                                     0.0f, {-1.0f, zero, zero}, inf});
+    const Outcome w = expect_matches_brute_force<TypeParam>(wall, across, "wall");
+    EXPECT_EQ(w.hits, w.rays) << "every ray crosses the closed wall";
+}
+
+TEST(SlabTest, RaysInFacePlanesAndZeroComponents) {
+    const BvhNode box{{0, 0, 0}, 0, {1, 1, 1}, 1};
+    const float inf = std::numeric_limits<float>::infinity();
+    float t = 0.0f;
+    const auto hits = [&](Vec3f o, Vec3f d) {
+        const Ray ray{o, 0.0f, d, inf};
+        return detail::slab_test(box, detail::prepare_box_ray(ray), 0.0f, inf, t);
+    };
+    // On the face planes x = 0 and x = 1, moving along them: inside the closed box.
+    EXPECT_TRUE(hits({0, 0.5f, -1}, {0, 0, 1}));
+    EXPECT_TRUE(hits({1, 0.5f, -1}, {-0.0f, 0, 1}));
+    EXPECT_TRUE(hits({0, 0, -1}, {0, 0, 1}));  // along an edge
+    EXPECT_TRUE(hits({1, 1, 2}, {-0.0f, -0.0f, -1}));
+    // A ray moving along axis b inside the face plane of axis a (origin on that plane,
+    // d_a = +-0): inside the closed box, for every axis order, so a NaN from 0 * inf in any
+    // position of the slab loop must be absorbed.
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            if (a == b) continue;
+            for (const float face : {0.0f, 1.0f})
+                for (const float zero : {0.0f, -0.0f}) {
+                    Vec3f o{0.5f, 0.5f, 0.5f};
+                    Vec3f d{0.0f, 0.0f, 0.0f};
+                    o[a] = face;
+                    d[a] = zero;
+                    o[b] = -1.0f;
+                    d[b] = 1.0f;
+                    EXPECT_TRUE(hits(o, d)) << "axis " << a << " face " << face << " along " << b;
+                }
+        }
+    // Just outside those planes: must miss (the test can fail).
+    EXPECT_FALSE(hits({-1e-7f, 0.5f, -1}, {0, 0, 1}));
+    EXPECT_FALSE(hits({std::nextafter(1.0f, 2.0f), 0.5f, -1}, {-0.0f, 0, 1}));
+    // Pointing away, and a box behind the origin.
+    EXPECT_FALSE(hits({0.5f, 0.5f, -1}, {0, 0, -1}));
+    EXPECT_TRUE(hits({0.5f, 0.5f, 0.5f}, {0, 0, -1}));  // origin inside
+    EXPECT_EQ(t, 0.0f);
+}
+
+TEST(SlabTest, RaysTouchingABoxEdgeHit) {
+    // Rays that touch the closed box [0, 1]^3 only at a point p of its edge x = 1, y = 0:
+    // before p they are in x > 1, after it in y < 0. The exact entry and exit distances are
+    // equal, so the rounded ones (origins 1e3 away) fall either way; without the
+    // (1 + 2 gamma_3) widening 6344 of these 20000 rays miss (measured).
+    const BvhNode box{{0, 0, 0}, 0, {1, 1, 1}, 1};
+    test::Rng rng(21);
+    int missed = 0;
+    const int trials = 20000;
+    for (int i = 0; i < trials; ++i) {
+        const Vec3d p{1.0, 0.0, rng.uniform(0.1, 0.9)};
+        const Vec3d dir =
+            normalize(Vec3d{-rng.uniform(0.1, 1.0), -rng.uniform(0.1, 1.0), rng.uniform(-1, 1)});
+        const Ray ray{test::to_float(p - 1e3 * dir), 0.0f, test::to_float(dir),
+                      std::numeric_limits<float>::infinity()};
+        float t = 0.0f;
+        if (!detail::slab_test(box, detail::prepare_box_ray(ray), 0.0f, ray.t_max, t)) {
+            ++missed;
+            if (missed < 5) ADD_FAILURE() << "seed trial " << i << ": " << test::hex(ray);
+        }
+    }
+    EXPECT_EQ(missed, 0) << "of " << trials;
+}
+
+}  // namespace
+}  // namespace tripla
