@@ -1,6 +1,7 @@
 target_sources(tripla_core PRIVATE
     accessor_reader.cpp
     camera.cpp
+    scene_summary.cpp
     gltf_load.cpp
     gltf_materials.cpp
     gltf_nodes.cpp

@@ -1,0 +1,95 @@
+#include "scene/scene_summary.h"
+
+#include <sys/resource.h>
+
+#include <cstdio>
+
+namespace tripla {
+
+namespace {
+
+template <class V>
+std::size_t vector_bytes(const V& v) noexcept {
+    return v.capacity() * sizeof(typename V::value_type);
+}
+
+std::string format(const char* fmt, auto... args) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, fmt, args...);
+    return buf;
+}
+
+const char* light_type(PunctualLight::Type t) {
+    switch (t) {
+        case PunctualLight::Type::point:
+            return "point";
+        case PunctualLight::Type::spot:
+            return "spot";
+        case PunctualLight::Type::directional:
+            return "directional";
+    }
+    return "?";
+}
+
+}  // namespace
+
+std::size_t scene_bytes(const Scene& s) noexcept {
+    std::size_t b = sizeof(Scene) + vector_bytes(s.triangles) + vector_bytes(s.triangle_material) +
+                    vector_bytes(s.raysmd_prim_id) + vector_bytes(s.triangle_vertices) +
+                    vector_bytes(s.vertex_normal) + vector_bytes(s.vertex_uv) +
+                    vector_bytes(s.materials) + vector_bytes(s.textures) +
+                    vector_bytes(s.lights) + vector_bytes(s.emissive_triangles) +
+                    vector_bytes(s.cameras);
+    for (const Texture& t : s.textures) b += vector_bytes(t.texels);
+    return b;
+}
+
+std::size_t peak_rss_bytes() noexcept {
+    rusage u{};
+    if (getrusage(RUSAGE_SELF, &u) != 0) return 0;
+    return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
+}
+
+std::string scene_summary(const Scene& s, double load_ms) {
+    std::string out;
+    out += "scene:      " + s.source.string() + "\n";
+    out += format("triangles:  %zu (%zu degenerate, %zu from strips/fans)\n", s.triangles.size(),
+                  s.degenerate_triangles, s.strip_fan_triangles);
+    out += format("meshes:     %zu in %zu instances (%zu point/line primitives skipped)\n",
+                  s.mesh_count, s.instance_count, s.skipped_primitives);
+    out += format("vertices:   %zu (normals%s)\n", s.vertex_normal.size(),
+                  s.vertex_uv.empty() ? "" : ", uvs");
+    out += format("materials:  %zu\n", s.materials.size());
+    std::size_t texels = 0;
+    for (const Texture& t : s.textures) texels += t.texels.size();
+    out += format("textures:   %zu (%zu texels)\n", s.textures.size(), texels);
+    out += format("lights:     %zu emissive triangles, %zu punctual\n",
+                  s.emissive_triangles.size(), s.lights.size());
+    for (const PunctualLight& l : s.lights)
+        out += format("  %-11s %s at (%g, %g, %g), intensity %g\n", light_type(l.type),
+                      l.name.c_str(), l.position.x, l.position.y, l.position.z,
+                      static_cast<double>(l.intensity));
+    out += format("cameras:    %zu\n", s.cameras.size());
+    for (std::size_t i = 0; i < s.cameras.size(); ++i) {
+        const Camera& c = s.cameras[i];
+        const Vec3d eye = camera_eye(c);
+        if (c.type == Camera::Type::perspective)
+            out += format("  [%zu] perspective '%s' eye (%g, %g, %g) yfov %g rad\n", i,
+                          c.name.c_str(), eye.x, eye.y, eye.z, c.yfov);
+        else
+            out += format("  [%zu] orthographic '%s' eye (%g, %g, %g) xmag %g ymag %g\n", i,
+                          c.name.c_str(), eye.x, eye.y, eye.z, c.xmag, c.ymag);
+    }
+    const Vec3f lo = s.bounds.lo, hi = s.bounds.hi;
+    out += format("bounds:     (%g, %g, %g) .. (%g, %g, %g)\n", static_cast<double>(lo.x),
+                  static_cast<double>(lo.y), static_cast<double>(lo.z), static_cast<double>(hi.x),
+                  static_cast<double>(hi.y), static_cast<double>(hi.z));
+    out += format("load:       %.1f ms\n", load_ms);
+    out += format("memory:     %.2f MiB scene data, %.1f MiB peak RSS\n",
+                  static_cast<double>(scene_bytes(s)) / (1 << 20),
+                  static_cast<double>(peak_rss_bytes()) / (1 << 20));
+    for (const std::string& w : s.warnings) out += "warning:    " + w + "\n";
+    return out;
+}
+
+}  // namespace tripla
