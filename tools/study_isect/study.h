@@ -30,12 +30,12 @@ struct SpeedResult {
 };
 
 /// Times every method on the same sets (small and large working set); key = method name.
-nlohmann::json run_speed(const SpeedOptions& options, std::uint64_t seed);
+nlohmann::ordered_json run_speed(const SpeedOptions& options, std::uint64_t seed);
 
 /// Errors and misclassifications of every method on every named case.
-nlohmann::json run_accuracy(bool quick, std::uint64_t seed);
+nlohmann::ordered_json run_accuracy(bool quick, std::uint64_t seed);
 
 /// Writes study.md (markdown tables) from the JSON.
-std::string markdown_report(const nlohmann::json& study);
+std::string markdown_report(const nlohmann::ordered_json& study);
 
 }  // namespace tripla::study

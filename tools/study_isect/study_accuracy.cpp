@@ -7,14 +7,14 @@
 namespace tripla::study {
 namespace {
 
-nlohmann::json quantiles_json(const std::vector<double>& v) {
+nlohmann::ordered_json quantiles_json(const std::vector<double>& v) {
     const hard::Quantiles q = hard::quantiles(v);
     return {{"median", q.median}, {"p99", q.p99}, {"max", q.max}};
 }
 
-nlohmann::json pair_json(const hard::PairCase& c) {
+nlohmann::ordered_json pair_json(const hard::PairCase& c) {
     const std::vector<ExactResult> truth = hard::exact_truth(c);
-    nlohmann::json methods = nlohmann::json::object();
+    nlohmann::ordered_json methods = nlohmann::ordered_json::object();
     Methods::for_each([&]<TriangleRecord R>() {
         DegenerateCount degenerate;
         const hard::PairStats s = hard::evaluate<R>(c, truth, &degenerate);
@@ -36,9 +36,9 @@ nlohmann::json pair_json(const hard::PairCase& c) {
             {"exact_hits", exact_hits}, {"methods", methods}};
 }
 
-nlohmann::json mesh_json(const hard::MeshCase& c) {
+nlohmann::ordered_json mesh_json(const hard::MeshCase& c) {
     const std::vector<ExactResult> truth = hard::exact_truth(c);
-    nlohmann::json methods = nlohmann::json::object();
+    nlohmann::ordered_json methods = nlohmann::ordered_json::object();
     std::size_t exact_multi = 0, exact_empty = 0;
     Methods::for_each([&]<TriangleRecord R>() {
         const hard::MeshStats s = hard::evaluate<R>(c, truth);
@@ -55,10 +55,10 @@ nlohmann::json mesh_json(const hard::MeshCase& c) {
 
 }  // namespace
 
-nlohmann::json run_accuracy(bool quick, std::uint64_t seed) {
+nlohmann::ordered_json run_accuracy(bool quick, std::uint64_t seed) {
     const int n = quick ? 2000 : 20000;
     const int mesh_n = quick ? 5000 : 50000;
-    nlohmann::json cases = nlohmann::json::array();
+    nlohmann::ordered_json cases = nlohmann::ordered_json::array();
     std::uint64_t s = seed;
     cases.push_back(pair_json(hard::random_pairs(n * 5, s++)));
     for (double aspect : {1e2, 1e3, 1e4, 1e5, 1e6, 1e7}) cases.push_back(pair_json(hard::sliver(aspect, n, s++)));

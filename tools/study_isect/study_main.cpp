@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
 
     try {
         std::filesystem::create_directories(out_dir);
-        nlohmann::json study;
+        nlohmann::ordered_json study;
         study["machine"] = {
             {"cpu", read_cpu_model()},
             {"hardware_threads", std::thread::hardware_concurrency()},

@@ -15,18 +15,18 @@ std::string fmt(const char* f, double v) {
 
 std::string sci(double v) { return v == 0.0 ? "0" : fmt("%.1e", v); }
 
-std::string triple(const nlohmann::json& q) {
+std::string triple(const nlohmann::ordered_json& q) {
     return sci(q["median"].get<double>()) + " / " + sci(q["p99"].get<double>()) + " / " +
            sci(q["max"].get<double>());
 }
 
 }  // namespace
 
-std::string markdown_report(const nlohmann::json& study) {
-    const nlohmann::json& speed = study["speed"];
-    const nlohmann::json& accuracy = study["accuracy"];
-    const nlohmann::json& machine = study["machine"];
-    const nlohmann::json* random = nullptr;
+std::string markdown_report(const nlohmann::ordered_json& study) {
+    const nlohmann::ordered_json& speed = study["speed"];
+    const nlohmann::ordered_json& accuracy = study["accuracy"];
+    const nlohmann::ordered_json& machine = study["machine"];
+    const nlohmann::ordered_json* random = nullptr;
     for (const auto& c : accuracy)
         if (c["case"] == "random") random = &c;
 
@@ -46,8 +46,10 @@ std::string markdown_report(const nlohmann::json& study) {
               fmt("%.1f", rate) + " (" + fmt("%.1f", s["small_min"].get<double>()) + "-" +
               fmt("%.1f", s["small_max"].get<double>()) + ") | " + fmt("%.1f", s["large_mtests_per_s"].get<double>()) +
               " | " + (projection_rate > 0 ? fmt("%+.0f%%", 100.0 * (rate / projection_rate - 1.0)) : "") + " | ";
-        if (random && random->at("methods").contains(name)) {
-            const auto& m = random->at("methods")[name];
+        const std::string accuracy_name =
+            s.contains("same_answers_as") ? s["same_answers_as"].get<std::string>() : name;
+        if (random && random->at("methods").contains(accuracy_name)) {
+            const auto& m = random->at("methods")[accuracy_name];
             md += triple(m["t_rel_err"]) + " | " + triple(m["beta_err"]) + " | " +
                   std::to_string(m["false_misses"].get<int>() + m["false_hits"].get<int>()) + " of " +
                   std::to_string(random->at("rays").get<int>()) + " |\n";
@@ -57,8 +59,9 @@ std::string markdown_report(const nlohmann::json& study) {
     }
 
     // Hard cases: misclassifications (pairs) or holes / double hits (meshes).
-    std::vector<std::string> names;
-    for (const auto& [name, s] : speed.items()) names.push_back(name);
+    std::vector<std::string> names;  // the methods with their own answers (packs repeat theirs)
+    for (const auto& [name, s] : speed.items())
+        if (!s.contains("same_answers_as")) names.push_back(name);
     md += "\nMisclassified rays per hard case (pairs: false misses + false hits, with the largest "
           "relative distance to an edge or t-range end among them; meshes: holes / double hits).\n\n";
     md += "| case | regime | rays |";
