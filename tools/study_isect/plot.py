@@ -2,8 +2,9 @@
 """Speed against error of the ray-triangle intersectors, from tripla_study's study.json.
 
 Usage: plot.py study.json speed_vs_error.png
-x: million tests per second (L2-resident set, median); y: p99 and max of the absolute beta
-error on the random set (log scale). One point per method.
+x: million tests per second (L2-resident set, median, log scale); y: p99 of the absolute beta
+error on the random set (dots: scalar records, squares: SoA packs) and on far_origin 1e4
+(crosses), log scale. One point per method.
 """
 import json
 import sys
@@ -21,17 +22,21 @@ def main(study_path, png_path):
     far_case = next((c for c in study["accuracy"] if c["case"] == "far_origin"
                      and c["param"] == "offset=1e+04"), None)
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    for name, s in study["speed"].items():
-        m = random_case["methods"].get(name)
+    for i, (name, s) in enumerate(study["speed"].items()):
+        # SoA packs reproduce their scalar record's answers lane by lane.
+        answers = s.get("same_answers_as", name)
+        m = random_case["methods"].get(answers)
         if m is None:
             continue
         x = s["small_mtests_per_s"]
         p99 = max(m["beta_err"]["p99"], 1e-12)
-        ax.scatter([x], [p99], marker="o", s=50)
-        ax.annotate(name, (x, p99), textcoords="offset points", xytext=(6, 4), fontsize=9)
-        if far_case and name in far_case["methods"]:
-            far = max(far_case["methods"][name]["beta_err"]["p99"], 1e-12)
+        ax.scatter([x], [p99], marker="s" if "same_answers_as" in s else "o", s=50)
+        ax.annotate(name, (x, p99), textcoords="offset points", xytext=(6, 4 + 9 * (i % 3)),
+                    fontsize=8)
+        if far_case and answers in far_case["methods"]:
+            far = max(far_case["methods"][answers]["beta_err"]["p99"], 1e-12)
             ax.scatter([x], [far], marker="x", color="gray")
+    ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("million ray-triangle tests per second (single thread, L2-resident)")
     ax.set_ylabel("p99 |beta error| (o: random set, x: far_origin 1e4)")

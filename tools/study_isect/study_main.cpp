@@ -90,7 +90,11 @@ int main(int argc, char** argv) {
         write_atomically(dir / "study.md", tripla::study::markdown_report(study));
         std::cout << tripla::study::markdown_report(study);
         if (!no_plot) {
-            const std::string cmd = "python3 " TRIPLA_SOURCE_DIR "/tools/study_isect/plot.py '" +
+            // Debian's python3-matplotlib belongs to the system interpreter, which a user's
+            // PATH may shadow (pyenv, venv).
+            const std::string python =
+                std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+            const std::string cmd = python + " " TRIPLA_SOURCE_DIR "/tools/study_isect/plot.py '" +
                                     (dir / "study.json").string() + "' '" +
                                     (dir / "speed_vs_error.png").string() + "'";
             if (std::system(cmd.c_str()) != 0)
