@@ -61,8 +61,8 @@ struct WideCollapseOptions {
     /// unit. 1 : 2 by operation count: the 8-wide box test is 18 vector sub/mul/min/max and
     /// a compare; the three-plane pack test is 17 mul/add for t, a division, 6 for P and 14
     /// for beta, gamma and the compares — not yet swept by tools/bench_rays (issue 4).
-    float node_cost = 1.0f;
-    float pack_cost = 2.0f;
+    double node_cost = 1.0;
+    double pack_cost = 2.0;
     /// A subtree with at most max_leaf_packs * W triangles may become one leaf.
     std::uint32_t max_leaf_packs = 1;
 };

@@ -70,6 +70,10 @@ struct Lanes<4> {
     static F ge(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm_and_ps(a, b); }
+    /// `c > acc ? c : acc` and `c < acc ? c : acc`: MAXPS/MINPS return the second operand
+    /// when either is NaN, so a NaN candidate keeps the accumulator.
+    static F max_keep(F c, F acc) noexcept { return _mm_max_ps(c, acc); }
+    static F min_keep(F c, F acc) noexcept { return _mm_min_ps(c, acc); }
     static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm_movemask_ps(m)); }
     static void store(float* p, F a) noexcept { _mm_store_ps(p, a); }
 };
@@ -88,6 +92,8 @@ struct Lanes<8> {
     static F ge(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm256_and_ps(a, b); }
+    static F max_keep(F c, F acc) noexcept { return _mm256_max_ps(c, acc); }
+    static F min_keep(F c, F acc) noexcept { return _mm256_min_ps(c, acc); }
     static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm256_movemask_ps(m)); }
     static void store(float* p, F a) noexcept { _mm256_store_ps(p, a); }
 };
