@@ -2,6 +2,7 @@ target_sources(tripla_core PRIVATE
     accessor_reader.cpp
     camera.cpp
     scene_summary.cpp
+    gltf_json_check.cpp
     gltf_load.cpp
     gltf_materials.cpp
     gltf_nodes.cpp
@@ -21,4 +22,5 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 
 # PRIVATE: no public scene header includes tinygltf or OpenImageIO.
-target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO)
+target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
+                                          nlohmann_json::nlohmann_json)

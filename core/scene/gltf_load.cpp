@@ -19,6 +19,7 @@
 #include "geom/triangle_geometry.h"
 #include "scene/accessor_reader.h"
 #include "scene/gltf_context.h"
+#include "scene/gltf_json_check.h"
 
 namespace tripla {
 
@@ -458,6 +459,7 @@ Scene load_gltf_from_memory(std::span<const unsigned char> bytes, const std::str
     try {
         if (bytes.size() > std::numeric_limits<unsigned int>::max())
             detail::fail("larger than 4 GiB, which tinygltf cannot read");
+        detail::check_gltf_json(bytes);
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&keep_image_bytes, nullptr);
         tinygltf::Model model;

@@ -31,14 +31,16 @@ int wrap_index(int i, int n, Wrap w) noexcept {
     return m < 0 ? m + n : m;
 }
 
-// floor(x) as int for texel coordinates. Texture coordinates beyond ±2^30 texels carry no
-// meaningful position (float has 24 bits), so they are clamped to keep the int cast defined;
-// NaN maps to 0.
-int floor_to_int(float x) noexcept {
+// A texel coordinate made safe for integer arithmetic: beyond ±2^30 texels a float has no
+// fractional bits left to position anything (24-bit significand), so clamping there changes
+// nothing visible and keeps the int conversions and x0 + 1 defined; NaN maps to 0.
+float clamp_coordinate(float x) noexcept {
     if (!(x == x)) return 0;  // NaN
     const float limit = 1073741824.0f;  // 2^30
-    return static_cast<int>(std::floor(std::clamp(x, -limit, limit)));
+    return std::clamp(x, -limit, limit);
 }
+
+int floor_to_int(float x) noexcept { return static_cast<int>(std::floor(x)); }
 
 Rgba texel(const Texture& t, int x, int y) noexcept {
     x = wrap_index(x, t.width, t.wrap_s);
@@ -62,14 +64,14 @@ float srgb_to_linear(float c) noexcept {
 
 Rgba sample_texture(const Texture& t, float u, float v) noexcept {
     if (t.width <= 0 || t.height <= 0) return {};
-    const float x = u * static_cast<float>(t.width);
-    const float y = v * static_cast<float>(t.height);
+    const float x = clamp_coordinate(u * static_cast<float>(t.width));
+    const float y = clamp_coordinate(v * static_cast<float>(t.height));
     if (t.filter == Filter::nearest) return texel(t, floor_to_int(x), floor_to_int(y));
     // Bilinear between the four texel centres around (x, y); centres sit at i + 0.5.
     const float xs = x - 0.5f, ys = y - 0.5f;
     const int x0 = floor_to_int(xs), y0 = floor_to_int(ys);
-    const float fx = (xs == xs) ? xs - std::floor(xs) : 0.0f;
-    const float fy = (ys == ys) ? ys - std::floor(ys) : 0.0f;
+    const float fx = xs - std::floor(xs);
+    const float fy = ys - std::floor(ys);
     const Rgba top = lerp(texel(t, x0, y0), texel(t, x0 + 1, y0), fx);
     const Rgba bottom = lerp(texel(t, x0, y0 + 1), texel(t, x0 + 1, y0 + 1), fx);
     return lerp(top, bottom, fy);

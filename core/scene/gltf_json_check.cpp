@@ -1,0 +1,300 @@
+#include "scene/gltf_json_check.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "scene/scene_error.h"
+
+namespace tripla::detail {
+
+namespace {
+
+using nlohmann::json;
+
+enum class Kind { integer, number, string, boolean, object, array };
+
+const char* kind_name(Kind k) {
+    switch (k) {
+        case Kind::integer:
+            return "a non-negative integer";
+        case Kind::number:
+            return "a number";
+        case Kind::string:
+            return "a string";
+        case Kind::boolean:
+            return "a boolean";
+        case Kind::object:
+            return "an object";
+        case Kind::array:
+            return "an array";
+    }
+    return "?";
+}
+
+bool is_kind(const json& v, Kind k) {
+    switch (k) {
+        case Kind::integer:
+            // Every integer of the glTF 2.0 schema (ids, counts, offsets, enums) has minimum
+            // 0. Integral floats (1.0) are accepted: some exporters write every number as a
+            // float, and the value is unambiguous.
+            if (v.is_number_unsigned()) return true;
+            if (v.is_number_integer()) return v.get<std::int64_t>() >= 0;
+            return v.is_number_float() && v.get<double>() >= 0 &&
+                   std::floor(v.get<double>()) == v.get<double>();
+        case Kind::number:
+            return v.is_number();
+        case Kind::string:
+            return v.is_string();
+        case Kind::boolean:
+            return v.is_boolean();
+        case Kind::object:
+            return v.is_object();
+        case Kind::array:
+            return v.is_array();
+    }
+    return false;
+}
+
+[[noreturn]] void wrong(const std::string& path, const std::string& expected) {
+    throw SceneError("wrong type: " + path + " must be " + expected);
+}
+
+// The member `key` of object o if present (o is known to be an object).
+const json* member(const json& o, const char* key) {
+    const auto it = o.find(key);
+    return it == o.end() ? nullptr : &*it;
+}
+
+void opt(const json& o, const char* key, Kind k, const std::string& path) {
+    if (const json* v = member(o, key); v && !is_kind(*v, k)) wrong(path + "." + key, kind_name(k));
+}
+
+// An optional array of `k`, of exactly `len` elements when len > 0.
+void opt_array(const json& o, const char* key, Kind k, std::size_t len, const std::string& path) {
+    const json* v = member(o, key);
+    if (!v) return;
+    const std::string p = path + "." + key;
+    const std::string expected = "an array of " + (len ? std::to_string(len) + " " : std::string()) +
+                                 (k == Kind::integer ? "integers"
+                                  : k == Kind::number ? "numbers"
+                                  : k == Kind::string ? "strings"
+                                                      : "objects");
+    if (!v->is_array() || (len && v->size() != len)) wrong(p, expected);
+    for (const json& e : *v)
+        if (!is_kind(e, k)) wrong(p, expected);
+}
+
+// Checks what every glTF object may carry: a string name and an object of object extensions.
+void common(const json& o, const std::string& path) {
+    opt(o, "name", Kind::string, path);
+    if (const json* ext = member(o, "extensions")) {
+        if (!ext->is_object()) wrong(path + ".extensions", "an object");
+        for (const auto& [k, v] : ext->items())
+            if (!v.is_object()) wrong(path + ".extensions." + k, "an object");
+    }
+}
+
+// An optional object member; calls check(object, path) when present.
+template <class F>
+void opt_object(const json& o, const char* key, const std::string& path, F check) {
+    const json* v = member(o, key);
+    if (!v) return;
+    const std::string p = path + "." + key;
+    if (!v->is_object()) wrong(p, "an object");
+    common(*v, p);
+    check(*v, p);
+}
+
+// An optional array of objects; calls check(element, path) for each.
+template <class F>
+void opt_objects(const json& o, const char* key, const std::string& path, F check) {
+    const json* v = member(o, key);
+    if (!v) return;
+    const std::string p = path.empty() ? key : path + "." + key;
+    if (!v->is_array()) wrong(p, "an array of objects");
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        const std::string pi = p + "[" + std::to_string(i) + "]";
+        if (!(*v)[i].is_object()) wrong(pi, "an object");
+        common((*v)[i], pi);
+        check((*v)[i], pi);
+    }
+}
+
+void texture_info(const json& t, const std::string& p) {
+    opt(t, "index", Kind::integer, p);
+    opt(t, "texCoord", Kind::integer, p);
+    opt(t, "scale", Kind::number, p);
+    opt(t, "strength", Kind::number, p);
+}
+
+void check_material(const json& m, const std::string& p) {
+    opt_object(m, "pbrMetallicRoughness", p, [](const json& r, const std::string& rp) {
+        opt_array(r, "baseColorFactor", Kind::number, 4, rp);
+        opt(r, "metallicFactor", Kind::number, rp);
+        opt(r, "roughnessFactor", Kind::number, rp);
+        opt_object(r, "baseColorTexture", rp, texture_info);
+        opt_object(r, "metallicRoughnessTexture", rp, texture_info);
+    });
+    opt_object(m, "normalTexture", p, texture_info);
+    opt_object(m, "occlusionTexture", p, texture_info);
+    opt_object(m, "emissiveTexture", p, texture_info);
+    opt_array(m, "emissiveFactor", Kind::number, 3, p);
+    opt(m, "alphaMode", Kind::string, p);
+    opt(m, "alphaCutoff", Kind::number, p);
+    opt(m, "doubleSided", Kind::boolean, p);
+    if (const json* ext = member(m, "extensions")) {
+        const std::string ep = p + ".extensions";
+        opt_object(*ext, "KHR_materials_emissive_strength", ep,
+                   [](const json& e, const std::string& pp) {
+                       opt(e, "emissiveStrength", Kind::number, pp);
+                   });
+        opt_object(*ext, "KHR_materials_specular", ep, [](const json& e, const std::string& pp) {
+            opt(e, "specularFactor", Kind::number, pp);
+            opt_array(e, "specularColorFactor", Kind::number, 3, pp);
+            opt_object(e, "specularTexture", pp, texture_info);
+            opt_object(e, "specularColorTexture", pp, texture_info);
+        });
+    }
+}
+
+void check_document(const json& d) {
+    if (!d.is_object()) throw SceneError("wrong type: the glTF document must be a JSON object");
+    common(d, "root");
+    opt(d, "asset", Kind::object, "root");
+    if (const json* a = member(d, "asset")) {
+        opt(*a, "version", Kind::string, "asset");
+        opt(*a, "minVersion", Kind::string, "asset");
+    }
+    opt(d, "scene", Kind::integer, "root");
+    opt_array(d, "extensionsUsed", Kind::string, 0, "root");
+    opt_array(d, "extensionsRequired", Kind::string, 0, "root");
+    const std::string root;
+    opt_objects(d, "scenes", root, [](const json& s, const std::string& p) {
+        opt_array(s, "nodes", Kind::integer, 0, p);
+    });
+    opt_objects(d, "nodes", root, [](const json& n, const std::string& p) {
+        opt(n, "camera", Kind::integer, p);
+        opt(n, "mesh", Kind::integer, p);
+        opt(n, "skin", Kind::integer, p);
+        opt_array(n, "children", Kind::integer, 0, p);
+        opt_array(n, "matrix", Kind::number, 16, p);
+        opt_array(n, "rotation", Kind::number, 4, p);
+        opt_array(n, "scale", Kind::number, 3, p);
+        opt_array(n, "translation", Kind::number, 3, p);
+        opt_array(n, "weights", Kind::number, 0, p);
+        if (const json* ext = member(n, "extensions"))
+            opt_object(*ext, "KHR_lights_punctual", p + ".extensions",
+                       [](const json& l, const std::string& lp) {
+                           opt(l, "light", Kind::integer, lp);
+                       });
+    });
+    opt_objects(d, "meshes", root, [](const json& m, const std::string& p) {
+        opt_array(m, "weights", Kind::number, 0, p);
+        opt_objects(m, "primitives", p, [](const json& pr, const std::string& pp) {
+            opt(pr, "attributes", Kind::object, pp);
+            if (const json* a = member(pr, "attributes"))
+                for (const auto& [k, v] : a->items())
+                    if (!is_kind(v, Kind::integer)) wrong(pp + ".attributes." + k, kind_name(Kind::integer));
+            opt(pr, "indices", Kind::integer, pp);
+            opt(pr, "material", Kind::integer, pp);
+            opt(pr, "mode", Kind::integer, pp);
+            opt_array(pr, "targets", Kind::object, 0, pp);
+        });
+    });
+    opt_objects(d, "accessors", root, [](const json& a, const std::string& p) {
+        opt(a, "bufferView", Kind::integer, p);
+        opt(a, "byteOffset", Kind::integer, p);
+        opt(a, "componentType", Kind::integer, p);
+        opt(a, "normalized", Kind::boolean, p);
+        opt(a, "count", Kind::integer, p);
+        opt(a, "type", Kind::string, p);
+        opt_array(a, "min", Kind::number, 0, p);
+        opt_array(a, "max", Kind::number, 0, p);
+        opt_object(a, "sparse", p, [](const json& s, const std::string& sp) {
+            opt(s, "count", Kind::integer, sp);
+            opt_object(s, "indices", sp, [](const json& i, const std::string& ip) {
+                opt(i, "bufferView", Kind::integer, ip);
+                opt(i, "byteOffset", Kind::integer, ip);
+                opt(i, "componentType", Kind::integer, ip);
+            });
+            opt_object(s, "values", sp, [](const json& v, const std::string& vp) {
+                opt(v, "bufferView", Kind::integer, vp);
+                opt(v, "byteOffset", Kind::integer, vp);
+            });
+        });
+    });
+    opt_objects(d, "bufferViews", root, [](const json& v, const std::string& p) {
+        opt(v, "buffer", Kind::integer, p);
+        opt(v, "byteOffset", Kind::integer, p);
+        opt(v, "byteLength", Kind::integer, p);
+        opt(v, "byteStride", Kind::integer, p);
+        opt(v, "target", Kind::integer, p);
+    });
+    opt_objects(d, "buffers", root, [](const json& b, const std::string& p) {
+        opt(b, "uri", Kind::string, p);
+        opt(b, "byteLength", Kind::integer, p);
+    });
+    opt_objects(d, "materials", root, check_material);
+    opt_objects(d, "textures", root, [](const json& t, const std::string& p) {
+        opt(t, "sampler", Kind::integer, p);
+        opt(t, "source", Kind::integer, p);
+    });
+    opt_objects(d, "images", root, [](const json& i, const std::string& p) {
+        opt(i, "uri", Kind::string, p);
+        opt(i, "mimeType", Kind::string, p);
+        opt(i, "bufferView", Kind::integer, p);
+    });
+    opt_objects(d, "samplers", root, [](const json& s, const std::string& p) {
+        for (const char* k : {"magFilter", "minFilter", "wrapS", "wrapT"}) opt(s, k, Kind::integer, p);
+    });
+    opt_objects(d, "cameras", root, [](const json& c, const std::string& p) {
+        opt(c, "type", Kind::string, p);
+        const auto numbers = [](const json& o, const std::string& op) {
+            for (const char* k : {"aspectRatio", "yfov", "zfar", "znear", "xmag", "ymag"})
+                opt(o, k, Kind::number, op);
+        };
+        opt_object(c, "perspective", p, numbers);
+        opt_object(c, "orthographic", p, numbers);
+    });
+    if (const json* ext = member(d, "extensions"))
+        opt_object(*ext, "KHR_lights_punctual", "extensions", [](const json& e, const std::string& p) {
+            opt_objects(e, "lights", p, [](const json& l, const std::string& lp) {
+                opt(l, "type", Kind::string, lp);
+                opt_array(l, "color", Kind::number, 3, lp);
+                opt(l, "intensity", Kind::number, lp);
+                opt(l, "range", Kind::number, lp);
+                opt_object(l, "spot", lp, [](const json& s, const std::string& sp) {
+                    opt(s, "innerConeAngle", Kind::number, sp);
+                    opt(s, "outerConeAngle", Kind::number, sp);
+                });
+            });
+        });
+}
+
+}  // namespace
+
+void check_gltf_json(std::span<const unsigned char> bytes) {
+    std::span<const unsigned char> text = bytes;
+    if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+        // GLB: 12-byte header, then chunk 0 = (length, type 'JSON', data). A header too short
+        // to hold it is reported by tinygltf.
+        if (bytes.size() < 20) return;
+        std::uint32_t length = 0, type = 0;
+        std::memcpy(&length, bytes.data() + 12, 4);
+        std::memcpy(&type, bytes.data() + 16, 4);
+        if (type != 0x4E4F534Au || length > bytes.size() - 20) return;
+        text = bytes.subspan(20, length);
+    }
+    json doc;
+    try {
+        doc = json::parse(text.begin(), text.end());
+    } catch (const json::exception& e) {
+        throw SceneError(std::string("invalid JSON: ") + e.what());
+    }
+    check_document(doc);
+}
+
+}  // namespace tripla::detail

@@ -1,0 +1,65 @@
+// `tripla --info`: exit 0 and a summary for a valid scene; for a malformed file one line on
+// stderr naming the file and the problem, a non-zero exit, and nothing on stdout.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+    int exit_code;
+    std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+    const auto dir = std::filesystem::temp_directory_path();
+    const auto out = dir / ("tripla_cli_out_" + std::to_string(getpid()));
+    const auto err = dir / ("tripla_cli_err_" + std::to_string(getpid()));
+    const std::string cmd = std::string("'") + TRIPLA_APP + "' " + args + " >'" + out.string() +
+                            "' 2>'" + err.string() + "'";
+    const int status = std::system(cmd.c_str());
+    const auto slurp = [](const std::filesystem::path& p) {
+        std::ifstream in(p);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    };
+    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    std::filesystem::remove(out);
+    std::filesystem::remove(err);
+    return r;
+}
+
+TEST(CliInfo, SummarisesTheCornellBox) {
+    const CliRun r = run("--info '" TRIPLA_SOURCE_DIR "/scenes/cornell-box.gltf'");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("triangles:  32 (0 degenerate"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lights:     2 emissive triangles"), std::string::npos) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(CliInfo, MalformedFileGivesOneLineAndNonZeroExit) {
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("tripla_cli_bad_" + std::to_string(getpid()) + ".gltf");
+    {
+        std::ofstream f(file);
+        f << "{\"asset\": {\"version\": \"2.0\"}, \"scenes\": [{\"nodes\": [5]}]}";
+    }
+    const CliRun r = run("--info '" + file.string() + "'");
+    std::filesystem::remove(file);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err, "tripla: " + file.string() +
+                         ": scene 0 refers to node 5, but the file has 0 nodes\n");
+}
+
+TEST(CliInfo, UnknownCameraIsAnError) {
+    const CliRun r = run("--info '" TRIPLA_SOURCE_DIR "/scenes/cornell-box.gltf' --camera nope");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("no camera named 'nope'"), std::string::npos) << r.err;
+}
+
+}  // namespace
