@@ -96,23 +96,29 @@ struct Binner {
 
 struct Bin {
     Bounds3f box;
-    std::uint32_t count = 0;
+    std::uint32_t count;
 };
 
+/// Only the first `bins` entries per axis are initialised and used: a node with few
+/// primitives would otherwise pay for clearing all 3 x 64.
 struct BinSet {
-    std::array<Bin, 3 * max_bins> bins{};
+    std::array<Bin, 3 * max_bins> bins;
+    explicit BinSet(int used) noexcept {
+        for (int a = 0; a < 3; ++a)
+            for (int k = 0; k < used; ++k) at(a, k) = Bin{Bounds3f{}, 0};
+    }
     Bin& at(int axis, int k) noexcept { return bins[static_cast<std::size_t>(axis * max_bins + k)]; }
     const Bin& at(int axis, int k) const noexcept {
         return bins[static_cast<std::size_t>(axis * max_bins + k)];
     }
 };
 
-BinSet join(const BinSet& a, const BinSet& b) noexcept {
-    BinSet out;
-    for (std::size_t i = 0; i < out.bins.size(); ++i) {
-        out.bins[i].box = bounds_union(a.bins[i].box, b.bins[i].box);
-        out.bins[i].count = a.bins[i].count + b.bins[i].count;
-    }
+BinSet join(const BinSet& a, const BinSet& b, int used) noexcept {
+    BinSet out(0);
+    for (int ax = 0; ax < 3; ++ax)
+        for (int k = 0; k < used; ++k)
+            out.at(ax, k) = Bin{bounds_union(a.at(ax, k).box, b.at(ax, k).box),
+                                a.at(ax, k).count + b.at(ax, k).count};
     return out;
 }
 
@@ -131,27 +137,34 @@ BinSet fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
         }
     };
     if (end - begin < parallel_threshold) {
-        BinSet acc;
+        BinSet acc(binner.bins);
         serial(begin, end, acc);
         return acc;
     }
     return tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(begin, end, reduce_grain), BinSet{},
+        tbb::blocked_range<std::uint32_t>(begin, end, reduce_grain), BinSet(binner.bins),
         [&](const tbb::blocked_range<std::uint32_t>& r, BinSet acc) {
             serial(r.begin(), r.end(), acc);
             return acc;
         },
-        [](const BinSet& a, const BinSet& b) { return join(a, b); });
+        [&](const BinSet& a, const BinSet& b) { return join(a, b, binner.bins); });
 }
 
-/// Surface area in double: float areas overflow for boxes beyond ~1e19.
-double area(const Bounds3f& b) noexcept { return surface_area(static_cast<Bounds3d>(b)); }
+/// Surface area in double (float areas overflow for boxes beyond ~1e19). No empty-box
+/// check: callers only use areas of boxes that hold at least one primitive.
+double area(const Bounds3f& b) noexcept {
+    const double dx = double{b.hi.x} - double{b.lo.x};
+    const double dy = double{b.hi.y} - double{b.lo.y};
+    const double dz = double{b.hi.z} - double{b.lo.z};
+    return 2.0 * (dx * dy + dy * dz + dz * dx);
+}
 
 struct Split {
     bool found = false;
     int axis = 0;
     int position = 0;         ///< first bin (binned) or first rank (sweep) of the right side
     double weighted = 0.0;    ///< A_left n_left + A_right n_right
+    Bounds3f left_box, right_box;  ///< binned splits only: the children's boxes
 };
 
 Split best_binned_split(const BinSet& set, const Binner& binner) {
@@ -178,8 +191,12 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
             if (count == 0 || rc == 0) continue;
             const double w = area(acc) * count + right_area[static_cast<std::size_t>(k)] * rc;
             // Strict < keeps the first minimum: lowest axis, then lowest bin (deterministic).
-            if (!best.found || w < best.weighted) best = Split{true, a, k, w};
+            if (!best.found || w < best.weighted) best = Split{true, a, k, w, acc, {}};
         }
+    }
+    if (best.found) {
+        for (int k = best.position; k < nb; ++k)
+            best.right_box = bounds_union(best.right_box, set.at(best.axis, k).box);
     }
     return best;
 }
@@ -198,7 +215,12 @@ struct CentroidLess {
 Split best_sweep_split(PrimRef* refs, std::uint32_t begin, std::uint32_t end) {
     Split best;
     const std::uint32_t n = end - begin;
-    std::vector<double> right_area(n);
+    // Small nodes (the common case) keep the suffix areas on the stack.
+    constexpr std::uint32_t stack_areas = 64;
+    double local[stack_areas];
+    std::vector<double> heap;
+    if (n > stack_areas) heap.resize(n);
+    double* right_area = n > stack_areas ? heap.data() : local;
     for (int a = 0; a < 3; ++a) {
         std::sort(refs + begin, refs + end, CentroidLess{a});
         Bounds3f acc;
@@ -210,7 +232,13 @@ Split best_sweep_split(PrimRef* refs, std::uint32_t begin, std::uint32_t end) {
         for (std::uint32_t i = 1; i < n; ++i) {
             acc = bounds_union(acc, Bounds3f{refs[begin + i - 1].lo, refs[begin + i - 1].hi});
             const double w = area(acc) * i + right_area[i] * (n - i);
-            if (!best.found || w < best.weighted) best = Split{true, a, static_cast<int>(i), w};
+            // Among equal costs (e.g. identical boxes) the most balanced split wins, which
+            // keeps coincident primitives from growing a chain.
+            const auto imbalance = [n](std::uint32_t k) { return k > n - k ? 2 * k - n : n - 2 * k; };
+            if (!best.found || w < best.weighted ||
+                (w == best.weighted && best.axis == a &&
+                 imbalance(i) < imbalance(static_cast<std::uint32_t>(best.position))))
+                best = Split{true, a, static_cast<int>(i), w, {}, {}};
         }
     }
     if (best.found && best.axis != 2) std::sort(refs + begin, refs + end, CentroidLess{best.axis});
@@ -230,10 +258,13 @@ public:
     /// Builds the subtree of `node` over refs [begin, end). Its descendants take the slots
     /// [desc_base, desc_base + 2 (end - begin) - 2): a subtree over n primitives has at most
     /// 2n - 1 nodes, so every range owns its slots and no two tasks share one.
+    /// `known` holds the range's bounds when the parent already has them (binned splits
+    /// get the boxes from the bins and the centroid bounds from the partition pass, which
+    /// saves one pass over the primitives per level); otherwise they are computed here.
     void build(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
-               std::uint32_t end, std::uint32_t depth) {
+               std::uint32_t end, std::uint32_t depth, const RangeBounds* known = nullptr) {
         const std::uint32_t n = end - begin;
-        const RangeBounds rb = range_bounds(refs_, begin, end);
+        const RangeBounds rb = known ? *known : range_bounds(refs_, begin, end);
         BvhNode& out = slots_[node];
         out.lo = rb.box.lo;
         out.hi = rb.box.hi;
@@ -243,8 +274,12 @@ public:
         const bool forced = depth + ceil_log2(n) >= bvh_max_depth;
         std::uint32_t mid = begin;
         bool split = false;
+        std::optional<RangeBounds> left_bounds, right_bounds;
         if (!forced) {
-            const bool sweep = n <= options_.sweep_below;
+            // A node with no more primitives than bins is swept exactly: n - 1 candidate
+            // splits per axis instead of bins - 1, so the sweep is both exact and cheaper.
+            const bool sweep =
+                n <= options_.sweep_below || n <= static_cast<std::uint32_t>(options_.bins);
             Split best;
             std::optional<Binner> binner;
             if (sweep) {
@@ -269,10 +304,23 @@ public:
                     const int axis = best.axis;
                     const int position = best.position;
                     const Binner& b = *binner;
-                    PrimRef* m = std::partition(refs_ + begin, refs_ + end, [&](const PrimRef& r) {
+                    const auto goes_left = [&](const PrimRef& r) {
                         return b.index(ref_centroid(r)[axis], axis) < position;
-                    });
-                    mid = static_cast<std::uint32_t>(m - refs_);
+                    };
+                    // Hoare partition that also gathers each side's centroid bounds. It is
+                    // sequential, so its result is the same on every run.
+                    Bounds3f left_c, right_c;
+                    PrimRef* l = refs_ + begin;
+                    PrimRef* r = refs_ + end;
+                    for (;;) {
+                        while (l < r && goes_left(*l)) left_c = expand(left_c, ref_centroid(*l++));
+                        while (l < r && !goes_left(*(r - 1))) right_c = expand(right_c, ref_centroid(*--r));
+                        if (l >= r) break;
+                        std::swap(*l, *(r - 1));
+                    }
+                    mid = static_cast<std::uint32_t>(l - refs_);
+                    left_bounds = RangeBounds{best.left_box, left_c};
+                    right_bounds = RangeBounds{best.right_box, right_c};
                 }
             }
         }
@@ -292,12 +340,14 @@ public:
         out.count = 0;
         const std::uint32_t left_desc = desc_base + 2;
         const std::uint32_t right_desc = left_desc + 2 * (mid - begin) - 2;
+        const RangeBounds* lb = left_bounds ? &*left_bounds : nullptr;
+        const RangeBounds* rbp = right_bounds ? &*right_bounds : nullptr;
         if (n >= parallel_threshold) {
-            tbb::parallel_invoke([&] { build(left, left_desc, begin, mid, depth + 1); },
-                                 [&] { build(left + 1, right_desc, mid, end, depth + 1); });
+            tbb::parallel_invoke([&] { build(left, left_desc, begin, mid, depth + 1, lb); },
+                                 [&] { build(left + 1, right_desc, mid, end, depth + 1, rbp); });
         } else {
-            build(left, left_desc, begin, mid, depth + 1);
-            build(left + 1, right_desc, mid, end, depth + 1);
+            build(left, left_desc, begin, mid, depth + 1, lb);
+            build(left + 1, right_desc, mid, end, depth + 1, rbp);
         }
     }
 
@@ -378,7 +428,7 @@ Bvh build_sah(std::span<const Bounds3f> boxes, std::span<const std::uint32_t> id
         TRIPLA_ASSERT(!is_empty(boxes[i]) && is_finite(boxes[i].lo) && is_finite(boxes[i].hi));
         refs[i] = PrimRef{boxes[i].lo, ids[i], boxes[i].hi, 0};
     }
-    if (report) *report = SahBuildReport{0.0, boxes.size(), 0, 0};
+    if (report) *report = SahBuildReport{0.0, ms_since(start), boxes.size(), 0, 0};
     Bvh bvh = build_from_refs(std::move(refs), options, report);
     if (report) report->build_ms = ms_since(start);
     return bvh;
@@ -407,7 +457,7 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                                                                         Bounds3f{t.v2}));
         refs.push_back(PrimRef{box.lo, static_cast<std::uint32_t>(i), box.hi, 0});
     }
-    if (report) *report = SahBuildReport{0.0, n, n - refs.size(), 0};
+    if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - refs.size(), 0};
     Bvh bvh = build_from_refs(std::move(refs), options, report);
     if (report) report->build_ms = ms_since(start);
     return bvh;

@@ -42,6 +42,7 @@ struct SahBuildOptions {
 
 struct SahBuildReport {
     double build_ms = 0.0;          ///< wall time, degeneracy filter included
+    double filter_ms = 0.0;         ///< of which the degeneracy filter and the boxes
     std::size_t triangles = 0;      ///< input triangles
     std::size_t degenerate = 0;     ///< left out
     std::size_t median_splits = 0;  ///< nodes split at the object median (depth guard, ties)

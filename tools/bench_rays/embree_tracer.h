@@ -1,0 +1,36 @@
+#pragma once
+// Embree 3 on the same triangles and rays, for the in-run speed ratio and the ray-by-ray
+// agreement (compiled only when CMake finds embree; TRIPLA_HAVE_EMBREE). One geometry, the
+// scene triangles in primID order, so Embree's primID is RAYS.md's. Default scene flags and
+// build quality (what an Embree user gets without tuning).
+#include <memory>
+#include <vector>
+
+#include "geom/ray.h"
+#include "geom/triangle.h"
+#include "ray_io.h"
+
+namespace tripla::bench {
+
+class EmbreeTracer {
+public:
+    explicit EmbreeTracer(const std::vector<Triangle>& triangles);
+    ~EmbreeTracer();
+    EmbreeTracer(const EmbreeTracer&) = delete;
+    EmbreeTracer& operator=(const EmbreeTracer&) = delete;
+
+    double build_ms() const noexcept { return build_ms_; }
+    /// rtcIntersect1 (closest) or rtcOccluded1 (occluded records) for rays [begin, end).
+    void intersect(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                   std::vector<HitRecord>& hits) const;
+    void occluded(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                  std::vector<HitRecord>& hits) const;
+    static const char* version();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    double build_ms_ = 0.0;
+};
+
+}  // namespace tripla::bench
