@@ -27,11 +27,13 @@
 namespace tripla {
 
 struct SahBuildOptions {
-    /// Bins per axis. 16: tools/bench_rays --bins sweep (README, "BVH build"): 8 bins cost
-    /// ~2 % in SAH, 32 bins gain < 0.5 % at ~1.4x the build time.
+    /// Bins per axis. 16: on 2CylinderEngine.glb (tools/bench_rays --bins, README "BVH
+    /// build") the SAH cost is 99.94 / 98.60 / 97.79 for 8 / 16 / 32 bins, so 32 gains
+    /// 0.8 % for ~1.2x the build time. Nodes with at most `bins` triangles are swept exactly.
     int bins = 16;
     /// SAH cost of visiting an inner node (two box tests) and of one triangle test, in the
-    /// same unit. Ratio 1:1 (see bench_rays --sah-traversal-cost; README, "BVH build").
+    /// same unit. 1:1 is the textbook default, not yet tuned against measured Mrays/s
+    /// (issue #4 follow-up: sweep --sah-traversal-cost with the ray benchmark).
     float traversal_cost = 1.0f;
     float triangle_cost = 1.0f;
     /// Leaves never hold more triangles than this (8 = one AVX2 SoA pack for the wide BVH).

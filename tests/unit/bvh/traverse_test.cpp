@@ -13,6 +13,7 @@
 #include "bvh/build_sah.h"
 #include "bvh/leaf_records.h"
 #include "geom/all_records.h"
+#include "scene/gltf_load.h"
 #include "test_meshes.h"
 
 namespace tripla {
@@ -165,6 +166,24 @@ TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
                                      0.0f, {-1.0f, zero, zero}, inf});
     const Outcome w = expect_matches_brute_force<TypeParam>(wall, across, "wall");
     EXPECT_EQ(w.hits, w.rays) << "every ray crosses the closed wall";
+}
+
+TYPED_TEST(Traverse, MatchesBruteForceOnRealMesh) {
+    // 2CylinderEngine.glb (121,496 triangles, 11,160 of them degenerate), fetched by
+    // tools/fetch_scenes.sh; camera rays from its own camera framing, subsampled.
+    const std::filesystem::path file =
+        std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/2CylinderEngine.glb";
+    if (!std::filesystem::exists(file))
+        GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
+    LoadOptions lo;
+    lo.load_textures = false;
+    const Scene scene = load_gltf(file, lo);
+    const Bounds3d b(scene.bounds);
+    const Vec3d c = 0.5 * (b.lo + b.hi);
+    const double r = 0.5 * length(diagonal(b));
+    const auto rays = test::camera_rays(c + Vec3d{0.4 * r, 0.5 * r, 1.4 * r}, c, 0.8, 24, 18);
+    const Outcome o = expect_matches_brute_force<TypeParam>(scene.triangles, rays, "engine");
+    EXPECT_GT(o.hits, o.rays / 4) << "the camera must see the engine";
 }
 
 TEST(SlabTest, RaysInFacePlanesAndZeroComponents) {
