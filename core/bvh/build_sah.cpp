@@ -32,9 +32,9 @@ static_assert(sizeof(PrimRef) == 32);
 Vec3f ref_centroid(const PrimRef& r) noexcept { return centroid(Bounds3f{r.lo, r.hi}); }
 
 /// Nodes with at least this many primitives reduce their bounds and bins in parallel and
-/// build their two subtrees as parallel tasks; below it a TBB task (~1 us) costs more than
-/// the serial work it would split off (2^14 refs take ~50 us to bin). Determinism does not
-/// depend on it.
+/// build their two subtrees as parallel tasks; below it a TBB task costs a visible share of
+/// the serial work it would split off. Chosen, not tuned (issue #4 follow-up: measure on a
+/// quiet machine). Determinism does not depend on it.
 constexpr std::uint32_t parallel_threshold = 1u << 14;
 /// Primitives per parallel reduction chunk: large enough to amortise one bin-set merge.
 constexpr std::size_t reduce_grain = 4096;
