@@ -17,6 +17,7 @@
 /// NaN rejects (comparisons ordered as in PlanesTri). Never-hit record: all zero but
 /// b_d = -1 (beta = -1 always). Thread safety: immutable values.
 #include <cstdint>
+#include <limits>
 #include <string_view>
 
 #include "geom/hit.h"
@@ -44,7 +45,14 @@ struct alignas(16) ProjectionTri {
     static ProjectionTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
     static ProjectionTri never_hit() noexcept;
     static IndexedRay prepare(const Ray& ray) noexcept {
-        return IndexedRay{{ray.o.x, ray.o.y, ray.o.z}, {ray.d.x, ray.d.y, ray.d.z}, ray.t_min};
+        return IndexedRay{{ray.o.x, ray.o.y, ray.o.z}, {ray.d.x, ray.d.y, ray.d.z},
+                          checked_t_min(ray)};
+    }
+    /// t_min, or NaN (which fails every range test) for a ray with an infinite component:
+    /// an infinite D_k makes t = 0 while P_u, P_v stay finite, a false hit at the origin.
+    static float checked_t_min(const Ray& ray) noexcept {
+        return is_finite(ray.o) && is_finite(ray.d) ? ray.t_min
+                                                    : std::numeric_limits<float>::quiet_NaN();
     }
 
     bool intersect(const IndexedRay& ray, float t_max, TriHit& hit) const noexcept {

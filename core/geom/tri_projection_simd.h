@@ -102,7 +102,7 @@ struct alignas(W == 8 ? 64 : 32) ProjectionPack {
         return ProjectionPackRay{
             {ray.o.x, ray.o.y, ray.o.z, ray.o.x, ray.o.y, ray.o.z, ray.o.x, ray.o.y},
             {ray.d.x, ray.d.y, ray.d.z, ray.d.x, ray.d.y, ray.d.z, ray.d.x, ray.d.y},
-            ray.t_min};
+            ProjectionTri::checked_t_min(ray)};
     }
 
     /// Bit i set iff lane i hits with t in [ray.t_min, t_max]; fills `out` for those lanes.

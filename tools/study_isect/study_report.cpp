@@ -36,7 +36,7 @@ std::string markdown_report(const nlohmann::ordered_json& study) {
           (machine["git_dirty"].get<bool>() ? " (modified)" : "") + ". Single thread; median of " +
           std::to_string(study["settings"]["runs"].get<int>()) + " runs.\n\n";
 
-    md += "| method | bytes/record | Mtests/s, L2-resident (min-max) | Mtests/s, 192 MiB set | vs projection |"
+    md += "| method | bytes/record | Mtests/s, L2-resident (min-max) | Mtests/s, 4 Mi records (beyond L3) | vs projection |"
           " t rel. error (median / p99 / max) | beta abs. error (median / p99 / max) | misclassified (random) |\n";
     md += "|---|---:|---:|---:|---:|---|---|---:|\n";
     const double projection_rate = speed.contains("projection") ? speed["projection"]["small_mtests_per_s"].get<double>() : 0.0;

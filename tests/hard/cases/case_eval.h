@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "geom/record_concept.h"
@@ -70,7 +71,12 @@ struct PairStats {
 /// along the plane is the perpendicular error divided by that cosine), divided by
 /// max(|P|, |O|, longest edge) (rounding errors scale with the coordinates). The t part:
 /// |t - t_min| / t and |t - t_max| / t. The smaller of the two is returned.
+/// Non-finite input has no boundary: its margin is +inf, so any misclassification of it fails
+/// a margin bound.
 inline double boundary_margin(const ExactResult& e, const Triangle& tri, const Ray& ray) {
+    if (!is_finite(ray.o) || !is_finite(ray.d) || std::isnan(ray.t_min) || std::isnan(ray.t_max) ||
+        !is_finite(tri.v0) || !is_finite(tri.v1) || !is_finite(tri.v2))
+        return std::numeric_limits<double>::infinity();
     if (e.parallel) return 0.0;
     const Vec3d a(tri.v0), b(tri.v1), c(tri.v2), o(ray.o), d(ray.d);
     const Vec3d n = cross(b - a, c - a);

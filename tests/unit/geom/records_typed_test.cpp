@@ -111,11 +111,12 @@ TYPED_TEST(RecordTest, DegenerateTrianglesNeverHitAndAreCounted) {
 
 TYPED_TEST(RecordTest, NonFiniteRaysNeverHit) {
     using R = TypeParam;
-    const hard::PairCase c = hard::nan_input(600, 3);
+    const hard::PairCase c = hard::nan_input(30000, 3);
     for (std::size_t i = 0; i < c.rays.size(); ++i) {
         const R r = make<R>(c.tris[i]);
         TriHit hit;
-        EXPECT_FALSE(r.intersect(R::prepare(c.rays[i]), c.rays[i].t_max, hit)) << test::hex(c.rays[i]);
+        ASSERT_FALSE(r.intersect(R::prepare(c.rays[i]), c.rays[i].t_max, hit))
+            << "ray " << i << " " << test::hex(c.rays[i]) << " " << test::hex(c.tris[i]);
     }
 }
 
