@@ -9,8 +9,11 @@
 ///
 /// Per ray (prepare): kz = argmax |D|, kx, ky the next axes (swapped when D_kz < 0 to keep
 /// the winding), S = (D_kx / D_kz, D_ky / D_kz, 1 / D_kz) (eq. (2)).
+/// Hits closer than the error bound of t are rejected (pbrt-v4 sec. 6.8.4), so t_min <= 0 does
+/// not let a ray re-hit the surface it starts on.
 /// NaN rejects: the t-range test is ordered so a NaN fails. Requires -ffp-contract=off
 /// (shared/numerics/README.md, fact 1) — tests/hard/shared_edge_test.cpp.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -18,6 +21,7 @@
 #include "geom/hit.h"
 #include "geom/ray.h"
 #include "geom/triangle.h"
+#include "math/error_bounds.h"
 #include "math/vec.h"
 
 namespace tripla {
@@ -94,7 +98,23 @@ struct WatertightTri {
         const float tt = t_scaled * sign;
         if (!(tt >= ray.t_min * abs_det && tt <= t_max * abs_det)) return false;
         const float inv_det = 1.0f / det;
-        hit = TriHit{t_scaled * inv_det, v * inv_det, w * inv_det};
+        const float t = t_scaled * inv_det;
+        // pbrt-v4 sec. 6.8.4 (conservative ray-triangle t): the computed t of a ray starting
+        // on or next to the plane may have the wrong sign. Bound its error from the sheared
+        // coordinates with higham_gamma and reject t below the bound, so a ray spawned from
+        // the surface never re-hits it — tests/unit/geom/spawn_test.cpp.
+        const float max_zt = std::max({std::abs(az), std::abs(bz), std::abs(cz)});
+        const float max_xt = std::max({std::abs(ax), std::abs(bx), std::abs(cx)});
+        const float max_yt = std::max({std::abs(ay), std::abs(by), std::abs(cy)});
+        const float delta_z = higham_gamma(3) * max_zt;
+        const float delta_x = higham_gamma(5) * (max_xt + max_zt);
+        const float delta_y = higham_gamma(5) * (max_yt + max_zt);
+        const float delta_e = 2.0f * (higham_gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+        const float max_e = std::max({std::abs(u), std::abs(v), std::abs(w)});
+        const float delta_t =
+            3.0f * (higham_gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * std::abs(inv_det);
+        if (!(t > delta_t)) return false;
+        hit = TriHit{t, v * inv_det, w * inv_det};
         return true;
     }
 };

@@ -2,5 +2,6 @@ tripla_add_tests(tripla_tests_geom LABEL quick TIMEOUT 60 SOURCES
     tri_exact_test.cpp
     tri_planes_test.cpp
     triangle_geometry_test.cpp
-    records_typed_test.cpp)
+    records_typed_test.cpp
+    spawn_test.cpp)
 target_link_libraries(tripla_tests_geom PRIVATE tripla_hard_cases)

@@ -1,0 +1,48 @@
+#pragma once
+/// Robust origins for secondary rays (pbrt-v4, Pharr, Jakob & Humphreys, sec. 6.8.4-6.8.6):
+/// a hit point rebuilt from barycentrics carries an absolute error bounded per component;
+/// the spawned origin is pushed along the geometric normal by that bound projected on the
+/// normal, to the side the new ray leaves by, then one float further away from the
+/// surface per component, so the new ray cannot hit its own surface again.
+/// tests/unit/geom/spawn_test.cpp (SpawnedRaysNeverReintersect, near and far from the origin).
+/// Thread safe (pure functions).
+#include "math/error_bounds.h"
+#include "math/float_bits.h"
+#include "math/vec.h"
+
+namespace tripla {
+
+/// A hit point and a per-component bound on its absolute error.
+struct SurfacePoint {
+    Vec3f p;
+    Vec3f error;
+};
+
+/// P = b0 v0 + b1 v1 + b2 v2 in float with b0 = 1 - b1 - b2. pbrt-v4 eq. (6.26): the error is
+/// at most gamma_7 (|b0 v0| + |b1 v1| + |b2 v2|) per component; the barycentrics' own error
+/// moves P within the triangle's plane and does not matter for leaving the surface. The
+/// bound is padded by a factor of 2 for the rounding of b0 itself.
+inline SurfacePoint surface_point(Vec3f v0, Vec3f v1, Vec3f v2, float b1, float b2) noexcept {
+    const float b0 = 1.0f - b1 - b2;
+    const Vec3f p = b0 * v0 + b1 * v1 + b2 * v2;
+    const Vec3f sum = abs(b0 * v0) + abs(b1 * v1) + abs(b2 * v2);
+    return {p, (2.0f * higham_gamma(7)) * sum};
+}
+
+/// The origin for a ray leaving the surface at `sp` in direction `w`, with `ng` the geometric
+/// normal (any length, either orientation).
+inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept {
+    const Vec3f n = normalize(ng);
+    const float d = dot(abs(n), sp.error);
+    Vec3f offset = d * n;
+    if (dot(w, n) < 0.0f) offset = -offset;
+    Vec3f po = sp.p + offset;
+    // Round away from p: the addition above may have rounded back towards the surface.
+    for (int i = 0; i < 3; ++i) {
+        if (offset[i] > 0.0f) po[i] = next_float_up(po[i]);
+        else if (offset[i] < 0.0f) po[i] = next_float_down(po[i]);
+    }
+    return po;
+}
+
+}  // namespace tripla

@@ -1,0 +1,73 @@
+// spawn_reintersect (STYLE §7): rays spawned from a hit with offset_ray_origin never hit the
+// surface they leave, for every record, near and far from the origin, in all directions
+// including grazing ones.
+#include "geom/spawn.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geom/all_records.h"
+#include "support/random_geometry.h"
+
+namespace tripla {
+namespace {
+
+template <class R>
+class SpawnTest : public ::testing::Test {};
+using Records = ::testing::Types<PlanesTri, ProjectionTri, MollerTri, WatertightTri>;
+TYPED_TEST_SUITE(SpawnTest, Records);
+
+TYPED_TEST(SpawnTest, SpawnedRaysNeverReintersect) {
+    using R = TypeParam;
+    int grazing = 0, tested = 0;
+    for (double offset : {0.0, 1e2, 1e4, 1e6}) {
+        for (double size : {1e-4, 1.0, 1e3}) {
+            for (int seed = 0; seed < 2000; ++seed) {
+                test::Rng rng(static_cast<std::uint64_t>(seed) * 7919u + static_cast<std::uint64_t>(offset + size));
+                const Vec3d shift = offset * rng.unit_vector();
+                const Triangle tri{test::to_float(shift + size * rng.uniform_in_cube(1)),
+                                   test::to_float(shift + size * rng.uniform_in_cube(1)),
+                                   test::to_float(shift + size * rng.uniform_in_cube(1))};
+                DegenerateCount degenerate;
+                const R record = R::from_vertices(tri.v0, tri.v1, tri.v2, degenerate);
+                if (degenerate.count) continue;
+                double b1 = rng.uniform(), b2 = rng.uniform();
+                if (b1 + b2 > 1) b1 = 1 - b1, b2 = 1 - b2;
+                const SurfacePoint sp = surface_point(tri.v0, tri.v1, tri.v2, static_cast<float>(b1),
+                                                      static_cast<float>(b2));
+                const Vec3f ng = cross(tri.v1 - tri.v0, tri.v2 - tri.v0);
+                // Leave on either side; a third of the rays within 1e-3 rad of the plane.
+                Vec3d w = rng.unit_vector();
+                const Vec3d n = normalize(Vec3d(ng));
+                if (seed % 3 == 0) {
+                    w = normalize(w - dot(w, n) * n + (rng.uniform(-1e-3, 1e-3)) * n);
+                    ++grazing;
+                }
+                const Vec3f wf = test::to_float(w);
+                if (dot(Vec3d(wf), n) == 0.0) continue;  // exactly in the plane: no side to leave by
+                const Ray ray{offset_ray_origin(sp, ng, wf), 0.0f, wf, std::numeric_limits<float>::infinity()};
+                TriHit hit;
+                ++tested;
+                ASSERT_FALSE(record.intersect(R::prepare(ray), ray.t_max, hit))
+                    << "offset " << offset << " size " << size << " seed " << seed << " " << test::hex(tri)
+                    << " " << test::hex(ray) << " t=" << hit.t;
+            }
+        }
+    }
+    EXPECT_GT(grazing, 5000);
+    EXPECT_GT(tested, 20000);
+}
+
+TEST(OffsetRayOrigin, MovesToTheSideTheRayLeavesBy) {
+    const SurfacePoint sp{{1, 2, 3}, {1e-3f, 1e-3f, 1e-3f}};
+    const Vec3f up = offset_ray_origin(sp, {0, 0, 2}, {0, 0.5f, 1});
+    const Vec3f down = offset_ray_origin(sp, {0, 0, 2}, {0, 0.5f, -1});
+    EXPECT_GT(up.z, 3.0f + 1e-3f * 0.999f);
+    EXPECT_LT(down.z, 3.0f - 1e-3f * 0.999f);
+    EXPECT_EQ(up.x, 1.0f);  // no offset along x: no rounding step either
+}
+
+}  // namespace
+}  // namespace tripla
