@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -64,6 +65,11 @@ class GltfContext {
 };
 
 enum class AllowNormalized { no, yes };
+
+/// The bytes of buffer view `index`, checked to lie inside their buffer; its byteStride goes
+/// to *stride when stride is not null. `user` names the referrer in the error message.
+std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
+                                          const std::string& user, std::size_t* stride);
 
 /// Checked AccessorLayout of accessor `index` (array indices, buffer view inside its
 /// buffer, the size guard of LoadOptions); the reader checks the rest.

@@ -25,9 +25,6 @@ namespace tripla {
 
 namespace detail {
 
-namespace {
-
-// The bytes of buffer view `index`, checked to lie inside their buffer.
 std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
                                           const std::string& user, std::size_t* stride) {
     const tinygltf::Model& m = cx.model;
@@ -50,6 +47,8 @@ std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
     if (stride != nullptr) *stride = v.byteStride;
     return {data.data() + v.byteOffset, v.byteLength};
 }
+
+namespace {
 
 int components_of(int type) noexcept {
     switch (type) {
@@ -137,8 +136,11 @@ constexpr std::array<std::string_view, 3> kSupportedExtensions = {
 bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
     // Decoding is deferred to OpenImageIO (gltf_materials.cpp) and done only for images a
-    // material uses, with the colour space that use implies.
-    image->image.assign(bytes, bytes + size);
+    // material uses, with the colour space that use implies. For an image in a bufferView,
+    // tinygltf 2.7 passes bufferView.byteOffset/byteLength without checking them against the
+    // buffer (found by tests/unit/scene/fuzz_gltf.cpp), so those bytes are not touched here;
+    // gltf_materials.cpp reads them through the checked view_bytes instead.
+    if (image->bufferView == -1) image->image.assign(bytes, bytes + size);
     image->width = image->height = image->component = 0;
     image->as_is = true;
     return true;

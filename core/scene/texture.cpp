@@ -106,7 +106,7 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
     const auto nc = static_cast<std::size_t>(channels);
     std::vector<float> pixels(w * h * nc);
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-        throw SceneError(what + ": cannot decode image: " + in->geterror());
+        throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
     in->close();
 
     Texture t;

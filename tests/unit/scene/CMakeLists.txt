@@ -4,6 +4,7 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     bounds_test.cpp
     cli_test.cpp
     gltf_load_test.cpp
+    lsan_suppressions.cpp
     scenes_test.cpp
     texture_test.cpp
     transform_test.cpp)
@@ -12,3 +13,17 @@ target_compile_definitions(tripla_tests_scene PRIVATE
     TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TRIPLA_APP="$<TARGET_FILE:tripla>")
 add_dependencies(tripla_tests_scene tripla)
+
+# Fuzz target of the loader (tests/unit/scene/fuzz_gltf.cpp says how to run it). With clang
+# and TRIPLA_FUZZ=ON it is a libFuzzer binary; the replay/mutation driver builds with any
+# compiler and runs under the sanitizers of the dev preset.
+option(TRIPLA_FUZZ "Build the libFuzzer target tripla_fuzz_gltf (needs clang)" OFF)
+if(TRIPLA_FUZZ)
+    add_executable(tripla_fuzz_gltf fuzz_gltf.cpp lsan_suppressions.cpp)
+    target_compile_options(tripla_fuzz_gltf PRIVATE -fsanitize=fuzzer)
+    target_link_options(tripla_fuzz_gltf PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(tripla_fuzz_gltf PRIVATE tripla_core tripla_warnings)
+endif()
+add_executable(tripla_fuzz_gltf_replay EXCLUDE_FROM_ALL fuzz_gltf.cpp lsan_suppressions.cpp)
+target_compile_definitions(tripla_fuzz_gltf_replay PRIVATE TRIPLA_FUZZ_DRIVER)
+target_link_libraries(tripla_fuzz_gltf_replay PRIVATE tripla_core tripla_warnings)

@@ -394,6 +394,22 @@ TEST(LoadGltfErrors, BadReferencesAndGraphs) {
     expect_error(cam, "node 0 refers to camera 0, but the file has 0 cameras");
 }
 
+// Found by tests/unit/scene/fuzz_gltf.cpp (ASan heap-buffer-overflow): tinygltf 2.7 hands an
+// image's bufferView bytes to the image callback without checking them against the buffer.
+TEST(LoadGltfErrors, ImageBufferViewPastTheBuffer) {
+    TestGltf g;
+    const int m = g.mesh_of(kSquare, {0, 1, 2});
+    const unsigned char png_magic[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    const int v = g.view(png_magic, 8);
+    g.doc["bufferViews"][v]["byteLength"] = 2438;  // the fuzzer's length
+    g.doc["images"] = {{{"bufferView", v}, {"mimeType", "image/png"}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    g.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
+    g.doc["meshes"][m]["primitives"][0]["material"] = 0;
+    g.root({{"mesh", m}});
+    expect_error(g, "bufferView 2: bytes [");
+}
+
 TEST(LoadGltfErrors, FileThatDoesNotExist) {
     try {
         load_gltf("/nonexistent/dir/x.gltf");
