@@ -1,0 +1,1 @@
+target_sources(tripla_core PRIVATE alias_table.cpp)

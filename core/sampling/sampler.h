@@ -1,0 +1,204 @@
+#pragma once
+/// SobolSampler: the per-pixel sample stream of tripla, an Owen-scrambled Sobol sequence
+/// padded to any number of dimensions by hash-based shuffling (Burley 2020, "Practical
+/// Hash-based Owen Scrambling", JCGT 9(4), sections 3-5).
+///
+/// Why this and not a counter-based RNG: the integrator's 2D draws (pixel jitter, BSDF
+/// directions, points on lights) get the (0,2)-sequence stratification of Sobol
+/// dimensions 0 and 1 in every pixel, so noise falls faster than 1/sqrt(spp) on smooth
+/// integrands, and it costs only integer hashing per draw; a counter-based RNG costs the
+/// same and has no stratification.
+///
+/// Determinism: the value of every draw is a pure function of (pixel_index, sample_index,
+/// seed, number of draws made before it); there is no shared or global state, so images
+/// are bit-identical for any thread count and any tile order.
+///
+/// Each draw (get_1d, get_2d or get_3d) uses one fresh 4D Sobol "pattern": pattern p has
+/// its own Owen-scrambled index shuffle and its own per-dimension Owen scrambling, both
+/// seeded by a hash of (pixel, seed, p). Hence:
+/// - in every pixel, and for every draw, the points of samples [0, 2^m) form a (0,m,2)-net
+///   in the first two components (tests/unit/sampling/sampler_test.cpp,
+///   SobolSampler.FirstTwoDimensionsAreZeroTwoNets), and every component alone is
+///   stratified in 2^m intervals;
+/// - draws of different patterns and different pixels are decorrelated by the hashing.
+/// Values are in [0, 1) (24-bit floats, never 1). Not thread safe: one sampler per
+/// (pixel, sample), which is cheap to construct (no allocation).
+#include <bit>
+#include <cstdint>
+
+#include "math/vec.h"
+#include "math/vec2.h"
+
+namespace tripla {
+
+namespace detail {
+
+/// Number of Sobol dimensions implemented: one 4D pattern per draw, as in Burley 2020 §5.
+inline constexpr int kSobolDimensions = 4;
+
+struct SobolMatrices {
+    std::uint32_t v[kSobolDimensions][32];
+};
+
+/// Sobol generator matrices, column j = direction number V_{j+1} = m_{j+1} 2^(32-(j+1)).
+/// Dimension 0 is the van der Corput sequence (identity); dimensions 1-3 use the primitive
+/// polynomials x+1, x^2+x+1, x^3+x+1 with initial m = (1), (1,3), (1,3,1), the choices of
+/// Joe and Kuo 2008 ("Constructing Sobol sequences with better two-dimensional
+/// projections", SIAM J. Sci. Comput. 30(5)), dimensions 2-4 of their table. Columns
+/// beyond the initial ones follow Bratley and Fox 1988 (ACM TOMS 14(1)), eq. (2) in
+/// direction-number form: V_j = V_{j-s} ^ (V_{j-s} >> s) ^ XOR_k a_k V_{j-k}.
+/// tests/unit/sampling/sampler_test.cpp pins the (0,1) property of each dimension and the
+/// (0,2) property of dimensions 0 and 1.
+constexpr SobolMatrices make_sobol_matrices() {
+    SobolMatrices m{};
+    struct Poly {
+        int degree;
+        std::uint32_t a;  // a_1 .. a_{s-1}, a_1 in the most significant of s-1 bits
+        std::uint32_t m_init[3];
+    };
+    constexpr Poly polys[kSobolDimensions - 1] = {
+        {1, 0, {1, 0, 0}}, {2, 1, {1, 3, 0}}, {3, 1, {1, 3, 1}}};
+    for (int j = 0; j < 32; ++j) m.v[0][j] = 1u << (31 - j);
+    for (int d = 1; d < kSobolDimensions; ++d) {
+        const Poly& p = polys[d - 1];
+        for (int j = 0; j < 32; ++j) {
+            if (j < p.degree) {
+                m.v[d][j] = p.m_init[j] << (31 - j);
+                continue;
+            }
+            std::uint32_t vj = m.v[d][j - p.degree] ^ (m.v[d][j - p.degree] >> p.degree);
+            for (int k = 1; k < p.degree; ++k) {
+                if ((p.a >> (p.degree - 1 - k)) & 1u) vj ^= m.v[d][j - k];
+            }
+            m.v[d][j] = vj;
+        }
+    }
+    return m;
+}
+
+inline constexpr SobolMatrices kSobolMatrices = make_sobol_matrices();
+
+/// Sobol point `index` in dimension `dim`, as a 32-bit binary fraction.
+constexpr std::uint32_t sobol(std::uint32_t index, int dim) noexcept {
+    std::uint32_t x = 0;
+    for (int j = 0; index != 0; index >>= 1, ++j) {
+        if (index & 1u) x ^= kSobolMatrices.v[dim][j];
+    }
+    return x;
+}
+
+constexpr std::uint32_t reverse_bits(std::uint32_t x) noexcept {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+/// Burley 2020, §3, listing 2 (Laine and Karras 2011's permutation with the constants
+/// Burley derived): every step is a bijection in which output bit k depends only on input
+/// bits <= k (adding, and xor with a product by an even constant, carry only upwards). On
+/// bit-reversed values that is exactly an Owen scramble: each digit is flipped by a
+/// function of the more significant digits only, so nets stay nets.
+constexpr std::uint32_t laine_karras_permutation(std::uint32_t x, std::uint32_t seed) noexcept {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+/// Owen scrambling of a 32-bit binary fraction (Burley 2020, §3, listing 3).
+constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t seed) noexcept {
+    return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
+/// A 32-bit integer mixer with full avalanche ("lowbias32" from Wellons 2018, "Prospecting
+/// for hash functions", measured bias 0.17): seeds the scrambles, so that neighbouring
+/// pixels and patterns get unrelated permutations.
+constexpr std::uint32_t mix32(std::uint32_t x) noexcept {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+/// Order-dependent combination of two hashes; the odd constant is 2^32 / golden ratio so
+/// that (a, 0) and (0, a) differ.
+constexpr std::uint32_t hash_combine(std::uint32_t a, std::uint32_t b) noexcept {
+    return mix32(a ^ (mix32(b) + 0x9e3779b9u + (a << 6) + (a >> 2)));
+}
+
+/// 32-bit binary fraction -> float in [0, 1): the top 24 bits are exact in a float, so the
+/// result never rounds up to 1.
+constexpr float to_unit_float(std::uint32_t x) noexcept {
+    return static_cast<float>(x >> 8) * 0x1p-24f;
+}
+
+}  // namespace detail
+
+class SobolSampler {
+public:
+    /// pixel_index: any id unique per pixel (y * width + x); sample_index: the sample number
+    /// within the pixel, in [0, 2^32); seed: the render's --seed.
+    SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index,
+                 std::uint32_t seed) noexcept
+        : pixel_seed_(detail::hash_combine(
+              detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
+              static_cast<std::uint32_t>(pixel_index >> 32))),
+          sample_index_(sample_index) {}
+
+    float get_1d() noexcept {
+        Pattern p = next_pattern();
+        return p.component(0);
+    }
+    Vec2f get_2d() noexcept {
+        Pattern p = next_pattern();
+        return {p.component(0), p.component(1)};
+    }
+    /// Components 0 and 1 are the (0,2)-stratified pair (put the 2D part of a 3D draw, such
+    /// as a BSDF direction, there, and the 1D lobe choice in z).
+    Vec3f get_3d() noexcept {
+        Pattern p = next_pattern();
+        return {p.component(0), p.component(1), p.component(2)};
+    }
+
+    /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
+    std::uint32_t patterns_used() const noexcept { return pattern_; }
+
+private:
+    struct Pattern {
+        std::uint32_t seed;
+        std::uint32_t shuffled_index;
+        float component(int dim) const noexcept {
+            const std::uint32_t x = detail::sobol(shuffled_index, dim);
+            const std::uint32_t scrambled = detail::nested_uniform_scramble(
+                x, detail::hash_combine(seed, static_cast<std::uint32_t>(dim)));
+            return detail::to_unit_float(scrambled);
+        }
+    };
+
+    Pattern next_pattern() noexcept {
+        Pattern p;
+        p.seed = detail::hash_combine(pixel_seed_, pattern_++);
+        // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
+        // of the points within every aligned block of 2^m samples, so the first 2^m samples
+        // are still a net, while each pattern visits them in its own order (padding).
+        p.shuffled_index = detail::nested_uniform_scramble(
+            sample_index_, detail::hash_combine(p.seed, kShuffleSalt));
+        return p;
+    }
+
+    // Any constant differing from the dimension numbers 0-3 keeps the index shuffle seed
+    // independent of the component scramble seeds.
+    static constexpr std::uint32_t kShuffleSalt = 0xA511E9B3u;
+
+    std::uint32_t pixel_seed_;
+    std::uint32_t sample_index_;
+    std::uint32_t pattern_ = 0;
+};
+
+}  // namespace tripla
