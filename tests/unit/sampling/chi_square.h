@@ -4,6 +4,7 @@
 // chi-square approximation), and the p-value is the regularised upper incomplete gamma
 // function Q(dof/2, x/2), computed by its series or continued fraction (Abramowitz and
 // Stegun 1964, 6.5.29 and 6.5.31).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <span>
@@ -53,19 +54,16 @@ inline double regularized_gamma_q(double a, double x) {
 }
 
 /// observed[i] and expected[i] are counts of the same cells; sum(expected) should equal
-/// sum(observed). A cell with expected 0 and observed > 0 makes the statistic infinite
-/// (a sample where the pdf says none can be).
+/// sum(observed). Cells with expected 0 are pooled like any small cell rather than
+/// rejected outright: expected counts come from midpoint rules, which give 0 for a cell
+/// that the pdf's support only clips. Samples where the pdf has no mass still inflate the
+/// pooled cell, so a sampler that puts many there fails.
 inline ChiSquareResult chi_square(std::span<const double> observed,
                                   std::span<const double> expected) {
     ChiSquareResult r;
     double pooled_obs = 0, pooled_exp = 0;
     int cells = 0;
     for (std::size_t i = 0; i < observed.size(); ++i) {
-        if (expected[i] == 0.0 && observed[i] > 0.0) {
-            r.statistic = INFINITY;
-            r.p_value = 0;
-            return r;
-        }
         if (expected[i] < 5.0) {
             pooled_obs += observed[i];
             pooled_exp += expected[i];
@@ -75,9 +73,12 @@ inline ChiSquareResult chi_square(std::span<const double> observed,
         r.statistic += diff * diff / expected[i];
         ++cells;
     }
-    if (pooled_exp > 0.0) {
-        const double diff = pooled_obs - pooled_exp;
-        r.statistic += diff * diff / pooled_exp;
+    if (pooled_exp > 0.0 || pooled_obs > 0.0) {
+        // An empty-expectation pool with observations: expected floored at 0.5 (half a
+        // sample), so a few stray samples cost a few units and many cost many.
+        const double e = std::max(pooled_exp, 0.5);
+        const double diff = pooled_obs - e;
+        r.statistic += diff * diff / e;
         ++cells;
     }
     r.dof = cells - 1;

@@ -1,0 +1,1 @@
+target_sources(tripla_core PRIVATE bsdf_gltf.cpp)

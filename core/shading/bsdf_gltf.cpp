@@ -1,0 +1,145 @@
+#include "shading/bsdf_gltf.h"
+
+#include "math/assert.h"
+
+namespace tripla {
+
+namespace {
+
+/// The dielectric f0 of a material without KHR_materials_ior: ((1.5 - 1) / (1.5 + 1))^2
+/// (glTF 2.0 Appendix B.3.4).
+constexpr float kDielectricF0 = 0.04f;
+
+/// Floor on the probability of each lobe when both exist. The lobe weights below are
+/// estimates at the macro-normal; they can be 0 where the lobe is not (a black metal at
+/// normal incidence still reflects at grazing half vectors), and a lobe with probability
+/// 0 is never sampled, which would bias the estimate. 0.05 costs at most 5% of the samples
+/// of the more important lobe.
+constexpr float kMinLobeProbability = 0.05f;
+
+Spectrum min1(Spectrum a) noexcept {
+    return {std::min(a.r, 1.0f), std::min(a.g, 1.0f), std::min(a.b, 1.0f)};
+}
+
+}  // namespace
+
+GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
+                                    TexCoord uv) noexcept {
+    GltfMaterialParams p;
+    p.base_color = {m.base_color.x, m.base_color.y, m.base_color.z};
+    p.alpha = m.alpha;
+    p.metallic = m.metallic;
+    p.roughness = m.roughness;
+    p.specular = m.specular;
+    p.specular_color = {m.specular_color.x, m.specular_color.y, m.specular_color.z};
+    if (m.base_color_texture >= 0) {
+        const Rgba t = sample_texture(textures[static_cast<std::size_t>(m.base_color_texture)],
+                                      uv.u, uv.v);
+        p.base_color *= Spectrum{t.r, t.g, t.b};
+        p.alpha *= t.a;
+    }
+    if (m.metallic_roughness_texture >= 0) {
+        const Rgba t = sample_texture(
+            textures[static_cast<std::size_t>(m.metallic_roughness_texture)], uv.u, uv.v);
+        p.metallic *= t.b;
+        p.roughness *= t.g;
+    }
+    return p;
+}
+
+bool is_lambertian(const Material& m) noexcept { return m.metallic == 0.0f && m.specular == 0.0f; }
+
+bool all_lambertian(std::span<const Material> materials) noexcept {
+    return std::all_of(materials.begin(), materials.end(),
+                       [](const Material& m) { return is_lambertian(m); });
+}
+
+GltfBsdf::GltfBsdf(const GltfMaterialParams& p) noexcept
+    : base_color_(p.base_color),
+      metallic_(std::clamp(p.metallic, 0.0f, 1.0f)),
+      specular_(std::clamp(p.specular, 0.0f, 1.0f)),
+      alpha_(ggx_alpha_from_roughness(p.roughness)),
+      // KHR_materials_specular, "Implementation": the product with 0.04 is clamped
+      // before the multiplication by specularFactor.
+      dielectric_f0_(min1(kDielectricF0 * p.specular_color) * specular_),
+      has_specular_(metallic_ > 0.0f || specular_ > 0.0f),
+      has_diffuse_(metallic_ < 1.0f && max_component(p.base_color) > 0.0f) {}
+
+Spectrum GltfBsdf::eval(Vec3f wo, Vec3f wi) const noexcept {
+    if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return {};
+    const Spectrum diffuse = base_color_ * kInvPi;
+    // metallic 0, specular 0: F_d = 0; the same operations as LambertBsdf, bit for bit.
+    if (!has_specular_) return base_color_ * (kInvPi * wi.z);
+
+    const Vec3f h = normalize(wo + wi);
+    const float w = schlick_weight(dot(wo, h));
+    const float spec = ggx_visibility(wo, wi, alpha_) * ggx_d(h, alpha_);
+    const Spectrum f_dielectric_fresnel =
+        dielectric_f0_ + (Spectrum{specular_, specular_, specular_} - dielectric_f0_) * w;
+    const Spectrum f_metal_fresnel = base_color_ + (Spectrum{1, 1, 1} - base_color_) * w;
+    const float dielectric = 1.0f - metallic_;
+    // mix(dielectric_brdf, metal_brdf, metallic), grouped as specular + diffuse parts.
+    const Spectrum fresnel = dielectric * f_dielectric_fresnel + metallic_ * f_metal_fresnel;
+    const float diffuse_weight = dielectric * (1.0f - max_component(f_dielectric_fresnel));
+    return (fresnel * spec + diffuse * diffuse_weight) * wi.z;
+}
+
+float GltfBsdf::specular_probability(Vec3f wo) const noexcept {
+    if (!has_specular_) return 0.0f;
+    if (!has_diffuse_) return 1.0f;
+    // Both Fresnel terms at the macro-normal (wo.h ~ wo.z) estimate how the energy splits
+    // between the lobes; the diffuse lobe's albedo is about its weight times base colour.
+    const float w = schlick_weight(wo.z);
+    const float f_dielectric =
+        max_component(dielectric_f0_ + (Spectrum{specular_, specular_, specular_} -
+                                        dielectric_f0_) * w);
+    const float f_metal =
+        max_component(base_color_ + (Spectrum{1, 1, 1} - base_color_) * w);
+    const float e_spec = (1.0f - metallic_) * f_dielectric + metallic_ * f_metal;
+    const float e_diff =
+        (1.0f - metallic_) * (1.0f - f_dielectric) * max_component(base_color_);
+    const float total = e_spec + e_diff;
+    const float p = total > 0.0f ? e_spec / total : 0.5f;
+    return std::clamp(p, kMinLobeProbability, 1.0f - kMinLobeProbability);
+}
+
+float GltfBsdf::pdf(Vec3f wo, Vec3f wi) const noexcept {
+    if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return 0.0f;
+    const float p_spec = specular_probability(wo);
+    float pdf = 0.0f;
+    if (p_spec > 0.0f) pdf += p_spec * ggx_pdf_reflected(wo, wi, alpha_);
+    if (p_spec < 1.0f) pdf += (1.0f - p_spec) * cosine_hemisphere_pdf(wi.z);
+    return pdf;
+}
+
+BsdfSample GltfBsdf::sample(Vec3f wo, Vec2f u2, float u1) const noexcept {
+    BsdfSample s;
+    if (!(wo.z > 0.0f)) return s;
+    if (!has_specular_) {
+        // The Lambertian path: same as LambertBsdf, weight exactly base_color.
+        s.wi = sample_cosine_hemisphere(u2);
+        if (!(s.wi.z > 0.0f)) return s;
+        s.pdf = cosine_hemisphere_pdf(s.wi.z);
+        s.weight = base_color_;
+        return s;
+    }
+    const float p_spec = specular_probability(wo);
+    if (u1 < p_spec) {
+        const Vec3f m = ggx_sample_vndf(wo, alpha_, u2);
+        s.wi = reflect(wo, m);
+    } else {
+        s.wi = sample_cosine_hemisphere(u2);
+    }
+    if (!(s.wi.z > 0.0f)) return s;  // VNDF reflections can go below the horizon
+    // One-sample MIS over the two lobes: the weight uses the mixture pdf, so that either
+    // lobe's samples are correct wherever the other lobe is non-zero too (Veach 1997, §9.2.4).
+    s.pdf = pdf(wo, s.wi);
+    if (!(s.pdf > 0.0f)) {
+        s.pdf = 0.0f;
+        return s;
+    }
+    s.weight = eval(wo, s.wi) / s.pdf;
+    return s;
+}
+
+}  // namespace tripla

@@ -1,0 +1,150 @@
+#pragma once
+/// The glTF 2.0 metallic-roughness BRDF (glTF 2.0 specification, Appendix B) with
+/// KHR_materials_specular, and the Lambertian BRDF it reduces to, in a shading frame
+/// (z = shading normal; wo and wi unit length, pointing away from the surface; see
+/// math/frame.h for building the frame from the hit).
+///
+/// The model, from Appendix B.3 ("complete model") and the KHR_materials_specular
+/// specification ("Implementation"), with w = (1 - |wo.h|)^5 and h the half vector:
+///   specular_brdf   = V_GGX(alpha = roughness^2) D_GGX(alpha)
+///   dielectric F    = f0_d + (s - f0_d) w,    f0_d = min(0.04 specular_color, 1) s
+///   dielectric_brdf = F_d specular_brdf + (1 - max_component(F_d)) base_color / pi
+///   metal_brdf      = (base_color + (1 - base_color) w) specular_brdf
+///   f               = mix(dielectric_brdf, metal_brdf, metallic)
+/// where s is specularFactor (1 and specular_color 1 without the extension, which gives
+/// the core spec's f0 = 0.04, f90 = 1). This is the normative mix of Appendix B.3.5, not
+/// its "implementation" rewrite (1 - F) c_diff / pi, which differs for 0 < metallic < 1.
+///
+/// Energy: the metal lobe and the Lambertian case conserve energy; the Fresnel mix of the
+/// dielectric lobe does not at grazing wo (the diffuse weight 1 - F(wo.h) is evaluated per
+/// wi, not per wo), and a white dielectric reflects more than it receives there. That is
+/// the specified model; tests/unit/shading/bsdf_gltf_test.cpp measures where it holds.
+///
+/// Reflection only: eval and pdf are 0 unless wo.z > 0 and wi.z > 0, and sample fails
+/// (pdf 0) for wo.z <= 0. No lobe is a delta: alpha >= kGgxMinAlpha (ggx.h).
+/// Contract for the parameters: base_color and specular_color >= 0, metallic, roughness
+/// and specular in [0, 1] (the constructor clamps the three scalars). Values only: thread
+/// safe.
+///
+/// "A scene whose materials are all Lambertian never runs specular code": LambertBsdf has
+/// the same interface and no specular code; the integrator picks it once per render when
+/// `all_lambertian(scene.materials)` holds (template parameter satisfying `Bsdf`).
+/// GltfBsdf also takes the Lambertian path per hit for a material without a specular lobe.
+#include <algorithm>
+#include <cmath>
+#include <concepts>
+#include <span>
+#include <vector>
+
+#include "math/vec.h"
+#include "math/vec2.h"
+#include "sampling/warp.h"
+#include "scene/material.h"
+#include "scene/mesh.h"
+#include "scene/texture.h"
+#include "shading/fresnel.h"
+#include "shading/ggx.h"
+#include "shading/spectrum.h"
+
+namespace tripla {
+
+struct BsdfSample {
+    Vec3f wi{0, 0, 1};
+    Spectrum weight{};  // f(wo, wi) cos(theta_i) / pdf; 0 when pdf == 0
+    float pdf = 0;      // solid angle; 0 means "no sample" (end the path)
+    bool is_delta = false;
+};
+
+/// A material's parameters at one surface point (textures applied), as the BSDF reads
+/// them.
+struct GltfMaterialParams {
+    Spectrum base_color{1, 1, 1};
+    float alpha = 1;  // coverage (baseColor alpha); the BSDF ignores it, the integrator's
+                      // alpha MASK test reads it
+    float metallic = 1;
+    float roughness = 1;
+    float specular = 1;
+    Spectrum specular_color{1, 1, 1};
+};
+
+/// The material's factors times its textures at uv (glTF 2.0 §3.9.2: base colour RGBA
+/// multiplies baseColorTexture, metallic multiplies the texture's B channel, roughness its
+/// G channel). `textures` is Scene::textures; uv is ignored for untextured materials.
+GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
+                                    TexCoord uv) noexcept;
+
+/// True when the material has no specular lobe at any point: metallic factor 0 (the
+/// texture only scales it) and specularFactor 0. Such a material is Lambertian.
+bool is_lambertian(const Material& m) noexcept;
+bool all_lambertian(std::span<const Material> materials) noexcept;
+
+/// What the integrator needs from a BSDF; both classes below satisfy it.
+template <class B>
+concept Bsdf = requires(const B& b, Vec3f w, Vec2f u2, float u1, const GltfMaterialParams& p) {
+    { B(p) };
+    { b.eval(w, w) } -> std::same_as<Spectrum>;
+    { b.sample(w, u2, u1) } -> std::same_as<BsdfSample>;
+    { b.pdf(w, w) } -> std::same_as<float>;
+};
+
+/// f = base_color / pi (glTF 2.0 Appendix B.3.3 diffuse_brdf), cosine-sampled.
+class LambertBsdf {
+public:
+    explicit LambertBsdf(Spectrum reflectance) noexcept : reflectance_(reflectance) {}
+    /// Uses base_color only: a Lambertian material has metallic 0 and specular 0.
+    explicit LambertBsdf(const GltfMaterialParams& p) noexcept : reflectance_(p.base_color) {}
+
+    Spectrum eval(Vec3f wo, Vec3f wi) const noexcept {
+        if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return {};
+        return reflectance_ * (kInvPi * wi.z);
+    }
+    float pdf(Vec3f wo, Vec3f wi) const noexcept {
+        if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return 0.0f;
+        return cosine_hemisphere_pdf(wi.z);
+    }
+    /// u1 is unused (one lobe). The weight is exactly the reflectance: f cos / pdf cancels
+    /// analytically, so a white Lambertian furnace is 1 in every sample.
+    BsdfSample sample(Vec3f wo, Vec2f u2, float /*u1*/) const noexcept {
+        BsdfSample s;
+        if (!(wo.z > 0.0f)) return s;
+        s.wi = sample_cosine_hemisphere(u2);
+        if (!(s.wi.z > 0.0f)) return s;  // the disk's rim: a zero-measure set
+        s.pdf = cosine_hemisphere_pdf(s.wi.z);
+        s.weight = reflectance_;
+        return s;
+    }
+    Spectrum reflectance() const noexcept { return reflectance_; }
+
+private:
+    Spectrum reflectance_;
+};
+
+class GltfBsdf {
+public:
+    explicit GltfBsdf(const GltfMaterialParams& p) noexcept;
+
+    Spectrum eval(Vec3f wo, Vec3f wi) const noexcept;
+    float pdf(Vec3f wo, Vec3f wi) const noexcept;
+    /// u2 drives the direction (VNDF or cosine), u1 the lobe choice.
+    BsdfSample sample(Vec3f wo, Vec2f u2, float u1) const noexcept;
+
+    bool has_specular() const noexcept { return has_specular_; }
+    bool has_diffuse() const noexcept { return has_diffuse_; }
+    float alpha() const noexcept { return alpha_; }
+    /// Probability that sample() picks the specular lobe for this wo (wo.z > 0).
+    float specular_probability(Vec3f wo) const noexcept;
+
+private:
+    Spectrum base_color_;
+    float metallic_;
+    float specular_;
+    float alpha_;
+    Spectrum dielectric_f0_;
+    bool has_specular_;
+    bool has_diffuse_;
+};
+
+static_assert(Bsdf<LambertBsdf>);
+static_assert(Bsdf<GltfBsdf>);
+
+}  // namespace tripla
