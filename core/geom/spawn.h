@@ -33,16 +33,21 @@ inline SurfacePoint surface_point(Vec3f v0, Vec3f v1, Vec3f v2, float b1, float 
 /// normal (any length, either orientation).
 inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept {
     const Vec3f n = normalize(ng);
+    const float side = dot(w, n) < 0.0f ? -1.0f : 1.0f;
     const float d = dot(abs(n), sp.error);
-    Vec3f offset = d * n;
-    if (dot(w, n) < 0.0f) offset = -offset;
-    Vec3f po = sp.p + offset;
-    // Round away from p: the addition above may have rounded back towards the surface.
+    const Vec3f po = sp.p + (side * d) * n;
+    // Round away from p along every axis the normal has a component on: the addition may
+    // have rounded back towards the surface, and when the error bound is 0 (a point exactly
+    // on an axis-aligned plane through 0, e.g. a floor at y = 0) the step is the only
+    // offset, without which the new ray would "hit" its own surface at t = -0 —
+    // tests/unit/geom/spawn_test.cpp, SpawnTest.ExactPointOnAxisAlignedPlane.
+    Vec3f out = po;
     for (int i = 0; i < 3; ++i) {
-        if (offset[i] > 0.0f) po[i] = next_float_up(po[i]);
-        else if (offset[i] < 0.0f) po[i] = next_float_down(po[i]);
+        const float away = side * n[i];
+        if (away > 0.0f) out[i] = next_float_up(po[i]);
+        else if (away < 0.0f) out[i] = next_float_down(po[i]);
     }
-    return po;
+    return out;
 }
 
 }  // namespace tripla

@@ -60,6 +60,25 @@ TYPED_TEST(SpawnTest, SpawnedRaysNeverReintersect) {
     EXPECT_GT(tested, 20000);
 }
 
+// Found rendering the Cornell box: the floor lies in y = 0, so a hit point on it has an error
+// bound of exactly 0 in y and the first version of offset_ray_origin did not move it; the
+// shadow ray then hit the floor at t = -0 and the whole floor was black.
+TYPED_TEST(SpawnTest, ExactPointOnAxisAlignedPlane) {
+    using R = TypeParam;
+    const Triangle floor{{0.5528f, 0, 0}, {0, 0, 0}, {0, 0, 0.5592f}};
+    DegenerateCount degenerate;
+    const R record = R::from_vertices(floor.v0, floor.v1, floor.v2, degenerate);
+    const SurfacePoint sp = surface_point(floor.v0, floor.v1, floor.v2, 0.25f, 0.5f);
+    ASSERT_EQ(sp.error.y, 0.0f);
+    const Vec3f ng = cross(floor.v1 - floor.v0, floor.v2 - floor.v0);
+    for (const Vec3f w : {Vec3f{-0.0416f, 0.9119f, 0.4084f}, Vec3f{0.3f, 1e-3f, 0.7f}}) {
+        const Ray ray{offset_ray_origin(sp, ng, w), 0.0f, w, std::numeric_limits<float>::infinity()};
+        EXPECT_GT(ray.o.y, 0.0f);
+        TriHit hit;
+        EXPECT_FALSE(record.intersect(R::prepare(ray), ray.t_max, hit)) << "t = " << hit.t;
+    }
+}
+
 TEST(OffsetRayOrigin, MovesToTheSideTheRayLeavesBy) {
     const SurfacePoint sp{{1, 2, 3}, {1e-3f, 1e-3f, 1e-3f}};
     const Vec3f up = offset_ray_origin(sp, {0, 0, 2}, {0, 0.5f, 1});

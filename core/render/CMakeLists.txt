@@ -1,0 +1,8 @@
+target_sources(tripla_core PRIVATE
+    render_options.cpp
+    camera_rays.cpp
+    surface.cpp
+    light_sampler.cpp
+    isect_dispatch.cpp
+    timing_report.cpp)
+target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)

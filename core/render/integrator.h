@@ -1,0 +1,200 @@
+#pragma once
+/// Unidirectional path tracing with next-event estimation and multiple importance sampling
+/// (Veach 1997, ch. 9, power heuristic with beta = 2) between BSDF sampling and light
+/// sampling; Russian roulette from the fourth vertex on (pbrt-v4 sec. 13.1.5: survival
+/// probability max component of the throughput, at least 5 %).
+///
+/// Emission is counted once: a light reached by BSDF sampling contributes with the MIS
+/// weight of the BSDF strategy (in full at the camera vertex), and next-event estimation
+/// adds the light strategy's share; punctual lights are delta lights, found only by NEE
+/// (weight 1), and the constant environment only by escaping rays (weight 1), since NEE
+/// never samples it.
+///
+/// Templated on the record R (through Accel<R>) and the BSDF B (LambertBsdf when every
+/// material is Lambertian, so such scenes never run specular code). One instance per
+/// render; `radiance` is reentrant (each call gets its own sampler) and thread safe.
+#include <cmath>
+#include <cstdint>
+
+#include "geom/spawn.h"
+#include "math/frame.h"
+#include "render/accel.h"
+#include "render/light_sampler.h"
+#include "render/render_options.h"
+#include "render/surface.h"
+#include "sampling/sampler.h"
+#include "shading/bsdf_gltf.h"
+
+namespace tripla {
+
+struct PathCounters {
+    std::uint64_t camera_rays = 0;
+    std::uint64_t bounce_rays = 0;
+    std::uint64_t shadow_rays = 0;
+    std::uint64_t nonfinite_samples = 0;  ///< paths dropped because their value was NaN/Inf
+    PathCounters& operator+=(const PathCounters& o) noexcept {
+        camera_rays += o.camera_rays;
+        bounce_rays += o.bounce_rays;
+        shadow_rays += o.shadow_rays;
+        nonfinite_samples += o.nonfinite_samples;
+        return *this;
+    }
+};
+
+/// The first-hit data of the AOVs.
+struct FirstHit {
+    Spectrum albedo;
+    Vec3f normal;
+    float depth = INFINITY;
+};
+
+/// Power heuristic, beta = 2 (Veach 1997, eq. 9.13).
+inline float power_heuristic(float pdf_a, float pdf_b) noexcept {
+    const float a = pdf_a * pdf_a, b = pdf_b * pdf_b;
+    return a > 0.0f ? a / (a + b) : 0.0f;
+}
+
+template <TriangleRecord R, Bsdf B>
+class PathIntegrator {
+public:
+    PathIntegrator(const Scene& scene, const Accel<R>& accel, const LightSampler& lights,
+                   const RenderOptions& options)
+        : scene_(scene), accel_(accel), lights_(lights), options_(options) {
+        for (const Material& m : scene.materials) has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask;
+    }
+
+    Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
+        Spectrum L{}, throughput{1, 1, 1};
+        float prev_bsdf_pdf = 0.0f;
+        bool prev_delta = true;  // the camera vertex: emission seen directly counts in full
+        Vec3f prev_p{};
+        ++counters.camera_rays;
+        // Mask cut-outs a ray may pass before it counts as stuck (each one is a surface).
+        constexpr int max_pass_through = 64;
+        int pass_through = 0;
+        for (std::uint32_t depth = 0;;) {
+            TraceHit th;
+            std::uint32_t tri = 0;
+            if (!accel_.closest(ray, th, tri)) {
+                L += throughput * options_.environment;
+                break;
+            }
+            const SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            const Material& material = *sh.material;
+            const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uv);
+            if (masked_out(material, params.alpha)) {
+                if (++pass_through > max_pass_through) break;
+                ray.o = offset_ray_origin(sh.point, sh.ng, ray.d);
+                ray.t_min = 0.0f;
+                ++counters.bounce_rays;
+                continue;
+            }
+            const Vec3f wo = -normalize(ray.d);
+            const ShadingFrame sf = make_shading_frame(sh.ns, sh.ng, wo);
+            if (first && depth == 0) {
+                first->albedo = params.base_color;
+                first->normal = sf.frame.z;
+                first->depth = th.t * length(ray.d);
+            }
+            const Spectrum emitted = emitted_radiance(scene_, material, sh.uv, sh.ng, wo);
+            if (!is_black(emitted)) {
+                if (prev_delta) {
+                    L += throughput * emitted;
+                } else {
+                    const float light_pdf = lights_.pdf_area(tri, prev_p, sh.point.p, sh.ng);
+                    L += throughput * emitted * power_heuristic(prev_bsdf_pdf, light_pdf);
+                }
+            }
+            if (++depth > options_.max_depth) break;
+
+            const B bsdf(params);
+            const Vec3f wo_local = sf.frame.to_local(wo);
+            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L);
+
+            const Vec3f u = sampler.get_3d();
+            const BsdfSample bs = bsdf.sample(wo_local, {u.x, u.y}, u.z);
+            if (!(bs.pdf > 0.0f) || is_black(bs.weight)) break;
+            const Vec3f wi = sf.frame.to_world(bs.wi);
+            if (!reflects_above_geometry(sf, wi)) break;
+            throughput *= bs.weight;
+            prev_bsdf_pdf = bs.pdf;
+            prev_delta = bs.is_delta;
+            prev_p = sh.point.p;
+            if (depth >= 3) {
+                const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
+                if (sampler.get_1d() >= survive) break;
+                throughput = throughput / survive;
+            }
+            ray = Ray{offset_ray_origin(sh.point, sh.ng, wi), 0.0f, wi, INFINITY};
+            ++counters.bounce_rays;
+        }
+        if (!is_finite(L)) {
+            ++counters.nonfinite_samples;
+            return {};
+        }
+        return L;
+    }
+
+private:
+    /// Next-event estimation: one light sample, MIS-weighted against the BSDF strategy
+    /// unless the light is a delta light.
+    void sample_lights(const SurfaceHit& sh, const ShadingFrame& sf, const B& bsdf, Vec3f wo_local,
+                       Spectrum throughput, SobolSampler& sampler, PathCounters& counters,
+                       Spectrum& L) const {
+        // Both draws are made whether or not there are lights, so the sampler's dimensions
+        // line up for every path.
+        const Vec2f u_select = sampler.get_2d();
+        const Vec2f u_point = sampler.get_2d();
+        LightSample ls;
+        if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
+        if (!reflects_above_geometry(sf, ls.wi)) return;
+        const Vec3f wi_local = sf.frame.to_local(ls.wi);
+        const Spectrum f = bsdf.eval(wo_local, wi_local);
+        if (is_black(f)) return;
+        ++counters.shadow_rays;
+        if (!visible(sh, ls)) return;
+        if (ls.delta) {
+            L += throughput * f * ls.radiance / ls.pdf;
+        } else {
+            const float w = power_heuristic(ls.pdf, bsdf.pdf(wo_local, wi_local));
+            L += throughput * f * ls.radiance * (w / ls.pdf);
+        }
+    }
+
+    /// The shadow ray from the hit to the light sample: both ends offset off their
+    /// surfaces, so neither the receiver nor the emitter can block it.
+    bool visible(const SurfaceHit& sh, const LightSample& ls) const noexcept {
+        Ray shadow;
+        shadow.o = offset_ray_origin(sh.point, sh.ng, ls.wi);
+        shadow.t_min = 0.0f;
+        if (std::isinf(ls.distance)) {
+            shadow.d = ls.wi;
+            shadow.t_max = INFINITY;
+        } else {
+            const Vec3f target = ls.delta ? ls.point : offset_ray_origin(ls.light_point, ls.point_normal, -ls.wi);
+            shadow.d = target - shadow.o;
+            shadow.t_max = 1.0f;  // the segment: t is in units of |d|
+        }
+        if (!has_mask_) return !accel_.occluded(shadow);
+        // Alpha MASK: walk the hits along the segment and pass the cut-away ones.
+        for (int i = 0; i < 64; ++i) {
+            TraceHit th;
+            std::uint32_t tri = 0;
+            if (!accel_.closest(shadow, th, tri)) return true;
+            const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uv);
+            if (!masked_out(*h.material, p.alpha)) return false;
+            // Step past the cut-out: the next hit must be strictly beyond it.
+            shadow.t_min = std::nextafter(th.t, INFINITY);
+        }
+        return false;
+    }
+
+    const Scene& scene_;
+    const Accel<R>& accel_;
+    const LightSampler& lights_;
+    const RenderOptions& options_;
+    bool has_mask_ = false;
+};
+
+}  // namespace tripla

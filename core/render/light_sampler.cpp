@@ -1,0 +1,134 @@
+#include "render/light_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sampling/warp.h"
+
+namespace tripla {
+namespace {
+
+float luminance_of(Vec3f c) noexcept { return luminance(Spectrum{c.x, c.y, c.z}); }
+
+/// KHR_lights_punctual's recommended range window: (1 - (d / range)^4) clamped to [0, 1]
+/// (the 1/d^2 is applied separately); range 0 means infinite.
+float range_window(float distance, float range) noexcept {
+    if (range <= 0.0f) return 1.0f;
+    const float r = distance / range;
+    return std::clamp(1.0f - r * r * r * r, 0.0f, 1.0f);
+}
+
+/// KHR_lights_punctual's recommended spot falloff, squared smoothstep-like ramp between the
+/// outer and inner cone angles.
+float spot_falloff(const PunctualLight& l, Vec3f to_light) noexcept {
+    const float cos_outer = std::cos(l.outer_cone_angle);
+    const float cos_inner = std::cos(l.inner_cone_angle);
+    const float scale = 1.0f / std::max(0.001f, cos_inner - cos_outer);
+    const float offset = -cos_outer * scale;
+    const Vec3f dir{static_cast<float>(l.direction.x), static_cast<float>(l.direction.y),
+                    static_cast<float>(l.direction.z)};
+    const float cd = dot(dir, -to_light);
+    const float a = std::clamp(cd * scale + offset, 0.0f, 1.0f);
+    return a * a;
+}
+
+}  // namespace
+
+LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
+    std::vector<double> weights;
+    entry_of_triangle_.assign(scene.triangles.size(), ~0u);
+    for (std::uint32_t t : scene.emissive_triangles) {
+        const Triangle& tri = scene.triangles[t];
+        const float area = 0.5f * length(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        const Material& m = scene.materials[scene.triangle_material[t]];
+        const double power = static_cast<double>(luminance_of(m.emissive) * area * kPi * (m.double_sided ? 2.0f : 1.0f));
+        if (!(power > 0.0) || !std::isfinite(power)) continue;
+        entry_of_triangle_[t] = static_cast<std::uint32_t>(entries_.size());
+        entries_.push_back({Entry::Kind::triangle, t});
+        area_.push_back(area);
+        weights.push_back(power);
+    }
+    const Vec3f diag = diagonal(scene.bounds);
+    const double radius = 0.5 * static_cast<double>(length(diag));
+    for (std::uint32_t i = 0; i < scene.lights.size(); ++i) {
+        const PunctualLight& l = scene.lights[i];
+        const double lum = static_cast<double>(luminance_of(l.color) * l.intensity);
+        const double power = l.type == PunctualLight::Type::directional
+                                 ? 3.141592653589793 * radius * radius * lum
+                                 : 4.0 * 3.141592653589793 * lum;
+        if (!(power > 0.0) || !std::isfinite(power)) continue;
+        entries_.push_back({Entry::Kind::punctual, i});
+        area_.push_back(0.0f);
+        weights.push_back(power);
+    }
+    if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
+}
+
+bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
+    if (table_.empty()) return false;
+    const AliasTable::Sample pick = table_.sample(u_select);
+    const Entry& e = entries_[pick.index];
+    if (e.kind == Entry::Kind::triangle) {
+        const Triangle& tri = scene_.triangles[e.index];
+        const Vec2f b = sample_uniform_triangle(u_point);
+        out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
+        out.point = out.light_point.p;
+        out.point_normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        const Vec3f to = out.point - p;
+        const float d2 = dot(to, to);
+        if (!(d2 > 0.0f)) return false;
+        out.distance = std::sqrt(d2);
+        out.wi = to / out.distance;
+        const Material& m = scene_.materials[scene_.triangle_material[e.index]];
+        const float cos_light = dot(out.point_normal, -out.wi);
+        if (!m.double_sided && !(cos_light > 0.0f)) return false;
+        const float abs_cos = std::abs(cos_light);
+        if (!(abs_cos > 0.0f)) return false;
+        const TriangleVertices& iv = scene_.triangle_vertices[e.index];
+        TexCoord uv;
+        if (!scene_.vertex_uv.empty()) {
+            const float a = 1.0f - b.x - b.y;
+            const TexCoord &t0 = scene_.vertex_uv[iv[0]], &t1 = scene_.vertex_uv[iv[1]], &t2 = scene_.vertex_uv[iv[2]];
+            uv = {a * t0.u + b.x * t1.u + b.y * t2.u, a * t0.v + b.x * t1.v + b.y * t2.v};
+        }
+        out.radiance = emitted_radiance(scene_, m, uv, out.point_normal, -out.wi);
+        out.pdf = pick.pmf / area_[pick.index] * d2 / abs_cos;
+        out.delta = false;
+        return std::isfinite(out.pdf) && out.pdf > 0.0f;
+    }
+    const PunctualLight& l = scene_.lights[e.index];
+    const Spectrum color = Spectrum{l.color.x, l.color.y, l.color.z} * l.intensity;
+    out.delta = true;
+    out.pdf = pick.pmf;
+    if (l.type == PunctualLight::Type::directional) {
+        out.wi = -Vec3f{static_cast<float>(l.direction.x), static_cast<float>(l.direction.y),
+                        static_cast<float>(l.direction.z)};
+        out.distance = INFINITY;
+        out.radiance = color;
+        return true;
+    }
+    const Vec3f lp{static_cast<float>(l.position.x), static_cast<float>(l.position.y),
+                   static_cast<float>(l.position.z)};
+    const Vec3f to = lp - p;
+    const float d2 = dot(to, to);
+    if (!(d2 > 0.0f)) return false;
+    out.distance = std::sqrt(d2);
+    out.wi = to / out.distance;
+    out.point = lp;
+    out.light_point = {lp, {0, 0, 0}};
+    float falloff = range_window(out.distance, l.range) / d2;
+    if (l.type == PunctualLight::Type::spot) falloff *= spot_falloff(l, out.wi);
+    out.radiance = color * falloff;
+    return falloff > 0.0f;
+}
+
+float LightSampler::pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_normal) const noexcept {
+    const std::uint32_t e = entry_of_triangle_[triangle];
+    if (e == ~0u) return 0.0f;
+    const Vec3f to = q - p;
+    const float d2 = dot(to, to);
+    const float abs_cos = std::abs(dot(q_normal, to)) / std::sqrt(d2);
+    return table_.pmf(e) / area_[e] * d2 / abs_cos;
+}
+
+}  // namespace tripla

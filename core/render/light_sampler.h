@@ -1,0 +1,64 @@
+#pragma once
+/// Chooses a light for next-event estimation and samples a point or direction on it.
+/// Lights: emissive triangles (area lights, uniform in area) and KHR_lights_punctual point,
+/// spot and directional lights. One alias table over all of them, proportional to an
+/// estimate of emitted power: luminance(emissive factor) x area x pi (x 2 double sided)
+/// for triangles, 4 pi I luminance(color) for point and spot lights, and
+/// pi r^2 E luminance(color) for directional lights, r = radius of the scene's bounds.
+/// Any positive weights are unbiased; power-proportional ones put samples where the light
+/// is (pbrt-v4 sec. 12.6.2).
+///
+/// Units (KHR_lights_punctual): point/spot intensity in candela, used as radiant intensity
+/// in the renderer's RGB units; directional intensity in lux, used as irradiance. Spot cone
+/// and range attenuation follow the extension's recommended formulas.
+/// Thread safety: immutable after construction.
+#include <cstdint>
+#include <vector>
+
+#include "math/vec2.h"
+#include "render/surface.h"
+#include "sampling/alias_table.h"
+#include "scene/scene.h"
+#include "shading/spectrum.h"
+
+namespace tripla {
+
+struct LightSample {
+    Vec3f wi;             ///< unit direction from the reference point to the light
+    float distance = 0;   ///< to the sampled point; infinite for directional lights
+    Vec3f point;          ///< the sampled point on an area light (for the shadow ray)
+    Vec3f point_normal;   ///< its geometric normal
+    SurfacePoint light_point;  ///< with error bound, to spawn the shadow ray's far end
+    Spectrum radiance;    ///< area lights: emitted radiance; delta lights: irradiance at the
+                          ///< reference point before the cosine (I / d^2 or E)
+    float pdf = 0;        ///< solid angle pdf (area lights) or selection probability (delta)
+    bool delta = false;   ///< punctual light: no MIS, not hit by BSDF sampling
+};
+
+class LightSampler {
+public:
+    explicit LightSampler(const Scene& scene);
+
+    bool empty() const noexcept { return table_.empty(); }
+
+    /// Picks a light with u_select and samples it as seen from p; false when the sample
+    /// carries no light (back side of a one-sided emitter, outside a spot cone, ...).
+    bool sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept;
+
+    /// Solid angle pdf with which sample() would produce the point `q` on emissive triangle
+    /// `triangle` from reference point p: pmf x (1 / area) x d^2 / |cos at q|.
+    float pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_normal) const noexcept;
+
+private:
+    struct Entry {
+        enum class Kind : std::uint8_t { triangle, punctual } kind;
+        std::uint32_t index;  ///< scene triangle or Scene::lights index
+    };
+    const Scene& scene_;
+    std::vector<Entry> entries_;
+    std::vector<float> area_;                  ///< per entry (triangles only)
+    std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
+    AliasTable table_;
+};
+
+}  // namespace tripla

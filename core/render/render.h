@@ -1,0 +1,55 @@
+#pragma once
+/// `render(scene, options)`: the whole picture. Builds the acceleration structure for the
+/// chosen record type, path traces every pixel with `spp` samples over tiles in parallel
+/// (TBB), and returns the image (plain per-pixel averages: a box filter) with AOVs and the
+/// numbers of the timing report.
+///
+/// Determinism: every sample's value is a pure function of (pixel, sample index, seed), and
+/// each pixel sums its samples in index order, so the image is bit-identical for any
+/// `threads` (tests/unit/render/render_test.cpp, SameImageForAnyThreadCount).
+/// With `time_limit_s`, samples are taken in passes of one sample per pixel and the render
+/// stops after the pass during which the limit passed; the report says how many were done.
+/// Thread safety: uses its own TBB arena; the scene is only read.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "render/render_options.h"
+#include "scene/scene.h"
+
+namespace tripla {
+
+struct RenderStats {
+    std::string isect;          ///< record name
+    std::string bsdf;           ///< "lambert" or "gltf"
+    std::uint32_t width = 0, height = 0;
+    std::uint32_t spp_requested = 0, spp_done = 0;
+    std::uint32_t threads = 0;
+    double build_ms = 0;        ///< acceleration structure
+    double render_ms = 0;       ///< path tracing, wall time
+    double sah_cost = 0;
+    double bytes_per_tri = 0;
+    std::size_t bvh_degenerate = 0;
+    std::uint64_t camera_rays = 0, bounce_rays = 0, shadow_rays = 0;
+    std::uint64_t nonfinite_samples = 0;
+    std::size_t lights = 0;     ///< light sampler entries (emissive triangles + punctual)
+    std::string camera;         ///< name of the camera used, or "auto-framed"
+};
+
+struct RenderResult {
+    std::uint32_t width = 0, height = 0;
+    std::vector<float> rgb;     ///< 3 floats per pixel, row 0 at the top
+    std::vector<float> albedo;  ///< 3 per pixel, when requested
+    std::vector<float> normal;  ///< 3 per pixel, when requested
+    std::vector<float> depth;   ///< 1 per pixel, when requested (inf where every sample missed)
+    RenderStats stats;
+};
+
+/// Progress: called from worker threads with the fraction done in [0, 1] (monotonic).
+using ProgressFn = std::function<void(double fraction_done)>;
+
+/// Throws std::invalid_argument (bad camera choice, zero size) with a clear message.
+RenderResult render(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {});
+
+}  // namespace tripla

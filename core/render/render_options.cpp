@@ -1,0 +1,19 @@
+#include "render/render_options.h"
+
+namespace tripla {
+
+std::string_view isect_name(IsectKind kind) noexcept {
+    switch (kind) {
+        case IsectKind::planes: return "planes";
+        case IsectKind::projection: return "projection";
+    }
+    return "?";
+}
+
+std::optional<IsectKind> parse_isect(std::string_view name) noexcept {
+    if (name == "planes") return IsectKind::planes;
+    if (name == "projection") return IsectKind::projection;
+    return std::nullopt;
+}
+
+}  // namespace tripla

@@ -1,0 +1,43 @@
+#pragma once
+/// What `tripla` renders and how: the options the command line validates and passes to
+/// `render()`. Values only.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "shading/spectrum.h"
+
+namespace tripla {
+
+/// The triangle record a render traverses with (`--isect`). The only switch on it is in
+/// render/isect_dispatch.cpp; everything below is a template on the record type.
+enum class IsectKind { planes, projection };
+
+/// "planes" or "projection" (the records' name()).
+std::string_view isect_name(IsectKind kind) noexcept;
+/// Parses an `--isect` value; nullopt when unknown.
+std::optional<IsectKind> parse_isect(std::string_view name) noexcept;
+
+struct AovSet {
+    bool albedo = false;  ///< base colour at the first hit
+    bool normal = false;  ///< shading normal at the first hit, world space
+    bool depth = false;   ///< distance to the first hit (inf on a miss)
+    bool any() const noexcept { return albedo || normal || depth; }
+};
+
+struct RenderOptions {
+    IsectKind isect = IsectKind::planes;
+    std::uint32_t spp = 16;
+    std::uint32_t width = 0;   ///< 0: 640
+    std::uint32_t height = 0;  ///< 0: from the camera's aspect ratio, else 480
+    std::uint32_t max_depth = 8;  ///< path vertices after the camera (1 = direct light only)
+    std::uint32_t threads = 0;    ///< 0: all hardware threads
+    std::uint32_t seed = 0;
+    std::string camera;          ///< index or name; empty: the first camera, else framed
+    Spectrum environment{0, 0, 0};  ///< constant radiance of escaped rays
+    AovSet aovs;
+    double time_limit_s = 0;  ///< 0: none; else stop after the pass running at that time
+};
+
+}  // namespace tripla

@@ -1,0 +1,37 @@
+#pragma once
+/// What shading needs at a hit, computed once after traversal from the original vertices
+/// (never during it): the hit point with its error bound (for spawning), the geometric and
+/// shading normals, TEXCOORD_0 and the material's textured parameters.
+/// Thread safety: pure functions of an immutable scene.
+#include <cstdint>
+
+#include "geom/spawn.h"
+#include "scene/scene.h"
+#include "shading/spectrum.h"
+
+namespace tripla {
+
+struct SurfaceHit {
+    SurfacePoint point;
+    Vec3f ng;  ///< unit geometric normal, by winding (v1 - v0) x (v2 - v0)
+    Vec3f ns;  ///< unit interpolated shading normal, or zero when unusable
+    TexCoord uv;
+    std::uint32_t triangle = 0;
+    const Material* material = nullptr;
+};
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma);
+
+/// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
+/// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the
+/// winding's side) unless the material is double sided.
+Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
+                          Vec3f wo) noexcept;
+
+/// Alpha MASK (glTF 2.0 sec. 3.9.4): true when the surface is cut away at this point
+/// (alpha < alphaCutoff), so rays pass through it. `alpha` is the resolved base colour alpha.
+inline bool masked_out(const Material& m, float alpha) noexcept {
+    return m.alpha_mode == AlphaMode::mask && alpha < m.alpha_cutoff;
+}
+
+}  // namespace tripla

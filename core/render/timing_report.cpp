@@ -1,0 +1,62 @@
+#include "render/timing_report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+namespace tripla {
+namespace {
+
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+double rays_per_second(const RenderStats& s) {
+    const double rays = static_cast<double>(s.camera_rays + s.bounce_rays + s.shadow_rays);
+    return s.render_ms > 0 ? rays / (s.render_ms * 1e-3) : 0.0;
+}
+
+}  // namespace
+
+std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
+    nlohmann::ordered_json j;
+    j["scene"] = c.scene_path;
+    j["output"] = c.output_path;
+    j["isect"] = s.isect;
+    j["bsdf"] = s.bsdf;
+    j["camera"] = s.camera;
+    j["width"] = s.width;
+    j["height"] = s.height;
+    j["spp_requested"] = s.spp_requested;
+    j["spp"] = s.spp_done;
+    j["seed"] = c.seed;
+    j["max_depth"] = c.max_depth;
+    j["threads"] = s.threads;
+    j["triangles"] = c.triangles;
+    j["lights"] = s.lights;
+    j["time_ms"] = {{"load", c.load_ms}, {"build", s.build_ms}, {"render", s.render_ms}, {"write", c.write_ms}};
+    j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate}};
+    j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
+                 {"mrays_per_s", rays_per_second(s) * 1e-6}};
+    j["nonfinite_samples_dropped"] = s.nonfinite_samples;
+    j["machine"] = {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()},
+                    {"compiler", std::string("g++ ") + __VERSION__}};
+    return j.dump(2) + "\n";
+}
+
+std::string timing_summary(const RenderStats& s, const ReportContext& c) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "%ux%u, %u spp, %s, %u threads: load %.0f ms, build %.0f ms, render %.0f ms "
+                  "(%.2f Mrays/s)",
+                  s.width, s.height, s.spp_done, s.isect.c_str(), s.threads, c.load_ms, s.build_ms,
+                  s.render_ms, rays_per_second(s) * 1e-6);
+    return buf;
+}
+
+}  // namespace tripla

@@ -1,0 +1,110 @@
+// Whole renders of the project's scenes at low resolution: determinism across thread counts,
+// the furnace scene's analytic radiance, and agreement of the two records.
+#include "render/render.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "scene/gltf_load.h"
+
+namespace tripla {
+namespace {
+
+const Scene& scene(const char* name) {
+    static std::map<std::string, Scene> cache;
+    auto it = cache.find(name);
+    if (it == cache.end())
+        it = cache.emplace(name, load_gltf(std::string(TRIPLA_SOURCE_DIR "/scenes/") + name)).first;
+    return it->second;
+}
+
+RenderOptions small(std::uint32_t spp, std::uint32_t threads) {
+    RenderOptions o;
+    o.width = 48;
+    o.height = 36;
+    o.spp = spp;
+    o.threads = threads;
+    o.seed = 7;
+    return o;
+}
+
+TEST(Render, SameImageForAnyThreadCount) {
+    for (const char* name : {"cornell-box.gltf", "materials.gltf"}) {
+        const RenderResult one = render(scene(name), small(4, 1));
+        const RenderResult two = render(scene(name), small(4, 2));
+        ASSERT_EQ(one.rgb.size(), two.rgb.size());
+        for (std::size_t i = 0; i < one.rgb.size(); ++i)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(one.rgb[i]), std::bit_cast<std::uint32_t>(two.rgb[i]))
+                << name << " value " << i;
+    }
+}
+
+TEST(Render, SeedChangesTheNoiseOnly) {
+    RenderOptions a = small(4, 2), b = small(4, 2);
+    b.seed = 8;
+    const RenderResult ra = render(scene("cornell-box.gltf"), a);
+    const RenderResult rb = render(scene("cornell-box.gltf"), b);
+    std::size_t differ = 0;
+    double sum = 0, sum2 = 0;
+    for (std::size_t i = 0; i < ra.rgb.size(); ++i) {
+        differ += ra.rgb[i] != rb.rgb[i];
+        const double d = static_cast<double>(ra.rgb[i]) - static_cast<double>(rb.rgb[i]);
+        sum += d, sum2 += d * d;
+    }
+    EXPECT_GT(differ, ra.rgb.size() / 2);
+    // Same expectation: the mean difference is within 5 standard errors of 0 (the pixels'
+    // differences are independent: different seeds give unrelated sample streams).
+    const double n = static_cast<double>(ra.rgb.size());
+    const double mean = sum / n, standard_error = std::sqrt((sum2 / n - mean * mean) / n);
+    EXPECT_LT(std::abs(mean), 5 * standard_error) << "standard error " << standard_error;
+}
+
+// scenes/README.md, furnace: an inward-facing emitter of radiance 1 around a Lambertian
+// sphere of albedo 0.5 that sees only the emitter, so every pixel has radiance exactly 1
+// (emitter) or exactly 0.5 (sphere) in expectation; pixels straddling the silhouette mix
+// the two.
+TEST(Render, FurnaceMatchesItsAnalyticRadiance) {
+    RenderOptions o = small(64, 2);
+    o.width = o.height = 32;
+    o.aovs.albedo = true;
+    const RenderResult r = render(scene("furnace.gltf"), o);
+    double sphere_sum = 0, sphere_sum2 = 0;
+    int sphere_pixels = 0, emitter_pixels = 0;
+    for (std::size_t p = 0; p < r.rgb.size() / 3; ++p) {
+        const double albedo = static_cast<double>(r.albedo[3 * p]);
+        const double v = static_cast<double>(r.rgb[3 * p] + r.rgb[3 * p + 1] + r.rgb[3 * p + 2]) / 3.0;
+        if (albedo == 0.5) {  // every sample of the pixel hit the sphere
+            sphere_sum += v, sphere_sum2 += v * v, ++sphere_pixels;
+        } else if (albedo == 0.0) {  // every sample hit the emitter: exact
+            EXPECT_FLOAT_EQ(r.rgb[3 * p], 1.0f) << "pixel " << p;
+            ++emitter_pixels;
+        }
+    }
+    ASSERT_GT(sphere_pixels, 50);
+    ASSERT_GT(emitter_pixels, 200);
+    const double mean = sphere_sum / sphere_pixels;
+    const double var = sphere_sum2 / sphere_pixels - mean * mean;
+    const double standard_error = std::sqrt(var / sphere_pixels);
+    // 5 standard errors, plus the bias of the tessellated emitter (none: it encloses the
+    // sphere completely, so the sphere sees radiance 1 in every direction).
+    EXPECT_NEAR(mean, 0.5, 5 * standard_error + 1e-3) << "standard error " << standard_error;
+}
+
+TEST(Render, PlanesAndProjectionAgreeWithinNoise) {
+    RenderOptions o = small(16, 2);
+    const RenderResult planes = render(scene("cornell-box.gltf"), o);
+    o.isect = IsectKind::projection;
+    const RenderResult projection = render(scene("cornell-box.gltf"), o);
+    double a = 0, b = 0;
+    for (std::size_t i = 0; i < planes.rgb.size(); ++i) a += static_cast<double>(planes.rgb[i]), b += static_cast<double>(projection.rgb[i]);
+    EXPECT_NEAR(a / b, 1.0, 0.01);
+    EXPECT_EQ(planes.stats.isect, "planes");
+    EXPECT_EQ(projection.stats.isect, "projection");
+}
+
+}  // namespace
+}  // namespace tripla
