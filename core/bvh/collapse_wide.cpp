@@ -172,7 +172,51 @@ WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
     return wide;
 }
 
+template <int W>
+WideSummary summarize_wide(const WideBvh<W>& wide, const WideCollapseOptions& options) {
+    WideSummary s;
+    if (wide.empty()) return s;
+    const auto child_area = [&](const WideNode<W>& n, int i) {
+        const Bounds3f b{{n.lo_x[i], n.lo_y[i], n.lo_z[i]}, {n.hi_x[i], n.hi_y[i], n.hi_z[i]}};
+        return surface_area(static_cast<Bounds3d>(b));
+    };
+    Bounds3f root;
+    const WideNode<W>& r = wide.nodes[0];
+    for (int i = 0; i < W; ++i)
+        if (r.packs[i] != WideNode<W>::empty_slot)
+            root = bounds_union(root, Bounds3f{{r.lo_x[i], r.lo_y[i], r.lo_z[i]},
+                                               {r.hi_x[i], r.hi_y[i], r.hi_z[i]}});
+    const double root_area = surface_area(static_cast<Bounds3d>(root));
+    double cost = options.node_cost * root_area;
+    std::size_t children = 0;
+    for (const WideNode<W>& n : wide.nodes) {
+        ++s.nodes;
+        for (int i = 0; i < W; ++i) {
+            if (n.packs[i] == WideNode<W>::empty_slot) continue;
+            ++children;
+            const double a = child_area(n, i);
+            if (n.packs[i] == 0) {
+                cost += options.node_cost * a;
+            } else {
+                ++s.leaves;
+                cost += options.pack_cost * a * n.packs[i];
+            }
+        }
+    }
+    s.packs = wide.pack_count();
+    std::size_t filled = 0;
+    for (const std::uint32_t slot : wide.lane_slots) filled += slot != WideBvh<W>::no_slot;
+    s.mean_children = static_cast<double>(children) / static_cast<double>(s.nodes);
+    s.mean_lanes_filled =
+        s.packs ? static_cast<double>(filled) / static_cast<double>(s.packs) : 0.0;
+    // A root of zero area (every triangle on one line) has no meaningful normalisation.
+    s.sah_cost = root_area > 0.0 ? cost / root_area : 0.0;
+    return s;
+}
+
 template WideBvh<4> collapse_wide<4>(const Bvh&, const WideCollapseOptions&);
 template WideBvh<8> collapse_wide<8>(const Bvh&, const WideCollapseOptions&);
+template WideSummary summarize_wide<4>(const WideBvh<4>&, const WideCollapseOptions&);
+template WideSummary summarize_wide<8>(const WideBvh<8>&, const WideCollapseOptions&);
 
 }  // namespace tripla

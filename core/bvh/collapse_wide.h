@@ -127,6 +127,23 @@ WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, const LeafRecords<R>& 
     return out;
 }
 
+/// Shape of a collapsed tree for the build report: the SAH cost of the wide tree under the
+/// collapse's own cost model, normalised by the root area like BvhSummary::sah_cost,
+///   cost = (node_cost sum_node A(node) + pack_cost sum_leaf A(leaf) packs(leaf)) / A(root),
+/// where a node's box is its box in the parent (the union of the root's child boxes for the
+/// root), and the mean number of children and of filled lanes per pack.
+struct WideSummary {
+    std::size_t nodes = 0;
+    std::size_t leaves = 0;  ///< leaf children (each a run of packs)
+    std::size_t packs = 0;
+    double mean_children = 0.0;     ///< used child slots per node
+    double mean_lanes_filled = 0.0; ///< real triangles per pack
+    double sah_cost = 0.0;
+};
+
+template <int W>
+WideSummary summarize_wide(const WideBvh<W>& wide, const WideCollapseOptions& options = {});
+
 /// Bytes the wide traversal reads per triangle: nodes, packs and the lane-to-slot map,
 /// divided by the scene's triangle count (compare bytes_per_tri in leaf_records.h).
 template <TriangleRecord R, int W>

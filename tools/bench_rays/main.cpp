@@ -1,7 +1,8 @@
-// tripla_bench_rays: traces the RAYS.md ray sets through tripla's binary BVH with each
-// chosen triangle record (and through Embree when built with it), validates every tracer
-// ray by ray before timing it, and reports Mrays/s (median of >= 5 timed runs after one
-// untimed warm-up), build time, SAH cost, bytes per triangle, node visits and triangle
+// tripla_bench_rays: traces the RAYS.md ray sets through tripla's binary BVH and its 4- and
+// 8-wide collapses, with each chosen triangle record (and through Embree when built with
+// it), validates every tracer ray by ray before timing it, and reports Mrays/s (median of
+// >= 5 timed runs after one untimed warm-up) single- and multi-threaded, the ratio to
+// Embree, build and collapse times, SAH costs, bytes per triangle, node visits and triangle
 // tests per ray, as a markdown table and JSON. See tools/bench_rays/README.md.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -22,15 +23,18 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "bvh/build_sah.h"
 #include "bvh/bvh_stats.h"
+#include "bvh/collapse_wide.h"
 #include "bvh/leaf_records.h"
 #include "bvh/traverse.h"
 #include "geom/all_records.h"
 #include "ray_gen.h"
 #include "ray_io.h"
+#include "record_bench.h"
 #include "scene/gltf_load.h"
 #ifdef TRIPLA_HAVE_EMBREE
 #include "embree_tracer.h"
@@ -39,7 +43,6 @@
 namespace tripla::bench {
 namespace {
 
-using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
 struct Options {
@@ -52,6 +55,9 @@ struct Options {
     bool occluded = false;
     std::string dump_tris;
     std::vector<std::string> isects{"planes", "projection"};
+    std::vector<std::string> layouts{"binary", "wide4", "wide8"};
+    std::string command;  ///< the command line, for the report
+    WideCollapseOptions collapse;
     int threads = 0;
     int runs = 5;
     std::string json;
@@ -64,12 +70,6 @@ struct Options {
     double t_tolerance = 1e-4;
 };
 
-struct RaySet {
-    std::string name;
-    std::vector<Ray> rays;
-    Query query;
-};
-
 /// The scene as the benchmark sees it: triangles (Scene order), the RAYS.md primID of each,
 /// bounds and the camera frame.
 struct BenchScene {
@@ -79,36 +79,6 @@ struct BenchScene {
     CameraFrame camera;
     std::size_t degenerate = 0;
 };
-
-double ms_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
-/// One untimed warm-up, then the median of `runs` timed calls (ms).
-template <class F>
-double median_ms(int runs, F&& f) {
-    f();
-    std::vector<double> ms;
-    for (int i = 0; i < runs; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        f();
-        ms.push_back(ms_since(t0));
-    }
-    std::sort(ms.begin(), ms.end());
-    return ms[ms.size() / 2];
-}
-
-/// Block size for multi-threaded tracing: 1024 camera-coherent rays amortise the task cost.
-constexpr std::size_t trace_grain = 1024;
-
-template <class F>
-void for_blocks(tbb::task_arena* arena, std::size_t n, F&& f) {
-    if (!arena) return f(std::size_t{0}, n);
-    arena->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, trace_grain),
-                          [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
-    });
-}
 
 BenchScene load_scene(const Options& opt) {
     BenchScene s;
@@ -217,138 +187,6 @@ Json machine_json(int threads) {
             {"git", git + (dirty.empty() ? "" : "-dirty")}};
 }
 
-/// Everything the benchmark does with one record type on the shared Bvh.
-template <TriangleRecord R>
-class RecordBench {
-public:
-    RecordBench(const BenchScene& scene, const Bvh& bvh, const Options& opt, tbb::task_arena* arena)
-        : scene_(scene), bvh_(bvh), opt_(opt), arena_(arena) {
-        const auto t0 = std::chrono::steady_clock::now();
-        leaves_ = make_leaf_records<R>(bvh, scene.triangles);
-        records_ms_ = ms_since(t0);
-    }
-
-    template <Query Q, Stats S>
-    void trace_range(const std::vector<Ray>& rays, std::size_t b, std::size_t e,
-                     std::vector<HitRecord>& hits, TraversalCounters& counters) const {
-        for (std::size_t i = b; i < e; ++i) {
-            TraceHit h;
-            if (trace<R, Q, S>(bvh_, leaves_, rays[i], h, counters)) {
-                hits[i] = Q == Query::Any ? HitRecord::occluded()
-                                          : HitRecord{h.t, scene_.prim_id[leaves_.tri_ids[h.slot]],
-                                                      h.beta, h.gamma};
-            } else {
-                hits[i] = HitRecord{};
-            }
-        }
-    }
-
-    template <Query Q>
-    void trace_all(const std::vector<Ray>& rays, std::vector<HitRecord>& hits,
-                   tbb::task_arena* arena) const {
-        for_blocks(arena, rays.size(), [&](std::size_t b, std::size_t e) {
-            TraversalCounters unused;
-            trace_range<Q, Stats::Off>(rays, b, e, hits, unused);
-        });
-    }
-
-    /// Brute force over all records in primID order for `count` rays spread over the set;
-    /// returns the number of rays whose hit/miss or t (bit for bit) differ.
-    template <Query Q>
-    std::size_t brute_force_mismatches(const std::vector<Ray>& rays, std::size_t count,
-                                       std::size_t& checked) const {
-        if (direct_.empty()) {
-            DegenerateCount degenerate;
-            for (const auto& t : scene_.triangles)
-                direct_.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
-        }
-        const std::size_t n = std::min(count, rays.size());
-        checked = n;
-        std::vector<std::uint8_t> bad(n, 0);
-        for_blocks(arena_, n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t k = b; k < e; ++k) {
-                const Ray& ray = rays[k * rays.size() / n];
-                TraceHit h, ref;
-                TraversalCounters unused;
-                const bool got = trace<R, Q, Stats::Off>(bvh_, leaves_, ray, h, unused);
-                const bool want = trace_brute_force<R, Q>(std::span<const R>(direct_), ray, ref);
-                bad[k] = got != want || (Q == Query::Closest && got && h.t != ref.t);
-            }
-        });
-        std::size_t mismatches = 0;
-        for (std::size_t k = 0; k < n; ++k)
-            if (bad[k]) {
-                if (++mismatches <= 5) {
-                    const Ray& r = rays[k * rays.size() / n];
-                    std::fprintf(stderr, "brute-force mismatch (%s) ray %zu: o=(%a,%a,%a) d=(%a,%a,%a)\n",
-                                 std::string(R::name()).c_str(), k * rays.size() / n,
-                                 double{r.o.x}, double{r.o.y}, double{r.o.z}, double{r.d.x},
-                                 double{r.d.y}, double{r.d.z});
-                }
-            }
-        return mismatches;
-    }
-
-    /// Validates, then times one ray set; fills `hits` with the result.
-    template <Query Q>
-    Json run_set(const RaySet& set, std::vector<HitRecord>& hits, bool& ok) const {
-        Json j{{"set", set.name}, {"rays", set.rays.size()},
-               {"query", Q == Query::Closest ? "closest" : "any"}};
-        std::size_t checked = 0;
-        const std::size_t mism = brute_force_mismatches<Q>(set.rays, opt_.validate, checked);
-        j["brute_force"] = {{"rays", checked}, {"mismatches", mism}};
-        if (mism) ok = false;
-        hits.assign(set.rays.size(), HitRecord{});
-        const double n = static_cast<double>(set.rays.size());
-        const double st_ms = median_ms(opt_.runs, [&] { trace_all<Q>(set.rays, hits, nullptr); });
-        const double mt_ms = median_ms(opt_.runs, [&] { trace_all<Q>(set.rays, hits, arena_); });
-        TraversalCounters c;
-        trace_range<Q, Stats::On>(set.rays, 0, set.rays.size(), hits, c);
-        std::size_t hit_count = 0;
-        for (const auto& h : hits) hit_count += h.hit();
-        j["st_mrays_per_s"] = n / st_ms / 1e3;
-        j["mt_mrays_per_s"] = n / mt_ms / 1e3;
-        j["st_ms"] = st_ms;
-        j["mt_ms"] = mt_ms;
-        j["hit_fraction"] = n > 0 ? static_cast<double>(hit_count) / n : 0.0;
-        j["node_visits_per_ray"] = static_cast<double>(c.node_visits) / n;
-        j["box_tests_per_ray"] = static_cast<double>(c.box_tests) / n;
-        j["tri_tests_per_ray"] = static_cast<double>(c.tri_tests) / n;
-        return j;
-    }
-
-    Json run(const std::vector<RaySet>& sets, std::vector<std::vector<HitRecord>>& hits,
-             bool& ok) const {
-        Json j{{"isect", R::name()},
-               {"records_ms", records_ms_},
-               {"record_bytes", sizeof(R)},
-               {"record_degenerate", leaves_.degenerate},
-               {"bytes_per_tri", bytes_per_tri(bvh_, leaves_, scene_.triangles.size())}};
-        hits.resize(sets.size());
-        for (std::size_t s = 0; s < sets.size(); ++s)
-            j["sets"].push_back(sets[s].query == Query::Closest
-                                    ? run_set<Query::Closest>(sets[s], hits[s], ok)
-                                    : run_set<Query::Any>(sets[s], hits[s], ok));
-        return j;
-    }
-
-    /// Closest hits of all rays (multi-threaded), for generating the secondary rays.
-    std::vector<HitRecord> closest(const std::vector<Ray>& rays) const {
-        std::vector<HitRecord> hits(rays.size());
-        trace_all<Query::Closest>(rays, hits, arena_);
-        return hits;
-    }
-
-private:
-    const BenchScene& scene_;
-    const Bvh& bvh_;
-    const Options& opt_;
-    tbb::task_arena* arena_;
-    LeafRecords<R> leaves_;
-    double records_ms_ = 0.0;
-    mutable std::vector<R> direct_;
-};
-
 template <class F>
 Json with_record(const std::string& isect, F&& f) {
     if (isect == PlanesTri::name()) return f(PlanesTri{});
@@ -373,12 +211,13 @@ std::vector<RaySet> load_ray_sets(const Options& opt) {
 }
 
 std::vector<RaySet> generate_ray_sets(const Options& opt, const BenchScene& scene,
-                                      const RecordBench<PlanesTri>& planes) {
+                                      const RecordBench<PlanesTri>& planes,
+                                      tbb::task_arena* arena) {
     const fs::path dir(opt.gen_rays);
     fs::create_directories(dir);
     RaySets gen;
     gen.primary = primary_rays(scene.camera);
-    const std::vector<HitRecord> primary_hits = planes.closest(gen.primary);
+    const std::vector<HitRecord> primary_hits = planes.closest(gen.primary, arena);
     // secondary_rays indexes triangles by the hit's primID: map RAYS.md ids to Scene order.
     std::vector<HitRecord> scene_hits = primary_hits;
     std::vector<std::uint32_t> scene_index(scene.triangles.size(), 0);
@@ -411,6 +250,43 @@ std::vector<RaySet> generate_ray_sets(const Options& opt, const BenchScene& scen
             {"shadow", std::move(gen.shadow), Query::Any}};
 }
 
+Layout parse_layout(const std::string& name) {
+    for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8})
+        if (name == layout_name(l)) return l;
+    throw std::invalid_argument("unknown --bvh " + name + " (binary, wide4, wide8)");
+}
+
+/// Rays where a wide layout and the binary BVH (same record) differ: hit/miss, or for
+/// closest hits t bit for bit (traverse_wide.h: each lane computes the scalar record's t, and
+/// both box tests accept the same boxes; ties between triangles may pick another primID).
+std::size_t layout_mismatches(const std::vector<HitRecord>& wide,
+                              const std::vector<HitRecord>& binary, const std::string& what) {
+    std::size_t bad = 0;
+    for (std::size_t i = 0; i < wide.size(); ++i) {
+        if (wide[i].hit() == binary[i].hit() && std::memcmp(&wide[i].t, &binary[i].t, 4) == 0)
+            continue;
+        if (++bad <= 5)
+            std::fprintf(stderr, "%s: ray %zu: wide t=%a prim %u, binary t=%a prim %u\n",
+                         what.c_str(), i, double{wide[i].t}, wide[i].prim, double{binary[i].t},
+                         binary[i].prim);
+    }
+    return bad;
+}
+
+/// One row of the markdown table.
+struct Row {
+    std::string set, bvh, isect;
+    std::size_t rays = 0;
+    double st = 0, mt = 0, st_ratio = 0, mt_ratio = 0, visits = 0, tris = 0;
+    std::string agree, same_prim;
+};
+
+std::string percent(double f) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4f %%", 100.0 * f);
+    return buf;
+}
+
 int run(const Options& opt) {
     const int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
     tbb::task_arena arena(threads);
@@ -421,8 +297,13 @@ int run(const Options& opt) {
             if (scene.prim_id[i] != kNoRaysPrimId) by_prim.push_back(scene.triangles[i]);
         write_triangles(opt.dump_tris, by_prim);
     }
+    std::vector<Layout> layouts;
+    for (const auto& name : opt.layouts) layouts.push_back(parse_layout(name));
+    const bool want_wide = std::any_of(layouts.begin(), layouts.end(),
+                                       [](Layout l) { return l != Layout::Binary; });
     Json report{{"machine", machine_json(threads)},
-                {"scene", {{"file", opt.scene}, {"triangles", scene.triangles.size()}}}};
+                {"scene", {{"file", opt.scene}, {"triangles", scene.triangles.size()}}},
+                {"command", opt.command}};
 
     // Build once on one thread (the per-core rate) and once on all, and check determinism.
     SahBuildReport st_report, mt_report;
@@ -465,18 +346,47 @@ int run(const Options& opt) {
                        {"node_bytes_per_tri", static_cast<double>(bvh.nodes.size() * sizeof(BvhNode)) / nt}};
     std::printf("scene %s: %zu triangles (%zu degenerate left out)\n", opt.scene.c_str(),
                 scene.triangles.size(), mt_report.degenerate);
-    std::printf("build: %.1f ms on 1 thread (%.2f Mtri/s; %.1f ms degeneracy filter), %.1f ms on "
-                "%d; SAH cost %.2f, %zu leaves, depth %u, %.2f tris/leaf%s\n",
+    std::printf("binary build: %.1f ms on 1 thread (%.2f Mtri/s; %.1f ms degeneracy filter), %.1f ms on "
+                "%d; SAH cost %.2f, %zu leaves, depth %u, %.2f tris/leaf, %.1f node bytes/tri%s\n",
                 st_report.build_ms, nt / st_report.build_ms / 1e3, st_report.filter_ms,
                 mt_report.build_ms, threads,
                 summary.sah_cost, summary.leaves, summary.depth, summary.mean_leaf_size,
+                static_cast<double>(bvh.nodes.size() * sizeof(BvhNode)) / nt,
                 same ? "" : "  NOT DETERMINISTIC");
     bool ok = same;
 
+    // The wide topologies: collapsed once (sequential, so 1 thread), shared by the records.
+    WideTopology wide;
+    if (want_wide) {
+        const double c4 = median_ms(opt.runs, [&] { wide.wide4 = collapse_wide<4>(bvh, opt.collapse); });
+        const double c8 = median_ms(opt.runs, [&] { wide.wide8 = collapse_wide<8>(bvh, opt.collapse); });
+        const WideSummary s4 = summarize_wide(wide.wide4, opt.collapse);
+        const WideSummary s8 = summarize_wide(wide.wide8, opt.collapse);
+        const auto wj = [&](double ms, const WideSummary& s, std::size_t node_bytes) {
+            return Json{{"collapse_ms", ms},          {"sah_cost", s.sah_cost},
+                        {"nodes", s.nodes},           {"leaves", s.leaves},
+                        {"packs", s.packs},           {"mean_children", s.mean_children},
+                        {"mean_lanes_filled", s.mean_lanes_filled},
+                        {"node_bytes_per_tri", static_cast<double>(s.nodes * node_bytes) / nt}};
+        };
+        report["collapse"] = {{"node_cost", opt.collapse.node_cost},
+                              {"pack_cost", opt.collapse.pack_cost},
+                              {"max_leaf_packs", opt.collapse.max_leaf_packs},
+                              {"wide4", wj(c4, s4, sizeof(WideNode<4>))},
+                              {"wide8", wj(c8, s8, sizeof(WideNode<8>))}};
+        for (const auto& [name, ms, s, bytes] :
+             {std::tuple{"wide4", c4, s4, sizeof(WideNode<4>)}, std::tuple{"wide8", c8, s8, sizeof(WideNode<8>)}})
+            std::printf("%s collapse: %.1f ms (1 thread); SAH cost %.2f (C_node %.1f, C_pack %.1f), "
+                        "%zu nodes, %.2f children/node, %zu packs, %.2f tris/pack, %.1f node bytes/tri\n",
+                        name, ms, s.sah_cost, opt.collapse.node_cost, opt.collapse.pack_cost,
+                        s.nodes, s.mean_children, s.packs, s.mean_lanes_filled,
+                        static_cast<double>(s.nodes * bytes) / nt);
+    }
+
     std::vector<RaySet> sets;
     if (!opt.gen_rays.empty()) {
-        const RecordBench<PlanesTri> planes(scene, bvh, opt, &arena);
-        sets = generate_ray_sets(opt, scene, planes);
+        const RecordBench<PlanesTri> planes(scene.triangles, scene.prim_id, bvh, nullptr, 1);
+        sets = generate_ray_sets(opt, scene, planes, &arena);
         std::printf("wrote %s: %zu primary, %zu diffuse, %zu shadow rays\n", opt.gen_rays.c_str(),
                     sets[0].rays.size(), sets[1].rays.size(), sets[2].rays.size());
         if (opt.gen_only) return ok ? 0 : 2;
@@ -491,15 +401,18 @@ int run(const Options& opt) {
         return ok ? 0 : 2;
     }
 
-    // Embree first, so that each tripla record can be compared with it.
+    // Embree first, so that each tripla tracer can be compared with it.
     std::vector<std::vector<HitRecord>> embree_hits;
     std::vector<double> embree_st(sets.size(), 0.0), embree_mt(sets.size(), 0.0);
+    std::vector<std::vector<Row>> rows(sets.size());
 #ifdef TRIPLA_HAVE_EMBREE
     if (opt.embree) {
         const auto embree_ptr =
             arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles); });
         const EmbreeTracer& embree = *embree_ptr;
         Json ej{{"version", EmbreeTracer::version()}, {"build_ms", embree.build_ms()}};
+        std::printf("embree %s build: %.1f ms on %d threads\n", EmbreeTracer::version(),
+                    embree.build_ms(), threads);
         embree_hits.resize(sets.size());
         for (std::size_t s = 0; s < sets.size(); ++s) {
             const auto& rays = sets[s].rays;
@@ -519,62 +432,106 @@ int run(const Options& opt) {
             ej["sets"].push_back({{"set", sets[s].name}, {"st_mrays_per_s", embree_st[s]},
                                   {"mt_mrays_per_s", embree_mt[s]},
                                   {"hit_fraction", static_cast<double>(hit_count) / n}});
+            rows[s].push_back(Row{sets[s].name, "embree", "embree", rays.size(), embree_st[s],
+                                  embree_mt[s], 1.0, 1.0, 0, 0, "", ""});
         }
         report["embree"] = ej;
     }
 #endif
 
-    std::printf("\n| set | rays | isect | 1-thread Mrays/s | %d-thread Mrays/s | vs Embree (1t) | "
-                "visits/ray | tris/ray | agreement with Embree |\n|---|---:|---|---:|---:|---:|---:|---:|---:|\n",
-                threads);
-    for (std::size_t s = 0; s < sets.size() && !embree_hits.empty(); ++s)
-        std::printf("| %s | %zu | embree | %.2f | %.2f | 1.00 | | | |\n", sets[s].name.c_str(),
-                    sets[s].rays.size(), embree_st[s], embree_mt[s]);
-    for (std::size_t k = 0; k < opt.isects.size(); ++k) {
-        std::vector<std::vector<HitRecord>> hits;
-        Json ij = with_record(opt.isects[k], [&](auto tag) {
+    bool wrote_hits = false;
+    for (const auto& isect : opt.isects) {
+        Json ij = with_record(isect, [&](auto tag) {
             using R = decltype(tag);
-            const RecordBench<R> bench(scene, bvh, opt, &arena);
-            return bench.run(sets, hits, ok);
+            const RecordBench<R> bench(scene.triangles, scene.prim_id, bvh,
+                                       want_wide ? &wide : nullptr, opt.runs);
+            Json out = Json::array();
+            std::vector<std::vector<HitRecord>> binary_hits;
+            for (const Layout l : layouts) {
+                if (!bench.supports(l)) {
+                    std::printf("(%s has no SIMD pack form: no %s run)\n", isect.c_str(),
+                                std::string(layout_name(l)).c_str());
+                    continue;
+                }
+                std::vector<std::vector<HitRecord>> hits;
+                Json lj = bench.run(l, sets, hits, opt.validate, opt.runs, &arena, ok);
+                for (std::size_t s = 0; s < sets.size(); ++s) {
+                    Json& sj = lj["sets"][s];
+                    Row row{sets[s].name, std::string(layout_name(l)), isect, sets[s].rays.size(),
+                            sj["st_mrays_per_s"].get<double>(), sj["mt_mrays_per_s"].get<double>(),
+                            0, 0, sj["node_visits_per_ray"].get<double>(),
+                            sj["tri_tests_per_ray"].get<double>(), "n/a", "n/a"};
+                    if (!embree_hits.empty()) {
+                        const Agreement g = compare_hits(hits[s], embree_hits[s], opt.t_tolerance);
+                        sj["embree_agreement"] = g.json();
+                        row.st_ratio = row.st / embree_st[s];
+                        row.mt_ratio = row.mt / embree_mt[s];
+                        sj["st_ratio_vs_embree"] = row.st_ratio;
+                        sj["mt_ratio_vs_embree"] = row.mt_ratio;
+                        row.agree = percent(g.fraction());
+                        row.same_prim = g.both_hit ? percent(static_cast<double>(g.same_prim) /
+                                                             static_cast<double>(g.both_hit))
+                                                   : "";
+                        if (g.fraction() < opt.min_agreement) ok = false;
+                    }
+                    if (l == Layout::Binary) {
+                        binary_hits.push_back(hits[s]);
+                    } else if (binary_hits.size() == sets.size()) {
+                        const std::size_t bad = layout_mismatches(
+                            hits[s], binary_hits[s], std::string(layout_name(l)) + " " + isect + " " + sets[s].name);
+                        sj["binary_mismatches"] = bad;
+                        if (bad) {
+                            ok = false;
+                            row.agree += " (" + std::to_string(bad) + " differ from binary)";
+                        }
+                    }
+                    const std::size_t bf = sj["brute_force"]["mismatches"].get<std::size_t>();
+                    if (bf) row.agree += " (" + std::to_string(bf) + " brute-force mismatches)";
+                    rows[s].push_back(row);
+                }
+                if (!wrote_hits) {
+                    wrote_hits = true;
+                    if (!opt.hits.empty()) write_hits(opt.hits, hits.back());
+                    if (!opt.compare.empty()) {
+                        const Agreement g = compare_hits(hits.back(), read_hits(opt.compare), opt.t_tolerance);
+                        report["compare"] = g.json();
+                        report["compare"]["file"] = opt.compare;
+                        std::printf("compare with %s: %.4f %% agree (%zu of %zu rays; same prim %zu of %zu "
+                                    "both-hit)\n", opt.compare.c_str(), 100.0 * g.fraction(), g.agree,
+                                    g.rays, g.same_prim, g.both_hit);
+                        if (g.fraction() < opt.min_agreement) ok = false;
+                    }
+                }
+                out.push_back(std::move(lj));
+            }
+            return out;
         });
-        for (std::size_t s = 0; s < sets.size(); ++s) {
-            Json& sj = ij["sets"][s];
-            std::string agree = "n/a";
-            if (!embree_hits.empty()) {
-                const Agreement g = compare_hits(hits[s], embree_hits[s], opt.t_tolerance);
-                sj["embree_agreement"] = g.json();
-                sj["st_ratio_vs_embree"] = sj["st_mrays_per_s"].get<double>() / embree_st[s];
-                sj["mt_ratio_vs_embree"] = sj["mt_mrays_per_s"].get<double>() / embree_mt[s];
-                char buf[64];
-                std::snprintf(buf, sizeof buf, "%.4f %%", 100.0 * g.fraction());
-                agree = buf;
-                if (g.fraction() < opt.min_agreement) ok = false;
-            }
-            std::printf("| %s | %zu | %s | %.2f | %.2f | %s | %.1f | %.1f | %s |\n",
-                        sets[s].name.c_str(), sets[s].rays.size(), opt.isects[k].c_str(),
-                        sj["st_mrays_per_s"].get<double>(), sj["mt_mrays_per_s"].get<double>(),
-                        embree_hits.empty() ? "" : std::to_string(sj["st_ratio_vs_embree"].get<double>()).substr(0, 4).c_str(),
-                        sj["node_visits_per_ray"].get<double>(), sj["tri_tests_per_ray"].get<double>(),
-                        agree.c_str());
-            if (sj["brute_force"]["mismatches"].get<std::size_t>() != 0)
-                std::printf("  ^ %zu brute-force mismatches\n", sj["brute_force"]["mismatches"].get<std::size_t>());
-        }
-        if (k == 0) {
-            if (!opt.hits.empty()) write_hits(opt.hits, hits.back());
-            if (!opt.compare.empty()) {
-                const Agreement g = compare_hits(hits.back(), read_hits(opt.compare), opt.t_tolerance);
-                report["compare"] = g.json();
-                report["compare"]["file"] = opt.compare;
-                std::printf("compare with %s: %.4f %% agree (%zu of %zu rays; same prim %zu of %zu "
-                            "both-hit)\n", opt.compare.c_str(), 100.0 * g.fraction(), g.agree,
-                            g.rays, g.same_prim, g.both_hit);
-                if (g.fraction() < opt.min_agreement) ok = false;
-            }
-        }
-        report["isects"].push_back(ij);
+        for (auto& j : ij) report["tripla"].push_back(std::move(j));
     }
+
+    std::printf("\n| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | "
+                "%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |\n"
+                "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                threads, threads);
+    for (const auto& set_rows : rows)
+        for (const Row& r : set_rows) {
+            if (r.bvh == "embree") {
+                std::printf("| %s | %zu | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |\n",
+                            r.set.c_str(), r.rays, r.st, r.mt);
+                continue;
+            }
+            char st_ratio[16] = "", mt_ratio[16] = "";
+            if (!embree_hits.empty()) {
+                std::snprintf(st_ratio, sizeof st_ratio, "%.2f", r.st_ratio);
+                std::snprintf(mt_ratio, sizeof mt_ratio, "%.2f", r.mt_ratio);
+            }
+            std::printf("| %s | %zu | %s | %s | %.2f | %.2f | %s | %s | %.1f | %.1f | %s | %s |\n",
+                        r.set.c_str(), r.rays, r.bvh.c_str(), r.isect.c_str(), r.st, r.mt, st_ratio,
+                        mt_ratio, r.visits, r.tris, r.agree.c_str(), r.same_prim.c_str());
+        }
     report["validation"] = {{"brute_force_rays_per_set", opt.validate},
                             {"brute_force_tolerance", "exact: same hit/miss, bit-identical t"},
+                            {"wide_vs_binary_tolerance", "every ray: same hit/miss, bit-identical t"},
                             {"min_agreement", opt.min_agreement},
                             {"t_tolerance", opt.t_tolerance},
                             {"passed", ok}};
@@ -594,11 +551,15 @@ int main(int argc, char** argv) {
     app.add_option("--rays", opt.rays, "RAYS.md ray file, or a directory written by --gen-rays");
     app.add_option("--gen-rays", opt.gen_rays, "write the standard ray sets into this directory");
     app.add_flag("--gen-only", opt.gen_only, "stop after --gen-rays");
-    app.add_option("--hits", opt.hits, "write the hit file of the (last) ray set, first --isect");
+    app.add_option("--hits", opt.hits, "write the hit file of the (last) ray set, first --isect and --bvh");
     app.add_option("--compare", opt.compare, "compare the hits of the last ray set with this hit file");
     app.add_flag("--occluded", opt.occluded, "trace the --rays file with occlusion queries");
     app.add_option("--dump-tris", opt.dump_tris, "write the RAYS.md triangle file");
     app.add_option("--isect", opt.isects, "records: planes, projection, planes-deferred, moller, watertight")->delimiter(',');
+    app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
+    app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
+    app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");
+    app.add_option("--collapse-max-packs", opt.collapse.max_leaf_packs, "wide collapse: packs per leaf");
     app.add_option("--threads", opt.threads, "threads for the multi-threaded runs (0 = all)");
     app.add_option("--runs", opt.runs, "timed runs per measurement (median)")->check(CLI::Range(5, 1000));
     app.add_option("--json", opt.json, "write the report as JSON");
@@ -613,6 +574,7 @@ int main(int argc, char** argv) {
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
     app.add_option("--t-tolerance", opt.t_tolerance, "relative t difference that still agrees");
     CLI11_PARSE(app, argc, argv);
+    for (int i = 0; i < argc; ++i) opt.command += (i ? " " : "") + std::string(argv[i]);
     try {
         return tripla::bench::run(opt);
     } catch (const std::exception& e) {

@@ -1,0 +1,292 @@
+#pragma once
+// One triangle record R on every BVH layout the benchmark times: the binary Bvh (scalar
+// records in leaf order) and, for records with an SoA pack form (planes, projection), the
+// 4- and 8-wide BVHs collapsed from it (SIMD box and pack tests). Each (layout, record) pair
+// is one fully specialised trace function picked here at compile time, never per ray.
+// Validation (before timing): brute force over all records on a sample of each ray set
+// (bit-identical t), then, in main.cpp, every ray against the binary BVH and against Embree.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bvh/collapse_wide.h"
+#include "bvh/leaf_records.h"
+#include "bvh/traverse.h"
+#include "bvh/traverse_wide.h"
+#include "ray_io.h"
+
+namespace tripla::bench {
+
+using Json = nlohmann::ordered_json;
+
+enum class Layout { Binary, Wide4, Wide8 };
+
+inline std::string_view layout_name(Layout l) {
+    switch (l) {
+        case Layout::Binary: return "binary";
+        case Layout::Wide4: return "wide4";
+        case Layout::Wide8: return "wide8";
+    }
+    return "?";
+}
+
+/// The records whose SoA pack form the wide leaves store (collapse_wide.h, WidePackOf).
+template <class R>
+inline constexpr bool has_wide_pack =
+    std::is_same_v<R, PlanesTri> || std::is_same_v<R, ProjectionTri>;
+
+struct RaySet {
+    std::string name;
+    std::vector<Ray> rays;
+    Query query;
+};
+
+/// The wide topologies, collapsed once from the binary Bvh and shared by every record.
+struct WideTopology {
+    WideBvh<4> wide4;
+    WideBvh<8> wide8;
+};
+
+inline double ms_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// One untimed warm-up, then the median of `runs` timed calls (ms).
+template <class F>
+double median_ms(int runs, F&& f) {
+    f();
+    std::vector<double> ms;
+    for (int i = 0; i < runs; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        ms.push_back(ms_since(t0));
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+}
+
+/// Block size for multi-threaded tracing: 1024 camera-coherent rays amortise the task cost.
+inline constexpr std::size_t trace_grain = 1024;
+
+template <class F>
+void for_blocks(tbb::task_arena* arena, std::size_t n, F&& f) {
+    if (!arena) return f(std::size_t{0}, n);
+    arena->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, trace_grain),
+                          [&](const tbb::blocked_range<std::size_t>& r) { f(r.begin(), r.end()); });
+    });
+}
+
+/// Rays of a set that brute force checks: `count` spread evenly over the set.
+inline std::size_t sample_index(std::size_t k, std::size_t count, std::size_t size) {
+    return k * size / count;
+}
+
+template <TriangleRecord R>
+class RecordBench {
+public:
+    /// `wide` may be null (no wide layouts requested); it must outlive the bench.
+    RecordBench(const std::vector<Triangle>& triangles, const std::vector<std::uint32_t>& prim_id,
+                const Bvh& bvh, const WideTopology* wide, int runs)
+        : triangles_(triangles), prim_id_(prim_id), bvh_(bvh), wide_(wide) {
+        records_ms_ = median_ms(runs, [&] { leaves_ = make_leaf_records<R>(bvh, triangles); });
+        if constexpr (has_wide_pack<R>) {
+            if (wide) {
+                wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, leaves_); });
+                wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, leaves_); });
+            }
+        }
+    }
+
+    bool supports(Layout l) const { return l == Layout::Binary || (has_wide_pack<R> && wide_); }
+
+    template <Layout L, Query Q, Stats S>
+    bool trace_one(const Ray& ray, TraceHit& h, TraversalCounters& c) const noexcept {
+        if constexpr (L == Layout::Binary) {
+            return trace<R, Q, S>(bvh_, leaves_, ray, h, c);
+        } else if constexpr (has_wide_pack<R>) {
+            if constexpr (L == Layout::Wide4)
+                return trace_wide<R, 4, Q, S>(wide_->wide4, w4_, ray, h, c);
+            else
+                return trace_wide<R, 8, Q, S>(wide_->wide8, w8_, ray, h, c);
+        } else {
+            return false;  // unreachable: supports() is false
+        }
+    }
+
+    template <Layout L, Query Q, Stats S>
+    void trace_range(const std::vector<Ray>& rays, std::size_t b, std::size_t e,
+                     std::vector<HitRecord>& hits, TraversalCounters& counters) const {
+        for (std::size_t i = b; i < e; ++i) {
+            TraceHit h;
+            if (trace_one<L, Q, S>(rays[i], h, counters)) {
+                hits[i] = Q == Query::Any ? HitRecord::occluded()
+                                          : HitRecord{h.t, prim_id_[leaves_.tri_ids[h.slot]],
+                                                      h.beta, h.gamma};
+            } else {
+                hits[i] = HitRecord{};
+            }
+        }
+    }
+
+    template <Layout L, Query Q>
+    void trace_all(const std::vector<Ray>& rays, std::vector<HitRecord>& hits,
+                   tbb::task_arena* arena) const {
+        for_blocks(arena, rays.size(), [&](std::size_t b, std::size_t e) {
+            TraversalCounters unused;
+            trace_range<L, Q, Stats::Off>(rays, b, e, hits, unused);
+        });
+    }
+
+    /// Brute force over all records (primID order) for `count` rays spread over the set,
+    /// computed once per set and shared by the layouts. hit = false, t = inf on a miss.
+    template <Query Q>
+    const std::vector<TraceHit>& brute_force(const RaySet& set, std::size_t count,
+                                             tbb::task_arena* arena) const {
+        auto& cache = reference_[&set];
+        if (!cache.empty() || set.rays.empty()) return cache;
+        if (direct_.empty()) {
+            DegenerateCount degenerate;
+            for (const auto& t : triangles_) direct_.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
+        }
+        const std::size_t n = std::min(count, set.rays.size());
+        cache.assign(n, TraceHit{});
+        for_blocks(arena, n, [&](std::size_t b, std::size_t e) {
+            for (std::size_t k = b; k < e; ++k) {
+                TraceHit ref;
+                if (trace_brute_force<R, Q>(std::span<const R>(direct_),
+                                            set.rays[sample_index(k, n, set.rays.size())], ref))
+                    cache[k] = ref;
+            }
+        });
+        return cache;
+    }
+
+    /// Rays of the brute-force sample whose hit/miss or (closest hit) t differ, bit for bit.
+    template <Layout L, Query Q>
+    std::size_t brute_force_mismatches(const RaySet& set, std::size_t count,
+                                       tbb::task_arena* arena) const {
+        const std::vector<TraceHit>& ref = brute_force<Q>(set, count, arena);
+        std::size_t mismatches = 0;
+        for (std::size_t k = 0; k < ref.size(); ++k) {
+            const std::size_t i = sample_index(k, ref.size(), set.rays.size());
+            TraceHit h;
+            TraversalCounters unused;
+            const bool got = trace_one<L, Q, Stats::Off>(set.rays[i], h, unused);
+            const bool want = ref[k].slot != TraceHit::no_slot;
+            if (got == want && (Q == Query::Any || !got || h.t == ref[k].t)) continue;
+            if (++mismatches <= 5) {
+                const Ray& r = set.rays[i];
+                std::fprintf(stderr,
+                             "brute-force mismatch (%s, %s) %s ray %zu: o=(%a,%a,%a) d=(%a,%a,%a) "
+                             "got %d t=%a, want %d t=%a\n",
+                             std::string(layout_name(L)).c_str(), std::string(R::name()).c_str(),
+                             set.name.c_str(), i, double{r.o.x}, double{r.o.y}, double{r.o.z},
+                             double{r.d.x}, double{r.d.y}, double{r.d.z}, got, double{h.t}, want,
+                             double{ref[k].t});
+            }
+        }
+        return mismatches;
+    }
+
+    /// Validates on the brute-force sample, then times one ray set on layout L; fills `hits`.
+    template <Layout L, Query Q>
+    Json run_set(const RaySet& set, std::vector<HitRecord>& hits, std::size_t validate, int runs,
+                 tbb::task_arena* arena, bool& ok) const {
+        Json j{{"set", set.name}, {"rays", set.rays.size()},
+               {"query", Q == Query::Closest ? "closest" : "any"}};
+        const std::size_t mism = brute_force_mismatches<L, Q>(set, validate, arena);
+        j["brute_force"] = {{"rays", std::min(validate, set.rays.size())}, {"mismatches", mism}};
+        if (mism) ok = false;
+        hits.assign(set.rays.size(), HitRecord{});
+        const double n = static_cast<double>(set.rays.size());
+        const double st_ms = median_ms(runs, [&] { trace_all<L, Q>(set.rays, hits, nullptr); });
+        const double mt_ms = median_ms(runs, [&] { trace_all<L, Q>(set.rays, hits, arena); });
+        TraversalCounters c;
+        trace_range<L, Q, Stats::On>(set.rays, 0, set.rays.size(), hits, c);
+        std::size_t hit_count = 0;
+        for (const auto& h : hits) hit_count += h.hit();
+        j["st_mrays_per_s"] = n / st_ms / 1e3;
+        j["mt_mrays_per_s"] = n / mt_ms / 1e3;
+        j["st_ms"] = st_ms;
+        j["mt_ms"] = mt_ms;
+        j["hit_fraction"] = n > 0 ? static_cast<double>(hit_count) / n : 0.0;
+        j["node_visits_per_ray"] = static_cast<double>(c.node_visits) / n;
+        j["box_tests_per_ray"] = static_cast<double>(c.box_tests) / n;
+        j["tri_tests_per_ray"] = static_cast<double>(c.tri_tests) / n;
+        return j;
+    }
+
+    template <Layout L>
+    Json run_layout(const std::vector<RaySet>& sets, std::vector<std::vector<HitRecord>>& hits,
+                    std::size_t validate, int runs, tbb::task_arena* arena, bool& ok) const {
+        Json j{{"isect", R::name()}, {"bvh", layout_name(L)}};
+        if constexpr (L == Layout::Binary) {
+            j["leaf_records_ms"] = records_ms_;
+            j["bytes_per_tri"] = bytes_per_tri(bvh_, leaves_, triangles_.size());
+        } else if constexpr (has_wide_pack<R>) {
+            j["leaf_records_ms"] = records_ms_;
+            if constexpr (L == Layout::Wide4) {
+                j["wide_leaves_ms"] = wide4_ms_;
+                j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide4, w4_, triangles_.size());
+            } else {
+                j["wide_leaves_ms"] = wide8_ms_;
+                j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide8, w8_, triangles_.size());
+            }
+        }
+        j["record_degenerate"] = leaves_.degenerate;
+        hits.resize(sets.size());
+        for (std::size_t s = 0; s < sets.size(); ++s)
+            j["sets"].push_back(
+                sets[s].query == Query::Closest
+                    ? run_set<L, Query::Closest>(sets[s], hits[s], validate, runs, arena, ok)
+                    : run_set<L, Query::Any>(sets[s], hits[s], validate, runs, arena, ok));
+        return j;
+    }
+
+    Json run(Layout l, const std::vector<RaySet>& sets, std::vector<std::vector<HitRecord>>& hits,
+             std::size_t validate, int runs, tbb::task_arena* arena, bool& ok) const {
+        switch (l) {
+            case Layout::Binary: return run_layout<Layout::Binary>(sets, hits, validate, runs, arena, ok);
+            case Layout::Wide4: return run_layout<Layout::Wide4>(sets, hits, validate, runs, arena, ok);
+            case Layout::Wide8: return run_layout<Layout::Wide8>(sets, hits, validate, runs, arena, ok);
+        }
+        return {};
+    }
+
+    /// Closest hits of all rays on the binary BVH (multi-threaded), for the secondary rays.
+    std::vector<HitRecord> closest(const std::vector<Ray>& rays, tbb::task_arena* arena) const {
+        std::vector<HitRecord> hits(rays.size());
+        trace_all<Layout::Binary, Query::Closest>(rays, hits, arena);
+        return hits;
+    }
+
+private:
+    const std::vector<Triangle>& triangles_;
+    const std::vector<std::uint32_t>& prim_id_;
+    const Bvh& bvh_;
+    const WideTopology* wide_;
+    struct NoWide {};
+    /// Named only (not instantiated) for records without a pack form.
+    template <int W>
+    using WideOf = std::conditional_t<has_wide_pack<R>, WideLeaves<R, W>, NoWide>;
+    LeafRecords<R> leaves_;
+    WideOf<4> w4_;
+    WideOf<8> w8_;
+    double records_ms_ = 0.0, wide4_ms_ = 0.0, wide8_ms_ = 0.0;
+    mutable std::vector<R> direct_;
+    mutable std::map<const RaySet*, std::vector<TraceHit>> reference_;
+};
+
+}  // namespace tripla::bench
