@@ -1,0 +1,88 @@
+#include "cli.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+namespace tripla::app {
+
+std::string default_scene_path() { return TRIPLA_SCENES_DIR "/cornell-box.gltf"; }
+
+std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
+    CliOptions o;
+    RenderOptions& r = o.render;
+    CLI::App app{"tripla: a path tracer built on the three-plane ray-triangle test.\n"
+                 "Renders a glTF 2.0 scene to an EXR image (linear RGB), with a timing report."};
+    app.set_version_flag("--version", "tripla 0.1.0");
+    app.add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb); default: " + default_scene_path())
+        ->check(CLI::ExistingFile);
+    app.add_option("-o,--output", o.output, "output EXR (default: <scene name>.exr)");
+    std::string isect = "planes";
+    app.add_option("--isect", isect, "ray-triangle test: planes (three-plane record) or projection (Wald)")
+        ->check(CLI::IsMember({"planes", "projection"}))
+        ->capture_default_str();
+    app.add_option("--spp", r.spp, "samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
+    app.add_option("--width", r.width, "image width in pixels (default 640)")->check(CLI::Range(1u, 1u << 15));
+    app.add_option("--height", r.height, "image height (default: from the camera's aspect ratio, else 3/4 of the width)")
+        ->check(CLI::Range(1u, 1u << 15));
+    app.add_option("--max-depth", r.max_depth, "bounces after the camera (1 = direct light only)")
+        ->check(CLI::Range(1u, 1024u))
+        ->capture_default_str();
+    app.add_option("--threads", r.threads, "worker threads (default: all hardware threads)")
+        ->check(CLI::Range(1u, 1024u));
+    app.add_option("--seed", r.seed, "seed of the sample sequence")->capture_default_str();
+    app.add_option("--camera", r.camera, "camera index or name (default: the first camera; "
+                                         "without one, the scene is framed automatically)");
+    app.add_option("--report", o.report, "write the timing report (JSON) here");
+    std::vector<std::string> aovs;
+    app.add_option("--aov", aovs, "extra EXR channels: albedo,normal,depth")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"albedo", "normal", "depth"}));
+    app.add_option("--preview", o.preview, "also write an sRGB PNG preview (clamped, no tone mapping)");
+    app.add_option("--time-limit", r.time_limit_s, "stop after the sample pass running at this many seconds")
+        ->check(CLI::PositiveNumber);
+    std::vector<float> env;
+    app.add_option("--env", env, "constant environment radiance R,G,B (default 0,0,0)")
+        ->delimiter(',')
+        ->expected(3)
+        ->check(CLI::NonNegativeNumber);
+    app.add_flag("--info", o.info, "print a summary of the scene and exit");
+    app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        exit_code = app.exit(e);
+        return std::nullopt;
+    } catch (const CLI::CallForAllHelp& e) {
+        exit_code = app.exit(e);
+        return std::nullopt;
+    } catch (const CLI::Success& e) {  // --version
+        exit_code = app.exit(e);
+        return std::nullopt;
+    } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "tripla: %s (see tripla --help)\n", e.what());
+        exit_code = 2;
+        return std::nullopt;
+    }
+    r.isect = *parse_isect(isect);
+    if (env.size() == 3) r.environment = {env[0], env[1], env[2]};
+    for (const std::string& a : aovs) {
+        r.aovs.albedo = r.aovs.albedo || a == "albedo";
+        r.aovs.normal = r.aovs.normal || a == "normal";
+        r.aovs.depth = r.aovs.depth || a == "depth";
+    }
+    if (o.scene.empty()) o.scene = default_scene_path();
+    if (o.output.empty()) o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
+    if (std::filesystem::path(o.output).extension() != ".exr") {
+        std::fprintf(stderr, "tripla: --output %s: the image is written as OpenEXR, name it .exr\n", o.output.c_str());
+        exit_code = 2;
+        return std::nullopt;
+    }
+    exit_code = 0;
+    return o;
+}
+
+}  // namespace tripla::app

@@ -1,0 +1,27 @@
+#pragma once
+// The command line of `tripla`, parsed with CLI11 into RenderOptions and the file paths.
+#include <optional>
+#include <string>
+
+#include "render/render_options.h"
+
+namespace tripla::app {
+
+struct CliOptions {
+    std::string scene;    ///< empty: the default scene (scenes/cornell-box.gltf)
+    std::string output;   ///< EXR path; empty: <scene name>.exr in the working directory
+    std::string report;   ///< timing report JSON path, or empty
+    std::string preview;  ///< sRGB PNG path, or empty
+    bool info = false;
+    bool force = false;   ///< replace existing output files
+    RenderOptions render;
+};
+
+/// Parses argv. On --help / --version prints and returns the exit code 0 in `exit_code`;
+/// on a bad value prints one line "tripla: <what>" to stderr and sets exit_code to 2.
+std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code);
+
+/// The default scene shipped with the sources.
+std::string default_scene_path();
+
+}  // namespace tripla::app
