@@ -1,0 +1,67 @@
+#pragma once
+/// Reading and writing images with OpenImageIO: float or half OpenEXR with metadata, and
+/// an 8-bit sRGB PNG preview.
+///
+/// Writes are atomic: the image goes to a temporary file in the destination's directory
+/// (so the final step is a same-filesystem rename), is flushed to disk, and only then
+/// takes the destination's name. A failed or interrupted write therefore never leaves a
+/// partial file under the destination name and never damages an existing file. Without
+/// `overwrite`, an existing destination is never replaced, also not by a race: the final
+/// step is link(2), which fails if the name exists. Every error throws ImageIoError whose
+/// message starts with the file name. Functions are thread safe for distinct paths.
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "image/image.h"
+
+namespace tripla {
+
+class ImageIoError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+/// A metadata attribute (the timing report and provenance: spp, seed, intersector,
+/// render_ms, git revision...). Stored as an OpenEXR attribute of the same name and type.
+struct ImageAttribute {
+    std::string name;
+    std::variant<std::string, int, float> value;
+    friend bool operator==(const ImageAttribute&, const ImageAttribute&) = default;
+};
+
+enum class ExrPixelType { float32, half };
+
+/// Writes all channels of `image` (lossless ZIP compression). Half stores values above
+/// 65504 as +inf (IEEE half's range). Throws ImageIoError if the image is empty, the
+/// directory does not exist or is not writable, or (without overwrite) `path` exists.
+void write_exr(const std::filesystem::path& path, const Image& image,
+               std::span<const ImageAttribute> metadata = {},
+               ExrPixelType pixel_type = ExrPixelType::float32, bool overwrite = false);
+
+struct ImageFile {
+    Image image;
+    /// The file's string, int and float attributes (OpenEXR's own standard attributes
+    /// included, e.g. "compression" comes back as a string); other types are skipped.
+    std::vector<ImageAttribute> metadata;
+
+    const ImageAttribute* find(const std::string& name) const noexcept;
+};
+
+/// Reads the first subimage of an EXR (or any format OpenImageIO reads) as float, with
+/// its channel names in file order. Throws ImageIoError naming the file on any failure.
+ImageFile read_exr(const std::filesystem::path& path);
+
+/// Writes an 8-bit PNG for people to look at: the R, G, B channels (or the first three;
+/// a one-channel image is shown as grey), clamped to [0, 1] (NaN as 0) and encoded with
+/// the sRGB transfer function (IEC 61966-2-1). Atomic like write_exr.
+void write_png_preview(const std::filesystem::path& path, const Image& image,
+                       bool overwrite = false);
+
+/// The sRGB opto-electronic transfer function for linear c in [0, 1].
+float linear_to_srgb(float c) noexcept;
+
+}  // namespace tripla
