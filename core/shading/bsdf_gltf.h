@@ -18,7 +18,10 @@
 /// Energy: the metal lobe and the Lambertian case conserve energy; the Fresnel mix of the
 /// dielectric lobe does not at grazing wo (the diffuse weight 1 - F(wo.h) is evaluated per
 /// wi, not per wo), and a white dielectric reflects more than it receives there. That is
-/// the specified model; tests/unit/shading/bsdf_gltf_test.cpp measures where it holds.
+/// the specified model. Measured white-furnace albedo (2e5 samples): <= 1 for every
+/// metallic/roughness at cos(theta_o) >= 0.75, 1.0011 at cos 0.7 (metallic 0, roughness
+/// 0.3), 1.55 at cos 0.1 and 1.83 at cos 0.02 (roughness 0) —
+/// tests/unit/shading/bsdf_furnace_sweep_test.cpp and bsdf_gltf_test.cpp.
 ///
 /// Reflection only: eval and pdf are 0 unless wo.z > 0 and wi.z > 0, and sample fails
 /// (pdf 0) for wo.z <= 0. No lobe is a delta: alpha >= kGgxMinAlpha (ggx.h).
