@@ -9,6 +9,9 @@ packages=(
     libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
     libgmp-dev libmpfr-dev libembree-dev
     python3 python3-matplotlib
+    # glTF 2.0 fixtures (Khronos samples, malformed files) for the loader tests, and
+    # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
+    assimp-testmodels
 )
 
 missing=()
