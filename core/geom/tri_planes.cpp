@@ -2,7 +2,6 @@
 
 #include "geom/triangle_geometry.h"
 #include "math/assert.h"
-#include "math/float_bits.h"
 
 namespace tripla {
 
@@ -25,14 +24,9 @@ PlanesCoefficients PlanesCoefficients::compute(Vec3f a, Vec3f b, Vec3f c,
                                n_beta.x, n_beta.y, n_beta.z, -dot(n_beta, g->a),
                                n_gamma.x, n_gamma.y, n_gamma.z, -dot(n_gamma, g->a)};
     float rounded[12];
-    for (int i = 0; i < 12; ++i) {
-        rounded[i] = round_to_float(coeffs[i]);
-        // A coefficient that overflows float (a sliver far beyond float range) cannot be
-        // stored: the triangle is degenerate for this record.
-        if (!std::isfinite(rounded[i])) {
-            ++degenerate.count;
-            return never_hit();
-        }
+    if (!round_coefficients(coeffs, rounded)) {
+        ++degenerate.count;
+        return never_hit();
     }
     PlanesCoefficients r{{rounded[0], rounded[1], rounded[2]}, rounded[3],
                          {rounded[4], rounded[5], rounded[6]}, rounded[7],

@@ -4,7 +4,6 @@
 
 #include "geom/triangle_geometry.h"
 #include "math/assert.h"
-#include "math/float_bits.h"
 
 namespace tripla {
 
@@ -34,12 +33,9 @@ ProjectionTri ProjectionTri::from_vertices(Vec3f a, Vec3f b, Vec3f c,
     const double c_d = -(c_u * g->a[u] + c_v * g->a[v]);
     const double coeffs[9] = {n_u, n_v, n_d, b_u, b_v, b_d, c_u, c_v, c_d};
     float r[9];
-    for (int i = 0; i < 9; ++i) {
-        r[i] = round_to_float(coeffs[i]);
-        if (!std::isfinite(r[i])) {  // overflow: not storable, degenerate for this record
-            ++degenerate.count;
-            return never_hit();
-        }
+    if (!round_coefficients(coeffs, r)) {
+        ++degenerate.count;
+        return never_hit();
     }
     return ProjectionTri{r[0], r[1], r[2], static_cast<std::uint32_t>(k), r[3], r[4], r[5], 0,
                          r[6], r[7], r[8], 0};

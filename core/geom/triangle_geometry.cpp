@@ -1,5 +1,7 @@
 #include "geom/triangle_geometry.h"
 
+#include "math/float_bits.h"
+
 #include <cmath>
 #include <limits>
 
@@ -27,6 +29,14 @@ std::optional<TriangleGeometry> triangle_geometry(Vec3f v0, Vec3f v1, Vec3f v2) 
     if (!is_finite(g.n) || dot(g.n, g.n) == 0.0 || !std::isfinite(dot(g.n, g.n)))
         return std::nullopt;
     return g;
+}
+
+bool round_coefficients(std::span<const double> in, std::span<float> out) noexcept {
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        out[i] = round_to_float(in[i]);
+        if (!std::isfinite(out[i])) return false;
+    }
+    return true;
 }
 
 }  // namespace tripla

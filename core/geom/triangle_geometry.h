@@ -2,6 +2,7 @@
 /// Double-precision edge vectors and normal of a float triangle, the common start of every
 /// record precomputation, with an exact degeneracy decision.
 #include <optional>
+#include <span>
 
 #include "geom/triangle.h"
 #include "math/vec.h"
@@ -21,6 +22,12 @@ struct TriangleGeometry {
 /// exactly (GMP), so exactly collinear float vertices are always caught and nearly
 /// collinear ones are never mistaken for degenerate.
 std::optional<TriangleGeometry> triangle_geometry(Vec3f v0, Vec3f v1, Vec3f v2);
+
+/// Rounds each precomputed coefficient to float once (round_to_float, so the GCC 12 SLP bug
+/// cannot skip the rounding). False when one is not finite in float: a coefficient that
+/// overflows (a sliver beyond float range) cannot be stored, and the record must treat the
+/// triangle as degenerate. `out` must be as long as `in`.
+bool round_coefficients(std::span<const double> in, std::span<float> out) noexcept;
 
 /// Exact test of (v1 - v0) x (v2 - v0) == 0 for float vertices (GMP integers).
 bool exactly_collinear(Vec3f v0, Vec3f v1, Vec3f v2);

@@ -4,5 +4,6 @@ target_sources(tripla_core PRIVATE
     surface.cpp
     light_sampler.cpp
     isect_dispatch.cpp
-    timing_report.cpp)
+    timing_report.cpp
+    machine_info.cpp)
 target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)

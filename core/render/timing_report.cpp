@@ -1,20 +1,14 @@
 #include "render/timing_report.h"
 
+#include "render/machine_info.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <fstream>
 #include <thread>
 
 namespace tripla {
 namespace {
-
-std::string cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 double rays_per_second(const RenderStats& s) {
     const double rays = static_cast<double>(s.camera_rays + s.bounce_rays + s.shadow_rays);

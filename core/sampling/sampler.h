@@ -78,13 +78,45 @@ constexpr SobolMatrices make_sobol_matrices() {
 
 inline constexpr SobolMatrices kSobolMatrices = make_sobol_matrices();
 
-/// Sobol point `index` in dimension `dim`, as a 32-bit binary fraction.
-constexpr std::uint32_t sobol(std::uint32_t index, int dim) noexcept {
+/// The generator matrices applied a byte of the index at a time: byte_table[d][b][v] is the
+/// XOR of the columns 8b .. 8b + 7 of dimension d selected by the bits of v. The scrambled
+/// indices the sampler feeds in are full 32-bit numbers, so the bit-serial product costs 32
+/// steps per component; four lookups (16 KiB of tables, L1-resident) give the same value —
+/// tests/unit/sampling/sampler_test.cpp pins sobol() against the bit-serial definition.
+struct SobolByteTables {
+    std::uint32_t t[kSobolDimensions][4][256];
+};
+
+constexpr SobolByteTables make_sobol_byte_tables() {
+    SobolByteTables tables{};
+    for (int d = 0; d < kSobolDimensions; ++d)
+        for (int b = 0; b < 4; ++b)
+            for (int v = 0; v < 256; ++v) {
+                std::uint32_t x = 0;
+                for (int k = 0; k < 8; ++k)
+                    if ((v >> k) & 1) x ^= kSobolMatrices.v[d][8 * b + k];
+                tables.t[d][b][v] = x;
+            }
+    return tables;
+}
+
+inline constexpr SobolByteTables kSobolByteTables = make_sobol_byte_tables();
+
+/// Sobol point `index` in dimension `dim`, as a 32-bit binary fraction, by the bit-serial
+/// matrix product (the definition).
+constexpr std::uint32_t sobol_bit_serial(std::uint32_t index, int dim) noexcept {
     std::uint32_t x = 0;
     for (int j = 0; index != 0; index >>= 1, ++j) {
         if (index & 1u) x ^= kSobolMatrices.v[dim][j];
     }
     return x;
+}
+
+/// Sobol point `index` in dimension `dim`: the same value by four table lookups.
+constexpr std::uint32_t sobol(std::uint32_t index, int dim) noexcept {
+    const auto& t = kSobolByteTables.t[dim];
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
+           t[3][index >> 24];
 }
 
 constexpr std::uint32_t reverse_bits(std::uint32_t x) noexcept {

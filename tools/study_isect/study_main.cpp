@@ -12,16 +12,10 @@
 #include <string>
 #include <thread>
 
+#include "render/machine_info.h"
 #include "study.h"
 
 namespace {
-
-std::string read_cpu_model() {
-    std::ifstream in("/proc/cpuinfo");
-    for (std::string line; std::getline(in, line);)
-        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-    return "unknown";
-}
 
 std::string command_output(const std::string& command) {
     std::string out;
@@ -71,7 +65,7 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out_dir);
         nlohmann::ordered_json study;
         study["machine"] = {
-            {"cpu", read_cpu_model()},
+            {"cpu", tripla::cpu_model()},
             {"hardware_threads", std::thread::hardware_concurrency()},
             {"compiler", std::string("g++ ") + __VERSION__},
             {"flags", "-O3 -march=" TRIPLA_ARCH_NAME " -ffp-contract=off"},

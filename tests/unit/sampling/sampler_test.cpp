@@ -47,6 +47,19 @@ TEST(SobolMatrices, MatchIntegerRecurrenceOracle) {
                 << "dim " << d << " column " << j;
 }
 
+// sobol() uses byte tables; they must give the bit-serial matrix product for every index
+// (the scrambled indices the sampler uses cover all 32 bits).
+TEST(SobolMatrices, ByteTablesEqualTheBitSerialProduct) {
+    std::uint32_t x = 0x9e3779b9u;
+    for (int trial = 0; trial < 200000; ++trial) {
+        x = detail::mix32(x + static_cast<std::uint32_t>(trial));
+        const std::uint32_t index = trial < 1024 ? static_cast<std::uint32_t>(trial) : x;
+        for (int d = 0; d < detail::kSobolDimensions; ++d)
+            ASSERT_EQ(detail::sobol(index, d), detail::sobol_bit_serial(index, d))
+                << "index " << index << " dim " << d;
+    }
+}
+
 TEST(SobolMatrices, KnownFirstPoints) {
     // Dimension 0 is van der Corput; dimension 1 (polynomial x + 1) has the Pascal matrix mod
     // 2 as generator (column 3 = binomials 1, 2, 1 mod 2 = 0.101b): 0, 1/2, 3/4, 1/4, 5/8.
