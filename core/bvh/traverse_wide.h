@@ -19,14 +19,17 @@
 /// product) — tests/unit/simd/wide_bvh_simd_test.cpp, GrazingRays*. A NaN slab distance
 /// (origin on a slab plane with a zero direction component) keeps the running entry/exit,
 /// because MAXPS/MINPS return the accumulator operand for a NaN candidate.
-/// Order: the children hit are pushed sorted by entry distance, nearest on top; a popped
-/// entry farther than the current t_max is skipped.
+/// Order: the nearest child hit is taken at once (no stack round trip), the others are
+/// pushed sorted by entry distance, nearest on top; a popped entry farther than the current
+/// t_max is skipped. Near and far box faces come from per-ray byte offsets (WideBoxRay), so
+/// the node loop has no branch on the ray's octant.
 /// NaN/Inf: a ray with a non-finite origin or direction component misses (checked once);
 /// a NaN t_min or t_max rejects every box or every lane through the ordered compares.
 /// Thread safety: reads only.
 #include <immintrin.h>
 
 #include <bit>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 
@@ -41,29 +44,64 @@ namespace tripla {
 
 namespace detail {
 
-/// Slab test of one ray against the W child boxes of `node`: bit i of the result is set iff
-/// child i's box meets [t_min, t_max]; `entry[i]` receives its entry distance.
+/// The per-ray part of the wide box test: origin and reciprocal direction broadcast to all
+/// lanes, and, per axis, the byte offsets in WideNode of the near and far planes' rows, picked
+/// once per ray from the direction's sign bit (a branch-free form of per-octant traversal:
+/// the node loop then loads the right rows with no test on the direction).
 template <int W>
-inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
-                              const typename Lanes<W>::F (&o)[3],
-                              const typename Lanes<W>::F (&inv_d)[3],
-                              typename Lanes<W>::F t_min, float t_max, float* entry) noexcept {
+struct WideBoxRay {
+    using F = typename Lanes<W>::F;
+    F o[3];
+    F inv_d[3];
+    std::uint32_t near_offset[3];
+    std::uint32_t far_offset[3];
+
+    explicit WideBoxRay(const BoxRay& r) noexcept {
+        using L = Lanes<W>;
+        constexpr std::uint32_t lo[3] = {offsetof(WideNode<W>, lo_x), offsetof(WideNode<W>, lo_y),
+                                         offsetof(WideNode<W>, lo_z)};
+        constexpr std::uint32_t hi[3] = {offsetof(WideNode<W>, hi_x), offsetof(WideNode<W>, hi_y),
+                                         offsetof(WideNode<W>, hi_z)};
+        for (int a = 0; a < 3; ++a) {
+            o[a] = L::set1(r.o[a]);
+            inv_d[a] = L::set1(r.inv_d[a]);
+            near_offset[a] = r.negative[a] ? hi[a] : lo[a];
+            far_offset[a] = r.negative[a] ? lo[a] : hi[a];
+        }
+    }
+};
+
+/// Slab test of one ray against the W child boxes of `node`: bit i of the result is set iff
+/// child i's box meets [t_min, t_max]; `entry[i]` receives its entry distance. Inlined by
+/// force: it is the body of the node loop, and GCC otherwise keeps it out of line.
+template <int W>
+[[gnu::always_inline]] inline unsigned wide_box_mask(const WideNode<W>& node,
+                                                     const WideBoxRay<W>& r,
+                                                     typename Lanes<W>::F t_min, float t_max,
+                                                     float* entry) noexcept {
     using L = Lanes<W>;
     using F = typename L::F;
-    const float* lo[3] = {node.lo_x, node.lo_y, node.lo_z};
-    const float* hi[3] = {node.hi_x, node.hi_y, node.hi_z};
+    const char* base = reinterpret_cast<const char*>(&node);
     F t_entry = t_min;
     F t_exit = L::set1(std::numeric_limits<float>::infinity());
     for (int a = 0; a < 3; ++a) {
-        // The sign of the direction (from its sign bit) picks the near face for all lanes.
-        const F near_plane = L::load(r.negative[a] ? hi[a] : lo[a]);
-        const F far_plane = L::load(r.negative[a] ? lo[a] : hi[a]);
-        t_entry = L::max_keep(L::mul(L::sub(near_plane, o[a]), inv_d[a]), t_entry);
-        t_exit = L::min_keep(L::mul(L::sub(far_plane, o[a]), inv_d[a]), t_exit);
+        const F near_plane = L::load(reinterpret_cast<const float*>(base + r.near_offset[a]));
+        const F far_plane = L::load(reinterpret_cast<const float*>(base + r.far_offset[a]));
+        t_entry = L::max_keep(L::mul(L::sub(near_plane, r.o[a]), r.inv_d[a]), t_entry);
+        t_exit = L::min_keep(L::mul(L::sub(far_plane, r.o[a]), r.inv_d[a]), t_exit);
     }
     t_exit = L::min_keep(L::set1(t_max), t_exit);
     L::store(entry, t_entry);
     return L::mask(L::le(t_entry, L::mul(t_exit, L::set1(slab_far_scale))));
+}
+
+/// wide_box_mask with the broadcasts given separately (the form the tests call).
+template <int W>
+inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
+                              const typename Lanes<W>::F (&)[3],
+                              const typename Lanes<W>::F (&)[3],
+                              typename Lanes<W>::F t_min, float t_max, float* entry) noexcept {
+    return wide_box_mask<W>(node, WideBoxRay<W>(r), t_min, t_max, entry);
 }
 
 }  // namespace detail
@@ -76,68 +114,96 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     using Pack = WidePack<R, W>;
     if (bvh.empty()) return false;
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
-    const detail::BoxRay box_ray = detail::prepare_box_ray(ray);
-    const F o[3] = {L::set1(ray.o.x), L::set1(ray.o.y), L::set1(ray.o.z)};
-    const F inv_d[3] = {L::set1(box_ray.inv_d.x), L::set1(box_ray.inv_d.y),
-                        L::set1(box_ray.inv_d.z)};
+    const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
     const F t_min = L::set1(ray.t_min);
     const typename Pack::RayPrep prep = Pack::prepare(ray);
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
+    const std::uint32_t* lane_slots = bvh.lane_slots.data();
 
     struct Entry {
         std::uint32_t child;  ///< node index, or first pack of a leaf
         std::uint32_t packs;  ///< 0 for a node
         float t_entry;
     };
-    // A node pops one entry and pushes at most W, and the depth is at most bvh_max_depth.
+    // A node pushes at most W - 1 entries (the nearest child is taken at once), and the depth
+    // is at most bvh_max_depth.
     constexpr std::uint32_t stack_capacity = (W - 1) * bvh_max_depth + 1;
     Entry stack[stack_capacity];
     std::uint32_t stack_size = 0;
-    stack[stack_size++] = Entry{0, 0, ray.t_min};
     float t_max = ray.t_max;
     bool found = false;
     alignas(32) float entry[W];
 
-    while (stack_size != 0) {
-        const Entry e = stack[--stack_size];
-        // Same widening as the box test, so an entry accepted there is not dropped here.
-        if (!(e.t_entry <= t_max * detail::slab_far_scale)) continue;
+    // Tests the packs of one leaf; true when an any-hit query is answered.
+    const auto leaf = [&](std::uint32_t first, std::uint32_t count) {
         if constexpr (S == Stats::On) ++counters.node_visits;
-        if (e.packs != 0) {
-            for (std::uint32_t p = e.child; p < e.child + e.packs; ++p) {
-                if constexpr (S == Stats::On) counters.tri_tests += W;
-                TriHit h;
-                const int lane = packs[p].intersect(prep, t_max, h);
-                if (lane < 0) continue;
-                hit = TraceHit{h.t, h.beta, h.gamma,
-                               bvh.lane_slots[static_cast<std::size_t>(p) * W +
-                                              static_cast<std::size_t>(lane)]};
-                if constexpr (Q == Query::Any) return true;
-                t_max = h.t;
-                found = true;
+        for (std::uint32_t p = first; p < first + count; ++p) {
+            if constexpr (S == Stats::On) counters.tri_tests += W;
+            TriHit h;
+            const int lane = packs[p].intersect(prep, t_max, h);
+            if (lane < 0) continue;
+            hit = TraceHit{h.t, h.beta, h.gamma,
+                           lane_slots[static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane)]};
+            if constexpr (Q == Query::Any) return true;
+            t_max = h.t;
+            found = true;
+        }
+        return false;
+    };
+
+    // Nearest child first: the nearest hit child is taken at once (a leaf is tested, a node
+    // becomes the current node), the others wait on the stack, sorted so that the nearer is
+    // on top, each with its entry distance so that it is skipped once a closer hit is known
+    // (compared with the box test's widening, so an entry accepted there is not dropped here).
+    std::uint32_t current = 0;
+    for (;;) {
+        const WideNode<W>& node = nodes[current];
+        if constexpr (S == Stats::On) {
+            ++counters.node_visits;
+            counters.box_tests += W;
+        }
+        const unsigned mask = detail::wide_box_mask<W>(node, box_ray, t_min, t_max, entry);
+        bool descend = false;
+        if (mask != 0) {
+            int i = std::countr_zero(mask);
+            Entry next{node.child[i], node.packs[i], entry[i]};
+            TRIPLA_ASSERT(next.packs != WideNode<W>::empty_slot);  // empty boxes never pass
+            if ((mask & (mask - 1)) != 0) {
+                // Insertion sort of the hit children by entry distance, farthest first.
+                Entry sorted[W];
+                int count = 0;
+                for (unsigned m = mask; m != 0; m &= m - 1) {
+                    i = std::countr_zero(m);
+                    const Entry item{node.child[i], node.packs[i], entry[i]};
+                    TRIPLA_ASSERT(item.packs != WideNode<W>::empty_slot);
+                    int j = count++;
+                    for (; j > 0 && sorted[j - 1].t_entry < item.t_entry; --j) sorted[j] = sorted[j - 1];
+                    sorted[j] = item;
+                }
+                TRIPLA_ASSERT(stack_size + static_cast<std::uint32_t>(count) - 1 <= stack_capacity);
+                for (int k = 0; k < count - 1; ++k) stack[stack_size++] = sorted[k];
+                next = sorted[count - 1];
             }
-            continue;
+            if (next.packs == 0) {
+                current = next.child;
+                descend = true;
+            } else if (leaf(next.child, next.packs)) {
+                return true;
+            }
         }
-        const WideNode<W>& node = nodes[e.child];
-        if constexpr (S == Stats::On) counters.box_tests += W;
-        const unsigned mask = detail::wide_box_test<W>(node, box_ray, o, inv_d, t_min, t_max, entry);
-        // Insertion sort of the hit children by entry distance, farthest first, so that the
-        // nearest ends on top of the stack.
-        Entry sorted[W];
-        int count = 0;
-        for (unsigned m = mask; m != 0; m &= m - 1) {
-            const int i = std::countr_zero(m);
-            const Entry item{node.child[i], node.packs[i], entry[i]};
-            TRIPLA_ASSERT(item.packs != WideNode<W>::empty_slot);  // empty boxes never pass
-            int j = count++;
-            for (; j > 0 && sorted[j - 1].t_entry < item.t_entry; --j) sorted[j] = sorted[j - 1];
-            sorted[j] = item;
+        while (!descend) {
+            if (stack_size == 0) return found;
+            const Entry e = stack[--stack_size];
+            if (!(e.t_entry <= t_max * detail::slab_far_scale)) continue;
+            if (e.packs == 0) {
+                current = e.child;
+                descend = true;
+            } else if (leaf(e.child, e.packs)) {
+                return true;
+            }
         }
-        TRIPLA_ASSERT(stack_size + static_cast<std::uint32_t>(count) <= stack_capacity);
-        for (int i = 0; i < count; ++i) stack[stack_size++] = sorted[i];
     }
-    return found;
 }
 
 }  // namespace tripla

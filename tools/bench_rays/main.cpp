@@ -15,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <deque>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -188,12 +190,12 @@ Json machine_json(int threads) {
 }
 
 template <class F>
-Json with_record(const std::string& isect, F&& f) {
-    if (isect == PlanesTri::name()) return f(PlanesTri{});
-    if (isect == ProjectionTri::name()) return f(ProjectionTri{});
-    if (isect == PlanesDeferredTri::name()) return f(PlanesDeferredTri{});
-    if (isect == MollerTri::name()) return f(MollerTri{});
-    if (isect == WatertightTri::name()) return f(WatertightTri{});
+void with_record(const std::string& isect, F&& f) {
+    if (isect == PlanesTri::name()) return void(f(PlanesTri{}));
+    if (isect == ProjectionTri::name()) return void(f(ProjectionTri{}));
+    if (isect == PlanesDeferredTri::name()) return void(f(PlanesDeferredTri{}));
+    if (isect == MollerTri::name()) return void(f(MollerTri{}));
+    if (isect == WatertightTri::name()) return void(f(WatertightTri{}));
     throw std::invalid_argument("unknown --isect " + isect);
 }
 
@@ -401,73 +403,73 @@ int run(const Options& opt) {
         return ok ? 0 : 2;
     }
 
-    // Embree first, so that each tripla tracer can be compared with it.
-    std::vector<std::vector<HitRecord>> embree_hits;
-    std::vector<double> embree_st(sets.size(), 0.0), embree_mt(sets.size(), 0.0);
-    std::vector<std::vector<Row>> rows(sets.size());
+    // Every tracer of a set (Embree first, then each record on each layout) is validated and
+    // traced once with counters, then timed in interleaved rounds: round r runs every tracer
+    // once, so a change of machine load hits all of them alike; round 0 is the warm-up.
+    // Mrays/s is the median over rounds; the ratio to Embree is the median of the per-round
+    // ratios (same rays, same round).
+    struct Timed {
+        std::string bvh, isect;
+        std::function<void(tbb::task_arena*)> fn;
+        std::size_t entry = 0;  ///< index into report["tripla"] (unused for Embree)
+        Row row;
+    };
+    std::vector<std::vector<Timed>> tracers(sets.size());
+    std::deque<std::vector<HitRecord>> hit_store;  // stable addresses for the closures
+    std::vector<std::vector<HitRecord>*> embree_hits(sets.size(), nullptr);
 #ifdef TRIPLA_HAVE_EMBREE
+    // Kept alive to the end of the run (the timing rounds call it).
+    std::unique_ptr<EmbreeTracer> embree_ptr;
     if (opt.embree) {
-        const auto embree_ptr =
-            arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles); });
+        embree_ptr = arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles); });
         const EmbreeTracer& embree = *embree_ptr;
-        Json ej{{"version", EmbreeTracer::version()}, {"build_ms", embree.build_ms()}};
+        report["embree"] = {{"version", EmbreeTracer::version()}, {"build_ms", embree.build_ms()}};
         std::printf("embree %s build: %.1f ms on %d threads\n", EmbreeTracer::version(),
                     embree.build_ms(), threads);
-        embree_hits.resize(sets.size());
         for (std::size_t s = 0; s < sets.size(); ++s) {
-            const auto& rays = sets[s].rays;
-            auto& hits = embree_hits[s];
-            hits.assign(rays.size(), HitRecord{});
-            const auto go = [&](tbb::task_arena* a) {
-                for_blocks(a, rays.size(), [&](std::size_t b, std::size_t e) {
-                    if (sets[s].query == Query::Closest) embree.intersect(rays, b, e, hits);
-                    else embree.occluded(rays, b, e, hits);
+            const RaySet& set = sets[s];
+            auto& hits = hit_store.emplace_back(set.rays.size(), HitRecord{});
+            embree_hits[s] = &hits;
+            auto fn = [&embree, &set, &hits](tbb::task_arena* a) {
+                for_blocks(a, set.rays.size(), [&](std::size_t b, std::size_t e) {
+                    if (set.query == Query::Closest) embree.intersect(set.rays, b, e, hits);
+                    else embree.occluded(set.rays, b, e, hits);
                 });
             };
-            const double n = static_cast<double>(rays.size());
-            embree_st[s] = n / median_ms(opt.runs, [&] { go(nullptr); }) / 1e3;
-            embree_mt[s] = n / median_ms(opt.runs, [&] { go(&arena); }) / 1e3;
-            std::size_t hit_count = 0;
-            for (const auto& h : hits) hit_count += h.hit();
-            ej["sets"].push_back({{"set", sets[s].name}, {"st_mrays_per_s", embree_st[s]},
-                                  {"mt_mrays_per_s", embree_mt[s]},
-                                  {"hit_fraction", static_cast<double>(hit_count) / n}});
-            rows[s].push_back(Row{sets[s].name, "embree", "embree", rays.size(), embree_st[s],
-                                  embree_mt[s], 1.0, 1.0, 0, 0, "", ""});
+            fn(&arena);
+            Row row{set.name, "embree", "", set.rays.size(), 0, 0, 0, 0, 0, 0, "", ""};
+            tracers[s].push_back(Timed{"embree", "", fn, 0, row});
         }
-        report["embree"] = ej;
     }
 #endif
 
+    std::vector<std::shared_ptr<void>> benches;  // keeps every RecordBench alive for the timing
     bool wrote_hits = false;
     for (const auto& isect : opt.isects) {
-        Json ij = with_record(isect, [&](auto tag) {
+        with_record(isect, [&](auto tag) {
             using R = decltype(tag);
-            const RecordBench<R> bench(scene.triangles, scene.prim_id, bvh,
-                                       want_wide ? &wide : nullptr, opt.runs);
-            Json out = Json::array();
-            std::vector<std::vector<HitRecord>> binary_hits;
+            auto bench = std::make_shared<RecordBench<R>>(scene.triangles, scene.prim_id, bvh,
+                                                          want_wide ? &wide : nullptr, opt.runs);
+            benches.push_back(bench);
+            std::vector<std::vector<HitRecord>*> binary_hits(sets.size(), nullptr);
             for (const Layout l : layouts) {
-                if (!bench.supports(l)) {
-                    std::printf("(%s has no SIMD pack form: no %s run)\n", isect.c_str(),
-                                std::string(layout_name(l)).c_str());
+                const std::string bvh_name(layout_name(l));
+                if (!bench->supports(l)) {
+                    std::printf("(%s has no SIMD pack form: no %s run)\n", isect.c_str(), bvh_name.c_str());
                     continue;
                 }
-                std::vector<std::vector<HitRecord>> hits;
-                Json lj = bench.run(l, sets, hits, opt.validate, opt.runs, &arena, ok);
+                const std::size_t entry = report["tripla"].size();
+                report["tripla"].push_back(bench->describe(l));
                 for (std::size_t s = 0; s < sets.size(); ++s) {
-                    Json& sj = lj["sets"][s];
-                    Row row{sets[s].name, std::string(layout_name(l)), isect, sets[s].rays.size(),
-                            sj["st_mrays_per_s"].get<double>(), sj["mt_mrays_per_s"].get<double>(),
-                            0, 0, sj["node_visits_per_ray"].get<double>(),
+                    const RaySet& set = sets[s];
+                    auto& hits = hit_store.emplace_back();
+                    Json sj = bench->validate(l, set, hits, opt.validate, &arena, ok);
+                    Row row{set.name, bvh_name, isect, set.rays.size(), 0, 0, 0, 0,
+                            sj["node_visits_per_ray"].get<double>(),
                             sj["tri_tests_per_ray"].get<double>(), "n/a", "n/a"};
-                    if (!embree_hits.empty()) {
-                        const Agreement g = compare_hits(hits[s], embree_hits[s], opt.t_tolerance);
+                    if (embree_hits[s]) {
+                        const Agreement g = compare_hits(hits, *embree_hits[s], opt.t_tolerance);
                         sj["embree_agreement"] = g.json();
-                        row.st_ratio = row.st / embree_st[s];
-                        row.mt_ratio = row.mt / embree_mt[s];
-                        sj["st_ratio_vs_embree"] = row.st_ratio;
-                        sj["mt_ratio_vs_embree"] = row.mt_ratio;
                         row.agree = percent(g.fraction());
                         row.same_prim = g.both_hit ? percent(static_cast<double>(g.same_prim) /
                                                              static_cast<double>(g.both_hit))
@@ -475,10 +477,10 @@ int run(const Options& opt) {
                         if (g.fraction() < opt.min_agreement) ok = false;
                     }
                     if (l == Layout::Binary) {
-                        binary_hits.push_back(hits[s]);
-                    } else if (binary_hits.size() == sets.size()) {
+                        binary_hits[s] = &hits;
+                    } else if (binary_hits[s]) {
                         const std::size_t bad = layout_mismatches(
-                            hits[s], binary_hits[s], std::string(layout_name(l)) + " " + isect + " " + sets[s].name);
+                            hits, *binary_hits[s], bvh_name + " " + isect + " " + set.name);
                         sj["binary_mismatches"] = bad;
                         if (bad) {
                             ok = false;
@@ -487,41 +489,83 @@ int run(const Options& opt) {
                     }
                     const std::size_t bf = sj["brute_force"]["mismatches"].get<std::size_t>();
                     if (bf) row.agree += " (" + std::to_string(bf) + " brute-force mismatches)";
-                    rows[s].push_back(row);
-                }
-                if (!wrote_hits) {
-                    wrote_hits = true;
-                    if (!opt.hits.empty()) write_hits(opt.hits, hits.back());
-                    if (!opt.compare.empty()) {
-                        const Agreement g = compare_hits(hits.back(), read_hits(opt.compare), opt.t_tolerance);
-                        report["compare"] = g.json();
-                        report["compare"]["file"] = opt.compare;
-                        std::printf("compare with %s: %.4f %% agree (%zu of %zu rays; same prim %zu of %zu "
-                                    "both-hit)\n", opt.compare.c_str(), 100.0 * g.fraction(), g.agree,
-                                    g.rays, g.same_prim, g.both_hit);
-                        if (g.fraction() < opt.min_agreement) ok = false;
+                    report["tripla"][entry]["sets"].push_back(std::move(sj));
+                    if (!wrote_hits && s + 1 == sets.size()) {
+                        wrote_hits = true;
+                        if (!opt.hits.empty()) write_hits(opt.hits, hits);
+                        if (!opt.compare.empty()) {
+                            const Agreement g = compare_hits(hits, read_hits(opt.compare), opt.t_tolerance);
+                            report["compare"] = g.json();
+                            report["compare"]["file"] = opt.compare;
+                            std::printf("compare with %s: %.4f %% agree (%zu of %zu rays; same prim "
+                                        "%zu of %zu both-hit)\n", opt.compare.c_str(),
+                                        100.0 * g.fraction(), g.agree, g.rays, g.same_prim, g.both_hit);
+                            if (g.fraction() < opt.min_agreement) ok = false;
+                        }
                     }
+                    // The timed runs write into a buffer of their own, so that the validated
+                    // hits stay what the comparisons above saw.
+                    auto& timed_hits = hit_store.emplace_back(set.rays.size(), HitRecord{});
+                    tracers[s].push_back(Timed{bvh_name, isect, bench->timer(l, set, timed_hits), entry, row});
                 }
-                out.push_back(std::move(lj));
             }
-            return out;
+            return Json{};
         });
-        for (auto& j : ij) report["tripla"].push_back(std::move(j));
+    }
+
+    const bool have_embree = !tracers.empty() && !tracers[0].empty() && tracers[0][0].bvh == "embree";
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+        auto& ts = tracers[s];
+        const double n = static_cast<double>(sets[s].rays.size());
+        for (const bool multi : {false, true}) {
+            std::vector<std::vector<double>> ms(ts.size());
+            for (int round = 0; round <= opt.runs; ++round)
+                for (std::size_t k = 0; k < ts.size(); ++k) {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    ts[k].fn(multi ? &arena : nullptr);
+                    if (round > 0) ms[k].push_back(ms_since(t0));
+                }
+            for (std::size_t k = 0; k < ts.size(); ++k) {
+                const double mrays = n / median(ms[k]) / 1e3;
+                double ratio = 0.0;
+                if (have_embree) {
+                    std::vector<double> r;
+                    for (int i = 0; i < opt.runs; ++i) r.push_back(ms[0][static_cast<std::size_t>(i)] / ms[k][static_cast<std::size_t>(i)]);
+                    ratio = median(r);
+                }
+                (multi ? ts[k].row.mt : ts[k].row.st) = mrays;
+                (multi ? ts[k].row.mt_ratio : ts[k].row.st_ratio) = ratio;
+                if (ts[k].bvh == "embree") {
+                    report["embree"]["sets"][s]["set"] = sets[s].name;
+                    report["embree"]["sets"][s][multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                    continue;
+                }
+                Json& sj = report["tripla"][ts[k].entry]["sets"][s];
+                sj[multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                sj[multi ? "mt_ms" : "st_ms"] = median(ms[k]);
+                if (have_embree) sj[multi ? "mt_ratio_vs_embree" : "st_ratio_vs_embree"] = ratio;
+            }
+        }
     }
 
     std::printf("\n| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | "
                 "%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |\n"
                 "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
                 threads, threads);
-    for (const auto& set_rows : rows)
-        for (const Row& r : set_rows) {
-            if (r.bvh == "embree") {
+    for (const auto& ts : tracers)
+        for (const Timed& t : ts) {
+            const Row& r = t.row;
+            if (t.bvh == "embree") {
                 std::printf("| %s | %zu | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |\n",
                             r.set.c_str(), r.rays, r.st, r.mt);
                 continue;
             }
             char st_ratio[16] = "", mt_ratio[16] = "";
-            if (!embree_hits.empty()) {
+            if (have_embree) {
                 std::snprintf(st_ratio, sizeof st_ratio, "%.2f", r.st_ratio);
                 std::snprintf(mt_ratio, sizeof mt_ratio, "%.2f", r.mt_ratio);
             }

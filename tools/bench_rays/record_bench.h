@@ -5,6 +5,8 @@
 // is one fully specialised trace function picked here at compile time, never per ray.
 // Validation (before timing): brute force over all records on a sample of each ray set
 // (bit-identical t), then, in main.cpp, every ray against the binary BVH and against Embree.
+// timer() hands main.cpp one closure per (layout, set), built once, so that it can time all
+// tracers of a set in interleaved rounds (a std::function call per set, not per ray).
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
@@ -200,10 +203,12 @@ public:
         return mismatches;
     }
 
-    /// Validates on the brute-force sample, then times one ray set on layout L; fills `hits`.
+    /// Validates layout L on the brute-force sample, then traces the whole set once with
+    /// counters (Stats::On) into `hits`, for the counters and the ray-by-ray comparisons.
+    /// Timing is separate (timer()), so that main.cpp can interleave tracers.
     template <Layout L, Query Q>
-    Json run_set(const RaySet& set, std::vector<HitRecord>& hits, std::size_t validate, int runs,
-                 tbb::task_arena* arena, bool& ok) const {
+    Json validate_set(const RaySet& set, std::vector<HitRecord>& hits, std::size_t validate,
+                      tbb::task_arena* arena, bool& ok) const {
         Json j{{"set", set.name}, {"rays", set.rays.size()},
                {"query", Q == Query::Closest ? "closest" : "any"}};
         const std::size_t mism = brute_force_mismatches<L, Q>(set, validate, arena);
@@ -211,16 +216,10 @@ public:
         if (mism) ok = false;
         hits.assign(set.rays.size(), HitRecord{});
         const double n = static_cast<double>(set.rays.size());
-        const double st_ms = median_ms(runs, [&] { trace_all<L, Q>(set.rays, hits, nullptr); });
-        const double mt_ms = median_ms(runs, [&] { trace_all<L, Q>(set.rays, hits, arena); });
         TraversalCounters c;
         trace_range<L, Q, Stats::On>(set.rays, 0, set.rays.size(), hits, c);
         std::size_t hit_count = 0;
         for (const auto& h : hits) hit_count += h.hit();
-        j["st_mrays_per_s"] = n / st_ms / 1e3;
-        j["mt_mrays_per_s"] = n / mt_ms / 1e3;
-        j["st_ms"] = st_ms;
-        j["mt_ms"] = mt_ms;
         j["hit_fraction"] = n > 0 ? static_cast<double>(hit_count) / n : 0.0;
         j["node_visits_per_ray"] = static_cast<double>(c.node_visits) / n;
         j["box_tests_per_ray"] = static_cast<double>(c.box_tests) / n;
@@ -229,14 +228,11 @@ public:
     }
 
     template <Layout L>
-    Json run_layout(const std::vector<RaySet>& sets, std::vector<std::vector<HitRecord>>& hits,
-                    std::size_t validate, int runs, tbb::task_arena* arena, bool& ok) const {
-        Json j{{"isect", R::name()}, {"bvh", layout_name(L)}};
+    Json describe() const {
+        Json j{{"isect", R::name()}, {"bvh", layout_name(L)}, {"leaf_records_ms", records_ms_}};
         if constexpr (L == Layout::Binary) {
-            j["leaf_records_ms"] = records_ms_;
             j["bytes_per_tri"] = bytes_per_tri(bvh_, leaves_, triangles_.size());
         } else if constexpr (has_wide_pack<R>) {
-            j["leaf_records_ms"] = records_ms_;
             if constexpr (L == Layout::Wide4) {
                 j["wide_leaves_ms"] = wide4_ms_;
                 j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide4, w4_, triangles_.size());
@@ -246,23 +242,31 @@ public:
             }
         }
         j["record_degenerate"] = leaves_.degenerate;
-        hits.resize(sets.size());
-        for (std::size_t s = 0; s < sets.size(); ++s)
-            j["sets"].push_back(
-                sets[s].query == Query::Closest
-                    ? run_set<L, Query::Closest>(sets[s], hits[s], validate, runs, arena, ok)
-                    : run_set<L, Query::Any>(sets[s], hits[s], validate, runs, arena, ok));
         return j;
     }
 
-    Json run(Layout l, const std::vector<RaySet>& sets, std::vector<std::vector<HitRecord>>& hits,
-             std::size_t validate, int runs, tbb::task_arena* arena, bool& ok) const {
+    Json describe(Layout l) const {
         switch (l) {
-            case Layout::Binary: return run_layout<Layout::Binary>(sets, hits, validate, runs, arena, ok);
-            case Layout::Wide4: return run_layout<Layout::Wide4>(sets, hits, validate, runs, arena, ok);
-            case Layout::Wide8: return run_layout<Layout::Wide8>(sets, hits, validate, runs, arena, ok);
+            case Layout::Binary: return describe<Layout::Binary>();
+            case Layout::Wide4: return describe<Layout::Wide4>();
+            case Layout::Wide8: break;
         }
-        return {};
+        return describe<Layout::Wide8>();
+    }
+    Json validate(Layout l, const RaySet& set, std::vector<HitRecord>& hits, std::size_t n,
+                  tbb::task_arena* arena, bool& ok) const {
+        return dispatch(l, set.query, [&]<Layout L, Query Q>() {
+            return validate_set<L, Q>(set, hits, n, arena, ok);
+        });
+    }
+    /// A closure that traces the whole set into `hits` (no counters), on `arena` or, when
+    /// null, on the calling thread: what the benchmark times.
+    std::function<void(tbb::task_arena*)> timer(Layout l, const RaySet& set,
+                                                std::vector<HitRecord>& hits) const {
+        return dispatch(l, set.query, [&]<Layout L, Query Q>() {
+            return std::function<void(tbb::task_arena*)>(
+                [this, &set, &hits](tbb::task_arena* a) { trace_all<L, Q>(set.rays, hits, a); });
+        });
     }
 
     /// Closest hits of all rays on the binary BVH (multi-threaded), for the secondary rays.
@@ -273,6 +277,23 @@ public:
     }
 
 private:
+    /// Runtime layout and query -> the one specialised instantiation (picked once per set).
+    template <class F>
+    static auto dispatch(Layout l, Query q, F&& f) {
+        const bool closest = q == Query::Closest;
+        switch (l) {
+            case Layout::Binary:
+                return closest ? f.template operator()<Layout::Binary, Query::Closest>()
+                               : f.template operator()<Layout::Binary, Query::Any>();
+            case Layout::Wide4:
+                return closest ? f.template operator()<Layout::Wide4, Query::Closest>()
+                               : f.template operator()<Layout::Wide4, Query::Any>();
+            case Layout::Wide8: break;
+        }
+        return closest ? f.template operator()<Layout::Wide8, Query::Closest>()
+                       : f.template operator()<Layout::Wide8, Query::Any>();
+    }
+
     const std::vector<Triangle>& triangles_;
     const std::vector<std::uint32_t>& prim_id_;
     const Bvh& bvh_;
