@@ -50,6 +50,28 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->check(CLI::NonNegativeNumber);
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
+    std::vector<std::uint32_t> crop, sample_range;
+    app.add_option("--crop", crop,
+                   "render only the pixels x0 <= x < x1, y0 <= y < y1 of the full image (a part of a split "
+                   "render; the EXR's data window places it)")
+        ->delimiter(',')
+        ->expected(4)
+        ->type_name("x0,y0,x1,y1");
+    app.add_option("--sample-range", sample_range,
+                   "take only the samples first .. first+count-1 of the --spp per pixel (a part of a split "
+                   "render; tripla merge weights parts by their counts)")
+        ->delimiter(',')
+        ->expected(2)
+        ->type_name("first,count");
+
+    MergeOptions m;
+    CLI::App* merge = app.add_subcommand(
+        "merge", "Combine the parts of a split render (--crop, --sample-range) into the whole image.\n"
+                 "Refuses parts of different renders, overlapping parts and missing coverage.");
+    merge->add_option("parts", m.parts, "the parts' EXR files")->required()->check(CLI::ExistingFile);
+    merge->add_option("-o,--output", m.output, "output EXR")->required();
+    merge->add_option("--report", m.report, "write the merged timing report (JSON) here");
+    merge->add_flag("-f,--force", m.force, "replace an existing output (default: refuse)");
 
     try {
         app.parse(argc, argv);
@@ -67,7 +89,30 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         exit_code = 2;
         return std::nullopt;
     }
+    if (merge->parsed()) {
+        if (std::filesystem::path(m.output).extension() != ".exr") {
+            std::fprintf(stderr, "tripla: merge --output %s: the image is written as OpenEXR, name it .exr\n",
+                         m.output.c_str());
+            exit_code = 2;
+            return std::nullopt;
+        }
+        o.merge = m;
+        exit_code = 0;
+        return o;
+    }
     r.isect = *parse_isect(isect);
+    if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
+    if (sample_range.size() == 2) {
+        r.sample_first = sample_range[0];
+        r.sample_count = sample_range[1];
+        if (r.sample_count == 0) {
+            std::fprintf(stderr, "tripla: --sample-range %u,0: take at least one sample\n", r.sample_first);
+            exit_code = 2;
+            return std::nullopt;
+        }
+    }
+    // main() checks the crop and the range (render.h, split_error) once the scene is loaded:
+    // the image size may come from its camera.
     if (env.size() == 3) r.environment = {env[0], env[1], env[2]};
     for (const std::string& a : aovs) {
         r.aovs.albedo = r.aovs.albedo || a == "albedo";

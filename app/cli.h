@@ -2,10 +2,19 @@
 // The command line of `tripla`, parsed with CLI11 into RenderOptions and the file paths.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "render/render_options.h"
 
 namespace tripla::app {
+
+/// `tripla merge PART.exr... -o out.exr`: put a split render back together.
+struct MergeOptions {
+    std::vector<std::string> parts;
+    std::string output;
+    std::string report;  ///< merged timing report JSON, or empty
+    bool force = false;
+};
 
 struct CliOptions {
     std::string scene;    ///< empty: the default scene (scenes/cornell-box.gltf)
@@ -15,6 +24,7 @@ struct CliOptions {
     bool info = false;
     bool force = false;   ///< replace existing output files
     RenderOptions render;
+    std::optional<MergeOptions> merge;  ///< set: the merge subcommand, nothing else applies
 };
 
 /// Parses argv. On --help / --version prints and returns the exit code 0 in `exit_code`;

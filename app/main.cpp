@@ -9,9 +9,12 @@
 #include <string>
 
 #include "cli.h"
+#include "merge_command.h"
 #include "output.h"
 #include "progress.h"
 #include "render/render.h"
+#include "render/render_part.h"
+#include "render/scene_hash.h"
 #include "render/timing_report.h"
 #include "scene/gltf_load.h"
 #include "scene/scene_summary.h"
@@ -57,6 +60,24 @@ int render_scene(const tripla::app::CliOptions& o) {
         return 1;
     }
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "tripla: warning: %s: %s\n", o.scene.c_str(), w.c_str());
+    // A part of a split render must fit the image, whose height may come from the camera.
+    const tripla::ImageSize size = tripla::image_size(scene, o.render);
+    if (const std::string why = tripla::split_error(o.render, size); !why.empty()) {
+        std::fprintf(stderr, "tripla: %s\n", why.c_str());
+        return 2;
+    }
+    tripla::RenderProvenance provenance;
+    try {
+        provenance.scene_hash = tripla::scene_hash(o.scene);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "tripla: %s\n", e.what());
+        return 1;
+    }
+    provenance.scene = o.scene;
+    provenance.seed = o.render.seed;
+    provenance.max_depth = o.render.max_depth;
+    provenance.environment = o.render.environment;
+    provenance.load_ms = context.load_ms;
     // Refuse early when an output cannot be written, rather than after the render.
     for (const std::string& path : {o.output, o.report, o.preview}) {
         if (path.empty()) continue;
@@ -67,9 +88,9 @@ int render_scene(const tripla::app::CliOptions& o) {
         }
     }
 
-    const std::uint64_t samples =
-        static_cast<std::uint64_t>(o.render.spp) *
-        (o.render.width ? o.render.width : 640) * (o.render.height ? o.render.height : 480);
+    const tripla::PixelRegion region = o.render.crop.value_or(tripla::PixelRegion{0, 0, size.width, size.height});
+    const std::uint32_t spp = o.render.sample_count ? o.render.sample_count : o.render.spp - o.render.sample_first;
+    const std::uint64_t samples = static_cast<std::uint64_t>(spp) * region.width() * region.height();
     tripla::app::ProgressBar bar(samples);
     tripla::RenderResult result;
     try {
@@ -82,7 +103,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     bar.finish();
     try {
         const auto start = std::chrono::steady_clock::now();
-        tripla::app::write_image(o, result);
+        tripla::app::write_image(o, result, provenance);
         context.write_ms = ms_since(start);
         if (!o.report.empty())
             tripla::app::write_text_atomically(o.report, tripla::timing_report_json(result.stats, context), o.force);
@@ -105,6 +126,7 @@ int main(int argc, char** argv) {
     int exit_code = 0;
     const auto options = tripla::app::parse_cli(argc, argv, exit_code);
     if (!options) return exit_code;
+    if (options->merge) return tripla::app::run_merge(*options->merge);
     if (options->info) return print_info(options->scene, options->render.camera);
     return render_scene(*options);
 }

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include "render/render.h"
+#include "render/render_part.h"
 #include "scene/scene.h"
 
 namespace tripla::app {
@@ -14,8 +15,9 @@ namespace tripla::app {
 /// writable, or the file exists and `force` is off. Checked before rendering.
 bool output_writable(const std::string& path, bool force, std::string& why);
 
-/// The EXR and, if asked, the PNG preview. Throws ImageIoError naming the file.
-void write_image(const CliOptions& options, const RenderResult& result);
+/// The EXR (render/render_part.h: channels, metadata, a crop's data window) and, if asked,
+/// the PNG preview. Throws ImageIoError naming the file.
+void write_image(const CliOptions& options, const RenderResult& result, const RenderProvenance& provenance);
 
 /// Writes text through a temporary file and a rename. Throws std::runtime_error naming the
 /// file.

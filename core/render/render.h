@@ -9,6 +9,10 @@
 /// `threads` (tests/unit/render/render_test.cpp, SameImageForAnyThreadCount).
 /// With `time_limit_s`, samples are taken in passes of one sample per pixel and the render
 /// stops after the pass during which the limit passed; the report says how many were done.
+/// A part of a split render (`crop`, `sample_first`/`sample_count`) computes, for its pixels
+/// and sample indices, exactly the values of the whole render (the sampler and the camera
+/// ray take the pixel's coordinates in the full image), so merging parts reproduces it
+/// (render/merge_parts.h; tests/unit/render/split_merge_test.cpp).
 /// Thread safety: uses its own TBB arena; the scene is only read.
 #include <cstdint>
 #include <functional>
@@ -23,8 +27,11 @@ namespace tripla {
 struct RenderStats {
     std::string isect;          ///< record name
     std::string bsdf;           ///< "lambert" or "gltf"
-    std::uint32_t width = 0, height = 0;
-    std::uint32_t spp_requested = 0, spp_done = 0;
+    std::uint32_t width = 0, height = 0;  ///< the full image
+    PixelRegion region;         ///< the pixels rendered (the full image unless cropped)
+    std::uint32_t spp_requested = 0;  ///< samples per pixel of the whole render
+    std::uint32_t sample_first = 0;   ///< first sample index taken
+    std::uint32_t spp_done = 0;       ///< samples taken, from sample_first on
     std::uint32_t threads = 0;
     double build_ms = 0;        ///< acceleration structure
     double render_ms = 0;       ///< path tracing, wall time
@@ -38,18 +45,33 @@ struct RenderStats {
 };
 
 struct RenderResult {
-    std::uint32_t width = 0, height = 0;
+    std::uint32_t width = 0, height = 0;  ///< of the rendered region (stats.region)
     std::vector<float> rgb;     ///< 3 floats per pixel, row 0 at the top
     std::vector<float> albedo;  ///< 3 per pixel, when requested
     std::vector<float> normal;  ///< 3 per pixel, when requested
     std::vector<float> depth;   ///< 1 per pixel, when requested (inf where every sample missed)
+    std::vector<std::uint32_t> depth_hits;  ///< with depth: samples that hit, which weight it
     RenderStats stats;
 };
 
 /// Progress: called from worker threads with the fraction done in [0, 1] (monotonic).
 using ProgressFn = std::function<void(double fraction_done)>;
 
-/// Throws std::invalid_argument (bad camera choice, zero size) with a clear message.
+struct ImageSize {
+    std::uint32_t width = 0, height = 0;
+};
+
+/// The full image's size for these options: `width` (0: 640) and `height` (0: from the
+/// camera's aspect ratio). Throws std::invalid_argument on a bad camera choice.
+ImageSize image_size(const Scene& scene, const RenderOptions& options);
+
+/// Empty when the crop lies inside an image of `size` and the sample range inside
+/// [0, spp); else what is wrong, in the command line's words (e.g. "--crop 0,0,700,10
+/// reaches outside the 640 x 480 image").
+std::string split_error(const RenderOptions& options, ImageSize size);
+
+/// Throws std::invalid_argument (bad camera choice, zero size, a split_error) with a clear
+/// message.
 RenderResult render(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {});
 
 }  // namespace tripla

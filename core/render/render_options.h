@@ -26,9 +26,19 @@ struct AovSet {
     bool any() const noexcept { return albedo || normal || depth; }
 };
 
+/// A rectangle of pixels of the full image, [x0, x1) x [y0, y1), rows from the top
+/// (`--crop x0,y0,x1,y1`).
+struct PixelRegion {
+    std::uint32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    std::uint32_t width() const noexcept { return x1 - x0; }
+    std::uint32_t height() const noexcept { return y1 - y0; }
+    bool empty() const noexcept { return x1 <= x0 || y1 <= y0; }
+    friend bool operator==(const PixelRegion&, const PixelRegion&) = default;
+};
+
 struct RenderOptions {
     IsectKind isect = IsectKind::planes;
-    std::uint32_t spp = 16;
+    std::uint32_t spp = 16;  ///< samples per pixel of the whole render: sample indices [0, spp)
     std::uint32_t width = 0;   ///< 0: 640
     std::uint32_t height = 0;  ///< 0: from the camera's aspect ratio, else 480
     std::uint32_t max_depth = 8;  ///< path vertices after the camera (1 = direct light only)
@@ -38,6 +48,13 @@ struct RenderOptions {
     Spectrum environment{0, 0, 0};  ///< constant radiance of escaped rays
     AovSet aovs;
     double time_limit_s = 0;  ///< 0: none; else stop after the pass running at that time
+
+    // A part of a split render (`--crop`, `--sample-range`; render/merge_parts.h puts parts
+    // back together). Every sample is a pure function of (pixel of the full image, sample
+    // index, seed), so a part computes exactly the values the whole render would there.
+    std::optional<PixelRegion> crop;  ///< only these pixels of the full image; nullopt: all
+    std::uint32_t sample_first = 0;   ///< first sample index taken
+    std::uint32_t sample_count = 0;   ///< samples taken from sample_first; 0: up to spp
 };
 
 }  // namespace tripla

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <utility>
 
 #include "render/accel.h"
 #include "render/camera_rays.h"
@@ -23,14 +24,21 @@ inline constexpr std::uint32_t tile_size = 16;
 template <TriangleRecord R, Bsdf B>
 RenderResult render_with(const Scene& scene, const RenderOptions& options, const Camera& camera,
                          std::uint32_t width, std::uint32_t height, const ProgressFn& progress) {
+    // The pixels [x0, x1) x [y0, y1) of the full width x height image and the sample
+    // indices [sample_first, sample_first + sample_count). Buffers hold only the region; the
+    // sampler and the camera ray take full-image coordinates (render.h: a part computes the
+    // whole render's values).
+    const PixelRegion region = options.crop ? *options.crop : PixelRegion{0, 0, width, height};
+    const std::uint32_t sample_first = options.sample_first;
+    const std::uint32_t sample_count = options.sample_count ? options.sample_count : options.spp - sample_first;
     RenderResult result;
-    result.width = width;
-    result.height = height;
+    result.width = region.width();
+    result.height = region.height();
     const Accel<R> accel(scene.triangles);
     const LightSampler lights(scene);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
     const CameraRays camera_rays(camera, width, height);
-    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    const std::size_t pixels = static_cast<std::size_t>(region.width()) * region.height();
     std::vector<double> sum(3 * pixels, 0.0);
     std::vector<double> albedo_sum, normal_sum, depth_sum;
     std::vector<std::uint32_t> depth_count;
@@ -45,19 +53,20 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     const auto start = std::chrono::steady_clock::now();
     std::uint32_t passes = 0;
     std::atomic<std::uint64_t> tiles_done{0};
-    const std::uint64_t tiles_per_pass = ((width + tile_size - 1) / tile_size) *
-                                         static_cast<std::uint64_t>((height + tile_size - 1) / tile_size);
-    const std::uint64_t total_tiles = tiles_per_pass * options.spp;
-    for (std::uint32_t s = 0; s < options.spp; ++s) {
+    const std::uint64_t tiles_per_pass =
+        ((region.width() + tile_size - 1) / tile_size) *
+        static_cast<std::uint64_t>((region.height() + tile_size - 1) / tile_size);
+    const std::uint64_t total_tiles = tiles_per_pass * sample_count;
+    for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s) {
         arena.execute([&] {
             tbb::parallel_for(
-                tbb::blocked_range2d<std::uint32_t>(0, height, tile_size, 0, width, tile_size),
+                tbb::blocked_range2d<std::uint32_t>(region.y0, region.y1, tile_size, region.x0, region.x1, tile_size),
                 [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
                     PathCounters& c = counters.local();
                     for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y) {
                         for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-                            const std::size_t p = static_cast<std::size_t>(y) * width + x;
-                            SobolSampler sampler(p, s, options.seed);
+                            const std::size_t p = static_cast<std::size_t>(y - region.y0) * region.width() + (x - region.x0);
+                            SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed);
                             const Vec2f jitter = sampler.get_2d();
                             const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
                             FirstHit first;
@@ -109,6 +118,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
         result.depth.resize(pixels);
         for (std::size_t i = 0; i < pixels; ++i)
             result.depth[i] = depth_count[i] ? static_cast<float>(depth_sum[i] / depth_count[i]) : INFINITY;
+        result.depth_hits = std::move(depth_count);
     }
 
     PathCounters total;
@@ -117,7 +127,9 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     st.isect = std::string(R::name());
     st.width = width;
     st.height = height;
+    st.region = region;
     st.spp_requested = options.spp;
+    st.sample_first = sample_first;
     st.spp_done = passes;
     st.threads = static_cast<std::uint32_t>(threads);
     st.build_ms = accel.report().build_ms;

@@ -1,0 +1,33 @@
+#pragma once
+/// `tripla merge`: puts the parts of a split render (render_part.h) back into the whole
+/// image, after checking that they belong together.
+///
+/// Parts belong together when they agree on scene hash, seed, intersector, camera, depth,
+/// environment, resolution, spp and channels; when no two of them hold the same sample of
+/// the same pixel; and when together they hold every sample [0, spp) of every pixel.
+/// Otherwise PartError, naming the files (and the first pixel without all its samples).
+///
+/// A pixel that one part holds with all its samples is copied, so merging crops gives the
+/// whole render bit for bit. A pixel that several parts hold (sample ranges) is their mean
+/// weighted by sample count, n_k / spp, in double (Z: by the hits of Z.hits), so it equals
+/// the whole render to float rounding: each part's mean was rounded to float once, the
+/// merge rounds once more (tests/unit/render/split_merge_test.cpp states the bound).
+/// Deterministic: the result does not depend on the order of the parts' pixels, only on
+/// the parts. Thread safe (values only).
+#include <span>
+#include <vector>
+
+#include "render/render_part.h"
+
+namespace tripla {
+
+struct MergedRender {
+    RenderPart whole;             ///< the full image with its metadata (tripla:parts = count)
+    PartInfo info;                ///< of the whole: times and rays are sums over the parts
+    std::vector<PartInfo> parts;  ///< in the order given
+};
+
+/// Throws PartError when the parts do not belong together (see above) or `parts` is empty.
+MergedRender merge_parts(std::span<const RenderPart> parts);
+
+}  // namespace tripla
