@@ -5,11 +5,15 @@
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <limits>
 #include <bit>
 #include <chrono>
+#include <cstring>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -29,7 +33,40 @@ struct PrimRef {
 };
 static_assert(sizeof(PrimRef) == 32);
 
+bool same_point(Vec3f a, Vec3f b) noexcept { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
 Vec3f ref_centroid(const PrimRef& r) noexcept { return centroid(Bounds3f{r.lo, r.hi}); }
+
+/// A box in two SSE registers (x, y, z, unused), so that a union is two instructions instead
+/// of six. Lane for lane the operations of bounds.h: union = MINPS/MAXPS with the candidate
+/// first, which is `candidate < current ? candidate : current` (min_ignore_nan), and the
+/// centroid lo * 0.5 + hi * 0.5, so every box and every split is bit for bit what the
+/// scalar Bounds3f code computes (the tree is unchanged: bvh_hash in tools/bench_rays).
+/// Lane 3 holds whatever follows the coordinates (a PrimRef's id) and is never read.
+struct Box4 {
+    __m128 lo = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    __m128 hi = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+};
+
+inline Box4 load_box(const PrimRef& r) noexcept {
+    return {_mm_loadu_ps(&r.lo.x), _mm_loadu_ps(&r.hi.x)};
+}
+inline Box4 grow(const Box4& acc, const Box4& candidate) noexcept {
+    return {_mm_min_ps(candidate.lo, acc.lo), _mm_max_ps(candidate.hi, acc.hi)};
+}
+inline Box4 grow(const Box4& acc, __m128 point) noexcept {
+    return {_mm_min_ps(point, acc.lo), _mm_max_ps(point, acc.hi)};
+}
+inline __m128 centroid4(const Box4& b) noexcept {
+    const __m128 half = _mm_set1_ps(0.5f);
+    return _mm_add_ps(_mm_mul_ps(b.lo, half), _mm_mul_ps(b.hi, half));
+}
+inline Vec3f lanes3(__m128 v) noexcept {
+    alignas(16) float f[4];
+    _mm_store_ps(f, v);
+    return {f[0], f[1], f[2]};
+}
+inline Bounds3f to_bounds(const Box4& b) noexcept { return {lanes3(b.lo), lanes3(b.hi)}; }
 
 /// Nodes with at least this many primitives reduce their bounds and bins in parallel and
 /// build their two subtrees as parallel tasks; below it a TBB task costs a visible share of
@@ -42,19 +79,20 @@ constexpr std::size_t reduce_grain = 4096;
 constexpr int max_bins = 64;
 
 struct RangeBounds {
-    Bounds3f box;
-    Bounds3f centroids;
+    Box4 box;
+    Box4 centroids;
 };
 
 RangeBounds join(const RangeBounds& a, const RangeBounds& b) noexcept {
-    return {bounds_union(a.box, b.box), bounds_union(a.centroids, b.centroids)};
+    return {grow(a.box, b.box), grow(a.centroids, b.centroids)};
 }
 
 RangeBounds range_bounds(const PrimRef* refs, std::uint32_t begin, std::uint32_t end) {
     const auto serial = [refs](std::uint32_t b, std::uint32_t e, RangeBounds acc) {
         for (std::uint32_t i = b; i < e; ++i) {
-            acc.box = bounds_union(acc.box, Bounds3f{refs[i].lo, refs[i].hi});
-            acc.centroids = expand(acc.centroids, ref_centroid(refs[i]));
+            const Box4 box = load_box(refs[i]);
+            acc.box = grow(acc.box, box);
+            acc.centroids = grow(acc.centroids, centroid4(box));
         }
         return acc;
     };
@@ -76,6 +114,8 @@ struct Binner {
     bool usable[3] = {false, false, false};
     int bins = 0;
 
+    __m128 origin4, scale4;
+
     Binner(const Bounds3f& centroids, int bin_count) : origin(centroids.lo), bins(bin_count) {
         for (int a = 0; a < 3; ++a) {
             const float extent = centroids.hi[a] - centroids.lo[a];
@@ -84,6 +124,8 @@ struct Binner {
             usable[a] = extent > 0.0f && std::isfinite(s);
             scale[a] = usable[a] ? s : 0.0f;
         }
+        origin4 = _mm_setr_ps(origin.x, origin.y, origin.z, 0.0f);
+        scale4 = _mm_setr_ps(scale[0], scale[1], scale[2], 0.0f);
     }
     int index(float c, int axis) const noexcept {
         const float x = (c - origin[axis]) * scale[axis];
@@ -92,10 +134,19 @@ struct Binner {
         if (!(x > 0.0f)) return 0;
         return static_cast<int>(x);
     }
+    /// index() for the three axes at once: min(x, bins - 1) with x first maps NaN and
+    /// anything >= bins - 1 to bins - 1 (MINPS returns its second operand for a NaN), then
+    /// max(x, 0) maps x <= 0 to 0, and truncation floors the rest, as the branches above.
+    void indices(__m128 c, int out[4]) const noexcept {
+        const __m128 x = _mm_mul_ps(_mm_sub_ps(c, origin4), scale4);
+        const __m128 clamped =
+            _mm_max_ps(_mm_min_ps(x, _mm_set1_ps(static_cast<float>(bins - 1))), _mm_setzero_ps());
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_cvttps_epi32(clamped));
+    }
 };
 
 struct Bin {
-    Bounds3f box;
+    Box4 box;
     std::uint32_t count;
 };
 
@@ -105,7 +156,7 @@ struct BinSet {
     std::array<Bin, 3 * max_bins> bins;
     explicit BinSet(int used) noexcept {
         for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < used; ++k) at(a, k) = Bin{Bounds3f{}, 0};
+            for (int k = 0; k < used; ++k) at(a, k) = Bin{Box4{}, 0};
     }
     Bin& at(int axis, int k) noexcept { return bins[static_cast<std::size_t>(axis * max_bins + k)]; }
     const Bin& at(int axis, int k) const noexcept {
@@ -117,7 +168,7 @@ BinSet join(const BinSet& a, const BinSet& b, int used) noexcept {
     BinSet out(0);
     for (int ax = 0; ax < 3; ++ax)
         for (int k = 0; k < used; ++k)
-            out.at(ax, k) = Bin{bounds_union(a.at(ax, k).box, b.at(ax, k).box),
+            out.at(ax, k) = Bin{grow(a.at(ax, k).box, b.at(ax, k).box),
                                 a.at(ax, k).count + b.at(ax, k).count};
     return out;
 }
@@ -125,13 +176,14 @@ BinSet join(const BinSet& a, const BinSet& b, int used) noexcept {
 BinSet fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
                  const Binner& binner) {
     const auto serial = [&](std::uint32_t b, std::uint32_t e, BinSet& acc) {
+        int k[4];
         for (std::uint32_t i = b; i < e; ++i) {
-            const Vec3f c = ref_centroid(refs[i]);
-            const Bounds3f box{refs[i].lo, refs[i].hi};
+            const Box4 box = load_box(refs[i]);
+            binner.indices(centroid4(box), k);
             for (int a = 0; a < 3; ++a) {
                 if (!binner.usable[a]) continue;
-                Bin& bin = acc.at(a, binner.index(c[a], a));
-                bin.box = bounds_union(bin.box, box);
+                Bin& bin = acc.at(a, k[a]);
+                bin.box = grow(bin.box, box);
                 ++bin.count;
             }
         }
@@ -152,10 +204,12 @@ BinSet fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
 
 /// Surface area in double (float areas overflow for boxes beyond ~1e19). No empty-box
 /// check: callers only use areas of boxes that hold at least one primitive.
-double area(const Bounds3f& b) noexcept {
-    const double dx = double{b.hi.x} - double{b.lo.x};
-    const double dy = double{b.hi.y} - double{b.lo.y};
-    const double dz = double{b.hi.z} - double{b.lo.z};
+double area(const Box4& b) noexcept {
+    // The three differences in one AVX subtraction of the widened coordinates (exact, as
+    // double{hi} - double{lo} is), then the same sum in the same order as before.
+    alignas(32) double d[4];
+    _mm256_store_pd(d, _mm256_sub_pd(_mm256_cvtps_pd(b.hi), _mm256_cvtps_pd(b.lo)));
+    const double dx = d[0], dy = d[1], dz = d[2];
     return 2.0 * (dx * dy + dy * dz + dz * dx);
 }
 
@@ -164,7 +218,7 @@ struct Split {
     int axis = 0;
     int position = 0;         ///< first bin (binned) or first rank (sweep) of the right side
     double weighted = 0.0;    ///< A_left n_left + A_right n_right
-    Bounds3f left_box, right_box;  ///< binned splits only: the children's boxes
+    Box4 left_box, right_box;  ///< binned splits only: the children's boxes
 };
 
 Split best_binned_split(const BinSet& set, const Binner& binner) {
@@ -174,18 +228,18 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
     std::array<std::uint32_t, max_bins> right_count{};
     for (int a = 0; a < 3; ++a) {
         if (!binner.usable[a]) continue;
-        Bounds3f acc;
+        Box4 acc;
         std::uint32_t count = 0;
         for (int k = nb - 1; k > 0; --k) {
-            acc = bounds_union(acc, set.at(a, k).box);
+            acc = grow(acc, set.at(a, k).box);
             count += set.at(a, k).count;
             right_area[static_cast<std::size_t>(k)] = area(acc);
             right_count[static_cast<std::size_t>(k)] = count;
         }
-        acc = Bounds3f{};
+        acc = Box4{};
         count = 0;
         for (int k = 1; k < nb; ++k) {
-            acc = bounds_union(acc, set.at(a, k - 1).box);
+            acc = grow(acc, set.at(a, k - 1).box);
             count += set.at(a, k - 1).count;
             const std::uint32_t rc = right_count[static_cast<std::size_t>(k)];
             if (count == 0 || rc == 0) continue;
@@ -196,7 +250,7 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
     }
     if (best.found) {
         for (int k = best.position; k < nb; ++k)
-            best.right_box = bounds_union(best.right_box, set.at(best.axis, k).box);
+            best.right_box = grow(best.right_box, set.at(best.axis, k).box);
     }
     return best;
 }
@@ -211,37 +265,88 @@ struct CentroidLess {
     }
 };
 
-/// Exact SAH over every split of the centroid-sorted order on each axis.
+/// Exact SAH over every split of the centroid-sorted order on each axis; leaves refs
+/// [begin, end) in the order of the best axis (unique: CentroidLess breaks ties by id).
+/// The centroid keys are computed once and an index array is sorted per axis (insertion sort
+/// for the small nodes that make up almost every call, std::sort beyond), so a
+/// comparison reads one float and one id instead of recomputing two centroids; the refs
+/// move once, at the end. Same costs and order as sorting the refs by CentroidLess on each
+/// axis, so the tree is unchanged by this form (bvh_hash in tools/bench_rays).
 Split best_sweep_split(PrimRef* refs, std::uint32_t begin, std::uint32_t end) {
     Split best;
     const std::uint32_t n = end - begin;
-    // Small nodes (the common case) keep the suffix areas on the stack.
-    constexpr std::uint32_t stack_areas = 64;
-    double local[stack_areas];
-    std::vector<double> heap;
-    if (n > stack_areas) heap.resize(n);
-    double* right_area = n > stack_areas ? heap.data() : local;
+    // Small nodes (the common case) keep the keys, the order and the suffix areas on the stack.
+    constexpr std::uint32_t stack_n = 64;
+    std::uint64_t key_local[3 * stack_n];
+    std::uint32_t order_local[3 * stack_n];
+    double area_local[stack_n];
+    std::vector<std::uint64_t> key_heap;
+    std::vector<std::uint32_t> order_heap;
+    std::vector<double> area_heap;
+    const bool small = n <= stack_n;
+    if (!small) {
+        key_heap.resize(3 * std::size_t{n});
+        order_heap.resize(3 * std::size_t{n});
+        area_heap.resize(n);
+    }
+    std::uint64_t* key = small ? key_local : key_heap.data();
+    std::uint32_t* order = small ? order_local : order_heap.data();
+    double* right_area = small ? area_local : area_heap.data();
+    const PrimRef* r = refs + begin;
+    // CentroidLess as one integer compare: the centroid's bits mapped to an unsigned key of
+    // the same order (sign bit set: flip all bits; clear: set the sign bit), -0 first turned
+    // into +0 (c + 0.0f) because the float compare treats them as equal, then the id below.
+    // Centroids are finite (the boxes are), so no NaN needs an order.
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const Vec3f c = ref_centroid(r[i]);
+        for (int a = 0; a < 3; ++a) {
+            const std::uint32_t bits = std::bit_cast<std::uint32_t>(c[a] + 0.0f);
+            const std::uint32_t ordered = (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+            key[a * n + i] = (std::uint64_t{ordered} << 32) | r[i].id;
+        }
+    }
     for (int a = 0; a < 3; ++a) {
-        std::sort(refs + begin, refs + end, CentroidLess{a});
-        Bounds3f acc;
+        const std::uint64_t* k = key + a * n;
+        std::uint32_t* o = order + a * n;
+        const auto less = [k](std::uint32_t x, std::uint32_t y) { return k[x] < k[y]; };
+        for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
+        if (n <= 32) {
+            for (std::uint32_t i = 1; i < n; ++i) {
+                const std::uint32_t x = o[i];
+                std::uint32_t j = i;
+                for (; j > 0 && less(x, o[j - 1]); --j) o[j] = o[j - 1];
+                o[j] = x;
+            }
+        } else {
+            std::sort(o, o + n, less);
+        }
+        Box4 acc;
         for (std::uint32_t i = n; i-- > 1;) {
-            acc = bounds_union(acc, Bounds3f{refs[begin + i].lo, refs[begin + i].hi});
+            acc = grow(acc, load_box(r[o[i]]));
             right_area[i] = area(acc);
         }
-        acc = Bounds3f{};
+        acc = Box4{};
         for (std::uint32_t i = 1; i < n; ++i) {
-            acc = bounds_union(acc, Bounds3f{refs[begin + i - 1].lo, refs[begin + i - 1].hi});
+            acc = grow(acc, load_box(r[o[i - 1]]));
             const double w = area(acc) * i + right_area[i] * (n - i);
             // Among equal costs (e.g. identical boxes) the most balanced split wins, which
             // keeps coincident primitives from growing a chain.
-            const auto imbalance = [n](std::uint32_t k) { return k > n - k ? 2 * k - n : n - 2 * k; };
+            const auto imbalance = [n](std::uint32_t m) { return m > n - m ? 2 * m - n : n - 2 * m; };
             if (!best.found || w < best.weighted ||
                 (w == best.weighted && best.axis == a &&
                  imbalance(i) < imbalance(static_cast<std::uint32_t>(best.position))))
                 best = Split{true, a, static_cast<int>(i), w, {}, {}};
         }
     }
-    if (best.found && best.axis != 2) std::sort(refs + begin, refs + end, CentroidLess{best.axis});
+    // Leave the refs in the order of the best axis (axis 2 when no split exists).
+    const std::uint32_t* o = order + (best.found ? best.axis : 2) * n;
+    // Raw storage: value-initialising 64 PrimRefs per call was a visible share of the sweep.
+    alignas(PrimRef) unsigned char moved_local[stack_n * sizeof(PrimRef)];
+    std::vector<PrimRef> moved_heap;
+    if (!small) moved_heap.resize(n);
+    auto* moved = small ? reinterpret_cast<PrimRef*>(moved_local) : moved_heap.data();
+    for (std::uint32_t i = 0; i < n; ++i) std::memcpy(&moved[i], &r[o[i]], sizeof(PrimRef));
+    std::memcpy(refs + begin, moved, n * sizeof(PrimRef));
     return best;
 }
 
@@ -266,8 +371,8 @@ public:
         const std::uint32_t n = end - begin;
         const RangeBounds rb = known ? *known : range_bounds(refs_, begin, end);
         BvhNode& out = slots_[node];
-        out.lo = rb.box.lo;
-        out.hi = rb.box.hi;
+        out.lo = lanes3(rb.box.lo);
+        out.hi = lanes3(rb.box.hi);
         if (n == 1) return make_leaf(out, begin, n);
 
         // Depth guard: a balanced split from here needs ceil_log2(n) more levels.
@@ -285,7 +390,7 @@ public:
             if (sweep) {
                 best = best_sweep_split(refs_, begin, end);
             } else {
-                binner.emplace(rb.centroids, options_.bins);
+                binner.emplace(to_bounds(rb.centroids), options_.bins);
                 best = best_binned_split(fill_bins(refs_, begin, end, *binner), *binner);
             }
             // Leaf iff C_tri n <= C_trav + C_tri w / A (Wald 2007, eq. (2)), multiplied by A
@@ -304,17 +409,23 @@ public:
                     const int axis = best.axis;
                     const int position = best.position;
                     const Binner& b = *binner;
+                    // The centroid once per test: its bin (Binner::indices, as in fill_bins)
+                    // decides the side, and it grows that side's centroid bounds.
+                    __m128 c;
                     const auto goes_left = [&](const PrimRef& r) {
-                        return b.index(ref_centroid(r)[axis], axis) < position;
+                        c = centroid4(load_box(r));
+                        int k[4];
+                        b.indices(c, k);
+                        return k[axis] < position;
                     };
                     // Hoare partition that also gathers each side's centroid bounds. It is
                     // sequential, so its result is the same on every run.
-                    Bounds3f left_c, right_c;
+                    Box4 left_c, right_c;
                     PrimRef* l = refs_ + begin;
                     PrimRef* r = refs_ + end;
                     for (;;) {
-                        while (l < r && goes_left(*l)) left_c = expand(left_c, ref_centroid(*l++));
-                        while (l < r && !goes_left(*(r - 1))) right_c = expand(right_c, ref_centroid(*--r));
+                        for (; l < r && goes_left(*l); ++l) left_c = grow(left_c, c);
+                        for (; l < r && !goes_left(*(r - 1)); --r) right_c = grow(right_c, c);
                         if (l >= r) break;
                         std::swap(*l, *(r - 1));
                     }
@@ -330,7 +441,7 @@ public:
             // bvh_max_depth and coincident centroids terminate —
             // tests/unit/bvh/build_sah_test.cpp, CoincidentCentroidsKeepDepthBounded.
             mid = begin + n / 2;
-            const int axis = max_extent_axis(rb.centroids);
+            const int axis = max_extent_axis(to_bounds(rb.centroids));
             std::nth_element(refs_ + begin, refs_ + mid, refs_ + end, CentroidLess{axis});
             median_splits_.fetch_add(1, std::memory_order_relaxed);
         }
@@ -445,7 +556,13 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i < r.end(); ++i) {
                               const Triangle& t = triangles[i];
-                              keep[i] = triangle_geometry(t.v0, t.v1, t.v2).has_value();
+                              // A repeated vertex makes the cross product exactly zero, the
+                              // verdict triangle_geometry reaches only through its exact (GMP)
+                              // path; on 2CylinderEngine.glb most of the 11,160 degenerate
+                              // triangles are of this kind.
+                              keep[i] = !(same_point(t.v0, t.v1) || same_point(t.v1, t.v2) ||
+                                          same_point(t.v0, t.v2)) &&
+                                        triangle_geometry(t.v0, t.v1, t.v2).has_value();
                           }
                       });
     std::vector<PrimRef> refs;

@@ -252,6 +252,19 @@ std::vector<RaySet> generate_ray_sets(const Options& opt, const BenchScene& scen
             {"shadow", std::move(gen.shadow), Query::Any}};
 }
 
+/// FNV-1a over the node bytes and the leaf order: equal across runs, thread counts and
+/// builder rewrites that are meant to leave the tree unchanged.
+std::uint64_t bvh_hash(const Bvh& bvh) {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    const auto mix = [&h](const void* p, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
+    };
+    mix(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhNode));
+    mix(bvh.tri_ids.data(), bvh.tri_ids.size() * sizeof(std::uint32_t));
+    return h;
+}
+
 Layout parse_layout(const std::string& name) {
     for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8})
         if (name == layout_name(l)) return l;
@@ -312,18 +325,26 @@ int run(const Options& opt) {
     tbb::task_arena single(1);
     // Builds are timed like traces: one warm-up, then the median of opt.runs.
     Bvh bvh_st, bvh;
-    const auto timed_build = [&](tbb::task_arena& a, Bvh& out, SahBuildReport& rep) {
+    // `cpu_ms` gets the median thread CPU time, meaningful for the 1-slot arena only.
+    const auto timed_build = [&](tbb::task_arena& a, Bvh& out, SahBuildReport& rep, double& cpu_ms) {
         std::vector<SahBuildReport> reps;
-        median_ms(opt.runs, [&] {
+        std::vector<double> cpu;
+        for (int i = 0; i <= opt.runs; ++i) {
+            const double c0 = thread_cpu_ms();
             out = a.execute([&] { return build_sah(scene.triangles, opt.build, &rep); });
+            if (i == 0) continue;  // warm-up
+            cpu.push_back(thread_cpu_ms() - c0);
             reps.push_back(rep);
-        });
+        }
         std::sort(reps.begin(), reps.end(),
                   [](const auto& x, const auto& y) { return x.build_ms < y.build_ms; });
+        std::sort(cpu.begin(), cpu.end());
         rep = reps[reps.size() / 2];
+        cpu_ms = cpu[cpu.size() / 2];
     };
-    timed_build(single, bvh_st, st_report);
-    timed_build(arena, bvh, mt_report);
+    double st_cpu_ms = 0.0, mt_cpu_unused = 0.0;
+    timed_build(single, bvh_st, st_report, st_cpu_ms);
+    timed_build(arena, bvh, mt_report, mt_cpu_unused);
     const bool same = bvh.tri_ids == bvh_st.tri_ids && bvh.nodes.size() == bvh_st.nodes.size() &&
                       std::memcmp(bvh.nodes.data(), bvh_st.nodes.data(), bvh.nodes.size() * sizeof(BvhNode)) == 0;
     const BvhSummary summary = summarize(bvh, opt.build.traversal_cost, opt.build.triangle_cost);
@@ -334,12 +355,15 @@ int run(const Options& opt) {
                        {"triangle_cost", opt.build.triangle_cost},
                        {"max_leaf_size", opt.build.max_leaf_size},
                        {"build_ms_1_thread", st_report.build_ms},
+                       {"build_cpu_ms_1_thread", st_cpu_ms},
+                       {"mtris_per_cpu_s_1_thread", nt / st_cpu_ms / 1e3},
                        {"build_ms", mt_report.build_ms},
                        {"filter_ms_1_thread", st_report.filter_ms},
                        {"mtris_per_s_1_thread", nt / st_report.build_ms / 1e3},
                        {"degenerate", mt_report.degenerate},
                        {"median_splits", mt_report.median_splits},
                        {"identical_for_1_and_n_threads", same},
+                       {"bvh_hash", bvh_hash(bvh)},
                        {"sah_cost", summary.sah_cost},
                        {"nodes", summary.nodes},
                        {"leaves", summary.leaves},
@@ -348,13 +372,14 @@ int run(const Options& opt) {
                        {"node_bytes_per_tri", static_cast<double>(bvh.nodes.size() * sizeof(BvhNode)) / nt}};
     std::printf("scene %s: %zu triangles (%zu degenerate left out)\n", opt.scene.c_str(),
                 scene.triangles.size(), mt_report.degenerate);
-    std::printf("binary build: %.1f ms on 1 thread (%.2f Mtri/s; %.1f ms degeneracy filter), %.1f ms on "
-                "%d; SAH cost %.2f, %zu leaves, depth %u, %.2f tris/leaf, %.1f node bytes/tri%s\n",
-                st_report.build_ms, nt / st_report.build_ms / 1e3, st_report.filter_ms,
+    std::printf("binary build: %.1f ms CPU on 1 thread = %.2f Mtri/s per core (wall %.1f ms; %.1f ms "
+                "degeneracy filter), %.1f ms on "
+                "%d; SAH cost %.2f, %zu leaves, depth %u, %.2f tris/leaf, %.1f node bytes/tri, hash %016llx%s\n",
+                st_cpu_ms, nt / st_cpu_ms / 1e3, st_report.build_ms, st_report.filter_ms,
                 mt_report.build_ms, threads,
                 summary.sah_cost, summary.leaves, summary.depth, summary.mean_leaf_size,
                 static_cast<double>(bvh.nodes.size() * sizeof(BvhNode)) / nt,
-                same ? "" : "  NOT DETERMINISTIC");
+                static_cast<unsigned long long>(bvh_hash(bvh)), same ? "" : "  NOT DETERMINISTIC");
     bool ok = same;
 
     // The wide topologies: collapsed once (sequential, so 1 thread), shared by the records.
@@ -522,12 +547,15 @@ int run(const Options& opt) {
         auto& ts = tracers[s];
         const double n = static_cast<double>(sets[s].rays.size());
         for (const bool multi : {false, true}) {
-            std::vector<std::vector<double>> ms(ts.size());
+            std::vector<std::vector<double>> ms(ts.size()), wall(ts.size());
             for (int round = 0; round <= opt.runs; ++round)
                 for (std::size_t k = 0; k < ts.size(); ++k) {
                     const auto t0 = std::chrono::steady_clock::now();
+                    const double c0 = thread_cpu_ms();
                     ts[k].fn(multi ? &arena : nullptr);
-                    if (round > 0) ms[k].push_back(ms_since(t0));
+                    // 1 thread: thread CPU time (see thread_cpu_ms); wall time kept beside it.
+                    if (round > 0) ms[k].push_back(multi ? ms_since(t0) : thread_cpu_ms() - c0);
+                    if (round > 0 && !multi) wall[k].push_back(ms_since(t0));
                 }
             for (std::size_t k = 0; k < ts.size(); ++k) {
                 const double mrays = n / median(ms[k]) / 1e3;
@@ -546,12 +574,15 @@ int run(const Options& opt) {
                 }
                 Json& sj = report["tripla"][ts[k].entry]["sets"][s];
                 sj[multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
-                sj[multi ? "mt_ms" : "st_ms"] = median(ms[k]);
+                sj[multi ? "mt_ms" : "st_cpu_ms"] = median(ms[k]);
+                if (!multi) sj["st_wall_mrays_per_s"] = n / median(wall[k]) / 1e3;
                 if (have_embree) sj[multi ? "mt_ratio_vs_embree" : "st_ratio_vs_embree"] = ratio;
             }
         }
     }
 
+    std::printf("\n1 thread: rays per second of thread CPU time; %d threads: wall time. Medians of %d "
+                "interleaved rounds.\n", threads, opt.runs);
     std::printf("\n| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | "
                 "%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |\n"
                 "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",

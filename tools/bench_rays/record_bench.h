@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -63,6 +64,16 @@ struct WideTopology {
 
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// CPU time of the calling thread (ms). On the shared 2-core machine the benchmark runs on,
+/// wall time also counts the time other processes held the core; a single-threaded run
+/// does all its work on the calling thread (a 1-slot arena has no worker, and Embree's
+/// rtcIntersect1 runs on its caller), so its thread CPU time is the load-free measure.
+inline double thread_cpu_ms() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 /// One untimed warm-up, then the median of `runs` timed calls (ms).
