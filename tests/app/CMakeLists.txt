@@ -2,3 +2,8 @@ add_test(NAME tripla_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGE
 set_tests_properties(tripla_cli PROPERTIES LABELS quick TIMEOUT 120)
 add_test(NAME tripla_split_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_cli_test.sh $<TARGET_FILE:tripla> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_split_cli PROPERTIES LABELS quick TIMEOUT 120)
+# A one-node Slurm cluster from Debian's packages renders a frame in parts
+# (tools/slurm/submit_render.sh). Up to 15 minutes for installing the packages on a new
+# machine; the render itself takes well under a minute. Exit 77: skipped, with the reason.
+add_test(NAME tripla_slurm_cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:tripla> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tripla_slurm_cluster PROPERTIES LABELS slow TIMEOUT 1500 SKIP_RETURN_CODE 77)
