@@ -68,7 +68,9 @@ struct Options {
     std::string camera;
     SahBuildOptions build;
     std::size_t validate = 4096;
-    double min_agreement = 0.999;
+    /// 99.99 %: issue 4's target on closed meshes (2CylinderEngine.glb, which is not closed,
+    /// reaches 99.98 % on diffuse rays: run it with --min-agreement 0.999).
+    double min_agreement = 0.9999;
     double t_tolerance = 1e-4;
 };
 
@@ -120,21 +122,35 @@ BenchScene load_scene(const Options& opt) {
 /// counts as a hit, and its primID and t are not compared).
 struct Agreement {
     std::size_t rays = 0, same_status = 0, both_hit = 0, same_prim = 0, t_within = 0, agree = 0;
-    double max_rel_t = 0.0;
+    std::size_t t_within_relative = 0;  ///< of both_hit: |dt| <= tol max(t_a, t_b) alone
+    double max_scaled_dt = 0.0;         ///< max |dt| / max(t_a, t_b, |O|_inf), same prim
+    double max_rel_t = 0.0;             ///< max |dt| / max(t_a, t_b), same prim
     double fraction() const { return rays ? static_cast<double>(agree) / static_cast<double>(rays) : 1.0; }
     Json json() const {
-        return {{"rays", rays},           {"same_hit_miss", same_status}, {"both_hit", both_hit},
-                {"same_prim", same_prim}, {"t_within_tolerance", t_within},
-                {"agree", agree},         {"agreement", fraction()},      {"max_rel_t_same_prim", max_rel_t}};
+        return {{"rays", rays},
+                {"same_hit_miss", same_status},
+                {"both_hit", both_hit},
+                {"same_prim", same_prim},
+                {"t_within_tolerance", t_within},
+                {"t_within_relative_tolerance", t_within_relative},
+                {"agree", agree},
+                {"agreement", fraction()},
+                {"max_scaled_dt_same_prim", max_scaled_dt},
+                {"max_rel_t_same_prim", max_rel_t}};
     }
 };
 
-/// agree = same hit/miss, and for two real hits |t_a - t_b| <= tol max(t_a, t_b) (a
-/// different triangle at the same distance, i.e. a shared edge, agrees).
+/// agree = same hit/miss, and for two real hits |t_a - t_b| <= tol max(t_a, t_b, |O|_inf).
+/// The origin's magnitude is in the scale because t is computed from O: a float intersector's
+/// t carries an absolute error of a few ulps of |O| (pbrt-v4 sec. 6.8: the error bounds of t
+/// grow with the coordinates' magnitudes), which dominates for the short hits of diffuse rays
+/// leaving a concave crease (t ~ 1e-4 of the scene: a relative |dt|/t of 1e-3 on armadillo,
+/// both tracers on the same triangle). A different triangle at the same distance (a shared
+/// edge) agrees. The purely relative count is reported beside it (t_within_relative).
 Agreement compare_hits(const std::vector<HitRecord>& a, const std::vector<HitRecord>& b,
-                       double tol) {
+                       const std::vector<Ray>& rays, double tol) {
     Agreement g;
-    g.rays = std::min(a.size(), b.size());
+    g.rays = std::min({a.size(), b.size(), rays.size()});
     for (std::size_t i = 0; i < g.rays; ++i) {
         if (a[i].hit() != b[i].hit()) continue;
         ++g.same_status;
@@ -146,12 +162,18 @@ Agreement compare_hits(const std::vector<HitRecord>& a, const std::vector<HitRec
         }
         ++g.both_hit;
         const double ta = a[i].t, tb = b[i].t;
-        const double rel = std::abs(ta - tb) / std::max({ta, tb, 1e-30});
+        const Vec3f& o = rays[i].o;
+        const double o_inf = std::max({std::abs(double{o.x}), std::abs(double{o.y}), std::abs(double{o.z})});
+        const double dt = std::abs(ta - tb);
+        const double rel = dt / std::max({ta, tb, 1e-30});
+        const double scaled = dt / std::max({ta, tb, o_inf, 1e-30});
         if (a[i].prim == b[i].prim) {
             ++g.same_prim;
             g.max_rel_t = std::max(g.max_rel_t, rel);
+            g.max_scaled_dt = std::max(g.max_scaled_dt, scaled);
         }
-        if (rel <= tol) {
+        g.t_within_relative += rel <= tol;
+        if (scaled <= tol) {
             ++g.t_within;
             ++g.agree;
         }
@@ -493,7 +515,7 @@ int run(const Options& opt) {
                             sj["node_visits_per_ray"].get<double>(),
                             sj["tri_tests_per_ray"].get<double>(), "n/a", "n/a"};
                     if (embree_hits[s]) {
-                        const Agreement g = compare_hits(hits, *embree_hits[s], opt.t_tolerance);
+                        const Agreement g = compare_hits(hits, *embree_hits[s], set.rays, opt.t_tolerance);
                         sj["embree_agreement"] = g.json();
                         row.agree = percent(g.fraction());
                         row.same_prim = g.both_hit ? percent(static_cast<double>(g.same_prim) /
@@ -519,7 +541,7 @@ int run(const Options& opt) {
                         wrote_hits = true;
                         if (!opt.hits.empty()) write_hits(opt.hits, hits);
                         if (!opt.compare.empty()) {
-                            const Agreement g = compare_hits(hits, read_hits(opt.compare), opt.t_tolerance);
+                            const Agreement g = compare_hits(hits, read_hits(opt.compare), set.rays, opt.t_tolerance);
                             report["compare"] = g.json();
                             report["compare"]["file"] = opt.compare;
                             std::printf("compare with %s: %.4f %% agree (%zu of %zu rays; same prim "
@@ -647,7 +669,7 @@ int main(int argc, char** argv) {
     app.add_option("--max-leaf", opt.build.max_leaf_size, "largest leaf");
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
-    app.add_option("--t-tolerance", opt.t_tolerance, "relative t difference that still agrees");
+    app.add_option("--t-tolerance", opt.t_tolerance, "|dt| / max(t, |O|_inf) that still agrees");
     CLI11_PARSE(app, argc, argv);
     for (int i = 0; i < argc; ++i) opt.command += (i ? " " : "") + std::string(argv[i]);
     try {
