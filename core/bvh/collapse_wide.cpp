@@ -109,9 +109,10 @@ WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
         wide.nodes.push_back(n);
         return static_cast<std::uint32_t>(wide.nodes.size() - 1);
     };
+    std::vector<std::uint32_t> stack;  // reused by every leaf: one allocation, not one per leaf
     const auto emit_leaf = [&](std::uint32_t b, std::uint32_t& first_pack) {
         first_pack = static_cast<std::uint32_t>(wide.pack_count());
-        std::vector<std::uint32_t> stack{b};
+        stack.assign(1, b);
         std::uint32_t lanes = 0;
         while (!stack.empty()) {
             const BvhNode& n = bvh.nodes[stack.back()];

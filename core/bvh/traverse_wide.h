@@ -169,7 +169,16 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
             int i = std::countr_zero(mask);
             Entry next{node.child[i], node.packs[i], entry[i]};
             TRIPLA_ASSERT(next.packs != WideNode<W>::empty_slot);  // empty boxes never pass
-            if ((mask & (mask - 1)) != 0) {
+            if ((mask & (mask - 1)) != 0 && Q == Query::Any) {
+                // Any hit: the order does not change the answer, only how soon it is found;
+                // the lowest child is taken at once and the others are pushed unsorted.
+                for (unsigned m = mask & (mask - 1); m != 0; m &= m - 1) {
+                    i = std::countr_zero(m);
+                    TRIPLA_ASSERT(node.packs[i] != WideNode<W>::empty_slot);
+                    stack[stack_size++] = Entry{node.child[i], node.packs[i], entry[i]};
+                }
+                TRIPLA_ASSERT(stack_size <= stack_capacity);
+            } else if ((mask & (mask - 1)) != 0) {
                 // Insertion sort of the hit children by entry distance, farthest first.
                 Entry sorted[W];
                 int count = 0;

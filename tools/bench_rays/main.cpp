@@ -407,8 +407,8 @@ int run(const Options& opt) {
     // The wide topologies: collapsed once (sequential, so 1 thread), shared by the records.
     WideTopology wide;
     if (want_wide) {
-        const double c4 = median_ms(opt.runs, [&] { wide.wide4 = collapse_wide<4>(bvh, opt.collapse); });
-        const double c8 = median_ms(opt.runs, [&] { wide.wide8 = collapse_wide<8>(bvh, opt.collapse); });
+        const double c4 = median_cpu_ms(opt.runs, [&] { wide.wide4 = collapse_wide<4>(bvh, opt.collapse); });
+        const double c8 = median_cpu_ms(opt.runs, [&] { wide.wide8 = collapse_wide<8>(bvh, opt.collapse); });
         const WideSummary s4 = summarize_wide(wide.wide4, opt.collapse);
         const WideSummary s8 = summarize_wide(wide.wide8, opt.collapse);
         const auto wj = [&](double ms, const WideSummary& s, std::size_t node_bytes) {
@@ -425,7 +425,7 @@ int run(const Options& opt) {
                               {"wide8", wj(c8, s8, sizeof(WideNode<8>))}};
         for (const auto& [name, ms, s, bytes] :
              {std::tuple{"wide4", c4, s4, sizeof(WideNode<4>)}, std::tuple{"wide8", c8, s8, sizeof(WideNode<8>)}})
-            std::printf("%s collapse: %.1f ms (1 thread); SAH cost %.2f (C_node %.1f, C_pack %.1f), "
+            std::printf("%s collapse: %.1f ms CPU (1 thread); SAH cost %.2f (C_node %.1f, C_pack %.1f), "
                         "%zu nodes, %.2f children/node, %zu packs, %.2f tris/pack, %.1f node bytes/tri\n",
                         name, ms, s.sah_cost, opt.collapse.node_cost, opt.collapse.pack_cost,
                         s.nodes, s.mean_children, s.packs, s.mean_lanes_filled,

@@ -90,6 +90,21 @@ double median_ms(int runs, F&& f) {
     return ms[ms.size() / 2];
 }
 
+/// One untimed warm-up, then the median thread CPU time of `runs` calls (ms), for work that
+/// runs on the calling thread only (the wide collapse).
+template <class F>
+double median_cpu_ms(int runs, F&& f) {
+    f();
+    std::vector<double> ms;
+    for (int i = 0; i < runs; ++i) {
+        const double c0 = thread_cpu_ms();
+        f();
+        ms.push_back(thread_cpu_ms() - c0);
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+}
+
 /// Block size for multi-threaded tracing: 1024 camera-coherent rays amortise the task cost.
 inline constexpr std::size_t trace_grain = 1024;
 
