@@ -29,6 +29,10 @@ target_compile_options(tripla_warnings INTERFACE
 # algorithm wants it. Never -ffast-math: the intersectors rely on NaN semantics.
 add_library(tripla_fp INTERFACE)
 target_compile_options(tripla_fp INTERFACE -ffp-contract=off -march=${TRIPLA_ARCH})
+# Link a shared library only into the binaries that use it: tripla_core is static, and without
+# --as-needed every test binary would load OpenImageIO's ~260 shared libraries at start-up
+# (0.4 s a test, most of the quick suite's time).
+target_link_options(tripla_fp INTERFACE -Wl,--as-needed)
 if(TRIPLA_ASSERTS)
     target_compile_definitions(tripla_fp INTERFACE TRIPLA_ENABLE_ASSERTS=1)
 endif()

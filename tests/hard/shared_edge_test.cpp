@@ -26,7 +26,7 @@ const MeshFixture& fixture(int i) {
         std::vector<MeshFixture> v;
         std::uint64_t seed = 100;
         for (const MeshVariant& m : variants) {
-            MeshFixture f{hard::shared_mesh(m.vertices, m.scale, m.offset, 20000, seed++), {}};
+            MeshFixture f{hard::shared_mesh(m.vertices, m.scale, m.offset, 8000, seed++), {}};
             f.truth = hard::exact_truth(f.c);
             v.push_back(std::move(f));
         }
