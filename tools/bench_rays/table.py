@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Merges tripla_bench_rays --json reports of repeated runs on one scene into the markdown
+tables of tools/bench_rays/README.md: each number is the median over the runs (each run's
+number already being the median of its --runs interleaved rounds); agreement is the lowest
+over the runs. Standard library only.
+
+Usage: table.py run1.json run2.json ...
+"""
+import json
+import statistics
+import sys
+
+
+def med(values):
+    return statistics.median(values)
+
+
+def main():
+    runs = [json.load(open(p)) for p in sys.argv[1:]]
+    if not runs:
+        sys.exit('usage: table.py run.json...')
+    first = runs[0]
+    m = first['machine']
+    b = [r['build'] for r in runs]
+    print('%s, %d triangles; %s, %d threads; %s; %s; git %s; %d runs' % (
+        first['scene']['file'], first['scene']['triangles'], m['cpu'], m['threads'],
+        m['compiler'], m['flags'], m['git'], len(runs)))
+    print()
+    print('binary build: %.1f ms CPU on 1 thread = %.2f M triangles/s per core '
+          '(%d degenerate left out), SAH cost %.2f, depth %d, %.2f tris/leaf, '
+          'identical for 1 and %d threads: %s' % (
+              med([x['build_cpu_ms_1_thread'] for x in b]),
+              med([x['mtris_per_cpu_s_1_thread'] for x in b]), b[0]['degenerate'],
+              b[0]['sah_cost'], b[0]['depth'], b[0]['mean_leaf_size'], m['threads'],
+              all(x['identical_for_1_and_n_threads'] for x in b)))
+    if 'collapse' in first:
+        for w in ('wide4', 'wide8'):
+            c = [r['collapse'][w] for r in runs]
+            print('%s collapse: %.1f ms CPU, SAH cost %.2f, %.2f children/node, %.2f tris/pack' % (
+                w, med([x['collapse_ms'] for x in c]), c[0]['sah_cost'], c[0]['mean_children'],
+                c[0]['mean_lanes_filled']))
+    if 'embree' in first:
+        print('Embree %s build: %.1f ms on %d threads' % (
+            first['embree']['version'], med([r['embree']['build_ms'] for r in runs]), m['threads']))
+    print()
+    bpt = {}
+    for e in first['tripla']:
+        bpt[(e['bvh'], e['isect'])] = e['bytes_per_tri']
+    print('bytes per triangle (nodes + records/packs + ids): ' + ', '.join(
+        '%s %s %.1f' % (k[0], k[1], v) for k, v in bpt.items()))
+    print()
+    t = m['threads']
+    print('| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | '
+          '%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |' % (t, t))
+    print('|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|')
+    sets = [s['set'] for s in first['tripla'][0]['sets']]
+    for si, name in enumerate(sets):
+        if 'embree' in first:
+            e = [r['embree']['sets'][si] for r in runs]
+            print('| %s | %d | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |' % (
+                name, first['tripla'][0]['sets'][si]['rays'],
+                med([x['st_mrays_per_s'] for x in e]), med([x['mt_mrays_per_s'] for x in e])))
+        for ei, entry in enumerate(first['tripla']):
+            xs = [r['tripla'][ei]['sets'][si] for r in runs]
+            x0 = xs[0]
+            ratio = ''
+            if 'st_ratio_vs_embree' in x0:
+                ratio = '%.2f | %.2f' % (med([x['st_ratio_vs_embree'] for x in xs]),
+                                         med([x['mt_ratio_vs_embree'] for x in xs]))
+            else:
+                ratio = ' | '
+            agree = same = ''
+            if 'embree_agreement' in x0:
+                agree = '%.4f %%' % (100 * min(x['embree_agreement']['agreement'] for x in xs))
+                a = x0['embree_agreement']
+                if a['both_hit']:
+                    same = '%.4f %%' % (100.0 * a['same_prim'] / a['both_hit'])
+            print('| %s | %d | %s | %s | %.2f | %.2f | %s | %.1f | %.1f | %s | %s |' % (
+                name, x0['rays'], entry['bvh'], entry['isect'],
+                med([x['st_mrays_per_s'] for x in xs]), med([x['mt_mrays_per_s'] for x in xs]),
+                ratio, x0['node_visits_per_ray'], x0['tri_tests_per_ray'], agree, same))
+
+
+if __name__ == '__main__':
+    main()
