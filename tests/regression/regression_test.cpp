@@ -1,0 +1,117 @@
+// Image regression: every case of regression_case.cpp rendered at its test_spp with both
+// records and compared with its stored reference (refs/*.exr), and the proof that the
+// comparison can fail: a 5 % brighter image, 5 % brighter lights and a missing light must
+// each exceed a threshold. Numbers and commands: README.md.
+#include <gtest/gtest.h>
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "image/exr_io.h"
+#include "regression_case.h"
+#include "scene_edit.h"
+
+namespace tripla::regression {
+namespace {
+
+Image reference(const Case& c) {
+    const Image ref = read_exr(reference_path(c)).image;
+    // A reference from another case table (size, channels) is a stale file: say how to fix it.
+    EXPECT_EQ(ref.width, static_cast<int>(c.width)) << "regenerate with tools/make_refs.sh --force";
+    EXPECT_EQ(ref.height, static_cast<int>(c.height)) << "regenerate with tools/make_refs.sh --force";
+    EXPECT_EQ(ref.channels, (std::vector<std::string>{"R", "G", "B"}));
+    return ref;
+}
+
+struct Param {
+    const Case* c;
+    IsectKind isect;
+};
+
+void PrintTo(const Param& p, std::ostream* os) { *os << p.c->name << " " << isect_name(p.isect); }
+
+std::vector<Param> every_case_and_record() {
+    std::vector<Param> out;
+    for (const Case& c : cases())
+        for (IsectKind k : {IsectKind::planes, IsectKind::projection}) out.push_back({&c, k});
+    return out;
+}
+
+std::string test_name(const ::testing::TestParamInfo<Param>& info) {
+    std::string name = std::string(info.param.c->name) + "_" + std::string(isect_name(info.param.isect));
+    for (char& ch : name)
+        if (ch == '-') ch = '_';
+    return name;
+}
+
+class ImageRegression : public ::testing::TestWithParam<Param> {};
+
+TEST_P(ImageRegression, MatchesItsReference) {
+    const Case& c = *GetParam().c;
+    const Image ref = reference(c);
+    const Metrics m = compare(render_case(c, GetParam().isect, c.test_spp, kTestSeed), ref);
+    EXPECT_EQ(failures(m, c.thresholds), "") << to_string(m);
+}
+
+// The thresholds are not tuned to one lucky seed: another seed passes too.
+TEST_P(ImageRegression, AnotherSeedPassesToo) {
+    const Case& c = *GetParam().c;
+    const Image ref = reference(c);
+    const Metrics m = compare(render_case(c, GetParam().isect, c.test_spp, kTestSeed + 1), ref);
+    EXPECT_EQ(failures(m, c.thresholds), "") << to_string(m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ImageRegression, ::testing::ValuesIn(every_case_and_record()),
+                         test_name);
+
+std::vector<Param> every_case() {
+    std::vector<Param> out;
+    for (const Case& c : cases()) out.push_back({&c, IsectKind::planes});
+    return out;
+}
+
+class BiasDetection : public ::testing::TestWithParam<Param> {};
+
+// A bias as small as 5 % must exceed a threshold while the unbiased render passes
+// (ImageRegression.MatchesItsReference, same seed).
+TEST_P(BiasDetection, FivePercentBrighterImageFails) {
+    const Case& c = *GetParam().c;
+    Image test = render_case(c, IsectKind::planes, c.test_spp, kTestSeed);
+    for (float& v : test.pixels) v *= 1.05f;
+    const Metrics m = compare(test, reference(c));
+    EXPECT_NE(failures(m, c.thresholds), "") << "a 5 % bias passed: " << to_string(m);
+}
+
+// The same bias entering through the scene: all lights 5 % brighter (these scenes have no
+// other light, so the expected image is 1.05 times the reference).
+TEST_P(BiasDetection, FivePercentBrighterLightsFail) {
+    const Case& c = *GetParam().c;
+    const Scene brighter = scaled_lights(cached_scene(c.scene), 1.05f);
+    const Metrics m = compare(render_case(c, brighter, IsectKind::planes, c.test_spp, kTestSeed),
+                              reference(c));
+    EXPECT_NE(failures(m, c.thresholds), "") << "5 % brighter lights passed: " << to_string(m);
+}
+
+// A missing light: each punctual light removed in turn, then the emissive triangles' light.
+TEST_P(BiasDetection, MissingLightFails) {
+    const Case& c = *GetParam().c;
+    const Scene& scene = cached_scene(c.scene);
+    const Image ref = reference(c);
+    std::vector<Scene> edited;
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) edited.push_back(without_light(scene, i));
+    if (!scene.emissive_triangles.empty() && !scene.lights.empty())  // else the image is black
+        edited.push_back(without_emission(scene));
+    for (std::size_t i = 0; i < edited.size(); ++i) {
+        const Metrics m = compare(render_case(c, edited[i], IsectKind::planes, c.test_spp, kTestSeed), ref);
+        EXPECT_NE(failures(m, c.thresholds), "")
+            << (i < scene.lights.size() ? "without punctual light " + std::to_string(i)
+                                        : std::string("without emission"))
+            << " passed: " << to_string(m);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, BiasDetection, ::testing::ValuesIn(every_case()), test_name);
+
+}  // namespace
+}  // namespace tripla::regression

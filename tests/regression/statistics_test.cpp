@@ -1,0 +1,182 @@
+// Whole-render statistics that need no stored image: the furnace's analytic radiance within
+// a confidence bound, planes and projection agreeing within noise, and an image unchanged
+// when the scene moves far from the origin. (Bit-identical images for any thread count:
+// tests/unit/render/render_test.cpp, Render.SameImageForAnyThreadCount.)
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "regression_case.h"
+#include "scene_edit.h"
+
+namespace tripla::regression {
+namespace {
+
+// Same seed, planes vs projection: measured rel_mse / seed-to-seed rel_mse is 4e-12
+// (cornell-box), 2e-12 (furnace), 8e-7 (materials), 6e-8 (materials-top) (README.md,
+// table 2), so 1e-3 leaves a margin of 1000 while still failing on a record that differs in
+// more than a handful of edge pixels.
+constexpr double kRecordsTolerance = 1e-3;
+// Far from the origin: moving the scene must change the image less than changing the seed
+// does (rel_mse at most 1 x the seed-to-seed rel_mse), and the image mean by less than the
+// case's mean_ratio threshold. README.md, table 3 has the measured values.
+constexpr double kFarTolerance = 1.0;
+
+struct Estimate {
+    double mean = 0, standard_error = 0;
+};
+
+// scenes/README.md, furnace: every camera sample that hits the emitter sees radiance 1 and
+// albedo 0 (black base colour); one that hits the sphere sees, in expectation, albedo x 1 =
+// 0.5 and albedo 0.5. So D = radiance - (1 - albedo), per pixel and channel, has expectation
+// exactly 0 in every pixel, silhouette pixels included. Independent seeds give independent
+// (Owen-scrambled) renders, so the spread of the per-seed image means gives an honest
+// standard error, also for quasi-Monte Carlo samples, whose in-pixel spread would not.
+Estimate furnace_deviation(const Scene& scene, IsectKind isect) {
+    constexpr int kSeeds = 16;
+    constexpr std::uint32_t kSpp = 4;
+    std::vector<double> per_seed;
+    for (int k = 0; k < kSeeds; ++k) {
+        RenderOptions o = options(find_case("furnace"), isect, kSpp, static_cast<std::uint32_t>(200 + k));
+        o.aovs.albedo = true;
+        const RenderResult r = render(scene, o);
+        double sum = 0;
+        for (std::size_t i = 0; i < r.rgb.size(); ++i)
+            sum += double{r.rgb[i]} - (1.0 - double{r.albedo[i]});
+        per_seed.push_back(sum / static_cast<double>(r.rgb.size()));
+    }
+    double mean = 0, var = 0;
+    for (double v : per_seed) mean += v / kSeeds;
+    for (double v : per_seed) var += (v - mean) * (v - mean) / (kSeeds - 1);
+    return {mean, std::sqrt(var / kSeeds)};
+}
+
+class FurnaceStatistics : public ::testing::TestWithParam<IsectKind> {};
+
+// 5 standard errors: with 15 degrees of freedom, |t| > 5 has probability 1.6e-4.
+TEST_P(FurnaceStatistics, MatchesItsAnalyticRadiance) {
+    const Estimate e = furnace_deviation(cached_scene("furnace.gltf"), GetParam());
+    // The bound must be able to fail: a 0.5 % bias is > 5 standard errors.
+    ASSERT_LT(e.standard_error, 1e-3);
+    EXPECT_LT(std::abs(e.mean), 5 * e.standard_error)
+        << "mean of radiance - (1 - albedo) " << e.mean << ", standard error " << e.standard_error;
+}
+
+// The same statistic catches an emitter 2 % too bright (expected D = 0.02 on emitter pixels,
+// 0.01 on the sphere).
+TEST_P(FurnaceStatistics, TwoPercentBrighterEmitterIsCaught) {
+    const Estimate e = furnace_deviation(scaled_lights(cached_scene("furnace.gltf"), 1.02f), GetParam());
+    EXPECT_GT(std::abs(e.mean), 5 * e.standard_error)
+        << "mean " << e.mean << ", standard error " << e.standard_error;
+}
+
+std::string isect_param_name(const ::testing::TestParamInfo<IsectKind>& info) {
+    return std::string(isect_name(info.param));
+}
+
+INSTANTIATE_TEST_SUITE_P(Records, FurnaceStatistics,
+                         ::testing::Values(IsectKind::planes, IsectKind::projection), isect_param_name);
+
+std::string case_name(const Case& c) {
+    std::string name(c.name);
+    for (char& ch : name)
+        if (ch == '-') ch = '_';
+    return name;
+}
+
+class CaseStatistics : public ::testing::TestWithParam<const Case*> {};
+
+std::string case_param_name(const ::testing::TestParamInfo<const Case*>& info) {
+    return case_name(*info.param);
+}
+
+std::vector<const Case*> all_cases() {
+    std::vector<const Case*> out;
+    for (const Case& c : cases()) out.push_back(&c);
+    return out;
+}
+
+// The noise the two comparisons below are measured against: rel_mse between two seeds.
+double seed_noise(const Case& c) {
+    return compare(render_case(c, IsectKind::planes, c.test_spp, kTestSeed + 1),
+                   render_case(c, IsectKind::planes, c.test_spp, kTestSeed))
+        .rel_mse;
+}
+
+// Same seed, so both records trace the same paths: they differ only where a ray's hit
+// differs (edges, grazing angles), far less than a change of seed changes the image.
+TEST_P(CaseStatistics, PlanesAndProjectionAgreeWithinNoise) {
+    const Case& c = *GetParam();
+    const Image planes = render_case(c, IsectKind::planes, c.test_spp, kTestSeed);
+    const Image projection = render_case(c, IsectKind::projection, c.test_spp, kTestSeed);
+    const Metrics m = compare(projection, planes);
+    const double noise = seed_noise(c);
+    std::printf("%s: planes vs projection %s; seed-to-seed rel_mse %.3e\n", std::string(c.name).c_str(),
+                to_string(m).c_str(), noise);
+    EXPECT_LT(m.rel_mse, kRecordsTolerance * noise) << to_string(m);
+    EXPECT_EQ(failures(m, c.thresholds), "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, CaseStatistics, ::testing::ValuesIn(all_cases()), case_param_name);
+
+struct FarParam {
+    const Case* c;
+    double scale;  // offset = scale x the scene's bounding-box diagonal
+    IsectKind isect;
+};
+
+void PrintTo(const FarParam& p, std::ostream* os) {
+    *os << p.c->name << " x" << p.scale << " " << isect_name(p.isect);
+}
+
+class FarFromOrigin : public ::testing::TestWithParam<FarParam> {};
+
+// Translate everything by scale x the scene size along a direction with three unequal
+// non-zero components, then compare, at the same seed, with the scene at the origin whose
+// positions are rounded exactly as the far one's (snapped_like_translated): at 1e4 x the
+// scene size rounding moves vertices by up to 2^-11 of the scene size, which changes the
+// picture by itself (the Cornell light is 0.1 mm under the ceiling). What remains is the
+// renderer at large coordinates: ray origins, spawn offsets and hit precision. Acne
+// (spawned rays hitting their own surface) would darken much of the image.
+TEST_P(FarFromOrigin, ImageUnchanged) {
+    const FarParam& p = GetParam();
+    const Case& c = *p.c;
+    const Scene& scene = cached_scene(c.scene);
+    const Vec3f diag = scene.bounds.hi - scene.bounds.lo;
+    const double size = std::sqrt(double{dot(diag, diag)});
+    const Vec3d dir = Vec3d{0.48, 0.6, -0.64} * (p.scale * size);
+    const Vec3d offset{double{static_cast<float>(dir.x)}, double{static_cast<float>(dir.y)},
+                       double{static_cast<float>(dir.z)}};
+    const Image near =
+        render_case(c, snapped_like_translated(scene, offset), p.isect, c.test_spp, kTestSeed);
+    const Image far = render_case(c, translated(scene, offset), p.isect, c.test_spp, kTestSeed);
+    const Metrics m = compare(far, near);
+    const double noise = seed_noise(c);
+    std::printf("%s at %g x size: %s; seed-to-seed rel_mse %.3e\n", std::string(c.name).c_str(),
+                p.scale, to_string(m).c_str(), noise);
+    EXPECT_LT(m.rel_mse, kFarTolerance * noise) << to_string(m);
+    EXPECT_LT(m.mean_ratio, c.thresholds.mean_ratio) << to_string(m);
+    EXPECT_EQ(m.nonfinite_pixels, 0u);
+}
+
+std::vector<FarParam> far_params() {
+    std::vector<FarParam> out;
+    for (const Case& c : cases())
+        for (double s : {1e3, 1e4})
+            for (IsectKind k : {IsectKind::planes, IsectKind::projection}) out.push_back({&c, s, k});
+    return out;
+}
+
+std::string far_name(const ::testing::TestParamInfo<FarParam>& info) {
+    return case_name(*info.param.c) + (info.param.scale == 1e3 ? "_1e3_" : "_1e4_") +
+           std::string(isect_name(info.param.isect));
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, FarFromOrigin, ::testing::ValuesIn(far_params()), far_name);
+
+}  // namespace
+}  // namespace tripla::regression
