@@ -169,12 +169,15 @@ TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
 }
 
 TYPED_TEST(Traverse, MatchesBruteForceOnRealMesh) {
-    // 2CylinderEngine.glb (121,496 triangles, 11,160 of them degenerate), fetched by
+    // 2CylinderEngine.glb (121,496 triangles, 11,160 of them degenerate), from Debian's
+    // assimp-testmodels (tools/install_deps.sh installs it) or fetched by
     // tools/fetch_scenes.sh; camera rays from its own camera framing, subsampled.
-    const std::filesystem::path file =
-        std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/2CylinderEngine.glb";
+    std::filesystem::path file =
+        "/usr/share/assimp/models/glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb";
     if (!std::filesystem::exists(file))
-        GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
+        file = std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/2CylinderEngine.glb";
+    if (!std::filesystem::exists(file))
+        GTEST_SKIP() << file << " is missing: run tools/install_deps.sh or tools/fetch_scenes.sh (issue #4)";
     LoadOptions lo;
     lo.load_textures = false;
     const Scene scene = load_gltf(file, lo);
