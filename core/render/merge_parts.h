@@ -23,7 +23,7 @@ namespace tripla {
 
 struct MergedRender {
     RenderPart whole;             ///< the full image with its metadata (tripla:parts = count)
-    PartInfo info;                ///< of the whole: times and rays are sums over the parts
+    PartInfo info;                ///< of the whole: times and rays summed, threads the most
     std::vector<PartInfo> parts;  ///< in the order given
 };
 

@@ -17,7 +17,8 @@
 ///   holds), tripla:spp_total (of the whole render), tripla:sample_first, tripla:seed,
 ///   tripla:max_depth, tripla:threads, tripla:load_ms, tripla:build_ms, tripla:render_ms
 ///   (floats), tripla:rays (string "camera,bounce,shadow", 64-bit counts), tripla:parts
-///   (the number of renders merged into this image; 1 for a render).
+///   (the number of renders merged into this image; 1 for a render). In a merged image the
+///   times and rays are sums over its parts (their work) and threads the most any part had.
 /// Values only; thread safe.
 #include <cstdint>
 #include <stdexcept>

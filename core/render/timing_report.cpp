@@ -54,7 +54,15 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
                   "(%.2f Mrays/s)",
                   s.width, s.height, s.spp_done, s.isect.c_str(), s.threads, c.load_ms, s.build_ms,
                   s.render_ms, rays_per_second(s) * 1e-6);
-    return buf;
+    std::string summary = buf;
+    const PixelRegion& r = s.region;
+    if (r.x0 != 0 || r.y0 != 0 || r.x1 != s.width || r.y1 != s.height || s.sample_first != 0 ||
+        s.spp_done != s.spp_requested) {
+        std::snprintf(buf, sizeof buf, "; part: pixels x [%u, %u) y [%u, %u), samples [%u, %u) of %u", r.x0, r.x1,
+                      r.y0, r.y1, s.sample_first, s.sample_first + s.spp_done, s.spp_requested);
+        summary += buf;
+    }
+    return summary;
 }
 
 }  // namespace tripla

@@ -48,7 +48,6 @@ fi
 work=$(mktemp -d /tmp/tripla-slurm.XXXXXX)
 chmod 755 "$work"
 export SLURM_CONF=$work/slurm.conf
-started=()
 cleanup() {
     # Jobs first, then the daemons, each by the pid it wrote; then anything still up.
     [ -e "$work/slurmctld.pid" ] && scancel --quiet --user=root >/dev/null 2>&1
@@ -81,7 +80,8 @@ import socket
 s = [socket.socket() for _ in range(2)]
 for x in s: x.bind(("127.0.0.1", 0))
 print(*[x.getsockname()[1] for x in s])')
-node=$(hostname -s)
+node=$(uname -n)
+node=${node%%.*}  # slurmd's own name for the node: the short host name
 cpus=$(nproc)
 cat >"$SLURM_CONF" <<EOF
 ClusterName=tripla-test

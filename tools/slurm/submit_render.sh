@@ -14,8 +14,8 @@
 #   --max-running N    at most N tasks of the array at once (sbatch --array=...%N)
 #   --sbatch ARGS      more sbatch options for both jobs, one string (e.g. "--partition=render")
 # SCENE...: one glTF per frame (a frame range is the list of its frames' files).
-# TRIPLA_OPTIONS: the render's options, the same for every part: --width and --height must
-# be given with --split rows, --spp with --split samples (the split needs them).
+# TRIPLA_OPTIONS: the render's options, the same for every part. --split rows needs
+# --width and --height; --split samples divides --spp (tripla's default 16 when not given).
 #
 # Layout of DIR: job.env (the settings), parts/<frame>/rows-<y0>-<y1>.exr or
 # samples-<first>-<count>.exr (with a .json report beside), frames/<frame>.exr and .json
