@@ -6,6 +6,8 @@
 /// surface per component, so the new ray cannot hit its own surface again.
 /// tests/unit/geom/spawn_test.cpp (SpawnedRaysNeverReintersect, near and far from the origin).
 /// Thread safe (pure functions).
+#include <algorithm>
+
 #include "math/error_bounds.h"
 #include "math/float_bits.h"
 #include "math/vec.h"
@@ -34,13 +36,19 @@ inline SurfacePoint surface_point(Vec3f v0, Vec3f v1, Vec3f v2, float b1, float 
 inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept {
     const Vec3f n = normalize(ng);
     const float side = dot(w, n) < 0.0f ? -1.0f : 1.0f;
-    const float d = dot(abs(n), sp.error);
+    // The point's own error bound can be 0 (a point exactly on an axis-aligned plane through
+    // 0, e.g. a floor at y = 0), but the intersectors evaluate the plane distance n.O + d
+    // with an error of up to about 2 gamma_4 |n|_1 |O|_inf (two dot products of |O|-sized
+    // terms, tri_planes.h / tri_projection.h), and a distance that is too small underflows
+    // t = distance / (n.D) to -0, which t_min = 0 accepts. So the offset is at least
+    // 16 u |P|_inf (above that error for unit n), and at least 2^-100 so that t stays far
+    // from underflow for |D| < 2^40 — tests/unit/geom/spawn_test.cpp,
+    // SpawnTest.ExactPointOnAxisAlignedPlane (found on the Cornell and materials floors).
+    const float floor_d = 16.0f * float_unit_roundoff * max_component(abs(sp.p)) + 0x1p-100f;
+    const float d = std::max(dot(abs(n), sp.error), floor_d);
     const Vec3f po = sp.p + (side * d) * n;
     // Round away from p along every axis the normal has a component on: the addition may
-    // have rounded back towards the surface, and when the error bound is 0 (a point exactly
-    // on an axis-aligned plane through 0, e.g. a floor at y = 0) the step is the only
-    // offset, without which the new ray would "hit" its own surface at t = -0 —
-    // tests/unit/geom/spawn_test.cpp, SpawnTest.ExactPointOnAxisAlignedPlane.
+    // have rounded back towards the surface.
     Vec3f out = po;
     for (int i = 0; i < 3; ++i) {
         const float away = side * n[i];

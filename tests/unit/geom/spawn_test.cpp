@@ -77,6 +77,14 @@ TYPED_TEST(SpawnTest, ExactPointOnAxisAlignedPlane) {
         TriHit hit;
         EXPECT_FALSE(record.intersect(R::prepare(ray), ray.t_max, hit)) << "t = " << hit.t;
     }
+    // A shadow ray to a point light 5 m away: the direction is the unnormalised segment
+    // target - origin with t_max = 1, so a 1-ulp (2^-149) offset made t underflow to -0 and
+    // the floor shadowed every point light (found on the materials scene's ground).
+    const Vec3f light{2, 4, 3};
+    const Vec3f o = offset_ray_origin(sp, ng, normalize(light - sp.p));
+    const Ray shadow{o, 0.0f, light - o, 1.0f};
+    TriHit hit;
+    EXPECT_FALSE(record.intersect(R::prepare(shadow), shadow.t_max, hit)) << "t = " << hit.t;
 }
 
 TEST(OffsetRayOrigin, MovesToTheSideTheRayLeavesBy) {
