@@ -1,0 +1,160 @@
+#pragma once
+/// The hole-free three-plane test ("planes-robust"): the 48-byte PlanesTri record and its
+/// operations (tri_planes.h; Havel 2008, sec. 3.1, eqs. (1), (2)), but beta, gamma and
+/// alpha = 1 - beta - gamma are accepted when each is >= -bound, where bound is a rigorous
+/// upper bound on the rounding error of that value, computed per test from magnitudes the
+/// test already has (pbrt-v4 sec. 6.8's style of gamma_n bounds; tri_watertight.h uses the
+/// same for t). If the exact crossing point lies in the closed triangle, every computed
+/// barycentric is >= -bound, so the triangle accepts: a ray through a shared edge or vertex
+/// is accepted by at least one triangle of its fan (no holes) —
+/// tests/hard/planes_robust_test.cpp. The price: rays within 2 * bound of an edge may be
+/// accepted by both neighbours (double hits), and a false hit always lies within 2 * bound
+/// (barycentric units) of an edge of the triangle it hits.
+///
+/// Error bound (ours). u = 2^-24, gamma_n = higham_gamma(n) = n u / (1 - n u), and for
+/// vectors |a|.|b| = sum_i |a_i| |b_i|. Starred values are exact (the true triangle's plane
+/// and barycentric functions, the true ray); the rest are what the float code computes.
+/// The test evaluates, in this order (no FMA: -ffp-contract=off):
+///   det = n.D                      3 products, 2 sums            -> 3 roundings
+///   num = -(n.O + d)               3 products, 3 sums (negation exact) -> 4 roundings
+///   t   = num / det                1 rounding
+///   P_i = O_i + t D_i              2 roundings per component
+///   beta = nb.P + d_beta           4 roundings (same for gamma)
+///   alpha = (1 - beta) - gamma     2 roundings
+/// Every stored coefficient differs from its exact value by at most 2 u relative to the
+/// magnitude it is multiplied into (1/2 ulp from the single rounding to float, tri_planes.cpp,
+/// plus the double precompute, below 2^-40 relative for triangles of aspect < 1e8); and a
+/// local-origin record (tri_planes_local.h) sees O' = fl(O - C), 1 more rounding of O.
+/// With M = |O| + |t| |D| (componentwise):
+///   E_num = gamma_7 (|n|.|O| + |d|)      4 evaluation + 2 coefficient + 1 origin roundings
+///   E_det = gamma_5 |n|.|D|              3 evaluation + 2 coefficient
+///   |t - t*| <= dt = gamma_1 |t| + (E_num + (1 + gamma_1) |t| E_det) / (|det| - E_det)
+///          (from (t/(1+delta)) (det* + e_det) = num* + e_num, |det*| >= |det| - E_det)
+///   |beta - beta*| <= gamma_11 (|nb|.M + |d_beta|) + dt |nb|.|D|
+///          (4 evaluation + 2 coefficient roundings on |nb|.|P| + |d_beta| with
+///           |P| <= (1 + gamma_2) M, plus 2 for P and 1 for the origin shift on |nb|.M:
+///           (gamma_6 (1 + gamma_2) + gamma_3 <= gamma_11); the dt term moves P along D)
+///   |alpha - alpha*| <= bound_beta + bound_gamma + gamma_2 (1 + |beta| + |gamma|)
+/// The bounds are themselves evaluated in float, at most 20 roundings along the longest
+/// chain (dt's), each rounding down at worst, so the computed bound is scaled by
+/// bound_slack = 1 + gamma_24 (covers (1 - u)^-21 and the rounding of the constant itself).
+/// A ray within rounding of parallel to the plane (|det| <= 2 E_det, angle below ~ 5 u
+/// radians relative) gets bound 0, i.e. the plain planes decision: no guarantee there.
+///
+/// Any-hit and closest-hit queries: a double hit is two accepted triangles of the same fan at
+/// (within rounding) the same t, so the closest hit is one of them either way, and an
+/// any-hit (shadow) query only needs one: both answers stay correct, only the counts of
+/// accepted triangles change. What the widening can change is a miss within 2 * bound of an
+/// edge becoming a hit (a shadow ray grazing past a silhouette edge by less than that).
+///
+/// NaN: every comparison is ordered, so a NaN in the ray, t or any bound rejects.
+/// Thread safety: records are immutable values.
+#include <cmath>
+#include <string_view>
+
+#include "geom/hit.h"
+#include "geom/ray.h"
+#include "geom/tri_planes.h"
+#include "geom/triangle.h"
+#include "math/error_bounds.h"
+#include "math/vec.h"
+
+namespace tripla {
+
+/// What the robust test needs per ray (prepared once per ray, not per triangle): the ray and
+/// the magnitudes of its origin and direction.
+struct PlanesRobustRay {
+    Ray ray;
+    Vec3f abs_o;
+    Vec3f abs_d;
+
+    static PlanesRobustRay of(const Ray& r) noexcept { return {r, abs(r.o), abs(r.d)}; }
+};
+
+/// One robust planes test, before the decision: the computed t, beta, gamma, alpha and the
+/// bounds on their rounding error (all 0 when t is out of range or the ray is parallel).
+struct PlanesBounded {
+    bool t_in_range = false;
+    float t = 0.0f, beta = 0.0f, gamma = 0.0f, alpha = 0.0f;
+    float beta_bound = 0.0f, gamma_bound = 0.0f, alpha_bound = 0.0f;
+};
+
+namespace detail {
+
+/// |a|.|b| = sum |a_i| |b_i|, with b already non-negative.
+inline float abs_dot(Vec3f a, Vec3f abs_b) noexcept {
+    return std::abs(a.x) * abs_b.x + std::abs(a.y) * abs_b.y + std::abs(a.z) * abs_b.z;
+}
+
+/// See the header comment for every constant.
+inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
+
+}  // namespace detail
+
+/// The planes test of tri_planes.h with the error bounds of the header comment. t, beta and
+/// gamma are bit-identical to PlanesTri's (same operations in the same order).
+inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
+                                        float t_max) noexcept {
+    PlanesBounded out;
+    const Ray& ray = r.ray;
+    const float det = dot(c.n, ray.d);
+    const float t = -(dot(c.n, ray.o) + c.d) / det;
+    // Ordered: a NaN t (0/0) is out of range.
+    if (!(t >= ray.t_min && t <= t_max)) return out;
+    const Vec3f p = ray.o + t * ray.d;
+    out.t_in_range = true;
+    out.t = t;
+    out.beta = dot(c.n_beta, p) + c.d_beta;
+    out.gamma = dot(c.n_gamma, p) + c.d_gamma;
+    out.alpha = (1.0f - out.beta) - out.gamma;
+
+    const float abs_t = std::abs(t);
+    const float abs_det = std::abs(det);
+    const float e_det = higham_gamma(5) * detail::abs_dot(c.n, r.abs_d);
+    // Within rounding of parallel: no bound can be given cheaply; plain planes decision.
+    if (!(abs_det > 2.0f * e_det)) return out;
+    const float e_num = higham_gamma(7) * (detail::abs_dot(c.n, r.abs_o) + std::abs(c.d));
+    const float dt = higham_gamma(1) * abs_t +
+                     (e_num + (1.0f + higham_gamma(1)) * abs_t * e_det) / (abs_det - e_det);
+    const Vec3f m = r.abs_o + abs_t * r.abs_d;
+    const float bb = higham_gamma(11) * (detail::abs_dot(c.n_beta, m) + std::abs(c.d_beta)) +
+                     dt * detail::abs_dot(c.n_beta, r.abs_d);
+    const float bg = higham_gamma(11) * (detail::abs_dot(c.n_gamma, m) + std::abs(c.d_gamma)) +
+                     dt * detail::abs_dot(c.n_gamma, r.abs_d);
+    const float ba =
+        bb + bg + higham_gamma(2) * (1.0f + std::abs(out.beta) + std::abs(out.gamma));
+    out.beta_bound = detail::robust_bound_slack * bb;
+    out.gamma_bound = detail::robust_bound_slack * bg;
+    out.alpha_bound = detail::robust_bound_slack * ba;
+    return out;
+}
+
+/// Accepts a bounded test: each barycentric >= -its bound (ordered: NaN rejects).
+inline bool accept_bounded(const PlanesBounded& b, TriHit& hit) noexcept {
+    if (!(b.t_in_range && b.beta >= -b.beta_bound && b.gamma >= -b.gamma_bound &&
+          b.alpha >= -b.alpha_bound))
+        return false;
+    hit = TriHit{b.t, b.beta, b.gamma};
+    return true;
+}
+
+struct PlanesRobustTri {
+    PlanesCoefficients planes;
+
+    using RayPrep = PlanesRobustRay;
+    static constexpr std::string_view name() { return "planes-robust"; }
+    static PlanesRobustTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate) {
+        return PlanesRobustTri{PlanesCoefficients::compute(a, b, c, degenerate)};
+    }
+    static PlanesRobustRay prepare(const Ray& ray) noexcept { return PlanesRobustRay::of(ray); }
+
+    PlanesBounded bounded(const PlanesRobustRay& ray, float t_max) const noexcept {
+        return planes_with_bounds(planes, ray, t_max);
+    }
+    bool intersect(const PlanesRobustRay& ray, float t_max, TriHit& hit) const noexcept {
+        return accept_bounded(bounded(ray, t_max), hit);
+    }
+};
+static_assert(sizeof(PlanesRobustTri) == 48);
+
+}  // namespace tripla
