@@ -29,6 +29,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/tri_planes.h"
 #include "geom/tri_planes_robust.h"
 #include "geom/triangle.h"
@@ -120,5 +121,6 @@ struct alignas(16) OwnFrame {
 using PlanesLocalOwnTri = OwnFrame<PlanesLocalTri>;
 using PlanesLocalRobustOwnTri = OwnFrame<PlanesLocalRobustTri>;
 static_assert(sizeof(PlanesLocalOwnTri) == 64);
+static_assert(TriangleRecord<PlanesLocalOwnTri> && TriangleRecord<PlanesLocalRobustOwnTri>);
 
 }  // namespace tripla

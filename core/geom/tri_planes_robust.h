@@ -54,6 +54,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/tri_planes.h"
 #include "geom/triangle.h"
 #include "math/error_bounds.h"
@@ -91,12 +92,11 @@ inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
 
 }  // namespace detail
 
-/// The planes test of tri_planes.h with the error bounds of the header comment. t, beta and
-/// gamma are bit-identical to PlanesTri's (same operations in the same order).
-inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
-                                        float t_max) noexcept {
+/// The planes test of tri_planes.h without a decision: t, beta, gamma bit-identical to
+/// PlanesTri's (same operations in the same order), alpha = (1 - beta) - gamma; bounds 0.
+inline PlanesBounded planes_values(const PlanesCoefficients& c, const Ray& ray,
+                                   float t_max) noexcept {
     PlanesBounded out;
-    const Ray& ray = r.ray;
     const float det = dot(c.n, ray.d);
     const float t = -(dot(c.n, ray.o) + c.d) / det;
     // Ordered: a NaN t (0/0) is out of range.
@@ -107,12 +107,19 @@ inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const Plane
     out.beta = dot(c.n_beta, p) + c.d_beta;
     out.gamma = dot(c.n_gamma, p) + c.d_gamma;
     out.alpha = (1.0f - out.beta) - out.gamma;
+    return out;
+}
 
-    const float abs_t = std::abs(t);
+/// Fills in the error bounds of the header comment for values from planes_values (det is
+/// recomputed: the same 5 operations, cheaper than carrying it through the fast path).
+inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
+                       PlanesBounded& out) noexcept {
+    const float det = dot(c.n, r.ray.d);
+    const float abs_t = std::abs(out.t);
     const float abs_det = std::abs(det);
     const float e_det = higham_gamma(5) * detail::abs_dot(c.n, r.abs_d);
     // Within rounding of parallel: no bound can be given cheaply; plain planes decision.
-    if (!(abs_det > 2.0f * e_det)) return out;
+    if (!(abs_det > 2.0f * e_det)) return;
     const float e_num = higham_gamma(7) * (detail::abs_dot(c.n, r.abs_o) + std::abs(c.d));
     const float dt = higham_gamma(1) * abs_t +
                      (e_num + (1.0f + higham_gamma(1)) * abs_t * e_det) / (abs_det - e_det);
@@ -126,6 +133,13 @@ inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const Plane
     out.beta_bound = detail::robust_bound_slack * bb;
     out.gamma_bound = detail::robust_bound_slack * bg;
     out.alpha_bound = detail::robust_bound_slack * ba;
+}
+
+/// planes_values with the bounds (for the tests: every value and its bound).
+inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
+                                        float t_max) noexcept {
+    PlanesBounded out = planes_values(c, r.ray, t_max);
+    if (out.t_in_range) add_bounds(c, r, out);
     return out;
 }
 
@@ -136,6 +150,19 @@ inline bool accept_bounded(const PlanesBounded& b, TriHit& hit) noexcept {
         return false;
     hit = TriHit{b.t, b.beta, b.gamma};
     return true;
+}
+
+/// The robust decision with a fast path: a crossing accepted with bound 0 (inside the
+/// triangle as computed) is accepted without computing the bounds, since every bound is
+/// >= 0 (or NaN, which only NaN values produce, and those fail the plain test too); the
+/// bounds are computed only for rays in the t range that the plain test rejects. Same
+/// answers as accept_bounded(planes_with_bounds(...)) — tests/hard/planes_robust_test.cpp.
+inline bool robust_intersect(const PlanesCoefficients& c, const PlanesRobustRay& r, float t_max,
+                             TriHit& hit) noexcept {
+    PlanesBounded b = planes_values(c, r.ray, t_max);
+    if (!b.t_in_range) return false;
+    if (!(b.beta >= 0.0f && b.gamma >= 0.0f && b.alpha >= 0.0f)) add_bounds(c, r, b);
+    return accept_bounded(b, hit);
 }
 
 struct PlanesRobustTri {
@@ -152,9 +179,10 @@ struct PlanesRobustTri {
         return planes_with_bounds(planes, ray, t_max);
     }
     bool intersect(const PlanesRobustRay& ray, float t_max, TriHit& hit) const noexcept {
-        return accept_bounded(bounded(ray, t_max), hit);
+        return robust_intersect(planes, ray, t_max, hit);
     }
 };
 static_assert(sizeof(PlanesRobustTri) == 48);
+static_assert(TriangleRecord<PlanesRobustTri>);
 
 }  // namespace tripla

@@ -240,5 +240,37 @@ TEST(PlanesRobustTri, MissesFarFromEdgesStayMisses) {
     EXPECT_GT(far, c.rays.size() * 8 / 10);
 }
 
+// intersect() skips the bounds when the plain test accepts; it must decide exactly as the
+// full bounded test on every ray of the hard cases (edge-aimed and pairs).
+TEST(PlanesRobustTri, FastPathDecidesAsTheFullTest) {
+    std::size_t tests = 0, widened = 0;
+    const auto check = [&](const Triangle& tri, const Ray& ray) {
+        DegenerateCount deg;
+        const auto r = PlanesRobustTri::from_vertices(tri.v0, tri.v1, tri.v2, deg);
+        TriHit fast, full;
+        const bool got_fast = r.intersect(PlanesRobustTri::prepare(ray), ray.t_max, fast);
+        const PlanesBounded b = r.bounded(PlanesRobustTri::prepare(ray), ray.t_max);
+        const bool got_full = accept_bounded(b, full);
+        ++tests;
+        widened += got_full && !(b.beta >= 0.0f && b.gamma >= 0.0f && b.alpha >= 0.0f);
+        EXPECT_EQ(got_fast, got_full) << test::hex(tri) << " / " << test::hex(ray);
+        if (got_fast && got_full) {
+            EXPECT_EQ(fast.t, full.t);
+            EXPECT_EQ(fast.beta, full.beta);
+            EXPECT_EQ(fast.gamma, full.gamma);
+        }
+    };
+    for (const hard::PairCase& c : pair_cases())
+        for (std::size_t i = 0; i < c.rays.size(); ++i) check(c.tris[i], c.rays[i]);
+    for (int i = 0; i < variant_count; ++i) {
+        const MeshFixture& f = fixture(i);
+        for (std::size_t r = 0; r < f.c.rays.size(); ++r)
+            for (std::uint32_t j = f.c.fan_begin[r]; j < f.c.fan_begin[r + 1]; ++j)
+                check(f.c.tris[f.c.fan_tris[j]], f.c.rays[r]);
+    }
+    // Both paths are exercised: some accepts come only from the widening.
+    EXPECT_GT(widened, tests / 100);
+}
+
 }  // namespace
 }  // namespace tripla

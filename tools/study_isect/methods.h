@@ -3,6 +3,8 @@
 // The list of intersectors the study compares, in report order. A method is any
 // TriangleRecord; adding one here adds it to every table and the plot.
 #include "geom/all_records.h"
+#include "geom/tri_planes_local.h"
+#include "geom/tri_planes_robust.h"
 #include "geom/tri_planes_simd.h"
 #include "geom/tri_projection_simd.h"
 
@@ -21,8 +23,11 @@ struct MethodList {
     }
 };
 
+// planes-local(-robust) run as OwnFrame records (a frame per triangle, 64 bytes, the ray
+// translated per test): the accuracy of a leaf frame (tests/hard/planes_local_test.cpp also
+// measures leaves of 8) and the worst-case cost of the translation.
 using Methods = MethodList<PlanesTri, PlanesDeferredTri, PlanesDppsTri, ProjectionTri, MollerTri,
-                           WatertightTri>;
+                           WatertightTri, PlanesRobustTri, PlanesLocalOwnTri, PlanesLocalRobustOwnTri>;
 
 /// SoA packs (one ray against W records at once), timed only: every lane computes exactly what
 /// its scalar record computes (tests/unit/simd), so their errors are those of planes and
