@@ -14,6 +14,7 @@
 #include "geom/all_records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
+#include "geom/tri_planes_robust_simd.h"
 #include "support/random_geometry.h"
 
 namespace tripla {
@@ -271,6 +272,51 @@ TEST(PlanesRobustTri, FastPathDecidesAsTheFullTest) {
     // Both paths are exercised: some accepts come only from the widening.
     EXPECT_GT(widened, tests / 100);
 }
+
+// Every lane of a pack decides as the scalar record and returns its t, beta, gamma bit for
+// bit, on the edge-aimed rays (fans of up to W triangles in one pack, the widened path) and
+// on the pair cases (each triangle in every lane position across packs).
+template <int W>
+void expect_pack_matches_scalar() {
+    std::size_t lanes_checked = 0;
+    const auto check = [&](std::span<const Triangle> tris, const Ray& ray) {
+        DegenerateCount deg;
+        std::vector<PlanesRobustTri> records;
+        for (const Triangle& t : tris) records.push_back(PlanesRobustTri::from_vertices(t.v0, t.v1, t.v2, deg));
+        for (std::size_t first = 0; first < records.size(); first += W) {
+            const std::size_t n = std::min<std::size_t>(W, records.size() - first);
+            const auto pack = PlanesRobustPack<W>::from_records(std::span(records).subspan(first, n));
+            PackHits<W> lanes;
+            const unsigned mask = pack.intersect_lanes(PlanesRobustPack<W>::prepare(ray), ray.t_max, lanes);
+            for (std::size_t i = 0; i < n; ++i) {
+                TriHit hit;
+                const bool scalar = records[first + i].intersect(PlanesRobustTri::prepare(ray), ray.t_max, hit);
+                ++lanes_checked;
+                ASSERT_EQ(((mask >> i) & 1u) != 0, scalar) << test::hex(tris[first + i]) << " / " << test::hex(ray);
+                if (scalar) {
+                    ASSERT_EQ(lanes.t[i], hit.t);
+                    ASSERT_EQ(lanes.beta[i], hit.beta);
+                    ASSERT_EQ(lanes.gamma[i], hit.gamma);
+                }
+            }
+            for (std::size_t i = n; i < W; ++i) ASSERT_EQ((mask >> i) & 1u, 0u) << "padding lane";
+        }
+    };
+    for (int v = 0; v < variant_count; ++v) {
+        const MeshFixture& f = fixture(v);
+        for (std::size_t r = 0; r < f.c.rays.size(); ++r) {
+            std::vector<Triangle> fan;
+            for (std::uint32_t j = f.c.fan_begin[r]; j < f.c.fan_begin[r + 1]; ++j) fan.push_back(f.c.tris[f.c.fan_tris[j]]);
+            check(fan, f.c.rays[r]);
+        }
+    }
+    for (const hard::PairCase& c : pair_cases())
+        for (std::size_t i = 0; i + W <= c.rays.size(); i += W)
+            for (std::size_t k = 0; k < W; ++k) check(std::span(c.tris).subspan(i, W), c.rays[i + k]);
+    EXPECT_GT(lanes_checked, 100000u);
+}
+TEST(PlanesRobustPack, Pack4MatchesScalar) { expect_pack_matches_scalar<4>(); }
+TEST(PlanesRobustPack, Pack8MatchesScalar) { expect_pack_matches_scalar<8>(); }
 
 }  // namespace
 }  // namespace tripla

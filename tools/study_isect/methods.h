@@ -5,6 +5,7 @@
 #include "geom/all_records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
+#include "geom/tri_planes_robust_simd.h"
 #include "geom/tri_planes_simd.h"
 #include "geom/tri_projection_simd.h"
 
@@ -39,13 +40,16 @@ struct PackList {
         return f.template operator()<Ps...>();
     }
 };
-using Packs = PackList<PlanesPack4, PlanesPack8, ProjectionPack4, ProjectionPack8>;
+using Packs = PackList<PlanesPack4, PlanesPack8, ProjectionPack4, ProjectionPack8, PlanesRobustPack4,
+                       PlanesRobustPack8>;
 
 template <class P>
 constexpr const char* pack_name() {
     if constexpr (std::is_same_v<P, PlanesPack4>) return "planes-sse4";
     else if constexpr (std::is_same_v<P, PlanesPack8>) return "planes-avx8";
     else if constexpr (std::is_same_v<P, ProjectionPack4>) return "projection-sse4";
+    else if constexpr (std::is_same_v<P, PlanesRobustPack4>) return "planes-robust-sse4";
+    else if constexpr (std::is_same_v<P, PlanesRobustPack8>) return "planes-robust-avx8";
     else return "projection-avx8";
 }
 

@@ -1,0 +1,124 @@
+#pragma once
+/// SoA pack form of the hole-free planes test (tri_planes_robust.h): one ray against W = 4
+/// (SSE) or 8 (AVX) PlanesRobustTri records, the storage of PlanesPack<W> (48 bytes per
+/// triangle, tri_planes_simd.h). Each lane evaluates exactly the scalar operations in the
+/// same order (planes_values, then add_bounds: no FMA, -ffp-contract=off), so a lane and
+/// PlanesRobustTri::intersect agree bit for bit on hit/miss, t, beta and gamma —
+/// tests/hard/planes_robust_test.cpp, PackMatchesScalar. The bounds are computed for the
+/// whole pack only when some lane is in the t range but outside the triangle as computed; a
+/// lane is accepted when the plain test or the bounded test accepts it (the scalar fast path).
+/// NaN: ordered compares, a NaN lane rejects. Thread safety: immutable values.
+#include <bit>
+#include <cstdint>
+#include <span>
+
+#include "geom/tri_planes_robust.h"
+#include "geom/tri_planes_simd.h"
+
+namespace tripla {
+
+template <int W>
+struct alignas(64) PlanesRobustPack {
+    static constexpr int width = W;
+    using Record = PlanesRobustTri;
+    using RayPrep = PlanesRobustRay;
+
+    PlanesPack<W> planes;
+
+    static PlanesRobustPack from_records(std::span<const PlanesRobustTri> records) noexcept {
+        PlanesTri lanes[W];
+        for (std::size_t i = 0; i < records.size(); ++i) lanes[i] = PlanesTri{records[i].planes};
+        return PlanesRobustPack{PlanesPack<W>::from_records(std::span<const PlanesTri>(lanes, records.size()))};
+    }
+    static PlanesRobustRay prepare(const Ray& ray) noexcept { return PlanesRobustRay::of(ray); }
+
+    unsigned intersect_lanes(const PlanesRobustRay& r, float t_max, PackHits<W>& out) const noexcept;
+    int intersect(const PlanesRobustRay& r, float t_max, TriHit& hit) const noexcept {
+        PackHits<W> lanes;
+        return closest_lane<W>(intersect_lanes(r, t_max, lanes), lanes, hit);
+    }
+    unsigned hit_mask(const PlanesRobustRay& r, float t_max) const noexcept {
+        PackHits<W> lanes;
+        return intersect_lanes(r, t_max, lanes);
+    }
+};
+using PlanesRobustPack4 = PlanesRobustPack<4>;
+using PlanesRobustPack8 = PlanesRobustPack<8>;
+static_assert(sizeof(PlanesRobustPack8) == 384 && sizeof(PlanesRobustPack4) == 192);
+
+template <int W>
+inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, float t_max,
+                                                     PackHits<W>& out) const noexcept {
+    using L = detail::Lanes<W>;
+    using F = typename L::F;
+    const PlanesPack<W>& p = planes;
+    const Ray& ray = r.ray;
+    const F ox = L::broadcast(&ray.o.x), oy = L::broadcast(&ray.o.y), oz = L::broadcast(&ray.o.z);
+    const F dx = L::broadcast(&ray.d.x), dy = L::broadcast(&ray.d.y), dz = L::broadcast(&ray.d.z);
+    const F nx = L::load(p.n_x), ny = L::load(p.n_y), nz = L::load(p.n_z);
+    const F det = L::add(L::add(L::mul(nx, dx), L::mul(ny, dy)), L::mul(nz, dz));
+    const F dist =
+        L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(p.d));
+    const F t = L::div(L::neg(dist), det);
+    const F in_range = L::both(L::ge(t, L::broadcast(&ray.t_min)), L::le(t, L::broadcast(&t_max)));
+    if (L::mask(in_range) == 0) return 0;
+    const F px = L::add(ox, L::mul(t, dx));
+    const F py = L::add(oy, L::mul(t, dy));
+    const F pz = L::add(oz, L::mul(t, dz));
+    const F nbx = L::load(p.nb_x), nby = L::load(p.nb_y), nbz = L::load(p.nb_z);
+    const F ngx = L::load(p.ng_x), ngy = L::load(p.ng_y), ngz = L::load(p.ng_z);
+    const F db = L::load(p.d_beta), dg = L::load(p.d_gamma);
+    const F beta = L::add(L::add(L::add(L::mul(nbx, px), L::mul(nby, py)), L::mul(nbz, pz)), db);
+    const F gamma = L::add(L::add(L::add(L::mul(ngx, px), L::mul(ngy, py)), L::mul(ngz, pz)), dg);
+    const F zero = L::set1(0.0f);
+    const F one = L::set1(1.0f);
+    const F alpha = L::sub(L::sub(one, beta), gamma);
+    const F plain = L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::ge(alpha, zero));
+    L::store(out.t, t);
+    L::store(out.beta, beta);
+    L::store(out.gamma, gamma);
+    const unsigned range_mask = L::mask(in_range);
+    const unsigned plain_mask = L::mask(plain) & range_mask;
+    if (plain_mask == range_mask) return plain_mask;
+
+    // add_bounds (tri_planes_robust.h), lane for lane.
+    const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
+    const auto fabs = [&](F x) { return L::both(x, abs_mask); };
+    const auto abs_dot = [&](F ax, F ay, F az, F bx, F by, F bz) {
+        return L::add(L::add(L::mul(fabs(ax), bx), L::mul(fabs(ay), by)), L::mul(fabs(az), bz));
+    };
+    const F aox = L::broadcast(&r.abs_o.x), aoy = L::broadcast(&r.abs_o.y), aoz = L::broadcast(&r.abs_o.z);
+    const F adx = L::broadcast(&r.abs_d.x), ady = L::broadcast(&r.abs_d.y), adz = L::broadcast(&r.abs_d.z);
+    const F abs_t = fabs(t);
+    const F abs_det = fabs(det);
+    const F e_det = L::mul(L::set1(higham_gamma(5)), abs_dot(nx, ny, nz, adx, ady, adz));
+    // Scalar: !(abs_det > 2 e_det) gives bound 0; GT_OQ (ordered) is that predicate.
+    F ok;
+    if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
+    else ok = _mm_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
+    const F e_num = L::mul(L::set1(higham_gamma(7)),
+                           L::add(abs_dot(nx, ny, nz, aox, aoy, aoz), fabs(L::load(p.d))));
+    const F dt = L::add(L::mul(L::set1(higham_gamma(1)), abs_t),
+                        L::div(L::add(e_num, L::mul(L::mul(L::set1(1.0f + higham_gamma(1)), abs_t), e_det)),
+                               L::sub(abs_det, e_det)));
+    const F mx = L::add(aox, L::mul(abs_t, adx));
+    const F my = L::add(aoy, L::mul(abs_t, ady));
+    const F mz = L::add(aoz, L::mul(abs_t, adz));
+    const F g11 = L::set1(higham_gamma(11));
+    const F bb = L::add(L::mul(g11, L::add(abs_dot(nbx, nby, nbz, mx, my, mz), fabs(db))),
+                        L::mul(dt, abs_dot(nbx, nby, nbz, adx, ady, adz)));
+    const F bg = L::add(L::mul(g11, L::add(abs_dot(ngx, ngy, ngz, mx, my, mz), fabs(dg))),
+                        L::mul(dt, abs_dot(ngx, ngy, ngz, adx, ady, adz)));
+    const F ba = L::add(L::add(bb, bg),
+                        L::mul(L::set1(higham_gamma(2)), L::add(L::add(one, fabs(beta)), fabs(gamma))));
+    const F slack = L::set1(detail::robust_bound_slack);
+    // Lanes too close to parallel get bound 0 (and-mask), as in the scalar code.
+    const F beta_bound = L::both(ok, L::mul(slack, bb));
+    const F gamma_bound = L::both(ok, L::mul(slack, bg));
+    const F alpha_bound = L::both(ok, L::mul(slack, ba));
+    const F widened = L::both(L::both(L::ge(beta, L::neg(beta_bound)), L::ge(gamma, L::neg(gamma_bound))),
+                              L::ge(alpha, L::neg(alpha_bound)));
+    return (plain_mask | L::mask(widened)) & range_mask;
+}
+
+}  // namespace tripla
