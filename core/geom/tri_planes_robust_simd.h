@@ -84,31 +84,24 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, f
     // add_bounds (tri_planes_robust.h), lane for lane.
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
     const auto fabs = [&](F x) { return L::both(x, abs_mask); };
-    const auto abs_dot = [&](F ax, F ay, F az, F bx, F by, F bz) {
-        return L::add(L::add(L::mul(fabs(ax), bx), L::mul(fabs(ay), by)), L::mul(fabs(az), bz));
-    };
-    const F aox = L::broadcast(&r.abs_o.x), aoy = L::broadcast(&r.abs_o.y), aoz = L::broadcast(&r.abs_o.z);
-    const F adx = L::broadcast(&r.abs_d.x), ady = L::broadcast(&r.abs_d.y), adz = L::broadcast(&r.abs_d.z);
+    const auto l1 = [&](F ax, F ay, F az) { return L::add(L::add(fabs(ax), fabs(ay)), fabs(az)); };
     const F abs_t = fabs(t);
     const F abs_det = fabs(det);
-    const F e_det = L::mul(L::set1(higham_gamma(5)), abs_dot(nx, ny, nz, adx, ady, adz));
+    const F e_det = L::set1(higham_gamma(5) * r.d_l1);
     // Scalar: !(abs_det > 2 e_det) gives bound 0; GT_OQ (ordered) is that predicate.
     F ok;
     if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
     else ok = _mm_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
-    const F e_num = L::mul(L::set1(higham_gamma(7)),
-                           L::add(abs_dot(nx, ny, nz, aox, aoy, aoz), fabs(L::load(p.d))));
+    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(L::set1(r.o_l1), fabs(L::load(p.d))));
     const F dt = L::add(L::mul(L::set1(higham_gamma(1)), abs_t),
                         L::div(L::add(e_num, L::mul(L::mul(L::set1(1.0f + higham_gamma(1)), abs_t), e_det)),
                                L::sub(abs_det, e_det)));
-    const F mx = L::add(aox, L::mul(abs_t, adx));
-    const F my = L::add(aoy, L::mul(abs_t, ady));
-    const F mz = L::add(aoz, L::mul(abs_t, adz));
+    const F d_max = L::broadcast(&r.d_max);
     const F g11 = L::set1(higham_gamma(11));
-    const F bb = L::add(L::mul(g11, L::add(abs_dot(nbx, nby, nbz, mx, my, mz), fabs(db))),
-                        L::mul(dt, abs_dot(nbx, nby, nbz, adx, ady, adz)));
-    const F bg = L::add(L::mul(g11, L::add(abs_dot(ngx, ngy, ngz, mx, my, mz), fabs(dg))),
-                        L::mul(dt, abs_dot(ngx, ngy, ngz, adx, ady, adz)));
+    const F m_max = L::add(L::broadcast(&r.o_max), L::mul(abs_t, d_max));
+    const F k = L::add(L::mul(g11, m_max), L::mul(dt, d_max));
+    const F bb = L::add(L::mul(g11, fabs(db)), L::mul(l1(nbx, nby, nbz), k));
+    const F bg = L::add(L::mul(g11, fabs(dg)), L::mul(l1(ngx, ngy, ngz), k));
     const F ba = L::add(L::add(bb, bg),
                         L::mul(L::set1(higham_gamma(2)), L::add(L::add(one, fabs(beta)), fabs(gamma))));
     const F slack = L::set1(detail::robust_bound_slack);
