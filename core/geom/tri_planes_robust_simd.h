@@ -5,8 +5,8 @@
 /// same order (planes_values, then add_bounds: no FMA, -ffp-contract=off), so a lane and
 /// PlanesRobustTri::intersect agree bit for bit on hit/miss, t, beta and gamma —
 /// tests/hard/planes_robust_test.cpp, PackMatchesScalar. The bounds are computed for the
-/// whole pack only when some lane is in the t range but outside the triangle as computed; a
-/// lane is accepted when the plain test or the bounded test accepts it (the scalar fast path).
+/// whole pack when some lane is in the t range; a lane is accepted when the plain test or
+/// the bounded test accepts it (the scalar fast path's decision).
 /// NaN: ordered compares, a NaN lane rejects. Thread safety: immutable values.
 #include <bit>
 #include <cstdint>
@@ -79,7 +79,9 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, f
     L::store(out.gamma, gamma);
     const unsigned range_mask = L::mask(in_range);
     const unsigned plain_mask = L::mask(plain) & range_mask;
-    if (plain_mask == range_mask) return plain_mask;
+    // No early return when every in-range lane already passes the plain test: in the study's
+    // timing set that branch is unpredictable and measured no faster (226 vs 196-233 Mtests/s,
+    // planes-robust-avx8, tools/study_isect --quick, noisy machine).
 
     // add_bounds (tri_planes_robust.h), lane for lane.
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
