@@ -9,7 +9,8 @@
 /// is accepted by at least one triangle of its fan (no holes) —
 /// tests/hard/planes_robust_test.cpp. The price: rays within 2 * bound of an edge may be
 /// accepted by both neighbours (double hits), and a false hit always lies within 2 * bound
-/// (barycentric units) of an edge of the triangle it hits.
+/// (barycentric units, bound <= 1; median 4.5e-5 on random unit pairs) of an edge of the
+/// triangle it hits.
 ///
 /// Error bound (ours). u = 2^-24, gamma_n = higham_gamma(n) = n u / (1 - n u), and for
 /// vectors |a|.|b| = sum_i |a_i| |b_i|. Starred values are exact (the true triangle's plane
@@ -45,8 +46,11 @@
 /// chain (dt's), each rounding down at worst, so the computed bound is scaled by
 /// bound_slack = 1 + gamma_24 (covers (1 - u)^-21 and the rounding of the constant itself).
 /// A ray within rounding of parallel to the plane (|det| <= 2 E_det, i.e. |cos| below
-/// 10 u |D|_1 / |D|_2 <= 1.1e-6) gets bound 0, i.e. the plain planes decision: no guarantee
-/// there.
+/// 10 u |D|_1 / |D|_2 <= 1.1e-6), and any test whose alpha bound exceeds robust_bound_cap =
+/// 1, gets bound 0, i.e. the plain planes decision: no guarantee there (holes possible),
+/// but no false hit farther than 2 (barycentric) from an edge either. Global records reach
+/// the cap beyond ~1e4 x the mesh size from the origin (shared-mesh cases); local records
+/// do not.
 ///
 /// Any-hit and closest-hit queries: a double hit is two accepted triangles of the same fan at
 /// (within rounding) the same t, so the closest hit is one of them either way, and an
@@ -98,6 +102,15 @@ inline float l1_norm(Vec3f a) noexcept {
 
 /// See the header comment for every constant.
 inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
+/// Largest widening (barycentric units): a test whose alpha bound exceeds it gets the plain
+/// decision. Without a cap, a ray within a few roundings of parallel to a far plane has a t
+/// uncertain by ~100 % and bounds of 1e6, and is accepted by triangles it passes at any
+/// distance (found by tools/bench_rays' brute-force check on armadillo: hits at t ~ 3e7).
+/// With 1 (a false hit lies within two triangle widths of an edge at worst) the guarantee
+/// holds for global records on the shared-mesh cases up to offset 1e4 (measured: 0 holes;
+/// 1/4 leaks 98 of 6000 rays at 1e4, 1/16 leaks at 1e3) and for local records at every
+/// offset measured (1e5) — tests/hard/planes_robust_test.cpp.
+inline constexpr float robust_bound_cap = 1.0f;
 
 }  // namespace detail
 
@@ -138,9 +151,12 @@ inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
     const float bg = higham_gamma(11) * std::abs(c.d_gamma) + detail::l1_norm(c.n_gamma) * k;
     const float ba =
         bb + bg + higham_gamma(2) * (1.0f + std::abs(out.beta) + std::abs(out.gamma));
+    // alpha's bound is the largest; beyond the cap the crossing is too uncertain to widen.
+    const float alpha_bound = detail::robust_bound_slack * ba;
+    if (!(alpha_bound <= detail::robust_bound_cap)) return;
     out.beta_bound = detail::robust_bound_slack * bb;
     out.gamma_bound = detail::robust_bound_slack * bg;
-    out.alpha_bound = detail::robust_bound_slack * ba;
+    out.alpha_bound = alpha_bound;
 }
 
 /// planes_values with the bounds (for the tests: every value and its bound).

@@ -107,7 +107,9 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, f
     const F ba = L::add(L::add(bb, bg),
                         L::mul(L::set1(higham_gamma(2)), L::add(L::add(one, fabs(beta)), fabs(gamma))));
     const F slack = L::set1(detail::robust_bound_slack);
-    // Lanes too close to parallel get bound 0 (and-mask), as in the scalar code.
+    // Lanes too close to parallel or over the cap get bound 0 (and-mask), as in the scalar
+    // code (LE_OQ: a NaN bound fails the cap).
+    ok = L::both(ok, L::le(L::mul(slack, ba), L::set1(detail::robust_bound_cap)));
     const F beta_bound = L::both(ok, L::mul(slack, bb));
     const F gamma_bound = L::both(ok, L::mul(slack, bg));
     const F alpha_bound = L::both(ok, L::mul(slack, ba));

@@ -53,9 +53,10 @@ const MeshFixture& fixture(int i) {
 }
 
 template <class R>
-void expect_no_holes() {
+void expect_no_holes(double max_offset) {
     for (int i = 0; i < variant_count; ++i) {
         const MeshFixture& f = fixture(i);
+        if (variants[i].offset > max_offset) continue;
         const hard::MeshStats s = hard::evaluate<R>(f.c, f.truth);
         EXPECT_EQ(s.exact_empty, 0u);
         EXPECT_EQ(s.holes, 0u) << R::name() << " " << f.c.name << " " << f.c.param;
@@ -66,9 +67,11 @@ void expect_no_holes() {
     }
 }
 
-TEST(PlanesRobustTri, SharedEdgeAndVertexHaveNoHoles) { expect_no_holes<PlanesRobustTri>(); }
+// Global records: up to offset 1e4 (beyond, the bound exceeds robust_bound_cap and the plain
+// decision applies: tri_planes_robust.h). Local records: every variant, offset 1e5 included.
+TEST(PlanesRobustTri, SharedEdgeAndVertexHaveNoHoles) { expect_no_holes<PlanesRobustTri>(1e4); }
 TEST(PlanesLocalRobustTri, SharedEdgeAndVertexHaveNoHoles) {
-    expect_no_holes<PlanesLocalRobustOwnTri>();
+    expect_no_holes<PlanesLocalRobustOwnTri>(1e5);
 }
 
 // The regime is reached: the plain tests on the same records leak on these rays, so the zero
