@@ -34,6 +34,7 @@
 #include "bvh/cache_aligned.h"
 #include "bvh/leaf_records.h"
 #include "geom/record_concept.h"
+#include "geom/tri_planes_robust_simd.h"
 #include "geom/tri_planes_simd.h"
 #include "geom/tri_projection_simd.h"
 
@@ -99,6 +100,10 @@ struct WidePackOf<PlanesTri, W> {
 template <int W>
 struct WidePackOf<ProjectionTri, W> {
     using type = ProjectionPack<W>;
+};
+template <int W>
+struct WidePackOf<PlanesRobustTri, W> {
+    using type = PlanesRobustPack<W>;
 };
 template <class R, int W>
 using WidePack = typename WidePackOf<R, W>::type;

@@ -215,6 +215,7 @@ template <class F>
 void with_record(const std::string& isect, F&& f) {
     if (isect == PlanesTri::name()) return void(f(PlanesTri{}));
     if (isect == ProjectionTri::name()) return void(f(ProjectionTri{}));
+    if (isect == PlanesRobustTri::name()) return void(f(PlanesRobustTri{}));
     if (isect == PlanesDeferredTri::name()) return void(f(PlanesDeferredTri{}));
     if (isect == MollerTri::name()) return void(f(MollerTri{}));
     if (isect == WatertightTri::name()) return void(f(WatertightTri{}));

@@ -48,7 +48,8 @@ inline std::string_view layout_name(Layout l) {
 /// The records whose SoA pack form the wide leaves store (collapse_wide.h, WidePackOf).
 template <class R>
 inline constexpr bool has_wide_pack =
-    std::is_same_v<R, PlanesTri> || std::is_same_v<R, ProjectionTri>;
+    std::is_same_v<R, PlanesTri> || std::is_same_v<R, ProjectionTri> ||
+    std::is_same_v<R, PlanesRobustTri>;
 
 struct RaySet {
     std::string name;
