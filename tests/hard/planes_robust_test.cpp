@@ -9,12 +9,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 
 #include "case_eval.h"
 #include "geom/all_records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "geom/tri_planes_robust_simd.h"
+#include "scene/gltf_load.h"
 #include "support/random_geometry.h"
 
 namespace tripla {
@@ -320,6 +322,42 @@ void expect_pack_matches_scalar() {
 }
 TEST(PlanesRobustPack, Pack4MatchesScalar) { expect_pack_matches_scalar<4>(); }
 TEST(PlanesRobustPack, Pack8MatchesScalar) { expect_pack_matches_scalar<8>(); }
+
+// Before robust_bound_cap, these nearly parallel armadillo rays (tools/bench_rays primary
+// rays 3840 and 29376 from the default camera, diffuse ray 4909) were accepted by triangles
+// they pass far away, at t ~ 1e7 .. 1e8 (the bounds were ~1e6): the brute-force check of the
+// benchmark caught it. Every accepted triangle must now lie within 2 * cap of the exact
+// crossing (barycentric), and no hit may lie beyond the mesh.
+TEST(PlanesRobustTri, NearlyParallelRaysDoNotHitFarTriangles) {
+    const std::filesystem::path file =
+        std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/armadillo.glb";
+    if (!std::filesystem::exists(file))
+        GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
+    LoadOptions lo;
+    lo.load_textures = false;
+    const Scene scene = load_gltf(file, lo);
+    const float inf = std::numeric_limits<float>::infinity();
+    const Ray rays[] = {
+        {{0x1.19dp-7f, 0x1.573f12p+4f, 0x1.2af3bap+8f}, 0.0f, {0x1.fbd60cp-3f, 0x1.78ab7ep-2f, -0x1.cadcf4p-1f}, inf},
+        {{0x1.19dp-7f, 0x1.573f12p+4f, 0x1.2af3bap+8f}, 0.0f, {0x1.85cea2p-3f, 0x1.67f056p-2f, -0x1.d55112p-1f}, inf},
+        {{-0x1.8bae72p+0f, 0x1.21d44p+6f, 0x1.27f8eap+5f}, 0.0f, {0x1.d1949cp-1f, 0x1.5eb368p-3f, 0x1.8449aap-2f}, inf}};
+    const Vec3d extent = Vec3d(scene.bounds.hi) - Vec3d(scene.bounds.lo);
+    const double reach = 4.0 * (length(extent) + 400.0);  // far beyond the camera and the mesh
+    DegenerateCount deg;
+    std::size_t accepted = 0;
+    for (const Ray& ray : rays)
+        for (const Triangle& t : scene.triangles) {
+            const auto r = PlanesRobustTri::from_vertices(t.v0, t.v1, t.v2, deg);
+            TriHit hit;
+            if (!r.intersect(PlanesRobustTri::prepare(ray), ray.t_max, hit)) continue;
+            ++accepted;
+            const ExactResult e = exact_intersect(t, ray);
+            EXPECT_LT(static_cast<double>(hit.t), reach) << test::hex(t) << " / " << test::hex(ray);
+            EXPECT_GE(e.edge_distance, -2.0 * static_cast<double>(detail::robust_bound_cap))
+                << test::hex(t) << " / " << test::hex(ray);
+        }
+    std::printf("armadillo nearly parallel rays: %zu accepted triangles\n", accepted);
+}
 
 }  // namespace
 }  // namespace tripla
