@@ -156,9 +156,11 @@ TEST_P(FarFromOrigin, ImageUnchanged) {
     const double spacing = static_cast<double>(std::nextafter(far_coordinate, INFINITY) - far_coordinate);
     const double tolerance = c.thresholds.mean_ratio + 64.0 * spacing / size;
     if (std::string(c.name) == "materials-top" && p.scale >= 1e4)
-        GTEST_SKIP() << "the orthographic view at 1e4 x the scene size changes its mean by 15 %, "
-                        "about 340 ulp(|offset|) / size, far more than the other cases: not "
-                        "explained yet; large-coordinate accuracy is issue #7";
+        GTEST_SKIP() << "against the snapped scene the orthographic view at 1e4 x the scene size "
+                        "differs by 15 % in its mean (about 340 ulp(|offset|) / size), against the "
+                        "unsnapped scene by 1.2 % (26 units, within the tolerance): snapping to the "
+                        "1e4 grid changes this view by itself (surfaces made coplanar, suspected, "
+                        "not yet shown); large-coordinate accuracy is issue #7";
     const Image near =
         render_case(c, snapped_like_translated(scene, offset), p.isect, c.test_spp, kTestSeed);
     const Image far = render_case(c, translated(scene, offset), p.isect, c.test_spp, kTestSeed);
