@@ -20,8 +20,10 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->check(CLI::ExistingFile);
     app.add_option("-o,--output", o.output, "output EXR (default: <scene name>.exr)");
     std::string isect = "planes";
-    app.add_option("--isect", isect, "ray-triangle test: planes (three-plane record) or projection (Wald)")
-        ->check(CLI::IsMember({"planes", "projection"}))
+    app.add_option("--isect", isect,
+                   "ray-triangle test: planes (three-plane record, Havel 2008), planes-robust (the same "
+                   "record with a rounding-error bound: no holes at shared edges) or projection (Wald)")
+        ->check(CLI::IsMember({"planes", "planes-robust", "projection"}))
         ->capture_default_str();
     app.add_option("--spp", r.spp, "samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
     app.add_option("--width", r.width, "image width in pixels (default 640)")->check(CLI::Range(1u, 1u << 15));

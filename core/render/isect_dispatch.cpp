@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "render/camera_rays.h"
+#include "geom/tri_planes_robust.h"
 #include "render/render.h"
 #include "render/render_with.h"
 #include "scene/scene_error.h"
@@ -62,16 +63,15 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
     if (const std::string why = split_error(options, {width, height}); !why.empty())
         throw std::invalid_argument(why);
     const bool lambert = all_lambertian(scene.materials);
+    const auto run = [&]<TriangleRecord R>() {
+        return lambert ? detail::render_with<R, LambertBsdf>(scene, options, camera, width, height, progress)
+                       : detail::render_with<R, GltfBsdf>(scene, options, camera, width, height, progress);
+    };
     RenderResult r;
     switch (options.isect) {
-        case IsectKind::planes:
-            r = lambert ? detail::render_with<PlanesTri, LambertBsdf>(scene, options, camera, width, height, progress)
-                        : detail::render_with<PlanesTri, GltfBsdf>(scene, options, camera, width, height, progress);
-            break;
-        case IsectKind::projection:
-            r = lambert ? detail::render_with<ProjectionTri, LambertBsdf>(scene, options, camera, width, height, progress)
-                        : detail::render_with<ProjectionTri, GltfBsdf>(scene, options, camera, width, height, progress);
-            break;
+        case IsectKind::planes: r = run.template operator()<PlanesTri>(); break;
+        case IsectKind::planes_robust: r = run.template operator()<PlanesRobustTri>(); break;
+        case IsectKind::projection: r = run.template operator()<ProjectionTri>(); break;
     }
     r.stats.bsdf = lambert ? "lambert" : "gltf";
     r.stats.camera = camera_name.empty() ? "camera" : camera_name;

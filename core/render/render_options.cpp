@@ -5,6 +5,7 @@ namespace tripla {
 std::string_view isect_name(IsectKind kind) noexcept {
     switch (kind) {
         case IsectKind::planes: return "planes";
+        case IsectKind::planes_robust: return "planes-robust";
         case IsectKind::projection: return "projection";
     }
     return "?";
@@ -12,6 +13,7 @@ std::string_view isect_name(IsectKind kind) noexcept {
 
 std::optional<IsectKind> parse_isect(std::string_view name) noexcept {
     if (name == "planes") return IsectKind::planes;
+    if (name == "planes-robust") return IsectKind::planes_robust;
     if (name == "projection") return IsectKind::projection;
     return std::nullopt;
 }

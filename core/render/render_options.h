@@ -12,9 +12,10 @@ namespace tripla {
 
 /// The triangle record a render traverses with (`--isect`). The only switch on it is in
 /// render/isect_dispatch.cpp; everything below is a template on the record type.
-enum class IsectKind { planes, projection };
+enum class IsectKind { planes, planes_robust, projection };
 
-/// "planes" or "projection" (the records' name()).
+/// "planes", "planes-robust" (the hole-free three-plane test, issue 7) or "projection" (the
+/// records' name()).
 std::string_view isect_name(IsectKind kind) noexcept;
 /// Parses an `--isect` value; nullopt when unknown.
 std::optional<IsectKind> parse_isect(std::string_view name) noexcept;

@@ -104,6 +104,14 @@ TEST(Render, PlanesAndProjectionAgreeWithinNoise) {
     EXPECT_NEAR(a / b, 1.0, 0.01);
     EXPECT_EQ(planes.stats.isect, "planes");
     EXPECT_EQ(projection.stats.isect, "projection");
+    // The hole-free form accepts a superset of the plain test's hits (near edges only), so
+    // the image agrees within noise too.
+    o.isect = IsectKind::planes_robust;
+    const RenderResult robust = render(scene("cornell-box.gltf"), o);
+    double c = 0;
+    for (float v : robust.rgb) c += static_cast<double>(v);
+    EXPECT_NEAR(c / a, 1.0, 0.01);
+    EXPECT_EQ(robust.stats.isect, "planes-robust");
 }
 
 }  // namespace
