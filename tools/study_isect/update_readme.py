@@ -36,15 +36,15 @@ triangle's size). Hard cases: `tests/hard/cases/hard_cases.h`; the same generato
 {md}
 **Against the seed paper.** Havel 2008, Table 1 measured (scalar SSE, a 2008 CPU)
 68.92 vs 84.69 million tests/s for projection vs planes, planes +23 %. Here, on
-{study['machine']['cpu']} (Zen 4, under KVM, 2 cores shared with other work), the scalar
-planes test runs at {ratio:.2f}x the projection test in this run; over the runs made while
-writing this (the machine is noisy) the ratio stayed within 0.95-1.10, so the two are equal
-within noise: the 23 % did not reproduce. Our hypothesis, not yet confirmed with hardware
-counters (perf is not available on these machines): both scalar kernels spend most of their
-time on the three data-dependent branches (t range, beta, gamma), which a 50 % hit rate makes
-unpredictable, and a modern out-of-order core hides the projection test's indexed loads
-(O[k], O[u], O[v]), so the few instructions the paper saved no longer decide. What supports
-it: without branches the picture changes, the SoA packs test 4 or 8
+{study['machine']['cpu']} (Zen 4, under KVM, 2 cores), the scalar
+planes test runs at {ratio:.2f}x the projection test in this run. Over the runs made on this
+machine the ratio was 1.10 and 1.15 when it was otherwise idle and 0.98-1.11 while other
+builds shared its two cores: planes is faster, by about half of the paper's margin. Our
+hypothesis for the smaller gap, not confirmed with hardware counters (perf is not available
+on these machines): both scalar kernels spend much of their time on the three
+data-dependent branches (t range, beta, gamma), which a 50 % hit rate makes unpredictable,
+and a modern out-of-order core hides much of the projection test's indexed loads
+(O[k], O[u], O[v]). What supports it: without branches the picture changes; the SoA packs test 4 or 8
 triangles per instruction with masks and are 3-5x faster than either scalar form. The 8-wide
 planes and projection packs are within noise of each other in L2; in the large set the
 projection packs (40 bytes per triangle, the pad floats dropped) lead, as the memory they
@@ -68,6 +68,12 @@ matching the paper's "10^-5 with SSE".
   has no holes (asserted); planes, projection and Moller-Trumbore leak on 10-20 % of such
   rays (asserted to be above 1 %, which also proves the rays land within rounding distance
   of the edges).
+- Issue 7's records (`planes-robust`: the plain test plus a derived rounding-error bound on
+  beta, gamma and 1 - beta - gamma; `planes-local`: offsets relative to a per-group origin;
+  `tests/hard/planes_robust_test.cpp`, `planes_local_test.cpp`): planes-robust has no holes
+  on the shared-edge cases (asserted), at the price of double hits on every edge-aimed ray
+  and of speed; planes-local keeps far-from-origin errors at Moller-Trumbore's level at every
+  offset. Not yet in the BVH: the local frame per leaf (issue 7).
 '''
 s = open(readme_path).read()
 start = s.index('## The speed-vs-error study')
