@@ -106,7 +106,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         tripla::app::write_image(o, result, provenance);
         context.write_ms = ms_since(start);
         if (!o.report.empty())
-            tripla::app::write_text_atomically(o.report, tripla::timing_report_json(result.stats, context), o.force);
+            tripla::write_text_atomically(o.report, tripla::timing_report_json(result.stats, context), o.force);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "tripla: %s\n", e.what());
         return 1;

@@ -37,25 +37,4 @@ void write_image(const CliOptions& o, const RenderResult& r, const RenderProvena
     if (!o.preview.empty()) write_png_preview(o.preview, part.image, o.force);
 }
 
-void write_text_atomically(const std::string& path, const std::string& text, bool force) {
-    const std::filesystem::path p(path);
-    const std::filesystem::path tmp = p.string() + ".tmp-" + std::to_string(getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-            throw std::runtime_error(path + ": cannot write");
-        }
-    }
-    if (!force && std::filesystem::exists(p)) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw std::runtime_error(path + ": exists already (use --force to replace it)");
-    }
-    std::filesystem::rename(tmp, p);
-}
-
 }  // namespace tripla::app

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli.h"
+#include "image/atomic_file.h"
 #include "render/render.h"
 #include "render/render_part.h"
 #include "scene/scene.h"
@@ -18,9 +19,5 @@ bool output_writable(const std::string& path, bool force, std::string& why);
 /// The EXR (render/render_part.h: channels, metadata, a crop's data window) and, if asked,
 /// the PNG preview. Throws ImageIoError naming the file.
 void write_image(const CliOptions& options, const RenderResult& result, const RenderProvenance& provenance);
-
-/// Writes text through a temporary file and a rename. Throws std::runtime_error naming the
-/// file.
-void write_text_atomically(const std::string& path, const std::string& text, bool force);
 
 }  // namespace tripla::app

@@ -1,5 +1,7 @@
 #include "image/exr_io.h"
 
+#include "image/atomic_file.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -22,54 +24,6 @@ namespace fs = std::filesystem;
     throw ImageIoError(path.string() + ": " + what);
 }
 
-/// A name for the temporary file, unique per process and call, in the destination's
-/// directory, keeping the extension (OpenImageIO picks the format from it).
-fs::path temp_path_for(const fs::path& path) {
-    static std::atomic<unsigned> counter{0};
-    const std::string name = "." + path.stem().string() + ".tmp-" + std::to_string(getpid()) +
-                             "-" + std::to_string(counter++) + path.extension().string();
-    return path.parent_path() / name;
-}
-
-void fsync_path(const fs::path& p, int flags) {
-    const int fd = ::open(p.c_str(), flags);
-    if (fd < 0) return;  // best effort: durability, not correctness, depends on it
-    ::fsync(fd);
-    ::close(fd);
-}
-
-/// Moves the finished temporary file to `path`: rename when overwriting, otherwise
-/// link + unlink, which fails with EEXIST instead of replacing a file that appeared
-/// meanwhile. File systems without hard links fall back to check-then-rename.
-void commit(const fs::path& tmp, const fs::path& path, bool overwrite) {
-    fsync_path(tmp, O_RDONLY);
-    std::error_code ec;
-    if (overwrite) {
-        fs::rename(tmp, path, ec);
-        if (ec) {
-            fs::remove(tmp, ec);
-            fail(path, "cannot rename the temporary file into place: " + ec.message());
-        }
-    } else if (::link(tmp.c_str(), path.c_str()) == 0) {
-        fs::remove(tmp, ec);
-    } else if (errno == EEXIST) {
-        fs::remove(tmp, ec);
-        fail(path, "exists; not overwritten");
-    } else {
-        if (fs::exists(path)) {
-            fs::remove(tmp, ec);
-            fail(path, "exists; not overwritten");
-        }
-        fs::rename(tmp, path, ec);
-        if (ec) {
-            fs::remove(tmp, ec);
-            fail(path, "cannot rename the temporary file into place: " + ec.message());
-        }
-    }
-    const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    fsync_path(dir, O_RDONLY | O_DIRECTORY);
-}
-
 void check_before_write(const fs::path& path, const Image& image, bool overwrite) {
     if (image.width <= 0 || image.height <= 0 || image.channels.empty())
         fail(path, "refusing to write an empty image");
@@ -85,7 +39,7 @@ void check_before_write(const fs::path& path, const Image& image, bool overwrite
 /// Writes `pixels` (format `data_type`) with `spec` to a temporary file, then commits.
 void write_atomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc data_type,
                       const void* pixels, bool overwrite) {
-    const fs::path tmp = temp_path_for(path);
+    const fs::path tmp = atomic_temp_path(path);
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
     bool ok = out->open(tmp.string(), spec);
@@ -97,7 +51,7 @@ void write_atomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::T
         fs::remove(tmp, ec);
         fail(path, "write failed: " + (error.empty() ? out->geterror() : error));
     }
-    commit(tmp, path, overwrite);
+    commit_atomically(tmp, path, overwrite);
 }
 
 }  // namespace

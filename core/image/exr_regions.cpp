@@ -1,5 +1,7 @@
 #include "image/exr_regions.h"
 
+#include "image/atomic_file.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -17,40 +19,6 @@ namespace fs = std::filesystem;
 
 [[noreturn]] void fail(const fs::path& path, const std::string& what) {
     throw ImageIoError(path.string() + ": " + what);
-}
-
-void fsync_path(const fs::path& p, int flags) {
-    const int fd = ::open(p.c_str(), flags);
-    if (fd < 0) return;  // best effort: durability, not correctness, depends on it
-    ::fsync(fd);
-    ::close(fd);
-}
-
-/// The finished temporary file takes `path`'s name: rename(2) when overwriting, else
-/// link(2), which fails with EEXIST rather than replace a file that appeared meanwhile
-/// (two Slurm tasks rendering the same part: the second one finds the first one's file).
-void commit(const fs::path& tmp, const fs::path& path, bool overwrite) {
-    fsync_path(tmp, O_RDONLY);
-    std::error_code ec;
-    if (overwrite) {
-        fs::rename(tmp, path, ec);
-    } else if (::link(tmp.c_str(), path.c_str()) == 0) {
-        fs::remove(tmp, ec);
-        ec.clear();
-    } else {
-        const int link_errno = errno;
-        fs::remove(tmp, ec);
-        fail(path, link_errno == EEXIST ? std::string("exists; not overwritten")
-                                        : "cannot link the temporary file into place: " +
-                                              std::error_code(link_errno, std::generic_category()).message());
-    }
-    if (ec) {
-        std::error_code ignored;
-        fs::remove(tmp, ignored);
-        fail(path, "cannot rename the temporary file into place: " + ec.message());
-    }
-    const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    fsync_path(dir, O_RDONLY | O_DIRECTORY);
 }
 
 }  // namespace
@@ -88,9 +56,7 @@ void write_exr_window(const fs::path& path, const Image& image, const ExrWindow&
         else spec.attribute(a.name, std::get<float>(a.value));
     }
 
-    static std::atomic<unsigned> counter{0};
-    const fs::path tmp = dir / ("." + path.stem().string() + ".tmp-" + std::to_string(getpid()) + "-" +
-                                std::to_string(counter++) + path.extension().string());
+    const fs::path tmp = atomic_temp_path(path);
     auto out = OIIO::ImageOutput::create(tmp.string());
     if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
     bool ok = out->open(tmp.string(), spec);
@@ -102,7 +68,7 @@ void write_exr_window(const fs::path& path, const Image& image, const ExrWindow&
         fs::remove(tmp, ec);
         fail(path, "write failed: " + (error.empty() ? out->geterror() : error));
     }
-    commit(tmp, path, overwrite);
+    commit_atomically(tmp, path, overwrite);
 }
 
 WindowedImageFile read_exr_window(const fs::path& path) {

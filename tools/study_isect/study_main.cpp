@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "image/atomic_file.h"
 #include "render/machine_info.h"
 #include "study.h"
 
@@ -26,18 +27,6 @@ std::string command_output(const std::string& command) {
     }
     while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
     return out;
-}
-
-/// Writes `text` to `path` through a temporary file and a rename, so a reader never sees
-/// a partial file.
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-    const std::filesystem::path tmp = path.string() + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        out << text;
-        if (!out) throw std::runtime_error("cannot write " + tmp.string());
-    }
-    std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -80,8 +69,8 @@ int main(int argc, char** argv) {
         study["speed"] = tripla::study::run_speed(speed, seed);
 
         const std::filesystem::path dir(out_dir);
-        write_atomically(dir / "study.json", study.dump(2) + "\n");
-        write_atomically(dir / "study.md", tripla::study::markdown_report(study));
+        tripla::write_text_atomically(dir / "study.json", study.dump(2) + "\n", true);
+        tripla::write_text_atomically(dir / "study.md", tripla::study::markdown_report(study), true);
         std::cout << tripla::study::markdown_report(study);
         if (!no_plot) {
             // Debian's python3-matplotlib belongs to the system interpreter, which a user's
