@@ -7,3 +7,6 @@ set_tests_properties(tripla_split_cli PROPERTIES LABELS quick TIMEOUT 120)
 # machine; the render itself takes well under a minute. Exit 77: skipped, with the reason.
 add_test(NAME tripla_slurm_cluster COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:tripla> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tripla_slurm_cluster PROPERTIES LABELS slow TIMEOUT 1500 SKIP_RETURN_CODE 77)
+add_test(NAME tripla_image_diff_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_diff_test.sh $<TARGET_FILE:tripla>
+                                            $<TARGET_FILE:tripla_image_diff> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(tripla_image_diff_cli PROPERTIES LABELS quick TIMEOUT 120)
