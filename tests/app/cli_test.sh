@@ -4,23 +4,8 @@
 set -u
 tripla=$1
 scenes=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-checks=0
-
-expect() {  # expect <exit code> <text the stderr must contain> <args...>
-    local want=$1 text=$2
-    shift 2
-    checks=$((checks + 1))
-    "$tripla" "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    if [ "$got" -ne "$want" ] || ! grep -qF -- "$text" "$work/err" "$work/out"; then
-        echo "FAIL: tripla $* -> exit $got (want $want), output:"
-        cat "$work/err" "$work/out"
-        failures=$((failures + 1))
-    fi
-}
+. "$(dirname "$0")/check_lib.sh"
+expect() { local want=$1 text=$2; shift 2; expect_run "$want" "$text" "$tripla" "$@"; }
 
 expect 0 "Usage:" --help
 expect 0 "tripla 0.1.0" --version
@@ -31,20 +16,19 @@ expect 2 "name it .exr" "$scenes/cornell-box.gltf" -o "$work/x.png"
 
 printf '{"asset": {"version": "2.0"}, "buffers": [' >"$work/bad.gltf"
 expect 1 "bad.gltf" "$work/bad.gltf" -o "$work/bad.exr"
-checks=$((checks + 1)); [ -e "$work/bad.exr" ] && { echo "FAIL: bad input left $work/bad.exr"; failures=$((failures + 1)); }
+check "bad input left $work/bad.exr" test ! -e "$work/bad.exr"
 
 expect 1 "does not exist" "$scenes/cornell-box.gltf" -o "$work/no/such/dir/x.exr"
 expect 1 "camera" "$scenes/cornell-box.gltf" -o "$work/cam.exr" --camera 7
 
 # A real render: then refusing to overwrite it, then replacing it with --force.
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16 --report "$work/r.json" --aov albedo,depth
-checks=$((checks + 1)); [ -s "$work/ok.exr" ] && [ -s "$work/r.json" ] || { echo "FAIL: no image or report"; failures=$((failures + 1)); }
+check "no image or report" test -s "$work/ok.exr" -a -s "$work/r.json"
 before=$(cksum <"$work/ok.exr")
 expect 1 "exists already" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16
-checks=$((checks + 1)); [ "$(cksum <"$work/ok.exr")" = "$before" ] || { echo "FAIL: existing output changed"; failures=$((failures + 1)); }
+check "existing output changed" test "$(cksum <"$work/ok.exr")" = "$before"
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16 --force
 expect 0 "triangles" --info "$scenes/cornell-box.gltf"
-checks=$((checks + 1)); ls "$work" | grep -q tmp && { echo "FAIL: temporary files left: $(ls "$work")"; failures=$((failures + 1)); }
+check "temporary files left: $(ls -a "$work")" test -z "$(ls -a "$work" | grep tmp)"
 
-echo "$((checks - failures)) passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

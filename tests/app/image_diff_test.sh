@@ -6,23 +6,8 @@ set -u
 tripla=$1
 diff=$2
 scenes=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-checks=0
-
-expect() {  # expect <exit code> <text the output must contain> <args...>
-    local want=$1 text=$2
-    shift 2
-    checks=$((checks + 1))
-    "$diff" "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    if [ "$got" -ne "$want" ] || ! grep -qF -- "$text" "$work/err" "$work/out"; then
-        echo "FAIL: tripla_image_diff $* -> exit $got (want $want), output:"
-        cat "$work/err" "$work/out"
-        failures=$((failures + 1))
-    fi
-}
+. "$(dirname "$0")/check_lib.sh"
+expect() { local want=$1 text=$2; shift 2; expect_run "$want" "$text" "$diff" "$@"; }
 
 render() {  # render <out.exr> <seed> <width>
     "$tripla" "$scenes/cornell-box.gltf" -o "$1" --spp 2 --width "$3" --seed "$2" >/dev/null 2>&1 ||
@@ -34,7 +19,7 @@ render "$work/b.exr" 2 32
 render "$work/small.exr" 1 16
 
 expect 0 "rel_mse" "$work/a.exr" "$work/a2.exr" --max-rel-mse 0 --error-png "$work/err.png"
-checks=$((checks + 1)); [ -s "$work/err.png" ] || { echo "FAIL: no error picture"; failures=$((failures + 1)); }
+check "no error picture" test -s "$work/err.png"
 expect 1 "rel_mse" "$work/a.exr" "$work/b.exr" --max-rel-mse 1e-9
 expect 0 "rel_mse" "$work/a.exr" "$work/b.exr" --max-rel-mse 10
 expect 1 "small.exr" "$work/small.exr" "$work/a.exr"
@@ -42,5 +27,4 @@ expect 1 "missing.exr" "$work/missing.exr" "$work/a.exr"
 expect 2 "reference" "$work/a.exr"
 expect 2 "--max-rel-mse" "$work/a.exr" "$work/b.exr" --max-rel-mse -1
 
-echo "$((checks - failures)) passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish

@@ -6,23 +6,9 @@
 set -u
 tripla=$1
 scenes=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-checks=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$(dirname "$0")/check_lib.sh"
 
-expect() {  # expect <exit code> <text the output must contain> <args...>
-    local want=$1 text=$2
-    shift 2
-    checks=$((checks + 1))
-    "$tripla" "$@" >"$work/out" 2>"$work/err"
-    local got=$?
-    if [ "$got" -ne "$want" ] || ! grep -qF -- "$text" "$work/err" "$work/out"; then
-        fail "tripla $* -> exit $got (want $want, text '$text'), output:"
-        cat "$work/err" "$work/out"
-    fi
-}
+expect() { local want=$1 text=$2; shift 2; expect_run "$want" "$text" "$tripla" "$@"; }
 
 same_pixels() {  # same_pixels <a.exr> <b.exr> <absolute tolerance>
     checks=$((checks + 1))
@@ -77,5 +63,4 @@ expect 1 "exists already" merge "$d/top.exr" "$d/bottom.exr" -o "$d/crops.exr"
 expect 0 "wrote" merge "$d/top.exr" "$d/bottom.exr" -o "$d/crops.exr" --force
 checks=$((checks + 1)); ls -a "$d" | grep -q tmp && fail "temporary files left: $(ls -a "$d")"
 
-echo "$((checks - failures)) passed, $failures failed"
-[ "$failures" -eq 0 ]
+finish
