@@ -22,8 +22,10 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     std::string isect = "planes";
     app.add_option("--isect", isect,
                    "ray-triangle test: planes (three-plane record, Havel 2008), planes-robust (the same "
-                   "record with a rounding-error bound: no holes at shared edges) or projection (Wald)")
-        ->check(CLI::IsMember({"planes", "planes-robust", "projection"}))
+                   "record with a rounding-error bound: no holes at shared edges), planes-local and "
+                   "planes-local-robust (those two stored relative to an origin per BVH leaf: accurate "
+                   "far from the world origin) or projection (Wald)")
+        ->check(CLI::IsMember({"planes", "planes-robust", "planes-local", "planes-local-robust", "projection"}))
         ->capture_default_str();
     app.add_option("--spp", r.spp, "samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
     app.add_option("--width", r.width, "image width in pixels (default 640)")->check(CLI::Range(1u, 1u << 15));

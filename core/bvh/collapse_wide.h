@@ -28,15 +28,18 @@
 /// the collapse; any number of threads may traverse.
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "bvh/bvh.h"
 #include "bvh/cache_aligned.h"
 #include "bvh/leaf_records.h"
 #include "geom/record_concept.h"
+#include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust_simd.h"
 #include "geom/tri_planes_simd.h"
 #include "geom/tri_projection_simd.h"
+#include "geom/triangle.h"
 
 namespace tripla {
 
@@ -105,6 +108,13 @@ template <int W>
 struct WidePackOf<PlanesRobustTri, W> {
     using type = PlanesRobustPack<W>;
 };
+/// Local-origin records (tri_planes_local.h): in the wide BVH a pack stores the 48-byte
+/// records of its base type relative to one frame per pack (WideLeaves::frames), so the
+/// pack test is the global one (same SIMD code) on the ray translated once per pack.
+template <class Local, int W>
+struct WidePackOf<OwnFrame<Local>, W> {
+    using type = typename WidePackOf<typename Local::Base, W>::type;
+};
 template <class R, int W>
 using WidePack = typename WidePackOf<R, W>::type;
 
@@ -112,25 +122,49 @@ using WidePack = typename WidePackOf<R, W>::type;
 template <TriangleRecord R, int W>
 struct WideLeaves {
     CacheAlignedVector<WidePack<R, W>> packs;
+    /// Local-origin records only (is_local_record<R>): frames[p] is the origin pack p's
+    /// records are stored relative to; empty for global records. 12 bytes per pack, kept
+    /// out of the pack so that packs stay 48 bytes per triangle and cache-line aligned.
+    std::vector<LocalFrame> frames;
 };
 
-/// Gathers the records of `leaves` (make_leaf_records over the same Bvh) into packs, so a
-/// lane holds bit for bit the record of its slot; padding lanes get the never-hit record.
+/// The pack records of `leaves` (make_leaf_records over the same Bvh, whose scene triangles
+/// are `triangles`), in the lane order of `wide`; padding lanes get the never-hit record.
+/// Global records: a lane holds bit for bit the binary record of its slot. Local-origin
+/// records: each pack's frame is LocalFrame::around its triangles and its lanes are
+/// Local::in_frame of their vertices (so they differ from the binary OwnFrame records,
+/// whose frame is per triangle, in the last bits of t, beta, gamma).
 template <TriangleRecord R, int W>
-WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, const LeafRecords<R>& leaves) {
+WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, const LeafRecords<R>& leaves,
+                                  std::span<const Triangle> triangles) {
     using Pack = WidePack<R, W>;
     WideLeaves<R, W> out;
     out.packs.resize(wide.pack_count());
+    if constexpr (is_local_record<R>) out.frames.resize(wide.pack_count());
     for (std::size_t p = 0; p < out.packs.size(); ++p) {
-        R lanes[W];
-        std::size_t count = 0;
         // Real lanes come first in every pack (collapse_wide fills packs from lane 0).
+        std::size_t count = 0;
         while (count < static_cast<std::size_t>(W) &&
-               wide.lane_slots[p * W + count] != WideBvh<W>::no_slot) {
-            lanes[count] = leaves.records[wide.lane_slots[p * W + count]];
+               wide.lane_slots[p * W + count] != WideBvh<W>::no_slot)
             ++count;
+        if constexpr (is_local_record<R>) {
+            using Local = decltype(R::record);
+            using Base = typename Local::Base;
+            Triangle tris[W];
+            for (std::size_t i = 0; i < count; ++i)
+                tris[i] = triangles[leaves.tri_ids[wide.lane_slots[p * W + i]]];
+            const LocalFrame frame = LocalFrame::around(std::span<const Triangle>(tris, count));
+            Base lanes[W];
+            DegenerateCount degenerate;  // the builder left degenerate triangles out
+            for (std::size_t i = 0; i < count; ++i)
+                lanes[i] = Local::in_frame(tris[i].v0, tris[i].v1, tris[i].v2, frame, degenerate).base();
+            out.frames[p] = frame;
+            out.packs[p] = Pack::from_records(std::span<const Base>(lanes, count));
+        } else {
+            R lanes[W];
+            for (std::size_t i = 0; i < count; ++i) lanes[i] = leaves.records[wide.lane_slots[p * W + i]];
+            out.packs[p] = Pack::from_records(std::span<const R>(lanes, count));
         }
-        out.packs[p] = Pack::from_records(std::span<const R>(lanes, count));
     }
     return out;
 }
@@ -160,6 +194,7 @@ double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves
     if (triangles == 0) return 0.0;
     const double bytes = static_cast<double>(wide.nodes.size() * sizeof(WideNode<W>) +
                                              leaves.packs.size() * sizeof(WidePack<R, W>) +
+                                             leaves.frames.size() * sizeof(LocalFrame) +
                                              wide.lane_slots.size() * sizeof(std::uint32_t));
     return bytes / static_cast<double>(triangles);
 }

@@ -116,7 +116,11 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
     const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
     const F t_min = L::set1(ray.t_min);
-    const typename Pack::RayPrep prep = Pack::prepare(ray);
+    // Global records prepare the ray once; local-origin records once per pack, in the
+    // pack's frame (tri_planes_local.h: O - C rounded once, the rest unchanged).
+    constexpr bool local = is_local_record<R>;
+    const typename Pack::RayPrep prep = local ? typename Pack::RayPrep{} : Pack::prepare(ray);
+    const LocalFrame* frames = leaves.frames.data();
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
     const std::uint32_t* lane_slots = bvh.lane_slots.data();
@@ -141,7 +145,11 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
         for (std::uint32_t p = first; p < first + count; ++p) {
             if constexpr (S == Stats::On) counters.tri_tests += W;
             TriHit h;
-            const int lane = packs[p].intersect(prep, t_max, h);
+            int lane;
+            if constexpr (local)
+                lane = packs[p].intersect(Pack::prepare(frames[p].enter(ray)), t_max, h);
+            else
+                lane = packs[p].intersect(prep, t_max, h);
             if (lane < 0) continue;
             hit = TraceHit{h.t, h.beta, h.gamma,
                            lane_slots[static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane)]};

@@ -64,6 +64,8 @@ struct PlanesLocalTri {
     PlanesTri planes;
 
     using RayPrep = Ray;
+    /// The global record type whose operations (and SIMD pack) this one uses.
+    using Base = PlanesTri;
     static constexpr std::string_view name() { return "planes-local"; }
     static PlanesLocalTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
                                    DegenerateCount& degenerate) {
@@ -73,6 +75,7 @@ struct PlanesLocalTri {
     bool intersect(const Ray& local_ray, float t_max, TriHit& hit) const noexcept {
         return planes.intersect(local_ray, t_max, hit);
     }
+    const PlanesTri& base() const noexcept { return planes; }
 };
 static_assert(sizeof(PlanesLocalTri) == 48);
 
@@ -81,6 +84,7 @@ struct PlanesLocalRobustTri {
     PlanesRobustTri robust;
 
     using RayPrep = PlanesRobustRay;
+    using Base = PlanesRobustTri;
     static constexpr std::string_view name() { return "planes-local-robust"; }
     static PlanesLocalRobustTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
                                          DegenerateCount& degenerate) {
@@ -96,6 +100,7 @@ struct PlanesLocalRobustTri {
     bool intersect(const PlanesRobustRay& local_ray, float t_max, TriHit& hit) const noexcept {
         return robust.intersect(local_ray, t_max, hit);
     }
+    const PlanesRobustTri& base() const noexcept { return robust; }
 };
 static_assert(sizeof(PlanesLocalRobustTri) == 48);
 
@@ -117,6 +122,13 @@ struct alignas(16) OwnFrame {
         return record.intersect(Local::prepare(frame.enter(ray)), t_max, hit);
     }
 };
+
+/// Whether R is a local-origin record (OwnFrame<Local>): the wide BVH then stores its
+/// records in the frame of their pack instead (collapse_wide.h, make_wide_leaves).
+template <class R>
+inline constexpr bool is_local_record = false;
+template <class Local>
+inline constexpr bool is_local_record<OwnFrame<Local>> = true;
 
 using PlanesLocalOwnTri = OwnFrame<PlanesLocalTri>;
 using PlanesLocalRobustOwnTri = OwnFrame<PlanesLocalRobustTri>;

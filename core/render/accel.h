@@ -5,6 +5,8 @@
 /// Thread safety: immutable after construction; any number of threads may trace.
 #include <chrono>
 #include <span>
+#include <utility>
+#include <vector>
 
 #include "bvh/build_sah.h"
 #include "bvh/bvh_stats.h"
@@ -31,9 +33,11 @@ public:
         const auto start = std::chrono::steady_clock::now();
         SahBuildReport build;
         const Bvh bvh = build_sah(triangles, {}, &build);
-        leaves_ = make_leaf_records<R>(bvh, triangles);
+        LeafRecords<R> leaves = make_leaf_records<R>(bvh, triangles);
         wide_ = collapse_wide<width>(bvh);
-        wide_leaves_ = make_wide_leaves<R, width>(wide_, leaves_);
+        wide_leaves_ = make_wide_leaves<R, width>(wide_, leaves, triangles);
+        // The binary records are only the source of the packs; the slot -> triangle map stays.
+        tri_ids_ = std::move(leaves.tri_ids);
         report_.build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
         report_.sah_cost = summarize(bvh, 1.0, 1.0).sah_cost;  // SahBuildOptions defaults
@@ -46,7 +50,7 @@ public:
         TraversalCounters unused;
         if (!trace_wide<R, width, Query::Closest, Stats::Off>(wide_, wide_leaves_, ray, hit, unused))
             return false;
-        triangle = leaves_.tri_ids[hit.slot];
+        triangle = tri_ids_[hit.slot];
         return true;
     }
 
@@ -60,7 +64,7 @@ public:
     const AccelReport& report() const noexcept { return report_; }
 
 private:
-    LeafRecords<R> leaves_;
+    std::vector<std::uint32_t> tri_ids_;
     WideBvh<width> wide_;
     WideLeaves<R, width> wide_leaves_;
     AccelReport report_;

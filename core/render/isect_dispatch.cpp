@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "render/camera_rays.h"
+#include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "render/render.h"
 #include "render/render_with.h"
@@ -71,6 +72,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
     switch (options.isect) {
         case IsectKind::planes: r = run.template operator()<PlanesTri>(); break;
         case IsectKind::planes_robust: r = run.template operator()<PlanesRobustTri>(); break;
+        case IsectKind::planes_local: r = run.template operator()<PlanesLocalOwnTri>(); break;
+        case IsectKind::planes_local_robust: r = run.template operator()<PlanesLocalRobustOwnTri>(); break;
         case IsectKind::projection: r = run.template operator()<ProjectionTri>(); break;
     }
     r.stats.bsdf = lambert ? "lambert" : "gltf";

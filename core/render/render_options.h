@@ -12,10 +12,11 @@ namespace tripla {
 
 /// The triangle record a render traverses with (`--isect`). The only switch on it is in
 /// render/isect_dispatch.cpp; everything below is a template on the record type.
-enum class IsectKind { planes, planes_robust, projection };
+enum class IsectKind { planes, planes_robust, planes_local, planes_local_robust, projection };
 
-/// "planes", "planes-robust" (the hole-free three-plane test, issue 7) or "projection" (the
-/// records' name()).
+/// "planes", "planes-robust" (the hole-free three-plane test, issue 7), "planes-local",
+/// "planes-local-robust" (the same two stored relative to a per-pack origin: accurate far
+/// from the world origin, geom/tri_planes_local.h) or "projection" (the records' name()).
 std::string_view isect_name(IsectKind kind) noexcept;
 /// Parses an `--isect` value; nullopt when unknown.
 std::optional<IsectKind> parse_isect(std::string_view name) noexcept;

@@ -8,3 +8,5 @@ tripla_add_tests(tripla_tests_hard_local LABEL quick TIMEOUT 120 SOURCES planes_
 target_link_libraries(tripla_tests_hard_local PRIVATE tripla_hard_cases)
 target_compile_definitions(tripla_tests_hard_local PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(tripla_tests_hard_robust PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+tripla_add_tests(tripla_tests_hard_local_bvh LABEL quick TIMEOUT 120 SOURCES local_bvh_test.cpp)
+target_link_libraries(tripla_tests_hard_local_bvh PRIVATE tripla_hard_cases)

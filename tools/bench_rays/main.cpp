@@ -216,6 +216,8 @@ void with_record(const std::string& isect, F&& f) {
     if (isect == PlanesTri::name()) return void(f(PlanesTri{}));
     if (isect == ProjectionTri::name()) return void(f(ProjectionTri{}));
     if (isect == PlanesRobustTri::name()) return void(f(PlanesRobustTri{}));
+    if (isect == PlanesLocalOwnTri::name()) return void(f(PlanesLocalOwnTri{}));
+    if (isect == PlanesLocalRobustOwnTri::name()) return void(f(PlanesLocalRobustOwnTri{}));
     if (isect == PlanesDeferredTri::name()) return void(f(PlanesDeferredTri{}));
     if (isect == MollerTri::name()) return void(f(MollerTri{}));
     if (isect == WatertightTri::name()) return void(f(WatertightTri{}));
@@ -297,11 +299,20 @@ Layout parse_layout(const std::string& name) {
 /// Rays where a wide layout and the binary BVH (same record) differ: hit/miss, or for
 /// closest hits t bit for bit (traverse_wide.h: each lane computes the scalar record's t, and
 /// both box tests accept the same boxes; ties between triangles may pick another primID).
+/// Local-origin records (`exact` false: frames per pack vs per triangle) are compared up to
+/// rounding (record_bench.h, same_up_to_rounding; an occluded record has no barycentrics, so
+/// an any-hit hit/miss difference always counts).
 std::size_t layout_mismatches(const std::vector<HitRecord>& wide,
-                              const std::vector<HitRecord>& binary, const std::string& what) {
+                              const std::vector<HitRecord>& binary, const std::vector<Ray>& rays,
+                              bool exact, const std::string& what) {
     std::size_t bad = 0;
     for (std::size_t i = 0; i < wide.size(); ++i) {
         if (wide[i].hit() == binary[i].hit() && std::memcmp(&wide[i].t, &binary[i].t, 4) == 0)
+            continue;
+        const HitRecord& existing = wide[i].hit() ? wide[i] : binary[i];
+        if (!exact && existing.prim != HitRecord::occluded_id &&
+            same_up_to_rounding(wide[i].hit(), wide[i].t, binary[i].hit(), binary[i].t, existing.u,
+                                existing.v, rays[i]))
             continue;
         if (++bad <= 5)
             std::fprintf(stderr, "%s: ray %zu: wide t=%a prim %u, binary t=%a prim %u\n",
@@ -528,7 +539,8 @@ int run(const Options& opt) {
                         binary_hits[s] = &hits;
                     } else if (binary_hits[s]) {
                         const std::size_t bad = layout_mismatches(
-                            hits, *binary_hits[s], bvh_name + " " + isect + " " + set.name);
+                            hits, *binary_hits[s], set.rays, exact_across_layouts<R>,
+                            bvh_name + " " + isect + " " + set.name);
                         sj["binary_mismatches"] = bad;
                         if (bad) {
                             ok = false;
@@ -653,7 +665,7 @@ int main(int argc, char** argv) {
     app.add_option("--compare", opt.compare, "compare the hits of the last ray set with this hit file");
     app.add_flag("--occluded", opt.occluded, "trace the --rays file with occlusion queries");
     app.add_option("--dump-tris", opt.dump_tris, "write the RAYS.md triangle file");
-    app.add_option("--isect", opt.isects, "records: planes, projection, planes-deferred, moller, watertight")->delimiter(',');
+    app.add_option("--isect", opt.isects, "records: planes, projection, planes-robust, planes-local, planes-local-robust, planes-deferred, moller, watertight")->delimiter(',');
     app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
     app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
     app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <cstdio>
 #include <functional>
@@ -49,7 +50,28 @@ inline std::string_view layout_name(Layout l) {
 template <class R>
 inline constexpr bool has_wide_pack =
     std::is_same_v<R, PlanesTri> || std::is_same_v<R, ProjectionTri> ||
-    std::is_same_v<R, PlanesRobustTri>;
+    std::is_same_v<R, PlanesRobustTri> || is_local_record<R>;
+
+/// Whether every layout computes bit for bit the same t for R. Not for local-origin records:
+/// the binary BVH and brute force use one frame per triangle (OwnFrame), the wide leaves one
+/// per pack, so t, beta, gamma differ by rounding and hit/miss may differ for rays within
+/// rounding of an edge (tri_planes_local.h).
+template <class R>
+inline constexpr bool exact_across_layouts = !is_local_record<R>;
+
+/// Local-origin records: the same answer up to rounding. t within 1e-5 max(t, |O|_inf) (the
+/// frames' roundings are ~1e-7 of that); a hit/miss difference is accepted when the hit that
+/// exists lies within 1e-4 (barycentric) of an edge of its triangle.
+inline bool same_up_to_rounding(bool got, float t_got, bool want, float t_want,
+                                float beta, float gamma, const Ray& ray) {
+    if (got != want) {
+        const float edge = std::min({beta, gamma, 1.0f - beta - gamma});
+        return edge <= 1e-4f;
+    }
+    if (!got) return true;
+    const float scale = std::max({t_got, t_want, max_component(abs(ray.o))});
+    return std::abs(t_got - t_want) <= 1e-5f * scale;
+}
 
 struct RaySet {
     std::string name;
@@ -133,8 +155,8 @@ public:
         records_ms_ = median_ms(runs, [&] { leaves_ = make_leaf_records<R>(bvh, triangles); });
         if constexpr (has_wide_pack<R>) {
             if (wide) {
-                wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, leaves_); });
-                wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, leaves_); });
+                wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, leaves_, triangles); });
+                wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, leaves_, triangles); });
             }
         }
     }
@@ -203,7 +225,8 @@ public:
         return cache;
     }
 
-    /// Rays of the brute-force sample whose hit/miss or (closest hit) t differ, bit for bit.
+    /// Rays of the brute-force sample whose hit/miss or (closest hit) t differ: bit for bit,
+    /// or for local-origin records beyond rounding (same_up_to_rounding).
     template <Layout L, Query Q>
     std::size_t brute_force_mismatches(const RaySet& set, std::size_t count,
                                        tbb::task_arena* arena) const {
@@ -215,7 +238,16 @@ public:
             TraversalCounters unused;
             const bool got = trace_one<L, Q, Stats::Off>(set.rays[i], h, unused);
             const bool want = ref[k].slot != TraceHit::no_slot;
-            if (got == want && (Q == Query::Any || !got || h.t == ref[k].t)) continue;
+            if constexpr (exact_across_layouts<R>) {
+                if (got == want && (Q == Query::Any || !got || h.t == ref[k].t)) continue;
+            } else {
+                // Any hit: which triangle answers (and so its t) is the traversal's choice.
+                if (Q == Query::Any && got == want) continue;
+                const TraceHit& existing = got ? h : ref[k];
+                if (same_up_to_rounding(got, h.t, want, ref[k].t, existing.beta, existing.gamma,
+                                        set.rays[i]))
+                    continue;
+            }
             if (++mismatches <= 5) {
                 const Ray& r = set.rays[i];
                 std::fprintf(stderr,

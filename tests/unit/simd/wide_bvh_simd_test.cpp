@@ -52,7 +52,7 @@ Built<R, W> build(const std::vector<Triangle>& tris, const SahBuildOptions& opti
     b.bvh = build_sah(tris, options);
     b.leaves = make_leaf_records<R>(b.bvh, tris);
     b.wide = collapse_wide<W>(b.bvh);
-    b.wide_leaves = make_wide_leaves<R, W>(b.wide, b.leaves);
+    b.wide_leaves = make_wide_leaves<R, W>(b.wide, b.leaves, tris);
     DegenerateCount degenerate;
     for (const auto& t : tris) b.direct.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
     return b;
