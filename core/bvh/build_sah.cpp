@@ -14,7 +14,9 @@
 #include <bit>
 #include <chrono>
 #include <cstring>
+#include <new>
 #include <optional>
+#include <utility>
 #include <stdexcept>
 #include <vector>
 
@@ -145,78 +147,115 @@ struct Binner {
     }
 };
 
-struct Bin {
-    Box4 box;
-    std::uint32_t count;
-};
-
-/// Only the first `bins` entries per axis are initialised and used: a node with few
-/// primitives would otherwise pay for clearing all 3 x 64.
+/// Per axis and bin: the union of the boxes and the number of primitives. Raw arrays (no
+/// default member initialisers) and only the first `used` bins per axis initialised: a
+/// std::array of Box4 constructed all 3 x 64 boxes, twice per node with a join, which was
+/// ~10 % of fill_bins on stanford-dragon (most binned nodes have few primitives).
 struct BinSet {
-    std::array<Bin, 3 * max_bins> bins;
+    __m128 lo[3 * max_bins];
+    __m128 hi[3 * max_bins];
+    std::uint32_t count[3 * max_bins];
     explicit BinSet(int used) noexcept {
+        const Box4 empty;
         for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < used; ++k) at(a, k) = Bin{Box4{}, 0};
+            for (int k = 0; k < used; ++k) {
+                lo[a * max_bins + k] = empty.lo;
+                hi[a * max_bins + k] = empty.hi;
+                count[a * max_bins + k] = 0;
+            }
     }
-    Bin& at(int axis, int k) noexcept { return bins[static_cast<std::size_t>(axis * max_bins + k)]; }
-    const Bin& at(int axis, int k) const noexcept {
-        return bins[static_cast<std::size_t>(axis * max_bins + k)];
+    Box4 box(int axis, int k) const noexcept {
+        return {lo[axis * max_bins + k], hi[axis * max_bins + k]};
+    }
+    std::uint32_t n(int axis, int k) const noexcept { return count[axis * max_bins + k]; }
+    /// Bins in the box and count of `box`: the union stays lane for lane grow().
+    void add(int i, const Box4& b) noexcept {
+        lo[i] = _mm_min_ps(b.lo, lo[i]);
+        hi[i] = _mm_max_ps(b.hi, hi[i]);
+        ++count[i];
+    }
+    void merge(const BinSet& o, int used) noexcept {
+        for (int a = 0; a < 3; ++a)
+            for (int k = 0; k < used; ++k) {
+                const int i = a * max_bins + k;
+                lo[i] = _mm_min_ps(o.lo[i], lo[i]);
+                hi[i] = _mm_max_ps(o.hi[i], hi[i]);
+                count[i] += o.count[i];
+            }
     }
 };
 
-BinSet join(const BinSet& a, const BinSet& b, int used) noexcept {
-    BinSet out(0);
-    for (int ax = 0; ax < 3; ++ax)
-        for (int k = 0; k < used; ++k)
-            out.at(ax, k) = Bin{grow(a.at(ax, k).box, b.at(ax, k).box),
-                                a.at(ax, k).count + b.at(ax, k).count};
-    return out;
+/// Bins [b, e) into `acc`. Every axis is binned, usable or not (an unusable axis has scale 0,
+/// so all its primitives land in bin 0, and best_binned_split skips it): no branch per axis.
+/// Above `two_sets_from` primitives the odd ones go to a second set merged at the end, so
+/// that consecutive primitives in the same bin (the common case: meshes are stored
+/// coherently) do not wait on each other's bin store; measured on stanford-dragon: <N>.
+constexpr std::uint32_t two_sets_from = 256;
+void bin_range(const PrimRef* refs, std::uint32_t b, std::uint32_t e, const Binner& binner,
+               BinSet& acc) {
+    const __m128 top = _mm_set1_ps(static_cast<float>(binner.bins - 1));
+    const auto add = [&](BinSet& set, const PrimRef& r) {
+        const __m256 ref = _mm256_loadu_ps(&r.lo.x);
+        const Box4 box{_mm256_castps256_ps128(ref), _mm256_extractf128_ps(ref, 1)};
+        // Binner::indices in registers.
+        const __m128 x = _mm_mul_ps(_mm_sub_ps(centroid4(box), binner.origin4), binner.scale4);
+        const __m128i k = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(x, top), _mm_setzero_ps()));
+        set.add(_mm_extract_epi32(k, 0), box);
+        set.add(max_bins + _mm_extract_epi32(k, 1), box);
+        set.add(2 * max_bins + _mm_extract_epi32(k, 2), box);
+    };
+    std::uint32_t i = b;
+    if (e - b >= two_sets_from) {
+        BinSet odd(binner.bins);
+        for (; i + 1 < e; i += 2) {
+            add(acc, refs[i]);
+            add(odd, refs[i + 1]);
+        }
+        acc.merge(odd, binner.bins);
+    }
+    for (; i < e; ++i) add(acc, refs[i]);
 }
 
 BinSet fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
                  const Binner& binner) {
-    const auto serial = [&](std::uint32_t b, std::uint32_t e, BinSet& acc) {
-        int k[4];
-        for (std::uint32_t i = b; i < e; ++i) {
-            const Box4 box = load_box(refs[i]);
-            binner.indices(centroid4(box), k);
-            for (int a = 0; a < 3; ++a) {
-                if (!binner.usable[a]) continue;
-                Bin& bin = acc.at(a, k[a]);
-                bin.box = grow(bin.box, box);
-                ++bin.count;
-            }
-        }
-    };
     if (end - begin < parallel_threshold) {
         BinSet acc(binner.bins);
-        serial(begin, end, acc);
+        bin_range(refs, begin, end, binner, acc);
         return acc;
     }
     return tbb::parallel_reduce(
         tbb::blocked_range<std::uint32_t>(begin, end, reduce_grain), BinSet(binner.bins),
         [&](const tbb::blocked_range<std::uint32_t>& r, BinSet acc) {
-            serial(r.begin(), r.end(), acc);
+            bin_range(refs, r.begin(), r.end(), binner, acc);
             return acc;
         },
-        [&](const BinSet& a, const BinSet& b) { return join(a, b, binner.bins); });
+        [&](BinSet a, const BinSet& b) {
+            a.merge(b, binner.bins);
+            return a;
+        });
 }
 
 /// Surface area in double (float areas overflow for boxes beyond ~1e19). No empty-box
 /// check: callers only use areas of boxes that hold at least one primitive.
 double area(const Box4& b) noexcept {
     // The three differences in one AVX subtraction of the widened coordinates (exact, as
-    // double{hi} - double{lo} is), then the same sum in the same order as before.
-    alignas(32) double d[4];
-    _mm256_store_pd(d, _mm256_sub_pd(_mm256_cvtps_pd(b.hi), _mm256_cvtps_pd(b.lo)));
-    const double dx = d[0], dy = d[1], dz = d[2];
-    return 2.0 * (dx * dy + dy * dz + dz * dx);
+    // double{hi} - double{lo} is), then 2 (dx dy + dy dz + dz dx) in that order, in registers:
+    // (dx, dy, dz) times (dy, dz, dx). Spilling the differences to memory and summing them as
+    // scalars cost a store-to-load round trip per area; the sweep computes ~6 areas per
+    // primitive and level. Lane 3 (whatever follows the coordinates) is never summed.
+    const __m256d d = _mm256_sub_pd(_mm256_cvtps_pd(b.hi), _mm256_cvtps_pd(b.lo));
+    const __m256d p = _mm256_mul_pd(d, _mm256_permute4x64_pd(d, _MM_SHUFFLE(3, 0, 2, 1)));
+    const __m128d xy_yz = _mm256_castpd256_pd128(p);
+    const __m128d sum =
+        _mm_add_sd(_mm_add_sd(xy_yz, _mm_unpackhi_pd(xy_yz, xy_yz)), _mm256_extractf128_pd(p, 1));
+    return 2.0 * _mm_cvtsd_f64(sum);
 }
 
 struct Split {
     bool found = false;
     int axis = 0;
     int position = 0;         ///< first bin (binned) or first rank (sweep) of the right side
+    std::uint32_t left_count = 0;  ///< binned splits only: primitives on the left
     double weighted = 0.0;    ///< A_left n_left + A_right n_right
     Box4 left_box, right_box;  ///< binned splits only: the children's boxes
 };
@@ -231,26 +270,26 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
         Box4 acc;
         std::uint32_t count = 0;
         for (int k = nb - 1; k > 0; --k) {
-            acc = grow(acc, set.at(a, k).box);
-            count += set.at(a, k).count;
+            acc = grow(acc, set.box(a, k));
+            count += set.n(a, k);
             right_area[static_cast<std::size_t>(k)] = area(acc);
             right_count[static_cast<std::size_t>(k)] = count;
         }
         acc = Box4{};
         count = 0;
         for (int k = 1; k < nb; ++k) {
-            acc = grow(acc, set.at(a, k - 1).box);
-            count += set.at(a, k - 1).count;
+            acc = grow(acc, set.box(a, k - 1));
+            count += set.n(a, k - 1);
             const std::uint32_t rc = right_count[static_cast<std::size_t>(k)];
             if (count == 0 || rc == 0) continue;
             const double w = area(acc) * count + right_area[static_cast<std::size_t>(k)] * rc;
             // Strict < keeps the first minimum: lowest axis, then lowest bin (deterministic).
-            if (!best.found || w < best.weighted) best = Split{true, a, k, w, acc, {}};
+            if (!best.found || w < best.weighted) best = Split{true, a, k, count, w, acc, {}};
         }
     }
     if (best.found) {
         for (int k = best.position; k < nb; ++k)
-            best.right_box = grow(best.right_box, set.at(best.axis, k).box);
+            best.right_box = grow(best.right_box, set.box(best.axis, k));
     }
     return best;
 }
@@ -265,100 +304,120 @@ struct CentroidLess {
     }
 };
 
-/// Exact SAH over every split of the centroid-sorted order on each axis; leaves refs
-/// [begin, end) in the order of the best axis (unique: CentroidLess breaks ties by id).
-/// The centroid keys are computed once and an index array is sorted per axis (insertion sort
-/// for the small nodes that make up almost every call, std::sort beyond), so a
-/// comparison reads one float and one id instead of recomputing two centroids; the refs
-/// move once, at the end. Same costs and order as sorting the refs by CentroidLess on each
-/// axis, so the tree is unchanged by this form (bvh_hash in tools/bench_rays).
-Split best_sweep_split(PrimRef* refs, std::uint32_t begin, std::uint32_t end) {
+/// CentroidLess as one integer: the centroid's bits mapped to an unsigned key of the same
+/// order (sign bit set: flip all bits; clear: set the sign bit), -0 first turned into +0
+/// (c + 0.0f) because the float compare treats them as equal, then the id below. Centroids
+/// are finite (the boxes are), so no NaN needs an order.
+std::uint64_t sweep_key(float c, std::uint32_t id) noexcept {
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(c + 0.0f);
+    const std::uint32_t ordered = (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+    return (std::uint64_t{ordered} << 32) | id;
+}
+
+/// Working arrays of one exact-sweep subtree (Builder::build_swept), indexed by the position
+/// of a primitive in the subtree's copy `loc` ("local index"). Each node owns the entries
+/// [s, e) of `ord`, `tmp` and `right_area`, so sibling subtrees never share one.
+struct SweepState {
+    std::uint32_t begin;        ///< the subtree's first ref in Builder::refs_
+    const PrimRef* loc;         ///< the subtree's refs, copied once
+    std::uint32_t* ord[3];      ///< per axis: local indices in CentroidLess order
+    std::uint8_t* on_left;      ///< per local index: left of the split being applied
+    std::uint32_t* tmp;         ///< right sides during the stable partitions
+    double* right_area;         ///< suffix areas during a node's sweep
+};
+
+/// Exact SAH over every split of the centroid-sorted order on each axis of nodes [s, e) of a
+/// sweep subtree. Strict < keeps the first minimum (lowest axis, then lowest rank); among
+/// equal costs on one axis the most balanced split wins, which keeps coincident primitives
+/// from growing a chain. Fills left_box; right_box is left to the caller.
+Split best_sweep_split(const SweepState& st, std::uint32_t s, std::uint32_t e) {
     Split best;
-    const std::uint32_t n = end - begin;
-    // Small nodes (the common case) keep the keys, the order and the suffix areas on the stack.
-    constexpr std::uint32_t stack_n = 64;
-    std::uint64_t key_local[3 * stack_n];
-    std::uint32_t order_local[3 * stack_n];
-    double area_local[stack_n];
-    std::vector<std::uint64_t> key_heap;
-    std::vector<std::uint32_t> order_heap;
-    std::vector<double> area_heap;
-    const bool small = n <= stack_n;
-    if (!small) {
-        key_heap.resize(3 * std::size_t{n});
-        order_heap.resize(3 * std::size_t{n});
-        area_heap.resize(n);
-    }
-    std::uint64_t* key = small ? key_local : key_heap.data();
-    std::uint32_t* order = small ? order_local : order_heap.data();
-    double* right_area = small ? area_local : area_heap.data();
-    const PrimRef* r = refs + begin;
-    // CentroidLess as one integer compare: the centroid's bits mapped to an unsigned key of
-    // the same order (sign bit set: flip all bits; clear: set the sign bit), -0 first turned
-    // into +0 (c + 0.0f) because the float compare treats them as equal, then the id below.
-    // Centroids are finite (the boxes are), so no NaN needs an order.
-    for (std::uint32_t i = 0; i < n; ++i) {
-        const Vec3f c = ref_centroid(r[i]);
-        for (int a = 0; a < 3; ++a) {
-            const std::uint32_t bits = std::bit_cast<std::uint32_t>(c[a] + 0.0f);
-            const std::uint32_t ordered = (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
-            key[a * n + i] = (std::uint64_t{ordered} << 32) | r[i].id;
-        }
-    }
+    const std::uint32_t n = e - s;
+    double* right_area = st.right_area + s;
+    const auto imbalance = [n](std::uint32_t m) { return m > n - m ? 2 * m - n : n - 2 * m; };
     for (int a = 0; a < 3; ++a) {
-        const std::uint64_t* k = key + a * n;
-        std::uint32_t* o = order + a * n;
-        const auto less = [k](std::uint32_t x, std::uint32_t y) { return k[x] < k[y]; };
-        for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
-        if (n <= 32) {
-            for (std::uint32_t i = 1; i < n; ++i) {
-                const std::uint32_t x = o[i];
-                std::uint32_t j = i;
-                for (; j > 0 && less(x, o[j - 1]); --j) o[j] = o[j - 1];
-                o[j] = x;
-            }
-        } else {
-            std::sort(o, o + n, less);
-        }
+        const std::uint32_t* o = st.ord[a] + s;
         Box4 acc;
         for (std::uint32_t i = n; i-- > 1;) {
-            acc = grow(acc, load_box(r[o[i]]));
+            acc = grow(acc, load_box(st.loc[o[i]]));
             right_area[i] = area(acc);
         }
         acc = Box4{};
         for (std::uint32_t i = 1; i < n; ++i) {
-            acc = grow(acc, load_box(r[o[i - 1]]));
+            acc = grow(acc, load_box(st.loc[o[i - 1]]));
             const double w = area(acc) * i + right_area[i] * (n - i);
-            // Among equal costs (e.g. identical boxes) the most balanced split wins, which
-            // keeps coincident primitives from growing a chain.
-            const auto imbalance = [n](std::uint32_t m) { return m > n - m ? 2 * m - n : n - 2 * m; };
             if (!best.found || w < best.weighted ||
                 (w == best.weighted && best.axis == a &&
                  imbalance(i) < imbalance(static_cast<std::uint32_t>(best.position))))
-                best = Split{true, a, static_cast<int>(i), w, {}, {}};
+                best = Split{true, a, static_cast<int>(i), 0, w, acc, {}};
         }
     }
-    // Leave the refs in the order of the best axis (axis 2 when no split exists).
-    const std::uint32_t* o = order + (best.found ? best.axis : 2) * n;
-    // Raw storage: value-initialising 64 PrimRefs per call was a visible share of the sweep.
-    alignas(PrimRef) unsigned char moved_local[stack_n * sizeof(PrimRef)];
-    std::vector<PrimRef> moved_heap;
-    if (!small) moved_heap.resize(n);
-    auto* moved = small ? reinterpret_cast<PrimRef*>(moved_local) : moved_heap.data();
-    for (std::uint32_t i = 0; i < n; ++i) std::memcpy(&moved[i], &r[o[i]], sizeof(PrimRef));
-    std::memcpy(refs + begin, moved, n * sizeof(PrimRef));
     return best;
+}
+
+/// Moves [src, src_end) to the left side at `left` and the right side at `right` (both in
+/// input order) by the split's bin test, and returns each side's centroid bounds. Out of place
+/// and branch-free: the side picks the destination pointer and the centroid bounds through a
+/// blend, so a hard-to-predict side costs no mispredicted branch. The Hoare partition it
+/// replaced was ~20 % of the stanford-dragon build, mostly in its two side branches. Each
+/// side's refs are a set function of the input, so the tree does not depend on this order
+/// (sweeps sort, bins are order-free, nth_element uses a total order).
+std::pair<Box4, Box4> partition(const PrimRef* src, const PrimRef* src_end, PrimRef* left,
+                                PrimRef* right, const Binner& binner, const Split& split) {
+    const __m128i position = _mm_set1_epi32(split.position);
+    const __m128 top = _mm_set1_ps(static_cast<float>(binner.bins - 1));
+    const int axis = split.axis;
+    Box4 left_c, right_c;
+    for (; src < src_end; ++src) {
+        const __m256 ref = _mm256_loadu_ps(&src->lo.x);
+        const __m128 c = centroid4({_mm256_castps256_ps128(ref), _mm256_extractf128_ps(ref, 1)});
+        // Binner::indices in registers, then the side from the sign mask of k < position.
+        const __m128 x = _mm_mul_ps(_mm_sub_ps(c, binner.origin4), binner.scale4);
+        const __m128i k = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(x, top), _mm_setzero_ps()));
+        const int goes_left =
+            (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmplt_epi32(k, position))) >> axis) & 1;
+        PrimRef* to = goes_left ? left : right;
+        _mm256_storeu_ps(&to->lo.x, ref);
+        left += goes_left;
+        right += 1 - goes_left;
+        const __m128 m = _mm_castsi128_ps(_mm_set1_epi32(-goes_left));
+        // grow() on the chosen side, min/max of an accumulator with itself on the other.
+        left_c.lo = _mm_min_ps(_mm_blendv_ps(left_c.lo, c, m), left_c.lo);
+        left_c.hi = _mm_max_ps(_mm_blendv_ps(left_c.hi, c, m), left_c.hi);
+        right_c.lo = _mm_min_ps(_mm_blendv_ps(c, right_c.lo, m), right_c.lo);
+        right_c.hi = _mm_max_ps(_mm_blendv_ps(c, right_c.hi, m), right_c.hi);
+    }
+    return {left_c, right_c};
 }
 
 std::uint32_t ceil_log2(std::uint32_t n) noexcept {
     return n <= 1 ? 0u : static_cast<std::uint32_t>(std::bit_width(n - 1));
 }
 
+/// Uninitialised storage for `n` objects of an implicit-lifetime type, 64-byte aligned.
+/// std::vector value-initialises: for stanford-dragon the node slots and the spare refs are
+/// 84 MB, and clearing them (with the page faults it triggers for slots never used) was ~5 %
+/// of the build.
+template <class T>
+class RawArray {
+public:
+    explicit RawArray(std::size_t n)
+        : data_(static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64}))) {}
+    ~RawArray() { ::operator delete(data_, std::align_val_t{64}); }
+    RawArray(const RawArray&) = delete;
+    RawArray& operator=(const RawArray&) = delete;
+    T* get() const noexcept { return data_; }
+
+private:
+    T* data_;
+};
+
 class Builder {
 public:
-    Builder(const SahBuildOptions& options, std::vector<PrimRef>& refs,
-            std::vector<BvhNode>& slots)
-        : options_(options), refs_(refs.data()), slots_(slots.data()) {}
+    /// `refs` holds the input and receives the refs in leaf order; `spare` is as long and
+    /// takes the other side of each binned partition (ping-pong buffers).
+    Builder(const SahBuildOptions& options, PrimRef* refs, PrimRef* spare, BvhNode* slots)
+        : options_(options), refs_(refs), spare_(spare), slots_(slots) {}
 
     /// Builds the subtree of `node` over refs [begin, end). Its descendants take the slots
     /// [desc_base, desc_base + 2 (end - begin) - 2): a subtree over n primitives has at most
@@ -366,33 +425,32 @@ public:
     /// `known` holds the range's bounds when the parent already has them (binned splits
     /// get the boxes from the bins and the centroid bounds from the partition pass, which
     /// saves one pass over the primitives per level); otherwise they are computed here.
-    void build(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
-               std::uint32_t end, std::uint32_t depth, const RangeBounds* known = nullptr) {
+    /// `src` (refs_ or spare_) holds the range's refs; leaves are always written to refs_.
+    /// Returns the number of nodes of the subtree (compact() allocates exactly that).
+    std::uint32_t build(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
+               std::uint32_t end, std::uint32_t depth, PrimRef* src,
+               const RangeBounds* known = nullptr) {
         const std::uint32_t n = end - begin;
-        const RangeBounds rb = known ? *known : range_bounds(refs_, begin, end);
+        const RangeBounds rb = known ? *known : range_bounds(src, begin, end);
         BvhNode& out = slots_[node];
         out.lo = lanes3(rb.box.lo);
         out.hi = lanes3(rb.box.hi);
-        if (n == 1) return make_leaf(out, begin, n);
+        if (n == 1) return make_leaf(out, begin, n, src);
 
         // Depth guard: a balanced split from here needs ceil_log2(n) more levels.
         const bool forced = depth + ceil_log2(n) >= bvh_max_depth;
         std::uint32_t mid = begin;
         bool split = false;
+        PrimRef* dst = src;  // where the children's refs are
         std::optional<RangeBounds> left_bounds, right_bounds;
         if (!forced) {
             // A node with no more primitives than bins is swept exactly: n - 1 candidate
             // splits per axis instead of bins - 1, so the sweep is both exact and cheaper.
-            const bool sweep =
-                n <= options_.sweep_below || n <= static_cast<std::uint32_t>(options_.bins);
-            Split best;
-            std::optional<Binner> binner;
-            if (sweep) {
-                best = best_sweep_split(refs_, begin, end);
-            } else {
-                binner.emplace(to_bounds(rb.centroids), options_.bins);
-                best = best_binned_split(fill_bins(refs_, begin, end, *binner), *binner);
-            }
+            // Its children are smaller, so the whole subtree is swept.
+            if (n <= options_.sweep_below || n <= static_cast<std::uint32_t>(options_.bins))
+                return build_swept(node, desc_base, begin, end, depth, src, rb.box);
+            const Binner binner(to_bounds(rb.centroids), options_.bins);
+            const Split best = best_binned_split(fill_bins(src, begin, end, binner), binner);
             // Leaf iff C_tri n <= C_trav + C_tri w / A (Wald 2007, eq. (2)), multiplied by A
             // so that a zero-area node (all triangles on one line) needs no division.
             const double a = area(rb.box);
@@ -400,49 +458,26 @@ public:
             const double split_cost = double{options_.traversal_cost} * a +
                                       double{options_.triangle_cost} * best.weighted;
             const bool leaf_ok = n <= options_.max_leaf_size;
-            if (leaf_ok && (!best.found || leaf_cost <= split_cost)) return make_leaf(out, begin, n);
+            if (leaf_ok && (!best.found || leaf_cost <= split_cost))
+                return make_leaf(out, begin, n, src);
             if (best.found) {
                 split = true;
-                if (sweep) {
-                    mid = begin + static_cast<std::uint32_t>(best.position);
-                } else {
-                    const int axis = best.axis;
-                    const int position = best.position;
-                    const Binner& b = *binner;
-                    // The centroid once per test: its bin (Binner::indices, as in fill_bins)
-                    // decides the side, and it grows that side's centroid bounds.
-                    __m128 c;
-                    const auto goes_left = [&](const PrimRef& r) {
-                        c = centroid4(load_box(r));
-                        int k[4];
-                        b.indices(c, k);
-                        return k[axis] < position;
-                    };
-                    // Hoare partition that also gathers each side's centroid bounds. It is
-                    // sequential, so its result is the same on every run.
-                    Box4 left_c, right_c;
-                    PrimRef* l = refs_ + begin;
-                    PrimRef* r = refs_ + end;
-                    for (;;) {
-                        for (; l < r && goes_left(*l); ++l) left_c = grow(left_c, c);
-                        for (; l < r && !goes_left(*(r - 1)); --r) right_c = grow(right_c, c);
-                        if (l >= r) break;
-                        std::swap(*l, *(r - 1));
-                    }
-                    mid = static_cast<std::uint32_t>(l - refs_);
-                    left_bounds = RangeBounds{best.left_box, left_c};
-                    right_bounds = RangeBounds{best.right_box, right_c};
-                }
+                dst = other(src);
+                mid = begin + best.left_count;
+                const auto [left_c, right_c] =
+                    partition(src + begin, src + end, dst + begin, dst + mid, binner, best);
+                left_bounds = RangeBounds{best.left_box, left_c};
+                right_bounds = RangeBounds{best.right_box, right_c};
             }
         }
         if (!split) {
-            if (n <= options_.max_leaf_size) return make_leaf(out, begin, n);
+            if (n <= options_.max_leaf_size) return make_leaf(out, begin, n, src);
             // Object median on the widest centroid axis: halves n, so the depth stays within
             // bvh_max_depth and coincident centroids terminate —
             // tests/unit/bvh/build_sah_test.cpp, CoincidentCentroidsKeepDepthBounded.
             mid = begin + n / 2;
             const int axis = max_extent_axis(to_bounds(rb.centroids));
-            std::nth_element(refs_ + begin, refs_ + mid, refs_ + end, CentroidLess{axis});
+            std::nth_element(src + begin, src + mid, src + end, CentroidLess{axis});
             median_splits_.fetch_add(1, std::memory_order_relaxed);
         }
         TRIPLA_ASSERT(mid > begin && mid < end);
@@ -453,34 +488,194 @@ public:
         const std::uint32_t right_desc = left_desc + 2 * (mid - begin) - 2;
         const RangeBounds* lb = left_bounds ? &*left_bounds : nullptr;
         const RangeBounds* rbp = right_bounds ? &*right_bounds : nullptr;
+        std::uint32_t left_nodes = 0, right_nodes = 0;
         if (n >= parallel_threshold) {
-            tbb::parallel_invoke([&] { build(left, left_desc, begin, mid, depth + 1, lb); },
-                                 [&] { build(left + 1, right_desc, mid, end, depth + 1, rbp); });
+            tbb::parallel_invoke(
+                [&] { left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb); },
+                [&] {
+                    right_nodes = build(left + 1, right_desc, mid, end, depth + 1, dst, rbp);
+                });
         } else {
-            build(left, left_desc, begin, mid, depth + 1, lb);
-            build(left + 1, right_desc, mid, end, depth + 1, rbp);
+            left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb);
+            right_nodes = build(left + 1, right_desc, mid, end, depth + 1, dst, rbp);
         }
+        return 1 + left_nodes + right_nodes;
+    }
+
+    /// Builds the exact-sweep subtree over refs [begin, end) (box known). The centroid keys
+    /// are computed and the three axis orders sorted once, here; below, each split keeps
+    /// them sorted by partitioning the two other orders stably by side (the presorted sweep
+    /// of Wald 2007, sec. 2), and the refs move once, when a leaf is written. This replaced
+    /// re-keying and re-sorting the three axes at every node of the subtree, which was 23 % of
+    /// the build on stanford-dragon. Same splits, leaves and leaf order as sweeping each node
+    /// on its own (a node's refs are in its parent's split-axis order, a leaf's in its own).
+    std::uint32_t build_swept(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
+                     std::uint32_t end, std::uint32_t depth, const PrimRef* src,
+                     const Box4& box) {
+        const std::uint32_t n = end - begin;
+        // Small subtrees (the common case: n <= bins) keep everything on the stack; raw
+        // storage, since value-initialising the arrays was a visible share of small sweeps.
+        constexpr std::uint32_t stack_n = 64;
+        alignas(PrimRef) unsigned char loc_local[stack_n * sizeof(PrimRef)];
+        std::uint64_t key_local[3 * stack_n];
+        std::uint32_t ord_local[3 * stack_n], tmp_local[stack_n];
+        std::uint8_t left_local[stack_n];
+        double area_local[stack_n];
+        std::vector<PrimRef> loc_heap;
+        std::vector<std::uint64_t> key_heap;
+        std::vector<std::uint32_t> ord_heap, tmp_heap;
+        std::vector<std::uint8_t> left_heap;
+        std::vector<double> area_heap;
+        const bool small = n <= stack_n;
+        if (!small) {
+            loc_heap.resize(n);
+            key_heap.resize(3 * std::size_t{n});
+            ord_heap.resize(3 * std::size_t{n});
+            tmp_heap.resize(n);
+            left_heap.resize(n);
+            area_heap.resize(n);
+        }
+        auto* loc = small ? reinterpret_cast<PrimRef*>(loc_local) : loc_heap.data();
+        std::uint64_t* key = small ? key_local : key_heap.data();
+        std::uint32_t* ord = small ? ord_local : ord_heap.data();
+        std::memcpy(loc, src + begin, n * sizeof(PrimRef));
+        for (std::uint32_t i = 0; i < n; ++i) {
+            const Vec3f c = ref_centroid(loc[i]);
+            for (int a = 0; a < 3; ++a) key[a * n + i] = sweep_key(c[a], loc[i].id);
+        }
+        for (int a = 0; a < 3; ++a) {
+            const std::uint64_t* k = key + a * n;
+            std::uint32_t* o = ord + a * n;
+            const auto less = [k](std::uint32_t x, std::uint32_t y) { return k[x] < k[y]; };
+            for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
+            // Insertion sort for the small subtrees that make up almost every call.
+            if (n <= 32) {
+                for (std::uint32_t i = 1; i < n; ++i) {
+                    const std::uint32_t x = o[i];
+                    std::uint32_t j = i;
+                    for (; j > 0 && less(x, o[j - 1]); --j) o[j] = o[j - 1];
+                    o[j] = x;
+                }
+            } else {
+                std::sort(o, o + n, less);
+            }
+        }
+        const SweepState st{begin,
+                            loc,
+                            {ord, ord + n, ord + 2 * n},
+                            small ? left_local : left_heap.data(),
+                            small ? tmp_local : tmp_heap.data(),
+                            small ? area_local : area_heap.data()};
+        return sweep_node(st, node, desc_base, 0, n, depth, box, 2);
+    }
+
+    /// One node [s, e) of a sweep subtree; `order_axis` is the axis whose order the original
+    /// per-node sweep would have left the refs in (the parent's split axis).
+    std::uint32_t sweep_node(const SweepState& st, std::uint32_t node, std::uint32_t desc_base,
+                    std::uint32_t s, std::uint32_t e, std::uint32_t depth, const Box4& box,
+                    int order_axis) {
+        const std::uint32_t n = e - s;
+        BvhNode& out = slots_[node];
+        out.lo = lanes3(box.lo);
+        out.hi = lanes3(box.hi);
+        const auto place = [&](int axis) {
+            const std::uint32_t* o = st.ord[axis] + s;
+            PrimRef* dst = refs_ + st.begin + s;
+            for (std::uint32_t i = 0; i < n; ++i) dst[i] = st.loc[o[i]];
+        };
+        if (n == 1) {
+            place(0);
+            return make_leaf(out, st.begin + s, 1, refs_);
+        }
+        if (depth + ceil_log2(n) >= bvh_max_depth) {
+            // The depth guard's median split lives in build(); it gets the refs in the
+            // order it would have seen without the presorting.
+            place(order_axis);
+            return build(node, desc_base, st.begin + s, st.begin + e, depth, refs_);
+        }
+        Split best = best_sweep_split(st, s, e);
+        // The leaf test of build() (Wald 2007, eq. (2), multiplied by A).
+        const double a = area(box);
+        const double leaf_cost = double{options_.triangle_cost} * n * a;
+        const double split_cost =
+            double{options_.traversal_cost} * a + double{options_.triangle_cost} * best.weighted;
+        if (n <= options_.max_leaf_size && leaf_cost <= split_cost) {
+            place(best.axis);
+            return make_leaf(out, st.begin + s, n, refs_);
+        }
+        const int axis = best.axis;
+        const auto m = static_cast<std::uint32_t>(best.position);
+        const std::uint32_t* ob = st.ord[axis] + s;
+        for (std::uint32_t i = 0; i < m; ++i) st.on_left[ob[i]] = 1;
+        for (std::uint32_t i = m; i < n; ++i) {
+            st.on_left[ob[i]] = 0;
+            best.right_box = grow(best.right_box, load_box(st.loc[ob[i]]));
+        }
+        // Stable partition of the other two orders, branch-free: a left entry moves down to
+        // slot l <= i (already read), a right one goes to tmp, which then follows the lefts.
+        std::uint32_t* tmp = st.tmp + s;
+        for (int other = 0; other < 3; ++other) {
+            if (other == axis) continue;
+            std::uint32_t* o = st.ord[other] + s;
+            std::uint32_t l = 0, r = 0;
+            for (std::uint32_t i = 0; i < n; ++i) {
+                const std::uint32_t x = o[i];
+                const std::uint32_t left = st.on_left[x];
+                o[l] = x;
+                tmp[r] = x;
+                l += left;
+                r += 1 - left;
+            }
+            std::memcpy(o + m, tmp, (n - m) * sizeof(std::uint32_t));
+        }
+        const std::uint32_t left = desc_base;
+        out.first = left;
+        out.count = 0;
+        const std::uint32_t left_desc = desc_base + 2;
+        const std::uint32_t right_desc = left_desc + 2 * m - 2;
+        const Box4 left_box = best.left_box, right_box = best.right_box;
+        std::uint32_t left_nodes = 0, right_nodes = 0;
+        const auto build_left = [&] {
+            left_nodes = sweep_node(st, left, left_desc, s, s + m, depth + 1, left_box, axis);
+        };
+        const auto build_right = [&] {
+            right_nodes = sweep_node(st, left + 1, right_desc, s + m, e, depth + 1, right_box, axis);
+        };
+        if (n >= parallel_threshold) {
+            tbb::parallel_invoke(build_left, build_right);
+        } else {
+            build_left();
+            build_right();
+        }
+        return 1 + left_nodes + right_nodes;
     }
 
     std::size_t median_splits() const noexcept { return median_splits_.load(); }
 
 private:
-    static void make_leaf(BvhNode& out, std::uint32_t begin, std::uint32_t n) noexcept {
+    /// A leaf over [begin, begin + n); its refs are copied to refs_ if `src` is the spare.
+    std::uint32_t make_leaf(BvhNode& out, std::uint32_t begin, std::uint32_t n,
+                            const PrimRef* src) const noexcept {
+        if (src != refs_) std::memcpy(refs_ + begin, src + begin, n * sizeof(PrimRef));
         out.first = begin;
         out.count = n;
+        return 1;
     }
+
+    PrimRef* other(const PrimRef* src) const noexcept { return src == refs_ ? spare_ : refs_; }
 
     const SahBuildOptions& options_;
     PrimRef* refs_;
+    PrimRef* spare_;
     BvhNode* slots_;
     std::atomic<std::size_t> median_splits_{0};
 };
 
 /// Copies the used slots into depth-first order of sibling pairs after the root and one
 /// padding node (bvh.h layout).
-CacheAlignedVector<BvhNode> compact(const std::vector<BvhNode>& slots) {
+CacheAlignedVector<BvhNode> compact(const BvhNode* slots, std::uint32_t node_count) {
     CacheAlignedVector<BvhNode> nodes;
-    nodes.reserve(slots.size());
+    nodes.reserve(std::size_t{node_count} + 1);
     nodes.push_back(slots[0]);
     nodes.push_back(BvhNode{{0, 0, 0}, 0, {0, 0, 0}, 0});
     struct Pending {
@@ -499,7 +694,7 @@ CacheAlignedVector<BvhNode> compact(const std::vector<BvhNode>& slots) {
         stack.push_back({child + 1, s.first + 1});
         stack.push_back({child, s.first});
     }
-    nodes.shrink_to_fit();
+    TRIPLA_ASSERT(nodes.size() == std::size_t{node_count} + 1);
     return nodes;
 }
 
@@ -513,10 +708,13 @@ Bvh build_from_refs(std::vector<PrimRef> refs, const SahBuildOptions& options,
     Bvh bvh;
     if (refs.empty()) return bvh;
     const auto n = static_cast<std::uint32_t>(refs.size());
-    std::vector<BvhNode> slots(2 * std::size_t{n});
-    Builder builder(options, refs, slots);
-    builder.build(0, 2, 0, n, 0);
-    bvh.nodes = compact(slots);
+    // Uninitialised: only the used slots are written and read, and the spare refs are
+    // written before they are read.
+    const RawArray<BvhNode> slots(2 * std::size_t{n});
+    const RawArray<PrimRef> spare(n);
+    Builder builder(options, refs.data(), spare.get(), slots.get());
+    const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs.data());
+    bvh.nodes = compact(slots.get(), node_count);
     bvh.tri_ids.resize(n);
     for (std::uint32_t i = 0; i < n; ++i) bvh.tri_ids[i] = refs[i].id;
     if (report) report->median_splits = builder.median_splits();
