@@ -6,6 +6,9 @@
 #include <tbb/parallel_reduce.h>
 
 #include <immintrin.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -216,15 +219,13 @@ void bin_range(const PrimRef* refs, std::uint32_t b, std::uint32_t e, const Binn
     for (; i < e; ++i) add(acc, refs[i]);
 }
 
-BinSet fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
-                 const Binner& binner) {
-    if (end - begin < parallel_threshold) {
-        BinSet acc(binner.bins);
-        bin_range(refs, begin, end, binner, acc);
-        return acc;
-    }
-    return tbb::parallel_reduce(
-        tbb::blocked_range<std::uint32_t>(begin, end, reduce_grain), BinSet(binner.bins),
+/// Fills `out` (initialised for binner.bins). An output parameter: returning the 13 KB set
+/// by value was a copy per binned node (2.5 % of the build's instructions on elephant).
+void fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
+               const Binner& binner, BinSet& out) {
+    if (end - begin < parallel_threshold) return bin_range(refs, begin, end, binner, out);
+    out = tbb::parallel_reduce(
+        tbb::blocked_range<std::uint32_t>(begin, end, reduce_grain), out,
         [&](const tbb::blocked_range<std::uint32_t>& r, BinSet acc) {
             bin_range(refs, r.begin(), r.end(), binner, acc);
             return acc;
@@ -333,6 +334,14 @@ struct SweepState {
 Split best_sweep_split(const SweepState& st, std::uint32_t s, std::uint32_t e) {
     Split best;
     const std::uint32_t n = e - s;
+    if (n == 2) {
+        // Every axis splits two primitives into the same two singletons, so every axis has
+        // the same cost (the sum commutes exactly) and the first, axis 0, wins: the loops
+        // below would compute six areas to find this.
+        const Box4 first = load_box(st.loc[st.ord[0][s]]);
+        const Box4 second = load_box(st.loc[st.ord[0][s + 1]]);
+        return Split{true, 0, 1, 0, area(first) * 1 + area(second) * 1, first, second};
+    }
     double* right_area = st.right_area + s;
     const auto imbalance = [n](std::uint32_t m) { return m > n - m ? 2 * m - n : n - 2 * m; };
     for (int a = 0; a < 3; ++a) {
@@ -395,21 +404,39 @@ std::uint32_t ceil_log2(std::uint32_t n) noexcept {
 }
 
 /// Uninitialised storage for `n` objects of an implicit-lifetime type, 64-byte aligned.
-/// std::vector value-initialises: for stanford-dragon the node slots and the spare refs are
-/// 84 MB, and clearing them (with the page faults it triggers for slots never used) was ~5 %
-/// of the build.
+/// std::vector value-initialises: for stanford-dragon the refs, the spare refs and the node
+/// slots are 140 MB, and clearing them (with the page faults it triggers for slots never
+/// used) was ~5 % of the build. Arrays of 2 MiB or more are 2 MiB aligned and asked to be
+/// backed by transparent huge pages (Linux, THP in "madvise" mode as on Debian): the memory
+/// is fresh on every build (glibc maps and unmaps such blocks), and faulting it in 4 KiB
+/// pages cost ~50 ms of system time per stanford-dragon build (23k faults; /usr/bin/time).
 template <class T>
 class RawArray {
 public:
-    explicit RawArray(std::size_t n)
-        : data_(static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64}))) {}
-    ~RawArray() { ::operator delete(data_, std::align_val_t{64}); }
+    explicit RawArray(std::size_t n) {
+        const std::size_t bytes = std::max<std::size_t>(n, 1) * sizeof(T);
+        if (bytes >= huge_page) {
+            align_ = huge_page;
+            bytes_ = (bytes + huge_page - 1) / huge_page * huge_page;
+        } else {
+            align_ = 64;
+            bytes_ = bytes;
+        }
+        data_ = static_cast<T*>(::operator new(bytes_, std::align_val_t{align_}));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+        // Only advice: without THP the pages are simply 4 KiB, so the result is ignored.
+        if (align_ == huge_page) (void)madvise(data_, bytes_, MADV_HUGEPAGE);
+#endif
+    }
+    ~RawArray() { ::operator delete(data_, bytes_, std::align_val_t{align_}); }
     RawArray(const RawArray&) = delete;
     RawArray& operator=(const RawArray&) = delete;
     T* get() const noexcept { return data_; }
 
 private:
-    T* data_;
+    static constexpr std::size_t huge_page = std::size_t{2} << 20;
+    T* data_ = nullptr;
+    std::size_t bytes_ = 0, align_ = 64;
 };
 
 class Builder {
@@ -450,7 +477,9 @@ public:
             if (n <= options_.sweep_below || n <= static_cast<std::uint32_t>(options_.bins))
                 return build_swept(node, desc_base, begin, end, depth, src, rb.box);
             const Binner binner(to_bounds(rb.centroids), options_.bins);
-            const Split best = best_binned_split(fill_bins(src, begin, end, binner), binner);
+            BinSet bins(binner.bins);
+            fill_bins(src, begin, end, binner, bins);
+            const Split best = best_binned_split(bins, binner);
             // Leaf iff C_tri n <= C_trav + C_tri w / A (Wald 2007, eq. (2)), multiplied by A
             // so that a zero-area node (all triangles on one line) needs no division.
             const double a = area(rb.box);
@@ -698,22 +727,24 @@ CacheAlignedVector<BvhNode> compact(const BvhNode* slots, std::uint32_t node_cou
     return nodes;
 }
 
-Bvh build_from_refs(std::vector<PrimRef> refs, const SahBuildOptions& options,
-                    SahBuildReport* report) {
+/// Builds over refs[0, n) (the array is reordered into leaf order).
+Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
+                    const SahBuildOptions& options, SahBuildReport* report) {
     if (options.bins < 2 || options.bins > max_bins)
         throw std::invalid_argument("SahBuildOptions::bins must be in [2, 64]");
     if (options.max_leaf_size < 1) throw std::invalid_argument("max_leaf_size must be >= 1");
-    if (refs.size() >= (std::size_t{1} << 31))
+    if (count >= (std::size_t{1} << 31))
         throw std::invalid_argument("BVH: more than 2^31 triangles");
     Bvh bvh;
-    if (refs.empty()) return bvh;
-    const auto n = static_cast<std::uint32_t>(refs.size());
+    if (count == 0) return bvh;
+    const auto n = static_cast<std::uint32_t>(count);
+    PrimRef* refs = refs_array.get();
     // Uninitialised: only the used slots are written and read, and the spare refs are
     // written before they are read.
     const RawArray<BvhNode> slots(2 * std::size_t{n});
     const RawArray<PrimRef> spare(n);
-    Builder builder(options, refs.data(), spare.get(), slots.get());
-    const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs.data());
+    Builder builder(options, refs, spare.get(), slots.get());
+    const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs);
     bvh.nodes = compact(slots.get(), node_count);
     bvh.tri_ids.resize(n);
     for (std::uint32_t i = 0; i < n; ++i) bvh.tri_ids[i] = refs[i].id;
@@ -732,13 +763,13 @@ Bvh build_sah(std::span<const Bounds3f> boxes, std::span<const std::uint32_t> id
               const SahBuildOptions& options, SahBuildReport* report) {
     const auto start = std::chrono::steady_clock::now();
     if (boxes.size() != ids.size()) throw std::invalid_argument("build_sah: boxes != ids");
-    std::vector<PrimRef> refs(boxes.size());
+    const RawArray<PrimRef> refs(boxes.size());
     for (std::size_t i = 0; i < boxes.size(); ++i) {
         TRIPLA_ASSERT(!is_empty(boxes[i]) && is_finite(boxes[i].lo) && is_finite(boxes[i].hi));
-        refs[i] = PrimRef{boxes[i].lo, ids[i], boxes[i].hi, 0};
+        refs.get()[i] = PrimRef{boxes[i].lo, ids[i], boxes[i].hi, 0};
     }
     if (report) *report = SahBuildReport{0.0, ms_since(start), boxes.size(), 0, 0};
-    Bvh bvh = build_from_refs(std::move(refs), options, report);
+    Bvh bvh = build_from_refs(refs, boxes.size(), options, report);
     if (report) report->build_ms = ms_since(start);
     return bvh;
 }
@@ -763,17 +794,17 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                                         triangle_geometry(t.v0, t.v1, t.v2).has_value();
                           }
                       });
-    std::vector<PrimRef> refs;
-    refs.reserve(n);
+    const RawArray<PrimRef> refs(n);
+    std::size_t kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!keep[i]) continue;
         const Triangle& t = triangles[i];
         const Bounds3f box = bounds_union(Bounds3f{t.v0}, bounds_union(Bounds3f{t.v1},
                                                                         Bounds3f{t.v2}));
-        refs.push_back(PrimRef{box.lo, static_cast<std::uint32_t>(i), box.hi, 0});
+        refs.get()[kept++] = PrimRef{box.lo, static_cast<std::uint32_t>(i), box.hi, 0};
     }
-    if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - refs.size(), 0};
-    Bvh bvh = build_from_refs(std::move(refs), options, report);
+    if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - kept, 0};
+    Bvh bvh = build_from_refs(refs, kept, options, report);
     if (report) report->build_ms = ms_since(start);
     return bvh;
 }
