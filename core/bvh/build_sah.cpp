@@ -264,26 +264,39 @@ struct Split {
 Split best_binned_split(const BinSet& set, const Binner& binner) {
     Split best;
     const int nb = binner.bins;
-    std::array<double, max_bins> right_area{};
-    std::array<std::uint32_t, max_bins> right_count{};
+    // Entries [1, nb) are written before they are read.
+    double right_area[max_bins];
+    std::uint32_t right_count[max_bins];
+    // Most binned nodes are small, so many bins are empty. An empty bin leaves the running
+    // box unchanged, so its suffix area is the previous one, and the split after it is the
+    // split before it (same sides, same cost, which strict < never takes): both skip the
+    // area, the same costs and the same choice with fewer areas (~8 % of the instructions
+    // of best_binned_split on elephant were areas of unchanged boxes).
     for (int a = 0; a < 3; ++a) {
         if (!binner.usable[a]) continue;
         Box4 acc;
         std::uint32_t count = 0;
         for (int k = nb - 1; k > 0; --k) {
-            acc = grow(acc, set.box(a, k));
-            count += set.n(a, k);
-            right_area[static_cast<std::size_t>(k)] = area(acc);
-            right_count[static_cast<std::size_t>(k)] = count;
+            const std::uint32_t c = set.n(a, k);
+            if (c == 0 && k < nb - 1) {
+                right_area[k] = right_area[k + 1];
+            } else {
+                acc = grow(acc, set.box(a, k));
+                right_area[k] = area(acc);
+            }
+            count += c;
+            right_count[k] = count;
         }
         acc = Box4{};
         count = 0;
         for (int k = 1; k < nb; ++k) {
+            const std::uint32_t c = set.n(a, k - 1);
+            if (c == 0 && k > 1) continue;
             acc = grow(acc, set.box(a, k - 1));
-            count += set.n(a, k - 1);
-            const std::uint32_t rc = right_count[static_cast<std::size_t>(k)];
+            count += c;
+            const std::uint32_t rc = right_count[k];
             if (count == 0 || rc == 0) continue;
-            const double w = area(acc) * count + right_area[static_cast<std::size_t>(k)] * rc;
+            const double w = area(acc) * count + right_area[k] * rc;
             // Strict < keeps the first minimum: lowest axis, then lowest bin (deterministic).
             if (!best.found || w < best.weighted) best = Split{true, a, k, count, w, acc, {}};
         }
@@ -364,27 +377,88 @@ Split best_sweep_split(const SweepState& st, std::uint32_t s, std::uint32_t e) {
     return best;
 }
 
-/// Moves [src, src_end) to the left side at `left` and the right side at `right` (both in
-/// input order) by the split's bin test, and returns each side's centroid bounds. Out of place
-/// and branch-free: the side picks the destination pointer and the centroid bounds through a
-/// blend, so a hard-to-predict side costs no mispredicted branch. The Hoare partition it
-/// replaced was ~20 % of the stanford-dragon build, mostly in its two side branches. Each
-/// side's refs are a set function of the input, so the tree does not depend on this order
-/// (sweeps sort, bins are order-free, nth_element uses a total order).
+/// The first centroid coordinate on `axis` that Binner::indices puts in bin `position` or
+/// above, for centroids in [lo, hi] with bin(lo) = 0 < position <= bin(hi) (a split with
+/// primitives on both sides). The bin is non-decreasing in the coordinate (a subtraction, a
+/// multiplication by a positive scale, a clamp and a truncation, each monotone under
+/// rounding), so bin(c) < position iff c < this value, and the partition needs one compare
+/// instead of the bin arithmetic (9 instructions per primitive). Searched on the ordered bits
+/// (sweep_key's order) from the estimate origin + position / scale, which is a few ulps off:
+/// doubling steps bracket the answer, then bisection. A plain bisection over [lo, hi] took
+/// ~30 bin evaluations per node and ate most of the saving.
+float first_of_bin(const Binner& binner, int axis, int position, float lo, float hi) {
+    const auto bin = [&](float c) {
+        int k[4];
+        binner.indices(_mm_set1_ps(c), k);
+        return k[axis];
+    };
+    const auto ordered = [](float f) {
+        const std::uint32_t bits = std::bit_cast<std::uint32_t>(f + 0.0f);
+        return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+    };
+    const auto from_ordered = [](std::uint32_t o) {
+        return std::bit_cast<float>((o & 0x80000000u) ? o & 0x7fffffffu : ~o);
+    };
+    TRIPLA_ASSERT(bin(lo) < position && bin(hi) >= position);
+    const std::uint32_t lo_bits = ordered(lo), hi_bits = ordered(hi);
+    float estimate = binner.origin[axis] + static_cast<float>(position) / binner.scale[axis];
+    estimate = std::clamp(estimate, lo, hi);  // also catches an estimate rounded out of range
+    std::uint32_t below, at;  // invariant: bin(below) < position <= bin(at)
+    std::uint32_t step = 1;
+    if (bin(estimate) >= position) {
+        at = ordered(estimate);
+        for (;; step *= 2) {
+            if (at - lo_bits <= step) {
+                below = lo_bits;
+                break;
+            }
+            if (bin(from_ordered(at - step)) < position) {
+                below = at - step;
+                break;
+            }
+            at -= step;
+        }
+    } else {
+        below = ordered(estimate);
+        for (;; step *= 2) {
+            if (hi_bits - below <= step) {
+                at = hi_bits;
+                break;
+            }
+            if (bin(from_ordered(below + step)) >= position) {
+                at = below + step;
+                break;
+            }
+            below += step;
+        }
+    }
+    while (at - below > 1) {
+        const std::uint32_t mid = below + (at - below) / 2;
+        if (bin(from_ordered(mid)) < position)
+            below = mid;
+        else
+            at = mid;
+    }
+    return from_ordered(at);
+}
+
+/// Moves [src, src_end) to the left side at `left` (centroid on `axis` below `threshold`,
+/// see first_of_bin) and the right side at `right`, both in input order, and returns each
+/// side's centroid bounds. Out of place and branch-free: the side picks the destination
+/// pointer and the centroid bounds through a blend, so a hard-to-predict side costs no
+/// mispredicted branch. The Hoare partition it replaced was ~20 % of the stanford-dragon
+/// build, mostly in its two side branches. Each side's refs are a set function of the input,
+/// so the tree does not depend on this order (sweeps sort, bins are order-free, nth_element
+/// uses a total order).
 std::pair<Box4, Box4> partition(const PrimRef* src, const PrimRef* src_end, PrimRef* left,
-                                PrimRef* right, const Binner& binner, const Split& split) {
-    const __m128i position = _mm_set1_epi32(split.position);
-    const __m128 top = _mm_set1_ps(static_cast<float>(binner.bins - 1));
-    const int axis = split.axis;
+                                PrimRef* right, int axis, float threshold) {
+    const __m128 t = _mm_set1_ps(threshold);
+    [[maybe_unused]] PrimRef* const right_begin = right;
     Box4 left_c, right_c;
     for (; src < src_end; ++src) {
         const __m256 ref = _mm256_loadu_ps(&src->lo.x);
         const __m128 c = centroid4({_mm256_castps256_ps128(ref), _mm256_extractf128_ps(ref, 1)});
-        // Binner::indices in registers, then the side from the sign mask of k < position.
-        const __m128 x = _mm_mul_ps(_mm_sub_ps(c, binner.origin4), binner.scale4);
-        const __m128i k = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(x, top), _mm_setzero_ps()));
-        const int goes_left =
-            (_mm_movemask_ps(_mm_castsi128_ps(_mm_cmplt_epi32(k, position))) >> axis) & 1;
+        const int goes_left = (_mm_movemask_ps(_mm_cmplt_ps(c, t)) >> axis) & 1;
         PrimRef* to = goes_left ? left : right;
         _mm256_storeu_ps(&to->lo.x, ref);
         left += goes_left;
@@ -396,6 +470,8 @@ std::pair<Box4, Box4> partition(const PrimRef* src, const PrimRef* src_end, Prim
         right_c.lo = _mm_min_ps(_mm_blendv_ps(c, right_c.lo, m), right_c.lo);
         right_c.hi = _mm_max_ps(_mm_blendv_ps(c, right_c.hi, m), right_c.hi);
     }
+    // The left count came from the bins: the sides must meet exactly.
+    TRIPLA_ASSERT(left == right_begin);
     return {left_c, right_c};
 }
 
@@ -493,8 +569,11 @@ public:
                 split = true;
                 dst = other(src);
                 mid = begin + best.left_count;
+                const Bounds3f cb = to_bounds(rb.centroids);
+                const float threshold = first_of_bin(binner, best.axis, best.position,
+                                                     cb.lo[best.axis], cb.hi[best.axis]);
                 const auto [left_c, right_c] =
-                    partition(src + begin, src + end, dst + begin, dst + mid, binner, best);
+                    partition(src + begin, src + end, dst + begin, dst + mid, best.axis, threshold);
                 left_bounds = RangeBounds{best.left_box, left_c};
                 right_bounds = RangeBounds{best.right_box, right_c};
             }
