@@ -236,29 +236,40 @@ void fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
         });
 }
 
-/// Surface area in double (float areas overflow for boxes beyond ~1e19). No empty-box
-/// check: callers only use areas of boxes that hold at least one primitive.
-double area(const Box4& b) noexcept {
-    // The three differences in one AVX subtraction of the widened coordinates (exact, as
-    // double{hi} - double{lo} is), then 2 (dx dy + dy dz + dz dx) in that order, in registers:
-    // (dx, dy, dz) times (dy, dz, dx). Spilling the differences to memory and summing them as
-    // scalars cost a store-to-load round trip per area; the sweep computes ~6 areas per
-    // primitive and level. Lane 3 (whatever follows the coordinates) is never summed.
-    const __m256d d = _mm256_sub_pd(_mm256_cvtps_pd(b.hi), _mm256_cvtps_pd(b.lo));
+/// A box widened to double (exact), so that the sweep, which takes ~6 areas per primitive
+/// and level, converts each box once instead of twice per area. Lane 3 is unused.
+struct Box4d {
+    __m256d lo, hi;
+};
+inline Box4d widen(const Box4& b) noexcept { return {_mm256_cvtps_pd(b.lo), _mm256_cvtps_pd(b.hi)}; }
+inline Box4d grow(const Box4d& acc, const Box4d& candidate) noexcept {
+    // Widening is exact and monotone, so this is the widened float union, bit for bit.
+    return {_mm256_min_pd(candidate.lo, acc.lo), _mm256_max_pd(candidate.hi, acc.hi)};
+}
+
+/// Half the surface area, in double (float areas overflow for boxes beyond ~1e19): every SAH
+/// cost here is a sum of areas times counts compared with another, so the common factor 2
+/// (exact) is left out. The three differences in one AVX subtraction of the widened
+/// coordinates, then dx dy + dy dz + dz dx in that order, in registers: (dx, dy, dz) times
+/// (dy, dz, dx). Spilling the differences to memory and summing them as scalars cost a
+/// store-to-load round trip per area. Lane 3 (whatever follows the coordinates) is never
+/// summed. No empty-box check: callers only use areas of boxes that hold a primitive.
+double half_area(const Box4d& b) noexcept {
+    const __m256d d = _mm256_sub_pd(b.hi, b.lo);
     const __m256d p = _mm256_mul_pd(d, _mm256_permute4x64_pd(d, _MM_SHUFFLE(3, 0, 2, 1)));
     const __m128d xy_yz = _mm256_castpd256_pd128(p);
-    const __m128d sum =
-        _mm_add_sd(_mm_add_sd(xy_yz, _mm_unpackhi_pd(xy_yz, xy_yz)), _mm256_extractf128_pd(p, 1));
-    return 2.0 * _mm_cvtsd_f64(sum);
+    return _mm_cvtsd_f64(
+        _mm_add_sd(_mm_add_sd(xy_yz, _mm_unpackhi_pd(xy_yz, xy_yz)), _mm256_extractf128_pd(p, 1)));
 }
+double half_area(const Box4& b) noexcept { return half_area(widen(b)); }
 
 struct Split {
     bool found = false;
     int axis = 0;
     int position = 0;         ///< first bin (binned) or first rank (sweep) of the right side
     std::uint32_t left_count = 0;  ///< binned splits only: primitives on the left
-    double weighted = 0.0;    ///< A_left n_left + A_right n_right
-    Box4 left_box, right_box;  ///< binned splits only: the children's boxes
+    double weighted = 0.0;    ///< (A_left n_left + A_right n_right) / 2 (half_area)
+    Box4 left_box, right_box;  ///< the children's boxes (the sweep fills them later)
 };
 
 Split best_binned_split(const BinSet& set, const Binner& binner) {
@@ -282,7 +293,7 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
                 right_area[k] = right_area[k + 1];
             } else {
                 acc = grow(acc, set.box(a, k));
-                right_area[k] = area(acc);
+                right_area[k] = half_area(acc);
             }
             count += c;
             right_count[k] = count;
@@ -296,7 +307,7 @@ Split best_binned_split(const BinSet& set, const Binner& binner) {
             count += c;
             const std::uint32_t rc = right_count[k];
             if (count == 0 || rc == 0) continue;
-            const double w = area(acc) * count + right_area[k] * rc;
+            const double w = half_area(acc) * count + right_area[k] * rc;
             // Strict < keeps the first minimum: lowest axis, then lowest bin (deterministic).
             if (!best.found || w < best.weighted) best = Split{true, a, k, count, w, acc, {}};
         }
@@ -334,16 +345,18 @@ std::uint64_t sweep_key(float c, std::uint32_t id) noexcept {
 struct SweepState {
     std::uint32_t begin;        ///< the subtree's first ref in Builder::refs_
     const PrimRef* loc;         ///< the subtree's refs, copied once
+    const Box4d* wide;          ///< their boxes, widened
     std::uint32_t* ord[3];      ///< per axis: local indices in CentroidLess order
     std::uint8_t* on_left;      ///< per local index: left of the split being applied
     std::uint32_t* tmp;         ///< right sides during the stable partitions
     double* right_area;         ///< suffix areas during a node's sweep
+    const double* prim_area;    ///< per local index: area of the primitive's box
 };
 
 /// Exact SAH over every split of the centroid-sorted order on each axis of nodes [s, e) of a
 /// sweep subtree. Strict < keeps the first minimum (lowest axis, then lowest rank); among
 /// equal costs on one axis the most balanced split wins, which keeps coincident primitives
-/// from growing a chain. Fills left_box; right_box is left to the caller.
+/// from growing a chain. The children's boxes are left to the caller.
 Split best_sweep_split(const SweepState& st, std::uint32_t s, std::uint32_t e) {
     Split best;
     const std::uint32_t n = e - s;
@@ -351,27 +364,43 @@ Split best_sweep_split(const SweepState& st, std::uint32_t s, std::uint32_t e) {
         // Every axis splits two primitives into the same two singletons, so every axis has
         // the same cost (the sum commutes exactly) and the first, axis 0, wins: the loops
         // below would compute six areas to find this.
-        const Box4 first = load_box(st.loc[st.ord[0][s]]);
-        const Box4 second = load_box(st.loc[st.ord[0][s + 1]]);
-        return Split{true, 0, 1, 0, area(first) * 1 + area(second) * 1, first, second};
+        return Split{true, 0, 1, 0,
+                     st.prim_area[st.ord[0][s]] * 1 + st.prim_area[st.ord[0][s + 1]] * 1,
+                     {}, {}};
     }
     double* right_area = st.right_area + s;
     const auto imbalance = [n](std::uint32_t m) { return m > n - m ? 2 * m - n : n - 2 * m; };
+    // The counts as doubles by exact increments (integers far below 2^53), so no conversion
+    // per candidate; A_left i + A_right (n - i) as before.
+    const double dn = n;
     for (int a = 0; a < 3; ++a) {
         const std::uint32_t* o = st.ord[a] + s;
-        Box4 acc;
-        for (std::uint32_t i = n; i-- > 1;) {
-            acc = grow(acc, load_box(st.loc[o[i]]));
-            right_area[i] = area(acc);
-        }
-        acc = Box4{};
-        for (std::uint32_t i = 1; i < n; ++i) {
-            acc = grow(acc, load_box(st.loc[o[i - 1]]));
-            const double w = area(acc) * i + right_area[i] * (n - i);
+        const auto consider = [&](std::uint32_t i, double di, double left_area) {
+            const double w = left_area * di + right_area[i] * (dn - di);
             if (!best.found || w < best.weighted ||
                 (w == best.weighted && best.axis == a &&
-                 imbalance(i) < imbalance(static_cast<std::uint32_t>(best.position))))
-                best = Split{true, a, static_cast<int>(i), 0, w, acc, {}};
+                 imbalance(i) < imbalance(static_cast<std::uint32_t>(best.position)))) {
+                best.found = true;
+                best.axis = a;
+                best.position = static_cast<int>(i);
+                best.weighted = w;
+            }
+        };
+        // A one-primitive side's area is the primitive's, computed once per subtree: with
+        // the small nodes of a sweep subtree (n = 3 needs four areas per axis) that is a
+        // large share of the areas.
+        Box4d acc = st.wide[o[n - 1]];
+        right_area[n - 1] = st.prim_area[o[n - 1]];
+        for (std::uint32_t i = n - 1; i-- > 1;) {
+            acc = grow(acc, st.wide[o[i]]);
+            right_area[i] = half_area(acc);
+        }
+        acc = st.wide[o[0]];
+        consider(1, 1.0, st.prim_area[o[0]]);
+        double di = 2.0;
+        for (std::uint32_t i = 2; i < n; ++i, di += 1.0) {
+            acc = grow(acc, st.wide[o[i - 1]]);
+            consider(i, di, half_area(acc));
         }
     }
     return best;
@@ -557,8 +586,9 @@ public:
             fill_bins(src, begin, end, binner, bins);
             const Split best = best_binned_split(bins, binner);
             // Leaf iff C_tri n <= C_trav + C_tri w / A (Wald 2007, eq. (2)), multiplied by A
-            // so that a zero-area node (all triangles on one line) needs no division.
-            const double a = area(rb.box);
+            // so that a zero-area node (all triangles on one line) needs no division (A and w
+            // are both half areas; the factor 2 cancels exactly).
+            const double a = half_area(rb.box);
             const double leaf_cost = double{options_.triangle_cost} * n * a;
             const double split_cost = double{options_.traversal_cost} * a +
                                       double{options_.triangle_cost} * best.weighted;
@@ -628,12 +658,14 @@ public:
         std::uint64_t key_local[3 * stack_n];
         std::uint32_t ord_local[3 * stack_n], tmp_local[stack_n];
         std::uint8_t left_local[stack_n];
-        double area_local[stack_n];
+        double area_local[stack_n], prim_area_local[stack_n];
+        alignas(Box4d) unsigned char wide_local[stack_n * sizeof(Box4d)];
         std::vector<PrimRef> loc_heap;
         std::vector<std::uint64_t> key_heap;
         std::vector<std::uint32_t> ord_heap, tmp_heap;
         std::vector<std::uint8_t> left_heap;
-        std::vector<double> area_heap;
+        std::vector<double> area_heap, prim_area_heap;
+        std::vector<Box4d> wide_heap;
         const bool small = n <= stack_n;
         if (!small) {
             loc_heap.resize(n);
@@ -642,12 +674,18 @@ public:
             tmp_heap.resize(n);
             left_heap.resize(n);
             area_heap.resize(n);
+            prim_area_heap.resize(n);
+            wide_heap.resize(n);
         }
         auto* loc = small ? reinterpret_cast<PrimRef*>(loc_local) : loc_heap.data();
         std::uint64_t* key = small ? key_local : key_heap.data();
         std::uint32_t* ord = small ? ord_local : ord_heap.data();
         std::memcpy(loc, src + begin, n * sizeof(PrimRef));
+        double* prim_area = small ? prim_area_local : prim_area_heap.data();
+        auto* wide = small ? reinterpret_cast<Box4d*>(wide_local) : wide_heap.data();
         for (std::uint32_t i = 0; i < n; ++i) {
+            wide[i] = widen(load_box(loc[i]));
+            prim_area[i] = half_area(wide[i]);
             const Vec3f c = ref_centroid(loc[i]);
             for (int a = 0; a < 3; ++a) key[a * n + i] = sweep_key(c[a], loc[i].id);
         }
@@ -670,10 +708,12 @@ public:
         }
         const SweepState st{begin,
                             loc,
+                            wide,
                             {ord, ord + n, ord + 2 * n},
                             small ? left_local : left_heap.data(),
                             small ? tmp_local : tmp_heap.data(),
-                            small ? area_local : area_heap.data()};
+                            small ? area_local : area_heap.data(),
+                            prim_area};
         return sweep_node(st, node, desc_base, 0, n, depth, box, 2);
     }
 
@@ -703,7 +743,7 @@ public:
         }
         Split best = best_sweep_split(st, s, e);
         // The leaf test of build() (Wald 2007, eq. (2), multiplied by A).
-        const double a = area(box);
+        const double a = half_area(box);
         const double leaf_cost = double{options_.triangle_cost} * n * a;
         const double split_cost =
             double{options_.traversal_cost} * a + double{options_.triangle_cost} * best.weighted;
@@ -714,7 +754,10 @@ public:
         const int axis = best.axis;
         const auto m = static_cast<std::uint32_t>(best.position);
         const std::uint32_t* ob = st.ord[axis] + s;
-        for (std::uint32_t i = 0; i < m; ++i) st.on_left[ob[i]] = 1;
+        for (std::uint32_t i = 0; i < m; ++i) {
+            st.on_left[ob[i]] = 1;
+            best.left_box = grow(best.left_box, load_box(st.loc[ob[i]]));
+        }
         for (std::uint32_t i = m; i < n; ++i) {
             st.on_left[ob[i]] = 0;
             best.right_box = grow(best.right_box, load_box(st.loc[ob[i]]));
