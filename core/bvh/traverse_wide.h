@@ -116,10 +116,10 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
     const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
     const F t_min = L::set1(ray.t_min);
-    // Global records prepare the ray once; local-origin records once per pack, in the
-    // pack's frame (tri_planes_local.h: O - C rounded once, the rest unchanged).
+    // The pack ray is made once per ray; a local-origin pack shifts its origin into the
+    // pack's frame (tri_planes_local.h: O - C rounded once, lane for lane LocalFrame::enter).
     constexpr bool local = is_local_record<R>;
-    const typename Pack::RayPrep prep = local ? typename Pack::RayPrep{} : Pack::prepare(ray);
+    const typename Pack::RayPrep prep = Pack::prepare(ray);
     const LocalFrame* frames = leaves.frames.data();
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
@@ -147,7 +147,7 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
             TriHit h;
             int lane;
             if constexpr (local)
-                lane = packs[p].intersect(Pack::prepare(frames[p].enter(ray)), t_max, h);
+                lane = packs[p].intersect(prep.shifted(frames[p].origin), t_max, h);
             else
                 lane = packs[p].intersect(prep, t_max, h);
             if (lane < 0) continue;
@@ -172,10 +172,12 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
             counters.box_tests += W;
         }
         const unsigned mask = detail::wide_box_mask<W>(node, box_ray, t_min, t_max, entry);
-        bool descend = false;
+        // `next` is the child to visit now: the nearest hit child, else the top of the stack.
+        Entry next{0, 0, 0.0f};
+        bool have_next = mask != 0;
         if (mask != 0) {
             int i = std::countr_zero(mask);
-            Entry next{node.child[i], node.packs[i], entry[i]};
+            next = Entry{node.child[i], node.packs[i], entry[i]};
             TRIPLA_ASSERT(next.packs != WideNode<W>::empty_slot);  // empty boxes never pass
             if ((mask & (mask - 1)) != 0 && Q == Query::Any) {
                 // Any hit: the order does not change the answer, only how soon it is found;
@@ -202,24 +204,22 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
                 for (int k = 0; k < count - 1; ++k) stack[stack_size++] = sorted[k];
                 next = sorted[count - 1];
             }
-            if (next.packs == 0) {
-                current = next.child;
-                descend = true;
-            } else if (leaf(next.child, next.packs)) {
-                return true;
-            }
         }
-        while (!descend) {
-            if (stack_size == 0) return found;
-            const Entry e = stack[--stack_size];
-            if (!(e.t_entry <= t_max * detail::slab_far_scale)) continue;
-            if (e.packs == 0) {
-                current = e.child;
-                descend = true;
-            } else if (leaf(e.child, e.packs)) {
-                return true;
+        // One place tests leaves (so the leaf code is inlined once; with a second call site
+        // GCC kept it out of line, a call per leaf that cost local-origin records 8 % on
+        // primary rays, tools/bench_rays on elephant.glb): leaves are tested until a node
+        // is next.
+        for (;;) {
+            if (!have_next) {
+                if (stack_size == 0) return found;
+                next = stack[--stack_size];
+                if (!(next.t_entry <= t_max * detail::slab_far_scale)) continue;
             }
+            have_next = false;
+            if (next.packs == 0) break;
+            if (leaf(next.child, next.packs)) return true;
         }
+        current = next.child;
     }
 }
 

@@ -17,11 +17,38 @@
 
 namespace tripla {
 
+/// PlanesRobustRay broadcast to W lanes: the plain pack ray plus the per-ray magnitudes of
+/// the bounds (|O|_1, |O|_inf; |D|_inf and the E_det factor gamma_5 |D|_1, computed in scalar
+/// exactly as PlanesRobustTri does).
+template <int W>
+struct PlanesRobustPackRay {
+    using F = typename detail::Lanes<W>::F;
+    PlanesPackRay<W> plain;
+    F o_l1, o_max, d_max, e_det;
+
+    static PlanesRobustPackRay of(const Ray& ray) noexcept {
+        using L = detail::Lanes<W>;
+        const PlanesRobustRay r = PlanesRobustRay::of(ray);
+        return {PlanesPackRay<W>::of(ray), L::set1(r.o_l1), L::set1(r.o_max), L::set1(r.d_max),
+                L::set1(higham_gamma(5) * r.d_l1)};
+    }
+    /// The ray with origin O - c (PlanesPackRay::shifted) and |O - c|_1, |O - c|_inf in the
+    /// scalar order of PlanesRobustRay::of ((|x| + |y|) + |z|; max is exact in any order).
+    PlanesRobustPackRay shifted(const Vec3f& c) const noexcept {
+        using L = detail::Lanes<W>;
+        const PlanesPackRay<W> moved = plain.shifted(c);
+        const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
+        const F ax = L::both(moved.o[0], abs_mask), ay = L::both(moved.o[1], abs_mask),
+                az = L::both(moved.o[2], abs_mask);
+        return {moved, L::add(L::add(ax, ay), az), L::max_keep(L::max_keep(ax, ay), az), d_max, e_det};
+    }
+};
+
 template <int W>
 struct alignas(64) PlanesRobustPack {
     static constexpr int width = W;
     using Record = PlanesRobustTri;
-    using RayPrep = PlanesRobustRay;
+    using RayPrep = PlanesRobustPackRay<W>;
 
     PlanesPack<W> planes;
 
@@ -30,14 +57,14 @@ struct alignas(64) PlanesRobustPack {
         for (std::size_t i = 0; i < records.size(); ++i) lanes[i] = PlanesTri{records[i].planes};
         return PlanesRobustPack{PlanesPack<W>::from_records(std::span<const PlanesTri>(lanes, records.size()))};
     }
-    static PlanesRobustRay prepare(const Ray& ray) noexcept { return PlanesRobustRay::of(ray); }
+    static RayPrep prepare(const Ray& ray) noexcept { return RayPrep::of(ray); }
 
-    unsigned intersect_lanes(const PlanesRobustRay& r, float t_max, PackHits<W>& out) const noexcept;
-    int intersect(const PlanesRobustRay& r, float t_max, TriHit& hit) const noexcept {
+    unsigned intersect_lanes(const RayPrep& r, float t_max, PackHits<W>& out) const noexcept;
+    int intersect(const RayPrep& r, float t_max, TriHit& hit) const noexcept {
         PackHits<W> lanes;
         return closest_lane<W>(intersect_lanes(r, t_max, lanes), lanes, hit);
     }
-    unsigned hit_mask(const PlanesRobustRay& r, float t_max) const noexcept {
+    unsigned hit_mask(const RayPrep& r, float t_max) const noexcept {
         PackHits<W> lanes;
         return intersect_lanes(r, t_max, lanes);
     }
@@ -47,20 +74,19 @@ using PlanesRobustPack8 = PlanesRobustPack<8>;
 static_assert(sizeof(PlanesRobustPack8) == 384 && sizeof(PlanesRobustPack4) == 192);
 
 template <int W>
-inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, float t_max,
+inline unsigned PlanesRobustPack<W>::intersect_lanes(const RayPrep& r, float t_max,
                                                      PackHits<W>& out) const noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
     const PlanesPack<W>& p = planes;
-    const Ray& ray = r.ray;
-    const F ox = L::broadcast(&ray.o.x), oy = L::broadcast(&ray.o.y), oz = L::broadcast(&ray.o.z);
-    const F dx = L::broadcast(&ray.d.x), dy = L::broadcast(&ray.d.y), dz = L::broadcast(&ray.d.z);
+    const F ox = r.plain.o[0], oy = r.plain.o[1], oz = r.plain.o[2];
+    const F dx = r.plain.d[0], dy = r.plain.d[1], dz = r.plain.d[2];
     const F nx = L::load(p.n_x), ny = L::load(p.n_y), nz = L::load(p.n_z);
     const F det = L::add(L::add(L::mul(nx, dx), L::mul(ny, dy)), L::mul(nz, dz));
     const F dist =
         L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(p.d));
     const F t = L::div(L::neg(dist), det);
-    const F in_range = L::both(L::ge(t, L::broadcast(&ray.t_min)), L::le(t, L::broadcast(&t_max)));
+    const F in_range = L::both(L::ge(t, r.plain.t_min), L::le(t, L::broadcast(&t_max)));
     if (L::mask(in_range) == 0) return 0;
     const F px = L::add(ox, L::mul(t, dx));
     const F py = L::add(oy, L::mul(t, dy));
@@ -89,18 +115,18 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const PlanesRobustRay& r, f
     const auto l1 = [&](F ax, F ay, F az) { return L::add(L::add(fabs(ax), fabs(ay)), fabs(az)); };
     const F abs_t = fabs(t);
     const F abs_det = fabs(det);
-    const F e_det = L::set1(higham_gamma(5) * r.d_l1);
+    const F e_det = r.e_det;
     // Scalar: !(abs_det > 2 e_det) gives bound 0; GT_OQ (ordered) is that predicate.
     F ok;
     if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
     else ok = _mm_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
-    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(L::set1(r.o_l1), fabs(L::load(p.d))));
+    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(r.o_l1, fabs(L::load(p.d))));
     const F dt = L::add(L::mul(L::set1(higham_gamma(1)), abs_t),
                         L::div(L::add(e_num, L::mul(L::mul(L::set1(1.0f + higham_gamma(1)), abs_t), e_det)),
                                L::sub(abs_det, e_det)));
-    const F d_max = L::broadcast(&r.d_max);
+    const F d_max = r.d_max;
     const F g11 = L::set1(higham_gamma(11));
-    const F m_max = L::add(L::broadcast(&r.o_max), L::mul(abs_t, d_max));
+    const F m_max = L::add(r.o_max, L::mul(abs_t, d_max));
     const F k = L::add(L::mul(g11, m_max), L::mul(dt, d_max));
     const F bb = L::add(L::mul(g11, fabs(db)), L::mul(l1(nbx, nby, nbz), k));
     const F bg = L::add(L::mul(g11, fabs(dg)), L::mul(l1(ngx, ngy, ngz), k));

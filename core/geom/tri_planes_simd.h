@@ -100,6 +100,30 @@ struct Lanes<8> {
 
 }  // namespace detail
 
+/// The ray as a pack test reads it: origin, direction and t_min broadcast to all lanes, once
+/// per ray (the traversal keeps it across packs).
+template <int W>
+struct PlanesPackRay {
+    using F = typename detail::Lanes<W>::F;
+    F o[3], d[3], t_min;
+
+    static PlanesPackRay of(const Ray& r) noexcept {
+        using L = detail::Lanes<W>;
+        return {{L::set1(r.o.x), L::set1(r.o.y), L::set1(r.o.z)},
+                {L::set1(r.d.x), L::set1(r.d.y), L::set1(r.d.z)},
+                L::set1(r.t_min)};
+    }
+    /// The same ray with origin O - c, lane for lane the scalar fl(O - c) of LocalFrame::enter
+    /// (tri_planes_local.h): a local-origin pack's ray, made once per pack from registers.
+    PlanesPackRay shifted(const Vec3f& c) const noexcept {
+        using L = detail::Lanes<W>;
+        return {{L::sub(o[0], L::broadcast(&c.x)), L::sub(o[1], L::broadcast(&c.y)),
+                 L::sub(o[2], L::broadcast(&c.z))},
+                {d[0], d[1], d[2]},
+                t_min};
+    }
+};
+
 /// Per-lane results of a pack test: valid only in the lanes whose bit is set in the mask
 /// returned with them.
 template <int W>
@@ -181,8 +205,7 @@ struct alignas(64) PlanesPack {
     static_assert(W == 4 || W == 8);
     static constexpr int width = W;
     using Record = PlanesTri;
-    /// The scalar ray: each component is broadcast from memory, one load per operand.
-    using RayPrep = Ray;
+    using RayPrep = PlanesPackRay<W>;
 
     float n_x[W], n_y[W], n_z[W], d[W];
     float nb_x[W], nb_y[W], nb_z[W], d_beta[W];
@@ -196,17 +219,17 @@ struct alignas(64) PlanesPack {
     /// The scalar record in lane i.
     PlanesTri lane(int i) const noexcept;
 
-    static Ray prepare(const Ray& ray) noexcept { return ray; }
+    static PlanesPackRay<W> prepare(const Ray& ray) noexcept { return PlanesPackRay<W>::of(ray); }
 
     /// Bit i set iff lane i hits with t in [ray.t_min, t_max]; fills `out` for those lanes.
-    unsigned intersect_lanes(const Ray& ray, float t_max, PackHits<W>& out) const noexcept;
+    unsigned intersect_lanes(const PlanesPackRay<W>& ray, float t_max, PackHits<W>& out) const noexcept;
     /// Closest hit: the lane with the smallest t (lowest lane on ties) and its hit, or -1.
-    int intersect(const Ray& ray, float t_max, TriHit& hit) const noexcept {
+    int intersect(const PlanesPackRay<W>& ray, float t_max, TriHit& hit) const noexcept {
         PackHits<W> lanes;
         return closest_lane<W>(intersect_lanes(ray, t_max, lanes), lanes, hit);
     }
     /// Any hit: the mask of hitting lanes (nonzero = occluded).
-    unsigned hit_mask(const Ray& ray, float t_max) const noexcept {
+    unsigned hit_mask(const PlanesPackRay<W>& ray, float t_max) const noexcept {
         PackHits<W> lanes;
         return intersect_lanes(ray, t_max, lanes);
     }
@@ -219,12 +242,12 @@ static_assert(offsetof(PlanesPack8, nb_x) == 128 && offsetof(PlanesPack8, ng_x) 
 static_assert(offsetof(PlanesPack4, nb_x) == 64 && offsetof(PlanesPack4, ng_x) == 128);
 
 template <int W>
-inline unsigned PlanesPack<W>::intersect_lanes(const Ray& ray, float t_max,
+inline unsigned PlanesPack<W>::intersect_lanes(const PlanesPackRay<W>& ray, float t_max,
                                                PackHits<W>& out) const noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
-    const F ox = L::broadcast(&ray.o.x), oy = L::broadcast(&ray.o.y), oz = L::broadcast(&ray.o.z);
-    const F dx = L::broadcast(&ray.d.x), dy = L::broadcast(&ray.d.y), dz = L::broadcast(&ray.d.z);
+    const F ox = ray.o[0], oy = ray.o[1], oz = ray.o[2];
+    const F dx = ray.d[0], dy = ray.d[1], dz = ray.d[2];
     // PlanesTri::intersect term by term: det = n.D, t = -(n.O + d) / det, with dot(a, b)
     // evaluated as (a.x b.x + a.y b.y) + a.z b.z.
     const F nx = L::load(n_x), ny = L::load(n_y), nz = L::load(n_z);
@@ -232,7 +255,7 @@ inline unsigned PlanesPack<W>::intersect_lanes(const Ray& ray, float t_max,
     const F dist =
         L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(d));
     const F t = L::div(L::neg(dist), det);
-    const F in_range = L::both(L::ge(t, L::broadcast(&ray.t_min)), L::le(t, L::broadcast(&t_max)));
+    const F in_range = L::both(L::ge(t, ray.t_min), L::le(t, L::broadcast(&t_max)));
     if (L::mask(in_range) == 0) return 0;
     // P = O + t D; an infinite or NaN t (det == 0) makes beta or gamma infinite or NaN,
     // which the ordered tests below reject, as in the scalar form.
