@@ -192,7 +192,10 @@ struct BinSet {
 /// so all its primitives land in bin 0, and best_binned_split skips it): no branch per axis.
 /// Above `two_sets_from` primitives the odd ones go to a second set merged at the end, so
 /// that consecutive primitives in the same bin (the common case: meshes are stored
-/// coherently) do not wait on each other's bin store; measured on stanford-dragon: <N>.
+/// coherently) do not wait on each other's bin store. stanford-dragon, 1 thread, best of 9
+/// builds in 3 alternations: 309-318 ms with the second set, 317-325 ms without. 256 keeps
+/// the extra set's initialisation and merge (3 x bins boxes) small against the binning;
+/// chosen, not tuned.
 constexpr std::uint32_t two_sets_from = 256;
 void bin_range(const PrimRef* refs, std::uint32_t b, std::uint32_t e, const Binner& binner,
                BinSet& acc) {

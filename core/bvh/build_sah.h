@@ -10,11 +10,13 @@
 ///   at most `max_leaf_size` triangles), not at a fixed size.
 /// - Deterministic: the same input and options give a bit-identical Bvh on every run and for
 ///   any number of TBB threads (bins merge by min/max/integer sums, which are exact and
-///   order-free; partitions run sequentially per node; node slots are fixed by the ranges).
+///   order-free; partitions run sequentially per node and are stable; node slots are fixed
+///   by the ranges).
 /// - Depth <= bvh_max_depth: when the remaining depth could not absorb a balanced subtree,
 ///   the node is split at the object median instead; coincident centroids (no SAH split
 ///   exists) are split at the object median too.
-/// - O(n log n) time, about 100 bytes per triangle of transient memory.
+/// - O(n log n) time, about 130 bytes per triangle of transient memory (the refs, a second
+///   copy for the out-of-place partitions, 2n node slots).
 /// Thread safety: reentrant; uses the calling thread's TBB arena.
 #include <cstddef>
 #include <cstdint>

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <vector>
 
@@ -186,6 +188,96 @@ TEST(BuildSah, DeterministicAcrossRunsAndThreadCounts) {
     const Bvh reference = build_sah(tris, options);
     EXPECT_TRUE(identical(reference, build_sah(tris, options)));
     for (int threads : {1, 2, 3}) {
+        tbb::task_arena arena(threads);
+        const Bvh other = arena.execute([&] { return build_sah(tris, options); });
+        EXPECT_TRUE(identical(reference, other)) << threads << " threads";
+    }
+}
+
+/// Triangles under `node`, in leaf order.
+void collect(const Bvh& bvh, std::uint32_t node, std::vector<std::uint32_t>& out) {
+    const BvhNode& n = bvh.nodes[node];
+    if (n.is_leaf()) {
+        for (std::uint32_t i = n.first; i < n.first + n.count; ++i) out.push_back(bvh.tri_ids[i]);
+        return;
+    }
+    collect(bvh, n.first, out);
+    collect(bvh, n.first + 1, out);
+}
+
+TEST(BuildSah, SmallNodesTakeTheExactSahSplit) {
+    // Oracle for the presorted sweep (each sweep subtree sorts once and partitions the
+    // orders): every inner node with at most `bins` triangles must split at the minimum of
+    // A_left n_left + A_right n_right over all centroid-sorted splits of all three axes,
+    // recomputed here from the triangles (ties by id, as the builder orders them).
+    const auto tris = test::random_soup(6000, 0.05, 5);
+    const SahBuildOptions options;
+    const Bvh bvh = build_sah(tris, options);
+    std::size_t checked = 0;
+    for (std::uint32_t node = 0; node < bvh.nodes.size(); ++node) {
+        if (node == 1 || bvh.nodes[node].is_leaf()) continue;
+        std::vector<std::uint32_t> ids;
+        collect(bvh, node, ids);
+        if (ids.size() > static_cast<std::size_t>(options.bins)) continue;
+        const std::size_t n = ids.size();
+        const auto side_cost = [&](const std::vector<std::uint32_t>& side_ids) {
+            Bounds3f box;
+            for (const std::uint32_t id : side_ids) box = bounds_union(box, triangle_bounds(tris[id]));
+            return surface_area(static_cast<Bounds3d>(box)) * static_cast<double>(side_ids.size());
+        };
+        std::vector<std::uint32_t> left_ids;
+        collect(bvh, bvh.nodes[node].first, left_ids);
+        std::vector<std::uint32_t> right_ids;
+        collect(bvh, bvh.nodes[node].first + 1, right_ids);
+        const double chosen = side_cost(left_ids) + side_cost(right_ids);
+        double best = std::numeric_limits<double>::infinity();
+        for (int axis = 0; axis < 3; ++axis) {
+            std::vector<std::uint32_t> order = ids;
+            std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+                const float ca = centroid(triangle_bounds(tris[a]))[axis];
+                const float cb = centroid(triangle_bounds(tris[b]))[axis];
+                return ca < cb || (ca == cb && a < b);
+            });
+            for (std::size_t i = 1; i < n; ++i) {
+                const std::vector<std::uint32_t> l(order.begin(), order.begin() + static_cast<long>(i));
+                const std::vector<std::uint32_t> r(order.begin() + static_cast<long>(i), order.end());
+                best = std::min(best, side_cost(l) + side_cost(r));
+            }
+        }
+        // Same sums of exact products up to the order of a few double roundings.
+        EXPECT_LE(chosen, best * (1.0 + 1e-12)) << "node " << node << ", " << n << " triangles";
+        ++checked;
+    }
+    EXPECT_GT(checked, 1000u) << "the soup must produce many swept inner nodes";
+}
+
+TEST(BuildSah, WholeTreeSweepIsValidAndDeterministic) {
+    // sweep_below above n: one sweep subtree from the root, on the heap, with parallel
+    // recursion (nodes of >= 2^14 refs) over the shared presorted orders.
+    const auto tris = test::random_soup(40000, 0.02, 6);
+    SahBuildOptions options;
+    options.sweep_below = 1u << 20;
+    const Bvh reference = build_sah(tris, options);
+    expect_valid(reference, tris, options);
+    for (int threads : {1, 2}) {
+        tbb::task_arena arena(threads);
+        const Bvh other = arena.execute([&] { return build_sah(tris, options); });
+        EXPECT_TRUE(identical(reference, other)) << threads << " threads";
+    }
+}
+
+TEST(BuildSah, LeavesOfBinnedNodesAreValidAndDeterministic) {
+    // 2 bins and leaves up to 8: nodes of 3..8 triangles are binned and may become leaves
+    // while their refs sit in the spare buffer of the ping-pong partition.
+    const auto tris = test::random_soup(30000, 0.05, 7);
+    SahBuildOptions options;
+    options.bins = 2;
+    const Bvh reference = build_sah(tris, options);
+    expect_valid(reference, tris, options);
+    std::size_t binned_leaves = 0;
+    for (const BvhNode& n : reference.nodes) binned_leaves += n.is_leaf() && n.count > 2;
+    EXPECT_GT(binned_leaves, 100u) << "the hard regime: leaves of more than `bins` triangles";
+    for (int threads : {1, 2}) {
         tbb::task_arena arena(threads);
         const Bvh other = arena.execute([&] { return build_sah(tris, options); });
         EXPECT_TRUE(identical(reference, other)) << threads << " threads";
