@@ -16,6 +16,7 @@
 #include <limits>
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <new>
 #include <optional>
@@ -39,6 +40,28 @@ struct PrimRef {
 static_assert(sizeof(PrimRef) == 32);
 
 bool same_point(Vec3f a, Vec3f b) noexcept { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+/// A sufficient condition for triangle_geometry(v0, v1, v2) to return a value, made of the
+/// same double arithmetic as its own first test, so it never gives another verdict: finite
+/// vertices, a cross product component beyond its rounding bound (triangle_geometry.cpp
+/// derives the 5u), and a finite nonzero squared length. Building and returning the 96-byte
+/// optional<TriangleGeometry> for every triangle cost about as much again (elephant,
+/// callgrind); the others go through triangle_geometry — tests/unit/bvh/build_sah_test.cpp
+/// checks the kept set against it (expect_valid).
+bool surely_non_degenerate(Vec3f v0, Vec3f v1, Vec3f v2) noexcept {
+    if (!is_finite(v0) || !is_finite(v1) || !is_finite(v2)) return false;
+    const Vec3d a(v0);
+    const Vec3d e1 = Vec3d(v1) - a;
+    const Vec3d e2 = Vec3d(v2) - a;
+    const Vec3d n = cross(e1, e2);
+    constexpr double bound_scale = 5.0 * std::numeric_limits<double>::epsilon() * 0.5;
+    const double bx = bound_scale * (std::abs(e1.y * e2.z) + std::abs(e1.z * e2.y));
+    const double by = bound_scale * (std::abs(e1.z * e2.x) + std::abs(e1.x * e2.z));
+    const double bz = bound_scale * (std::abs(e1.x * e2.y) + std::abs(e1.y * e2.x));
+    const bool surely_nonzero = std::abs(n.x) > bx || std::abs(n.y) > by || std::abs(n.z) > bz;
+    const double length2 = dot(n, n);
+    return surely_nonzero && is_finite(n) && length2 != 0.0 && std::isfinite(length2);
+}
 
 Vec3f ref_centroid(const PrimRef& r) noexcept { return centroid(Bounds3f{r.lo, r.hi}); }
 
@@ -914,9 +937,10 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                               // verdict triangle_geometry reaches only through its exact (GMP)
                               // path; on 2CylinderEngine.glb most of the 11,160 degenerate
                               // triangles are of this kind.
-                              keep[i] = !(same_point(t.v0, t.v1) || same_point(t.v1, t.v2) ||
-                                          same_point(t.v0, t.v2)) &&
-                                        triangle_geometry(t.v0, t.v1, t.v2).has_value();
+                              keep[i] = surely_non_degenerate(t.v0, t.v1, t.v2) ||
+                                        (!(same_point(t.v0, t.v1) || same_point(t.v1, t.v2) ||
+                                           same_point(t.v0, t.v2)) &&
+                                         triangle_geometry(t.v0, t.v1, t.v2).has_value());
                           }
                       });
     const RawArray<PrimRef> refs(n);
