@@ -41,10 +41,18 @@
 /// |n|.|O| <= |O|_1 and |n|.|D| <= |D|_1, per-ray constants; |nb|.M <= |nb|_1 |M|_inf with
 /// |M|_inf <= |O|_inf + |t| |D|_inf, and |nb|.|D| <= |nb|_1 |D|_inf. So the code computes
 ///   E_num = gamma_7 (|O|_1 + |d|),  E_det = gamma_5 |D|_1,
-///   bound_beta = gamma_11 |d_beta| + |nb|_1 (gamma_11 (|O|_inf + |t| |D|_inf) + dt |D|_inf).
-/// The bounds are themselves evaluated in float, at most 20 roundings along the longest
-/// chain (dt's), each rounding down at worst, so the computed bound is scaled by
-/// bound_slack = 1 + gamma_24 (covers (1 - u)^-21 and the rounding of the constant itself).
+///   bound_beta = gamma_11 |d_beta| + |nb|_1 k,  k = gamma_11 (|O|_inf + |t| |D|_inf) + dt |D|_inf,
+/// and k regrouped by |t| (the same real number) so that only k = k0 + |t| k1 waits for t;
+/// k0 and k1 need only det, so they are computed while t's division runs (one division
+/// and two operations fewer on the path after t; planes-robust-avx8 in the study):
+///   q  = 1 / (|det| - E_det)
+///   k0 = gamma_11 |O|_inf + (E_num q) |D|_inf
+///   k1 = |D|_inf ((gamma_11 + gamma_1) + ((1 + gamma_1) E_det) q).
+/// The bounds are themselves evaluated in float, at most 21 roundings along the longest
+/// chain (|D|_1 -> E_det -> q, k1, k, bound_alpha, the slack product), each rounding down
+/// at worst (all terms are >= 0; the denominator |det| - E_det >= |det| / 2 keeps its
+/// relative rounding within 2 u), so the computed bound is scaled by bound_slack =
+/// 1 + gamma_24 (covers (1 - u)^-22 and the rounding of the constants themselves).
 /// A ray within rounding of parallel to the plane (|det| <= 2 E_det, i.e. |cos| below
 /// 10 u |D|_1 / |D|_2 <= 1.1e-6), and any test whose alpha bound exceeds robust_bound_cap =
 /// 1, gets bound 0, i.e. the plain planes decision: no guarantee there (holes possible),
@@ -102,6 +110,7 @@ inline float l1_norm(Vec3f a) noexcept {
 
 /// See the header comment for every constant.
 inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
+inline constexpr float robust_g11_plus_g1 = higham_gamma(11) + higham_gamma(1);
 /// Largest widening (barycentric units): a test whose alpha bound exceeds it gets the plain
 /// decision. Without a cap, a ray within a few roundings of parallel to a far plane has a t
 /// uncertain by ~100 % and bounds of 1e6, and is accepted by triangles it passes at any
@@ -143,10 +152,11 @@ inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
     // Within rounding of parallel: no bound can be given cheaply; plain planes decision.
     if (!(abs_det > 2.0f * e_det)) return;
     const float e_num = higham_gamma(7) * (r.o_l1 + std::abs(c.d));
-    const float dt = higham_gamma(1) * abs_t +
-                     (e_num + (1.0f + higham_gamma(1)) * abs_t * e_det) / (abs_det - e_det);
-    const float m_max = r.o_max + abs_t * r.d_max;
-    const float k = higham_gamma(11) * m_max + dt * r.d_max;
+    // dt and k regrouped by |t| (header comment): k = k0 + |t| k1.
+    const float q = 1.0f / (abs_det - e_det);
+    const float k0 = higham_gamma(11) * r.o_max + (e_num * q) * r.d_max;
+    const float k1 = r.d_max * (detail::robust_g11_plus_g1 + ((1.0f + higham_gamma(1)) * e_det) * q);
+    const float k = k0 + abs_t * k1;
     const float bb = higham_gamma(11) * std::abs(c.d_beta) + detail::l1_norm(c.n_beta) * k;
     const float bg = higham_gamma(11) * std::abs(c.d_gamma) + detail::l1_norm(c.n_gamma) * k;
     const float ba =

@@ -17,32 +17,58 @@
 
 namespace tripla {
 
-/// PlanesRobustRay broadcast to W lanes: the plain pack ray plus the per-ray magnitudes of
-/// the bounds (|O|_1, |O|_inf; |D|_inf and the E_det factor gamma_5 |D|_1, computed in scalar
-/// exactly as PlanesRobustTri does).
+template <int W>
+struct PlanesRobustShiftedRay;
+
+/// PlanesRobustRay for the packs: the plain pack ray plus the per-ray magnitudes of the
+/// bounds (|O|_1, |O|_inf, |D|_inf, the E_det factor gamma_5 |D|_1, computed in scalar
+/// exactly as PlanesRobustTri does). The pack test reads the magnitudes through o_l1_lanes()
+/// ... so that a local-origin pack's ray (PlanesRobustShiftedRay) can supply its own.
 template <int W>
 struct PlanesRobustPackRay {
     using F = typename detail::Lanes<W>::F;
     PlanesPackRay<W> plain;
-    F o_l1, o_max, d_max, e_det;
+    // Scalars, broadcast where used (a load operand each): as vectors they were 5 more
+    // registers held across the traversal, which then spilled its own (tools/bench_rays).
+    float o_l1, o_max, d_max, e_det;
+    float c_det;  ///< (1 + gamma_1) E_det
 
     static PlanesRobustPackRay of(const Ray& ray) noexcept {
-        using L = detail::Lanes<W>;
         const PlanesRobustRay r = PlanesRobustRay::of(ray);
-        return {PlanesPackRay<W>::of(ray), L::set1(r.o_l1), L::set1(r.o_max), L::set1(r.d_max),
-                L::set1(higham_gamma(5) * r.d_l1)};
+        const float e_det = higham_gamma(5) * r.d_l1;
+        return {PlanesPackRay<W>::of(ray), r.o_l1, r.o_max, r.d_max, e_det,
+                (1.0f + higham_gamma(1)) * e_det};
     }
-    /// The ray with origin O - c (PlanesPackRay::shifted) and |O - c|_1, |O - c|_inf in the
-    /// scalar order of PlanesRobustRay::of ((|x| + |y|) + |z|; max is exact in any order).
-    PlanesRobustPackRay shifted(const Vec3f& c) const noexcept {
-        using L = detail::Lanes<W>;
-        const PlanesPackRay<W> moved = plain.shifted(c);
-        const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
-        const F ax = L::both(moved.o[0], abs_mask), ay = L::both(moved.o[1], abs_mask),
-                az = L::both(moved.o[2], abs_mask);
-        return {moved, L::add(L::add(ax, ay), az), L::max_keep(L::max_keep(ax, ay), az), d_max, e_det};
-    }
+    const PlanesRobustPackRay& scalars() const noexcept { return *this; }
+    F o_l1_lanes() const noexcept { return detail::Lanes<W>::broadcast(&o_l1); }
+    F o_max_lanes() const noexcept { return detail::Lanes<W>::broadcast(&o_max); }
+    PlanesRobustShiftedRay<W> shifted(const Vec3f& c) const noexcept;
 };
+
+/// A PlanesRobustPackRay with origin O - c (PlanesPackRay::shifted, in registers) and
+/// |O - c|_1, |O - c|_inf lane for lane as PlanesRobustRay::of computes them for
+/// LocalFrame::enter's ray ((|x| + |y|) + |z|; max is exact in any order).
+template <int W>
+struct PlanesRobustShiftedRay {
+    using F = typename detail::Lanes<W>::F;
+    PlanesPackRay<W> plain;
+    F o_l1, o_max;
+    const PlanesRobustPackRay<W>* base;
+
+    const PlanesRobustPackRay<W>& scalars() const noexcept { return *base; }
+    F o_l1_lanes() const noexcept { return o_l1; }
+    F o_max_lanes() const noexcept { return o_max; }
+};
+
+template <int W>
+inline PlanesRobustShiftedRay<W> PlanesRobustPackRay<W>::shifted(const Vec3f& c) const noexcept {
+    using L = detail::Lanes<W>;
+    const PlanesPackRay<W> moved = plain.shifted(c);
+    const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
+    const F ax = L::both(moved.o[0], abs_mask), ay = L::both(moved.o[1], abs_mask),
+            az = L::both(moved.o[2], abs_mask);
+    return {moved, L::add(L::add(ax, ay), az), L::max_keep(L::max_keep(ax, ay), az), this};
+}
 
 template <int W>
 struct alignas(64) PlanesRobustPack {
@@ -59,12 +85,16 @@ struct alignas(64) PlanesRobustPack {
     }
     static RayPrep prepare(const Ray& ray) noexcept { return RayPrep::of(ray); }
 
-    unsigned intersect_lanes(const RayPrep& r, float t_max, PackHits<W>& out) const noexcept;
-    int intersect(const RayPrep& r, float t_max, TriHit& hit) const noexcept {
+    /// `Prep`: PlanesRobustPackRay<W> or PlanesRobustShiftedRay<W>.
+    template <class Prep>
+    unsigned intersect_lanes(const Prep& r, float t_max, PackHits<W>& out) const noexcept;
+    template <class Prep>
+    int intersect(const Prep& r, float t_max, TriHit& hit) const noexcept {
         PackHits<W> lanes;
         return closest_lane<W>(intersect_lanes(r, t_max, lanes), lanes, hit);
     }
-    unsigned hit_mask(const RayPrep& r, float t_max) const noexcept {
+    template <class Prep>
+    unsigned hit_mask(const Prep& r, float t_max) const noexcept {
         PackHits<W> lanes;
         return intersect_lanes(r, t_max, lanes);
     }
@@ -74,7 +104,8 @@ using PlanesRobustPack8 = PlanesRobustPack<8>;
 static_assert(sizeof(PlanesRobustPack8) == 384 && sizeof(PlanesRobustPack4) == 192);
 
 template <int W>
-inline unsigned PlanesRobustPack<W>::intersect_lanes(const RayPrep& r, float t_max,
+template <class Prep>
+inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
                                                      PackHits<W>& out) const noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
@@ -96,18 +127,17 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const RayPrep& r, float t_m
     const F db = L::load(p.d_beta), dg = L::load(p.d_gamma);
     const F beta = L::add(L::add(L::add(L::mul(nbx, px), L::mul(nby, py)), L::mul(nbz, pz)), db);
     const F gamma = L::add(L::add(L::add(L::mul(ngx, px), L::mul(ngy, py)), L::mul(ngz, pz)), dg);
-    const F zero = L::set1(0.0f);
     const F one = L::set1(1.0f);
     const F alpha = L::sub(L::sub(one, beta), gamma);
-    const F plain = L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::ge(alpha, zero));
     L::store(out.t, t);
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
-    const unsigned range_mask = L::mask(in_range);
-    const unsigned plain_mask = L::mask(plain) & range_mask;
-    // No early return when every in-range lane already passes the plain test: in the study's
-    // timing set that branch is unpredictable and measured no faster (226 vs 196-233 Mtests/s,
-    // planes-robust-avx8, tools/study_isect --quick, noisy machine).
+    // The scalar code's plain test (its fast path) is not evaluated: every bound is >= 0
+    // (and-masked to +0 where none is given), so beta >= -bound accepts whatever beta >= 0
+    // accepts, and the widened test alone is the scalar decision. No early return when every
+    // in-range lane passes, or when none is near: in the study's timing set and on
+    // elephant.glb that branch is unpredictable and measured slower (226 vs 196-233 Mtests/s,
+    // tools/study_isect --quick; 0.87 vs 0.91 of planes on primary rays, tools/bench_rays).
 
     // add_bounds (tri_planes_robust.h), lane for lane.
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
@@ -115,33 +145,35 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const RayPrep& r, float t_m
     const auto l1 = [&](F ax, F ay, F az) { return L::add(L::add(fabs(ax), fabs(ay)), fabs(az)); };
     const F abs_t = fabs(t);
     const F abs_det = fabs(det);
-    const F e_det = r.e_det;
+    const PlanesRobustPackRay<W>& per_ray = r.scalars();
+    const F e_det = L::broadcast(&per_ray.e_det);
     // Scalar: !(abs_det > 2 e_det) gives bound 0; GT_OQ (ordered) is that predicate.
     F ok;
     if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
     else ok = _mm_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
-    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(r.o_l1, fabs(L::load(p.d))));
-    const F dt = L::add(L::mul(L::set1(higham_gamma(1)), abs_t),
-                        L::div(L::add(e_num, L::mul(L::mul(L::set1(1.0f + higham_gamma(1)), abs_t), e_det)),
-                               L::sub(abs_det, e_det)));
-    const F d_max = r.d_max;
+    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(r.o_l1_lanes(), fabs(L::load(p.d))));
+    // k = k0 + |t| k1 (tri_planes_robust.h): k0, k1 wait only for det, not for t.
+    const F d_max = L::broadcast(&per_ray.d_max);
     const F g11 = L::set1(higham_gamma(11));
-    const F m_max = L::add(r.o_max, L::mul(abs_t, d_max));
-    const F k = L::add(L::mul(g11, m_max), L::mul(dt, d_max));
+    const F q = L::div(L::set1(1.0f), L::sub(abs_det, e_det));
+    const F k0 = L::add(L::mul(g11, r.o_max_lanes()), L::mul(L::mul(e_num, q), d_max));
+    const F k1 = L::mul(d_max, L::add(L::set1(detail::robust_g11_plus_g1), L::mul(L::broadcast(&per_ray.c_det), q)));
+    const F k = L::add(k0, L::mul(abs_t, k1));
     const F bb = L::add(L::mul(g11, fabs(db)), L::mul(l1(nbx, nby, nbz), k));
     const F bg = L::add(L::mul(g11, fabs(dg)), L::mul(l1(ngx, ngy, ngz), k));
     const F ba = L::add(L::add(bb, bg),
                         L::mul(L::set1(higham_gamma(2)), L::add(L::add(one, fabs(beta)), fabs(gamma))));
-    const F slack = L::set1(detail::robust_bound_slack);
     // Lanes too close to parallel or over the cap get bound 0 (and-mask), as in the scalar
     // code (LE_OQ: a NaN bound fails the cap).
-    ok = L::both(ok, L::le(L::mul(slack, ba), L::set1(detail::robust_bound_cap)));
-    const F beta_bound = L::both(ok, L::mul(slack, bb));
-    const F gamma_bound = L::both(ok, L::mul(slack, bg));
-    const F alpha_bound = L::both(ok, L::mul(slack, ba));
-    const F widened = L::both(L::both(L::ge(beta, L::neg(beta_bound)), L::ge(gamma, L::neg(gamma_bound))),
-                              L::ge(alpha, L::neg(alpha_bound)));
-    return (plain_mask | L::mask(widened)) & range_mask;
+    // The negated bounds directly: (-slack) x is exactly -(slack x), the scalar -bound.
+    const F neg_slack = L::set1(-detail::robust_bound_slack);
+    const F neg_alpha_bound = L::mul(neg_slack, ba);
+    ok = L::both(ok, L::ge(neg_alpha_bound, L::set1(-detail::robust_bound_cap)));
+    const F widened =
+        L::both(L::both(L::ge(beta, L::both(ok, L::mul(neg_slack, bb))),
+                        L::ge(gamma, L::both(ok, L::mul(neg_slack, bg)))),
+                L::ge(alpha, L::both(ok, neg_alpha_bound)));
+    return L::mask(L::both(in_range, widened));
 }
 
 }  // namespace tripla
