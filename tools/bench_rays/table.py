@@ -79,6 +79,34 @@ def main():
                 name, x0['rays'], entry['bvh'], entry['isect'],
                 med([x['st_mrays_per_s'] for x in xs]), med([x['mt_mrays_per_s'] for x in xs]),
                 ratio, x0['node_visits_per_ray'], x0['tri_tests_per_ray'], agree, same))
+    relative_to_planes(runs, sets)
+
+
+def relative_to_planes(runs, sets):
+    """Cost of each record against `planes` on the same layout: per run, the ratio of the
+    two records' ratios to Embree (each a median of same-round ratios), then the median over
+    runs; printed only when a layout has `planes` and another record."""
+    entries = runs[0]['tripla']
+    rows = []
+    for ei, e in enumerate(entries):
+        base = [j for j, b in enumerate(entries) if b['bvh'] == e['bvh'] and b['isect'] == 'planes']
+        if not base or e['isect'] == 'planes' or 'st_ratio_vs_embree' not in e['sets'][0]:
+            continue
+        bi = base[0]
+        for si, name in enumerate(sets):
+            st = [r['tripla'][ei]['sets'][si]['st_ratio_vs_embree'] /
+                  r['tripla'][bi]['sets'][si]['st_ratio_vs_embree'] for r in runs]
+            mt = [r['tripla'][ei]['sets'][si]['mt_ratio_vs_embree'] /
+                  r['tripla'][bi]['sets'][si]['mt_ratio_vs_embree'] for r in runs]
+            rows.append((e['bvh'], e['isect'], name, med(st), min(st), max(st), med(mt)))
+    if not rows:
+        return
+    print()
+    print('| bvh | isect | set | 1 thread / planes (median, min-max over runs) | %d threads / planes |'
+          % runs[0]['machine']['threads'])
+    print('|---|---|---|---:|---:|')
+    for bvh, isect, name, st, lo, hi, mt in rows:
+        print('| %s | %s | %s | %.3f (%.3f-%.3f) | %.3f |' % (bvh, isect, name, st, lo, hi, mt))
 
 
 if __name__ == '__main__':
