@@ -2,7 +2,12 @@
 /// Traversal of the wide BVH (collapse_wide.h): one ray against the W child boxes of a node
 /// per SIMD instruction (AVX for W = 8, SSE for W = 4), and against the W triangles of a
 /// leaf pack per instruction. One template for every record with a pack form (planes,
-/// projection), closest hit or any hit, counters compiled in only with Stats::On.
+/// projection, planes-robust, and the local-origin records, whose packs are tested with the
+/// pack ray shifted into the pack's frame: WideLeaves::frames, tri_planes_local.h), closest
+/// hit or any hit, counters compiled in only with Stats::On. Local-origin records: t is the
+/// world t (translation invariant), bit-identical to brute force over the same records in
+/// the same frames (tests/hard/local_bvh_test.cpp), not to the binary BVH's per-triangle
+/// frames.
 ///
 /// Contract (as trace() in traverse.h, whose Query, Stats, TraversalCounters and TraceHit it
 /// uses): returns true iff some record accepts the ray with t in [ray.t_min, ray.t_max];
