@@ -160,7 +160,8 @@ TEST_P(FarFromOrigin, ImageUnchanged) {
                         "differs by 15 % in its mean (about 340 ulp(|offset|) / size), against the "
                         "unsnapped scene by 1.2 % (26 units, within the tolerance): snapping to the "
                         "1e4 grid changes this view by itself (surfaces made coplanar, suspected, "
-                        "not yet shown); large-coordinate accuracy is issue #7";
+                        "not yet shown); not the records' accuracy: planes-local, accurate far "
+                        "from the origin, differs as much (15.9 % vs 15.5 % for planes)";
     const Image near =
         render_case(c, snapped_like_translated(scene, offset), p.isect, c.test_spp, kTestSeed);
     const Image far = render_case(c, translated(scene, offset), p.isect, c.test_spp, kTestSeed);
@@ -176,13 +177,17 @@ std::vector<FarParam> far_params() {
     std::vector<FarParam> out;
     for (const Case& c : cases())
         for (double s : {1e3, 1e4})
-            for (IsectKind k : {IsectKind::planes, IsectKind::projection}) out.push_back({&c, s, k});
+            for (IsectKind k : {IsectKind::planes, IsectKind::projection, IsectKind::planes_local})
+                out.push_back({&c, s, k});
     return out;
 }
 
 std::string far_name(const ::testing::TestParamInfo<FarParam>& info) {
-    return case_name(*info.param.c) + (info.param.scale == 1e3 ? "_1e3_" : "_1e4_") +
-           std::string(isect_name(info.param.isect));
+    std::string name = case_name(*info.param.c) + (info.param.scale == 1e3 ? "_1e3_" : "_1e4_") +
+                       std::string(isect_name(info.param.isect));
+    for (char& ch : name)
+        if (ch == '-') ch = '_';
+    return name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, FarFromOrigin, ::testing::ValuesIn(far_params()), far_name);
