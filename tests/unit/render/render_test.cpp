@@ -112,6 +112,15 @@ TEST(Render, PlanesAndProjectionAgreeWithinNoise) {
     for (float v : robust.rgb) c += static_cast<double>(v);
     EXPECT_NEAR(c / a, 1.0, 0.01);
     EXPECT_EQ(robust.stats.isect, "planes-robust");
+    // Local-origin records near the origin: the same hits up to rounding.
+    for (IsectKind k : {IsectKind::planes_local, IsectKind::planes_local_robust}) {
+        o.isect = k;
+        const RenderResult local = render(scene("cornell-box.gltf"), o);
+        double d = 0;
+        for (float v : local.rgb) d += static_cast<double>(v);
+        EXPECT_NEAR(d / a, 1.0, 0.01) << isect_name(k);
+        EXPECT_EQ(local.stats.isect, isect_name(k));
+    }
 }
 
 }  // namespace
