@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "case_eval.h"
@@ -67,6 +68,9 @@ TEST(PlanesLocalTri, NoWorseThanGlobalRecordNearTheOrigin) {
 TEST(PlanesLocalTri, TranslatedRealMeshMisclassifiesWithinTwiceMoller) {
     const std::filesystem::path file =
         std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/armadillo.glb";
+    // CI fetches the meshes (.ci/run): there a missing file is a failure, not a skip.
+    if (!std::filesystem::exists(file) && std::getenv("CI"))
+        FAIL() << file << " is missing although CI is set: .ci/run runs tools/fetch_scenes.sh";
     if (!std::filesystem::exists(file))
         GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
     LoadOptions lo;

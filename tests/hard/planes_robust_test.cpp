@@ -7,6 +7,8 @@
 // - misses do not become hits except within 2 * bound of an edge.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -331,6 +333,9 @@ TEST(PlanesRobustPack, Pack8MatchesScalar) { expect_pack_matches_scalar<8>(); }
 TEST(PlanesRobustTri, NearlyParallelRaysDoNotHitFarTriangles) {
     const std::filesystem::path file =
         std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/armadillo.glb";
+    // CI fetches the meshes (.ci/run): there a missing file is a failure, not a skip.
+    if (!std::filesystem::exists(file) && std::getenv("CI"))
+        FAIL() << file << " is missing although CI is set: .ci/run runs tools/fetch_scenes.sh";
     if (!std::filesystem::exists(file))
         GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
     LoadOptions lo;
