@@ -7,10 +7,9 @@
 // - misses do not become hits except within 2 * bound of an edge.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "case_eval.h"
