@@ -1,6 +1,7 @@
 #include "image/film.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "math/assert.h"
@@ -13,7 +14,7 @@ Film::Film(int width, int height, AovSelection aovs)
         throw std::invalid_argument("Film: width and height must be positive, got " +
                                     std::to_string(width) + " x " + std::to_string(height));
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
-    if (any_aov()) aov_sums_.assign(pixels_.size() * kAovValues, 0.0);
+    if (aovs_.any()) aov_sums_.assign(pixels_.size() * kAovValues, 0.0);
 }
 
 void Film::add_sample(int x, int y, Spectrum radiance) noexcept {
@@ -39,33 +40,39 @@ void Film::add_sample(int x, int y, Spectrum radiance, const AovSample& aov) noe
     a[3] += double{aov.normal.x};
     a[4] += double{aov.normal.y};
     a[5] += double{aov.normal.z};
-    a[6] += double{aov.depth};
+    if (std::isfinite(aov.depth)) {
+        a[6] += double{aov.depth};
+        a[7] += 1.0;
+    }
 }
 
-Image Film::resolve() const {
-    std::vector<std::string> names = {"R", "G", "B"};
-    if (aovs_.albedo) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
-    if (aovs_.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
-    if (aovs_.depth) names.emplace_back("Z");
-    Image img(width_, height_, std::move(names));
-    for (int y = 0; y < height_; ++y) {
-        for (int x = 0; x < width_; ++x) {
-            const Pixel& p = pixel(x, y);
-            if (p.count == 0) continue;
-            const double inv = 1.0 / p.count;
-            float* out = &img.pixels[img.index(x, y, 0)];
-            int c = 0;
-            for (int k = 0; k < 3; ++k) out[c++] = static_cast<float>(p.rgb[k] * inv);
-            if (aov_sums_.empty()) continue;
-            const double* a = &aov_sums_[offset(x, y) * kAovValues];
-            if (aovs_.albedo)
-                for (int k = 0; k < 3; ++k) out[c++] = static_cast<float>(a[k] * inv);
-            if (aovs_.normal)
-                for (int k = 3; k < 6; ++k) out[c++] = static_cast<float>(a[k] * inv);
-            if (aovs_.depth) out[c++] = static_cast<float>(a[6] * inv);
+FilmAverages Film::averages() const {
+    const std::size_t n = pixels_.size();
+    FilmAverages out;
+    out.rgb.assign(3 * n, 0.0f);
+    if (aovs_.albedo) out.albedo.assign(3 * n, 0.0f);
+    if (aovs_.normal) out.normal.assign(3 * n, 0.0f);
+    if (aovs_.depth) {
+        out.depth.assign(n, std::numeric_limits<float>::infinity());
+        out.depth_hits.assign(n, 0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const Pixel& p = pixels_[i];
+        if (p.count == 0) continue;
+        const double inv = 1.0 / p.count;
+        for (int k = 0; k < 3; ++k) out.rgb[3 * i + k] = static_cast<float>(p.rgb[k] * inv);
+        if (aov_sums_.empty()) continue;
+        const double* a = &aov_sums_[i * kAovValues];
+        if (aovs_.albedo)
+            for (int k = 0; k < 3; ++k) out.albedo[3 * i + k] = static_cast<float>(a[k] * inv);
+        if (aovs_.normal)
+            for (int k = 0; k < 3; ++k) out.normal[3 * i + k] = static_cast<float>(a[3 + k] * inv);
+        if (aovs_.depth && a[7] > 0) {
+            out.depth[i] = static_cast<float>(a[6] / a[7]);
+            out.depth_hits[i] = static_cast<std::uint32_t>(a[7]);
         }
     }
-    return img;
+    return out;
 }
 
 std::uint64_t Film::total_samples() const noexcept {

@@ -1,6 +1,6 @@
 #pragma once
 /// Image: a float image with named channels, interleaved, rows from the top. The one
-/// buffer type of core/image: Film resolves into it, exr_io reads and writes it, and
+/// buffer type of core/image: exr_io reads and writes it, and
 /// image_metrics compares two of them. Values only; const access is thread safe.
 #include <cstddef>
 #include <string>

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "image/film.h"
 #include "shading/spectrum.h"
 
 namespace tripla {
@@ -21,12 +22,8 @@ std::string_view isect_name(IsectKind kind) noexcept;
 /// Parses an `--isect` value; nullopt when unknown.
 std::optional<IsectKind> parse_isect(std::string_view name) noexcept;
 
-struct AovSet {
-    bool albedo = false;  ///< base colour at the first hit
-    bool normal = false;  ///< shading normal at the first hit, world space
-    bool depth = false;   ///< distance to the first hit (inf on a miss)
-    bool any() const noexcept { return albedo || normal || depth; }
-};
+/// The AOVs to write (`--aov`): the film's selection (image/film.h).
+using AovSet = AovSelection;
 
 /// A rectangle of pixels of the full image, [x0, x1) x [y0, y1), rows from the top
 /// (`--crop x0,y0,x1,y1`).

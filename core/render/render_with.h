@@ -10,6 +10,7 @@
 #include <chrono>
 #include <utility>
 
+#include "image/film.h"
 #include "render/accel.h"
 #include "render/camera_rays.h"
 #include "render/integrator.h"
@@ -38,13 +39,10 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     const LightSampler lights(scene);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
     const CameraRays camera_rays(camera, width, height);
-    const std::size_t pixels = static_cast<std::size_t>(region.width()) * region.height();
-    std::vector<double> sum(3 * pixels, 0.0);
-    std::vector<double> albedo_sum, normal_sum, depth_sum;
-    std::vector<std::uint32_t> depth_count;
-    if (options.aovs.albedo) albedo_sum.assign(3 * pixels, 0.0);
-    if (options.aovs.normal) normal_sum.assign(3 * pixels, 0.0);
-    if (options.aovs.depth) depth_sum.assign(pixels, 0.0), depth_count.assign(pixels, 0);
+    // One pixel is written by the one task of its tile in each pass, passes in sample order
+    // (Film's determinism contract).
+    Film film(static_cast<int>(region.width()), static_cast<int>(region.height()), options.aovs);
+    const bool aovs = options.aovs.any();
 
     tbb::enumerable_thread_specific<PathCounters> counters;
     const int threads = options.threads ? static_cast<int>(options.threads)
@@ -65,29 +63,16 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
                     PathCounters& c = counters.local();
                     for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y) {
                         for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-                            const std::size_t p = static_cast<std::size_t>(y - region.y0) * region.width() + (x - region.x0);
                             SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed);
                             const Vec2f jitter = sampler.get_2d();
                             const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
                             FirstHit first;
-                            const Spectrum L = integrator.radiance(ray, sampler, c, options.aovs.any() ? &first : nullptr);
-                            sum[3 * p] += static_cast<double>(L.r);
-                            sum[3 * p + 1] += static_cast<double>(L.g);
-                            sum[3 * p + 2] += static_cast<double>(L.b);
-                            if (!albedo_sum.empty()) {
-                                albedo_sum[3 * p] += static_cast<double>(first.albedo.r);
-                                albedo_sum[3 * p + 1] += static_cast<double>(first.albedo.g);
-                                albedo_sum[3 * p + 2] += static_cast<double>(first.albedo.b);
-                            }
-                            if (!normal_sum.empty()) {
-                                normal_sum[3 * p] += static_cast<double>(first.normal.x);
-                                normal_sum[3 * p + 1] += static_cast<double>(first.normal.y);
-                                normal_sum[3 * p + 2] += static_cast<double>(first.normal.z);
-                            }
-                            if (!depth_sum.empty() && std::isfinite(first.depth)) {
-                                depth_sum[p] += static_cast<double>(first.depth);
-                                ++depth_count[p];
-                            }
+                            const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr);
+                            const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
+                            if (aovs)
+                                film.add_sample(fx, fy, L, AovSample{first.albedo, first.normal, first.depth});
+                            else
+                                film.add_sample(fx, fy, L);
                         }
                     }
                     const std::uint64_t done = tiles_done.fetch_add(1, std::memory_order_relaxed) + 1;
@@ -103,23 +88,12 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (progress) progress(1.0);
 
-    const double inv = 1.0 / passes;
-    result.rgb.resize(3 * pixels);
-    for (std::size_t i = 0; i < 3 * pixels; ++i) result.rgb[i] = static_cast<float>(sum[i] * inv);
-    if (!albedo_sum.empty()) {
-        result.albedo.resize(3 * pixels);
-        for (std::size_t i = 0; i < 3 * pixels; ++i) result.albedo[i] = static_cast<float>(albedo_sum[i] * inv);
-    }
-    if (!normal_sum.empty()) {
-        result.normal.resize(3 * pixels);
-        for (std::size_t i = 0; i < 3 * pixels; ++i) result.normal[i] = static_cast<float>(normal_sum[i] * inv);
-    }
-    if (!depth_sum.empty()) {
-        result.depth.resize(pixels);
-        for (std::size_t i = 0; i < pixels; ++i)
-            result.depth[i] = depth_count[i] ? static_cast<float>(depth_sum[i] / depth_count[i]) : INFINITY;
-        result.depth_hits = std::move(depth_count);
-    }
+    FilmAverages averages = film.averages();
+    result.rgb = std::move(averages.rgb);
+    result.albedo = std::move(averages.albedo);
+    result.normal = std::move(averages.normal);
+    result.depth = std::move(averages.depth);
+    result.depth_hits = std::move(averages.depth_hits);
 
     PathCounters total;
     for (const PathCounters& c : counters) total += c;
@@ -140,7 +114,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     st.camera_rays = total.camera_rays;
     st.bounce_rays = total.bounce_rays;
     st.shadow_rays = total.shadow_rays;
-    st.nonfinite_samples = total.nonfinite_samples;
+    st.nonfinite_samples = total.nonfinite_samples + film.nonfinite_samples();
     return result;
 }
 
