@@ -7,15 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 
 #include "case_eval.h"
+#include "fetched_mesh.h"
 #include "geom/all_records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "local_origin_cases.h"
-#include "scene/gltf_load.h"
 
 namespace tripla {
 namespace {
@@ -66,16 +64,7 @@ TEST(PlanesLocalTri, NoWorseThanGlobalRecordNearTheOrigin) {
 }
 
 TEST(PlanesLocalTri, TranslatedRealMeshMisclassifiesWithinTwiceMoller) {
-    const std::filesystem::path file =
-        std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/armadillo.glb";
-    // CI fetches the meshes (.ci/run): there a missing file is a failure, not a skip.
-    if (!std::filesystem::exists(file) && std::getenv("CI"))
-        FAIL() << file << " is missing although CI is set: .ci/run runs tools/fetch_scenes.sh";
-    if (!std::filesystem::exists(file))
-        GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
-    LoadOptions lo;
-    lo.load_textures = false;
-    const Scene scene = load_gltf(file, lo);
+    TRIPLA_LOAD_FETCHED_MESH(scene, "armadillo.glb");
     const Vec3d lo_b(scene.bounds.lo), hi_b(scene.bounds.hi);
     const double size = max_component(hi_b - lo_b);
     // Centre the mesh at 0 first, so offset 0 is the best case.

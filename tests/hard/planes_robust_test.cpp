@@ -9,15 +9,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
 
 #include "case_eval.h"
+#include "fetched_mesh.h"
 #include "geom/all_records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "geom/tri_planes_robust_simd.h"
-#include "scene/gltf_load.h"
 #include "support/random_geometry.h"
 
 namespace tripla {
@@ -330,16 +328,7 @@ TEST(PlanesRobustPack, Pack8MatchesScalar) { expect_pack_matches_scalar<8>(); }
 // benchmark caught it. Every accepted triangle must now lie within 2 * cap of the exact
 // crossing (barycentric), and no hit may lie beyond the mesh.
 TEST(PlanesRobustTri, NearlyParallelRaysDoNotHitFarTriangles) {
-    const std::filesystem::path file =
-        std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/armadillo.glb";
-    // CI fetches the meshes (.ci/run): there a missing file is a failure, not a skip.
-    if (!std::filesystem::exists(file) && std::getenv("CI"))
-        FAIL() << file << " is missing although CI is set: .ci/run runs tools/fetch_scenes.sh";
-    if (!std::filesystem::exists(file))
-        GTEST_SKIP() << file << " is missing: run tools/fetch_scenes.sh (issue #4)";
-    LoadOptions lo;
-    lo.load_textures = false;
-    const Scene scene = load_gltf(file, lo);
+    TRIPLA_LOAD_FETCHED_MESH(scene, "armadillo.glb");
     const float inf = std::numeric_limits<float>::infinity();
     const Ray rays[] = {
         {{0x1.19dp-7f, 0x1.573f12p+4f, 0x1.2af3bap+8f}, 0.0f, {0x1.fbd60cp-3f, 0x1.78ab7ep-2f, -0x1.cadcf4p-1f}, inf},
