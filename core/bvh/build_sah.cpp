@@ -719,16 +719,32 @@ public:
             const std::uint64_t* k = key + a * n;
             std::uint32_t* o = ord + a * n;
             const auto less = [k](std::uint32_t x, std::uint32_t y) { return k[x] < k[y]; };
-            for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
-            // Insertion sort for the small subtrees that make up almost every call.
-            if (n <= 32) {
-                for (std::uint32_t i = 1; i < n; ++i) {
-                    const std::uint32_t x = o[i];
-                    std::uint32_t j = i;
-                    for (; j > 0 && less(x, o[j - 1]); --j) o[j] = o[j - 1];
-                    o[j] = x;
+            constexpr std::uint32_t rank_sort_max = 32;
+            if (n <= rank_sort_max) {
+                // Rank sort: each key's rank is the number of smaller keys, so o[rank] = i
+                // places it. Branch-free and vectorised, where the insertion sort it replaced
+                // mispredicted the exit of every inner loop: whole build 1.03-1.06x faster on
+                // the four fetched meshes (1 thread, 15 alternated build pairs in one process,
+                // median time ratio). Equal keys (a repeated id from the boxes overload at
+                // one centroid) would share a rank and leave a hole: then the stable sort
+                // below gives the insertion sort's order. 32 is the insertion sort's old
+                // bound, chosen, not tuned (swept subtrees have <= bins = 16 primitives).
+                constexpr std::uint32_t hole = ~0u;
+                for (std::uint32_t i = 0; i < n; ++i) o[i] = hole;
+                for (std::uint32_t i = 0; i < n; ++i) {
+                    const std::uint64_t ki = k[i];
+                    std::uint32_t rank = 0;
+                    for (std::uint32_t j = 0; j < n; ++j) rank += k[j] < ki ? 1u : 0u;
+                    o[rank] = i;
+                }
+                std::uint32_t holes = 0;
+                for (std::uint32_t i = 0; i < n; ++i) holes |= o[i] == hole ? 1u : 0u;
+                if (holes != 0) {
+                    for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
+                    std::stable_sort(o, o + n, less);
                 }
             } else {
+                for (std::uint32_t i = 0; i < n; ++i) o[i] = i;
                 std::sort(o, o + n, less);
             }
         }

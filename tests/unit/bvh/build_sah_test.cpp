@@ -284,5 +284,20 @@ TEST(BuildSah, LeavesOfBinnedNodesAreValidAndDeterministic) {
     }
 }
 
+// Equal sweep keys (the boxes overload may repeat an id at one centroid) share a rank in the
+// swept subtree's rank sort; the fallback to a stable sort must still place every primitive.
+TEST(BuildSah, RepeatedIdsAtOneCentroidKeepEveryPrimitive) {
+    const std::vector<Bounds3f> boxes(20, Bounds3f{Vec3f{0, 0, 0}, Vec3f{1, 1, 1}});
+    std::vector<std::uint32_t> ids(20, 7);
+    ids[3] = 2;
+    const Bvh bvh = build_sah(boxes, ids);
+    std::vector<std::uint32_t> got(bvh.tri_ids.begin(), bvh.tri_ids.end());
+    std::sort(got.begin(), got.end());
+    std::vector<std::uint32_t> want = ids;
+    std::sort(want.begin(), want.end());
+    EXPECT_EQ(got, want);
+}
+
 }  // namespace
 }  // namespace tripla
+
