@@ -10,19 +10,21 @@ PlanesCoefficients PlanesCoefficients::never_hit() noexcept {
 }
 
 PlanesCoefficients PlanesCoefficients::compute(Vec3f a, Vec3f b, Vec3f c,
-                                               DegenerateCount& degenerate) {
+                                               DegenerateCount& degenerate, Vec3d origin) {
     const auto g = triangle_geometry(a, b, c);
     if (!g) {
         ++degenerate.count;
         return never_hit();
     }
+    // e1, e2 and n do not depend on the origin; only the offsets use A.
+    const Vec3d a_rel = g->a - origin;
     const double n_len2 = dot(g->n, g->n);
     const Vec3d n_unit = g->n / std::sqrt(n_len2);
     const Vec3d n_beta = cross(g->e2, g->n) / n_len2;
     const Vec3d n_gamma = cross(g->n, g->e1) / n_len2;
-    const double coeffs[12] = {n_unit.x, n_unit.y, n_unit.z, -dot(n_unit, g->a),
-                               n_beta.x, n_beta.y, n_beta.z, -dot(n_beta, g->a),
-                               n_gamma.x, n_gamma.y, n_gamma.z, -dot(n_gamma, g->a)};
+    const double coeffs[12] = {n_unit.x, n_unit.y, n_unit.z, -dot(n_unit, a_rel),
+                               n_beta.x, n_beta.y, n_beta.z, -dot(n_beta, a_rel),
+                               n_gamma.x, n_gamma.y, n_gamma.z, -dot(n_gamma, a_rel)};
     float rounded[12];
     if (!round_coefficients(coeffs, rounded)) {
         ++degenerate.count;

@@ -47,7 +47,10 @@ struct alignas(16) PlanesCoefficients {
 
     /// Computes in double and rounds each coefficient once; the never-hit record (and one
     /// more in `degenerate`) for degenerate triangles.
-    static PlanesCoefficients compute(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
+    /// `origin`: the coefficients of the triangle translated by -origin (the local-origin
+    /// records, tri_planes_local.h); A - origin is taken in double, exact for origin 0.
+    static PlanesCoefficients compute(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate,
+                                      Vec3d origin = {0.0, 0.0, 0.0});
     static PlanesCoefficients never_hit() noexcept;
 };
 static_assert(sizeof(PlanesCoefficients) == 48);

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "geom/triangle_geometry.h"
-#include "math/assert.h"
 #include "math/float_bits.h"
 
 namespace tripla {
@@ -24,31 +22,7 @@ LocalFrame LocalFrame::around(std::span<const Triangle> tris) {
 
 PlanesCoefficients local_planes_coefficients(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
                                              DegenerateCount& degenerate) {
-    const auto g = triangle_geometry(a, b, c);
-    if (!g) {
-        ++degenerate.count;
-        return PlanesCoefficients::never_hit();
-    }
-    // The same formulas as PlanesCoefficients::compute (tri_planes.h derivation), with the
-    // vertex A replaced by A - C: e1, e2 and n do not depend on the origin.
-    const Vec3d a_local = g->a - Vec3d(frame.origin);
-    const double n_len2 = dot(g->n, g->n);
-    const Vec3d n_unit = g->n / std::sqrt(n_len2);
-    const Vec3d n_beta = cross(g->e2, g->n) / n_len2;
-    const Vec3d n_gamma = cross(g->n, g->e1) / n_len2;
-    const double coeffs[12] = {n_unit.x,  n_unit.y,  n_unit.z,  -dot(n_unit, a_local),
-                               n_beta.x,  n_beta.y,  n_beta.z,  -dot(n_beta, a_local),
-                               n_gamma.x, n_gamma.y, n_gamma.z, -dot(n_gamma, a_local)};
-    float rounded[12];
-    if (!round_coefficients(coeffs, rounded)) {
-        ++degenerate.count;
-        return PlanesCoefficients::never_hit();
-    }
-    PlanesCoefficients r{{rounded[0], rounded[1], rounded[2]}, rounded[3],
-                         {rounded[4], rounded[5], rounded[6]}, rounded[7],
-                         {rounded[8], rounded[9], rounded[10]}, rounded[11]};
-    TRIPLA_ASSERT(is_finite(r.n) && is_finite(r.n_beta) && is_finite(r.n_gamma));
-    return r;
+    return PlanesCoefficients::compute(a, b, c, degenerate, Vec3d(frame.origin));
 }
 
 }  // namespace tripla
