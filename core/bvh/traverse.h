@@ -64,7 +64,8 @@ struct BoxRay {
     bool negative[3];
 };
 
-inline BoxRay prepare_box_ray(const Ray& ray) noexcept {
+/// Inlined by force: once per ray, and GCC kept it out of line in trace_wide (a call per ray).
+[[gnu::always_inline]] inline BoxRay prepare_box_ray(const Ray& ray) noexcept {
     // 1/+-0 = +-inf: a zero component makes that axis's slab distances +-inf, or NaN when
     // the origin lies exactly on the slab plane (0 * inf), which slab_test absorbs.
     const Vec3f inv{1.0f / ray.d.x, 1.0f / ray.d.y, 1.0f / ray.d.z};

@@ -39,20 +39,29 @@
 /// Cheaper, still rigorous, forms of the magnitudes (Hoelder; measured 2.3x cheaper bound
 /// code in the packs than the componentwise sums): |n_i| <= 1 (unit normal, rounded), so
 /// |n|.|O| <= |O|_1 and |n|.|D| <= |D|_1, per-ray constants; |nb|.M <= |nb|_1 |M|_inf with
-/// |M|_inf <= |O|_inf + |t| |D|_inf, and |nb|.|D| <= |nb|_1 |D|_inf. So the code computes
+/// |M|_inf <= |O|_inf + |t| |D|_inf, and |nb|.|D| <= |nb|_1 |D|_inf. So, with
+/// den = |det| - E_det (the denominator of dt),
 ///   E_num = gamma_7 (|O|_1 + |d|),  E_det = gamma_5 |D|_1,
-///   bound_beta = gamma_11 |d_beta| + |nb|_1 k,  k = gamma_11 (|O|_inf + |t| |D|_inf) + dt |D|_inf,
-/// and k regrouped by |t| (the same real number) so that only k = k0 + |t| k1 waits for t;
-/// k0 and k1 need only det, so they are computed while t's division runs (one division
-/// and two operations fewer on the path after t; planes-robust-avx8 in the study):
-///   q  = 1 / (|det| - E_det)
-///   k0 = gamma_11 |O|_inf + (E_num q) |D|_inf
-///   k1 = |D|_inf ((gamma_11 + gamma_1) + ((1 + gamma_1) E_det) q).
-/// The bounds are themselves evaluated in float, at most 21 roundings along the longest
-/// chain (|D|_1 -> E_det -> q, k1, k, bound_alpha, the slack product), each rounding down
-/// at worst (all terms are >= 0; the denominator |det| - E_det >= |det| / 2 keeps its
-/// relative rounding within 2 u), so the computed bound is scaled by bound_slack =
-/// 1 + gamma_24 (covers (1 - u)^-22 and the rounding of the constants themselves).
+///   bound_beta = gamma_11 |d_beta| + |nb|_1 k,  k = gamma_11 (|O|_inf + |t| |D|_inf) + dt |D|_inf.
+/// No division: the test compares den * beta with den * bound_beta (den > 0), and den * k
+/// regroups without 1 / den (the same real number):
+///   den k = den (gamma_11 |O|_inf + |t| (gamma_11 + gamma_1) |D|_inf)
+///           + |D|_inf (E_num + |t| (1 + gamma_1) E_det).
+/// The per-ray factors (gamma_11 |O|_inf, (gamma_11 + gamma_1) |D|_inf, gamma_7 |D|_inf,
+/// (1 + gamma_1) E_det |D|_inf, each times -bound_slack) are made once per ray
+/// (PlanesRobustRay), so a test adds about 35 operations to the plain one and no division
+/// (the previous form's 1 / den cost a second division per pack: tools/bench_rays/README.md).
+/// alpha's own term gamma_2 (1 + |beta| + |gamma|) is taken as 5 gamma_2: a crossing inside
+/// the triangle has beta*, gamma* <= 1, so with bounds <= robust_bound_cap = 1 the computed
+/// |beta|, |gamma| <= 2; where they are larger, beta's or gamma's own test already decides
+/// (the crossing is not inside), so only the hole-free guarantee matters and it holds.
+/// The bounds are themselves evaluated in float, every term of one sign (they are formed
+/// negated, the floors -bound): at most 20 roundings along the longest chain (|D|_1 ->
+/// E_det -> (1 + gamma_1) E_det -> times -slack, |D|_inf, |t| -> sums -> |nb|_1 times ->
+/// alpha's sums: 14; den's rounding and E_det's against their real values: 4; fl(den beta):
+/// 1; the rounded -slack: 1), each rounding toward zero at worst (den >= |det| / 2 keeps its
+/// relative error within 2 u), so the bound is scaled by bound_slack = 1 + gamma_24 (covers
+/// (1 - u)^-22 and the rounding of the gamma constants themselves).
 /// A ray within rounding of parallel to the plane (|det| <= 2 E_det, i.e. |cos| below
 /// 10 u |D|_1 / |D|_2 <= 1.1e-6), and any test whose alpha bound exceeds robust_bound_cap =
 /// 1, gets bound 0, i.e. the plain planes decision: no guarantee there (holes possible),
@@ -81,24 +90,70 @@
 
 namespace tripla {
 
-/// What the robust test needs per ray (prepared once per ray, not per triangle): the ray and
-/// the norms of its origin and direction that the bounds read (header comment).
+namespace detail {
+
+/// See the header comment for every constant.
+inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
+inline constexpr float robust_neg_slack = -robust_bound_slack;
+inline constexpr float robust_g11_plus_g1 = higham_gamma(11) + higham_gamma(1);
+/// -slack gamma_11 (|d_beta|'s factor, and |O|_inf's), -slack 5 gamma_2 (alpha's own term).
+inline constexpr float robust_neg_g11 = robust_neg_slack * higham_gamma(11);
+inline constexpr float robust_neg_alpha_term = robust_neg_slack * (5.0f * higham_gamma(2));
+/// Largest widening (barycentric units): a test whose alpha bound exceeds it gets the plain
+/// decision. Without a cap, a ray within a few roundings of parallel to a far plane has a t
+/// uncertain by ~100 % and bounds of 1e6, and is accepted by triangles it passes at any
+/// distance (found by tools/bench_rays' brute-force check on armadillo: hits at t ~ 3e7).
+/// With 1 (a false hit lies within two triangle widths of an edge at worst) the guarantee
+/// holds for global records on the shared-mesh cases up to offset 1e4 (measured: 0 holes;
+/// 1/4 leaks 98 of 6000 rays at 1e4, 1/16 leaks at 1e3) and for local records at every
+/// offset measured (1e5) — tests/hard/planes_robust_test.cpp. The test compares
+/// den * alpha_bound with den, so the cap is 1 exactly (a different cap is one more product).
+inline constexpr float robust_bound_cap = 1.0f;
+
+}  // namespace detail
+
+/// What the robust test needs per ray (prepared once per ray, not per triangle): the ray, the
+/// norms of its origin and direction, and the bounds' per-ray factors (header comment), the
+/// "neg_" ones times -bound_slack.
 struct PlanesRobustRay {
     Ray ray;
-    float o_l1, d_l1;    ///< |O|_1, |D|_1
-    float o_max, d_max;  ///< |O|_inf, |D|_inf
+    float o_l1, o_max;       ///< |O|_1, |O|_inf
+    float d_max;             ///< |D|_inf
+    float e_det, two_e_det;  ///< E_det = gamma_5 |D|_1, and 2 E_det (the parallel threshold)
+    float neg_o_term;        ///< -slack gamma_11 |O|_inf
+    float neg_t_term;        ///< -slack (gamma_11 + gamma_1) |D|_inf
+    float neg_num_term;      ///< -slack gamma_7 |D|_inf (times |O|_1 + |d|: E_num |D|_inf)
+    float neg_det_term;      ///< -slack (1 + gamma_1) E_det |D|_inf
 
-    static PlanesRobustRay of(const Ray& r) noexcept {
+    /// Inlined by force: called once per ray before the traversal, and out of line it cost a
+    /// call per ray (tools/bench_rays, primary rays).
+    [[gnu::always_inline]] static PlanesRobustRay of(const Ray& r) noexcept {
         const Vec3f ao = abs(r.o), ad = abs(r.d);
-        return {r, (ao.x + ao.y) + ao.z, (ad.x + ad.y) + ad.z, max_component(ao), max_component(ad)};
+        const float o_max = max_component(ao), d_max = max_component(ad);
+        const float e_det = higham_gamma(5) * ((ad.x + ad.y) + ad.z);
+        return {r,
+                (ao.x + ao.y) + ao.z,
+                o_max,
+                d_max,
+                e_det,
+                2.0f * e_det,
+                detail::robust_neg_g11 * o_max,
+                (detail::robust_neg_slack * detail::robust_g11_plus_g1) * d_max,
+                (detail::robust_neg_slack * higham_gamma(7)) * d_max,
+                (detail::robust_neg_slack * ((1.0f + higham_gamma(1)) * e_det)) * d_max};
     }
 };
 
-/// One robust planes test, before the decision: the computed t, beta, gamma, alpha and the
-/// bounds on their rounding error (all 0 when t is out of range or the ray is parallel).
+/// One robust planes test, before the decision: the computed t, beta, gamma, alpha; the
+/// decision's scale and floors (accept iff scale * x >= x's floor for beta, gamma, alpha;
+/// scale = den and floor = -den * bound, or scale 1 and floor 0 where no bound is given: the
+/// plain decision); and, for reports and tests, the bounds in barycentric units (-floor /
+/// scale, rounded up).
 struct PlanesBounded {
     bool t_in_range = false;
     float t = 0.0f, beta = 0.0f, gamma = 0.0f, alpha = 0.0f;
+    float scale = 1.0f;
+    float beta_floor = 0.0f, gamma_floor = 0.0f, alpha_floor = 0.0f;
     float beta_bound = 0.0f, gamma_bound = 0.0f, alpha_bound = 0.0f;
 };
 
@@ -107,19 +162,6 @@ namespace detail {
 inline float l1_norm(Vec3f a) noexcept {
     return (std::abs(a.x) + std::abs(a.y)) + std::abs(a.z);
 }
-
-/// See the header comment for every constant.
-inline constexpr float robust_bound_slack = 1.0f + higham_gamma(24);
-inline constexpr float robust_g11_plus_g1 = higham_gamma(11) + higham_gamma(1);
-/// Largest widening (barycentric units): a test whose alpha bound exceeds it gets the plain
-/// decision. Without a cap, a ray within a few roundings of parallel to a far plane has a t
-/// uncertain by ~100 % and bounds of 1e6, and is accepted by triangles it passes at any
-/// distance (found by tools/bench_rays' brute-force check on armadillo: hits at t ~ 3e7).
-/// With 1 (a false hit lies within two triangle widths of an edge at worst) the guarantee
-/// holds for global records on the shared-mesh cases up to offset 1e4 (measured: 0 holes;
-/// 1/4 leaks 98 of 6000 rays at 1e4, 1/16 leaks at 1e3) and for local records at every
-/// offset measured (1e5) — tests/hard/planes_robust_test.cpp.
-inline constexpr float robust_bound_cap = 1.0f;
 
 }  // namespace detail
 
@@ -142,31 +184,34 @@ inline PlanesBounded planes_values(const PlanesCoefficients& c, const Ray& ray,
 }
 
 /// Fills in the error bounds of the header comment for values from planes_values (det is
-/// recomputed: the same 5 operations, cheaper than carrying it through the fast path).
+/// recomputed: the same 5 operations, cheaper than carrying it through the fast path). The
+/// pack form (tri_planes_robust_simd.h) evaluates the same expressions in the same order.
 inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
                        PlanesBounded& out) noexcept {
-    const float det = dot(c.n, r.ray.d);
-    const float abs_t = std::abs(out.t);
-    const float abs_det = std::abs(det);
-    const float e_det = higham_gamma(5) * r.d_l1;
+    const float abs_det = std::abs(dot(c.n, r.ray.d));
     // Within rounding of parallel: no bound can be given cheaply; plain planes decision.
-    if (!(abs_det > 2.0f * e_det)) return;
-    const float e_num = higham_gamma(7) * (r.o_l1 + std::abs(c.d));
-    // dt and k regrouped by |t| (header comment): k = k0 + |t| k1.
-    const float q = 1.0f / (abs_det - e_det);
-    const float k0 = higham_gamma(11) * r.o_max + (e_num * q) * r.d_max;
-    const float k1 = r.d_max * (detail::robust_g11_plus_g1 + ((1.0f + higham_gamma(1)) * e_det) * q);
-    const float k = k0 + abs_t * k1;
-    const float bb = higham_gamma(11) * std::abs(c.d_beta) + detail::l1_norm(c.n_beta) * k;
-    const float bg = higham_gamma(11) * std::abs(c.d_gamma) + detail::l1_norm(c.n_gamma) * k;
-    const float ba =
-        bb + bg + higham_gamma(2) * (1.0f + std::abs(out.beta) + std::abs(out.gamma));
-    // alpha's bound is the largest; beyond the cap the crossing is too uncertain to widen.
-    const float alpha_bound = detail::robust_bound_slack * ba;
-    if (!(alpha_bound <= detail::robust_bound_cap)) return;
-    out.beta_bound = detail::robust_bound_slack * bb;
-    out.gamma_bound = detail::robust_bound_slack * bg;
-    out.alpha_bound = alpha_bound;
+    if (!(abs_det > r.two_e_det)) return;
+    const float den = abs_det - r.e_det;
+    const float abs_t = std::abs(out.t);
+    // -slack den k (header comment), then -slack den bound for beta, gamma, alpha.
+    const float neg_k = den * (r.neg_o_term + abs_t * r.neg_t_term) +
+                        (r.neg_num_term * (r.o_l1 + std::abs(c.d)) + abs_t * r.neg_det_term);
+    const float neg_h = den * detail::robust_neg_g11;
+    const float beta_floor = detail::l1_norm(c.n_beta) * neg_k + std::abs(c.d_beta) * neg_h;
+    const float gamma_floor = detail::l1_norm(c.n_gamma) * neg_k + std::abs(c.d_gamma) * neg_h;
+    const float alpha_floor = (beta_floor + gamma_floor) + den * detail::robust_neg_alpha_term;
+    // alpha's bound is the largest; beyond the cap (1: den * bound > den) the crossing is too
+    // uncertain to widen.
+    if (!(alpha_floor >= -den)) return;
+    out.scale = den;
+    out.beta_floor = beta_floor;
+    out.gamma_floor = gamma_floor;
+    out.alpha_floor = alpha_floor;
+    // -floor / den rounded, then up by 2 ulp: at least the real bound the floor stands for.
+    constexpr float up = 1.0f + 4.0f * float_unit_roundoff;
+    out.beta_bound = (-beta_floor / den) * up;
+    out.gamma_bound = (-gamma_floor / den) * up;
+    out.alpha_bound = (-alpha_floor / den) * up;
 }
 
 /// planes_values with the bounds (for the tests: every value and its bound).
@@ -177,18 +222,20 @@ inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const Plane
     return out;
 }
 
-/// Accepts a bounded test: each barycentric >= -its bound (ordered: NaN rejects).
+/// Accepts a bounded test: scale * each barycentric >= its floor (ordered: NaN rejects). With
+/// scale 1 and floors 0 this is the plain test (x * 1 is exact).
 inline bool accept_bounded(const PlanesBounded& b, TriHit& hit) noexcept {
-    if (!(b.t_in_range && b.beta >= -b.beta_bound && b.gamma >= -b.gamma_bound &&
-          b.alpha >= -b.alpha_bound))
+    if (!(b.t_in_range && b.beta * b.scale >= b.beta_floor && b.gamma * b.scale >= b.gamma_floor &&
+          b.alpha * b.scale >= b.alpha_floor))
         return false;
     hit = TriHit{b.t, b.beta, b.gamma};
     return true;
 }
 
 /// The robust decision with a fast path: a crossing accepted with bound 0 (inside the
-/// triangle as computed) is accepted without computing the bounds, since every bound is
-/// >= 0 (or NaN, which only NaN values produce, and those fail the plain test too); the
+/// triangle as computed) is accepted without computing the bounds, since every floor is
+/// <= 0 and the scale > 0 (or NaN, which only NaN values produce, and those fail the plain
+/// test too); the
 /// bounds are computed only for rays in the t range that the plain test rejects. Same
 /// answers as accept_bounded(planes_with_bounds(...)) — tests/hard/planes_robust_test.cpp.
 inline bool robust_intersect(const PlanesCoefficients& c, const PlanesRobustRay& r, float t_max,

@@ -20,44 +20,40 @@ namespace tripla {
 template <int W>
 struct PlanesRobustShiftedRay;
 
-/// PlanesRobustRay for the packs: the plain pack ray plus the per-ray magnitudes of the
-/// bounds (|O|_1, |O|_inf, |D|_inf, the E_det factor gamma_5 |D|_1, computed in scalar
-/// exactly as PlanesRobustTri does). The pack test reads the magnitudes through o_l1_lanes()
-/// ... so that a local-origin pack's ray (PlanesRobustShiftedRay) can supply its own.
+/// PlanesRobustRay for the packs: the plain pack ray plus the per-ray factors of the bounds,
+/// computed in scalar by PlanesRobustRay::of (bit for bit the scalar test's). The pack test
+/// reads the two origin-dependent ones through o_l1_lanes() and neg_o_term_lanes(), so that
+/// a local-origin pack's ray (PlanesRobustShiftedRay) can supply its own.
 template <int W>
 struct PlanesRobustPackRay {
     using F = typename detail::Lanes<W>::F;
     PlanesPackRay<W> plain;
     // Scalars, broadcast where used (a load operand each): as vectors they were 5 more
     // registers held across the traversal, which then spilled its own (tools/bench_rays).
-    float o_l1, o_max, d_max, e_det;
-    float c_det;  ///< (1 + gamma_1) E_det
+    PlanesRobustRay factors;
 
-    static PlanesRobustPackRay of(const Ray& ray) noexcept {
-        const PlanesRobustRay r = PlanesRobustRay::of(ray);
-        const float e_det = higham_gamma(5) * r.d_l1;
-        return {PlanesPackRay<W>::of(ray), r.o_l1, r.o_max, r.d_max, e_det,
-                (1.0f + higham_gamma(1)) * e_det};
+    [[gnu::always_inline]] static PlanesRobustPackRay of(const Ray& ray) noexcept {
+        return {PlanesPackRay<W>::of(ray), PlanesRobustRay::of(ray)};
     }
-    const PlanesRobustPackRay& scalars() const noexcept { return *this; }
-    F o_l1_lanes() const noexcept { return detail::Lanes<W>::broadcast(&o_l1); }
-    F o_max_lanes() const noexcept { return detail::Lanes<W>::broadcast(&o_max); }
+    const PlanesRobustRay& scalars() const noexcept { return factors; }
+    F o_l1_lanes() const noexcept { return detail::Lanes<W>::broadcast(&factors.o_l1); }
+    F neg_o_term_lanes() const noexcept { return detail::Lanes<W>::broadcast(&factors.neg_o_term); }
     PlanesRobustShiftedRay<W> shifted(const Vec3f& c) const noexcept;
 };
 
 /// A PlanesRobustPackRay with origin O - c (PlanesPackRay::shifted, in registers) and
-/// |O - c|_1, |O - c|_inf lane for lane as PlanesRobustRay::of computes them for
-/// LocalFrame::enter's ray ((|x| + |y|) + |z|; max is exact in any order).
+/// |O - c|_1 and -slack gamma_11 |O - c|_inf lane for lane as PlanesRobustRay::of computes
+/// them for LocalFrame::enter's ray ((|x| + |y|) + |z|; max is exact in any order).
 template <int W>
 struct PlanesRobustShiftedRay {
     using F = typename detail::Lanes<W>::F;
     PlanesPackRay<W> plain;
-    F o_l1, o_max;
+    F o_l1, neg_o_term;
     const PlanesRobustPackRay<W>* base;
 
-    const PlanesRobustPackRay<W>& scalars() const noexcept { return *base; }
+    const PlanesRobustRay& scalars() const noexcept { return base->factors; }
     F o_l1_lanes() const noexcept { return o_l1; }
-    F o_max_lanes() const noexcept { return o_max; }
+    F neg_o_term_lanes() const noexcept { return neg_o_term; }
 };
 
 template <int W>
@@ -67,7 +63,8 @@ inline PlanesRobustShiftedRay<W> PlanesRobustPackRay<W>::shifted(const Vec3f& c)
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
     const F ax = L::both(moved.o[0], abs_mask), ay = L::both(moved.o[1], abs_mask),
             az = L::both(moved.o[2], abs_mask);
-    return {moved, L::add(L::add(ax, ay), az), L::max_keep(L::max_keep(ax, ay), az), this};
+    return {moved, L::add(L::add(ax, ay), az),
+            L::mul(L::set1(detail::robust_neg_g11), L::max_keep(L::max_keep(ax, ay), az)), this};
 }
 
 template <int W>
@@ -83,7 +80,7 @@ struct alignas(64) PlanesRobustPack {
         for (std::size_t i = 0; i < records.size(); ++i) lanes[i] = PlanesTri{records[i].planes};
         return PlanesRobustPack{PlanesPack<W>::from_records(std::span<const PlanesTri>(lanes, records.size()))};
     }
-    static RayPrep prepare(const Ray& ray) noexcept { return RayPrep::of(ray); }
+    [[gnu::always_inline]] static RayPrep prepare(const Ray& ray) noexcept { return RayPrep::of(ray); }
 
     /// `Prep`: PlanesRobustPackRay<W> or PlanesRobustShiftedRay<W>.
     template <class Prep>
@@ -132,47 +129,43 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
     L::store(out.t, t);
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
-    // The scalar code's plain test (its fast path) is not evaluated: every bound is >= 0
-    // (and-masked to +0 where none is given), so beta >= -bound accepts whatever beta >= 0
-    // accepts, and the widened test alone is the scalar decision. No early return when every
-    // in-range lane passes, or when none is near: in the study's timing set and on
-    // elephant.glb that branch is unpredictable and measured slower (226 vs 196-233 Mtests/s,
-    // tools/study_isect --quick; 0.87 vs 0.91 of planes on primary rays, tools/bench_rays).
+    // The scalar code's plain test (its fast path) is not evaluated: every floor is <= 0 and
+    // the scale > 0 (and-masked to floor +0, scale 1 where no bound is given), so
+    // scale * beta >= floor accepts whatever beta >= 0 accepts, and the widened test alone is
+    // the scalar decision. No early return when every in-range lane passes, or when none is
+    // near: in the study's timing set and on elephant.glb that branch is unpredictable and
+    // measured slower (226 vs 196-233 Mtests/s, tools/study_isect --quick; 0.87 vs 0.91 of
+    // planes on primary rays, tools/bench_rays).
 
     // add_bounds (tri_planes_robust.h), lane for lane.
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
     const auto fabs = [&](F x) { return L::both(x, abs_mask); };
     const auto l1 = [&](F ax, F ay, F az) { return L::add(L::add(fabs(ax), fabs(ay)), fabs(az)); };
-    const F abs_t = fabs(t);
+    const PlanesRobustRay& per_ray = r.scalars();
     const F abs_det = fabs(det);
-    const PlanesRobustPackRay<W>& per_ray = r.scalars();
-    const F e_det = L::broadcast(&per_ray.e_det);
-    // Scalar: !(abs_det > 2 e_det) gives bound 0; GT_OQ (ordered) is that predicate.
+    // Scalar: !(abs_det > 2 e_det) gives no bound; GT_OQ (ordered) is that predicate.
     F ok;
-    if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
-    else ok = _mm_cmp_ps(abs_det, L::mul(L::set1(2.0f), e_det), _CMP_GT_OQ);
-    const F e_num = L::mul(L::set1(higham_gamma(7)), L::add(r.o_l1_lanes(), fabs(L::load(p.d))));
-    // k = k0 + |t| k1 (tri_planes_robust.h): k0, k1 wait only for det, not for t.
-    const F d_max = L::broadcast(&per_ray.d_max);
-    const F g11 = L::set1(higham_gamma(11));
-    const F q = L::div(L::set1(1.0f), L::sub(abs_det, e_det));
-    const F k0 = L::add(L::mul(g11, r.o_max_lanes()), L::mul(L::mul(e_num, q), d_max));
-    const F k1 = L::mul(d_max, L::add(L::set1(detail::robust_g11_plus_g1), L::mul(L::broadcast(&per_ray.c_det), q)));
-    const F k = L::add(k0, L::mul(abs_t, k1));
-    const F bb = L::add(L::mul(g11, fabs(db)), L::mul(l1(nbx, nby, nbz), k));
-    const F bg = L::add(L::mul(g11, fabs(dg)), L::mul(l1(ngx, ngy, ngz), k));
-    const F ba = L::add(L::add(bb, bg),
-                        L::mul(L::set1(higham_gamma(2)), L::add(L::add(one, fabs(beta)), fabs(gamma))));
-    // Lanes too close to parallel or over the cap get bound 0 (and-mask), as in the scalar
-    // code (LE_OQ: a NaN bound fails the cap).
-    // The negated bounds directly: (-slack) x is exactly -(slack x), the scalar -bound.
-    const F neg_slack = L::set1(-detail::robust_bound_slack);
-    const F neg_alpha_bound = L::mul(neg_slack, ba);
-    ok = L::both(ok, L::ge(neg_alpha_bound, L::set1(-detail::robust_bound_cap)));
+    if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::broadcast(&per_ray.two_e_det), _CMP_GT_OQ);
+    else ok = _mm_cmp_ps(abs_det, L::broadcast(&per_ray.two_e_det), _CMP_GT_OQ);
+    const F den = L::sub(abs_det, L::broadcast(&per_ray.e_det));
+    const F abs_t = fabs(t);
+    const F neg_k =
+        L::add(L::mul(den, L::add(r.neg_o_term_lanes(), L::mul(abs_t, L::broadcast(&per_ray.neg_t_term)))),
+               L::add(L::mul(L::broadcast(&per_ray.neg_num_term), L::add(r.o_l1_lanes(), fabs(L::load(p.d)))),
+                      L::mul(abs_t, L::broadcast(&per_ray.neg_det_term))));
+    const F neg_h = L::mul(den, L::set1(detail::robust_neg_g11));
+    const F beta_floor = L::add(L::mul(l1(nbx, nby, nbz), neg_k), L::mul(fabs(db), neg_h));
+    const F gamma_floor = L::add(L::mul(l1(ngx, ngy, ngz), neg_k), L::mul(fabs(dg), neg_h));
+    const F alpha_floor =
+        L::add(L::add(beta_floor, gamma_floor), L::mul(den, L::set1(detail::robust_neg_alpha_term)));
+    // Lanes too close to parallel or over the cap get scale 1 and floor 0 (the plain test),
+    // as in the scalar code (GE_OQ: a NaN floor fails the cap).
+    ok = L::both(ok, L::ge(alpha_floor, L::neg(den)));
+    const F scale = L::select(ok, den, one);
     const F widened =
-        L::both(L::both(L::ge(beta, L::both(ok, L::mul(neg_slack, bb))),
-                        L::ge(gamma, L::both(ok, L::mul(neg_slack, bg)))),
-                L::ge(alpha, L::both(ok, neg_alpha_bound)));
+        L::both(L::both(L::ge(L::mul(beta, scale), L::both(ok, beta_floor)),
+                        L::ge(L::mul(gamma, scale), L::both(ok, gamma_floor))),
+                L::ge(L::mul(alpha, scale), L::both(ok, alpha_floor)));
     return L::mask(L::both(in_range, widened));
 }
 

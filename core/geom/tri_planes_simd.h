@@ -70,6 +70,8 @@ struct Lanes<4> {
     static F ge(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm_and_ps(a, b); }
+    /// `mask ? a : b` lane by lane, for a compare result `mask`.
+    static F select(F mask, F a, F b) noexcept { return _mm_blendv_ps(b, a, mask); }
     /// `c > acc ? c : acc` and `c < acc ? c : acc`: MAXPS/MINPS return the second operand
     /// when either is NaN, so a NaN candidate keeps the accumulator.
     static F max_keep(F c, F acc) noexcept { return _mm_max_ps(c, acc); }
@@ -92,6 +94,7 @@ struct Lanes<8> {
     static F ge(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm256_and_ps(a, b); }
+    static F select(F mask, F a, F b) noexcept { return _mm256_blendv_ps(b, a, mask); }
     static F max_keep(F c, F acc) noexcept { return _mm256_max_ps(c, acc); }
     static F min_keep(F c, F acc) noexcept { return _mm256_min_ps(c, acc); }
     static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm256_movemask_ps(m)); }
@@ -107,7 +110,9 @@ struct PlanesPackRay {
     using F = typename detail::Lanes<W>::F;
     F o[3], d[3], t_min;
 
-    static PlanesPackRay of(const Ray& r) noexcept {
+    /// Inlined by force, like every per-ray setup of the traversal: out of line (GCC's choice
+    /// for some records) it cost a call per ray (tools/bench_rays, primary rays).
+    [[gnu::always_inline]] static PlanesPackRay of(const Ray& r) noexcept {
         using L = detail::Lanes<W>;
         return {{L::set1(r.o.x), L::set1(r.o.y), L::set1(r.o.z)},
                 {L::set1(r.d.x), L::set1(r.d.y), L::set1(r.d.z)},
@@ -219,7 +224,9 @@ struct alignas(64) PlanesPack {
     /// The scalar record in lane i.
     PlanesTri lane(int i) const noexcept;
 
-    static PlanesPackRay<W> prepare(const Ray& ray) noexcept { return PlanesPackRay<W>::of(ray); }
+    [[gnu::always_inline]] static PlanesPackRay<W> prepare(const Ray& ray) noexcept {
+        return PlanesPackRay<W>::of(ray);
+    }
 
     /// Bit i set iff lane i hits with t in [ray.t_min, t_max]; fills `out` for those lanes.
     unsigned intersect_lanes(const PlanesPackRay<W>& ray, float t_max, PackHits<W>& out) const noexcept;

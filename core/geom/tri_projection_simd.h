@@ -98,7 +98,7 @@ struct alignas(W == 8 ? 64 : 32) ProjectionPack {
     /// The scalar record in lane i (pads zero).
     ProjectionTri lane(int i) const noexcept;
 
-    static ProjectionPackRay prepare(const Ray& ray) noexcept {
+    [[gnu::always_inline]] static ProjectionPackRay prepare(const Ray& ray) noexcept {
         return ProjectionPackRay{
             {ray.o.x, ray.o.y, ray.o.z, ray.o.x, ray.o.y, ray.o.z, ray.o.x, ray.o.y},
             {ray.d.x, ray.d.y, ray.d.z, ray.d.x, ray.d.y, ray.d.z, ray.d.x, ray.d.y},

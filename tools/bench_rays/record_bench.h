@@ -59,6 +59,21 @@ inline constexpr bool has_wide_pack =
 template <class R>
 inline constexpr bool exact_across_layouts = !is_local_record<R>;
 
+/// Records that widen the barycentric test by a rounding-error bound (tri_planes_robust.h).
+template <class R>
+inline constexpr bool widens_edges = R::name().find("robust") != std::string_view::npos;
+
+/// A widened record's brute-force hit that a BVH may legitimately not return: its computed
+/// barycentrics lie outside the closed triangle (accepted only through the bound), so the
+/// crossing may lie outside the triangle's box (by up to the bound; found on
+/// 2CylinderEngine.glb, a 233-unit sliver whose widened hit is 6e-4 outside its box), and
+/// the traversal then returns the next hit (a neighbour at the same t within rounding) or
+/// nothing (a ray grazing past a silhouette). Never tolerated for a plain-inside hit.
+inline bool widened_hit_culled(bool got, float t_got, const TraceHit& want) {
+    const float edge = std::min({want.beta, want.gamma, 1.0f - want.beta - want.gamma});
+    return edge < 0.0f && (!got || t_got >= want.t);
+}
+
 /// Local-origin records: the same answer up to rounding. t within 1e-5 max(t, |O|_inf) (the
 /// frames' roundings are ~1e-7 of that); a hit/miss difference is accepted when the hit that
 /// exists lies within 1e-4 (barycentric) of an edge of its triangle.
@@ -238,6 +253,9 @@ public:
             TraversalCounters unused;
             const bool got = trace_one<L, Q, Stats::Off>(set.rays[i], h, unused);
             const bool want = ref[k].slot != TraceHit::no_slot;
+            if constexpr (widens_edges<R>) {
+                if (want && widened_hit_culled(got, h.t, ref[k])) continue;
+            }
             if constexpr (exact_across_layouts<R>) {
                 if (got == want && (Q == Query::Any || !got || h.t == ref[k].t)) continue;
             } else {
