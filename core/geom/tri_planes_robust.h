@@ -106,8 +106,8 @@ inline constexpr float robust_neg_alpha_term = robust_neg_slack * (5.0f * higham
 /// With 1 (a false hit lies within two triangle widths of an edge at worst) the guarantee
 /// holds for global records on the shared-mesh cases up to offset 1e4 (measured: 0 holes;
 /// 1/4 leaks 98 of 6000 rays at 1e4, 1/16 leaks at 1e3) and for local records at every
-/// offset measured (1e5) — tests/hard/planes_robust_test.cpp. The test compares
-/// den * alpha_bound with den, so the cap is 1 exactly (a different cap is one more product).
+/// offset measured (1e5) — tests/hard/planes_robust_test.cpp. The test compares alpha's
+/// floor (-den * alpha_bound) with -den * cap (exact for cap 1).
 inline constexpr float robust_bound_cap = 1.0f;
 
 }  // namespace detail
@@ -200,9 +200,8 @@ inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
     const float beta_floor = detail::l1_norm(c.n_beta) * neg_k + std::abs(c.d_beta) * neg_h;
     const float gamma_floor = detail::l1_norm(c.n_gamma) * neg_k + std::abs(c.d_gamma) * neg_h;
     const float alpha_floor = (beta_floor + gamma_floor) + den * detail::robust_neg_alpha_term;
-    // alpha's bound is the largest; beyond the cap (1: den * bound > den) the crossing is too
-    // uncertain to widen.
-    if (!(alpha_floor >= -den)) return;
+    // alpha's bound is the largest; beyond the cap the crossing is too uncertain to widen.
+    if (!(alpha_floor >= -den * detail::robust_bound_cap)) return;
     out.scale = den;
     out.beta_floor = beta_floor;
     out.gamma_floor = gamma_floor;

@@ -160,7 +160,7 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
         L::add(L::add(beta_floor, gamma_floor), L::mul(den, L::set1(detail::robust_neg_alpha_term)));
     // Lanes too close to parallel or over the cap get scale 1 and floor 0 (the plain test),
     // as in the scalar code (GE_OQ: a NaN floor fails the cap).
-    ok = L::both(ok, L::ge(alpha_floor, L::neg(den)));
+    ok = L::both(ok, L::ge(alpha_floor, L::mul(L::neg(den), L::set1(detail::robust_bound_cap))));
     const F scale = L::select(ok, den, one);
     const F widened =
         L::both(L::both(L::ge(L::mul(beta, scale), L::both(ok, beta_floor)),
