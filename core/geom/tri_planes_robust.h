@@ -49,17 +49,19 @@
 ///           + |D|_inf (E_num + |t| (1 + gamma_1) E_det).
 /// The per-ray factors (gamma_11 |O|_inf, (gamma_11 + gamma_1) |D|_inf, gamma_7 |D|_inf,
 /// (1 + gamma_1) E_det |D|_inf, each times -bound_slack) are made once per ray
-/// (PlanesRobustRay), so a test adds about 35 operations to the plain one and no division
-/// (the previous form's 1 / den cost a second division per pack: tools/bench_rays/README.md).
+/// (PlanesRobustRay), and each floor -slack den bound is evaluated as x0 + |t| x1 with
+/// x0, x1 from det alone (computed while t's division runs, so that one product and one sum
+/// wait for t): no division (the previous form's 1 / den cost a second division per pack)
+/// and a decision that is ready almost as soon as the plain test's (tools/bench_rays/README.md).
 /// alpha's own term gamma_2 (1 + |beta| + |gamma|) is taken as 5 gamma_2: a crossing inside
 /// the triangle has beta*, gamma* <= 1, so with bounds <= robust_bound_cap = 1 the computed
 /// |beta|, |gamma| <= 2; where they are larger, beta's or gamma's own test already decides
 /// (the crossing is not inside), so only the hole-free guarantee matters and it holds.
 /// The bounds are themselves evaluated in float, every term of one sign (they are formed
-/// negated, the floors -bound): at most 20 roundings along the longest chain (|D|_1 ->
-/// E_det -> (1 + gamma_1) E_det -> times -slack, |D|_inf, |t| -> sums -> |nb|_1 times ->
-/// alpha's sums: 14; den's rounding and E_det's against their real values: 4; fl(den beta):
-/// 1; the rounded -slack: 1), each rounding toward zero at worst (den >= |det| / 2 keeps its
+/// negated, the floors -bound): at most 18 roundings along the longest chain (|D|_1 ->
+/// E_det -> (1 + gamma_1) E_det -> times -slack, |D|_inf -> k1 -> |nb|_1 k1 -> alpha1 ->
+/// times |t| -> the last sum: 12; den's rounding and E_det's against their real values: 4;
+/// fl(den beta): 1; the rounded -slack: 1), each rounding toward zero at worst (den >= |det| / 2 keeps its
 /// relative error within 2 u), so the bound is scaled by bound_slack = 1 + gamma_24 (covers
 /// (1 - u)^-22 and the rounding of the gamma constants themselves).
 /// A ray within rounding of parallel to the plane (|det| <= 2 E_det, i.e. |cos| below
@@ -192,14 +194,20 @@ inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
     // Within rounding of parallel: no bound can be given cheaply; plain planes decision.
     if (!(abs_det > r.two_e_det)) return;
     const float den = abs_det - r.e_det;
+    // Each floor as x0 + |t| x1 (header comment): x0 and x1 need only det, so the packs
+    // compute them while t's division runs, and only one product and one sum wait for t.
+    const float k0 = den * r.neg_o_term + r.neg_num_term * (r.o_l1 + std::abs(c.d));
+    const float k1 = den * r.neg_t_term + r.neg_det_term;
+    const float h = den * detail::robust_neg_g11;
+    const float l_beta = detail::l1_norm(c.n_beta), l_gamma = detail::l1_norm(c.n_gamma);
+    const float beta0 = l_beta * k0 + std::abs(c.d_beta) * h, beta1 = l_beta * k1;
+    const float gamma0 = l_gamma * k0 + std::abs(c.d_gamma) * h, gamma1 = l_gamma * k1;
+    const float alpha0 = (beta0 + gamma0) + den * detail::robust_neg_alpha_term;
+    const float alpha1 = beta1 + gamma1;
     const float abs_t = std::abs(out.t);
-    // -slack den k (header comment), then -slack den bound for beta, gamma, alpha.
-    const float neg_k = den * (r.neg_o_term + abs_t * r.neg_t_term) +
-                        (r.neg_num_term * (r.o_l1 + std::abs(c.d)) + abs_t * r.neg_det_term);
-    const float neg_h = den * detail::robust_neg_g11;
-    const float beta_floor = detail::l1_norm(c.n_beta) * neg_k + std::abs(c.d_beta) * neg_h;
-    const float gamma_floor = detail::l1_norm(c.n_gamma) * neg_k + std::abs(c.d_gamma) * neg_h;
-    const float alpha_floor = (beta_floor + gamma_floor) + den * detail::robust_neg_alpha_term;
+    const float beta_floor = beta0 + abs_t * beta1;
+    const float gamma_floor = gamma0 + abs_t * gamma1;
+    const float alpha_floor = alpha0 + abs_t * alpha1;
     // alpha's bound is the largest; beyond the cap the crossing is too uncertain to widen.
     if (!(alpha_floor >= -den * detail::robust_bound_cap)) return;
     out.scale = den;

@@ -24,34 +24,47 @@ struct PlanesRobustShiftedRay;
 /// computed in scalar by PlanesRobustRay::of (bit for bit the scalar test's). The pack test
 /// reads the two origin-dependent ones through o_l1_lanes() and neg_o_term_lanes(), so that
 /// a local-origin pack's ray (PlanesRobustShiftedRay) can supply its own.
+namespace detail {
+inline const float* component(const Vec3f& v, int axis) noexcept {
+    return axis == 0 ? &v.x : (axis == 1 ? &v.y : &v.z);
+}
+}  // namespace detail
+
 template <int W>
 struct PlanesRobustPackRay {
     using F = typename detail::Lanes<W>::F;
-    PlanesPackRay<W> plain;
-    // Scalars, broadcast where used (a load operand each): as vectors they were 5 more
-    // registers held across the traversal, which then spilled its own (tools/bench_rays).
+    // Scalars only, broadcast where used (a load operand each): held as vectors across the
+    // traversal (the plain pack ray's 7, and 5 bound factors) they pushed the node loop's
+    // box-ray registers to the stack (tools/bench_rays, perf annotate on elephant.glb).
     PlanesRobustRay factors;
 
     [[gnu::always_inline]] static PlanesRobustPackRay of(const Ray& ray) noexcept {
-        return {PlanesPackRay<W>::of(ray), PlanesRobustRay::of(ray)};
+        return {PlanesRobustRay::of(ray)};
     }
     const PlanesRobustRay& scalars() const noexcept { return factors; }
+    F o(int axis) const noexcept { return detail::Lanes<W>::broadcast(detail::component(factors.ray.o, axis)); }
+    F d(int axis) const noexcept { return detail::Lanes<W>::broadcast(detail::component(factors.ray.d, axis)); }
+    F t_min() const noexcept { return detail::Lanes<W>::broadcast(&factors.ray.t_min); }
     F o_l1_lanes() const noexcept { return detail::Lanes<W>::broadcast(&factors.o_l1); }
     F neg_o_term_lanes() const noexcept { return detail::Lanes<W>::broadcast(&factors.neg_o_term); }
     PlanesRobustShiftedRay<W> shifted(const Vec3f& c) const noexcept;
 };
 
-/// A PlanesRobustPackRay with origin O - c (PlanesPackRay::shifted, in registers) and
-/// |O - c|_1 and -slack gamma_11 |O - c|_inf lane for lane as PlanesRobustRay::of computes
-/// them for LocalFrame::enter's ray ((|x| + |y|) + |z|; max is exact in any order).
+/// A PlanesRobustPackRay with origin O - c (in registers, lane for lane the scalar fl(O - c)
+/// of LocalFrame::enter) and |O - c|_1 and -slack gamma_11 |O - c|_inf lane for lane as
+/// PlanesRobustRay::of computes them for the entered ray ((|x| + |y|) + |z|; max is exact in
+/// any order).
 template <int W>
 struct PlanesRobustShiftedRay {
     using F = typename detail::Lanes<W>::F;
-    PlanesPackRay<W> plain;
+    F origin[3];
     F o_l1, neg_o_term;
     const PlanesRobustPackRay<W>* base;
 
     const PlanesRobustRay& scalars() const noexcept { return base->factors; }
+    F o(int axis) const noexcept { return origin[axis]; }
+    F d(int axis) const noexcept { return base->d(axis); }
+    F t_min() const noexcept { return base->t_min(); }
     F o_l1_lanes() const noexcept { return o_l1; }
     F neg_o_term_lanes() const noexcept { return neg_o_term; }
 };
@@ -59,12 +72,14 @@ struct PlanesRobustShiftedRay {
 template <int W>
 inline PlanesRobustShiftedRay<W> PlanesRobustPackRay<W>::shifted(const Vec3f& c) const noexcept {
     using L = detail::Lanes<W>;
-    const PlanesPackRay<W> moved = plain.shifted(c);
+    const F ox = L::sub(o(0), L::broadcast(&c.x)), oy = L::sub(o(1), L::broadcast(&c.y)),
+            oz = L::sub(o(2), L::broadcast(&c.z));
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
-    const F ax = L::both(moved.o[0], abs_mask), ay = L::both(moved.o[1], abs_mask),
-            az = L::both(moved.o[2], abs_mask);
-    return {moved, L::add(L::add(ax, ay), az),
-            L::mul(L::set1(detail::robust_neg_g11), L::max_keep(L::max_keep(ax, ay), az)), this};
+    const F ax = L::both(ox, abs_mask), ay = L::both(oy, abs_mask), az = L::both(oz, abs_mask);
+    return {{ox, oy, oz},
+            L::add(L::add(ax, ay), az),
+            L::mul(L::set1(detail::robust_neg_g11), L::max_keep(L::max_keep(ax, ay), az)),
+            this};
 }
 
 template <int W>
@@ -107,15 +122,16 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
     using L = detail::Lanes<W>;
     using F = typename L::F;
     const PlanesPack<W>& p = planes;
-    const F ox = r.plain.o[0], oy = r.plain.o[1], oz = r.plain.o[2];
-    const F dx = r.plain.d[0], dy = r.plain.d[1], dz = r.plain.d[2];
+    const F ox = r.o(0), oy = r.o(1), oz = r.o(2);
+    const F dx = r.d(0), dy = r.d(1), dz = r.d(2);
     const F nx = L::load(p.n_x), ny = L::load(p.n_y), nz = L::load(p.n_z);
     const F det = L::add(L::add(L::mul(nx, dx), L::mul(ny, dy)), L::mul(nz, dz));
     const F dist =
         L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(p.d));
     const F t = L::div(L::neg(dist), det);
-    const F in_range = L::both(L::ge(t, r.plain.t_min), L::le(t, L::broadcast(&t_max)));
-    if (L::mask(in_range) == 0) return 0;
+    using K = detail::LaneMasks<W>;
+    const typename K::M in_range = K::both(K::ge(t, r.t_min()), K::le(t, L::broadcast(&t_max)));
+    if (K::bits(in_range) == 0) return 0;
     const F px = L::add(ox, L::mul(t, dx));
     const F py = L::add(oy, L::mul(t, dy));
     const F pz = L::add(oz, L::mul(t, dz));
@@ -129,13 +145,11 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
     L::store(out.t, t);
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
-    // The scalar code's plain test (its fast path) is not evaluated: every floor is <= 0 and
-    // the scale > 0 (and-masked to floor +0, scale 1 where no bound is given), so
-    // scale * beta >= floor accepts whatever beta >= 0 accepts, and the widened test alone is
-    // the scalar decision. No early return when every in-range lane passes, or when none is
-    // near: in the study's timing set and on elephant.glb that branch is unpredictable and
-    // measured slower (226 vs 196-233 Mtests/s, tools/study_isect --quick; 0.87 vs 0.91 of
-    // planes on primary rays, tools/bench_rays).
+    // The decision is the scalar one: the plain test (the scalar fast path) or, where a bound
+    // is given, den * x >= x's floor for beta, gamma, alpha. No early return when every
+    // in-range lane passes, or when none is near: in the study's timing set and on
+    // elephant.glb that branch is unpredictable and measured slower (226 vs 196-233 Mtests/s,
+    // tools/study_isect --quick; 0.87 vs 0.91 of planes on primary rays, tools/bench_rays).
 
     // add_bounds (tri_planes_robust.h), lane for lane.
     const F abs_mask = L::set1(std::bit_cast<float>(0x7fffffffu));
@@ -144,29 +158,35 @@ inline unsigned PlanesRobustPack<W>::intersect_lanes(const Prep& r, float t_max,
     const PlanesRobustRay& per_ray = r.scalars();
     const F abs_det = fabs(det);
     // Scalar: !(abs_det > 2 e_det) gives no bound; GT_OQ (ordered) is that predicate.
-    F ok;
-    if constexpr (W == 8) ok = _mm256_cmp_ps(abs_det, L::broadcast(&per_ray.two_e_det), _CMP_GT_OQ);
-    else ok = _mm_cmp_ps(abs_det, L::broadcast(&per_ray.two_e_det), _CMP_GT_OQ);
+    // Compares through LaneMasks (opmasks where the build has AVX-512VL).
+    const typename K::M not_parallel = K::gt(abs_det, L::broadcast(&per_ray.two_e_det));
     const F den = L::sub(abs_det, L::broadcast(&per_ray.e_det));
+    // Each floor as x0 + |t| x1, x0 and x1 from det alone (add_bounds).
+    const F k0 = L::add(L::mul(den, r.neg_o_term_lanes()),
+                        L::mul(L::broadcast(&per_ray.neg_num_term), L::add(r.o_l1_lanes(), fabs(L::load(p.d)))));
+    const F k1 = L::add(L::mul(den, L::broadcast(&per_ray.neg_t_term)), L::broadcast(&per_ray.neg_det_term));
+    const F h = L::mul(den, L::set1(detail::robust_neg_g11));
+    const F l_beta = l1(nbx, nby, nbz), l_gamma = l1(ngx, ngy, ngz);
+    const F beta0 = L::add(L::mul(l_beta, k0), L::mul(fabs(db), h)), beta1 = L::mul(l_beta, k1);
+    const F gamma0 = L::add(L::mul(l_gamma, k0), L::mul(fabs(dg), h)), gamma1 = L::mul(l_gamma, k1);
+    const F alpha0 = L::add(L::add(beta0, gamma0), L::mul(den, L::set1(detail::robust_neg_alpha_term)));
+    const F alpha1 = L::add(beta1, gamma1);
     const F abs_t = fabs(t);
-    const F neg_k =
-        L::add(L::mul(den, L::add(r.neg_o_term_lanes(), L::mul(abs_t, L::broadcast(&per_ray.neg_t_term)))),
-               L::add(L::mul(L::broadcast(&per_ray.neg_num_term), L::add(r.o_l1_lanes(), fabs(L::load(p.d)))),
-                      L::mul(abs_t, L::broadcast(&per_ray.neg_det_term))));
-    const F neg_h = L::mul(den, L::set1(detail::robust_neg_g11));
-    const F beta_floor = L::add(L::mul(l1(nbx, nby, nbz), neg_k), L::mul(fabs(db), neg_h));
-    const F gamma_floor = L::add(L::mul(l1(ngx, ngy, ngz), neg_k), L::mul(fabs(dg), neg_h));
-    const F alpha_floor =
-        L::add(L::add(beta_floor, gamma_floor), L::mul(den, L::set1(detail::robust_neg_alpha_term)));
-    // Lanes too close to parallel or over the cap get scale 1 and floor 0 (the plain test),
-    // as in the scalar code (GE_OQ: a NaN floor fails the cap).
-    ok = L::both(ok, L::ge(alpha_floor, L::mul(L::neg(den), L::set1(detail::robust_bound_cap))));
-    const F scale = L::select(ok, den, one);
-    const F widened =
-        L::both(L::both(L::ge(L::mul(beta, scale), L::both(ok, beta_floor)),
-                        L::ge(L::mul(gamma, scale), L::both(ok, gamma_floor))),
-                L::ge(L::mul(alpha, scale), L::both(ok, alpha_floor)));
-    return L::mask(L::both(in_range, widened));
+    const F beta_floor = L::add(beta0, L::mul(abs_t, beta1));
+    const F gamma_floor = L::add(gamma0, L::mul(abs_t, gamma1));
+    const F alpha_floor = L::add(alpha0, L::mul(abs_t, alpha1));
+    // Lanes too close to parallel or over the cap take the plain decision alone, as in the
+    // scalar code (GE_OQ: a NaN floor fails the cap). The plain test is ORed in rather than
+    // selecting a scale of 1: it is ready early, and the widened test's compares need no
+    // select on the floors' chain.
+    const typename K::M ok = K::both(
+        not_parallel, K::ge(alpha_floor, L::mul(L::neg(den), L::set1(detail::robust_bound_cap))));
+    const F zero = L::set1(0.0f);
+    const typename K::M plain = K::both(K::both(K::ge(beta, zero), K::ge(gamma, zero)), K::ge(alpha, zero));
+    const typename K::M scaled =
+        K::both(K::both(K::ge(L::mul(beta, den), beta_floor), K::ge(L::mul(gamma, den), gamma_floor)),
+                K::ge(L::mul(alpha, den), alpha_floor));
+    return K::bits(K::both(in_range, K::either(plain, K::both(ok, scaled))));
 }
 
 }  // namespace tripla

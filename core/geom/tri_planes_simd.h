@@ -70,8 +70,7 @@ struct Lanes<4> {
     static F ge(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm_and_ps(a, b); }
-    /// `mask ? a : b` lane by lane, for a compare result `mask`.
-    static F select(F mask, F a, F b) noexcept { return _mm_blendv_ps(b, a, mask); }
+    static F either(F a, F b) noexcept { return _mm_or_ps(a, b); }
     /// `c > acc ? c : acc` and `c < acc ? c : acc`: MAXPS/MINPS return the second operand
     /// when either is NaN, so a NaN candidate keeps the accumulator.
     static F max_keep(F c, F acc) noexcept { return _mm_max_ps(c, acc); }
@@ -94,11 +93,51 @@ struct Lanes<8> {
     static F ge(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_GE_OQ); }
     static F le(F a, F b) noexcept { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
     static F both(F a, F b) noexcept { return _mm256_and_ps(a, b); }
-    static F select(F mask, F a, F b) noexcept { return _mm256_blendv_ps(b, a, mask); }
+    static F either(F a, F b) noexcept { return _mm256_or_ps(a, b); }
     static F max_keep(F c, F acc) noexcept { return _mm256_max_ps(c, acc); }
     static F min_keep(F c, F acc) noexcept { return _mm256_min_ps(c, acc); }
     static unsigned mask(F m) noexcept { return static_cast<unsigned>(_mm256_movemask_ps(m)); }
     static void store(float* p, F a) noexcept { _mm256_store_ps(p, a); }
+};
+
+/// Lane predicates as the compare-heavy packs (tri_planes_robust_simd.h) combine them: with
+/// AVX-512VL in the build (the bench preset's -march=native on Zen 4), opmask registers, so
+/// that compares are EVEX-encoded and may read all 32 vector registers (a VEX compare only
+/// reaches 16, and the robust test's values then spilled the traversal's box ray); else the
+/// all-ones vector masks of Lanes. Same predicates (ordered, quiet), same bits either way.
+template <int W>
+struct LaneMasks {
+    using L = Lanes<W>;
+    using F = typename L::F;
+#if defined(__AVX512VL__)
+    using M = __mmask8;
+    static M ge(F a, F b) noexcept {
+        if constexpr (W == 8) return _mm256_cmp_ps_mask(a, b, _CMP_GE_OQ);
+        else return _mm_cmp_ps_mask(a, b, _CMP_GE_OQ);
+    }
+    static M le(F a, F b) noexcept {
+        if constexpr (W == 8) return _mm256_cmp_ps_mask(a, b, _CMP_LE_OQ);
+        else return _mm_cmp_ps_mask(a, b, _CMP_LE_OQ);
+    }
+    static M gt(F a, F b) noexcept {
+        if constexpr (W == 8) return _mm256_cmp_ps_mask(a, b, _CMP_GT_OQ);
+        else return _mm_cmp_ps_mask(a, b, _CMP_GT_OQ);
+    }
+    static M both(M a, M b) noexcept { return static_cast<M>(a & b); }
+    static M either(M a, M b) noexcept { return static_cast<M>(a | b); }
+    static unsigned bits(M m) noexcept { return static_cast<unsigned>(m); }
+#else
+    using M = F;
+    static M ge(F a, F b) noexcept { return L::ge(a, b); }
+    static M le(F a, F b) noexcept { return L::le(a, b); }
+    static M gt(F a, F b) noexcept {
+        if constexpr (W == 8) return _mm256_cmp_ps(a, b, _CMP_GT_OQ);
+        else return _mm_cmp_ps(a, b, _CMP_GT_OQ);
+    }
+    static M both(M a, M b) noexcept { return L::both(a, b); }
+    static M either(M a, M b) noexcept { return L::either(a, b); }
+    static unsigned bits(M m) noexcept { return L::mask(m); }
+#endif
 };
 
 }  // namespace detail
@@ -262,8 +301,9 @@ inline unsigned PlanesPack<W>::intersect_lanes(const PlanesPackRay<W>& ray, floa
     const F dist =
         L::add(L::add(L::add(L::mul(nx, ox), L::mul(ny, oy)), L::mul(nz, oz)), L::load(d));
     const F t = L::div(L::neg(dist), det);
-    const F in_range = L::both(L::ge(t, ray.t_min), L::le(t, L::broadcast(&t_max)));
-    if (L::mask(in_range) == 0) return 0;
+    using K = detail::LaneMasks<W>;
+    const typename K::M in_range = K::both(K::ge(t, ray.t_min), K::le(t, L::broadcast(&t_max)));
+    if (K::bits(in_range) == 0) return 0;
     // P = O + t D; an infinite or NaN t (det == 0) makes beta or gamma infinite or NaN,
     // which the ordered tests below reject, as in the scalar form.
     const F px = L::add(ox, L::mul(t, dx));
@@ -277,9 +317,9 @@ inline unsigned PlanesPack<W>::intersect_lanes(const PlanesPackRay<W>& ray, floa
                            L::load(d_gamma));
     const F zero = L::set1(0.0f);
     const F one = L::set1(1.0f);
-    const F inside =
-        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
-    const unsigned m = L::mask(L::both(in_range, inside));
+    const typename K::M inside =
+        K::both(K::both(K::ge(beta, zero), K::ge(gamma, zero)), K::le(L::add(beta, gamma), one));
+    const unsigned m = K::bits(K::both(in_range, inside));
     L::store(out.t, t);
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
