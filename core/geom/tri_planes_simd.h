@@ -100,11 +100,12 @@ struct Lanes<8> {
     static void store(float* p, F a) noexcept { _mm256_store_ps(p, a); }
 };
 
-/// Lane predicates as the compare-heavy packs (tri_planes_robust_simd.h) combine them: with
-/// AVX-512VL in the build (the bench preset's -march=native on Zen 4), opmask registers, so
-/// that compares are EVEX-encoded and may read all 32 vector registers (a VEX compare only
-/// reaches 16, and the robust test's values then spilled the traversal's box ray); else the
-/// all-ones vector masks of Lanes. Same predicates (ordered, quiet), same bits either way.
+/// Lane predicates as the packs combine them: with AVX-512VL in the build (the bench preset's
+/// -march=native on Zen 4), opmask registers, so that compares are EVEX-encoded and may read
+/// all 32 vector registers (a VEX compare reaches only ymm0-15, which the robust test's nine
+/// compares crowd; measured on elephant.glb: within +-2 points of the vector masks, so a
+/// matter of register room rather than speed); else the all-ones vector masks of Lanes.
+/// Same predicates (ordered, quiet), same bits either way.
 template <int W>
 struct LaneMasks {
     using L = Lanes<W>;
