@@ -119,8 +119,7 @@ inline constexpr float robust_bound_cap = 1.0f;
 /// "neg_" ones times -bound_slack.
 struct PlanesRobustRay {
     Ray ray;
-    float o_l1, o_max;       ///< |O|_1, |O|_inf
-    float d_max;             ///< |D|_inf
+    float o_l1;              ///< |O|_1
     float e_det, two_e_det;  ///< E_det = gamma_5 |D|_1, and 2 E_det (the parallel threshold)
     float neg_o_term;        ///< -slack gamma_11 |O|_inf
     float neg_t_term;        ///< -slack (gamma_11 + gamma_1) |D|_inf
@@ -135,8 +134,6 @@ struct PlanesRobustRay {
         const float e_det = higham_gamma(5) * ((ad.x + ad.y) + ad.z);
         return {r,
                 (ao.x + ao.y) + ao.z,
-                o_max,
-                d_max,
                 e_det,
                 2.0f * e_det,
                 detail::robust_neg_g11 * o_max,
@@ -214,18 +211,21 @@ inline void add_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
     out.beta_floor = beta_floor;
     out.gamma_floor = gamma_floor;
     out.alpha_floor = alpha_floor;
-    // -floor / den rounded, then up by 2 ulp: at least the real bound the floor stands for.
-    constexpr float up = 1.0f + 4.0f * float_unit_roundoff;
-    out.beta_bound = (-beta_floor / den) * up;
-    out.gamma_bound = (-gamma_floor / den) * up;
-    out.alpha_bound = (-alpha_floor / den) * up;
 }
 
-/// planes_values with the bounds (for the tests: every value and its bound).
+/// planes_values with the bounds, also in barycentric units (for the tests and reports; the
+/// decision itself needs only the floors, so robust_intersect skips these three divisions).
 inline PlanesBounded planes_with_bounds(const PlanesCoefficients& c, const PlanesRobustRay& r,
                                         float t_max) noexcept {
     PlanesBounded out = planes_values(c, r.ray, t_max);
-    if (out.t_in_range) add_bounds(c, r, out);
+    if (!out.t_in_range) return out;
+    add_bounds(c, r, out);
+    if (!(out.alpha_floor < 0.0f)) return out;  // no bound given (a given floor is < 0)
+    // -floor / den rounded, then up by 2 ulp: at least the real bound the floor stands for.
+    constexpr float up = 1.0f + 4.0f * float_unit_roundoff;
+    out.beta_bound = (-out.beta_floor / out.scale) * up;
+    out.gamma_bound = (-out.gamma_floor / out.scale) * up;
+    out.alpha_bound = (-out.alpha_floor / out.scale) * up;
     return out;
 }
 
