@@ -19,13 +19,11 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     app.add_option("scene", o.scene, "glTF 2.0 scene (.gltf or .glb); default: " + default_scene_path())
         ->check(CLI::ExistingFile);
     app.add_option("-o,--output", o.output, "output EXR (default: <scene name>.exr)");
-    std::string isect = "planes";
-    app.add_option("--isect", isect,
-                   "ray-triangle test: planes (three-plane record, Havel 2008), planes-robust (the same "
-                   "record with a rounding-error bound: no holes at shared edges), planes-local and "
-                   "planes-local-robust (those two stored relative to an origin per BVH leaf: accurate "
-                   "far from the world origin) or projection (Wald)")
-        ->check(CLI::IsMember({"planes", "planes-robust", "planes-local", "planes-local-robust", "projection"}))
+    std::string isect(isect_name(r.isect));
+    std::vector<std::string> isect_values;
+    for (const IsectKind k : isect_kinds()) isect_values.emplace_back(isect_name(k));
+    app.add_option("--isect", isect, "ray-triangle test: " + isect_help())
+        ->check(CLI::IsMember(isect_values))
         ->capture_default_str();
     app.add_option("--spp", r.spp, "samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
     app.add_option("--width", r.width, "image width in pixels (default 640)")->check(CLI::Range(1u, 1u << 15));

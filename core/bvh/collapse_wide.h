@@ -17,8 +17,10 @@
 /// packs.
 ///
 /// Topology is record-independent (`WideBvh<W>`: nodes plus, per lane, the binary leaf slot
-/// it holds), so one collapse serves planes and projection alike; `make_wide_leaves<R>`
-/// then writes the packs of record type R in the same lane order.
+/// it holds), so one collapse serves every record alike; `make_wide_leaves<R>` then writes
+/// the packs of record type R (its Pack trait, geom/record_concept.h) in the same lane
+/// order, with one LocalFrame per pack when R's frame is per pack. Nothing here names a
+/// concrete record: the BVH reads only the record traits.
 ///
 /// Invariants (tests/unit/simd/wide_bvh_simd_test.cpp): every binary leaf slot is in exactly
 /// one lane; every child box contains the boxes of everything below it (they are binary
@@ -31,14 +33,13 @@
 #include <span>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "bvh/bvh.h"
 #include "bvh/cache_aligned.h"
-#include "bvh/leaf_records.h"
+#include "geom/local_frame.h"
 #include "geom/record_concept.h"
-#include "geom/tri_planes_local.h"
-#include "geom/tri_planes_robust_simd.h"
-#include "geom/tri_planes_simd.h"
-#include "geom/tri_projection_simd.h"
 #include "geom/triangle.h"
 
 namespace tripla {
@@ -93,79 +94,91 @@ struct WideBvh {
 template <int W>
 WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options = {});
 
-/// The pack type of record R at width W: the SoA form the wide leaves store.
-template <class R, int W>
-struct WidePackOf;
-template <int W>
-struct WidePackOf<PlanesTri, W> {
-    using type = PlanesPack<W>;
-};
-template <int W>
-struct WidePackOf<ProjectionTri, W> {
-    using type = ProjectionPack<W>;
-};
-template <int W>
-struct WidePackOf<PlanesRobustTri, W> {
-    using type = PlanesRobustPack<W>;
-};
-/// Local-origin records (tri_planes_local.h): in the wide BVH a pack stores the 48-byte
-/// records of its base type relative to one frame per pack (WideLeaves::frames), so the
-/// pack test is the global one (same SIMD code) on the ray translated once per pack.
-template <class Local, int W>
-struct WidePackOf<OwnFrame<Local>, W> {
-    using type = typename WidePackOf<typename Local::Base, W>::type;
-};
-template <class R, int W>
-using WidePack = typename WidePackOf<R, W>::type;
-
-/// The wide leaves of record type R: packs in the lane order of WideBvh::lane_slots.
-template <TriangleRecord R, int W>
-struct WideLeaves {
-    CacheAlignedVector<WidePack<R, W>> packs;
-    /// Local-origin records only (is_local_record<R>): frames[p] is the origin pack p's
-    /// records are stored relative to; empty for global records. 12 bytes per pack, kept
-    /// out of the pack so that packs stay 48 bytes per triangle and cache-line aligned.
-    std::vector<LocalFrame> frames;
-};
-
-/// The pack records of `leaves` (make_leaf_records over the same Bvh, whose scene triangles
-/// are `triangles`), in the lane order of `wide`; padding lanes get the never-hit record.
-/// Global records: a lane holds bit for bit the binary record of its slot. Local-origin
-/// records: each pack's frame is LocalFrame::around its triangles and its lanes are
-/// Local::in_frame of their vertices (so they differ from the binary OwnFrame records,
-/// whose frame is per triangle, in the last bits of t, beta, gamma).
-template <TriangleRecord R, int W>
-WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, const LeafRecords<R>& leaves,
-                                  std::span<const Triangle> triangles) {
-    using Pack = WidePack<R, W>;
-    WideLeaves<R, W> out;
-    out.packs.resize(wide.pack_count());
-    if constexpr (is_local_record<R>) out.frames.resize(wide.pack_count());
-    for (std::size_t p = 0; p < out.packs.size(); ++p) {
-        // Real lanes come first in every pack (collapse_wide fills packs from lane 0).
-        std::size_t count = 0;
-        while (count < static_cast<std::size_t>(W) &&
-               wide.lane_slots[p * W + count] != WideBvh<W>::no_slot)
-            ++count;
-        if constexpr (is_local_record<R>) {
-            using Local = decltype(R::record);
-            using Base = typename Local::Base;
-            Triangle tris[W];
-            for (std::size_t i = 0; i < count; ++i)
-                tris[i] = triangles[leaves.tri_ids[wide.lane_slots[p * W + i]]];
-            const LocalFrame frame = LocalFrame::around(std::span<const Triangle>(tris, count));
-            Base lanes[W];
-            DegenerateCount degenerate;  // the builder left degenerate triangles out
-            for (std::size_t i = 0; i < count; ++i)
-                lanes[i] = Local::in_frame(tris[i].v0, tris[i].v1, tris[i].v2, frame, degenerate).base();
-            out.frames[p] = frame;
-            out.packs[p] = Pack::from_records(std::span<const Base>(lanes, count));
-        } else {
-            R lanes[W];
-            for (std::size_t i = 0; i < count; ++i) lanes[i] = leaves.records[wide.lane_slots[p * W + i]];
-            out.packs[p] = Pack::from_records(std::span<const R>(lanes, count));
-        }
+/// What a pack test of a global record reads of its pack's frame: nothing.
+struct NoPackFrames {
+    template <class PackRay>
+    [[gnu::always_inline]] const PackRay& enter(const PackRay& ray, std::size_t) const noexcept {
+        return ray;
     }
+};
+
+/// The frames of per-pack records: pack p's records are stored relative to frames[p], so
+/// its test reads the pack ray shifted into that frame (O - C rounded once, lane for lane
+/// LocalFrame::enter; tri_planes_local.h).
+struct PackFrames {
+    const LocalFrame* frames;
+    template <class PackRay>
+    [[gnu::always_inline]] auto enter(const PackRay& ray, std::size_t p) const noexcept {
+        return ray.shifted(frames[p].origin);
+    }
+};
+
+/// The wide leaves of record type R: packs in the lane order of WideBvh::lane_slots, and for
+/// a per-pack record (R::frame) the frame of each pack. The frame is a parameter of the
+/// leaves, not of the record: a pack stores the 48-byte records of R relative to its frame.
+template <PackedRecord R, int W>
+struct WideLeaves {
+    using Pack = PackOf<R, W>;
+    static constexpr bool per_pack_frames = R::frame == RecordFrame::per_pack;
+
+    CacheAlignedVector<Pack> packs;
+    /// Per-pack records only: frames[p] is the origin pack p's records are stored relative
+    /// to; empty for global records. 12 bytes per pack, kept out of the pack so that packs
+    /// stay 48 bytes per triangle and cache-line aligned.
+    std::vector<LocalFrame> frames;
+
+    /// What the traversal asks to shift the pack ray into pack p's frame (a no-op for global
+    /// records), taken once per ray.
+    auto frame_view() const noexcept {
+        if constexpr (per_pack_frames) return PackFrames{frames.data()};
+        else return NoPackFrames{};
+    }
+};
+
+/// The packs of record type R over the triangles `triangles` (indexed by primID), in the
+/// lane order of `wide`, where `tri_ids` maps a binary leaf slot to its primID (Bvh::tri_ids,
+/// the Bvh `wide` was collapsed from). Each lane is R built from its triangle's vertices, so
+/// for a global record it holds bit for bit the binary LeafRecords record of its slot;
+/// padding lanes get the never-hit record. Per-pack records: each pack's frame is
+/// LocalFrame::around its triangles and its lanes are R::in_frame of their vertices (they
+/// differ from the binary OwnFrame records, whose frame is per triangle, in the last bits of
+/// t, beta, gamma). Parallel over packs (TBB); the result does not depend on the thread count.
+template <PackedRecord R, int W>
+WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, std::span<const std::uint32_t> tri_ids,
+                                  std::span<const Triangle> triangles) {
+    using Leaves = WideLeaves<R, W>;
+    using Lane = typename Leaves::Pack::Record;
+    Leaves out;
+    out.packs.resize(wide.pack_count());
+    if constexpr (Leaves::per_pack_frames) out.frames.resize(wide.pack_count());
+    constexpr std::size_t grain = 1024;
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.packs.size(), grain),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t p = range.begin(); p < range.end(); ++p) {
+            // Real lanes come first in every pack (collapse_wide fills packs from lane 0).
+            std::size_t count = 0;
+            Triangle tris[W];
+            while (count < static_cast<std::size_t>(W) &&
+                   wide.lane_slots[p * W + count] != WideBvh<W>::no_slot) {
+                tris[count] = triangles[tri_ids[wide.lane_slots[p * W + count]]];
+                ++count;
+            }
+            // The builder left degenerate triangles out; a record-specific failure (a
+            // coefficient that overflows float) still gets the never-hit record.
+            DegenerateCount degenerate;
+            Lane lanes[W];
+            if constexpr (Leaves::per_pack_frames) {
+                const LocalFrame frame = LocalFrame::around(std::span<const Triangle>(tris, count));
+                for (std::size_t i = 0; i < count; ++i)
+                    lanes[i] = R::in_frame(tris[i].v0, tris[i].v1, tris[i].v2, frame, degenerate).base();
+                out.frames[p] = frame;
+            } else {
+                for (std::size_t i = 0; i < count; ++i)
+                    lanes[i] = R::from_vertices(tris[i].v0, tris[i].v1, tris[i].v2, degenerate);
+            }
+            out.packs[p] = Leaves::Pack::from_records(std::span<const Lane>(lanes, count));
+        }
+    });
     return out;
 }
 
@@ -188,12 +201,12 @@ WideSummary summarize_wide(const WideBvh<W>& wide, const WideCollapseOptions& op
 
 /// Bytes the wide traversal reads per triangle: nodes, packs and the lane-to-slot map,
 /// divided by the scene's triangle count (compare bytes_per_tri in leaf_records.h).
-template <TriangleRecord R, int W>
+template <PackedRecord R, int W>
 double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves,
                           std::size_t triangles) {
     if (triangles == 0) return 0.0;
     const double bytes = static_cast<double>(wide.nodes.size() * sizeof(WideNode<W>) +
-                                             leaves.packs.size() * sizeof(WidePack<R, W>) +
+                                             leaves.packs.size() * sizeof(PackOf<R, W>) +
                                              leaves.frames.size() * sizeof(LocalFrame) +
                                              wide.lane_slots.size() * sizeof(std::uint32_t));
     return bytes / static_cast<double>(triangles);

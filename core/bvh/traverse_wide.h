@@ -1,10 +1,10 @@
 #pragma once
 /// Traversal of the wide BVH (collapse_wide.h): one ray against the W child boxes of a node
 /// per SIMD instruction (AVX for W = 8, SSE for W = 4), and against the W triangles of a
-/// leaf pack per instruction. One template for every record with a pack form (planes,
-/// projection, planes-robust, and the local-origin records, whose packs are tested with the
-/// pack ray shifted into the pack's frame: WideLeaves::frames, tri_planes_local.h), closest
-/// hit or any hit, counters compiled in only with Stats::On. Local-origin records: t is the
+/// leaf pack per instruction. One template for every record with a pack form (PackedRecord:
+/// the record's Pack trait; a record stored per pack is tested with the pack ray shifted
+/// into the pack's frame, WideLeaves::frame_view), closest hit or any hit, counters compiled
+/// in only with Stats::On. Per-pack (local-origin) records: t is the
 /// world t (translation invariant), bit-identical to brute force over the same records in
 /// the same frames (tests/hard/local_bvh_test.cpp), not to the binary BVH's per-triangle
 /// frames.
@@ -41,7 +41,8 @@
 #include "bvh/collapse_wide.h"
 #include "bvh/traverse.h"
 #include "geom/ray.h"
-#include "geom/tri_planes_simd.h"
+#include "geom/record_concept.h"
+#include "geom/simd_lanes.h"
 #include "math/assert.h"
 #include "math/error_bounds.h"
 
@@ -111,21 +112,20 @@ inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
 
 }  // namespace detail
 
-template <TriangleRecord R, int W, Query Q, Stats S>
+template <PackedRecord R, int W, Query Q, Stats S>
 bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray& ray,
                 TraceHit& hit, [[maybe_unused]] TraversalCounters& counters) noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
-    using Pack = WidePack<R, W>;
+    using Pack = PackOf<R, W>;
     if (bvh.empty()) return false;
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
     const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
     const F t_min = L::set1(ray.t_min);
-    // The pack ray is made once per ray; a local-origin pack shifts its origin into the
-    // pack's frame (tri_planes_local.h: O - C rounded once, lane for lane LocalFrame::enter).
-    constexpr bool local = is_local_record<R>;
+    // The pack ray is made once per ray; the leaves' frames shift it into a pack's frame
+    // where the record is stored per pack (WideLeaves::frame_view; a no-op otherwise).
     const typename Pack::RayPrep prep = Pack::prepare(ray);
-    const LocalFrame* frames = leaves.frames.data();
+    const auto frames = leaves.frame_view();
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
     const std::uint32_t* lane_slots = bvh.lane_slots.data();
@@ -150,11 +150,7 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
         for (std::uint32_t p = first; p < first + count; ++p) {
             if constexpr (S == Stats::On) counters.tri_tests += W;
             TriHit h;
-            int lane;
-            if constexpr (local)
-                lane = packs[p].intersect(prep.shifted(frames[p].origin), t_max, h);
-            else
-                lane = packs[p].intersect(prep, t_max, h);
+            const int lane = packs[p].intersect(frames.enter(prep, p), t_max, h);
             if (lane < 0) continue;
             hit = TraceHit{h.t, h.beta, h.gamma,
                            lane_slots[static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane)]};

@@ -12,6 +12,18 @@
 ///   [prep.t_min, t_max] and writes `hit` only when it returns true. Any NaN along the way
 ///   makes it return false.
 /// - `R::name()` is the `--isect` value and the JSON "isect" field.
+///
+/// Traits every record in the registry (geom/records.h) declares, so that nothing outside
+/// its own file and the registry names a concrete record (RegisteredRecord):
+/// - `R::summary()`: what it is, for `--help` and the tools' usage;
+/// - `R::frame`: RecordFrame::global (coefficients in world space) or RecordFrame::per_pack
+///   (stored relative to a LocalFrame per wide-BVH pack, tri_planes_local.h; such a record
+///   is built with `R::in_frame` and intersects rays already in the frame, and
+///   OwnFrame<R> is its stand-alone TriangleRecord form);
+/// - `R::widens_edges`: whether the barycentric test is widened by a rounding-error bound
+///   (tri_planes_robust.h), so it may accept a crossing just outside the closed triangle;
+/// - `template <int W> using Pack`: the SoA pack of W lanes the wide BVH leaves store,
+///   only for records with a pack form (PackedRecord).
 #include <concepts>
 #include <string_view>
 #include <type_traits>
@@ -32,5 +44,28 @@ concept TriangleRecord =
         { R::prepare(ray) } -> std::same_as<typename R::RayPrep>;
         { r.intersect(prep, t_max, hit) } noexcept -> std::same_as<bool>;
     };
+
+/// Where a record's coefficients live (see the traits above).
+enum class RecordFrame { global, per_pack };
+
+template <class R>
+concept RegisteredRecord = requires {
+    { R::name() } -> std::convertible_to<std::string_view>;
+    { R::summary() } -> std::convertible_to<std::string_view>;
+    { R::frame } -> std::convertible_to<RecordFrame>;
+    { R::widens_edges } -> std::convertible_to<bool>;
+};
+
+/// A record the wide BVH can store: registered, with a pack form at widths 4 and 8, and
+/// either a TriangleRecord (global frame) or built in a per-pack frame.
+template <class R>
+concept PackedRecord = RegisteredRecord<R> && requires {
+    typename R::template Pack<4>;
+    typename R::template Pack<8>;
+} && (R::frame == RecordFrame::per_pack || TriangleRecord<R>);
+
+/// The pack type of record R at width W.
+template <PackedRecord R, int W>
+using PackOf = typename R::template Pack<W>;
 
 }  // namespace tripla

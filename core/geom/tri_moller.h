@@ -9,6 +9,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/triangle.h"
 #include "math/vec.h"
 
@@ -19,6 +20,9 @@ struct MollerTri {
 
     using RayPrep = Ray;
     static constexpr std::string_view name() { return "moller"; }
+    static constexpr std::string_view summary() { return "Moller-Trumbore 1997, from the vertices"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = false;
     static MollerTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
     static Ray prepare(const Ray& ray) noexcept { return ray; }
 

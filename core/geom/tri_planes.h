@@ -31,10 +31,15 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/triangle.h"
 #include "math/vec.h"
 
 namespace tripla {
+
+/// The SoA pack form (tri_*_simd.h), declared here for the record's Pack trait.
+template <int W>
+struct PlanesPack;
 
 /// The coefficients shared by both forms of the three-plane test.
 struct alignas(16) PlanesCoefficients {
@@ -58,6 +63,11 @@ static_assert(sizeof(PlanesCoefficients) == 48);
 struct PlanesTri : PlanesCoefficients {
     using RayPrep = Ray;
     static constexpr std::string_view name() { return "planes"; }
+    static constexpr std::string_view summary() { return "three-plane record (Havel 2008)"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = false;
+    template <int W>
+    using Pack = PlanesPack<W>;
     static PlanesTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate) {
         return PlanesTri{compute(a, b, c, degenerate)};
     }
@@ -82,6 +92,9 @@ static_assert(sizeof(PlanesTri) == 48);
 struct PlanesDeferredTri : PlanesCoefficients {
     using RayPrep = Ray;
     static constexpr std::string_view name() { return "planes-deferred"; }
+    static constexpr std::string_view summary() { return "three-plane test dividing only on a hit (Havel & Herout 2010)"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = false;
     static PlanesDeferredTri from_vertices(Vec3f a, Vec3f b, Vec3f c,
                                            DegenerateCount& degenerate) {
         return PlanesDeferredTri{compute(a, b, c, degenerate)};

@@ -28,6 +28,7 @@
 #include <string_view>
 
 #include "geom/hit.h"
+#include "geom/local_frame.h"
 #include "geom/ray.h"
 #include "geom/record_concept.h"
 #include "geom/tri_planes.h"
@@ -36,23 +37,6 @@
 #include "math/vec.h"
 
 namespace tripla {
-
-/// The origin a group of local records is stored relative to.
-struct LocalFrame {
-    Vec3f origin;
-
-    /// Centre of the vertex box of `tris`, in double, rounded once (the origin for an empty
-    /// group or non-finite vertices is 0, so the records are the global ones).
-    static LocalFrame around(std::span<const Triangle> tris);
-    static LocalFrame around(Vec3f a, Vec3f b, Vec3f c) {
-        const Triangle t{a, b, c};
-        return around(std::span<const Triangle>(&t, 1));
-    }
-    /// The ray in this frame: once per leaf visit. Direction and t range are unchanged.
-    Ray enter(const Ray& ray) const noexcept {
-        return Ray{ray.o - origin, ray.t_min, ray.d, ray.t_max};
-    }
-};
 
 /// The coefficients of triangle (a, b, c) translated by -frame.origin, computed in double and
 /// rounded once; the never-hit record (counted) for degenerate input.
@@ -67,6 +51,11 @@ struct PlanesLocalTri {
     /// The global record type whose operations (and SIMD pack) this one uses.
     using Base = PlanesTri;
     static constexpr std::string_view name() { return "planes-local"; }
+    static constexpr std::string_view summary() { return "three-plane record stored relative to an origin per BVH pack: accurate far from the world origin"; }
+    static constexpr RecordFrame frame = RecordFrame::per_pack;
+    static constexpr bool widens_edges = false;
+    template <int W>
+    using Pack = PlanesPack<W>;
     static PlanesLocalTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
                                    DegenerateCount& degenerate) {
         return PlanesLocalTri{PlanesTri{local_planes_coefficients(a, b, c, frame, degenerate)}};
@@ -86,6 +75,11 @@ struct PlanesLocalRobustTri {
     using RayPrep = PlanesRobustRay;
     using Base = PlanesRobustTri;
     static constexpr std::string_view name() { return "planes-local-robust"; }
+    static constexpr std::string_view summary() { return "planes-robust stored relative to an origin per BVH pack"; }
+    static constexpr RecordFrame frame = RecordFrame::per_pack;
+    static constexpr bool widens_edges = true;
+    template <int W>
+    using Pack = PlanesRobustPack<W>;
     static PlanesLocalRobustTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
                                          DegenerateCount& degenerate) {
         return PlanesLocalRobustTri{
@@ -109,26 +103,23 @@ static_assert(sizeof(PlanesLocalRobustTri) == 48);
 template <class Local>
 struct alignas(16) OwnFrame {
     Local record;
-    LocalFrame frame;
+    LocalFrame own_frame;
 
     using RayPrep = Ray;
     static constexpr std::string_view name() { return Local::name(); }
+    static constexpr std::string_view summary() { return Local::summary(); }
+    /// Its own frame travels with it, so to a traversal it is a global record.
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = Local::widens_edges;
     static OwnFrame from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate) {
         const LocalFrame f = LocalFrame::around(a, b, c);
         return OwnFrame{Local::in_frame(a, b, c, f, degenerate), f};
     }
     static Ray prepare(const Ray& ray) noexcept { return ray; }
     bool intersect(const Ray& ray, float t_max, TriHit& hit) const noexcept {
-        return record.intersect(Local::prepare(frame.enter(ray)), t_max, hit);
+        return record.intersect(Local::prepare(own_frame.enter(ray)), t_max, hit);
     }
 };
-
-/// Whether R is a local-origin record (OwnFrame<Local>): the wide BVH then stores its
-/// records in the frame of their pack instead (collapse_wide.h, make_wide_leaves).
-template <class R>
-inline constexpr bool is_local_record = false;
-template <class Local>
-inline constexpr bool is_local_record<OwnFrame<Local>> = true;
 
 using PlanesLocalOwnTri = OwnFrame<PlanesLocalTri>;
 using PlanesLocalRobustOwnTri = OwnFrame<PlanesLocalRobustTri>;

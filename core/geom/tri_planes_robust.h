@@ -92,6 +92,10 @@
 
 namespace tripla {
 
+/// The SoA pack form (tri_*_simd.h), declared here for the record's Pack trait.
+template <int W>
+struct PlanesRobustPack;
+
 namespace detail {
 
 /// See the header comment for every constant.
@@ -258,6 +262,11 @@ struct PlanesRobustTri {
 
     using RayPrep = PlanesRobustRay;
     static constexpr std::string_view name() { return "planes-robust"; }
+    static constexpr std::string_view summary() { return "three-plane record with a rounding-error bound: no holes at shared edges"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = true;
+    template <int W>
+    using Pack = PlanesRobustPack<W>;
     static PlanesRobustTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate) {
         return PlanesRobustTri{PlanesCoefficients::compute(a, b, c, degenerate)};
     }

@@ -95,6 +95,13 @@ struct alignas(64) PlanesRobustPack {
         for (std::size_t i = 0; i < records.size(); ++i) lanes[i] = PlanesTri{records[i].planes};
         return PlanesRobustPack{PlanesPack<W>::from_records(std::span<const PlanesTri>(lanes, records.size()))};
     }
+    /// Up to W triangles: the coefficients of PlanesRobustTri::from_vertices (those of
+    /// PlanesTri), the never-hit record in the padding lanes.
+    static PlanesRobustPack from_vertices(std::span<const Triangle> tris, DegenerateCount& degenerate) {
+        return PlanesRobustPack{PlanesPack<W>::from_vertices(tris, degenerate)};
+    }
+    /// Lane i as the scalar record (the inverse of from_records).
+    PlanesRobustTri lane(int i) const noexcept { return PlanesRobustTri{planes.lane(i)}; }
     [[gnu::always_inline]] static RayPrep prepare(const Ray& ray) noexcept { return RayPrep::of(ray); }
 
     /// `Prep`: PlanesRobustPackRay<W> or PlanesRobustShiftedRay<W>.

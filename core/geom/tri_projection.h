@@ -22,10 +22,15 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/triangle.h"
 #include "math/vec.h"
 
 namespace tripla {
+
+/// The SoA pack form (tri_*_simd.h), declared here for the record's Pack trait.
+template <int W>
+struct ProjectionPack;
 
 /// A ray with components addressable by index, for the record's runtime axis k.
 struct IndexedRay {
@@ -42,6 +47,11 @@ struct alignas(16) ProjectionTri {
 
     using RayPrep = IndexedRay;
     static constexpr std::string_view name() { return "projection"; }
+    static constexpr std::string_view summary() { return "projection record (Wald 2004)"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = false;
+    template <int W>
+    using Pack = ProjectionPack<W>;
     static ProjectionTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
     static ProjectionTri never_hit() noexcept;
     static IndexedRay prepare(const Ray& ray) noexcept {

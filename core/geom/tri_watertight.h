@@ -20,6 +20,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/record_concept.h"
 #include "geom/triangle.h"
 #include "math/error_bounds.h"
 #include "math/vec.h"
@@ -38,6 +39,9 @@ struct WatertightTri {
 
     using RayPrep = WatertightRay;
     static constexpr std::string_view name() { return "watertight"; }
+    static constexpr std::string_view summary() { return "watertight test (Woop, Benthin & Wald 2013)"; }
+    static constexpr RecordFrame frame = RecordFrame::global;
+    static constexpr bool widens_edges = false;
     static WatertightTri from_vertices(Vec3f a, Vec3f b, Vec3f c, DegenerateCount& degenerate);
 
     static WatertightRay prepare(const Ray& ray) noexcept {

@@ -1,6 +1,7 @@
 #pragma once
 /// The acceleration structure a render traces: the SAH BVH collapsed to 8 wide, whose
-/// leaves hold the record type R in AVX2 SoA packs (core/bvh/collapse_wide.h). Built once
+/// leaves hold the record type R in AVX2 SoA packs (core/bvh/collapse_wide.h), built
+/// straight from the triangles (no binary leaf records in between). Built once
 /// per render; `closest` and `occluded` are the only two queries the integrator makes.
 /// Thread safety: immutable after construction; any number of threads may trace.
 #include <chrono>
@@ -11,7 +12,6 @@
 #include "bvh/build_sah.h"
 #include "bvh/bvh_stats.h"
 #include "bvh/collapse_wide.h"
-#include "bvh/leaf_records.h"
 #include "bvh/traverse_wide.h"
 #include "geom/triangle.h"
 
@@ -24,7 +24,7 @@ struct AccelReport {
     std::size_t degenerate = 0;  ///< triangles left out of the BVH
 };
 
-template <TriangleRecord R>
+template <PackedRecord R>
 class Accel {
 public:
     static constexpr int width = 8;
@@ -32,15 +32,14 @@ public:
     explicit Accel(std::span<const Triangle> triangles) {
         const auto start = std::chrono::steady_clock::now();
         SahBuildReport build;
-        const Bvh bvh = build_sah(triangles, {}, &build);
-        LeafRecords<R> leaves = make_leaf_records<R>(bvh, triangles);
+        Bvh bvh = build_sah(triangles, {}, &build);
         wide_ = collapse_wide<width>(bvh);
-        wide_leaves_ = make_wide_leaves<R, width>(wide_, leaves, triangles);
-        // The binary records are only the source of the packs; the slot -> triangle map stays.
-        tri_ids_ = std::move(leaves.tri_ids);
+        wide_leaves_ = make_wide_leaves<R, width>(wide_, bvh.tri_ids, triangles);
+        // The binary nodes are only the source of the wide ones; the slot -> triangle map stays.
+        tri_ids_ = std::move(bvh.tri_ids);
         report_.build_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-        report_.sah_cost = summarize(bvh, 1.0, 1.0).sah_cost;  // SahBuildOptions defaults
+        report_.sah_cost = summarize(bvh, 1.0, 1.0).sah_cost;  // SahBuildOptions defaults; nodes only
         report_.bytes_per_tri = wide_bytes_per_tri(wide_, wide_leaves_, triangles.size());
         report_.degenerate = build.degenerate;
     }

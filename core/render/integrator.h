@@ -54,7 +54,7 @@ inline float power_heuristic(float pdf_a, float pdf_b) noexcept {
     return a > 0.0f ? a / (a + b) : 0.0f;
 }
 
-template <TriangleRecord R, Bsdf B>
+template <PackedRecord R, Bsdf B>
 class PathIntegrator {
 public:
     PathIntegrator(const Scene& scene, const Accel<R>& accel, const LightSampler& lights,

@@ -1,10 +1,10 @@
-// The one place that switches on IsectKind (and on the BSDF kind): everything below
-// render() is a template on the record and BSDF types, chosen here once per render.
+// The one place that chooses the record type from IsectKind (an index into the registry,
+// geom/records.h) and the BSDF type: everything below render() is a template on the
+// record and BSDF types, chosen here once per render.
 #include <stdexcept>
 
 #include "render/camera_rays.h"
-#include "geom/tri_planes_local.h"
-#include "geom/tri_planes_robust.h"
+#include "geom/records.h"
 #include "render/render.h"
 #include "render/render_with.h"
 #include "scene/scene_error.h"
@@ -64,18 +64,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
     if (const std::string why = split_error(options, {width, height}); !why.empty())
         throw std::invalid_argument(why);
     const bool lambert = all_lambertian(scene.materials);
-    const auto run = [&]<TriangleRecord R>() {
+    const auto run = [&]<PackedRecord R>() {
         return lambert ? detail::render_with<R, LambertBsdf>(scene, options, camera, width, height, progress)
                        : detail::render_with<R, GltfBsdf>(scene, options, camera, width, height, progress);
     };
-    RenderResult r;
-    switch (options.isect) {
-        case IsectKind::planes: r = run.template operator()<PlanesTri>(); break;
-        case IsectKind::planes_robust: r = run.template operator()<PlanesRobustTri>(); break;
-        case IsectKind::planes_local: r = run.template operator()<PlanesLocalOwnTri>(); break;
-        case IsectKind::planes_local_robust: r = run.template operator()<PlanesLocalRobustOwnTri>(); break;
-        case IsectKind::projection: r = run.template operator()<ProjectionTri>(); break;
-    }
+    RenderResult r = ShippedRecords::visit(options.isect.index, run);
     r.stats.bsdf = lambert ? "lambert" : "gltf";
     r.stats.camera = camera_name.empty() ? "camera" : camera_name;
     r.stats.lights = scene.emissive_triangles.size() + scene.lights.size();

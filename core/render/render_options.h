@@ -5,22 +5,30 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "image/film.h"
 #include "shading/spectrum.h"
 
 namespace tripla {
 
-/// The triangle record a render traverses with (`--isect`). The only switch on it is in
-/// render/isect_dispatch.cpp; everything below is a template on the record type.
-enum class IsectKind { planes, planes_robust, planes_local, planes_local_robust, projection };
+/// The triangle record a render traverses with (`--isect`): an index into ShippedRecords,
+/// the registry of geom/records.h, whose first record is the default. render() chooses the
+/// record's template from it once (render/isect_dispatch.cpp); everything below is a
+/// template on the record type. Names, parsing and help are derived from the registry.
+struct IsectKind {
+    std::uint8_t index = 0;
+    friend bool operator==(IsectKind, IsectKind) = default;
+};
 
-/// "planes", "planes-robust" (the hole-free three-plane test, issue 7), "planes-local",
-/// "planes-local-robust" (the same two stored relative to a per-pack origin: accurate far
-/// from the world origin, geom/tri_planes_local.h) or "projection" (the records' name()).
+/// The record's name(): the `--isect` value and the report's "isect".
 std::string_view isect_name(IsectKind kind) noexcept;
 /// Parses an `--isect` value; nullopt when unknown.
 std::optional<IsectKind> parse_isect(std::string_view name) noexcept;
+/// Every `--isect` value, in the registry's order.
+std::vector<IsectKind> isect_kinds();
+/// "name: summary; ..." for `--help`.
+std::string isect_help();
 
 /// The AOVs to write (`--aov`): the film's selection (image/film.h).
 using AovSet = AovSelection;
@@ -36,7 +44,7 @@ struct PixelRegion {
 };
 
 struct RenderOptions {
-    IsectKind isect = IsectKind::planes;
+    IsectKind isect;  ///< default: the registry's first record
     std::uint32_t spp = 16;  ///< samples per pixel of the whole render: sample indices [0, spp)
     std::uint32_t width = 0;   ///< 0: 640
     std::uint32_t height = 0;  ///< 0: from the camera's aspect ratio, else 480

@@ -22,7 +22,7 @@ namespace tripla::detail {
 /// tasks for load balance.
 inline constexpr std::uint32_t tile_size = 16;
 
-template <TriangleRecord R, Bsdf B>
+template <PackedRecord R, Bsdf B>
 RenderResult render_with(const Scene& scene, const RenderOptions& options, const Camera& camera,
                          std::uint32_t width, std::uint32_t height, const ProgressFn& progress) {
     // The pixels [x0, x1) x [y0, y1) of the full width x height image and the sample

@@ -21,43 +21,42 @@
 #include "bvh/leaf_records.h"
 #include "bvh/traverse_wide.h"
 #include "case_eval.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "geom/tri_planes_local.h"
 #include "local_origin_cases.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
-template <class Own, int W>
+/// The wide BVH over per-pack record Local (a frame per pack).
+template <class Local, int W>
 struct WideLocal {
-    using Local = decltype(Own::record);
     Bvh bvh;
-    LeafRecords<Own> leaves;
     WideBvh<W> wide;
-    WideLeaves<Own, W> packs;
+    WideLeaves<Local, W> packs;
     /// frame_of[i]: the frame of the pack that holds scene triangle i.
     std::vector<LocalFrame> frame_of;
 
     explicit WideLocal(const std::vector<Triangle>& tris) {
         bvh = build_sah(tris);
-        leaves = make_leaf_records<Own>(bvh, tris);
         wide = collapse_wide<W>(bvh);
-        packs = make_wide_leaves<Own, W>(wide, leaves, tris);
+        packs = make_wide_leaves<Local, W>(wide, bvh.tri_ids, tris);
         frame_of.assign(tris.size(), LocalFrame{{0, 0, 0}});
         for (std::size_t p = 0; p < wide.pack_count(); ++p)
             for (std::size_t i = 0; i < W; ++i) {
                 const std::uint32_t slot = wide.lane_slots[p * W + i];
-                if (slot != WideBvh<W>::no_slot) frame_of[leaves.tri_ids[slot]] = packs.frames[p];
+                if (slot != WideBvh<W>::no_slot) frame_of[bvh.tri_ids[slot]] = packs.frames[p];
             }
     }
 
     bool trace(const Ray& ray, Query q, TraceHit& hit) const {
         TraversalCounters unused;
         return q == Query::Closest
-                   ? trace_wide<Own, W, Query::Closest, Stats::Off>(wide, packs, ray, hit, unused)
-                   : trace_wide<Own, W, Query::Any, Stats::Off>(wide, packs, ray, hit, unused);
+                   ? trace_wide<Local, W, Query::Closest, Stats::Off>(wide, packs, ray, hit, unused)
+                   : trace_wide<Local, W, Query::Any, Stats::Off>(wide, packs, ray, hit, unused);
     }
-    std::uint32_t triangle(const TraceHit& hit) const { return leaves.tri_ids[hit.slot]; }
+    std::uint32_t triangle(const TraceHit& hit) const { return bvh.tri_ids[hit.slot]; }
 };
 
 /// Brute force over every triangle, each as a Local record in the frame its pack uses.
@@ -79,18 +78,17 @@ bool brute_force(const std::vector<Triangle>& tris, const std::vector<LocalFrame
     return found;
 }
 
-template <class Own, int W>
+template <class Local, int W>
 void expect_equals_brute_force(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
                                const char* what) {
-    using Local = decltype(Own::record);
-    const WideLocal<Own, W> b(tris);
+    const WideLocal<Local, W> b(tris);
     // Frames: the centre of the pack's vertex box, so every vertex is within half the pack's
     // extent of it (the point of the local frame).
     for (std::size_t p = 0; p < b.wide.pack_count(); ++p) {
         std::vector<Triangle> pack;
         for (std::size_t i = 0; i < W; ++i)
             if (b.wide.lane_slots[p * W + i] != WideBvh<W>::no_slot)
-                pack.push_back(tris[b.leaves.tri_ids[b.wide.lane_slots[p * W + i]]]);
+                pack.push_back(tris[b.bvh.tri_ids[b.wide.lane_slots[p * W + i]]]);
         const Vec3f want = LocalFrame::around(pack).origin, got = b.packs.frames[p].origin;
         ASSERT_TRUE(got.x == want.x && got.y == want.y && got.z == want.z) << what << " pack " << p;
     }
@@ -112,28 +110,22 @@ void expect_equals_brute_force(const std::vector<Triangle>& tris, const std::vec
 
 template <class C>
 class LocalWideBvh : public ::testing::Test {};
-template <class Own, int W>
-struct Config {
-    using Record = Own;
-    static constexpr int width = W;
-};
-using Configs = ::testing::Types<Config<PlanesLocalOwnTri, 8>, Config<PlanesLocalOwnTri, 4>,
-                                 Config<PlanesLocalRobustOwnTri, 8>, Config<PlanesLocalRobustOwnTri, 4>>;
+using Configs = test::PerPackWideConfigTypes;
 TYPED_TEST_SUITE(LocalWideBvh, Configs);
 
 TYPED_TEST(LocalWideBvh, EqualsBruteForceInPackFrames) {
-    using Own = typename TypeParam::Record;
+    using Local = typename TypeParam::Record;
     constexpr int W = TypeParam::width;
     const auto soup = test::random_soup(600, 0.3, 71);
     const auto rays = test::random_rays(1500, 72);
-    expect_equals_brute_force<Own, W>(soup, rays, "soup at 0");
+    expect_equals_brute_force<Local, W>(soup, rays, "soup at 0");
     // The same soup and rays 1e4 units away: the frames now matter.
     const Vec3d far{1e4, -2e4, 5e3};
     std::vector<Ray> far_rays;
     for (const Ray& r : rays) far_rays.push_back(Ray{test::to_float(Vec3d(r.o) + far), r.t_min, r.d, r.t_max});
-    expect_equals_brute_force<Own, W>(hard::translated(soup, far), far_rays, "soup at 1e4");
+    expect_equals_brute_force<Local, W>(hard::translated(soup, far), far_rays, "soup at 1e4");
     const hard::MeshCase mesh = hard::shared_mesh(false, 1.0, 1e3, 1500, 73);
-    expect_equals_brute_force<Own, W>(mesh.tris, mesh.rays, "shared_edge at 1e3");
+    expect_equals_brute_force<Local, W>(mesh.tris, mesh.rays, "shared_edge at 1e3");
 }
 
 struct HoleCount {
@@ -144,9 +136,9 @@ struct HoleCount {
 /// BVH: no closest hit, or one beyond the fan that is not a fan triangle, is a hole (a ray
 /// that grazes a bump of the jittered mesh before its fan rightly hits that first); so is an
 /// any-hit query on the segment up to just past the fan that finds nothing.
-template <class Own, int W>
+template <class Local, int W>
 HoleCount count_holes(const hard::MeshCase& c, const std::vector<ExactResult>& truth) {
-    const WideLocal<Own, W> b(c.tris);
+    const WideLocal<Local, W> b(c.tris);
     HoleCount out;
     for (std::size_t i = 0; i < c.rays.size(); ++i) {
         const auto fan_begin = c.fan_tris.begin() + c.fan_begin[i];
@@ -177,9 +169,9 @@ TEST(LocalWideBvh, RobustHasNoHolesAtSharedEdgesAndVertices) {
     for (const Variant& v : variants) {
         const hard::MeshCase c = hard::shared_mesh(v.vertices, v.scale, v.offset, 4000, seed++);
         const auto truth = hard::exact_truth(c);
-        const HoleCount robust8 = count_holes<PlanesLocalRobustOwnTri, 8>(c, truth);
-        const HoleCount robust4 = count_holes<PlanesLocalRobustOwnTri, 4>(c, truth);
-        const HoleCount plain8 = count_holes<PlanesLocalOwnTri, 8>(c, truth);
+        const HoleCount robust8 = count_holes<PlanesLocalRobustTri, 8>(c, truth);
+        const HoleCount robust4 = count_holes<PlanesLocalRobustTri, 4>(c, truth);
+        const HoleCount plain8 = count_holes<PlanesLocalTri, 8>(c, truth);
         std::printf("%-12s %-28s planes-local holes %zu/%zu (any-hit %zu), planes-local-robust %zu, %zu\n",
                     c.name.c_str(), c.param.c_str(), plain8.closest_holes, plain8.rays, plain8.any_holes,
                     robust8.closest_holes, robust8.any_holes);
@@ -200,7 +192,7 @@ TEST(LocalWideBvh, FarFromOriginWithinTwiceMollerInTheBvhFrames) {
     std::size_t global_worse = 0;
     for (double offset : {1e3, 1e4, 1e5, 1e6}) {
         const auto mesh = hard::translated(base.tris, Vec3d{offset, 0.5 * offset, -0.25 * offset});
-        const WideLocal<PlanesLocalOwnTri, 8> b(mesh);
+        const WideLocal<PlanesLocalTri, 8> b(mesh);
         const hard::GroupedPairs g = hard::mesh_pairs(mesh, b.frame_of, 2.0, 20000, seed++);
         const auto truth = hard::exact_truth(g.c);
         const auto moller = hard::evaluate<MollerTri>(g.c, truth);

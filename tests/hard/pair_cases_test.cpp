@@ -6,8 +6,9 @@
 #include <string>
 
 #include "case_eval.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "math/error_bounds.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
@@ -49,7 +50,7 @@ const PairFixture& find(const std::string& name, const std::string& param) {
 
 template <class R>
 class PairCaseTest : public ::testing::Test {};
-using Records = ::testing::Types<PlanesTri, PlanesDeferredTri, ProjectionTri, MollerTri, WatertightTri>;
+using Records = test::ScalarRecordTypes;
 TYPED_TEST_SUITE(PairCaseTest, Records);
 
 // No method returns a non-finite hit, and every misclassification lies within 16 u of a

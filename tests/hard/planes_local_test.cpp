@@ -10,7 +10,7 @@
 
 #include "case_eval.h"
 #include "fetched_mesh.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "local_origin_cases.h"

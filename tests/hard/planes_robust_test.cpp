@@ -12,11 +12,12 @@
 
 #include "case_eval.h"
 #include "fetched_mesh.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "geom/tri_planes_local.h"
 #include "geom/tri_planes_robust.h"
 #include "geom/tri_planes_robust_simd.h"
 #include "support/random_geometry.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
@@ -277,24 +278,32 @@ TEST(PlanesRobustTri, FastPathDecidesAsTheFullTest) {
     EXPECT_GT(widened, tests / 100);
 }
 
-// Every lane of a pack decides as the scalar record and returns its t, beta, gamma bit for
-// bit, on the edge-aimed rays (fans of up to W triangles in one pack, the widened path) and
-// on the pair cases (each triangle in every lane position across packs).
-template <int W>
-void expect_pack_matches_scalar() {
+// Every lane of every pack (the registry's, test::PackTypeList) decides as its scalar record
+// and returns its t, beta, gamma bit for bit, on the edge-aimed rays (fans of up to W
+// triangles in one pack: for the robust pack, the widened path) and on the pair cases (each
+// triangle in every lane position across packs). tests/unit/simd/pack_simd_test.cpp checks
+// the same on random and constructed single cases.
+template <class Pack>
+class PackOnHardCases : public ::testing::Test {};
+TYPED_TEST_SUITE(PackOnHardCases, test::PackTypeList);
+
+TYPED_TEST(PackOnHardCases, LanesMatchScalar) {
+    using Pack = TypeParam;
+    using R = typename Pack::Record;
+    constexpr int W = Pack::width;
     std::size_t lanes_checked = 0;
     const auto check = [&](std::span<const Triangle> tris, const Ray& ray) {
         DegenerateCount deg;
-        std::vector<PlanesRobustTri> records;
-        for (const Triangle& t : tris) records.push_back(PlanesRobustTri::from_vertices(t.v0, t.v1, t.v2, deg));
+        std::vector<R> records;
+        for (const Triangle& t : tris) records.push_back(R::from_vertices(t.v0, t.v1, t.v2, deg));
         for (std::size_t first = 0; first < records.size(); first += W) {
             const std::size_t n = std::min<std::size_t>(W, records.size() - first);
-            const auto pack = PlanesRobustPack<W>::from_records(std::span(records).subspan(first, n));
+            const auto pack = Pack::from_records(std::span<const R>(records).subspan(first, n));
             PackHits<W> lanes;
-            const unsigned mask = pack.intersect_lanes(PlanesRobustPack<W>::prepare(ray), ray.t_max, lanes);
+            const unsigned mask = pack.intersect_lanes(Pack::prepare(ray), ray.t_max, lanes);
             for (std::size_t i = 0; i < n; ++i) {
                 TriHit hit;
-                const bool scalar = records[first + i].intersect(PlanesRobustTri::prepare(ray), ray.t_max, hit);
+                const bool scalar = records[first + i].intersect(R::prepare(ray), ray.t_max, hit);
                 ++lanes_checked;
                 ASSERT_EQ(((mask >> i) & 1u) != 0, scalar) << test::hex(tris[first + i]) << " / " << test::hex(ray);
                 if (scalar) {
@@ -319,8 +328,6 @@ void expect_pack_matches_scalar() {
             for (std::size_t k = 0; k < W; ++k) check(std::span(c.tris).subspan(i, W), c.rays[i + k]);
     EXPECT_GT(lanes_checked, 100000u);
 }
-TEST(PlanesRobustPack, Pack4MatchesScalar) { expect_pack_matches_scalar<4>(); }
-TEST(PlanesRobustPack, Pack8MatchesScalar) { expect_pack_matches_scalar<8>(); }
 
 // Before robust_bound_cap, these nearly parallel armadillo rays (tools/bench_rays primary
 // rays 3840 and 29376 from the default camera, diffuse ray 4909) were accepted by triangles

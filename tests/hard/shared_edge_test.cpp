@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "case_eval.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 
 namespace tripla {
 namespace {

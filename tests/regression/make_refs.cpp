@@ -54,7 +54,7 @@ int make(const std::string& name, const std::filesystem::path& out_dir, bool for
     for (const reg::Case* c : todo) {
         const auto path = out_dir / reg::reference_path(*c).filename();
         const tripla::Image image =
-            reg::render_case(*c, tripla::IsectKind::planes, c->ref_spp, reg::kReferenceSeed);
+            reg::render_case(*c, tripla::IsectKind{}, c->ref_spp, reg::kReferenceSeed);
         const std::vector<tripla::ImageAttribute> metadata = {
             {"tripla:scene", std::string(c->scene)},
             {"tripla:isect", std::string("planes")},

@@ -36,7 +36,7 @@ void PrintTo(const Param& p, std::ostream* os) { *os << p.c->name << " " << isec
 std::vector<Param> every_case_and_record() {
     std::vector<Param> out;
     for (const Case& c : cases())
-        for (IsectKind k : {IsectKind::planes, IsectKind::projection}) out.push_back({&c, k});
+        for (const IsectKind k : isect_kinds()) out.push_back({&c, k});
     return out;
 }
 
@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(Cases, ImageRegression, ::testing::ValuesIn(every_case_
 
 std::vector<Param> every_case() {
     std::vector<Param> out;
-    for (const Case& c : cases()) out.push_back({&c, IsectKind::planes});
+    for (const Case& c : cases()) out.push_back({&c, IsectKind{}});
     return out;
 }
 
@@ -79,7 +79,7 @@ class BiasDetection : public ::testing::TestWithParam<Param> {};
 // (ImageRegression.MatchesItsReference, same seed).
 TEST_P(BiasDetection, FivePercentBrighterImageFails) {
     const Case& c = *GetParam().c;
-    Image test = render_case(c, IsectKind::planes, c.test_spp, kTestSeed);
+    Image test = render_case(c, IsectKind{}, c.test_spp, kTestSeed);
     for (float& v : test.pixels) v *= 1.05f;
     const Metrics m = compare(test, reference(c));
     EXPECT_NE(failures(m, c.thresholds), "") << "a 5 % bias passed: " << to_string(m);
@@ -90,7 +90,7 @@ TEST_P(BiasDetection, FivePercentBrighterImageFails) {
 TEST_P(BiasDetection, FivePercentBrighterLightsFail) {
     const Case& c = *GetParam().c;
     const Scene brighter = scaled_lights(cached_scene(c.scene), 1.05f);
-    const Metrics m = compare(render_case(c, brighter, IsectKind::planes, c.test_spp, kTestSeed),
+    const Metrics m = compare(render_case(c, brighter, IsectKind{}, c.test_spp, kTestSeed),
                               reference(c));
     EXPECT_NE(failures(m, c.thresholds), "") << "5 % brighter lights passed: " << to_string(m);
 }
@@ -111,14 +111,14 @@ TEST_P(BiasDetection, MissingLightFails) {
     const Case& c = *GetParam().c;
     const Scene& scene = cached_scene(c.scene);
     const Image ref = reference(c);
-    const double full_mean = image_mean(render_case(c, scene, IsectKind::planes, c.test_spp, kTestSeed));
+    const double full_mean = image_mean(render_case(c, scene, IsectKind{}, c.test_spp, kTestSeed));
     std::vector<Scene> edited;
     for (std::size_t i = 0; i < scene.lights.size(); ++i) edited.push_back(without_light(scene, i));
     if (!scene.emissive_triangles.empty() && !scene.lights.empty())  // else the image is black
         edited.push_back(without_emission(scene));
     int asserted = 0;
     for (std::size_t i = 0; i < edited.size(); ++i) {
-        const Image without = render_case(c, edited[i], IsectKind::planes, c.test_spp, kTestSeed);
+        const Image without = render_case(c, edited[i], IsectKind{}, c.test_spp, kTestSeed);
         const double share = 1.0 - image_mean(without) / full_mean;
         const std::string what = i < scene.lights.size() ? "punctual light " + std::to_string(i)
                                                          : std::string("emission");

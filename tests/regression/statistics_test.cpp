@@ -71,11 +71,14 @@ TEST_P(FurnaceStatistics, TwoPercentBrighterEmitterIsCaught) {
 }
 
 std::string isect_param_name(const ::testing::TestParamInfo<IsectKind>& info) {
-    return std::string(isect_name(info.param));
+    std::string name(isect_name(info.param));
+    for (char& ch : name)
+        if (ch == '-') ch = '_';  // test names are identifiers
+    return name;
 }
 
 INSTANTIATE_TEST_SUITE_P(Records, FurnaceStatistics,
-                         ::testing::Values(IsectKind::planes, IsectKind::projection), isect_param_name);
+                         ::testing::ValuesIn(isect_kinds()), isect_param_name);
 
 std::string case_name(const Case& c) {
     std::string name(c.name);
@@ -98,23 +101,27 @@ std::vector<const Case*> all_cases() {
 
 // The noise the two comparisons below are measured against: rel_mse between two seeds.
 double seed_noise(const Case& c) {
-    return compare(render_case(c, IsectKind::planes, c.test_spp, kTestSeed + 1),
-                   render_case(c, IsectKind::planes, c.test_spp, kTestSeed))
+    return compare(render_case(c, IsectKind{}, c.test_spp, kTestSeed + 1),
+                   render_case(c, IsectKind{}, c.test_spp, kTestSeed))
         .rel_mse;
 }
 
-// Same seed, so both records trace the same paths: they differ only where a ray's hit
-// differs (edges, grazing angles), far less than a change of seed changes the image.
-TEST_P(CaseStatistics, PlanesAndProjectionAgreeWithinNoise) {
+// Same seed, so every record traces the same paths as the default record: they differ only
+// where a ray's hit differs (edges, grazing angles), far less than a change of seed changes
+// the image. Every shipped record (isect_kinds()) against the default.
+TEST_P(CaseStatistics, EveryRecordAgreesWithTheDefaultWithinNoise) {
     const Case& c = *GetParam();
-    const Image planes = render_case(c, IsectKind::planes, c.test_spp, kTestSeed);
-    const Image projection = render_case(c, IsectKind::projection, c.test_spp, kTestSeed);
-    const Metrics m = compare(projection, planes);
+    const Image reference = render_case(c, IsectKind{}, c.test_spp, kTestSeed);
     const double noise = seed_noise(c);
-    std::printf("%s: planes vs projection %s; seed-to-seed rel_mse %.3e\n", std::string(c.name).c_str(),
-                to_string(m).c_str(), noise);
-    EXPECT_LT(m.rel_mse, kRecordsTolerance * noise) << to_string(m);
-    EXPECT_EQ(failures(m, c.thresholds), "");
+    for (const IsectKind k : isect_kinds()) {
+        if (k == IsectKind{}) continue;
+        const Metrics m = compare(render_case(c, k, c.test_spp, kTestSeed), reference);
+        std::printf("%s: %s vs %s %s; seed-to-seed rel_mse %.3e\n", std::string(c.name).c_str(),
+                    std::string(isect_name(k)).c_str(), std::string(isect_name(IsectKind{})).c_str(),
+                    to_string(m).c_str(), noise);
+        EXPECT_LT(m.rel_mse, kRecordsTolerance * noise) << isect_name(k) << " " << to_string(m);
+        EXPECT_EQ(failures(m, c.thresholds), "") << isect_name(k);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, CaseStatistics, ::testing::ValuesIn(all_cases()), case_param_name);
@@ -177,7 +184,7 @@ std::vector<FarParam> far_params() {
     std::vector<FarParam> out;
     for (const Case& c : cases())
         for (double s : {1e3, 1e4})
-            for (IsectKind k : {IsectKind::planes, IsectKind::projection, IsectKind::planes_local})
+            for (const IsectKind k : isect_kinds())
                 out.push_back({&c, s, k});
     return out;
 }

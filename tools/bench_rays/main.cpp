@@ -33,7 +33,7 @@
 #include "bvh/collapse_wide.h"
 #include "bvh/leaf_records.h"
 #include "bvh/traverse.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "ray_gen.h"
 #include "ray_io.h"
 #include "record_bench.h"
@@ -56,7 +56,8 @@ struct Options {
     std::string compare;
     bool occluded = false;
     std::string dump_tris;
-    std::vector<std::string> isects{"planes", "projection"};
+    /// Default: the default record and the projection record, the design's comparison.
+    std::vector<std::string> isects{std::string(ShippedRecords::names[0]), std::string(ProjectionTri::name())};
     std::vector<std::string> layouts{"binary", "wide4", "wide8"};
     std::string command;  ///< the command line, for the report
     WideCollapseOptions collapse;
@@ -211,17 +212,12 @@ Json machine_json(int threads) {
             {"git", git + (dirty.empty() ? "" : "-dirty")}};
 }
 
+/// Calls f(R{}) for the record of the registry (shipped or yardstick) named `isect`.
 template <class F>
 void with_record(const std::string& isect, F&& f) {
-    if (isect == PlanesTri::name()) return void(f(PlanesTri{}));
-    if (isect == ProjectionTri::name()) return void(f(ProjectionTri{}));
-    if (isect == PlanesRobustTri::name()) return void(f(PlanesRobustTri{}));
-    if (isect == PlanesLocalOwnTri::name()) return void(f(PlanesLocalOwnTri{}));
-    if (isect == PlanesLocalRobustOwnTri::name()) return void(f(PlanesLocalRobustOwnTri{}));
-    if (isect == PlanesDeferredTri::name()) return void(f(PlanesDeferredTri{}));
-    if (isect == MollerTri::name()) return void(f(MollerTri{}));
-    if (isect == WatertightTri::name()) return void(f(WatertightTri{}));
-    throw std::invalid_argument("unknown --isect " + isect);
+    const auto index = AllRecords::index_of(isect);
+    if (!index) throw std::invalid_argument("unknown --isect " + isect);
+    AllRecords::visit(*index, [&]<class R>() { f(R{}); });
 }
 
 std::vector<RaySet> load_ray_sets(const Options& opt) {
@@ -665,7 +661,10 @@ int main(int argc, char** argv) {
     app.add_option("--compare", opt.compare, "compare the hits of the last ray set with this hit file");
     app.add_flag("--occluded", opt.occluded, "trace the --rays file with occlusion queries");
     app.add_option("--dump-tris", opt.dump_tris, "write the RAYS.md triangle file");
-    app.add_option("--isect", opt.isects, "records: planes, projection, planes-robust, planes-local, planes-local-robust, planes-deferred, moller, watertight")->delimiter(',');
+    std::string record_names;
+    for (const std::string_view name : tripla::AllRecords::names)
+        record_names += (record_names.empty() ? "" : ", ") + std::string(name);
+    app.add_option("--isect", opt.isects, "records: " + record_names)->delimiter(',');
     app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
     app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
     app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");

@@ -1,7 +1,8 @@
 #pragma once
-// One triangle record R on every BVH layout the benchmark times: the binary Bvh (scalar
-// records in leaf order) and, for records with an SoA pack form (planes, projection), the
-// 4- and 8-wide BVHs collapsed from it (SIMD box and pack tests). Each (layout, record) pair
+// One triangle record R (of the registry, geom/records.h) on every BVH layout the benchmark
+// times: the binary Bvh (R's scalar form, ScalarForm<R>, in leaf order) and, for records
+// with an SoA pack form (PackedRecord), the 4- and 8-wide BVHs collapsed from it (SIMD box
+// and pack tests). Each (layout, record) pair
 // is one fully specialised trace function picked here at compile time, never per ray.
 // Validation (before timing): brute force over all records on a sample of each ray set
 // (bit-identical t), then, in main.cpp, every ray against the binary BVH and against Embree.
@@ -29,6 +30,7 @@
 #include "bvh/leaf_records.h"
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
+#include "geom/records.h"
 #include "ray_io.h"
 
 namespace tripla::bench {
@@ -46,22 +48,12 @@ inline std::string_view layout_name(Layout l) {
     return "?";
 }
 
-/// The records whose SoA pack form the wide leaves store (collapse_wide.h, WidePackOf).
-template <class R>
-inline constexpr bool has_wide_pack =
-    std::is_same_v<R, PlanesTri> || std::is_same_v<R, ProjectionTri> ||
-    std::is_same_v<R, PlanesRobustTri> || is_local_record<R>;
-
-/// Whether every layout computes bit for bit the same t for R. Not for local-origin records:
-/// the binary BVH and brute force use one frame per triangle (OwnFrame), the wide leaves one
-/// per pack, so t, beta, gamma differ by rounding and hit/miss may differ for rays within
-/// rounding of an edge (tri_planes_local.h).
-template <class R>
-inline constexpr bool exact_across_layouts = !is_local_record<R>;
-
-/// Records that widen the barycentric test by a rounding-error bound (tri_planes_robust.h).
-template <class R>
-inline constexpr bool widens_edges = R::name().find("robust") != std::string_view::npos;
+/// Whether every layout computes bit for bit the same t for R. Not for per-pack records:
+/// the binary BVH and brute force use one frame per triangle (ScalarForm, OwnFrame), the
+/// wide leaves one per pack, so t, beta, gamma differ by rounding and hit/miss may differ for
+/// rays within rounding of an edge (tri_planes_local.h).
+template <RegisteredRecord R>
+inline constexpr bool exact_across_layouts = R::frame == RecordFrame::global;
 
 /// A widened record's brute-force hit that a BVH may legitimately not return: its computed
 /// barycentrics lie outside the closed triangle (accepted only through the bound), so the
@@ -160,29 +152,33 @@ inline std::size_t sample_index(std::size_t k, std::size_t count, std::size_t si
     return k * size / count;
 }
 
-template <TriangleRecord R>
+template <RegisteredRecord R>
 class RecordBench {
 public:
+    /// What the binary BVH and brute force run.
+    using Scalar = ScalarForm<R>;
+    static constexpr bool has_wide_pack = PackedRecord<R>;
+
     /// `wide` may be null (no wide layouts requested); it must outlive the bench.
     RecordBench(const std::vector<Triangle>& triangles, const std::vector<std::uint32_t>& prim_id,
                 const Bvh& bvh, const WideTopology* wide, int runs)
         : triangles_(triangles), prim_id_(prim_id), bvh_(bvh), wide_(wide) {
-        records_ms_ = median_ms(runs, [&] { leaves_ = make_leaf_records<R>(bvh, triangles); });
-        if constexpr (has_wide_pack<R>) {
+        records_ms_ = median_ms(runs, [&] { leaves_ = make_leaf_records<Scalar>(bvh, triangles); });
+        if constexpr (has_wide_pack) {
             if (wide) {
-                wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, leaves_, triangles); });
-                wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, leaves_, triangles); });
+                wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, bvh.tri_ids, triangles); });
+                wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, bvh.tri_ids, triangles); });
             }
         }
     }
 
-    bool supports(Layout l) const { return l == Layout::Binary || (has_wide_pack<R> && wide_); }
+    bool supports(Layout l) const { return l == Layout::Binary || (has_wide_pack && wide_); }
 
     template <Layout L, Query Q, Stats S>
     bool trace_one(const Ray& ray, TraceHit& h, TraversalCounters& c) const noexcept {
         if constexpr (L == Layout::Binary) {
-            return trace<R, Q, S>(bvh_, leaves_, ray, h, c);
-        } else if constexpr (has_wide_pack<R>) {
+            return trace<Scalar, Q, S>(bvh_, leaves_, ray, h, c);
+        } else if constexpr (has_wide_pack) {
             if constexpr (L == Layout::Wide4)
                 return trace_wide<R, 4, Q, S>(wide_->wide4, w4_, ray, h, c);
             else
@@ -225,14 +221,14 @@ public:
         if (!cache.empty() || set.rays.empty()) return cache;
         if (direct_.empty()) {
             DegenerateCount degenerate;
-            for (const auto& t : triangles_) direct_.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
+            for (const auto& t : triangles_) direct_.push_back(Scalar::from_vertices(t.v0, t.v1, t.v2, degenerate));
         }
         const std::size_t n = std::min(count, set.rays.size());
         cache.assign(n, TraceHit{});
         for_blocks(arena, n, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) {
                 TraceHit ref;
-                if (trace_brute_force<R, Q>(std::span<const R>(direct_),
+                if (trace_brute_force<Scalar, Q>(std::span<const Scalar>(direct_),
                                             set.rays[sample_index(k, n, set.rays.size())], ref))
                     cache[k] = ref;
             }
@@ -253,7 +249,7 @@ public:
             TraversalCounters unused;
             const bool got = trace_one<L, Q, Stats::Off>(set.rays[i], h, unused);
             const bool want = ref[k].slot != TraceHit::no_slot;
-            if constexpr (widens_edges<R>) {
+            if constexpr (R::widens_edges) {
                 if (want && widened_hit_culled(got, h.t, ref[k])) continue;
             }
             if constexpr (exact_across_layouts<R>) {
@@ -309,7 +305,7 @@ public:
         Json j{{"isect", R::name()}, {"bvh", layout_name(L)}, {"leaf_records_ms", records_ms_}};
         if constexpr (L == Layout::Binary) {
             j["bytes_per_tri"] = bytes_per_tri(bvh_, leaves_, triangles_.size());
-        } else if constexpr (has_wide_pack<R>) {
+        } else if constexpr (has_wide_pack) {
             if constexpr (L == Layout::Wide4) {
                 j["wide_leaves_ms"] = wide4_ms_;
                 j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide4, w4_, triangles_.size());
@@ -376,14 +372,22 @@ private:
     const Bvh& bvh_;
     const WideTopology* wide_;
     struct NoWide {};
-    /// Named only (not instantiated) for records without a pack form.
+    template <int W, bool packed>
+    struct WideOfT {
+        using type = NoWide;
+    };
     template <int W>
-    using WideOf = std::conditional_t<has_wide_pack<R>, WideLeaves<R, W>, NoWide>;
-    LeafRecords<R> leaves_;
+    struct WideOfT<W, true> {
+        using type = WideLeaves<R, W>;
+    };
+    /// WideLeaves only for records with a pack form.
+    template <int W>
+    using WideOf = typename WideOfT<W, has_wide_pack>::type;
+    LeafRecords<Scalar> leaves_;
     WideOf<4> w4_;
     WideOf<8> w8_;
     double records_ms_ = 0.0, wide4_ms_ = 0.0, wide8_ms_ = 0.0;
-    mutable std::vector<R> direct_;
+    mutable std::vector<Scalar> direct_;
     mutable std::map<const RaySet*, std::vector<TraceHit>> reference_;
 };
 

@@ -1,56 +1,37 @@
 #pragma once
-#include <type_traits>
-// The list of intersectors the study compares, in report order. A method is any
-// TriangleRecord; adding one here adds it to every table and the plot.
-#include "geom/all_records.h"
-#include "geom/tri_planes_local.h"
-#include "geom/tri_planes_robust.h"
-#include "geom/tri_planes_robust_simd.h"
-#include "geom/tri_planes_simd.h"
-#include "geom/tri_projection_simd.h"
+// The intersectors the study compares, in report order: every record of the registry
+// (geom/records.h), shipped first, then the yardsticks. A method is any TriangleRecord;
+// adding a record to the registry adds it to every table and the plot.
+#include <string>
+
+#include "geom/records.h"
 
 namespace tripla::study {
 
+// Per-pack records (planes-local, planes-local-robust) run in their scalar form, OwnFrame
+// (a frame per triangle, 64 bytes, the ray translated per test): the accuracy of a leaf
+// frame (tests/hard/planes_local_test.cpp also measures leaves of 8) and the worst-case
+// cost of the translation.
+using Methods = AllRecords::map<ScalarForm>;
+
+namespace detail {
+template <class List>
+struct PacksOf;
 template <class... Rs>
-struct MethodList {
-    template <class F>
-    static void for_each(F&& f) {
-        (f.template operator()<Rs>(), ...);
-    }
-    /// Calls f.template operator()<Rs...>() once with the whole list.
-    template <class F>
-    static decltype(auto) apply(F&& f) {
-        return f.template operator()<Rs...>();
-    }
+struct PacksOf<RecordList<Rs...>> {
+    using type = RecordList<PackOf<Rs, 4>..., PackOf<Rs, 8>...>;
 };
+}  // namespace detail
 
-// planes-local(-robust) run as OwnFrame records (a frame per triangle, 64 bytes, the ray
-// translated per test): the accuracy of a leaf frame (tests/hard/planes_local_test.cpp also
-// measures leaves of 8) and the worst-case cost of the translation.
-using Methods = MethodList<PlanesTri, PlanesDeferredTri, PlanesDppsTri, ProjectionTri, MollerTri,
-                           WatertightTri, PlanesRobustTri, PlanesLocalOwnTri, PlanesLocalRobustOwnTri>;
+/// SoA packs (one ray against W records at once) of every record whose pack is tested on
+/// world-space rays, timed only: every lane computes exactly what its scalar record computes
+/// (tests/unit/geom/pack_simd_test.cpp), so their errors are those of their records.
+using Packs = typename detail::PacksOf<GlobalPackedRecords>::type;
 
-/// SoA packs (one ray against W records at once), timed only: every lane computes exactly what
-/// its scalar record computes (tests/unit/simd), so their errors are those of planes and
-/// projection.
-template <class... Ps>
-struct PackList {
-    template <class F>
-    static decltype(auto) apply(F&& f) {
-        return f.template operator()<Ps...>();
-    }
-};
-using Packs = PackList<PlanesPack4, PlanesPack8, ProjectionPack4, ProjectionPack8, PlanesRobustPack4,
-                       PlanesRobustPack8>;
-
+/// "<record>-sse4" or "<record>-avx8": the pack's name in the report.
 template <class P>
-constexpr const char* pack_name() {
-    if constexpr (std::is_same_v<P, PlanesPack4>) return "planes-sse4";
-    else if constexpr (std::is_same_v<P, PlanesPack8>) return "planes-avx8";
-    else if constexpr (std::is_same_v<P, ProjectionPack4>) return "projection-sse4";
-    else if constexpr (std::is_same_v<P, PlanesRobustPack4>) return "planes-robust-sse4";
-    else if constexpr (std::is_same_v<P, PlanesRobustPack8>) return "planes-robust-avx8";
-    else return "projection-avx8";
+std::string pack_name() {
+    return std::string(P::Record::name()) + (P::width == 4 ? "-sse4" : "-avx8");
 }
 
 /// The scalar method whose answers a pack reproduces lane by lane.

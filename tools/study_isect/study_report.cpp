@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <string>
 
+#include "geom/tri_projection.h"
 #include "study.h"
 
 namespace tripla::study {
@@ -39,7 +40,7 @@ std::string markdown_report(const nlohmann::ordered_json& study) {
     md += "| method | bytes/record | Mtests/s, L2-resident (min-max) | Mtests/s, 4 Mi records (beyond L3) | vs projection |"
           " t rel. error (median / p99 / max) | beta abs. error (median / p99 / max) | misclassified (random) |\n";
     md += "|---|---:|---:|---:|---:|---|---|---:|\n";
-    const double projection_rate = speed.contains("projection") ? speed["projection"]["small_mtests_per_s"].get<double>() : 0.0;
+    const double projection_rate = speed.contains(std::string(ProjectionTri::name())) ? speed[std::string(ProjectionTri::name())]["small_mtests_per_s"].get<double>() : 0.0;
     for (const auto& [name, s] : speed.items()) {
         const double rate = s["small_mtests_per_s"].get<double>();
         md += "| " + name + " | " + std::to_string(s["bytes_per_record"].get<int>()) + " | " +

@@ -6,15 +6,16 @@
 #include <cstring>
 
 #include "bvh/build_sah.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "test_meshes.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
 template <class R>
 class LeafRecordsTyped : public ::testing::Test {};
-using Records = ::testing::Types<PlanesTri, ProjectionTri, MollerTri, WatertightTri>;
+using Records = test::ScalarRecordTypes;
 TYPED_TEST_SUITE(LeafRecordsTyped, Records);
 
 TYPED_TEST(LeafRecordsTyped, EqualRecordsBuiltDirectly) {

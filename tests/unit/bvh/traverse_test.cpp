@@ -12,16 +12,17 @@
 
 #include "bvh/build_sah.h"
 #include "bvh/leaf_records.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "scene/gltf_load.h"
 #include "test_meshes.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
 template <class R>
 class Traverse : public ::testing::Test {};
-using Records = ::testing::Types<PlanesTri, ProjectionTri, MollerTri, WatertightTri>;
+using Records = test::ScalarRecordTypes;
 TYPED_TEST_SUITE(Traverse, Records);
 
 template <class R>

@@ -6,9 +6,10 @@
 #include <limits>
 
 #include "case_eval.h"
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "math/error_bounds.h"
 #include "support/random_geometry.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
@@ -17,7 +18,7 @@ constexpr float inf = std::numeric_limits<float>::infinity();
 
 template <class R>
 class RecordTest : public ::testing::Test {};
-using Records = ::testing::Types<PlanesTri, PlanesDeferredTri, ProjectionTri, MollerTri, WatertightTri>;
+using Records = test::ScalarRecordTypes;
 TYPED_TEST_SUITE(RecordTest, Records);
 
 template <class R>

@@ -8,15 +8,16 @@
 #include <cmath>
 #include <limits>
 
-#include "geom/all_records.h"
+#include "geom/records.h"
 #include "support/random_geometry.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
 template <class R>
 class SpawnTest : public ::testing::Test {};
-using Records = ::testing::Types<PlanesTri, ProjectionTri, MollerTri, WatertightTri>;
+using Records = test::ScalarRecordTypes;
 TYPED_TEST_SUITE(SpawnTest, Records);
 
 TYPED_TEST(SpawnTest, SpawnedRaysNeverReintersect) {

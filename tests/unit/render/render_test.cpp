@@ -94,33 +94,28 @@ TEST(Render, FurnaceMatchesItsAnalyticRadiance) {
     EXPECT_NEAR(mean, 0.5, 5 * standard_error + 1e-3) << "standard error " << standard_error;
 }
 
-TEST(Render, PlanesAndProjectionAgreeWithinNoise) {
+// Every shipped record (the registry's, isect_kinds()) renders the Cornell box within noise
+// of the default record: the same hits up to rounding near edges (the robust records accept
+// a superset of the plain test's hits there; the local ones round differently), and the
+// report names the record.
+TEST(Render, EveryRecordAgreesWithTheDefaultWithinNoise) {
     RenderOptions o = small(16, 2);
-    const RenderResult planes = render(scene("cornell-box.gltf"), o);
-    o.isect = IsectKind::projection;
-    const RenderResult projection = render(scene("cornell-box.gltf"), o);
-    double a = 0, b = 0;
-    for (std::size_t i = 0; i < planes.rgb.size(); ++i) a += static_cast<double>(planes.rgb[i]), b += static_cast<double>(projection.rgb[i]);
-    EXPECT_NEAR(a / b, 1.0, 0.01);
-    EXPECT_EQ(planes.stats.isect, "planes");
-    EXPECT_EQ(projection.stats.isect, "projection");
-    // The hole-free form accepts a superset of the plain test's hits (near edges only), so
-    // the image agrees within noise too.
-    o.isect = IsectKind::planes_robust;
-    const RenderResult robust = render(scene("cornell-box.gltf"), o);
-    double c = 0;
-    for (float v : robust.rgb) c += static_cast<double>(v);
-    EXPECT_NEAR(c / a, 1.0, 0.01);
-    EXPECT_EQ(robust.stats.isect, "planes-robust");
-    // Local-origin records near the origin: the same hits up to rounding.
-    for (IsectKind k : {IsectKind::planes_local, IsectKind::planes_local_robust}) {
+    const RenderResult reference = render(scene("cornell-box.gltf"), o);
+    double a = 0;
+    for (float v : reference.rgb) a += static_cast<double>(v);
+    EXPECT_EQ(reference.stats.isect, isect_name(IsectKind{}));
+    std::size_t others = 0;
+    for (const IsectKind k : isect_kinds()) {
+        if (k == IsectKind{}) continue;
         o.isect = k;
-        const RenderResult local = render(scene("cornell-box.gltf"), o);
-        double d = 0;
-        for (float v : local.rgb) d += static_cast<double>(v);
-        EXPECT_NEAR(d / a, 1.0, 0.01) << isect_name(k);
-        EXPECT_EQ(local.stats.isect, isect_name(k));
+        const RenderResult other = render(scene("cornell-box.gltf"), o);
+        double b = 0;
+        for (float v : other.rgb) b += static_cast<double>(v);
+        EXPECT_NEAR(b / a, 1.0, 0.01) << isect_name(k);
+        EXPECT_EQ(other.stats.isect, isect_name(k));
+        ++others;
     }
+    EXPECT_GE(others, 1u);
 }
 
 }  // namespace

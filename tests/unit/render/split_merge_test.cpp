@@ -258,7 +258,7 @@ TEST(MergeParts, RefusesPartsThatDoNotBelongTogether) {
     other.seed = 12;
     expect_refused({top, crop(name, other, {0, 17, 45, 34}, "seed12.exr")}, {"seed12.exr", "top.exr", "seed"});
     other = o;
-    other.isect = IsectKind::projection;
+    other.isect = isect_kinds().back();  // a record other than the default
     expect_refused({top, crop(name, other, {0, 17, 45, 34}, "proj.exr")}, {"proj.exr", "intersector"});
     other = o;
     other.height = 35;

@@ -16,6 +16,7 @@
 #include "math/float_bits.h"
 #include "simd_cases.h"
 #include "support/random_geometry.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
@@ -25,7 +26,7 @@ using test::Case;
 template <class Pack>
 class PackSimd : public ::testing::Test {};
 
-using PackTypes = ::testing::Types<PlanesPack4, PlanesPack8, ProjectionPack4, ProjectionPack8>;
+using PackTypes = test::PackTypeList;
 TYPED_TEST_SUITE(PackSimd, PackTypes);
 
 /// W triangles and one ray for a pack test: the ray of the seed's case aims at lane

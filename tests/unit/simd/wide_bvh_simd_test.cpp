@@ -21,20 +21,14 @@
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
 #include "support/random_geometry.h"
+#include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
-template <class R, int W>
-struct Config {
-    using Record = R;
-    static constexpr int width = W;
-};
-
 template <class C>
 class WideBvhSimd : public ::testing::Test {};
-using Configs = ::testing::Types<Config<PlanesTri, 8>, Config<PlanesTri, 4>,
-                                 Config<ProjectionTri, 8>, Config<ProjectionTri, 4>>;
+using Configs = test::GlobalWideConfigTypes;
 TYPED_TEST_SUITE(WideBvhSimd, Configs);
 
 template <class R, int W>
@@ -52,7 +46,7 @@ Built<R, W> build(const std::vector<Triangle>& tris, const SahBuildOptions& opti
     b.bvh = build_sah(tris, options);
     b.leaves = make_leaf_records<R>(b.bvh, tris);
     b.wide = collapse_wide<W>(b.bvh);
-    b.wide_leaves = make_wide_leaves<R, W>(b.wide, b.leaves, tris);
+    b.wide_leaves = make_wide_leaves<R, W>(b.wide, b.bvh.tri_ids, tris);
     DegenerateCount degenerate;
     for (const auto& t : tris) b.direct.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
     return b;

@@ -1,0 +1,51 @@
+#pragma once
+// The typed tests' record lists, derived from the registry (geom/records.h), so that every
+// record added there is under every typed test that applies to it.
+#include <gtest/gtest.h>
+
+#include "geom/records.h"
+
+namespace tripla::test {
+
+/// Every record of the registry in its stand-alone TriangleRecord form (ScalarForm: a
+/// per-pack record with a frame of its own): the scalar record contract.
+using ScalarRecordTypes = AllRecords::map<ScalarForm>::into<::testing::Types>;
+/// The shipped records in scalar form: what the render can run.
+using ShippedScalarTypes = ShippedRecords::map<ScalarForm>::into<::testing::Types>;
+
+/// A (record, width) pair for the wide-BVH typed tests.
+template <class R, int W>
+struct WideConfig {
+    using Record = R;
+    static constexpr int width = W;
+};
+
+namespace detail {
+template <class List>
+struct WideConfigs;
+template <class... Rs>
+struct WideConfigs<RecordList<Rs...>> {
+    using type = ::testing::Types<WideConfig<Rs, 8>..., WideConfig<Rs, 4>...>;
+};
+template <class List>
+struct PackTypes;
+template <class... Rs>
+struct PackTypes<RecordList<Rs...>> {
+    using type = ::testing::Types<PackOf<Rs, 4>..., PackOf<Rs, 8>...>;
+};
+}  // namespace detail
+
+template <class R>
+struct IsPerPack : std::bool_constant<PackedRecord<R> && R::frame == RecordFrame::per_pack> {};
+
+/// The global packed records at widths 8 and 4: the wide BVH bit for bit against the binary
+/// BVH and brute force.
+using GlobalWideConfigTypes = typename detail::WideConfigs<GlobalPackedRecords>::type;
+/// The per-pack records at widths 8 and 4: the wide BVH against brute force in the packs'
+/// frames (tests/hard/local_bvh_test.cpp).
+using PerPackWideConfigTypes =
+    typename detail::WideConfigs<FilterRecords<IsPerPack, PackedRecords>>::type;
+/// The pack types tested on world-space rays (a per-pack record reuses one of them).
+using PackTypeList = typename detail::PackTypes<GlobalPackedRecords>::type;
+
+}  // namespace tripla::test
