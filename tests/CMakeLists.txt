@@ -18,7 +18,7 @@ function(tripla_add_tests name)
 endfunction()
 
 add_subdirectory(hard)
-foreach(area math geom bvh scene sampling shading render image simd)
+foreach(area math geom bvh scene sampling shading render image)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
         add_subdirectory(unit/${area})
     endif()

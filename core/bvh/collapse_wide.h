@@ -22,7 +22,7 @@
 /// order, with one LocalFrame per pack when R's frame is per pack. Nothing here names a
 /// concrete record: the BVH reads only the record traits.
 ///
-/// Invariants (tests/unit/simd/wide_bvh_simd_test.cpp): every binary leaf slot is in exactly
+/// Invariants (tests/unit/bvh/wide_bvh_simd_test.cpp): every binary leaf slot is in exactly
 /// one lane; every child box contains the boxes of everything below it (they are binary
 /// node boxes); a lane's record equals the binary LeafRecords record of its slot; depth
 /// <= bvh_max_depth (collapsing never deepens the tree). Deterministic (sequential, no

@@ -1,6 +1,7 @@
 #pragma once
-/// The one BVH traversal: closest hit or any hit, for every triangle record type, with
-/// optional counters. `trace<R, Q, S>` is fully specialised at compile time; callers pick
+/// Traversal of the binary BVH (the reference the wide one, traverse_wide.h, which the
+/// renderer uses, is checked against): closest hit or any hit, for every triangle record
+/// type, with optional counters. `trace<R, Q, S>` is fully specialised at compile time; callers pick
 /// the instantiation once (per render or benchmark run), never per node or triangle.
 ///
 /// Contract: returns true iff some record accepts the ray with t in [ray.t_min, ray.t_max];
@@ -17,10 +18,11 @@
 #include <cstdint>
 #include <cstddef>
 #include <limits>
-#include <span>
 
 #include "bvh/bvh.h"
 #include "bvh/leaf_records.h"
+#include "bvh/slab_test.h"
+#include "bvh/trace_query.h"
 #include "geom/hit.h"
 #include "geom/ray.h"
 #include "geom/record_concept.h"
@@ -28,81 +30,6 @@
 #include "math/error_bounds.h"
 
 namespace tripla {
-
-enum class Query { Closest, Any };
-enum class Stats { Off, On };
-
-/// Work counters for the timing report; summed over rays by the caller.
-struct TraversalCounters {
-    std::uint64_t node_visits = 0;  ///< nodes whose children or triangles were tested
-    std::uint64_t box_tests = 0;    ///< ray-box slab tests
-    std::uint64_t tri_tests = 0;    ///< ray-record tests
-    TraversalCounters& operator+=(const TraversalCounters& o) noexcept {
-        node_visits += o.node_visits;
-        box_tests += o.box_tests;
-        tri_tests += o.tri_tests;
-        return *this;
-    }
-};
-
-/// A traversal result: t, the barycentrics of vertices 1 and 2, and the leaf slot.
-struct TraceHit {
-    static constexpr std::uint32_t no_slot = 0xFFFFFFFFu;
-    float t = std::numeric_limits<float>::infinity();
-    float beta = 0.0f;
-    float gamma = 0.0f;
-    std::uint32_t slot = no_slot;
-};
-
-namespace detail {
-
-/// Per-ray data of the slab test: origin, reciprocal direction and which box face is near
-/// on each axis (from the sign bit, so -0 counts as negative like its -inf reciprocal).
-struct BoxRay {
-    Vec3f o;
-    Vec3f inv_d;
-    bool negative[3];
-};
-
-/// Inlined by force: once per ray, and GCC kept it out of line in trace_wide (a call per ray).
-[[gnu::always_inline]] inline BoxRay prepare_box_ray(const Ray& ray) noexcept {
-    // 1/+-0 = +-inf: a zero component makes that axis's slab distances +-inf, or NaN when
-    // the origin lies exactly on the slab plane (0 * inf), which slab_test absorbs.
-    const Vec3f inv{1.0f / ray.d.x, 1.0f / ray.d.y, 1.0f / ray.d.z};
-    return BoxRay{ray.o, inv, {std::signbit(ray.d.x), std::signbit(ray.d.y),
-                               std::signbit(ray.d.z)}};
-}
-
-/// Ize 2013, "Robust BVH Ray Traversal", JCGT 2(2), sec. 3 (pbrt-v4 sec. 6.8.2): each slab
-/// distance (b - o) * inv_d carries three roundings (the reciprocal, the difference, the
-/// product), so it is within a factor 1 +- gamma_3 of the exact one; widening the far end by
-/// (1 + 2 gamma_3) keeps every box the exact ray meets —
-/// tests/unit/bvh/traverse_test.cpp, RaysTouchingABoxEdgeHit.
-inline constexpr float slab_far_scale = 1.0f + 2.0f * higham_gamma(3);
-
-/// Returns true if the ray meets the closed box within [t_min, t_max] and writes the entry
-/// distance. NaN (origin on a slab plane with a zero direction component: the ray lies in
-/// that face's plane, so the slab does not restrict it) is absorbed by writing each
-/// running min/max with the candidate first: `c > acc ? c : acc` keeps acc for a NaN c.
-inline bool slab_test(const BvhNode& node, const BoxRay& r, float t_min, float t_max,
-                      float& t_entry) noexcept {
-    float entry = t_min;
-    float exit = std::numeric_limits<float>::infinity();
-    for (int a = 0; a < 3; ++a) {
-        const float near_plane = r.negative[a] ? node.hi[a] : node.lo[a];
-        const float far_plane = r.negative[a] ? node.lo[a] : node.hi[a];
-        const float t_near = (near_plane - r.o[a]) * r.inv_d[a];
-        const float t_far = (far_plane - r.o[a]) * r.inv_d[a];
-        entry = t_near > entry ? t_near : entry;
-        exit = t_far < exit ? t_far : exit;
-    }
-    // Scaling the ray's own t_max too only makes the test more conservative.
-    exit = t_max < exit ? t_max : exit;
-    t_entry = entry;
-    return entry <= exit * slab_far_scale;
-}
-
-}  // namespace detail
 
 template <TriangleRecord R, Query Q, Stats S>
 bool trace(const Bvh& bvh, const LeafRecords<R>& leaves, const Ray& ray, TraceHit& hit,
@@ -179,26 +106,6 @@ bool trace(const Bvh& bvh, const LeafRecords<R>& leaves, const Ray& ray, TraceHi
             }
         }
     }
-}
-
-/// Brute force over all records in order, no BVH: the traversal's oracle in the tests and
-/// in the benchmark's validation. `hit.slot` is the index into `records`. Same acceptance
-/// rule as trace (t_max shrinks to each accepted hit, so ties go to the last record).
-template <TriangleRecord R, Query Q>
-bool trace_brute_force(std::span<const R> records, const Ray& ray, TraceHit& hit) noexcept {
-    const typename R::RayPrep prep = R::prepare(ray);
-    float t_max = ray.t_max;
-    bool found = false;
-    for (std::size_t i = 0; i < records.size(); ++i) {
-        TriHit h;
-        if (records[i].intersect(prep, t_max, h)) {
-            hit = TraceHit{h.t, h.beta, h.gamma, static_cast<std::uint32_t>(i)};
-            if constexpr (Q == Query::Any) return true;
-            t_max = h.t;
-            found = true;
-        }
-    }
-    return found;
 }
 
 }  // namespace tripla

@@ -21,7 +21,7 @@
 /// far-distance widening detail::slab_far_scale = 1 + 2 higham_gamma(3), so it accepts
 /// exactly the boxes the binary test accepts (Ize 2013, "Robust BVH Ray Traversal", JCGT 2(2), sec. 3; pbrt-v4
 /// sec. 6.8.2): each slab distance carries three roundings (reciprocal, difference,
-/// product) — tests/unit/simd/wide_bvh_simd_test.cpp, GrazingRays*. A NaN slab distance
+/// product) — tests/unit/bvh/wide_bvh_simd_test.cpp, GrazingRays*. A NaN slab distance
 /// (origin on a slab plane with a zero direction component) keeps the running entry/exit,
 /// because MAXPS/MINPS return the accumulator operand for a NaN candidate.
 /// Order: the nearest child hit is taken at once (no stack round trip), the others are
@@ -39,7 +39,8 @@
 #include <limits>
 
 #include "bvh/collapse_wide.h"
-#include "bvh/traverse.h"
+#include "bvh/slab_test.h"
+#include "bvh/trace_query.h"
 #include "geom/ray.h"
 #include "geom/record_concept.h"
 #include "geom/simd_lanes.h"

@@ -99,11 +99,13 @@ struct PlanesLocalRobustTri {
 static_assert(sizeof(PlanesLocalRobustTri) == 48);
 
 /// A local record with its own frame (a group of one): satisfies TriangleRecord, translating
-/// the ray per test. 48 + 12 bytes, padded to 64.
+/// the ray per test. 48 + 12 bytes, and 4 of explicit padding to 64 (zero, so that equal
+/// records are equal bytes).
 template <class Local>
 struct alignas(16) OwnFrame {
     Local record;
     LocalFrame own_frame;
+    float padding = 0.0f;
 
     using RayPrep = Ray;
     static constexpr std::string_view name() { return Local::name(); }

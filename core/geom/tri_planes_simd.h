@@ -15,7 +15,7 @@
 /// `dpps` adds the four products as (p0 + p1) + (p2 + p3) (Intel SDM, DPPS), the scalar code
 /// as ((p0 + p1) + p2) + p3. det has a zero fourth product, so it is bit-identical to the
 /// scalar det; n.O + d, beta and gamma differ by the summation order only, which
-/// tests/unit/simd/tri_planes_simd_test.cpp bounds (DppsAgreesWithScalar*).
+/// tests/unit/geom/tri_planes_simd_test.cpp bounds (DppsAgreesWithScalar*).
 ///
 /// Pack layout (SoA, W floats per row, byte offsets for W = 8 / W = 4; 48 bytes per
 /// triangle, 384 / 192 bytes = 6 / 3 cache lines per pack, 64-byte aligned):
@@ -25,7 +25,7 @@
 /// Lane i holds exactly the coefficients of the i-th scalar record. Each lane evaluates the
 /// scalar PlanesTri::intersect with the same operations in the same order (no FMA: the build
 /// has -ffp-contract=off and the kernel writes none), so a pack lane and PlanesTri agree
-/// bit for bit on hit/miss and t, beta, gamma — tests/unit/simd/tri_planes_simd_test.cpp,
+/// bit for bit on hit/miss and t, beta, gamma — tests/unit/geom/tri_planes_simd_test.cpp,
 /// PackMatchesScalar*. Lanes past the last triangle hold PlanesCoefficients::never_hit().
 ///
 /// NaN: all comparisons are ordered (_CMP_GE_OQ, _CMP_LE_OQ, or `!(a >= b && ...)` in

@@ -18,7 +18,7 @@
 ///
 /// Each lane evaluates ProjectionTri::intersect with the same operations in the same order
 /// and no FMA, so lanes and the scalar record agree bit for bit on hit/miss and t, beta,
-/// gamma — tests/unit/simd/tri_projection_simd_test.cpp, PackMatchesScalar*. Lanes past the
+/// gamma — tests/unit/geom/pack_simd_test.cpp, PackMatchesScalar*. Lanes past the
 /// last triangle hold ProjectionTri::never_hit() (k = 0, b_d = -1: beta = -1 always).
 ///
 /// NaN: ordered comparisons (_CMP_GE_OQ, _CMP_LE_OQ) reject a NaN in any lane.

@@ -47,7 +47,7 @@ struct RenderOptions {
     IsectKind isect;  ///< default: the registry's first record
     std::uint32_t spp = 16;  ///< samples per pixel of the whole render: sample indices [0, spp)
     std::uint32_t width = 0;   ///< 0: 640
-    std::uint32_t height = 0;  ///< 0: from the camera's aspect ratio, else 480
+    std::uint32_t height = 0;  ///< 0: from the camera's aspect ratio, else 3/4 of the width
     std::uint32_t max_depth = 8;  ///< path vertices after the camera (1 = direct light only)
     std::uint32_t threads = 0;    ///< 0: all hardware threads
     std::uint32_t seed = 0;

@@ -42,8 +42,9 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
     j["nonfinite_samples_dropped"] = s.nonfinite_samples;
-    j["machine"] = {{"cpu", cpu_model()}, {"hardware_threads", std::thread::hardware_concurrency()},
-                    {"compiler", std::string("g++ ") + __VERSION__}};
+    const Provenance p = provenance();
+    j["machine"] = {{"cpu", p.cpu}, {"hardware_threads", p.hardware_threads}, {"compiler", p.compiler},
+                    {"flags", p.flags}, {"git", p.git()}};
     return j.dump(2) + "\n";
 }
 

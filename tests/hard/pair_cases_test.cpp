@@ -48,27 +48,32 @@ const PairFixture& find(const std::string& name, const std::string& param) {
     throw std::runtime_error("no case " + name + " " + param);
 }
 
+// TypeParam: a record of the registry; the cases run its stand-alone form (ScalarForm).
 template <class R>
 class PairCaseTest : public ::testing::Test {};
-using Records = test::ScalarRecordTypes;
+using Records = test::RegisteredRecordTypes;
 TYPED_TEST_SUITE(PairCaseTest, Records);
 
 // No method returns a non-finite hit, and every misclassification lies within 16 u of a
 // classification boundary relative to the coordinates (case_eval.h boundary_margin): the
 // errors are rounding errors of the stated size, not a formula or sign mistake (those give
-// margins of 1e-3 .. 1).
+// margins of 1e-3 .. 1). A record that widens its edges by an error bound (R::widens_edges)
+// accepts exact misses within that bound: for it the claim is on false misses, and
+// tests/hard/planes_robust_test.cpp (FalseHitsLieWithinTwiceTheBoundOfAnEdge) bounds its
+// false hits by its own bound.
 TYPED_TEST(PairCaseTest, MisclassifiesOnlyWithinSixteenUlpsOfABoundary) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     for (const auto& f : cases()) {
         const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
         EXPECT_EQ(s.nan_results, 0u) << f.c.name << " " << f.c.param;
-        EXPECT_LE(s.max_misclassified_margin, 16.0 * static_cast<double>(float_unit_roundoff))
+        const double margin = R::widens_edges ? s.max_false_miss_margin : s.max_misclassified_margin;
+        EXPECT_LE(margin, 16.0 * static_cast<double>(float_unit_roundoff))
             << f.c.name << " " << f.c.param << ": " << s.misclassified() << " misclassified";
     }
 }
 
 TYPED_TEST(PairCaseTest, ExactlyDecidableCasesAreNeverMisclassified) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     // Well-conditioned: axis-aligned with zero direction components, tiny at the origin
     // (pure scaling), moderate slivers and angles, degenerate and non-finite input.
     for (const auto& [name, param] :
@@ -81,7 +86,7 @@ TYPED_TEST(PairCaseTest, ExactlyDecidableCasesAreNeverMisclassified) {
 }
 
 TYPED_TEST(PairCaseTest, TRangeEndsAreDecidedWithinAFewUlps) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const PairFixture& f = find("t_range_ends", "ulps=0..3");
     const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
     // The regime is reached: rays end within 0..3 ulps of their hit, so some are decided
@@ -92,16 +97,20 @@ TYPED_TEST(PairCaseTest, TRangeEndsAreDecidedWithinAFewUlps) {
     EXPECT_LT(s.misclassified(), f.c.rays.size() / 3);
 }
 
-// Far from the origin: the precomputed records store offsets d = -n.A whose rounding error
-// grows with |A| / size (issue 7), while the vertex-based tests subtract O - A first.
+// Far from the origin: the records precomputed in world space store offsets d = -n.A whose
+// rounding error grows with |A| / size (issue 7), while the vertex-based tests subtract
+// O - A first, and the per-pack records store their offsets relative to a frame near the
+// triangle (here a frame per triangle, OwnFrame).
 TYPED_TEST(PairCaseTest, FarFromOriginErrorGrowsOnlyForPrecomputedRecords) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const PairFixture& f = find("far_origin", "offset=1e+04");
     const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
     const double p99 = hard::quantiles(s.beta_err).p99;
-    if constexpr (std::is_same_v<R, MollerTri> || std::is_same_v<R, WatertightTri>) {
+    constexpr bool vertex_based = std::is_same_v<R, MollerTri> || std::is_same_v<R, WatertightTri>;
+    if constexpr (vertex_based || TypeParam::frame == RecordFrame::per_pack) {
         EXPECT_LT(p99, 1e-5);
-        EXPECT_EQ(s.misclassified(), 0u);
+        // A widening record also accepts exact misses within its bound (see above).
+        EXPECT_EQ(R::widens_edges ? s.false_misses : s.misclassified(), 0u);
     } else {
         EXPECT_GT(p99, 1e-3);  // measured 4e-3 .. 5e-3: about 1e4 * 2^-24 * |n_beta| |A|
     }

@@ -20,9 +20,10 @@ namespace {
 
 constexpr std::size_t count_slack = 3;
 
-void print_row(const char* what, const char* param, const char* method, const hard::PairStats& s) {
+void print_row(const char* what, const char* param, std::string_view method_name, const hard::PairStats& s) {
+    const std::string method(method_name);
     std::printf("%-10s %-14s %-20s misclassified %6zu of %zu (%.4f %%), beta err p99 %.3g\n", what,
-                param, method, s.misclassified(), s.rays,
+                param, method.c_str(), s.misclassified(), s.rays,
                 100.0 * static_cast<double>(s.misclassified()) / static_cast<double>(s.rays),
                 hard::quantiles(s.beta_err).p99);
 }
@@ -35,12 +36,12 @@ TEST(PlanesLocalTri, FarOriginMisclassifiesWithinTwiceMoller) {
         const auto truth = hard::exact_truth(c);
         const auto moller = hard::evaluate<MollerTri>(c, truth);
         const auto global = hard::evaluate<PlanesTri>(c, truth);
-        const auto local = hard::evaluate<PlanesLocalOwnTri>(c, truth);
-        const auto local_robust = hard::evaluate<PlanesLocalRobustOwnTri>(c, truth);
-        print_row("far_origin", c.param.c_str(), "moller", moller);
-        print_row("far_origin", c.param.c_str(), "planes", global);
-        print_row("far_origin", c.param.c_str(), "planes-local", local);
-        print_row("far_origin", c.param.c_str(), "planes-local-robust", local_robust);
+        const auto local = hard::evaluate<ScalarForm<PlanesLocalTri>>(c, truth);
+        const auto local_robust = hard::evaluate<ScalarForm<PlanesLocalRobustTri>>(c, truth);
+        print_row("far_origin", c.param.c_str(), MollerTri::name(), moller);
+        print_row("far_origin", c.param.c_str(), PlanesTri::name(), global);
+        print_row("far_origin", c.param.c_str(), PlanesLocalTri::name(), local);
+        print_row("far_origin", c.param.c_str(), PlanesLocalRobustTri::name(), local_robust);
         EXPECT_LE(local.misclassified(), 2 * moller.misclassified() + count_slack) << c.param;
         EXPECT_EQ(local.nan_results, 0u);
         global_worse += global.misclassified() > 2 * moller.misclassified() + count_slack;
@@ -57,7 +58,7 @@ TEST(PlanesLocalTri, NoWorseThanGlobalRecordNearTheOrigin) {
     // (0.0043 local vs 0.0018 global for seed 1300), a matter of which rounding wins.
     const hard::PairCase c = hard::random_pairs(20000, 1300);
     const auto truth = hard::exact_truth(c);
-    const auto local = hard::evaluate<PlanesLocalOwnTri>(c, truth);
+    const auto local = hard::evaluate<ScalarForm<PlanesLocalTri>>(c, truth);
     const auto global = hard::evaluate<PlanesTri>(c, truth);
     EXPECT_LE(local.max_misclassified_margin, 1e-5);
     EXPECT_LE(hard::quantiles(local.beta_err).p99, 2.0 * hard::quantiles(global.beta_err).p99);
@@ -82,11 +83,11 @@ TEST(PlanesLocalTri, TranslatedRealMeshMisclassifiesWithinTwiceMoller) {
         const auto global = hard::evaluate<PlanesTri>(g.c, truth);
         const auto local = hard::evaluate_grouped<PlanesLocalTri>(g, truth);
         const auto local_robust = hard::evaluate_grouped<PlanesLocalRobustTri>(g, truth);
-        print_row("armadillo", param, "moller", moller);
-        print_row("armadillo", param, "watertight", hard::evaluate<WatertightTri>(g.c, truth));
-        print_row("armadillo", param, "planes", global);
-        print_row("armadillo", param, "planes-local (leaf 8)", local);
-        print_row("armadillo", param, "planes-local-robust", local_robust);
+        print_row("armadillo", param, MollerTri::name(), moller);
+        print_row("armadillo", param, WatertightTri::name(), hard::evaluate<WatertightTri>(g.c, truth));
+        print_row("armadillo", param, PlanesTri::name(), global);
+        print_row("armadillo", param, std::string(PlanesLocalTri::name()) + " (leaf 8)", local);
+        print_row("armadillo", param, PlanesLocalRobustTri::name(), local_robust);
         EXPECT_LE(local.misclassified(), 2 * moller.misclassified() + count_slack) << param;
         if (k > 0) global_worse += global.misclassified() > 2 * moller.misclassified() + count_slack;
     }

@@ -281,7 +281,7 @@ TEST(PlanesRobustTri, FastPathDecidesAsTheFullTest) {
 // Every lane of every pack (the registry's, test::PackTypeList) decides as its scalar record
 // and returns its t, beta, gamma bit for bit, on the edge-aimed rays (fans of up to W
 // triangles in one pack: for the robust pack, the widened path) and on the pair cases (each
-// triangle in every lane position across packs). tests/unit/simd/pack_simd_test.cpp checks
+// triangle in every lane position across packs). tests/unit/geom/pack_simd_test.cpp checks
 // the same on random and constructed single cases.
 template <class Pack>
 class PackOnHardCases : public ::testing::Test {};

@@ -54,15 +54,16 @@ TEST(WatertightTri, SharedEdgeAndVertexHaveNoHoles) {
 // rays through a shared edge leak. Asserting that holes occur also proves that the rays
 // really land within rounding distance of the edges (the regime is reached).
 template <class R>
-void expect_holes(const char* name) {
+void expect_holes() {
+    const std::string_view name = R::name();
     for (int i = 0; i < 6; ++i) {
         const hard::MeshStats s = hard::evaluate<R>(fixture(i).c, fixture(i).truth);
         EXPECT_GT(s.holes, s.rays / 100) << name << " " << fixture(i).c.name << " " << fixture(i).c.param;
     }
 }
-TEST(PlanesTri, SharedEdgeLeaksAsDocumented) { expect_holes<PlanesTri>("planes"); }
-TEST(ProjectionTri, SharedEdgeLeaksAsDocumented) { expect_holes<ProjectionTri>("projection"); }
-TEST(MollerTri, SharedEdgeLeaksAsDocumented) { expect_holes<MollerTri>("moller"); }
+TEST(PlanesTri, SharedEdgeLeaksAsDocumented) { expect_holes<PlanesTri>(); }
+TEST(ProjectionTri, SharedEdgeLeaksAsDocumented) { expect_holes<ProjectionTri>(); }
+TEST(MollerTri, SharedEdgeLeaksAsDocumented) { expect_holes<MollerTri>(); }
 
 }  // namespace
 }  // namespace tripla

@@ -57,7 +57,7 @@ int make(const std::string& name, const std::filesystem::path& out_dir, bool for
             reg::render_case(*c, tripla::IsectKind{}, c->ref_spp, reg::kReferenceSeed);
         const std::vector<tripla::ImageAttribute> metadata = {
             {"tripla:scene", std::string(c->scene)},
-            {"tripla:isect", std::string("planes")},
+            {"tripla:isect", std::string(tripla::isect_name(tripla::IsectKind{}))},
             {"tripla:spp", static_cast<int>(c->ref_spp)},
             {"tripla:seed", static_cast<int>(reg::kReferenceSeed)}};
         try {
@@ -142,7 +142,7 @@ int noise(const std::string& name, tripla::IsectKind isect, int pairs, std::uint
 int main(int argc, char** argv) {
     CLI::App app{"Writes the image regression references and measures their noise"};
     app.require_subcommand(1);
-    std::string name, isect_value = "planes";
+    std::string name, isect_value(tripla::isect_name(tripla::IsectKind{}));
     std::filesystem::path out_dir = reg::reference_path(reg::cases()[0]).parent_path();
     bool force = false;
     int pairs = 8;

@@ -7,6 +7,9 @@
 
 namespace tripla::test {
 
+/// Every record of the registry as listed (a per-pack record is not a TriangleRecord: take
+/// ScalarForm<TypeParam> for its stand-alone form).
+using RegisteredRecordTypes = AllRecords::into<::testing::Types>;
 /// Every record of the registry in its stand-alone TriangleRecord form (ScalarForm: a
 /// per-pack record with a frame of its own): the scalar record contract.
 using ScalarRecordTypes = AllRecords::map<ScalarForm>::into<::testing::Types>;

@@ -34,6 +34,7 @@
 #include "bvh/leaf_records.h"
 #include "bvh/traverse.h"
 #include "geom/records.h"
+#include "render/machine_info.h"
 #include "ray_gen.h"
 #include "ray_io.h"
 #include "record_bench.h"
@@ -182,34 +183,14 @@ Agreement compare_hits(const std::vector<HitRecord>& a, const std::vector<HitRec
     return g;
 }
 
-std::string shell_line(const char* cmd) {
-    std::string out;
-    if (FILE* p = popen(cmd, "r")) {
-        char buf[256];
-        if (std::fgets(buf, sizeof buf, p)) out = buf;
-        pclose(p);
-    }
-    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-    return out;
-}
-
 Json machine_json(int threads) {
-    std::string cpu;
-    std::ifstream info("/proc/cpuinfo");
-    for (std::string line; std::getline(info, line);)
-        if (line.rfind("model name", 0) == 0) {
-            cpu = line.substr(line.find(':') + 2);
-            break;
-        }
-    const std::string git = shell_line("git -C " TRIPLA_SOURCE_DIR " rev-parse --short HEAD 2>/dev/null");
-    const std::string dirty =
-        shell_line("git -C " TRIPLA_SOURCE_DIR " status --porcelain --untracked-files=no 2>/dev/null | head -1");
-    return {{"cpu", cpu},
-            {"hardware_threads", std::thread::hardware_concurrency()},
+    const Provenance p = provenance();
+    return {{"cpu", p.cpu},
+            {"hardware_threads", p.hardware_threads},
             {"threads", threads},
-            {"compiler", "g++ " __VERSION__},
-            {"flags", TRIPLA_BUILD_FLAGS},
-            {"git", git + (dirty.empty() ? "" : "-dirty")}};
+            {"compiler", p.compiler},
+            {"flags", p.flags},
+            {"git", p.git()}};
 }
 
 /// Calls f(R{}) for the record of the registry (shipped or yardstick) named `isect`.

@@ -28,6 +28,7 @@
 
 #include "bvh/collapse_wide.h"
 #include "bvh/leaf_records.h"
+#include "bvh/brute_force.h"
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
 #include "geom/records.h"
@@ -54,17 +55,6 @@ inline std::string_view layout_name(Layout l) {
 /// rays within rounding of an edge (tri_planes_local.h).
 template <RegisteredRecord R>
 inline constexpr bool exact_across_layouts = R::frame == RecordFrame::global;
-
-/// A widened record's brute-force hit that a BVH may legitimately not return: its computed
-/// barycentrics lie outside the closed triangle (accepted only through the bound), so the
-/// crossing may lie outside the triangle's box (by up to the bound; found on
-/// 2CylinderEngine.glb, a 233-unit sliver whose widened hit is 6e-4 outside its box), and
-/// the traversal then returns the next hit (a neighbour at the same t within rounding) or
-/// nothing (a ray grazing past a silhouette). Never tolerated for a plain-inside hit.
-inline bool widened_hit_culled(bool got, float t_got, const TraceHit& want) {
-    const float edge = std::min({want.beta, want.gamma, 1.0f - want.beta - want.gamma});
-    return edge < 0.0f && (!got || t_got >= want.t);
-}
 
 /// Local-origin records: the same answer up to rounding. t within 1e-5 max(t, |O|_inf) (the
 /// frames' roundings are ~1e-7 of that); a hit/miss difference is accepted when the hit that

@@ -16,21 +16,6 @@
 #include "render/machine_info.h"
 #include "study.h"
 
-namespace {
-
-std::string command_output(const std::string& command) {
-    std::string out;
-    if (FILE* p = popen(command.c_str(), "r")) {
-        char buf[256];
-        while (std::fgets(buf, sizeof buf, p)) out += buf;
-        pclose(p);
-    }
-    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-    return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
     CLI::App app{"tripla_study: speed against error of the ray-triangle intersectors"};
     std::string out_dir = "out/study";
@@ -53,13 +38,13 @@ int main(int argc, char** argv) {
     try {
         std::filesystem::create_directories(out_dir);
         nlohmann::ordered_json study;
-        study["machine"] = {
-            {"cpu", tripla::cpu_model()},
-            {"hardware_threads", std::thread::hardware_concurrency()},
-            {"compiler", std::string("g++ ") + __VERSION__},
-            {"flags", "-O3 -march=" TRIPLA_ARCH_NAME " -ffp-contract=off"},
-            {"git_revision", command_output("git -C " TRIPLA_SOURCE_DIR " rev-parse --short HEAD 2>/dev/null")},
-            {"git_dirty", !command_output("git -C " TRIPLA_SOURCE_DIR " status --porcelain --untracked-files=no 2>/dev/null").empty()}};
+        const tripla::Provenance p = tripla::provenance();
+        study["machine"] = {{"cpu", p.cpu},
+                            {"hardware_threads", p.hardware_threads},
+                            {"compiler", p.compiler},
+                            {"flags", p.flags},
+                            {"git_revision", p.git_revision},
+                            {"git_dirty", p.git_dirty}};
         study["settings"] = {{"runs", speed.runs}, {"seed", seed}, {"quick", quick},
                              {"tris_per_ray", speed.tris_per_ray},
                              {"min_seconds_per_run", speed.min_seconds}};

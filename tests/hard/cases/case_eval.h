@@ -56,8 +56,11 @@ struct PairStats {
     std::size_t false_misses = 0;  ///< exact hit, method miss
     std::size_t false_hits = 0;    ///< exact miss, method hit
     std::size_t nan_results = 0;   ///< a reported hit with a non-finite t, beta or gamma
-    /// Largest boundary_margin() among misclassified rays.
+    /// Largest boundary_margin() among misclassified rays, and among false misses only (a
+    /// record that widens its edges, R::widens_edges, accepts exact misses up to its own
+    /// error bound, which tests/hard/planes_robust_test.cpp checks).
     double max_misclassified_margin = 0;
+    double max_false_miss_margin = 0;
     std::vector<double> t_rel_err;  ///< |t - t*| / |t*| where both hit
     std::vector<double> beta_err;   ///< |beta - beta*| (barycentric units = relative to size)
     std::vector<double> gamma_err;
@@ -115,7 +118,9 @@ PairStats evaluate(const PairCase& c, const std::vector<ExactResult>& truth,
             ++s.nan_results;
         if (got != e.hit) {
             (e.hit ? s.false_misses : s.false_hits) += 1;
-            s.max_misclassified_margin = std::max(s.max_misclassified_margin, boundary_margin(e, tri, ray));
+            const double margin = boundary_margin(e, tri, ray);
+            s.max_misclassified_margin = std::max(s.max_misclassified_margin, margin);
+            if (e.hit) s.max_false_miss_margin = std::max(s.max_false_miss_margin, margin);
         }
         if (got && e.hit) {
             s.t_rel_err.push_back(std::abs(static_cast<double>(hit.t) - e.t) / std::abs(e.t));

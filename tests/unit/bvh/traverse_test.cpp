@@ -1,6 +1,7 @@
 // The traversal against brute force over all records (built directly from the triangles in
 // primID order, without the BVH), typed over every record, for closest and any hit; rays
 // with zero direction components and rays in the planes of box faces.
+#include "bvh/brute_force.h"
 #include "bvh/traverse.h"
 
 #include <gtest/gtest.h>
@@ -35,6 +36,9 @@ std::vector<R> direct_records(const std::vector<Triangle>& tris) {
 
 struct Outcome {
     std::size_t rays = 0, hits = 0, ties = 0;
+    /// Rays whose brute-force hit a widening record accepts only through its bound, outside
+    /// the triangle's box, which the BVH culls (widened_hit_culled, bvh/brute_force.h).
+    std::size_t widened_culled = 0;
 };
 
 /// Closest: same hit/miss and bit-identical t; the same primID unless another triangle has
@@ -55,6 +59,12 @@ void check_against_brute_force(const std::vector<Triangle>& tris, const std::vec
         const bool got = trace<R, Query::Closest, Stats::On>(bvh, leaves, ray, bvh_hit, counters);
         const bool want = trace_brute_force<R, Query::Closest>(all, ray, ref_hit);
         ++out.rays;
+        if constexpr (R::widens_edges) {
+            if (want && widened_hit_culled(got, bvh_hit.t, ref_hit)) {
+                ++out.widened_culled;
+                continue;
+            }
+        }
         ASSERT_EQ(got, want) << what << " ray " << i << ": " << test::hex(ray);
         if (got) {
             ++out.hits;
@@ -86,6 +96,9 @@ Outcome expect_matches_brute_force(const std::vector<Triangle>& tris,
                                    const SahBuildOptions& options = {}) {
     Outcome out;
     check_against_brute_force<R>(tris, rays, what, options, out);
+    // Culled widened hits are rare edge cases (one ray in 432 on 2CylinderEngine.glb's
+    // slivers); more would mean the tolerance hides a traversal bug.
+    EXPECT_LE(out.widened_culled * 100, out.rays) << what;
     return out;
 }
 

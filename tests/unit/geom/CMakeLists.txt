@@ -3,5 +3,8 @@ tripla_add_tests(tripla_tests_geom LABEL quick TIMEOUT 60 SOURCES
     tri_planes_test.cpp
     triangle_geometry_test.cpp
     records_typed_test.cpp
+    records_registry_test.cpp
+    tri_planes_simd_test.cpp
+    pack_simd_test.cpp
     spawn_test.cpp)
 target_link_libraries(tripla_tests_geom PRIVATE tripla_hard_cases)

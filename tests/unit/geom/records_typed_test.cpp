@@ -18,7 +18,8 @@ constexpr float inf = std::numeric_limits<float>::infinity();
 
 template <class R>
 class RecordTest : public ::testing::Test {};
-using Records = test::ScalarRecordTypes;
+// TypeParam: a record of the registry; the intersection tests run its stand-alone form.
+using Records = test::RegisteredRecordTypes;
 TYPED_TEST_SUITE(RecordTest, Records);
 
 template <class R>
@@ -33,7 +34,7 @@ R make(const Triangle& t) {
 }
 
 TYPED_TEST(RecordTest, HitsTheCentroidWithExactValues) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const Triangle tri{{0, 0, 0}, {4, 0, 0}, {0, 4, 0}};
     TriHit hit;
     ASSERT_TRUE(intersect(make<R>(tri), Ray{{1, 2, 3}, 0.0f, {0, 0, -1}, inf}, hit));
@@ -43,7 +44,7 @@ TYPED_TEST(RecordTest, HitsTheCentroidWithExactValues) {
 }
 
 TYPED_TEST(RecordTest, IsTwoSided) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const Triangle tri{{0, 0, 0}, {4, 0, 0}, {0, 4, 0}};
     const Triangle flipped{tri.v0, tri.v2, tri.v1};
     TriHit a, b;
@@ -54,7 +55,7 @@ TYPED_TEST(RecordTest, IsTwoSided) {
 }
 
 TYPED_TEST(RecordTest, WritesTheHitOnlyWhenItReturnsTrue) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const Triangle tri{{0, 0, 0}, {4, 0, 0}, {0, 4, 0}};
     TriHit hit{-7.0f, -7.0f, -7.0f};
     EXPECT_FALSE(intersect(make<R>(tri), Ray{{5, 5, 3}, 0.0f, {0, 0, -1}, inf}, hit));
@@ -68,7 +69,7 @@ TYPED_TEST(RecordTest, WritesTheHitOnlyWhenItReturnsTrue) {
 }
 
 TYPED_TEST(RecordTest, ParallelRaysMiss) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const Triangle tri{{0, 0, 0}, {4, 0, 0}, {0, 4, 0}};
     TriHit hit;
     EXPECT_FALSE(intersect(make<R>(tri), Ray{{-1, 1, 0}, 0.0f, {1, 0, 0}, inf}, hit));  // in the plane
@@ -83,7 +84,7 @@ TYPED_TEST(RecordTest, ParallelRaysMiss) {
 // relative t error below 3e-5 (the study measures 4e-6 .. 9e-6; random triangles include
 // ill-conditioned ones, hence the p99 rather than the max).
 TYPED_TEST(RecordTest, MatchesTheExactReferenceOnRandomTriangles) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const hard::PairCase c = hard::random_pairs(20000, 1);
     const auto truth = hard::exact_truth(c);
     const hard::PairStats s = hard::evaluate<R>(c, truth);
@@ -98,7 +99,7 @@ TYPED_TEST(RecordTest, MatchesTheExactReferenceOnRandomTriangles) {
 }
 
 TYPED_TEST(RecordTest, DegenerateTrianglesNeverHitAndAreCounted) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const hard::PairCase c = hard::degenerate(500, 2);
     DegenerateCount degenerate;
     for (std::size_t i = 0; i < c.rays.size(); ++i) {
@@ -111,7 +112,7 @@ TYPED_TEST(RecordTest, DegenerateTrianglesNeverHitAndAreCounted) {
 }
 
 TYPED_TEST(RecordTest, NonFiniteRaysNeverHit) {
-    using R = TypeParam;
+    using R = ScalarForm<TypeParam>;
     const hard::PairCase c = hard::nan_input(30000, 3);
     for (std::size_t i = 0; i < c.rays.size(); ++i) {
         const R r = make<R>(c.tris[i]);
@@ -121,6 +122,7 @@ TYPED_TEST(RecordTest, NonFiniteRaysNeverHit) {
     }
 }
 
+// The record as the BVH stores it (a per-pack record without its frame, which is per pack).
 TYPED_TEST(RecordTest, ShippedRecordsAreFortyEightAlignedBytes) {
     using R = TypeParam;
     if constexpr (std::is_same_v<R, MollerTri> || std::is_same_v<R, WatertightTri>) {

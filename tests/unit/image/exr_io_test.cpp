@@ -89,7 +89,7 @@ TEST_F(ExrIo, MetadataRoundTrip) {
     const std::vector<ImageAttribute> meta = {
         {"tripla:spp", 64},
         {"tripla:render_ms", 1234.5f},
-        {"tripla:isect", std::string("planes")},
+        {"tripla:isect", std::string("a record name")},
         {"tripla:git", std::string("a211a65")}};
     const fs::path p = dir_ / "meta.exr";
     write_exr(p, img, meta);

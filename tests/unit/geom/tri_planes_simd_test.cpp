@@ -101,8 +101,6 @@ struct Agreement {
     return ::testing::AssertionSuccess();
 }
 
-TEST(PlanesDppsTri, NameIsTheIsectValue) { EXPECT_EQ(PlanesDppsTri::name(), "planes-dpps"); }
-
 TEST(PlanesDppsTri, DppsAgreesWithScalarOnRandomCases) {
     Agreement agg;
     constexpr int trials = 100000;
