@@ -5,7 +5,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include "image/exr_openexr.h"
+#include "image/oiio_module.h"
 
 #include <algorithm>
 #include <atomic>
@@ -36,20 +37,16 @@ void check_before_write(const fs::path& path, const Image& image, bool overwrite
     if (!fs::is_directory(dir)) fail(path, "directory does not exist");
 }
 
-/// Writes `pixels` (format `data_type`) with `spec` to a temporary file, then commits.
-void write_atomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::TypeDesc data_type,
-                      const void* pixels, bool overwrite) {
+/// Runs `encode` on a temporary file, then commits it; `encode` throws on failure.
+template <typename Encode>
+void write_atomically(const fs::path& path, bool overwrite, Encode&& encode) {
     const fs::path tmp = atomic_temp_path(path);
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
-    bool ok = out->open(tmp.string(), spec);
-    ok = ok && out->write_image(data_type, pixels);
-    const std::string error = ok ? std::string() : out->geterror();
-    ok = out->close() && ok;
-    if (!ok) {
+    try {
+        encode(tmp);
+    } catch (const std::exception& e) {
         std::error_code ec;
         fs::remove(tmp, ec);
-        fail(path, "write failed: " + (error.empty() ? out->geterror() : error));
+        fail(path, std::string("write failed: ") + e.what());
     }
     commit_atomically(tmp, path, overwrite);
 }
@@ -59,20 +56,10 @@ void write_atomically(const fs::path& path, const OIIO::ImageSpec& spec, OIIO::T
 void write_exr(const fs::path& path, const Image& image, std::span<const ImageAttribute> metadata,
                ExrPixelType pixel_type, bool overwrite) {
     check_before_write(path, image, overwrite);
-    OIIO::ImageSpec spec(image.width, image.height, image.channel_count(),
-                         pixel_type == ExrPixelType::half ? OIIO::TypeDesc::HALF
-                                                          : OIIO::TypeDesc::FLOAT);
-    spec.channelnames = image.channels;
-    // OpenImageIO guesses alpha from a channel named "A"; tripla images have none unless
-    // a caller adds it, and then it is straight, not premultiplied, coverage.
-    spec.alpha_channel = image.channel_index("A");
-    spec.attribute("compression", "zip");
-    for (const ImageAttribute& a : metadata) {
-        if (const auto* s = std::get_if<std::string>(&a.value)) spec.attribute(a.name, *s);
-        else if (const auto* i = std::get_if<int>(&a.value)) spec.attribute(a.name, *i);
-        else spec.attribute(a.name, std::get<float>(a.value));
-    }
-    write_atomically(path, spec, OIIO::TypeDesc::FLOAT, image.pixels.data(), overwrite);
+    write_atomically(path, overwrite, [&](const fs::path& tmp) {
+        detail::write_openexr(tmp, image, metadata, pixel_type,
+                              {0, 0, image.width, image.height});
+    });
 }
 
 const ImageAttribute* ImageFile::find(const std::string& name) const noexcept {
@@ -83,23 +70,26 @@ const ImageAttribute* ImageFile::find(const std::string& name) const noexcept {
 
 ImageFile read_exr(const fs::path& path) {
     if (!fs::exists(path)) fail(path, "no such file");
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) fail(path, "cannot open as an image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    ImageFile f;
-    f.image = Image(spec.width, spec.height, spec.channelnames);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, f.image.pixels.data()))
-        fail(path, "cannot read pixels: " + in->geterror());
-    for (const OIIO::ParamValue& p : spec.extra_attribs) {
-        const std::string name = p.name().string();
-        if (p.type() == OIIO::TypeDesc::STRING)
-            f.metadata.push_back({name, std::string(p.get_string())});
-        else if (p.type() == OIIO::TypeDesc::INT)
-            f.metadata.push_back({name, p.get_int()});
-        else if (p.type() == OIIO::TypeDesc::FLOAT)
-            f.metadata.push_back({name, p.get_float()});
+    if (detail::has_exr_magic(path)) {
+        try {
+            return detail::read_openexr(path).file;
+        } catch (const std::exception& e) {
+            fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+        }
     }
-    in->close();
+    // Not OpenEXR: any other format goes through the OpenImageIO module.
+    detail::DecodedImage d;
+    std::string error;
+    try {
+        error = detail::oiio_codecs().read_file(path.string().c_str(), d);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (!error.empty()) fail(path, error);
+    ImageFile f;
+    f.image = Image(d.width, d.height * d.depth, std::move(d.channels));
+    f.image.pixels = std::move(d.pixels);
+    f.metadata = std::move(d.metadata);
     return f;
 }
 
@@ -125,8 +115,11 @@ void write_png_preview(const fs::path& path, const Image& image, bool overwrite)
                 // Round to nearest: 255 * v + 0.5 truncated.
                 rgb[k++] = static_cast<unsigned char>(255.0f * linear_to_srgb(v) + 0.5f);
             }
-    OIIO::ImageSpec spec(image.width, image.height, 3, OIIO::TypeDesc::UINT8);
-    write_atomically(path, spec, OIIO::TypeDesc::UINT8, rgb.data(), overwrite);
+    write_atomically(path, overwrite, [&](const fs::path& tmp) {
+        const std::string error = detail::oiio_codecs().write_uint8(
+            tmp.string().c_str(), image.width, image.height, 3, rgb.data());
+        if (!error.empty()) throw std::runtime_error(error);
+    });
 }
 
 }  // namespace tripla

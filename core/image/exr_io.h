@@ -1,6 +1,7 @@
 #pragma once
-/// Reading and writing images with OpenImageIO: float or half OpenEXR with metadata, and
-/// an 8-bit sRGB PNG preview.
+/// Reading and writing images: float or half OpenEXR with metadata through OpenEXR itself
+/// (image/exr_openexr.h), and an 8-bit sRGB PNG preview and other formats through the
+/// OpenImageIO module, loaded only when one of those is used (image/oiio_module.h).
 ///
 /// Writes are atomic: the image goes to a temporary file in the destination's directory
 /// (so the final step is a same-filesystem rename), is flushed to disk, and only then
@@ -51,8 +52,8 @@ struct ImageFile {
     const ImageAttribute* find(const std::string& name) const noexcept;
 };
 
-/// Reads the first subimage of an EXR (or any format OpenImageIO reads) as float, with
-/// its channel names in file order. Throws ImageIoError naming the file on any failure.
+/// Reads the first subimage of an EXR (or any format OpenImageIO reads) as float. EXR
+/// channels come in exr_openexr.h's order (R, G, B, A first in each layer). Throws ImageIoError naming the file on any failure.
 ImageFile read_exr(const std::filesystem::path& path);
 
 /// Writes an 8-bit PNG for people to look at: the R, G, B channels (or the first three;

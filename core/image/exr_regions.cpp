@@ -5,7 +5,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
+#include "image/exr_openexr.h"
 
 #include <atomic>
 #include <cerrno>
@@ -40,47 +40,33 @@ void write_exr_window(const fs::path& path, const Image& image, const ExrWindow&
     const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
     if (!fs::is_directory(dir)) fail(path, "directory does not exist");
 
-    OIIO::ImageSpec spec(image.width, image.height, image.channel_count(), OIIO::TypeDesc::FLOAT);
-    spec.x = window.x;
-    spec.y = window.y;
-    spec.full_x = 0;
-    spec.full_y = 0;
-    spec.full_width = window.full_width;
-    spec.full_height = window.full_height;
-    spec.channelnames = image.channels;
-    spec.alpha_channel = image.channel_index("A");  // as write_exr: no guessed alpha
-    spec.attribute("compression", "zip");
-    for (const ImageAttribute& a : metadata) {
-        if (const auto* s = std::get_if<std::string>(&a.value)) spec.attribute(a.name, *s);
-        else if (const auto* i = std::get_if<int>(&a.value)) spec.attribute(a.name, *i);
-        else spec.attribute(a.name, std::get<float>(a.value));
-    }
-
     const fs::path tmp = atomic_temp_path(path);
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) fail(path, "no writer for this extension: " + OIIO::geterror());
-    bool ok = out->open(tmp.string(), spec);
-    ok = ok && out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data());
-    const std::string error = ok ? std::string() : out->geterror();
-    ok = out->close() && ok;
-    if (!ok) {
+    try {
+        detail::write_openexr(tmp, image, metadata, ExrPixelType::float32,
+                              {window.x, window.y, window.full_width, window.full_height});
+    } catch (const std::exception& e) {
         std::error_code ec;
         fs::remove(tmp, ec);
-        fail(path, "write failed: " + (error.empty() ? out->geterror() : error));
+        fail(path, std::string("write failed: ") + e.what());
     }
     commit_atomically(tmp, path, overwrite);
 }
 
 WindowedImageFile read_exr_window(const fs::path& path) {
     WindowedImageFile f;
-    f.file = read_exr(path);  // pixels of the data window, metadata; throws naming the file
-    auto in = OIIO::ImageInput::open(path.string());
-    if (!in) fail(path, "cannot open as an image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.full_x != 0 || spec.full_y != 0)
+    if (!fs::exists(path)) fail(path, "no such file");
+    if (!detail::has_exr_magic(path)) fail(path, "not an OpenEXR file");
+    detail::OpenExrFile exr;
+    try {
+        exr = detail::read_openexr(path);
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+    }
+    if (exr.display_x != 0 || exr.display_y != 0)
         fail(path, "the display window does not start at (0, 0)");
-    f.window = {spec.x, spec.y, spec.full_width, spec.full_height};
-    in->close();
+    f.file = std::move(exr.file);
+    f.window = {exr.placement.x, exr.placement.y, exr.placement.full_width,
+                exr.placement.full_height};
     if (f.window.x < 0 || f.window.y < 0 || f.window.x + f.file.image.width > f.window.full_width ||
         f.window.y + f.file.image.height > f.window.full_height)
         fail(path, "the data window does not lie inside the display window");

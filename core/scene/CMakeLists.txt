@@ -21,6 +21,6 @@ endforeach()
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${_oiio_existing}")
 
-# PRIVATE: no public scene header includes tinygltf or OpenImageIO.
-target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO
-                                          nlohmann_json::nlohmann_json)
+# PRIVATE: no public scene header includes tinygltf. Textures decode through the
+# OpenImageIO module (core/image/CMakeLists.txt), so OpenImageIO is not linked here.
+target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

@@ -1,12 +1,10 @@
 #include "scene/texture.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
+#include "image/oiio_module.h"
 #include "scene/scene_error.h"
 
 namespace tripla {
@@ -88,30 +86,27 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
         name = "image.jpg";
     if (name == nullptr) throw SceneError(what + ": not a PNG or JPEG image");
 
-    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-    auto in = OIIO::ImageInput::open(name, nullptr, &reader);
-    if (!in) throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    const int channels = spec.nchannels;
     // 8192 per side: the largest textures glTF assets ship (8K); it also bounds what a
     // hostile header can make us allocate, 8192² texels × 16 bytes = 1 GiB.
     constexpr int kMaxSide = 8192;
-    if (spec.width <= 0 || spec.height <= 0 || spec.width > kMaxSide ||
-        spec.height > kMaxSide || spec.depth != 1 || channels < 1)
-        throw SceneError(what + ": unsupported image size " + std::to_string(spec.width) +
-                         "x" + std::to_string(spec.height) + "x" +
-                         std::to_string(channels) + " channels");
-    const auto w = static_cast<std::size_t>(spec.width);
-    const auto h = static_cast<std::size_t>(spec.height);
+    detail::DecodedImage image;
+    std::string error;
+    try {
+        error = detail::oiio_codecs().decode_memory(bytes.data(), bytes.size(), name, kMaxSide,
+                                                     image);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (!error.empty()) throw SceneError(what + ": " + error);
+    const int channels = static_cast<int>(image.channels.size());
+    const auto w = static_cast<std::size_t>(image.width);
+    const auto h = static_cast<std::size_t>(image.height);
     const auto nc = static_cast<std::size_t>(channels);
-    std::vector<float> pixels(w * h * nc);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-        throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
-    in->close();
+    const std::vector<float>& pixels = image.pixels;
 
     Texture t;
-    t.width = spec.width;
-    t.height = spec.height;
+    t.width = image.width;
+    t.height = image.height;
     t.srgb = srgb;
     t.texels.resize(w * h);
     for (std::size_t i = 0; i < w * h; ++i) {

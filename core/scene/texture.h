@@ -2,7 +2,8 @@
 /// Decoded textures: RGBA float texels in linear space (sRGB textures are converted at
 /// load), row 0 at the top, since glTF puts uv (0, 0) at the image's top-left corner.
 /// `sample_texture` honours the glTF sampler's wrap modes and magnification filter; a NaN
-/// uv samples texel (0, 0) rather than reading out of bounds. Decoding uses OpenImageIO.
+/// uv samples texel (0, 0) rather than reading out of bounds. Decoding uses OpenImageIO
+/// through its dlopen'ed module (image/oiio_module.h), loaded by the first texture.
 /// Textures are immutable after load: sampling is thread safe.
 #include <cstdint>
 #include <span>

@@ -1,0 +1,45 @@
+#pragma once
+/// OpenEXR files written and read through the OpenEXR library itself (no OpenImageIO), so a
+/// render that only writes EXR loads 9 shared libraries instead of OpenImageIO's ~260
+/// (issue 13: `tripla --help` paid 0.4 s of dynamic linking).
+///
+/// Contract: scanline files, one part, ZIP compression, INCREASING_Y; float32 or half
+/// channels (half rounds to nearest, values beyond 65504 become +inf, as Imath::half does).
+/// Read channels come back as float in a fixed order: channels without a layer first, then
+/// layers by name; within a layer R, G, B, A first, then the rest by name (so "R G B" reads
+/// back as R, G, B, although the file stores them sorted B, G, R). Metadata: string, int
+/// and float attributes, plus "compression" as its name ("zip", "none", ...).
+/// The caller does the atomic temp-file/commit dance (exr_io.cpp, exr_regions.cpp); these
+/// functions write exactly the path they are given. Errors throw std::runtime_error with
+/// OpenEXR's message (callers prefix the file name). Thread safe for distinct paths.
+#include <filesystem>
+#include <span>
+
+#include "image/exr_io.h"
+#include "image/image.h"
+
+namespace tripla::detail {
+
+/// Where the pixels sit in the full image: the data window's top-left corner and the size
+/// of the display window, which starts at (0, 0).
+struct ExrPlacement {
+    int x = 0, y = 0;
+    int full_width = 0, full_height = 0;
+};
+
+/// True when the file starts with OpenEXR's magic number (20000630 little endian).
+bool has_exr_magic(const std::filesystem::path& path);
+
+void write_openexr(const std::filesystem::path& path, const Image& image,
+                   std::span<const ImageAttribute> metadata, ExrPixelType pixel_type,
+                   const ExrPlacement& placement);
+
+struct OpenExrFile {
+    ImageFile file;
+    ExrPlacement placement;
+    int display_x = 0, display_y = 0;  ///< display window origin (a tripla file has 0, 0)
+};
+
+OpenExrFile read_openexr(const std::filesystem::path& path);
+
+}  // namespace tripla::detail

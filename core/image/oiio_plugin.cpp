@@ -1,0 +1,103 @@
+// libtripla_oiio.so: the only code that calls OpenImageIO (image/oiio_module.h says why it is
+// a dlopen'ed module). Each function catches everything, since exceptions must not decide
+// whether a caller across the module boundary sees an error.
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <exception>
+
+#include "image/oiio_module.h"
+
+namespace {
+
+using tripla::detail::DecodedImage;
+
+void take_spec(const OIIO::ImageSpec& spec, DecodedImage& out) {
+    out.width = spec.width;
+    out.height = spec.height;
+    out.depth = spec.depth;
+    out.channels = spec.channelnames;
+    out.metadata.clear();
+    for (const OIIO::ParamValue& p : spec.extra_attribs) {
+        const std::string name = p.name().string();
+        if (p.type() == OIIO::TypeDesc::STRING)
+            out.metadata.push_back({name, std::string(p.get_string())});
+        else if (p.type() == OIIO::TypeDesc::INT)
+            out.metadata.push_back({name, p.get_int()});
+        else if (p.type() == OIIO::TypeDesc::FLOAT)
+            out.metadata.push_back({name, p.get_float()});
+    }
+}
+
+std::string read_pixels(OIIO::ImageInput& in, DecodedImage& out) {
+    const OIIO::ImageSpec& spec = in.spec();
+    out.pixels.assign(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.height) *
+                          static_cast<std::size_t>(spec.depth) *
+                          static_cast<std::size_t>(spec.nchannels),
+                      0.0f);
+    if (!in.read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.pixels.data())) {
+        const std::string e = in.geterror();
+        return e.empty() ? OIIO::geterror() : e;
+    }
+    in.close();
+    return {};
+}
+
+std::string read_file(const char* path, DecodedImage& out) noexcept {
+    try {
+        auto in = OIIO::ImageInput::open(path);
+        if (!in) return "cannot open as an image: " + OIIO::geterror();
+        take_spec(in->spec(), out);
+        const std::string e = read_pixels(*in, out);
+        return e.empty() ? e : "cannot read pixels: " + e;
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+std::string decode_memory(const unsigned char* bytes, std::size_t size, const char* name,
+                          int max_side, DecodedImage& out) noexcept {
+    try {
+        OIIO::Filesystem::IOMemReader reader(bytes, size);
+        auto in = OIIO::ImageInput::open(name, nullptr, &reader);
+        if (!in) return "cannot decode image: " + OIIO::geterror();
+        take_spec(in->spec(), out);
+        const OIIO::ImageSpec& spec = in->spec();
+        if (spec.width <= 0 || spec.height <= 0 || spec.depth != 1 || spec.nchannels < 1 ||
+            (max_side > 0 && (spec.width > max_side || spec.height > max_side)))
+            return "unsupported image size " + std::to_string(spec.width) + "x" +
+                   std::to_string(spec.height) + "x" + std::to_string(spec.nchannels) +
+                   " channels";
+        const std::string e = read_pixels(*in, out);
+        return e.empty() ? e : "cannot decode image: " + e;
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+std::string write_uint8(const char* path, int width, int height, int channels,
+                        const unsigned char* pixels) noexcept {
+    try {
+        auto out = OIIO::ImageOutput::create(path);
+        if (!out) return "no writer for this extension: " + OIIO::geterror();
+        const OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+        bool ok = out->open(path, spec);
+        ok = ok && out->write_image(OIIO::TypeDesc::UINT8, pixels);
+        std::string error = ok ? std::string() : out->geterror();
+        ok = out->close() && ok;
+        if (!ok && error.empty()) error = out->geterror();
+        return ok ? std::string() : (error.empty() ? std::string("write failed") : error);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+constexpr tripla::detail::OiioCodecs kCodecs = {tripla::detail::kOiioCodecsAbi, read_file,
+                                                decode_memory, write_uint8};
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) const tripla::detail::OiioCodecs*
+tripla_oiio_codecs() {
+    return &kCodecs;
+}
