@@ -4,14 +4,6 @@
 
 namespace tripla {
 
-float next_float_up(float v) noexcept {
-    return std::nextafter(v, std::numeric_limits<float>::infinity());
-}
-
-float next_float_down(float v) noexcept {
-    return std::nextafter(v, -std::numeric_limits<float>::infinity());
-}
-
 namespace {
 // Maps floats to integers monotonically: negative floats below positive ones, +0 == -0.
 std::int64_t ordered_bits(float v) noexcept {

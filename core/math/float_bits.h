@@ -18,11 +18,27 @@ inline float round_to_float(double x) noexcept {
     return f;
 }
 
+// next_float_up/down work inline on the bits (pbrt-v4's NextFloatUp/Down) rather than
+// calling std::nextafter, an out-of-line libm call that took 1.6 % of a Cornell render's
+// cycles (issue 13); the same values for every input — tests/unit/math/float_bits_test.cpp.
+
 /// Smallest float greater than v (+inf stays +inf, NaN stays NaN, -0 and +0 give the
 /// smallest positive subnormal).
-float next_float_up(float v) noexcept;
+inline float next_float_up(float v) noexcept {
+    if (v != v || v == INFINITY) return v;  // NaN, +inf
+    if (v == 0.0f) v = 0.0f;                // -0 -> +0, then the smallest subnormal
+    std::uint32_t bits = std::bit_cast<std::uint32_t>(v);
+    bits = (bits >> 31) == 0 ? bits + 1 : bits - 1;  // away from 0 if positive, else towards
+    return std::bit_cast<float>(bits);
+}
 /// Largest float smaller than v.
-float next_float_down(float v) noexcept;
+inline float next_float_down(float v) noexcept {
+    if (v != v || v == -INFINITY) return v;  // NaN, -inf
+    if (v == 0.0f) v = -0.0f;                // +0 -> -0, then the smallest negative subnormal
+    std::uint32_t bits = std::bit_cast<std::uint32_t>(v);
+    bits = (bits >> 31) != 0 ? bits + 1 : bits - 1;
+    return std::bit_cast<float>(bits);
+}
 
 /// Number of representable floats between a and b (0 when equal; +0 and -0 are equal).
 /// Saturates at UINT32_MAX for a NaN argument.

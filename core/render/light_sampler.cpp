@@ -46,6 +46,7 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         entry_of_triangle_[t] = static_cast<std::uint32_t>(entries_.size());
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0)), &m});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -59,6 +60,7 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         if (!(power > 0.0) || !std::isfinite(power)) continue;
         entries_.push_back({Entry::Kind::punctual, i});
         area_.push_back(0.0f);
+        emitters_.push_back({});  // unused: keeps emitters_ indexed by entry
         weights.push_back(power);
     }
     if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
@@ -69,17 +71,17 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
     const AliasTable::Sample pick = table_.sample(u_select);
     const Entry& e = entries_[pick.index];
     if (e.kind == Entry::Kind::triangle) {
-        const Triangle& tri = scene_.triangles[e.index];
+        const EmitterTriangle& tri = emitters_[pick.index];
         const Vec2f b = sample_uniform_triangle(u_point);
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
-        out.point_normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        out.point_normal = tri.normal;
         const Vec3f to = out.point - p;
         const float d2 = dot(to, to);
         if (!(d2 > 0.0f)) return false;
         out.distance = std::sqrt(d2);
         out.wi = to / out.distance;
-        const Material& m = scene_.materials[scene_.triangle_material[e.index]];
+        const Material& m = *tri.material;
         const float cos_light = dot(out.point_normal, -out.wi);
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);

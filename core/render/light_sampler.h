@@ -54,9 +54,18 @@ private:
         enum class Kind : std::uint8_t { triangle, punctual } kind;
         std::uint32_t index;  ///< scene triangle or Scene::lights index
     };
+    /// What sampling an emissive triangle reads, gathered once per entry: its vertices, unit
+    /// normal (computed as sample() did per call, so the values are the same bits), and
+    /// material.
+    struct EmitterTriangle {
+        Vec3f v0, v1, v2;
+        Vec3f normal;
+        const Material* material = nullptr;
+    };
     const Scene& scene_;
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)
+    std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     AliasTable table_;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // The render loop for one record type and one BSDF type (isect_dispatch.cpp instantiates
-// it): tiles of 16 x 16 pixels in parallel, one pass per sample index.
+// it): tiles of 16 x 16 pixels in parallel, one task per tile for all of its samples (with
+// --time-limit, one pass per sample index instead, so the render can stop between passes).
 #include <oneapi/tbb/blocked_range2d.h>
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -55,34 +56,60 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
         ((region.width() + tile_size - 1) / tile_size) *
         static_cast<std::uint64_t>((region.height() + tile_size - 1) / tile_size);
     const std::uint64_t total_tiles = tiles_per_pass * sample_count;
-    for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s) {
+    // One camera sample of pixel (x, y), full-image coordinates, added to the film.
+    const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c) {
+        SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed);
+        const Vec2f jitter = sampler.get_2d();
+        const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
+        FirstHit first;
+        const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr);
+        const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
+        if (aovs)
+            film.add_sample(fx, fy, L, AovSample{first.albedo, first.normal, first.depth});
+        else
+            film.add_sample(fx, fy, L);
+    };
+    const tbb::blocked_range2d<std::uint32_t> tiles(region.y0, region.y1, tile_size, region.x0,
+                                                     region.x1, tile_size);
+    if (options.time_limit_s > 0) {
+        // Passes of one sample per pixel, so the render can stop between passes.
+        for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s) {
+            arena.execute([&] {
+                tbb::parallel_for(
+                    tiles,
+                    [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
+                        PathCounters& c = counters.local();
+                        for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
+                            for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
+                                take_sample(x, y, s, c);
+                        const std::uint64_t done = tiles_done.fetch_add(1, std::memory_order_relaxed) + 1;
+                        if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));
+                    },
+                    tbb::simple_partitioner());
+            });
+            ++passes;
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (elapsed >= options.time_limit_s) break;
+        }
+    } else {
+        // One task per tile for all of its samples: no barrier per sample pass, and each
+        // pixel's samples run back to back. A pixel still sums its samples in index order.
         arena.execute([&] {
             tbb::parallel_for(
-                tbb::blocked_range2d<std::uint32_t>(region.y0, region.y1, tile_size, region.x0, region.x1, tile_size),
+                tiles,
                 [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
                     PathCounters& c = counters.local();
-                    for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y) {
-                        for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-                            SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed);
-                            const Vec2f jitter = sampler.get_2d();
-                            const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
-                            FirstHit first;
-                            const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr);
-                            const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
-                            if (aovs)
-                                film.add_sample(fx, fy, L, AovSample{first.albedo, first.normal, first.depth});
-                            else
-                                film.add_sample(fx, fy, L);
-                        }
-                    }
-                    const std::uint64_t done = tiles_done.fetch_add(1, std::memory_order_relaxed) + 1;
+                    for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
+                        for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
+                            for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s)
+                                take_sample(x, y, s, c);
+                    const std::uint64_t done =
+                        tiles_done.fetch_add(sample_count, std::memory_order_relaxed) + sample_count;
                     if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));
                 },
                 tbb::simple_partitioner());
         });
-        ++passes;
-        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (options.time_limit_s > 0 && elapsed >= options.time_limit_s) break;
+        passes = sample_count;
     }
     const double render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -119,12 +119,46 @@ constexpr std::uint32_t sobol(std::uint32_t index, int dim) noexcept {
            t[3][index >> 24];
 }
 
+/// Bit reversal: a byte swap, then the bits within each byte (three swap steps instead of
+/// five; same value).
 constexpr std::uint32_t reverse_bits(std::uint32_t x) noexcept {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
+    return __builtin_bswap32(x);  // std::byteswap is C++23
+}
+
+/// The sampler's form of the Sobol product, with both bit reversals of the scrambles folded
+/// into the tables: sobol_reversed(y, d) == reverse_bits(sobol(reverse_bits(y), d)). The
+/// Owen scrambles around a Sobol point reverse their input and output
+/// (nested_uniform_scramble); with the index shuffle's output reversal and the component
+/// scramble's input reversal done here, a draw costs one bit reversal per component
+/// instead of two, and none for the index shuffle instead of two
+/// (tests/unit/sampling/sampler_test.cpp pins the identity and the sampler's values against
+/// the definition).
+struct SobolReversedTables {
+    std::uint32_t t[kSobolDimensions][4][256];
+};
+
+constexpr SobolReversedTables make_sobol_reversed_tables() {
+    SobolReversedTables tables{};
+    for (int d = 0; d < kSobolDimensions; ++d)
+        for (int b = 0; b < 4; ++b)
+            for (int v = 0; v < 256; ++v) {
+                std::uint32_t x = 0;
+                // Bit k of byte b of y is bit 31 - (8b + k) of the Sobol index.
+                for (int k = 0; k < 8; ++k)
+                    if ((v >> k) & 1) x ^= kSobolMatrices.v[d][31 - (8 * b + k)];
+                tables.t[d][b][v] = reverse_bits(x);
+            }
+    return tables;
+}
+
+inline constexpr SobolReversedTables kSobolReversedTables = make_sobol_reversed_tables();
+
+constexpr std::uint32_t sobol_reversed(std::uint32_t y, int dim) noexcept {
+    const auto& t = kSobolReversedTables.t[dim];
+    return t[0][y & 0xffu] ^ t[1][(y >> 8) & 0xffu] ^ t[2][(y >> 16) & 0xffu] ^ t[3][y >> 24];
 }
 
 /// Burley 2020, §3, listing 2 (Laine and Karras 2011's permutation with the constants
@@ -181,7 +215,7 @@ public:
         : pixel_seed_(detail::hash_combine(
               detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
               static_cast<std::uint32_t>(pixel_index >> 32))),
-          sample_index_(sample_index) {}
+          sample_index_reversed_(detail::reverse_bits(sample_index)) {}
 
     float get_1d() noexcept {
         Pattern p = next_pattern();
@@ -204,11 +238,14 @@ public:
 private:
     struct Pattern {
         std::uint32_t seed;
-        std::uint32_t shuffled_index;
+        /// The scrambled sample index before its final bit reversal (sobol_reversed's y).
+        std::uint32_t shuffled_reversed;
         float component(int dim) const noexcept {
-            const std::uint32_t x = detail::sobol(shuffled_index, dim);
-            const std::uint32_t scrambled = detail::nested_uniform_scramble(
-                x, detail::hash_combine(seed, static_cast<std::uint32_t>(dim)));
+            // nested_uniform_scramble(sobol(reverse(y), dim), s) with the two inner
+            // reversals folded into sobol_reversed.
+            const std::uint32_t x = detail::sobol_reversed(shuffled_reversed, dim);
+            const std::uint32_t scrambled = detail::reverse_bits(detail::laine_karras_permutation(
+                x, detail::hash_combine(seed, static_cast<std::uint32_t>(dim))));
             return detail::to_unit_float(scrambled);
         }
     };
@@ -218,9 +255,10 @@ private:
         p.seed = detail::hash_combine(pixel_seed_, pattern_++);
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
-        // are still a net, while each pattern visits them in its own order (padding).
-        p.shuffled_index = detail::nested_uniform_scramble(
-            sample_index_, detail::hash_combine(p.seed, kShuffleSalt));
+        // are still a net, while each pattern visits them in its own order (padding). Its
+        // output reversal is folded into sobol_reversed.
+        p.shuffled_reversed = detail::laine_karras_permutation(
+            sample_index_reversed_, detail::hash_combine(p.seed, kShuffleSalt));
         return p;
     }
 
@@ -229,7 +267,7 @@ private:
     static constexpr std::uint32_t kShuffleSalt = 0xA511E9B3u;
 
     std::uint32_t pixel_seed_;
-    std::uint32_t sample_index_;
+    std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
 };
 

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <bit>
+#include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace tripla {
 namespace {
@@ -14,6 +17,28 @@ TEST(NextFloat, MatchesNextafter) {
         EXPECT_EQ(next_float_down(v), std::nextafter(v, -INFINITY)) << v;
     }
     EXPECT_EQ(next_float_up(INFINITY), INFINITY);
+}
+
+// Bit for bit (so -0 and +0 differ) over every sign, both zeros, subnormals, the ends of
+// the range, the infinities and a sweep of bit patterns across all exponents.
+TEST(NextFloat, EqualsNextafterBitForBit) {
+    std::vector<float> values = {0.0f, -0.0f, 1e-45f, -1e-45f, 1.1754942e-38f, -1.1754942e-38f,
+                                 3.4028235e38f, -3.4028235e38f, INFINITY, -INFINITY};
+    for (std::uint32_t i = 0; i < 200000; ++i) {
+        const float v = std::bit_cast<float>(i * 21475u + (i >> 5));
+        if (!std::isnan(v)) values.push_back(v);
+    }
+    int negative = 0;
+    for (float v : values) {
+        negative += std::signbit(v) ? 1 : 0;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(next_float_up(v)),
+                  std::bit_cast<std::uint32_t>(std::nextafter(v, INFINITY))) << std::hexfloat << v;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(next_float_down(v)),
+                  std::bit_cast<std::uint32_t>(std::nextafter(v, -INFINITY))) << std::hexfloat << v;
+    }
+    EXPECT_GT(negative, 1000);  // the sweep reaches negative floats too
+    EXPECT_TRUE(std::isnan(next_float_up(NAN)));
+    EXPECT_TRUE(std::isnan(next_float_down(NAN)));
 }
 
 TEST(UlpDistance, CountsRepresentableFloats) {

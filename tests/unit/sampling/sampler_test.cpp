@@ -60,6 +60,71 @@ TEST(SobolMatrices, ByteTablesEqualTheBitSerialProduct) {
     }
 }
 
+// The sampler's folded tables: sobol_reversed(y) must be reverse(sobol(reverse(y))) for every
+// y in a sweep that sets every byte of the index to every value.
+TEST(SobolMatrices, ReversedTablesEqualTheReversedProduct) {
+    for (int d = 0; d < detail::kSobolDimensions; ++d)
+        for (std::uint32_t b = 0; b < 4; ++b)
+            for (std::uint32_t v = 0; v < 256; ++v) {
+                const std::uint32_t y = (v << (8 * b)) ^ (0x9e3779b9u * (v + 1) * (b + 1));
+                ASSERT_EQ(detail::sobol_reversed(y, d),
+                          detail::reverse_bits(detail::sobol(detail::reverse_bits(y), d)))
+                    << "dim " << d << " y " << y;
+            }
+}
+
+TEST(ReverseBits, MatchesBitByBitReversal) {
+    for (std::uint32_t i = 0; i < 100000; ++i) {
+        const std::uint32_t x = i * 0x9e3779b9u + (i >> 3);
+        std::uint32_t r = 0;
+        for (int k = 0; k < 32; ++k)
+            if ((x >> k) & 1u) r |= 1u << (31 - k);
+        ASSERT_EQ(detail::reverse_bits(x), r) << x;
+    }
+}
+
+// The sampler computes its draws with the reversals folded into tables; its values must be
+// those of the definition (Burley 2020: pattern seed, index shuffle, Owen-scrambled Sobol
+// component), bit for bit, for 1D, 2D and 3D draws.
+TEST(SobolSampler, DrawsEqualTheDefinition) {
+    using namespace detail;
+    const auto defined = [](std::uint64_t pixel, std::uint32_t sample, std::uint32_t seed,
+                            std::uint32_t pattern, int dim) {
+        const std::uint32_t pixel_seed =
+            hash_combine(hash_combine(seed, static_cast<std::uint32_t>(pixel)),
+                         static_cast<std::uint32_t>(pixel >> 32));
+        const std::uint32_t p_seed = hash_combine(pixel_seed, pattern);
+        const std::uint32_t index =
+            nested_uniform_scramble(sample, hash_combine(p_seed, 0xA511E9B3u));
+        return to_unit_float(nested_uniform_scramble(
+            sobol(index, dim), hash_combine(p_seed, static_cast<std::uint32_t>(dim))));
+    };
+    int draws = 0;
+    for (std::uint64_t pixel : {0ull, 77ull, 123456789ull, (1ull << 33) + 5})
+        for (std::uint32_t sample : {0u, 1u, 5u, 1023u, 65537u, 0xfffffffeu})
+            for (std::uint32_t seed : {0u, 9u}) {
+                SobolSampler s(pixel, sample, seed);
+                std::uint32_t pattern = 0;
+                for (int k = 0; k < 20; ++k) {
+                    if (k % 3 == 0) {
+                        EXPECT_EQ(s.get_1d(), defined(pixel, sample, seed, pattern, 0));
+                    } else if (k % 3 == 1) {
+                        const Vec2f u = s.get_2d();
+                        EXPECT_EQ(u.x, defined(pixel, sample, seed, pattern, 0));
+                        EXPECT_EQ(u.y, defined(pixel, sample, seed, pattern, 1));
+                    } else {
+                        const Vec3f u = s.get_3d();
+                        EXPECT_EQ(u.x, defined(pixel, sample, seed, pattern, 0));
+                        EXPECT_EQ(u.y, defined(pixel, sample, seed, pattern, 1));
+                        EXPECT_EQ(u.z, defined(pixel, sample, seed, pattern, 2));
+                    }
+                    ++pattern;
+                    ++draws;
+                }
+            }
+    EXPECT_EQ(draws, 4 * 6 * 2 * 20);
+}
+
 TEST(SobolMatrices, KnownFirstPoints) {
     // Dimension 0 is van der Corput; dimension 1 (polynomial x + 1) has the Pascal matrix mod
     // 2 as generator (column 3 = binomials 1, 2, 1 mod 2 = 0.101b): 0, 1/2, 3/4, 1/4, 5/8.
