@@ -49,13 +49,16 @@ inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexce
     const Vec3f po = sp.p + (side * d) * n;
     // Round away from p along every axis the normal has a component on: the addition may
     // have rounded back towards the surface.
-    Vec3f out = po;
-    for (int i = 0; i < 3; ++i) {
-        const float away = side * n[i];
-        if (away > 0.0f) out[i] = next_float_up(po[i]);
-        else if (away < 0.0f) out[i] = next_float_down(po[i]);
-    }
-    return out;
+    // Per named component rather than a loop over operator[], which GCC 12 kept in memory
+    // (stack round trips: this function was 6-10 % of a Cornell render, issue 13).
+    const auto away_from_surface = [side](float p, float n_i) noexcept {
+        const float away = side * n_i;
+        if (away > 0.0f) return next_float_up(p);
+        if (away < 0.0f) return next_float_down(p);
+        return p;
+    };
+    return {away_from_surface(po.x, n.x), away_from_surface(po.y, n.y),
+            away_from_surface(po.z, n.z)};
 }
 
 }  // namespace tripla

@@ -215,51 +215,65 @@ public:
         : pixel_seed_(detail::hash_combine(
               detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
               static_cast<std::uint32_t>(pixel_index >> 32))),
-          sample_index_reversed_(detail::reverse_bits(sample_index)) {}
+          sample_index_reversed_(detail::reverse_bits(sample_index)),
+          next_(make_pattern(0)) {}
 
     float get_1d() noexcept {
-        Pattern p = next_pattern();
-        return p.component(0);
+        const Pattern p = next_pattern();
+        return component(p, 0);
     }
     Vec2f get_2d() noexcept {
-        Pattern p = next_pattern();
-        return {p.component(0), p.component(1)};
+        const Pattern p = next_pattern();
+        return {component(p, 0), component(p, 1)};
     }
     /// Components 0 and 1 are the (0,2)-stratified pair (put the 2D part of a 3D draw, such
     /// as a BSDF direction, there, and the 1D lobe choice in z).
     Vec3f get_3d() noexcept {
-        Pattern p = next_pattern();
-        return {p.component(0), p.component(1), p.component(2)};
+        const Pattern p = next_pattern();
+        return {component(p, 0), component(p, 1), component(p, 2)};
     }
 
     /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
     std::uint32_t patterns_used() const noexcept { return pattern_; }
 
 private:
+    /// The seeds of one pattern: the component scrambles' and the shuffled sample index.
     struct Pattern {
-        std::uint32_t seed;
+        std::uint32_t component_seed[3];
         /// The scrambled sample index before its final bit reversal (sobol_reversed's y).
         std::uint32_t shuffled_reversed;
-        float component(int dim) const noexcept {
-            // nested_uniform_scramble(sobol(reverse(y), dim), s) with the two inner
-            // reversals folded into sobol_reversed.
-            const std::uint32_t x = detail::sobol_reversed(shuffled_reversed, dim);
-            const std::uint32_t scrambled = detail::reverse_bits(detail::laine_karras_permutation(
-                x, detail::hash_combine(seed, static_cast<std::uint32_t>(dim))));
-            return detail::to_unit_float(scrambled);
-        }
     };
 
-    Pattern next_pattern() noexcept {
+    [[gnu::always_inline]] Pattern make_pattern(std::uint32_t pattern) const noexcept {
+        const std::uint32_t seed = detail::hash_combine(pixel_seed_, pattern);
         Pattern p;
-        p.seed = detail::hash_combine(pixel_seed_, pattern_++);
+        for (int d = 0; d < 3; ++d)
+            p.component_seed[d] = detail::hash_combine(seed, static_cast<std::uint32_t>(d));
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
         // are still a net, while each pattern visits them in its own order (padding). Its
         // output reversal is folded into sobol_reversed.
         p.shuffled_reversed = detail::laine_karras_permutation(
-            sample_index_reversed_, detail::hash_combine(p.seed, kShuffleSalt));
+            sample_index_reversed_, detail::hash_combine(seed, kShuffleSalt));
         return p;
+    }
+
+    /// The pattern of this draw, and the next one's seeds made now: they depend only on the
+    /// draw count, so the CPU computes them while the caller uses this draw's values
+    /// instead of at the start of the next draw (the seeds are most of a draw's latency:
+    /// two dependent hashes and an index scramble).
+    [[gnu::always_inline]] Pattern next_pattern() noexcept {
+        const Pattern p = next_;
+        next_ = make_pattern(++pattern_);
+        return p;
+    }
+
+    [[gnu::always_inline]] static float component(const Pattern& p, int dim) noexcept {
+        // nested_uniform_scramble(sobol(reverse(y), dim), seed) with the two inner
+        // reversals folded into sobol_reversed.
+        const std::uint32_t x = detail::sobol_reversed(p.shuffled_reversed, dim);
+        return detail::to_unit_float(
+            detail::reverse_bits(detail::laine_karras_permutation(x, p.component_seed[dim])));
     }
 
     // Any constant differing from the dimension numbers 0-3 keeps the index shuffle seed
@@ -269,6 +283,7 @@ private:
     std::uint32_t pixel_seed_;
     std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
+    Pattern next_;  ///< the seeds of pattern pattern_
 };
 
 }  // namespace tripla
