@@ -33,8 +33,12 @@ inline SurfacePoint surface_point(Vec3f v0, Vec3f v1, Vec3f v2, float b1, float 
 
 /// The origin for a ray leaving the surface at `sp` in direction `w`, with `ng` the geometric
 /// normal (any length, either orientation).
-inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept {
-    const Vec3f n = normalize(ng);
+inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept;
+
+/// The same with n = normalize(ng) already made: a renderer that spawns several rays from a
+/// point normalises once (offset_ray_origin(sp, ng, w) == offset_ray_origin_normalized(sp,
+/// normalize(ng), w), bit for bit).
+inline Vec3f offset_ray_origin_normalized(const SurfacePoint& sp, Vec3f n, Vec3f w) noexcept {
     const float side = dot(w, n) < 0.0f ? -1.0f : 1.0f;
     // The point's own error bound can be 0 (a point exactly on an axis-aligned plane through
     // 0, e.g. a floor at y = 0), but the intersectors evaluate the plane distance n.O + d
@@ -59,6 +63,10 @@ inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexce
     };
     return {away_from_surface(po.x, n.x), away_from_surface(po.y, n.y),
             away_from_surface(po.z, n.z)};
+}
+
+inline Vec3f offset_ray_origin(const SurfacePoint& sp, Vec3f ng, Vec3f w) noexcept {
+    return offset_ray_origin_normalized(sp, normalize(ng), w);
 }
 
 }  // namespace tripla

@@ -84,7 +84,7 @@ public:
             const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uv);
             if (masked_out(material, params.alpha)) {
                 if (++pass_through > max_pass_through) break;
-                ray.o = offset_ray_origin(sh.point, sh.ng, ray.d);
+                ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
                 ray.t_min = 0.0f;
                 ++counters.bounce_rays;
                 continue;
@@ -125,7 +125,7 @@ public:
                 if (sampler.get_1d() >= survive) break;
                 throughput = throughput / survive;
             }
-            ray = Ray{offset_ray_origin(sh.point, sh.ng, wi), 0.0f, wi, INFINITY};
+            ray = Ray{offset_ray_origin_normalized(sh.point, sh.spawn_normal, wi), 0.0f, wi, INFINITY};
             ++counters.bounce_rays;
         }
         if (!is_finite(L)) {
@@ -165,13 +165,14 @@ private:
     /// surfaces, so neither the receiver nor the emitter can block it.
     bool visible(const SurfaceHit& sh, const LightSample& ls) const noexcept {
         Ray shadow;
-        shadow.o = offset_ray_origin(sh.point, sh.ng, ls.wi);
+        shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
         shadow.t_min = 0.0f;
         if (std::isinf(ls.distance)) {
             shadow.d = ls.wi;
             shadow.t_max = INFINITY;
         } else {
-            const Vec3f target = ls.delta ? ls.point : offset_ray_origin(ls.light_point, ls.point_normal, -ls.wi);
+            const Vec3f target =
+                ls.delta ? ls.point : offset_ray_origin_normalized(ls.light_point, ls.point_spawn_normal, -ls.wi);
             shadow.d = target - shadow.o;
             shadow.t_max = 1.0f;  // the segment: t is in units of |d|
         }

@@ -46,7 +46,8 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         entry_of_triangle_[t] = static_cast<std::uint32_t>(entries_.size());
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0)), &m});
+        const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), &m});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -76,6 +77,7 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
         out.point_normal = tri.normal;
+        out.point_spawn_normal = tri.spawn_normal;
         const Vec3f to = out.point - p;
         const float d2 = dot(to, to);
         if (!(d2 > 0.0f)) return false;

@@ -28,6 +28,7 @@ struct LightSample {
     float distance = 0;   ///< to the sampled point; infinite for directional lights
     Vec3f point;          ///< the sampled point on an area light (for the shadow ray)
     Vec3f point_normal;   ///< its geometric normal
+    Vec3f point_spawn_normal;  ///< normalize(point_normal), for offset_ray_origin_normalized
     SurfacePoint light_point;  ///< with error bound, to spawn the shadow ray's far end
     Spectrum radiance;    ///< area lights: emitted radiance; delta lights: irradiance at the
                           ///< reference point before the cosine (I / d^2 or E)
@@ -60,6 +61,7 @@ private:
     struct EmitterTriangle {
         Vec3f v0, v1, v2;
         Vec3f normal;
+        Vec3f spawn_normal;  ///< normalize(normal)
         const Material* material = nullptr;
     };
     const Scene& scene_;

@@ -10,6 +10,7 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     h.triangle = triangle;
     h.point = surface_point(t.v0, t.v1, t.v2, beta, gamma);
     h.ng = normalize(cross(t.v1 - t.v0, t.v2 - t.v0));
+    h.spawn_normal = normalize(h.ng);
     const float alpha = 1.0f - beta - gamma;
     const TriangleVertices& iv = scene.triangle_vertices[triangle];
     const Vec3f ns = alpha * scene.vertex_normal[iv[0]] + beta * scene.vertex_normal[iv[1]] +

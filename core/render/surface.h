@@ -14,6 +14,9 @@ namespace tripla {
 struct SurfaceHit {
     SurfacePoint point;
     Vec3f ng;  ///< unit geometric normal, by winding (v1 - v0) x (v2 - v0)
+    /// normalize(ng) once more, as offset_ray_origin would make it on every call (rounding
+    /// can make it differ from ng in the last bit): for offset_ray_origin_normalized.
+    Vec3f spawn_normal;
     Vec3f ns;  ///< unit interpolated shading normal, or zero when unusable
     TexCoord uv;
     std::uint32_t triangle = 0;

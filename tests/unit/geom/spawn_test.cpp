@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "geom/all_records.h"
@@ -94,6 +96,27 @@ TEST(OffsetRayOrigin, MovesToTheSideTheRayLeavesBy) {
     EXPECT_GT(up.z, 3.0f + 1e-3f * 0.999f);
     EXPECT_LT(down.z, 3.0f - 1e-3f * 0.999f);
     EXPECT_EQ(up.x, 1.0f);  // no offset along x: no rounding step either
+}
+
+// The renderer normalises a normal once and spawns several rays from it; the result must be
+// offset_ray_origin's bit for bit, for normals of any length, any direction and either side.
+TEST(OffsetRayOrigin, NormalizedFormGivesTheSameBits) {
+    int trials = 0, below = 0;
+    for (std::uint32_t i = 0; i < 20000; ++i) {
+        const auto f = [i](std::uint32_t k) {
+            return static_cast<float>(static_cast<std::int32_t>((i * 2654435761u + k * 40503u) % 2001u) - 1000) / 97.0f;
+        };
+        const Vec3f ng{f(1), f(2), f(3) + 0.5f}, w{f(4), f(5), f(6)};
+        const SurfacePoint sp{{f(7) * 100.0f, f(8), f(9) * 0.01f}, {f(10) * 1e-6f, 0.0f, std::abs(f(11)) * 1e-7f}};
+        const Vec3f a = offset_ray_origin(sp, ng, w);
+        const Vec3f b = offset_ray_origin_normalized(sp, normalize(ng), w);
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.x), std::bit_cast<std::uint32_t>(b.x)) << i;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.y), std::bit_cast<std::uint32_t>(b.y)) << i;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.z), std::bit_cast<std::uint32_t>(b.z)) << i;
+        below += dot(w, ng) < 0.0f ? 1 : 0;
+        ++trials;
+    }
+    EXPECT_GT(below, trials / 4);  // both sides of the surface were exercised
 }
 
 }  // namespace
