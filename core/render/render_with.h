@@ -46,6 +46,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     const bool aovs = options.aovs.any();
 
     tbb::enumerable_thread_specific<PathCounters> counters;
+    tbb::enumerable_thread_specific<SobolSeedCache> seed_caches;  // 4 KiB each
     const int threads = options.threads ? static_cast<int>(options.threads)
                                         : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
@@ -57,8 +58,9 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
         static_cast<std::uint64_t>((region.height() + tile_size - 1) / tile_size);
     const std::uint64_t total_tiles = tiles_per_pass * sample_count;
     // One camera sample of pixel (x, y), full-image coordinates, added to the film.
-    const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c) {
-        SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed);
+    const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c,
+                                 SobolSeedCache* seeds) {
+        SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed, seeds);
         const Vec2f jitter = sampler.get_2d();
         const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
         FirstHit first;
@@ -81,7 +83,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
                         PathCounters& c = counters.local();
                         for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
                             for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
-                                take_sample(x, y, s, c);
+                                take_sample(x, y, s, c, nullptr);
                         const std::uint64_t done = tiles_done.fetch_add(1, std::memory_order_relaxed) + 1;
                         if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));
                     },
@@ -99,10 +101,12 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
                 tiles,
                 [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
                     PathCounters& c = counters.local();
+                    // The pixel's draw seeds, hashed by its first sample, reused by the rest.
+                    SobolSeedCache& seeds = seed_caches.local();
                     for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
                         for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
                             for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s)
-                                take_sample(x, y, s, c);
+                                take_sample(x, y, s, c, &seeds);
                     const std::uint64_t done =
                         tiles_done.fetch_add(sample_count, std::memory_order_relaxed) + sample_count;
                     if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));

@@ -206,17 +206,51 @@ constexpr float to_unit_float(std::uint32_t x) noexcept {
 
 }  // namespace detail
 
+class SobolSampler;
+
+/// A memo of the per-draw seeds of one pixel's sample stream. The seeds of draw k (its index
+/// shuffle's and its components' scramble seeds) are a function of the pixel's seed and k
+/// only, not of the sample index, so all samples of a pixel share them: a renderer that
+/// takes a pixel's samples one after another passes one cache to each sampler and hashes
+/// each draw's seeds once per pixel instead of once per sample. The values drawn are the
+/// same with or without a cache (tests/unit/sampling/sampler_test.cpp,
+/// SobolSampler.CacheGivesTheSameDraws). A cache follows whichever pixel last used it (it
+/// refills when the pixel seed changes). Not thread safe: one per thread or task.
+class SobolSeedCache {
+public:
+    /// Draws memoised per pixel: a path of the default --max-depth 8 makes 4 draws per
+    /// vertex plus the camera's, about 40; 256 covers depth 64. Later draws are hashed each
+    /// time.
+    static constexpr std::uint32_t capacity = 256;
+
+private:
+    friend class SobolSampler;
+    struct Seeds {
+        std::uint32_t shuffle;
+        std::uint32_t component[3];
+    };
+    std::uint32_t pixel_seed_ = 0;
+    std::uint32_t filled_ = 0;
+    Seeds seeds_[capacity];
+};
+
 class SobolSampler {
 public:
     /// pixel_index: any id unique per pixel (y * width + x); sample_index: the sample number
-    /// within the pixel, in [0, 2^32); seed: the render's --seed.
-    SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index,
-                 std::uint32_t seed) noexcept
+    /// within the pixel, in [0, 2^32); seed: the render's --seed. `cache` (optional) memoises
+    /// the pixel's per-draw seeds across its samples.
+    SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index, std::uint32_t seed,
+                 SobolSeedCache* cache = nullptr) noexcept
         : pixel_seed_(detail::hash_combine(
               detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
               static_cast<std::uint32_t>(pixel_index >> 32))),
           sample_index_reversed_(detail::reverse_bits(sample_index)),
-          next_(make_pattern(0)) {}
+          cache_(cache) {
+        if (cache_ && cache_->pixel_seed_ != pixel_seed_) {
+            cache_->pixel_seed_ = pixel_seed_;
+            cache_->filled_ = 0;
+        }
+    }
 
     float get_1d() noexcept {
         const Pattern p = next_pattern();
@@ -237,35 +271,41 @@ public:
     std::uint32_t patterns_used() const noexcept { return pattern_; }
 
 private:
-    /// The seeds of one pattern: the component scrambles' and the shuffled sample index.
+    using Seeds = SobolSeedCache::Seeds;
+
     struct Pattern {
-        std::uint32_t component_seed[3];
+        const std::uint32_t* component_seed;  ///< 3 seeds
         /// The scrambled sample index before its final bit reversal (sobol_reversed's y).
         std::uint32_t shuffled_reversed;
     };
 
-    [[gnu::always_inline]] Pattern make_pattern(std::uint32_t pattern) const noexcept {
+    [[gnu::always_inline]] Seeds make_seeds(std::uint32_t pattern) const noexcept {
         const std::uint32_t seed = detail::hash_combine(pixel_seed_, pattern);
-        Pattern p;
+        Seeds s;
+        s.shuffle = detail::hash_combine(seed, kShuffleSalt);
         for (int d = 0; d < 3; ++d)
-            p.component_seed[d] = detail::hash_combine(seed, static_cast<std::uint32_t>(d));
+            s.component[d] = detail::hash_combine(seed, static_cast<std::uint32_t>(d));
+        return s;
+    }
+
+    [[gnu::always_inline]] Pattern next_pattern() noexcept {
+        const std::uint32_t k = pattern_++;
+        const Seeds* s = &scratch_;
+        if (cache_ && k < cache_->filled_) {
+            s = &cache_->seeds_[k];
+        } else {
+            scratch_ = make_seeds(k);
+            if (cache_ && k == cache_->filled_ && k < SobolSeedCache::capacity) {
+                cache_->seeds_[k] = scratch_;
+                ++cache_->filled_;
+            }
+        }
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
         // are still a net, while each pattern visits them in its own order (padding). Its
         // output reversal is folded into sobol_reversed.
-        p.shuffled_reversed = detail::laine_karras_permutation(
-            sample_index_reversed_, detail::hash_combine(seed, kShuffleSalt));
-        return p;
-    }
-
-    /// The pattern of this draw, and the next one's seeds made now: they depend only on the
-    /// draw count, so the CPU computes them while the caller uses this draw's values
-    /// instead of at the start of the next draw (the seeds are most of a draw's latency:
-    /// two dependent hashes and an index scramble).
-    [[gnu::always_inline]] Pattern next_pattern() noexcept {
-        const Pattern p = next_;
-        next_ = make_pattern(++pattern_);
-        return p;
+        return {s->component,
+                detail::laine_karras_permutation(sample_index_reversed_, s->shuffle)};
     }
 
     [[gnu::always_inline]] static float component(const Pattern& p, int dim) noexcept {
@@ -283,7 +323,8 @@ private:
     std::uint32_t pixel_seed_;
     std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
-    Pattern next_;  ///< the seeds of pattern pattern_
+    SobolSeedCache* cache_;
+    Seeds scratch_{};  ///< the seeds of an uncached draw
 };
 
 }  // namespace tripla

@@ -125,6 +125,35 @@ TEST(SobolSampler, DrawsEqualTheDefinition) {
     EXPECT_EQ(draws, 4 * 6 * 2 * 20);
 }
 
+// One cache shared by the samples of several pixels, in the renderer's order (all samples of
+// a pixel, then the next pixel) and interleaved (the cache refills whenever the pixel
+// changes), with paths longer than the cache's capacity: every draw equals the uncached one.
+TEST(SobolSampler, CacheGivesTheSameDraws) {
+    SobolSeedCache cache;
+    int draws = 0, beyond_capacity = 0;
+    for (int order = 0; order < 2; ++order)
+        for (std::uint32_t k = 0; k < 3 * 40; ++k) {
+            const std::uint64_t pixel = order == 0 ? k / 40 : k % 3;
+            const std::uint32_t sample = order == 0 ? k % 40 : k / 3;
+            SobolSampler cached(pixel, sample, 7, &cache), plain(pixel, sample, 7);
+            const std::uint32_t n = sample % 4 == 0 ? SobolSeedCache::capacity + 30 : 50;
+            for (std::uint32_t d = 0; d < n; ++d) {
+                const Vec3f a = cached.get_3d(), b = plain.get_3d();
+                ASSERT_EQ(a.x, b.x) << pixel << " " << sample << " " << d;
+                ASSERT_EQ(a.y, b.y) << pixel << " " << sample << " " << d;
+                ASSERT_EQ(a.z, b.z) << pixel << " " << sample << " " << d;
+                ++draws;
+                beyond_capacity += d >= SobolSeedCache::capacity ? 1 : 0;
+            }
+            ASSERT_EQ(cached.get_1d(), plain.get_1d());
+            const Vec2f a = cached.get_2d(), b = plain.get_2d();
+            ASSERT_EQ(a.x, b.x);
+            ASSERT_EQ(a.y, b.y);
+        }
+    EXPECT_GT(draws, 10000);
+    EXPECT_GT(beyond_capacity, 100);  // draws past the cache were exercised
+}
+
 TEST(SobolMatrices, KnownFirstPoints) {
     // Dimension 0 is van der Corput; dimension 1 (polynomial x + 1) has the Pascal matrix mod
     // 2 as generator (column 3 = binomials 1, 2, 1 mod 2 = 0.101b): 0, 1/2, 3/4, 1/4, 5/8.
