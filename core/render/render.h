@@ -34,6 +34,7 @@ struct RenderStats {
     std::uint32_t spp_done = 0;       ///< samples taken, from sample_first on
     std::uint32_t threads = 0;
     double build_ms = 0;        ///< acceleration structure
+    std::uint32_t build_threads = 0;  ///< the build's TBB threads (all hardware threads)
     double render_ms = 0;       ///< path tracing, wall time
     double sah_cost = 0;
     double bytes_per_tri = 0;

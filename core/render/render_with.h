@@ -36,6 +36,9 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     RenderResult result;
     result.width = region.width();
     result.height = region.height();
+    // Built outside the render's arena, so the BVH build runs on all hardware threads
+    // whatever --threads says (it is a short phase; --threads caps the render).
+    const std::uint32_t build_threads = static_cast<std::uint32_t>(tbb::this_task_arena::max_concurrency());
     const Accel<R> accel(scene.triangles);
     const LightSampler lights(scene);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
@@ -138,6 +141,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     st.spp_done = passes;
     st.threads = static_cast<std::uint32_t>(threads);
     st.build_ms = accel.report().build_ms;
+    st.build_threads = build_threads;
     st.render_ms = render_ms;
     st.sah_cost = accel.report().sah_cost;
     st.bytes_per_tri = accel.report().bytes_per_tri;

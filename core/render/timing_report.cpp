@@ -38,7 +38,10 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     j["triangles"] = c.triangles;
     j["lights"] = s.lights;
     j["time_ms"] = {{"load", c.load_ms}, {"build", s.build_ms}, {"render", s.render_ms}, {"write", c.write_ms}};
-    j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate}};
+    const double build_and_render_ms = s.build_ms + s.render_ms;
+    j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate},
+                {"build_threads", s.build_threads},
+                {"build_share", build_and_render_ms > 0 ? s.build_ms / build_and_render_ms : 0.0}};
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
     j["nonfinite_samples_dropped"] = s.nonfinite_samples;
@@ -50,10 +53,11 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
 std::string timing_summary(const RenderStats& s, const ReportContext& c) {
     char buf[512];
     std::snprintf(buf, sizeof buf,
-                  "%ux%u, %u spp, %s, %u threads: load %.0f ms, build %.0f ms, render %.0f ms "
-                  "(%.2f Mrays/s)",
+                  "%ux%u, %u spp, %s, %u threads: load %.0f ms, build %.0f ms (%.1f %% of build + "
+                  "render, %u threads), render %.0f ms (%.2f Mrays/s)",
                   s.width, s.height, s.spp_done, s.isect.c_str(), s.threads, c.load_ms, s.build_ms,
-                  s.render_ms, rays_per_second(s) * 1e-6);
+                  s.build_ms + s.render_ms > 0 ? 100.0 * s.build_ms / (s.build_ms + s.render_ms) : 0.0,
+                  s.build_threads, s.render_ms, rays_per_second(s) * 1e-6);
     std::string summary = buf;
     const PixelRegion& r = s.region;
     if (r.x0 != 0 || r.y0 != 0 || r.x1 != s.width || r.y1 != s.height || s.sample_first != 0 ||
