@@ -47,7 +47,7 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
         const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), &m});
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, &m});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -65,6 +65,8 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         weights.push_back(power);
     }
     if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
+    for (std::uint32_t i = 0; i < entries_.size(); ++i)
+        if (entries_[i].kind == Entry::Kind::triangle) emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
 }
 
 bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
@@ -96,7 +98,9 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
             uv = {a * t0.u + b.x * t1.u + b.y * t2.u, a * t0.v + b.x * t1.v + b.y * t2.v};
         }
         out.radiance = emitted_radiance(scene_, m, uv, out.point_normal, -out.wi);
-        out.pdf = pick.pmf / area_[pick.index] * d2 / abs_cos;
+        // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
+        // quotient was stored per emitter.
+        out.pdf = tri.pmf_over_area * d2 / abs_cos;
         out.delta = false;
         return std::isfinite(out.pdf) && out.pdf > 0.0f;
     }
@@ -132,7 +136,7 @@ float LightSampler::pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_n
     const Vec3f to = q - p;
     const float d2 = dot(to, to);
     const float abs_cos = std::abs(dot(q_normal, to)) / std::sqrt(d2);
-    return table_.pmf(e) / area_[e] * d2 / abs_cos;
+    return emitters_[e].pmf_over_area * d2 / abs_cos;
 }
 
 }  // namespace tripla

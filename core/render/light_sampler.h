@@ -62,6 +62,8 @@ private:
         Vec3f v0, v1, v2;
         Vec3f normal;
         Vec3f spawn_normal;  ///< normalize(normal)
+        /// pmf(entry) / area: the first two factors of the area pdf, in sample()'s order.
+        float pmf_over_area = 0;
         const Material* material = nullptr;
     };
     const Scene& scene_;

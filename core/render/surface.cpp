@@ -27,9 +27,8 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     return h;
 }
 
-Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
-                          Vec3f wo) noexcept {
-    if (!m.is_emissive()) return {};
+Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
+                                     Vec3f wo) noexcept {
     if (!m.double_sided && !(dot(ng, wo) > 0.0f)) return {};
     Spectrum e{m.emissive.x, m.emissive.y, m.emissive.z};
     if (m.emissive_texture >= 0) {

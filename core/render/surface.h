@@ -28,8 +28,14 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
 /// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
 /// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the
 /// winding's side) unless the material is double sided.
-Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
-                          Vec3f wo) noexcept;
+/// Inline for the common case, a surface that emits nothing (every path vertex asks).
+Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
+                                     Vec3f wo) noexcept;
+inline Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
+                                 Vec3f wo) noexcept {
+    if (!m.is_emissive()) return {};
+    return emitted_radiance_of_emitter(scene, m, uv, ng, wo);
+}
 
 /// Alpha MASK (glTF 2.0 sec. 3.9.4): true when the surface is cut away at this point
 /// (alpha < alphaCutoff), so rays pass through it. `alpha` is the resolved base colour alpha.

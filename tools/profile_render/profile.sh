@@ -4,7 +4,7 @@
 # test; issue 13's targets are trace >= 60 %, sampler < 5 %.
 #   tools/profile_render/profile.sh [TRIPLA] [-- tripla arguments]
 # Default: the issue's command, build/release/app/tripla scenes/cornell-box.gltf --spp 64
-# --width 256 --height 256 --threads 1 --max-depth 64. Needs linux-perf (install_deps.sh).
+# --width 256 --height 256 --threads 1 --max-depth 64. Needs perf (Debian package linux-perf).
 set -eu
 here=$(dirname "$0")
 tripla=${1:-build/release/app/tripla}
