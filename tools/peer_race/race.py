@@ -81,8 +81,15 @@ class Race:
              str(scene['width']), '--height', str(scene['height']), '--spp', str(a.spp), '--max-depth',
              str(a.max_depth)])
         ref = os.path.join(d, f'mitsuba_ref_{a.ref_spp}.exr')
-        print(f'{name}: Mitsuba reference at {a.ref_spp} spp ...', flush=True)
-        ref_run = self.mitsuba(scene, a.ref_spp, 1, ref)
+        if a.reuse_reference and os.path.exists(ref) and os.path.exists(ref + '.json'):
+            print(f'{name}: reusing the Mitsuba reference {ref}', flush=True)
+            with open(ref + '.json') as f:
+                ref_run = json.load(f)
+        else:
+            print(f'{name}: Mitsuba reference at {a.ref_spp} spp ...', flush=True)
+            ref_run = self.mitsuba(scene, a.ref_spp, 1, ref)
+            with open(ref + '.json', 'w') as f:
+                json.dump(ref_run, f)
         t_img, m_img = os.path.join(d, 'tripla.exr'), os.path.join(d, 'mitsuba.exr')
         t_runs, m_runs = [], []
         print(f'{name}: equal spp ({a.spp}), {a.runs} runs each ...', flush=True)
@@ -186,6 +193,8 @@ def main():
     p.add_argument('--mean-tolerance', type=float, default=0.01)
     p.add_argument('--block-factor', type=float, default=2.0)
     p.add_argument('--work-dir', default='build/peer_race')
+    p.add_argument('--reuse-reference', action='store_true',
+                   help='keep a reference an earlier race left in --work-dir (same scene, size, --ref-spp)')
     p.add_argument('--json', default='build/peer_race/race.json')
     p.add_argument('--markdown', default='build/peer_race/race.md')
     a = p.parse_args()
