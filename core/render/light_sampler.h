@@ -28,6 +28,7 @@ struct LightSample {
     float distance = 0;   ///< to the sampled point; infinite for directional lights
     Vec3f point;          ///< the sampled point on an area light (for the shadow ray)
     Vec3f point_normal;   ///< its geometric normal
+    Vec3f point_spawn_normal;  ///< normalize(point_normal), for offset_ray_origin_normalized
     SurfacePoint light_point;  ///< with error bound, to spawn the shadow ray's far end
     Spectrum radiance;    ///< area lights: emitted radiance; delta lights: irradiance at the
                           ///< reference point before the cosine (I / d^2 or E)
@@ -54,9 +55,21 @@ private:
         enum class Kind : std::uint8_t { triangle, punctual } kind;
         std::uint32_t index;  ///< scene triangle or Scene::lights index
     };
+    /// What sampling an emissive triangle reads, gathered once per entry: its vertices, unit
+    /// normal (computed as sample() did per call, so the values are the same bits), and
+    /// material.
+    struct EmitterTriangle {
+        Vec3f v0, v1, v2;
+        Vec3f normal;
+        Vec3f spawn_normal;  ///< normalize(normal)
+        /// pmf(entry) / area: the first two factors of the area pdf, in sample()'s order.
+        float pmf_over_area = 0;
+        const Material* material = nullptr;
+    };
     const Scene& scene_;
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)
+    std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     AliasTable table_;
 };

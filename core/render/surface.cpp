@@ -10,6 +10,7 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     h.triangle = triangle;
     h.point = surface_point(t.v0, t.v1, t.v2, beta, gamma);
     h.ng = normalize(cross(t.v1 - t.v0, t.v2 - t.v0));
+    h.spawn_normal = normalize(h.ng);
     const float alpha = 1.0f - beta - gamma;
     const TriangleVertices& iv = scene.triangle_vertices[triangle];
     const Vec3f ns = alpha * scene.vertex_normal[iv[0]] + beta * scene.vertex_normal[iv[1]] +
@@ -26,9 +27,8 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     return h;
 }
 
-Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
-                          Vec3f wo) noexcept {
-    if (!m.is_emissive()) return {};
+Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
+                                     Vec3f wo) noexcept {
     if (!m.double_sided && !(dot(ng, wo) > 0.0f)) return {};
     Spectrum e{m.emissive.x, m.emissive.y, m.emissive.z};
     if (m.emissive_texture >= 0) {

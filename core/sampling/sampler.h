@@ -119,12 +119,46 @@ constexpr std::uint32_t sobol(std::uint32_t index, int dim) noexcept {
            t[3][index >> 24];
 }
 
+/// Bit reversal: a byte swap, then the bits within each byte (three swap steps instead of
+/// five; same value).
 constexpr std::uint32_t reverse_bits(std::uint32_t x) noexcept {
     x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
     x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
     x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
+    return __builtin_bswap32(x);  // std::byteswap is C++23
+}
+
+/// The sampler's form of the Sobol product, with both bit reversals of the scrambles folded
+/// into the tables: sobol_reversed(y, d) == reverse_bits(sobol(reverse_bits(y), d)). The
+/// Owen scrambles around a Sobol point reverse their input and output
+/// (nested_uniform_scramble); with the index shuffle's output reversal and the component
+/// scramble's input reversal done here, a draw costs one bit reversal per component
+/// instead of two, and none for the index shuffle instead of two
+/// (tests/unit/sampling/sampler_test.cpp pins the identity and the sampler's values against
+/// the definition).
+struct SobolReversedTables {
+    std::uint32_t t[kSobolDimensions][4][256];
+};
+
+constexpr SobolReversedTables make_sobol_reversed_tables() {
+    SobolReversedTables tables{};
+    for (int d = 0; d < kSobolDimensions; ++d)
+        for (int b = 0; b < 4; ++b)
+            for (int v = 0; v < 256; ++v) {
+                std::uint32_t x = 0;
+                // Bit k of byte b of y is bit 31 - (8b + k) of the Sobol index.
+                for (int k = 0; k < 8; ++k)
+                    if ((v >> k) & 1) x ^= kSobolMatrices.v[d][31 - (8 * b + k)];
+                tables.t[d][b][v] = reverse_bits(x);
+            }
+    return tables;
+}
+
+inline constexpr SobolReversedTables kSobolReversedTables = make_sobol_reversed_tables();
+
+constexpr std::uint32_t sobol_reversed(std::uint32_t y, int dim) noexcept {
+    const auto& t = kSobolReversedTables.t[dim];
+    return t[0][y & 0xffu] ^ t[1][(y >> 8) & 0xffu] ^ t[2][(y >> 16) & 0xffu] ^ t[3][y >> 24];
 }
 
 /// Burley 2020, §3, listing 2 (Laine and Karras 2011's permutation with the constants
@@ -172,56 +206,114 @@ constexpr float to_unit_float(std::uint32_t x) noexcept {
 
 }  // namespace detail
 
+class SobolSampler;
+
+/// A memo of the per-draw seeds of one pixel's sample stream. The seeds of draw k (its index
+/// shuffle's and its components' scramble seeds) are a function of the pixel's seed and k
+/// only, not of the sample index, so all samples of a pixel share them: a renderer that
+/// takes a pixel's samples one after another passes one cache to each sampler and hashes
+/// each draw's seeds once per pixel instead of once per sample. The values drawn are the
+/// same with or without a cache (tests/unit/sampling/sampler_test.cpp,
+/// SobolSampler.CacheGivesTheSameDraws). A cache follows whichever pixel last used it (it
+/// refills when the pixel seed changes). Not thread safe: one per thread or task.
+class SobolSeedCache {
+public:
+    /// Draws memoised per pixel: a path of the default --max-depth 8 makes 4 draws per
+    /// vertex plus the camera's, about 40; 256 covers depth 64. Later draws are hashed each
+    /// time.
+    static constexpr std::uint32_t capacity = 256;
+
+private:
+    friend class SobolSampler;
+    struct Seeds {
+        std::uint32_t shuffle;
+        std::uint32_t component[3];
+    };
+    std::uint32_t pixel_seed_ = 0;
+    std::uint32_t filled_ = 0;
+    Seeds seeds_[capacity];
+};
+
 class SobolSampler {
 public:
     /// pixel_index: any id unique per pixel (y * width + x); sample_index: the sample number
-    /// within the pixel, in [0, 2^32); seed: the render's --seed.
-    SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index,
-                 std::uint32_t seed) noexcept
+    /// within the pixel, in [0, 2^32); seed: the render's --seed. `cache` (optional) memoises
+    /// the pixel's per-draw seeds across its samples.
+    SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index, std::uint32_t seed,
+                 SobolSeedCache* cache = nullptr) noexcept
         : pixel_seed_(detail::hash_combine(
               detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
               static_cast<std::uint32_t>(pixel_index >> 32))),
-          sample_index_(sample_index) {}
+          sample_index_reversed_(detail::reverse_bits(sample_index)),
+          cache_(cache) {
+        if (cache_ && cache_->pixel_seed_ != pixel_seed_) {
+            cache_->pixel_seed_ = pixel_seed_;
+            cache_->filled_ = 0;
+        }
+    }
 
     float get_1d() noexcept {
-        Pattern p = next_pattern();
-        return p.component(0);
+        const Pattern p = next_pattern();
+        return component(p, 0);
     }
     Vec2f get_2d() noexcept {
-        Pattern p = next_pattern();
-        return {p.component(0), p.component(1)};
+        const Pattern p = next_pattern();
+        return {component(p, 0), component(p, 1)};
     }
     /// Components 0 and 1 are the (0,2)-stratified pair (put the 2D part of a 3D draw, such
     /// as a BSDF direction, there, and the 1D lobe choice in z).
     Vec3f get_3d() noexcept {
-        Pattern p = next_pattern();
-        return {p.component(0), p.component(1), p.component(2)};
+        const Pattern p = next_pattern();
+        return {component(p, 0), component(p, 1), component(p, 2)};
     }
 
     /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
     std::uint32_t patterns_used() const noexcept { return pattern_; }
 
 private:
+    using Seeds = SobolSeedCache::Seeds;
+
     struct Pattern {
-        std::uint32_t seed;
-        std::uint32_t shuffled_index;
-        float component(int dim) const noexcept {
-            const std::uint32_t x = detail::sobol(shuffled_index, dim);
-            const std::uint32_t scrambled = detail::nested_uniform_scramble(
-                x, detail::hash_combine(seed, static_cast<std::uint32_t>(dim)));
-            return detail::to_unit_float(scrambled);
-        }
+        const std::uint32_t* component_seed;  ///< 3 seeds
+        /// The scrambled sample index before its final bit reversal (sobol_reversed's y).
+        std::uint32_t shuffled_reversed;
     };
 
-    Pattern next_pattern() noexcept {
-        Pattern p;
-        p.seed = detail::hash_combine(pixel_seed_, pattern_++);
+    [[gnu::always_inline]] Seeds make_seeds(std::uint32_t pattern) const noexcept {
+        const std::uint32_t seed = detail::hash_combine(pixel_seed_, pattern);
+        Seeds s;
+        s.shuffle = detail::hash_combine(seed, kShuffleSalt);
+        for (int d = 0; d < 3; ++d)
+            s.component[d] = detail::hash_combine(seed, static_cast<std::uint32_t>(d));
+        return s;
+    }
+
+    [[gnu::always_inline]] Pattern next_pattern() noexcept {
+        const std::uint32_t k = pattern_++;
+        const Seeds* s = &scratch_;
+        if (cache_ && k < cache_->filled_) {
+            s = &cache_->seeds_[k];
+        } else {
+            scratch_ = make_seeds(k);
+            if (cache_ && k == cache_->filled_ && k < SobolSeedCache::capacity) {
+                cache_->seeds_[k] = scratch_;
+                ++cache_->filled_;
+            }
+        }
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
-        // are still a net, while each pattern visits them in its own order (padding).
-        p.shuffled_index = detail::nested_uniform_scramble(
-            sample_index_, detail::hash_combine(p.seed, kShuffleSalt));
-        return p;
+        // are still a net, while each pattern visits them in its own order (padding). Its
+        // output reversal is folded into sobol_reversed.
+        return {s->component,
+                detail::laine_karras_permutation(sample_index_reversed_, s->shuffle)};
+    }
+
+    [[gnu::always_inline]] static float component(const Pattern& p, int dim) noexcept {
+        // nested_uniform_scramble(sobol(reverse(y), dim), seed) with the two inner
+        // reversals folded into sobol_reversed.
+        const std::uint32_t x = detail::sobol_reversed(p.shuffled_reversed, dim);
+        return detail::to_unit_float(
+            detail::reverse_bits(detail::laine_karras_permutation(x, p.component_seed[dim])));
     }
 
     // Any constant differing from the dimension numbers 0-3 keeps the index shuffle seed
@@ -229,8 +321,10 @@ private:
     static constexpr std::uint32_t kShuffleSalt = 0xA511E9B3u;
 
     std::uint32_t pixel_seed_;
-    std::uint32_t sample_index_;
+    std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
+    SobolSeedCache* cache_;
+    Seeds scratch_{};  ///< the seeds of an uncached draw
 };
 
 }  // namespace tripla
