@@ -2,11 +2,47 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <limits>
+#include <thread>
 #include <vector>
 
+#include "scene/memory_budget.h"
+
 namespace tripla::app {
+
+namespace {
+
+// CLI11's Range reports any unparsable text as "not in range"; these say what is wrong.
+const CLI::Validator kWholeNumber(
+    [](std::string& s) {
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+            return "'" + s + "' is not a whole number";
+        return std::string();
+    },
+    "WHOLE");
+
+// A value that becomes a float: finite as a float (1e39 overflows to inf; NaN compares
+// false with every bound, so Range and NonNegativeNumber let it through).
+CLI::Validator finite_number(bool positive) {
+    return CLI::Validator(
+        [positive](std::string& s) {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            if (s.empty() || end != s.c_str() + s.size()) return "'" + s + "' is not a number";
+            if (!std::isfinite(v) || std::abs(v) > static_cast<double>(std::numeric_limits<float>::max()))
+                return "'" + s + "' is not a finite number that fits a float (max 3.4e38)";
+            if (positive ? !(v > 0) : !(v >= 0))
+                return "'" + s + "' must be " + (positive ? "> 0" : ">= 0");
+            return std::string();
+        },
+        positive ? "POSITIVE" : "NONNEGATIVE");
+}
+
+}  // namespace
 
 std::string default_scene_path() { return TRIPLA_SCENES_DIR "/cornell-box.gltf"; }
 
@@ -27,16 +63,31 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                    "far from the world origin) or projection (Wald)")
         ->check(CLI::IsMember({"planes", "planes-robust", "planes-local", "planes-local-robust", "projection"}))
         ->capture_default_str();
-    app.add_option("--spp", r.spp, "samples per pixel")->check(CLI::Range(1u, 1u << 24))->capture_default_str();
-    app.add_option("--width", r.width, "image width in pixels (default 640)")->check(CLI::Range(1u, 1u << 15));
+    app.add_option("--spp", r.spp, "samples per pixel")
+        ->check(kWholeNumber)
+        ->check(CLI::Range(1u, 1u << 24))
+        ->capture_default_str();
+    app.add_option("--width", r.width, "image width in pixels (default 640)")
+        ->check(kWholeNumber)
+        ->check(CLI::Range(1u, kMaxImageSide));
     app.add_option("--height", r.height, "image height (default: from the camera's aspect ratio, else 3/4 of the width)")
-        ->check(CLI::Range(1u, 1u << 15));
+        ->check(kWholeNumber)
+        ->check(CLI::Range(1u, kMaxImageSide));
     app.add_option("--max-depth", r.max_depth, "bounces after the camera (1 = direct light only)")
+        ->check(kWholeNumber)
         ->check(CLI::Range(1u, 1024u))
         ->capture_default_str();
-    app.add_option("--threads", r.threads, "worker threads (default: all hardware threads)")
+    app.add_option("--threads", r.threads,
+                   "worker threads (default: all hardware threads; more than the hardware has are "
+                   "reduced to that)")
+        ->check(kWholeNumber)
         ->check(CLI::Range(1u, 1024u));
-    app.add_option("--seed", r.seed, "seed of the sample sequence")->capture_default_str();
+    app.add_option("--seed", r.seed, "seed of the sample sequence")->check(kWholeNumber)->capture_default_str();
+    std::string max_memory;
+    const std::string memory_help =
+        "refuse inputs whose estimated memory exceeds this many bytes (suffix K, M, G, T; "
+        "default 3/4 of physical memory, here " + format_bytes(default_memory_limit()) + ")";
+    app.add_option("--max-memory", max_memory, memory_help)->type_name("BYTES");
     app.add_option("--camera", r.camera, "camera index or name (default: the first camera; "
                                          "without one, the scene is framed automatically)");
     app.add_option("--report", o.report, "write the timing report (JSON) here");
@@ -46,12 +97,12 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->check(CLI::IsMember({"albedo", "normal", "depth"}));
     app.add_option("--preview", o.preview, "also write an sRGB PNG preview (clamped, no tone mapping)");
     app.add_option("--time-limit", r.time_limit_s, "stop after the sample pass running at this many seconds")
-        ->check(CLI::PositiveNumber);
+        ->check(finite_number(true));
     std::vector<float> env;
     app.add_option("--env", env, "constant environment radiance R,G,B (default 0,0,0)")
         ->delimiter(',')
         ->expected(3)
-        ->check(CLI::NonNegativeNumber);
+        ->check(finite_number(false));
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -76,6 +127,8 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     merge->add_option("-o,--output", m.output, "output EXR")->required();
     merge->add_option("--report", m.report, "write the merged timing report (JSON) here");
     merge->add_flag("-f,--force", m.force, "replace an existing output (default: refuse)");
+    std::string merge_max_memory;
+    merge->add_option("--max-memory", merge_max_memory, memory_help)->type_name("BYTES");
 
     try {
         app.parse(argc, argv);
@@ -93,7 +146,16 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         exit_code = 2;
         return std::nullopt;
     }
+    const auto memory_limit = [&](const std::string& text, std::uint64_t& bytes) {
+        bytes = default_memory_limit();
+        if (text.empty() || parse_byte_size(text, bytes)) return true;
+        std::fprintf(stderr, "tripla: --max-memory %s: not a size (e.g. 512M, 8G) (see tripla --help)\n",
+                     text.c_str());
+        exit_code = 2;
+        return false;
+    };
     if (merge->parsed()) {
+        if (!memory_limit(merge_max_memory, m.max_memory)) return std::nullopt;
         if (std::filesystem::path(m.output).extension() != ".exr") {
             std::fprintf(stderr, "tripla: merge --output %s: the image is written as OpenEXR, name it .exr\n",
                          m.output.c_str());
@@ -103,6 +165,14 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         o.merge = m;
         exit_code = 0;
         return o;
+    }
+    if (!memory_limit(max_memory, o.max_memory)) return std::nullopt;
+    // TBB warns over several lines when asked for more threads than the machine has, and the
+    // extra threads would only time-slice: reduce to the hardware, in one line.
+    if (const unsigned hw = std::thread::hardware_concurrency(); hw > 0 && r.threads > hw) {
+        std::fprintf(stderr, "tripla: --threads %u: this machine has %u hardware threads; using %u\n",
+                     r.threads, hw, hw);
+        r.threads = hw;
     }
     r.isect = *parse_isect(isect);
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};

@@ -1,5 +1,6 @@
 #pragma once
 // The command line of `tripla`, parsed with CLI11 into RenderOptions and the file paths.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -8,12 +9,17 @@
 
 namespace tripla::app {
 
+/// Largest --width and --height, and the largest height a camera's aspect ratio may give:
+/// 32768 = 2^15 (a 32768² float RGB image is already 12 GiB).
+inline constexpr std::uint32_t kMaxImageSide = 1u << 15;
+
 /// `tripla merge PART.exr... -o out.exr`: put a split render back together.
 struct MergeOptions {
     std::vector<std::string> parts;
     std::string output;
     std::string report;  ///< merged timing report JSON, or empty
     bool force = false;
+    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)
 };
 
 struct CliOptions {
@@ -23,6 +29,7 @@ struct CliOptions {
     std::string preview;  ///< sRGB PNG path, or empty
     bool info = false;
     bool force = false;   ///< replace existing output files
+    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)
     RenderOptions render;
     std::optional<MergeOptions> merge;  ///< set: the merge subcommand, nothing else applies
 };

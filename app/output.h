@@ -1,8 +1,11 @@
 #pragma once
-// Writing what a render produced: the EXR (with AOV channels and provenance metadata), the
-// PNG preview and the timing report, each atomically (never a partial file under the
-// final name) and never replacing an existing file unless --force.
+// Writing what a run produced: the EXR (with AOV channels and provenance metadata), the
+// PNG preview and the timing report. Every output is checked before any work (check_outputs)
+// and written through image/atomic_file.h: all files are encoded and written as unnamed
+// temporaries first, then committed together, so a failure in any leaves none behind.
+// Nothing is replaced unless --force, and --force replaces only regular files.
 #include <string>
+#include <vector>
 
 #include "cli.h"
 #include "image/atomic_file.h"
@@ -12,12 +15,34 @@
 
 namespace tripla::app {
 
-/// False (with the reason) when `path` cannot be written: its directory is missing or not
-/// writable, or the file exists and `force` is off. Checked before rendering.
-bool output_writable(const std::string& path, bool force, std::string& why);
+/// An output path and the option that named it, for messages ("--report r.json: ...").
+struct OutputPath {
+    std::string option;
+    std::string path;
+    bool image = false;  ///< an image: OpenImageIO must have a writer for its extension
+};
+
+/// Empty when every output can be written; else one line naming the option and file and
+/// the reason: two outputs (or an output and an input) are the same file, a directory is
+/// missing or refuses new files, no writer for the extension, the target exists (without
+/// `force`) or is not a regular file (a directory, device, FIFO or symlink, even with
+/// `force`). Creates nothing.
+std::string check_outputs(const std::vector<OutputPath>& outputs,
+                          const std::vector<std::string>& inputs, bool force);
+
+/// One encoded output.
+struct EncodedOutput {
+    std::string path;
+    std::vector<unsigned char> bytes;
+};
+
+/// Writes every output as an unnamed temporary, then commits them together
+/// (image/atomic_file.h). Throws ImageIoError naming the file; then no output was made.
+void write_outputs(const std::vector<EncodedOutput>& outputs, bool force);
 
 /// The EXR (render/render_part.h: channels, metadata, a crop's data window) and, if asked,
-/// the PNG preview. Throws ImageIoError naming the file.
-void write_image(const CliOptions& options, const RenderResult& result, const RenderProvenance& provenance);
+/// the PNG preview of a render, encoded.
+std::vector<EncodedOutput> encode_images(const CliOptions& options, const RenderResult& result,
+                                         const RenderProvenance& provenance);
 
 }  // namespace tripla::app

@@ -2,13 +2,15 @@
 /// Reading and writing images with OpenImageIO: float or half OpenEXR with metadata, and
 /// an 8-bit sRGB PNG preview.
 ///
-/// Writes are atomic: the image goes to a temporary file in the destination's directory
-/// (so the final step is a same-filesystem rename), is flushed to disk, and only then
-/// takes the destination's name. A failed or interrupted write therefore never leaves a
-/// partial file under the destination name and never damages an existing file. Without
-/// `overwrite`, an existing destination is never replaced, also not by a race: the final
-/// step is link(2), which fails if the name exists. Every error throws ImageIoError whose
-/// message starts with the file name. Functions are thread safe for distinct paths.
+/// Writes are atomic (image/atomic_file.h): the image is encoded into memory, written to an
+/// unnamed file in the destination's directory, flushed, and only then given the
+/// destination's name. A failed or interrupted write (even SIGKILL) therefore leaves no
+/// file behind and never damages an existing one. Without `overwrite`, an existing
+/// destination is never replaced, also not by a race; with it, only a regular file is.
+/// The encode_* functions give the file's bytes for a caller that writes several outputs
+/// and commits them together. Every error throws ImageIoError whose message starts with
+/// the file name. Functions are thread safe for distinct paths.
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <stdexcept>
@@ -42,6 +44,11 @@ void write_exr(const std::filesystem::path& path, const Image& image,
                std::span<const ImageAttribute> metadata = {},
                ExrPixelType pixel_type = ExrPixelType::float32, bool overwrite = false);
 
+/// The bytes write_exr writes. `path` names the file in error messages only.
+std::vector<unsigned char> encode_exr(const std::filesystem::path& path, const Image& image,
+                                      std::span<const ImageAttribute> metadata = {},
+                                      ExrPixelType pixel_type = ExrPixelType::float32);
+
 struct ImageFile {
     Image image;
     /// The file's string, int and float attributes (OpenEXR's own standard attributes
@@ -52,14 +59,23 @@ struct ImageFile {
 };
 
 /// Reads the first subimage of an EXR (or any format OpenImageIO reads) as float, with
-/// its channel names in file order. Throws ImageIoError naming the file on any failure.
-ImageFile read_exr(const std::filesystem::path& path);
+/// its channel names in file order. Throws ImageIoError naming the file on any failure:
+/// not a regular file, or a header whose pixels (width x height x channels floats) exceed
+/// `max_pixel_bytes` (checked before they are allocated).
+ImageFile read_exr(const std::filesystem::path& path,
+                   std::uint64_t max_pixel_bytes = ~std::uint64_t{0});
 
 /// Writes an 8-bit PNG for people to look at: the R, G, B channels (or the first three;
 /// a one-channel image is shown as grey), clamped to [0, 1] (NaN as 0) and encoded with
 /// the sRGB transfer function (IEC 61966-2-1). Atomic like write_exr.
 void write_png_preview(const std::filesystem::path& path, const Image& image,
                        bool overwrite = false);
+
+/// The bytes write_png_preview writes. `path` names the file in error messages only.
+std::vector<unsigned char> encode_png_preview(const std::filesystem::path& path, const Image& image);
+
+/// True when OpenImageIO has a writer for `path`'s extension (checked before rendering).
+bool has_image_writer(const std::filesystem::path& path);
 
 /// The sRGB opto-electronic transfer function for linear c in [0, 1].
 float linear_to_srgb(float c) noexcept;

@@ -4,13 +4,14 @@
 /// the display window, which is the full image, so viewers show a crop where it belongs
 /// and `tripla merge` knows where to put it.
 ///
-/// Writes are atomic and never replace an existing file unless `overwrite`, with the same
-/// contract as exr_io.h's write_exr: a temporary file in the destination's directory,
-/// flushed, then link(2) (fails if the name exists) or, overwriting, rename(2). Every error
-/// throws ImageIoError whose message starts with the file name. Thread safe for distinct
-/// paths.
+/// Writes are atomic and never replace an existing file unless `overwrite`, through the
+/// same encoder and atomic write as exr_io.h's write_exr (image/oiio_encode.h,
+/// image/atomic_file.h). Every error throws ImageIoError whose message starts with the file
+/// name. Thread safe for distinct paths.
+#include <cstdint>
 #include <filesystem>
 #include <span>
+#include <vector>
 
 #include "image/exr_io.h"
 #include "image/image.h"
@@ -31,12 +32,28 @@ struct ExrWindow {
 void write_exr_window(const std::filesystem::path& path, const Image& image, const ExrWindow& window,
                       std::span<const ImageAttribute> metadata = {}, bool overwrite = false);
 
+/// The bytes write_exr_window writes. `path` names the file in error messages only.
+std::vector<unsigned char> encode_exr_window(const std::filesystem::path& path, const Image& image,
+                                             const ExrWindow& window,
+                                             std::span<const ImageAttribute> metadata = {});
+
 struct WindowedImageFile {
     ImageFile file;     ///< the data window's pixels and the metadata, as read_exr gives them
     ExrWindow window;   ///< for a file without a data window offset: {0, 0, width, height}
 };
 
-/// Reads the first subimage with its window. Throws ImageIoError naming the file.
-WindowedImageFile read_exr_window(const std::filesystem::path& path);
+/// What a file's header claims, read without decoding pixels (the merge's memory estimate).
+struct ExrHeader {
+    int width = 0, height = 0, channels = 0;  ///< of the data window
+    ExrWindow window;
+};
+
+/// Throws ImageIoError naming the file when it is not a regular file or not an image.
+ExrHeader read_exr_header(const std::filesystem::path& path);
+
+/// Reads the first subimage with its window. Throws ImageIoError naming the file (also when
+/// its pixels would exceed `max_pixel_bytes`, see read_exr).
+WindowedImageFile read_exr_window(const std::filesystem::path& path,
+                                  std::uint64_t max_pixel_bytes = ~std::uint64_t{0});
 
 }  // namespace tripla

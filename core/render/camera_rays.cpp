@@ -51,7 +51,11 @@ Ray CameraRays::generate(std::uint32_t x, std::uint32_t y, float jx, float jy) c
 
 std::uint32_t default_height(const Camera& camera, std::uint32_t width) noexcept {
     const double aspect = camera.aspect_ratio > 0 ? camera.aspect_ratio : 4.0 / 3.0;
-    return std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::lround(width / aspect)));
+    // Saturated rather than wrapped (aspect 1e-300 gives inf), and 0 when it rounds to no
+    // row at all (aspect 1e300): the caller rejects both against the size cap.
+    const double height = std::round(width / aspect);
+    if (!(height < 4294967295.0)) return 0xFFFFFFFFu;
+    return static_cast<std::uint32_t>(height);
 }
 
 }  // namespace tripla

@@ -28,7 +28,8 @@ private:
 };
 
 /// The height for `width` when the user gave none: width / aspectRatio of the camera if it
-/// has one, else 3/4 of the width.
+/// has one, else 3/4 of the width. Not capped: 0 when it rounds to no row, 2^32 - 1 when it
+/// does not fit (the command line checks it against its size cap).
 std::uint32_t default_height(const Camera& camera, std::uint32_t width) noexcept;
 
 }  // namespace tripla

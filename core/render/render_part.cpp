@@ -135,8 +135,12 @@ void write_render_part(const std::filesystem::path& path, const RenderPart& part
     write_exr_window(path, part.image, part.window, part.metadata, overwrite);
 }
 
-RenderPart read_render_part(const std::filesystem::path& path) {
-    WindowedImageFile f = read_exr_window(path);
+std::vector<unsigned char> encode_render_part(const std::filesystem::path& path, const RenderPart& part) {
+    return encode_exr_window(path, part.image, part.window, part.metadata);
+}
+
+RenderPart read_render_part(const std::filesystem::path& path, std::uint64_t max_pixel_bytes) {
+    WindowedImageFile f = read_exr_window(path, max_pixel_bytes);
     return {path.string(), std::move(f.file.image), f.window, std::move(f.file.metadata)};
 }
 

@@ -76,8 +76,13 @@ RenderPart render_part(const RenderResult& result, const RenderProvenance& prove
 /// Writes a part (its data window placing a crop) atomically; throws ImageIoError.
 void write_render_part(const std::filesystem::path& path, const RenderPart& part, bool overwrite);
 
-/// Reads a part; throws ImageIoError (unreadable) naming the file.
-RenderPart read_render_part(const std::filesystem::path& path);
+/// The bytes write_render_part writes (`path` names the file in messages only).
+std::vector<unsigned char> encode_render_part(const std::filesystem::path& path, const RenderPart& part);
+
+/// Reads a part; throws ImageIoError (unreadable, or pixels over `max_pixel_bytes`) naming
+/// the file.
+RenderPart read_render_part(const std::filesystem::path& path,
+                            std::uint64_t max_pixel_bytes = ~std::uint64_t{0});
 
 /// Parses the metadata and checks it against the pixels (size, window). Throws PartError.
 PartInfo part_info(const RenderPart& part);

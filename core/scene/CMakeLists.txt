@@ -6,6 +6,9 @@ target_sources(tripla_core PRIVATE
     gltf_load.cpp
     gltf_materials.cpp
     gltf_nodes.cpp
+    memory_budget.cpp
+    message_text.cpp
+    regular_file.cpp
     texture.cpp)
 
 # Debian 12's OpenImageIOTargets.cmake lists /usr/include/opencv4 among the include

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <tuple>
 #include <span>
 #include <string>
 #include <utility>
@@ -29,6 +30,15 @@ inline double number_or(const tinygltf::Value& obj, const char* key, double fall
     return v.GetNumberAsDouble();
 }
 
+/// x rounded to float, which must stay finite (a finite double such as 1e300 becomes inf).
+/// Throws SceneError naming `what` and the value.
+inline float finite_float(double x, const std::string& what) {
+    const auto f = static_cast<float>(x);
+    if (!std::isfinite(f))
+        fail(what + " " + std::to_string(x).substr(0, 40) + " does not fit in a float (max 3.4e38)");
+    return f;
+}
+
 class GltfContext {
   public:
     GltfContext(const tinygltf::Model& m, const LoadOptions& o, Scene& s)
@@ -37,6 +47,7 @@ class GltfContext {
     const tinygltf::Model& model;
     const LoadOptions& options;
     Scene& scene;
+    MemoryBudget* budget = nullptr;  // the load's (scene/memory_budget.h); set before use
     std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
 
     /// Records a warning once (repeats of the same text are dropped).
@@ -62,6 +73,10 @@ class GltfContext {
     std::set<std::string> warned_;
     bool default_material_used_ = false;
     std::map<std::pair<int, bool>, std::int32_t> textures_;  // (glTF texture, sRGB) -> index
+    // (image, sRGB, wrap S, wrap T, filter) -> index: glTF textures that share an image and
+    // sampling share one decoded Texture, so an image is decoded once however many
+    // textures name it.
+    std::map<std::tuple<int, bool, int, int, int>, std::int32_t> decoded_;
 };
 
 enum class AllowNormalized { no, yes };

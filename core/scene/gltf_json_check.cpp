@@ -160,6 +160,42 @@ void check_material(const json& m, const std::string& p) {
     }
 }
 
+// Throws when arrays and objects nest deeper than kMaxJsonDepth. Brackets inside strings
+// do not count; the scan ignores everything else, so invalid JSON is left to the parser.
+void check_depth(std::span<const unsigned char> text) {
+    int depth = 0;
+    bool in_string = false, escaped = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const unsigned char c = text[i];
+        if (in_string) {
+            if (escaped) escaped = false;
+            else if (c == '\\') escaped = true;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxJsonDepth)
+                throw SceneError("JSON nests arrays/objects deeper than " +
+                                 std::to_string(kMaxJsonDepth) + " levels (at byte " +
+                                 std::to_string(i) + "); refused before parsing");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+}
+
+// An external URI must be relative to the .gltf (tinygltf would join an absolute one onto
+// the base directory and report "File not found").
+void check_uri(const json& o, const std::string& path) {
+    const json* uri = member(o, "uri");
+    if (!uri || !uri->is_string()) return;
+    const std::string u = uri->get<std::string>();
+    if (u.rfind("data:", 0) == 0) return;
+    if (!u.empty() && (u[0] == '/' || u[0] == '\\' || u.rfind("file:", 0) == 0))
+        throw SceneError(path + ".uri '" + u.substr(0, 60) +
+                         "': absolute paths are refused; give a path relative to the .gltf");
+}
+
 void check_document(const json& d) {
     if (!d.is_object()) throw SceneError("wrong type: the glTF document must be a JSON object");
     common(d, "root");
@@ -167,6 +203,9 @@ void check_document(const json& d) {
     if (const json* a = member(d, "asset")) {
         opt(*a, "version", Kind::string, "asset");
         opt(*a, "minVersion", Kind::string, "asset");
+        if (const json* v = member(*a, "version"); v && v->get<std::string>().rfind("2.", 0) != 0)
+            throw SceneError("asset.version '" + v->get<std::string>().substr(0, 20) +
+                             "': tripla reads glTF 2.x only");
     }
     opt(d, "scene", Kind::integer, "root");
     opt_array(d, "extensionsUsed", Kind::string, 0, "root");
@@ -215,6 +254,10 @@ void check_document(const json& d) {
         opt_array(a, "max", Kind::number, 0, p);
         opt_object(a, "sparse", p, [](const json& s, const std::string& sp) {
             opt(s, "count", Kind::integer, sp);
+            // tinygltf stores the count in an int: 2^31 would wrap to a negative number.
+            if (const json* c = member(s, "count");
+                c && (c->get<double>() < 1 || c->get<double>() > 2147483647.0))
+                throw SceneError(sp + ".count " + c->dump() + " is outside [1, 2147483647]");
             opt_object(s, "indices", sp, [](const json& i, const std::string& ip) {
                 opt(i, "bufferView", Kind::integer, ip);
                 opt(i, "byteOffset", Kind::integer, ip);
@@ -235,6 +278,7 @@ void check_document(const json& d) {
     });
     opt_objects(d, "buffers", root, [](const json& b, const std::string& p) {
         opt(b, "uri", Kind::string, p);
+        check_uri(b, p);
         opt(b, "byteLength", Kind::integer, p);
     });
     opt_objects(d, "materials", root, check_material);
@@ -244,6 +288,7 @@ void check_document(const json& d) {
     });
     opt_objects(d, "images", root, [](const json& i, const std::string& p) {
         opt(i, "uri", Kind::string, p);
+        check_uri(i, p);
         opt(i, "mimeType", Kind::string, p);
         opt(i, "bufferView", Kind::integer, p);
     });
@@ -255,6 +300,10 @@ void check_document(const json& d) {
         const auto numbers = [](const json& o, const std::string& op) {
             for (const char* k : {"aspectRatio", "yfov", "zfar", "znear", "xmag", "ymag"})
                 opt(o, k, Kind::number, op);
+            // glTF 2.0 schema: aspectRatio exclusiveMinimum 0. tinygltf reads an absent one
+            // as 0, so only the JSON can tell a given 0 from none.
+            if (const json* r = member(o, "aspectRatio"); r && !(r->get<double>() > 0))
+                throw SceneError(op + ".aspectRatio " + r->dump() + " must be > 0");
         };
         opt_object(c, "perspective", p, numbers);
         opt_object(c, "orthographic", p, numbers);
@@ -279,6 +328,14 @@ void check_document(const json& d) {
 void check_gltf_json(std::span<const unsigned char> bytes) {
     std::span<const unsigned char> text = bytes;
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
+        if (bytes.size() >= 8) {
+            std::uint32_t version = 0;
+            std::memcpy(&version, bytes.data() + 4, 4);
+            // GLB header: magic, version, length; glTF 2.0 spec 4.4.2: version must be 2.
+            if (version != 2)
+                throw SceneError("GLB version " + std::to_string(version) +
+                                 ": glTF 2.0 requires GLB version 2");
+        }
         // GLB: 12-byte header, then chunk 0 = (length, type 'JSON', data). A header too short
         // to hold it is reported by tinygltf.
         if (bytes.size() < 20) return;
@@ -288,6 +345,7 @@ void check_gltf_json(std::span<const unsigned char> bytes) {
         if (type != 0x4E4F534Au || length > bytes.size() - 20) return;
         text = bytes.subspan(20, length);
     }
+    check_depth(text);
     json doc;
     try {
         doc = json::parse(text.begin(), text.end());

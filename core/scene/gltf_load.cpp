@@ -16,10 +16,15 @@
 #include <limits>
 #include <sstream>
 
+#include <sys/stat.h>
+
 #include "geom/triangle_geometry.h"
+#include "render/scene_hash.h"
 #include "scene/accessor_reader.h"
 #include "scene/gltf_context.h"
 #include "scene/gltf_json_check.h"
+#include "scene/message_text.h"
+#include "scene/regular_file.h"
 
 namespace tripla {
 
@@ -146,6 +151,62 @@ bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, i
     return true;
 }
 
+// The state tinygltf's file callbacks share with the load: every external file goes through
+// read_external, so each is a regular file read up to the limits, charged to the budget and
+// hashed (Scene::content_hash), and nothing outside the scene's directory is found.
+struct FileReads {
+    const LoadOptions* options = nullptr;
+    MemoryBudget* budget = nullptr;
+    std::string prefix;  // the base directory as tinygltf joins it, with its '/'
+    std::uint64_t hash = fnv1a64_basis;
+    std::string budget_error;  // set when a file would exceed the budget (not thrown
+                               // through tinygltf's frames)
+};
+
+// tinygltf tries the base directory, then "." (the working directory); only the first is
+// the glTF spec's resolution of a relative URI.
+bool external_exists(const std::string& path, void* user) {
+    const auto& r = *static_cast<const FileReads*>(user);
+    if (!r.prefix.empty() && path.rfind(r.prefix, 0) != 0) return false;
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0;  // any type: the read names what is wrong with it
+}
+
+// tinygltf's default runs wordexp(3) on the URI (shell expansion of `~` and `$VAR`): not
+// for names that come from a file.
+std::string external_path(const std::string& path, void*) { return path; }
+
+bool read_external(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* user) {
+    auto& r = *static_cast<FileReads*>(user);
+    const std::string name = one_line(path.substr(std::min(r.prefix.size(), path.size())), 200);
+    // The size is charged before the read, so a large file is refused without reading it.
+    struct stat st {};
+    const std::uint64_t size =
+        ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? static_cast<std::uint64_t>(st.st_size) : 0;
+    try {
+        r.budget->reserve(size, "file '" + name + "'");
+    } catch (const MemoryBudgetError& e) {
+        r.budget_error = e.what();
+        if (err) *err = "over the memory limit";
+        return false;
+    }
+    std::string why;
+    if (!try_read_regular_file(path, r.options->max_file_bytes, *out, why)) {
+        if (err) *err = why;
+        return false;
+    }
+    r.hash = fnv1a64({reinterpret_cast<const unsigned char*>(name.c_str()), name.size() + 1}, r.hash);
+    r.hash = fnv1a64(*out, r.hash);
+    return true;
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                  void*) {
+    if (err) *err = "tripla never writes through tinygltf";
+    return false;
+}
+
 // tinygltf joins its messages with '\n'; one line each, without the trailing newline.
 std::vector<std::string> split_lines(const std::string& s) {
     std::vector<std::string> out;
@@ -263,6 +324,28 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint32_t material = cx.material_index(p.material, what);
     const bool needs_uv = cx.material_needs_uv(material);
 
+    // The memory estimate before anything is read: the accessors' values in double and the
+    // index lists (freed when the primitive is done), then what the scene keeps per
+    // triangle and per vertex (scene/scene.h's arrays), for this instance of the mesh.
+    const std::uint64_t vertices = detail::layout_of(cx, pos_acc).count;
+    const std::uint64_t index_count =
+        p.indices >= 0 ? detail::layout_of(cx, p.indices).count : vertices;
+    const std::uint64_t triangles_est =
+        mode == TINYGLTF_MODE_TRIANGLES ? index_count / 3 : (index_count > 2 ? index_count - 2 : 0);
+    const bool has_normals = attribute("NORMAL") >= 0;
+    const std::uint64_t per_vertex_read =
+        3 * sizeof(double) + sizeof(Vec3f) + (has_normals ? 3 * sizeof(double) : 0) +
+        (needs_uv ? 2 * sizeof(double) : 0);
+    const std::uint64_t transient =
+        vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t);
+    const std::uint64_t kept_vertices = has_normals ? vertices : 3 * triangles_est;
+    const std::uint64_t kept =
+        triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
+        kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0));
+    cx.budget->reserve(transient + kept,
+                       what + " (" + std::to_string(triangles_est) + " triangles, instance " +
+                           std::to_string(cx.scene.instance_count) + ")");
+
     const std::vector<double> pos =
         detail::read_attribute(cx, pos_acc, 3, "POSITION", detail::AllowNormalized::no);
     const std::size_t vertex_count = pos.size() / 3;
@@ -376,6 +459,7 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
         s.bounds = expand(expand(expand(s.bounds, tri.v0), tri.v1), tri.v2);
     }
     if (mode != TINYGLTF_MODE_TRIANGLES) s.strip_fan_triangles += tri_count;
+    cx.budget->release(transient);
 }
 
 // Depth-first, pre-order walk of one scene (shared/RAYS.md, "primID order"), with an
@@ -433,9 +517,10 @@ void walk_scene(detail::GltfContext& cx, int scene_index) {
     }
 }
 
-Scene build_scene(const tinygltf::Model& model, const LoadOptions& options) {
+Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, MemoryBudget& budget) {
     Scene scene;
     detail::GltfContext cx(model, options, scene);
+    cx.budget = &budget;
     check_extensions(cx);
     if (model.scenes.empty()) detail::fail("the file has no scene");
     int scene_index = model.defaultScene;
@@ -456,52 +541,85 @@ Scene build_scene(const tinygltf::Model& model, const LoadOptions& options) {
 
 std::span<const std::string_view> supported_extensions() noexcept { return kSupportedExtensions; }
 
-Scene load_gltf_from_memory(std::span<const unsigned char> bytes, const std::string& name,
-                            const std::filesystem::path& base_dir, const LoadOptions& options) {
+namespace {
+
+Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& name,
+                       const std::filesystem::path& base_dir, const LoadOptions& options,
+                       MemoryBudget& budget) {
     try {
         if (bytes.size() > std::numeric_limits<unsigned int>::max())
             detail::fail("larger than 4 GiB, which tinygltf cannot read");
         detail::check_gltf_json(bytes);
+        FileReads reads;
+        reads.options = &options;
+        reads.budget = &budget;
+        reads.hash = fnv1a64(bytes);
+        const std::string base = base_dir.string();
+        reads.prefix = base.empty() || base.back() == '/' ? base : base + "/";
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&keep_image_bytes, nullptr);
+        tinygltf::FsCallbacks files{};
+        files.FileExists = &external_exists;
+        files.ExpandFilePath = &external_path;
+        files.ReadWholeFile = &read_external;
+        files.WriteWholeFile = &refuse_write;
+        files.user_data = &reads;
+        loader.SetFsCallbacks(files);
         tinygltf::Model model;
         std::string err, warn;
         const bool glb = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
         const auto size = static_cast<unsigned int>(bytes.size());
         const bool ok =
-            glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size,
-                                              base_dir.string())
+            glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), size, base)
                 : loader.LoadASCIIFromString(&model, &err, &warn,
                                              reinterpret_cast<const char*>(bytes.data()), size,
-                                             base_dir.string());
+                                             base);
+        if (!reads.budget_error.empty()) throw MemoryBudgetError(reads.budget_error);
         const std::vector<std::string> errors = split_lines(err);
         if (!ok || !errors.empty()) {
             std::string msg;
             for (const std::string& e : errors) msg += (msg.empty() ? "" : "; ") + e;
             detail::fail(msg.empty() ? "tinygltf could not parse the file" : msg);
         }
-        Scene scene = build_scene(model, options);
+        Scene scene = build_scene(model, options, budget);
         std::vector<std::string> parse_warnings = split_lines(warn);
+        for (std::string& w : parse_warnings) w = one_line(w, 300);
         scene.warnings.insert(scene.warnings.begin(), parse_warnings.begin(),
                               parse_warnings.end());
         scene.source = name;
+        scene.content_hash = reads.hash;
+        scene.estimated_bytes = budget.used();
         return scene;
+    } catch (const MemoryBudgetError& e) {
+        throw MemoryBudgetError(name + ": " + e.what());
     } catch (const SceneError& e) {
-        throw SceneError(name + ": " + e.what());
+        // The detail may quote the file (a parser's "last read: '...'"): one short line.
+        throw SceneError(name + ": " + one_line(e.what(), 400));
     } catch (const std::bad_alloc&) {
-        throw SceneError(name + ": out of memory while loading");
+        throw SceneError(name + ": out of memory while loading (estimated " +
+                         format_bytes(budget.used()) + " so far)");
     } catch (const std::length_error& e) {
         throw SceneError(name + ": too large to load (" + e.what() + ")");
     }
 }
 
+}  // namespace
+
+Scene load_gltf_from_memory(std::span<const unsigned char> bytes, const std::string& name,
+                            const std::filesystem::path& base_dir, const LoadOptions& options) {
+    MemoryBudget budget(options.max_memory_bytes);
+    return load_with_budget(bytes, name, base_dir, options, budget);
+}
+
 Scene load_gltf(const std::filesystem::path& file, const LoadOptions& options) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw SceneError(file.string() + ": cannot open the file");
-    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                           std::istreambuf_iterator<char>());
-    if (in.bad()) throw SceneError(file.string() + ": cannot read the file");
-    return load_gltf_from_memory(bytes, file.string(), file.parent_path(), options);
+    std::vector<unsigned char> bytes;
+    std::string why;
+    const std::uint64_t limit = std::min(options.max_file_bytes, options.max_memory_bytes);
+    if (!try_read_regular_file(file, limit, bytes, why))
+        throw SceneError(file.string() + ": " + why);
+    MemoryBudget budget(options.max_memory_bytes);
+    budget.reserve(bytes.size(), file.string());
+    return load_with_budget(bytes, file.string(), file.parent_path(), options, budget);
 }
 
 }  // namespace tripla

@@ -13,12 +13,18 @@
 /// Errors: invalid JSON or GLB, wrong types, missing or short buffers, out-of-range
 /// indices, accessors reading past their views, NaN/Inf positions, a scene without
 /// triangles, an unsupported `extensionsRequired` entry.
+/// Files: the scene, buffers and images must be regular files (not FIFOs, devices or
+/// directories) no larger than LoadOptions::max_file_bytes; URIs must be relative.
+/// JSON nested deeper than kMaxJsonDepth is refused before any parser sees it; a GLB must
+/// have version 2.
+/// Scene::content_hash is FNV-1a over exactly the bytes the load read.
 /// Thread safety: independent calls may run concurrently.
 #include <cstddef>
 #include <filesystem>
 #include <span>
 #include <string>
 
+#include "scene/memory_budget.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
 
@@ -33,6 +39,13 @@ struct LoadOptions {
     /// a hostile count could otherwise ask for terabytes. 2 GiB of doubles is 89 M VEC3
     /// vertices, over ten times the largest mesh tripla benchmarks (tools/fetch_scenes.sh).
     std::size_t max_accessor_bytes = std::size_t{2} << 30;
+    /// The memory budget of the load (`--max-memory`, scene/memory_budget.h): file bytes,
+    /// accessor values, triangles after instancing and decoded texels are estimated before
+    /// they are allocated; past the limit the load fails with MemoryBudgetError.
+    std::uint64_t max_memory_bytes = default_memory_limit();
+    /// Largest scene, buffer or image file read (scene/regular_file.h). tinygltf takes sizes
+    /// as 32-bit unsigned, so 4 GiB - 1 is also the most it could accept.
+    std::uint64_t max_file_bytes = 0xFFFFFFFFu;
 };
 
 /// The extensions `load_gltf` implements (allowed in extensionsRequired).

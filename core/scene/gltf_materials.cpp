@@ -77,6 +77,10 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
             fail(sname + ": magFilter " + std::to_string(smp.magFilter) +
                  " is not NEAREST or LINEAR");
     }
+    const auto decoded_key = std::make_tuple(tex.source, srgb, static_cast<int>(wrap_s),
+                                             static_cast<int>(wrap_t), static_cast<int>(filter));
+    if (const auto it = decoded_.find(decoded_key); it != decoded_.end()) return slot = it->second;
+    decoded_[decoded_key] = -1;  // a failed decode is not retried
     const tinygltf::Image& img = model.images[static_cast<std::size_t>(tex.source)];
     const std::string iname = "image " + std::to_string(tex.source) +
                               (img.uri.empty() || img.uri.rfind("data:", 0) == 0
@@ -90,7 +94,9 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
     }
     Texture t;
     try {
-        t = decode_texture(bytes, srgb, iname);
+        t = decode_texture(bytes, srgb, iname, budget);
+    } catch (const MemoryBudgetError&) {
+        throw;  // not a bad image: the whole load is over its limit
     } catch (const SceneError& e) {
         warn(std::string(e.what()) + "; the factor is used alone");
         return -1;
@@ -100,6 +106,7 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
     t.filter = filter;
     t.name = img.name.empty() ? iname : img.name;
     slot = static_cast<std::int32_t>(scene.textures.size());
+    decoded_[decoded_key] = slot;
     scene.textures.push_back(std::move(t));
     return slot;
 }
@@ -111,7 +118,7 @@ void GltfContext::load_materials() {
     };
     const auto non_negative = [&](double x, const std::string& what) {
         if (x < 0) warn(what + " " + std::to_string(x) + " is negative; clamped to 0");
-        return static_cast<float>(std::max(x, 0.0));
+        return std::max(x, 0.0);
     };
     for (std::size_t i = 0; i < model.materials.size(); ++i) {
         const tinygltf::Material& gm = model.materials[i];
@@ -137,9 +144,20 @@ void GltfContext::load_materials() {
             strength = non_negative(
                 number_or(it->second, "emissiveStrength", 1, what + " KHR_materials_emissive_strength"),
                 what + " emissiveStrength");
-        m.emissive = {non_negative(emissive[0], what + " emissiveFactor") * static_cast<float>(strength),
-                      non_negative(emissive[1], what + " emissiveFactor") * static_cast<float>(strength),
-                      non_negative(emissive[2], what + " emissiveFactor") * static_cast<float>(strength)};
+        // The radiance is factor x strength in float: each must be finite as a float, and so
+        // must their product (1e38 x 17 overflows), or the light would turn into inf or NaN
+        // samples and the image black.
+        const float strength_f = finite_float(strength, what + " emissiveStrength");
+        float radiance[3];
+        for (int k = 0; k < 3; ++k) {
+            const float f = finite_float(non_negative(emissive[k], what + " emissiveFactor"),
+                                         what + " emissiveFactor");
+            radiance[k] = f * strength_f;
+            if (!std::isfinite(radiance[k]))
+                fail(what + ": emissiveFactor x emissiveStrength (" + std::to_string(f) + " x " +
+                     std::to_string(strength_f) + ") overflows float");
+        }
+        m.emissive = {radiance[0], radiance[1], radiance[2]};
 
         if (const auto it = gm.extensions.find("KHR_materials_specular");
             it != gm.extensions.end()) {
@@ -154,7 +172,8 @@ void GltfContext::load_materials() {
                 for (int k = 0; k < 3; ++k) {
                     if (!c.Get(k).IsNumber() || !std::isfinite(c.Get(k).GetNumberAsDouble()))
                         fail(ewhat + ": specularColorFactor must be 3 finite numbers");
-                    rgb[k] = non_negative(c.Get(k).GetNumberAsDouble(),
+                    rgb[k] = finite_float(non_negative(c.Get(k).GetNumberAsDouble(),
+                                                       ewhat + " specularColorFactor"),
                                           ewhat + " specularColorFactor");
                 }
                 m.specular_color = {rgb[0], rgb[1], rgb[2]};

@@ -1,11 +1,40 @@
 // What glTF nodes carry besides meshes: cameras (glTF 2.0 spec 3.10) and KHR_lights_punctual
 // lights, placed with the node's world matrix.
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
 #include "scene/gltf_context.h"
 
 namespace tripla::detail {
+
+namespace {
+
+// A camera's rays start at its eye and point along its transformed axes, in float: the eye
+// must be finite as a float, and the three axes must be finite, non-zero and independent
+// (determinant != 0), else every ray is NaN or zero and the image silently black. Scale
+// [0,0,0], rotation [0,0,0,0], an all-zero matrix or a translation of 1e300 all fail here.
+void check_camera_transform(const Mat4d& m, const std::string& node) {
+    const auto camera_fail = [&](const std::string& why) {
+        fail(node + ": the camera's world transform is degenerate: " + why);
+    };
+    for (int r = 0; r < 3; ++r)
+        if (!std::isfinite(static_cast<float>(m(r, 3))))
+            camera_fail("its position " + std::to_string(m(r, 3)).substr(0, 40) +
+                        " does not fit in a float");
+    for (int c = 0; c < 3; ++c) {
+        const double len = length(Vec3d{m(0, c), m(1, c), m(2, c)});
+        if (!(len > 0) || !std::isfinite(static_cast<float>(len)))
+            camera_fail("axis " + std::to_string(c) + " has length " + std::to_string(len));
+    }
+    const double det = determinant3(m);
+    if (!(std::abs(det) > 0) || !std::isfinite(det))
+        camera_fail("its 3x3 part has determinant " + std::to_string(det));
+}
+
+}  // namespace
 
 void GltfContext::add_camera(int camera, const Mat4d& world_from_camera,
                              const std::string& what) {
@@ -15,6 +44,7 @@ void GltfContext::add_camera(int camera, const Mat4d& world_from_camera,
     const tinygltf::Camera& gc = model.cameras[static_cast<std::size_t>(camera)];
     const std::string cwhat = "camera " + std::to_string(camera);
     const auto finite = [](double x) { return std::isfinite(x); };
+    check_camera_transform(world_from_camera, what);
     Camera c;
     c.name = gc.name;
     c.world_from_camera = world_from_camera;
@@ -77,14 +107,21 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
         if (gl.color.size() != 3) fail(lwhat + ": color must be 3 numbers");
         for (const double c : gl.color)
             if (!std::isfinite(c) || c < 0) fail(lwhat + ": color must be finite and >= 0");
-        l.color = {static_cast<float>(gl.color[0]), static_cast<float>(gl.color[1]),
-                   static_cast<float>(gl.color[2])};
+        l.color = {finite_float(gl.color[0], lwhat + " color"),
+                   finite_float(gl.color[1], lwhat + " color"),
+                   finite_float(gl.color[2], lwhat + " color")};
     }
     if (!std::isfinite(gl.intensity) || gl.intensity < 0)
         fail(lwhat + ": intensity must be finite and >= 0");
     if (!std::isfinite(gl.range) || gl.range < 0) fail(lwhat + ": range must be finite and > 0");
-    l.intensity = static_cast<float>(gl.intensity);
-    l.range = static_cast<float>(gl.range);
+    l.intensity = finite_float(gl.intensity, lwhat + " intensity");
+    // range 0 is tinygltf's "absent" (infinite); a range beyond float is as good as none.
+    l.range = static_cast<float>(std::min(gl.range, static_cast<double>(std::numeric_limits<float>::max())));
+    // The emitted radiance is color x intensity in float.
+    for (const float c : {l.color.x, l.color.y, l.color.z})
+        if (!std::isfinite(c * l.intensity))
+            fail(lwhat + ": color x intensity (" + std::to_string(c) + " x " +
+                 std::to_string(l.intensity) + ") overflows float");
     if (l.type == PunctualLight::Type::spot) {
         const double inner = gl.spot.innerConeAngle, outer = gl.spot.outerConeAngle;
         if (!(inner >= 0 && inner < outer && outer <= std::numbers::pi / 2))

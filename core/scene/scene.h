@@ -57,6 +57,12 @@ struct Scene {
     std::size_t skipped_primitives = 0;    // points and lines
     std::vector<std::string> warnings;     // one line each, without the file name
     std::filesystem::path source;
+    /// 64-bit FNV-1a of the bytes the load read: the scene file, then each external file
+    /// (its URI relative to the scene, NUL, its bytes) in the order tinygltf read them.
+    /// render/scene_hash.h records it in every render's provenance.
+    std::uint64_t content_hash = 0;
+    /// The loader's estimate of the memory it needed (scene/memory_budget.h), in bytes.
+    std::uint64_t estimated_bytes = 0;
 };
 
 }  // namespace tripla

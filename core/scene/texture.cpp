@@ -7,6 +7,7 @@
 #include <cmath>
 #include <memory>
 
+#include "scene/memory_budget.h"
 #include "scene/scene_error.h"
 
 namespace tripla {
@@ -77,7 +78,8 @@ Rgba sample_texture(const Texture& t, float u, float v) noexcept {
     return lerp(top, bottom, fy);
 }
 
-Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what) {
+Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
+                       MemoryBudget* budget) {
     // OpenImageIO picks the reader from the file name's extension, so the in-memory bytes
     // get a name from their magic number. Only PNG and JPEG are glTF 2.0 core image types.
     const char* name = nullptr;
@@ -104,6 +106,11 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
     const auto w = static_cast<std::size_t>(spec.width);
     const auto h = static_cast<std::size_t>(spec.height);
     const auto nc = static_cast<std::size_t>(channels);
+    // The decoder's float pixels (freed below) and the kept RGBA texels.
+    const std::uint64_t decoded_bytes = w * h * nc * sizeof(float);
+    if (budget)
+        budget->reserve(decoded_bytes + w * h * sizeof(Rgba),
+                        what + " (" + std::to_string(w) + " x " + std::to_string(h) + " texels)");
     std::vector<float> pixels(w * h * nc);
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
         throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
@@ -133,6 +140,7 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
         }
         t.texels[i] = c;
     }
+    if (budget) budget->release(decoded_bytes);
     return t;
 }
 

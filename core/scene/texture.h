@@ -11,6 +11,8 @@
 
 namespace tripla {
 
+class MemoryBudget;
+
 struct Rgba {
     float r = 0, g = 0, b = 0, a = 1;
 };
@@ -35,7 +37,10 @@ float srgb_to_linear(float c) noexcept;
 
 /// Decodes a PNG or JPEG image held in memory into RGBA texels (grey expands to RGB, a
 /// missing alpha is 1); with `srgb`, RGB (not alpha) is converted to linear. Throws
-/// SceneError naming `what` when the bytes are not a decodable image.
-Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what);
+/// SceneError naming `what` when the bytes are not a decodable image. With a `budget`, the
+/// decoded size (from the header, before any pixel is decoded) is reserved in it, and
+/// MemoryBudgetError is thrown when it does not fit.
+Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
+                       MemoryBudget* budget = nullptr);
 
 }  // namespace tripla

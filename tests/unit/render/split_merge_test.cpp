@@ -334,12 +334,23 @@ TEST(SceneHash, Fnv1aKnownValuesAndExternalBuffers) {
 
     TempDir dir;
     const std::filesystem::path gltf = dir.path / "s.gltf";
-    std::ofstream(gltf) << R"({"asset":{"version":"2.0"},"buffers":[{"uri":"mesh%20data.bin","byteLength":4}]})";
-    std::ofstream(dir.path / "mesh data.bin") << "abcd";
+    // One triangle whose three positions (36 bytes of floats) live in an external buffer.
+    std::ofstream(gltf) << R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
+                           R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                           R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)"
+                           R"("bufferViews":[{"buffer":0,"byteLength":36}],)"
+                           R"("buffers":[{"uri":"mesh%20data.bin","byteLength":36}]})";
+    const auto write_positions = [&](float last) {
+        const float p[9] = {0, 0, 0, 1, 0, 0, 0, 1, last};
+        std::ofstream(dir.path / "mesh data.bin", std::ios::binary)
+            .write(reinterpret_cast<const char*>(p), sizeof p);
+    };
+    write_positions(0);
     const std::string before = scene_hash(gltf);
     EXPECT_EQ(before.rfind("fnv1a64:", 0), 0u);
     EXPECT_EQ(before.size(), 8u + 16u);
-    std::ofstream(dir.path / "mesh data.bin") << "abce";  // only the external buffer changes
+    EXPECT_EQ(scene_hash(gltf), before);
+    write_positions(1);  // only the external buffer changes
     EXPECT_NE(scene_hash(gltf), before);
     EXPECT_THROW(scene_hash(dir.path / "missing.gltf"), std::runtime_error);
 }
