@@ -35,6 +35,7 @@ int run_merge(const MergeOptions& o) {
         // The headers' claims, before any pixel is read: the parts' pixels and the whole image.
         MemoryBudget budget(o.max_memory);
         std::uint64_t whole = 0;
+        std::string whole_what;
         for (const std::string& path : o.parts) {
             const ExrHeader h = read_exr_header(path);
             const std::uint64_t channels = static_cast<std::uint64_t>(std::max(h.channels, 0));
@@ -45,9 +46,12 @@ int run_merge(const MergeOptions& o) {
             const std::uint64_t full = static_cast<std::uint64_t>(std::max(h.window.full_width, 0)) *
                                        static_cast<std::uint64_t>(std::max(h.window.full_height, 0)) *
                                        (channels * kMergeBytesPerChannel + kMergeBytesPerPixel);
+            if (full >= whole)
+                whole_what = "the merged " + std::to_string(h.window.full_width) + " x " +
+                             std::to_string(h.window.full_height) + " image (the display window of " + path + ")";
             whole = std::max(whole, full);
         }
-        budget.reserve(whole, "the merged image");
+        budget.reserve(whole, whole_what);
         std::vector<RenderPart> parts;
         parts.reserve(o.parts.size());
         for (const std::string& path : o.parts) parts.push_back(read_render_part(path, budget.limit()));

@@ -57,10 +57,17 @@ std::string directory_problem(const fs::path& dir) {
         return {};
     }
     const int error = errno;
-    if (error == EOPNOTSUPP || error == EISDIR || error == EINVAL)  // no O_TMPFILE here
-        return ::access(dir.c_str(), W_OK) == 0 ? std::string()
-                                                 : "the directory " + dir.string() + " is not writable";
-    return "cannot create a file in " + dir.string() + ": " + std::strerror(error);
+    if (error != EOPNOTSUPP && error != EISDIR && error != EINVAL)
+        return "cannot create a file in " + dir.string() + ": " + std::strerror(error);
+    // No O_TMPFILE here (or a pseudo file system such as /proc): a named probe, removed at
+    // once (and by the signal handler, atomic_temp_path registers it).
+    const fs::path probe = atomic_temp_path(dir / "probe");
+    const int named = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0600);
+    const int named_error = errno;
+    if (named >= 0) ::close(named);
+    discard_temporary(probe);
+    if (named < 0) return "cannot create a file in " + dir.string() + ": " + std::strerror(named_error);
+    return {};
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <tuple>
@@ -30,12 +31,18 @@ inline double number_or(const tinygltf::Value& obj, const char* key, double fall
     return v.GetNumberAsDouble();
 }
 
+/// A number for messages, short: "1e+300", "0.01".
+inline std::string number_text(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", x);
+    return text;
+}
+
 /// x rounded to float, which must stay finite (a finite double such as 1e300 becomes inf).
 /// Throws SceneError naming `what` and the value.
 inline float finite_float(double x, const std::string& what) {
     const auto f = static_cast<float>(x);
-    if (!std::isfinite(f))
-        fail(what + " " + std::to_string(x).substr(0, 40) + " does not fit in a float (max 3.4e38)");
+    if (!std::isfinite(f)) fail(what + " " + number_text(x) + " does not fit in a float (max 3.4e38)");
     return f;
 }
 

@@ -250,6 +250,11 @@ Mat4d local_transform(const tinygltf::Node& n, int index) {
     if (!n.rotation.empty()) {
         if (n.rotation.size() != 4 || !finite(n.rotation))
             detail::fail(what + "rotation must be 4 finite numbers");
+        // rotation() treats a zero quaternion as no rotation; glTF requires a unit one, and
+        // [0, 0, 0, 0] is what a broken exporter writes, so it is an error, not identity.
+        if (n.rotation[0] == 0 && n.rotation[1] == 0 && n.rotation[2] == 0 && n.rotation[3] == 0)
+            detail::fail(what + "rotation [0, 0, 0, 0] is not a unit quaternion; the node's "
+                                "transform is degenerate");
         r = rotation(n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]);
     }
     if (!n.scale.empty()) {

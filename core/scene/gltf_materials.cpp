@@ -154,8 +154,8 @@ void GltfContext::load_materials() {
                                          what + " emissiveFactor");
             radiance[k] = f * strength_f;
             if (!std::isfinite(radiance[k]))
-                fail(what + ": emissiveFactor x emissiveStrength (" + std::to_string(f) + " x " +
-                     std::to_string(strength_f) + ") overflows float");
+                fail(what + ": emissiveFactor x emissiveStrength (" + number_text(f) + " x " +
+                     number_text(strength_f) + ") overflows float");
         }
         m.emissive = {radiance[0], radiance[1], radiance[2]};
 

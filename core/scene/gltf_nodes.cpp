@@ -22,16 +22,16 @@ void check_camera_transform(const Mat4d& m, const std::string& node) {
     };
     for (int r = 0; r < 3; ++r)
         if (!std::isfinite(static_cast<float>(m(r, 3))))
-            camera_fail("its position " + std::to_string(m(r, 3)).substr(0, 40) +
+            camera_fail("its position " + number_text(m(r, 3)) +
                         " does not fit in a float");
     for (int c = 0; c < 3; ++c) {
         const double len = length(Vec3d{m(0, c), m(1, c), m(2, c)});
         if (!(len > 0) || !std::isfinite(static_cast<float>(len)))
-            camera_fail("axis " + std::to_string(c) + " has length " + std::to_string(len));
+            camera_fail("axis " + std::to_string(c) + " has length " + number_text(len));
     }
     const double det = determinant3(m);
     if (!(std::abs(det) > 0) || !std::isfinite(det))
-        camera_fail("its 3x3 part has determinant " + std::to_string(det));
+        camera_fail("its 3x3 part has determinant " + number_text(det));
 }
 
 }  // namespace
@@ -120,8 +120,8 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
     // The emitted radiance is color x intensity in float.
     for (const float c : {l.color.x, l.color.y, l.color.z})
         if (!std::isfinite(c * l.intensity))
-            fail(lwhat + ": color x intensity (" + std::to_string(c) + " x " +
-                 std::to_string(l.intensity) + ") overflows float");
+            fail(lwhat + ": color x intensity (" + number_text(c) + " x " +
+                 number_text(l.intensity) + ") overflows float");
     if (l.type == PunctualLight::Type::spot) {
         const double inner = gl.spot.innerConeAngle, outer = gl.spot.outerConeAngle;
         if (!(inner >= 0 && inner < outer && outer <= std::numbers::pi / 2))

@@ -10,3 +10,22 @@ set_tests_properties(tripla_slurm_cluster PROPERTIES LABELS slow TIMEOUT 1500 SK
 add_test(NAME tripla_image_diff_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_diff_test.sh $<TARGET_FILE:tripla>
                                             $<TARGET_FILE:tripla_image_diff> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_image_diff_cli PROPERTIES LABELS quick TIMEOUT 120)
+# Issue 15's hostile inputs, one entry per item (tests/app/hostile_input_test.sh; inputs from
+# hostile_gen.py). Item 5 kills renders at several moments and item 4 loads a 2048² texture,
+# so those two are slow; the rest take a second or two.
+set(_hostile_items
+    01_nested_json 02_unbounded_read 03_scene_hash 04_memory_budget 05_temporaries
+    06_distinct_outputs 07_outputs_checked_first 08_failed_write 09_force_regular_only
+    10_float_overflow 11_degenerate_camera 12_aspect_ratio_cap 13_messages 14_threads_clamp
+    15_glb_version)
+foreach(_item IN LISTS _hostile_items)
+    string(SUBSTRING ${_item} 0 2 _number)
+    add_test(NAME tripla_hostile_${_item}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hostile_input_test.sh ${_number} $<TARGET_FILE:tripla>
+                     ${PROJECT_SOURCE_DIR}/scenes)
+    if(_number STREQUAL "04" OR _number STREQUAL "05")
+        set_tests_properties(tripla_hostile_${_item} PROPERTIES LABELS "slow;regression" TIMEOUT 300)
+    else()
+        set_tests_properties(tripla_hostile_${_item} PROPERTIES LABELS "quick;regression" TIMEOUT 120)
+    endif()
+endforeach()

@@ -1,0 +1,203 @@
+#!/usr/bin/env bash
+# The fifteen failures of issue 15 on hostile input, one ctest entry per item
+# (tripla_hostile_NN_<name>, tests/app/CMakeLists.txt). Inputs come from hostile_gen.py.
+# Every case asserts the exit code, the message, and that no output or temporary is left.
+# Usage: hostile_input_test.sh ITEM TRIPLA SCENES_DIR
+set -u
+item=$1
+tripla=$2
+scenes=$3
+. "$(dirname "$0")/check_lib.sh"
+gen() { python3 "$(dirname "$0")/hostile_gen.py" "$1" "$scenes/cornell-box.gltf" "$work"; }
+# `timeout` turns a hang into exit 124, so a case that blocks fails instead of stalling CI.
+expect() { local want=$1 text=$2; shift 2; expect_run "$want" "$text" timeout 60 "$tripla" "$@"; }
+# Nothing but the inputs in the scratch folder: no output, no temporary (.tmp-*).
+out=$work/out.d
+mkdir "$out"
+no_outputs() { check "files left in $out: $(ls -A "$out")" test -z "$(ls -A "$out")"; }
+cornell=$scenes/cornell-box.gltf
+fast=(--spp 1 --width 16)
+
+case $item in
+01)  # Crash on nested JSON: refused before tinygltf's recursive parse.
+    f=$(gen nested_json)
+    expect 1 "deeper than 512 levels" --info "$f"
+    expect 1 "nested.gltf" "$f" -o "$out/x.exr" "${fast[@]}"
+    no_outputs
+    ;;
+02)  # Unbounded read of the scene: only regular files, read up to a limit.
+    expect 1 "is not a regular file (it is a character device)" --info /dev/zero
+    ln -s /dev/zero "$work/zero.gltf"
+    expect 1 "zero.gltf: is not a regular file" --info "$work/zero.gltf"
+    mkfifo "$work/fifo.gltf"
+    expect 1 "is not a regular file (it is a FIFO)" --info "$work/fifo.gltf"
+    f=$(gen buffer_dev_zero)
+    expect 1 "mesh.bin : is not a regular file (it is a character device)" --info "$f"
+    expect 1 "buffer_dev_zero.gltf" "$f" -o "$out/x.exr" "${fast[@]}"
+    no_outputs
+    ;;
+03)  # Endless read through the scene hash: an unused image on /dev/zero.
+    f=$(gen unused_image_dev_zero)
+    expect 0 "wrote" "$f" -o "$out/x.exr" "${fast[@]}"
+    check "no image written" test -s "$out/x.exr"
+    expect 0 "zero.png : is not a regular file" "$f" -o "$out/y.exr" "${fast[@]}"
+    rm -f "$out"/*
+    ;;
+04)  # Small inputs, big memory: estimated before allocating, refused past --max-memory.
+    f=$(gen four_textures)
+    # One 2048^2 image behind four textures: decoded once (64 MiB of texels + 48 MiB while
+    # decoding) fits 200 MiB; four decodes would need 4 x 64 MiB.
+    expect 0 "textures:   1 (4194304 texels)" --info "$f" --max-memory 200M
+    expect 1 "(2048 x 2048 texels) needs an estimated 112 MiB" --info "$f" --max-memory 100M
+    f=$(gen huge_count)
+    expect 1 "over the memory limit of 1.00 GiB (--max-memory)" --info "$f" --max-memory 1G
+    f=$(gen instanced)
+    expect 1 "over the memory limit of 2.00 GiB (--max-memory)" "$f" -o "$out/i.exr" --max-memory 2G
+    f=$(gen exr_claims_30000)
+    expect 1 "claims.exr (30000 x 30000 x 4 channels) needs an estimated 13 GiB" \
+        merge "$f" -o "$out/m.exr" --max-memory 4G
+    expect 1 "over the memory limit" merge "$f" -o "$out/m.exr"
+    expect 1 "render needs an estimated" "$cornell" -o "$out/x.exr" --width 32768 --height 32768 --max-memory 8G
+    no_outputs
+    ;;
+05)  # Temporary files: none left by SIGINT, SIGTERM, SIGKILL or a file-size limit.
+    # Run in the background without `timeout`, so that the signal reaches tripla itself.
+    for sig in INT TERM; do
+        "$tripla" "$cornell" -o "$out/s.exr" --spp 1000000 --width 64 2>"$work/err" &
+        pid=$!
+        sleep 1
+        kill -s $sig $pid
+        wait $pid
+        rc=$?
+        want=$([ $sig = INT ] && echo 130 || echo 143)
+        check "SIG$sig: exit $rc, want $want" test $rc -eq "$want"
+        check "SIG$sig message: $(cat "$work/err")" grep -q "(SIG$sig); unfinished outputs discarded" "$work/err"
+        no_outputs
+    done
+    # SIGKILL at several moments of a render whose outputs take a while to encode and write
+    # (on the 2-core build machine about 3 s of rendering, then 2 s of encoding and writing).
+    for delay in 1 2 3 3.5 4 4.5 5 6; do
+        "$tripla" "$cornell" -o "$out/k.exr" --spp 1 --width 1024 --height 1024 \
+            --aov albedo,normal,depth --preview "$out/k.png" --report "$out/k.json" 2>/dev/null &
+        pid=$!
+        sleep $delay
+        kill -KILL $pid 2>/dev/null
+        wait $pid 2>/dev/null
+        # Either everything was committed before the kill, or nothing exists.
+        left=$(ls -A "$out" | tr '\n' ' ')
+        check "SIGKILL after ${delay}s left: $left" test -z "$left" -o "$left" = "k.exr k.json k.png "
+        rm -f "$out"/*
+    done
+    # ulimit -f (in 1 KiB blocks in bash): SIGXFSZ is ignored, the write fails with a message.
+    (ulimit -f 4; "$tripla" "$cornell" -o "$out/u.exr" --spp 1 --width 64 --preview "$out/u.png") \
+        >"$work/log" 2>&1
+    rc=$?
+    check "ulimit -f: exit $rc, want 1: $(cat "$work/log")" test $rc -eq 1
+    check "ulimit -f message: $(cat "$work/log")" grep -q "File too large" "$work/log"
+    no_outputs
+    ;;
+06)  # Two outputs on one path, or an output on an input: refused before any work.
+    slow=(--spp 1000000 --width 64)  # would take minutes if it started rendering
+    expect 1 "--preview $out/x.exr: the same file as --output $out/x.exr" \
+        "$cornell" -o "$out/x.exr" --preview "$out/x.exr" --force "${slow[@]}"
+    expect 1 "--report $out/x.exr: the same file as --output" "$cornell" -o "$out/x.exr" --report "$out/x.exr" "${slow[@]}"
+    expect 1 "the same file as --output" "$cornell" -o "$out/x.exr" --report "$out/./x.exr" "${slow[@]}"
+    expect 0 "wrote" "$cornell" -o "$work/p1.exr" --crop 0,0,16,6 --width 16 --height 12 --spp 1
+    expect 0 "wrote" "$cornell" -o "$work/p2.exr" --crop 0,6,16,12 --width 16 --height 12 --spp 1
+    expect 1 "--report $out/g.exr: the same file as --output" merge "$work/p1.exr" "$work/p2.exr" -o "$out/g.exr" --report "$out/g.exr"
+    expect 1 "the same file as the input $work/p2.exr" merge "$work/p1.exr" "$work/p2.exr" -o "$out/g.exr" --report "$work/p2.exr" --force
+    expect 1 "the same file as the input" merge "$work/p1.exr" "$work/p2.exr" -o "$work/p1.exr" --force
+    no_outputs
+    ;;
+07)  # Every output checked before rendering; all written, then committed together.
+    slow=(--spp 1000000 --width 64)
+    expect 1 "--preview $out/p.txt: no image writer for the extension '.txt'" \
+        "$cornell" -o "$out/x.exr" --preview "$out/p.txt" "${slow[@]}"
+    expect 1 "--report /proc/x.json: cannot create a file in /proc" "$cornell" -o "$out/x.exr" --report /proc/x.json "${slow[@]}"
+    mkdir "$work/d.exr" "$work/r.json"
+    expect 1 "--output $work/d.exr: is a directory" "$cornell" -o "$work/d.exr" --force "${slow[@]}"
+    expect 1 "--report $work/r.json: is a directory" "$cornell" -o "$out/x.exr" --report "$work/r.json" --force "${slow[@]}"
+    check "no message says Success: $(cat "$work/err")" test -z "$(grep Success "$work/err")"
+    no_outputs
+    ;;
+08)  # A failed write is reported and leaves nothing: no 0-byte preview, no "wrote".
+    (ulimit -f 8; "$tripla" "$cornell" -o "$out/a.exr" --preview "$out/p.png" --spp 1 --width 128) >"$work/log" 2>&1
+    rc=$?
+    check "exit $rc, want 1: $(cat "$work/log")" test $rc -eq 1
+    check "reported as written: $(cat "$work/log")" test -z "$(grep wrote "$work/log")"
+    check "write failure not named: $(cat "$work/log")" grep -q "write failed" "$work/log"
+    no_outputs
+    ;;
+09)  # --force replaces only regular files.
+    mkfifo "$work/fifo.json"
+    expect 1 "--report $work/fifo.json: exists and is not a regular file (a special file)" \
+        "$cornell" -o "$out/x.exr" --report "$work/fifo.json" --force "${fast[@]}"
+    ln -s /proc/self/fd/1 "$work/stdout.json"
+    expect 1 "--report $work/stdout.json: exists and is not a regular file (a symbolic link)" \
+        "$cornell" -o "$out/x.exr" --report "$work/stdout.json" --force "${fast[@]}"
+    if [ "$(id -u)" -eq 0 ]; then
+        mknod "$work/myfull" c 1 7
+        expect 1 "exists and is not a regular file (a special file)" \
+            "$cornell" -o "$out/x.exr" --report "$work/myfull" --force "${fast[@]}"
+        check "the device node was replaced" test -c "$work/myfull"
+    fi
+    check "the FIFO was replaced" test -p "$work/fifo.json"
+    check "the symlink was replaced" test -L "$work/stdout.json"
+    no_outputs
+    ;;
+10)  # Values that overflow float are errors naming the field.
+    expect 1 "light 0 intensity 1e+300 does not fit in a float" --info "$(gen light_1e300)"
+    expect 1 "emissiveStrength" --info "$(gen emissive_1_1e300)"
+    expect 1 "emissiveFactor x emissiveStrength" --info "$(gen emissive_1e38_17)"
+    expect 2 "--env: 'NaN' is not a finite number" "$cornell" -o "$out/x.exr" --env NaN,1,1
+    expect 2 "--env: '1e39' is not a finite number that fits a float" "$cornell" -o "$out/x.exr" --env 1e39,1,1
+    expect 2 "--time-limit: 'NaN' is not a finite number" "$cornell" -o "$out/x.exr" --time-limit NaN
+    no_outputs
+    ;;
+11)  # A degenerate camera transform is an error naming the node.
+    for kind in scale0 rotation0 matrix0 far; do
+        expect 1 "node 8: " "$(gen camera_$kind)" -o "$out/$kind.exr" "${fast[@]}"
+        check "$kind: $(cat "$work/err")" grep -Eq "degenerate|not a unit quaternion" "$work/err"
+    done
+    no_outputs
+    ;;
+12)  # The camera's aspect ratio cannot bypass the size cap.
+    expect 2 "aspectRatio gives a 400 x 40000 image" "$(gen aspect_0.01)" -o "$out/x.exr" --width 400 --spp 1
+    expect 2 "the height must be 1 to 32768" "$(gen aspect_1e-300)" -o "$out/x.exr" --width 400 --spp 1
+    expect 2 "aspectRatio gives a 400 x 0 image" "$(gen aspect_1e300)" -o "$out/x.exr" --width 400 --spp 1
+    expect 1 "cameras[0].perspective.aspectRatio 0.0 must be > 0" "$(gen aspect_0)" -o "$out/x.exr" --width 400 --spp 1
+    no_outputs
+    ;;
+13)  # Messages: name the file or option, one short printable line.
+    expect 1 "mesh.bin : is a directory" --info "$(gen buffer_dir)"
+    expect 0 "tex.png : is a directory" --info "$(gen image_dir)"
+    f=$(gen truncated_data_uri)
+    expect 1 "truncated.gltf: invalid JSON" --info "$f"
+    check "message of $(wc -c <"$work/err") bytes" test "$(wc -c <"$work/err")" -lt 600
+    expect 1 'not_json.gltf: invalid JSON' --info "$(gen png_as_gltf)"
+    check "raw bytes in the message: $(od -c "$work/err" | head -3)" test -z "$(LC_ALL=C grep -P '[^\x20-\x7e\n]' "$work/err")"
+    check "the 0x89 byte is not escaped" grep -qF '\x89' "$work/err"
+    expect 1 "buffers[0].uri '/etc/passwd': absolute paths are refused" --info "$(gen absolute_uri)"
+    expect 1 "accessors[0].sparse.count 2147483648 is outside [1, 2147483647]" --info "$(gen sparse_2_31)"
+    expect 2 "--spp: 'abc' is not a whole number" "$cornell" --spp abc
+    expect 1 "the merged 30000 x 30000 image (the display window of $work/claims.exr)" merge "$(gen exr_claims_30000)" -o "$out/m.exr"
+    expect 1 "cornell-box.gltf: --camera 5: camera 5 out of range" "$cornell" -o "$out/x.exr" --camera 5
+    expect 1 "cornell-box.gltf: --camera 5" --info "$cornell" --camera 5
+    no_outputs
+    ;;
+14)  # --threads beyond the hardware: one line, and the summary reports the threads used.
+    hw=$(nproc)
+    expect 0 "--threads 1024: this machine has $hw hardware threads; using $hw" "$cornell" -o "$out/x.exr" "${fast[@]}" --threads 1024
+    check "summary: $(cat "$work/err")" grep -q "$hw threads" "$work/err"
+    check "more than two lines on stderr: $(cat "$work/err")" test "$(wc -l <"$work/err")" -eq 2
+    rm -f "$out"/*
+    ;;
+15)  # GLB version 1 is refused; version 2 of the same content loads.
+    expect 1 "GLB version 1: glTF 2.0 requires GLB version 2" --info "$(gen glb_v1)"
+    expect 0 "triangles" --info "$(gen glb_v2)"
+    ;;
+*)
+    fail "unknown item $item"
+    ;;
+esac
+finish
