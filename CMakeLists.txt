@@ -40,6 +40,12 @@ if(TRIPLA_SANITIZE)
     target_compile_options(tripla_fp INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(tripla_fp INTERFACE -fsanitize=address,undefined)
 endif()
+# libFuzzer builds (clang only, tests/fuzz/README.md): everything carries libFuzzer's
+# coverage instrumentation; the fuzz targets themselves link -fsanitize=fuzzer.
+option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(TRIPLA_FUZZ)
+    target_compile_options(tripla_fp INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)

@@ -53,10 +53,11 @@ int print_info(const tripla::app::CliOptions& o) {
 }
 
 // Render-time memory per triangle beyond the scene's own arrays: the leaf records (48 B,
-// geom/record_concept.h), tri_id (4 B), BVH nodes and the SAH builder's temporaries. 200 B
-// is the measured peak RSS per triangle above the loaded scene, rounded up (README,
-// "Reliability": /usr/bin/time -v on elephant.glb).
-constexpr std::uint64_t kRenderBytesPerTriangle = 200;
+// geom/record_concept.h), tri_id, BVH nodes and the SAH builder's temporaries. Measured
+// (README, "Reliability", memory estimate): peak RSS minus the scene's arrays minus the
+// 130 MiB baseline of the process is 233 B per triangle at 2M triangles and 279 B at 500k;
+// 300 B covers both.
+constexpr std::uint64_t kRenderBytesPerTriangle = 300;
 
 // The film: per pixel three double sums and two counters (image/film.h), eight more
 // doubles with AOVs, and the result's floats (3 RGB + 7 AOV) and the EXR's copy of them.

@@ -13,6 +13,11 @@ packages=(
     # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
     assimp-testmodels
 )
+# --fuzz: also clang 14 with libFuzzer and the sanitizer runtimes (tests/fuzz/README.md),
+# and clang-format-14. Not needed to build or test, so CI does without them.
+if [ "${1:-}" = "--fuzz" ]; then
+    packages+=(clang-14 libclang-rt-14-dev clang-format-14)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

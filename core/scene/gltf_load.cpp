@@ -343,10 +343,14 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
         (needs_uv ? 2 * sizeof(double) : 0);
     const std::uint64_t transient =
         vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t);
+    // The scene's arrays grow by doubling and are shrunk only at the end, so up to twice
+    // their final size is held during the load: counted twice. Measured: a 2M-triangle
+    // scene holds 92 B per triangle after the load and peaks at 169 B per triangle above
+    // the process's baseline (README, "Reliability", memory estimate).
     const std::uint64_t kept_vertices = has_normals ? vertices : 3 * triangles_est;
     const std::uint64_t kept =
-        triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
-        kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0));
+        2 * (triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
+             kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0)));
     cx.budget->reserve(transient + kept,
                        what + " (" + std::to_string(triangles_est) + " triangles, instance " +
                            std::to_string(cx.scene.instance_count) + ")");
@@ -593,7 +597,7 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
                               parse_warnings.end());
         scene.source = name;
         scene.content_hash = reads.hash;
-        scene.estimated_bytes = budget.used();
+        scene.estimated_bytes = budget.peak();
         return scene;
     } catch (const MemoryBudgetError& e) {
         throw MemoryBudgetError(name + ": " + e.what());

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 
@@ -68,6 +69,7 @@ void MemoryBudget::reserve(std::uint64_t bytes, const std::string& what) {
                                 ", over the memory limit of " + format_bytes(limit_) +
                                 " (--max-memory)");
     used_ = total;
+    peak_ = std::max(peak_, used_);
 }
 
 }  // namespace tripla

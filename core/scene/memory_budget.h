@@ -44,11 +44,14 @@ class MemoryBudget {
     void release(std::uint64_t bytes) noexcept { used_ = bytes > used_ ? 0 : used_ - bytes; }
 
     std::uint64_t used() const noexcept { return used_; }
+    /// The largest estimate so far (what the limit had to allow).
+    std::uint64_t peak() const noexcept { return peak_; }
     std::uint64_t limit() const noexcept { return limit_; }
 
   private:
     std::uint64_t limit_;
     std::uint64_t used_ = 0;
+    std::uint64_t peak_ = 0;
 };
 
 }  // namespace tripla

@@ -37,7 +37,7 @@ bool try_read_regular_file(const std::filesystem::path& path, std::uint64_t max_
     // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer forever.
     const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0) {
-        why = std::strerror(errno);  // read errno before anything else can change it
+        why = std::string("cannot open the file: ") + std::strerror(errno);  // errno first
         return false;
     }
     struct stat st {};

@@ -61,7 +61,7 @@ struct Scene {
     /// (its URI relative to the scene, NUL, its bytes) in the order tinygltf read them.
     /// render/scene_hash.h records it in every render's provenance.
     std::uint64_t content_hash = 0;
-    /// The loader's estimate of the memory it needed (scene/memory_budget.h), in bytes.
+    /// The peak of the loader's memory estimate (scene/memory_budget.h), in bytes.
     std::uint64_t estimated_bytes = 0;
 };
 

@@ -4,6 +4,7 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     bounds_test.cpp
     cli_test.cpp
     gltf_load_test.cpp
+    hostile_input_test.cpp
     lsan_suppressions.cpp
     scenes_test.cpp
     texture_test.cpp
@@ -17,7 +18,6 @@ add_dependencies(tripla_tests_scene tripla)
 # Fuzz target of the loader (tests/unit/scene/fuzz_gltf.cpp says how to run it). With clang
 # and TRIPLA_FUZZ=ON it is a libFuzzer binary; the replay/mutation driver builds with any
 # compiler and runs under the sanitizers of the dev preset.
-option(TRIPLA_FUZZ "Build the libFuzzer target tripla_fuzz_gltf (needs clang)" OFF)
 if(TRIPLA_FUZZ)
     add_executable(tripla_fuzz_gltf fuzz_gltf.cpp lsan_suppressions.cpp)
     target_compile_options(tripla_fuzz_gltf PRIVATE -fsanitize=fuzzer)

@@ -415,7 +415,7 @@ TEST(LoadGltfErrors, FileThatDoesNotExist) {
         load_gltf("/nonexistent/dir/x.gltf");
         FAIL();
     } catch (const SceneError& e) {
-        EXPECT_STREQ(e.what(), "/nonexistent/dir/x.gltf: cannot open the file");
+        EXPECT_STREQ(e.what(), "/nonexistent/dir/x.gltf: cannot open the file: No such file or directory");
     }
 }
 

@@ -1,0 +1,33 @@
+# libFuzzer targets (tests/fuzz/README.md): the glTF loader (tests/unit/scene/fuzz_gltf.cpp),
+# merge's EXR part reader and the command-line parser. Built only with clang and
+# -DTRIPLA_FUZZ=ON; each gets a 60-second ctest run under the label `fuzz`, seeded from
+# tests/fuzz/corpus/<target>.
+if(NOT TRIPLA_FUZZ)
+    return()
+endif()
+add_executable(tripla_fuzz_exr_part fuzz_exr_part.cpp)
+add_executable(tripla_fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
+target_include_directories(tripla_fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
+target_compile_definitions(tripla_fuzz_cli PRIVATE TRIPLA_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+target_link_libraries(tripla_fuzz_cli PRIVATE CLI11::CLI11)
+foreach(target tripla_fuzz_exr_part tripla_fuzz_cli)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${target} PRIVATE tripla_core tripla_warnings)
+endforeach()
+# Seeds: the committed corpus, plus for the loader the shipped scenes and, when the Debian
+# package is installed, assimp's glTF 2 fixtures (read in place, not copied).
+set(_seeds_gltf ${CMAKE_CURRENT_SOURCE_DIR}/corpus/gltf ${PROJECT_SOURCE_DIR}/scenes)
+if(EXISTS /usr/share/assimp/models/glTF2)
+    list(APPEND _seeds_gltf /usr/share/assimp/models/glTF2)
+endif()
+set(_seeds_exr_part ${CMAKE_CURRENT_SOURCE_DIR}/corpus/exr_part)
+set(_seeds_cli ${CMAKE_CURRENT_SOURCE_DIR}/corpus/cli)
+foreach(name gltf exr_part cli)
+    file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
+    add_test(NAME tripla_fuzz_${name}_60s
+             COMMAND tripla_fuzz_${name} -max_total_time=60 -timeout=10 -rss_limit_mb=4096
+                     -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
+                     ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${_seeds_${name}})
+    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 120)
+endforeach()
