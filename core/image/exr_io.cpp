@@ -1,19 +1,16 @@
 #include "image/exr_io.h"
 
-#include "image/atomic_file.h"
-
-#include <fcntl.h>
-#include <unistd.h>
-
-#include "image/exr_openexr.h"
-#include "image/oiio_module.h"
+#include <sys/stat.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <system_error>
+
+#include "image/atomic_file.h"
+#include "image/exr_openexr.h"
+#include "image/oiio_module.h"
+#include "scene/memory_budget.h"
 
 namespace tripla {
 
@@ -25,41 +22,73 @@ namespace fs = std::filesystem;
     throw ImageIoError(path.string() + ": " + what);
 }
 
-void check_before_write(const fs::path& path, const Image& image, bool overwrite) {
+}  // namespace
+
+namespace detail {
+
+void check_image_shape(const fs::path& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 || image.channels.empty())
         fail(path, "refusing to write an empty image");
     if (image.pixels.size() != static_cast<std::size_t>(image.width) *
                                    static_cast<std::size_t>(image.height) *
                                    image.channels.size())
         fail(path, "pixel buffer size does not match width x height x channels");
-    if (!overwrite && fs::exists(path)) fail(path, "exists; not overwritten");
-    const fs::path dir = path.parent_path().empty() ? fs::path(".") : path.parent_path();
-    if (!fs::is_directory(dir)) fail(path, "directory does not exist");
 }
 
-/// Runs `encode` on a temporary file, then commits it; `encode` throws on failure.
-template <typename Encode>
-void write_atomically(const fs::path& path, bool overwrite, Encode&& encode) {
-    const fs::path tmp = atomic_temp_path(path);
-    try {
-        encode(tmp);
-    } catch (const std::exception& e) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        fail(path, std::string("write failed: ") + e.what());
+void check_regular_file(const fs::path& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+        const int error = errno;
+        fail(path, error == ENOENT ? std::string("no such file") : std::strerror(error));
     }
-    commit_atomically(tmp, path, overwrite);
+    // A FIFO or device would block or stream forever inside the decoder.
+    if (!S_ISREG(st.st_mode)) fail(path, S_ISDIR(st.st_mode) ? "is a directory" : "is not a regular file");
 }
 
-}  // namespace
+OpenExrFile read_openexr_within(const fs::path& path, std::uint64_t max_pixel_bytes) {
+    OpenExrHeader h;
+    try {
+        h = read_openexr_header(path);
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+    }
+    // The header's claim is checked before the pixels are allocated (a 240 KB file can
+    // claim 30000 x 30000 x 4 channels: 13 GiB).
+    if (h.width <= 0 || h.height <= 0 || h.channels <= 0) fail(path, "the header gives an empty image");
+    const std::uint64_t pixel_bytes = static_cast<std::uint64_t>(h.width) *
+                                      static_cast<std::uint64_t>(h.height) *
+                                      static_cast<std::uint64_t>(h.channels) * sizeof(float);
+    if (pixel_bytes > max_pixel_bytes)
+        fail(path, "the header claims " + std::to_string(h.width) + " x " + std::to_string(h.height) +
+                       " x " + std::to_string(h.channels) + " channels, an estimated " +
+                       format_bytes(pixel_bytes) + " of pixels, over the memory limit of " +
+                       format_bytes(max_pixel_bytes) + " (--max-memory)");
+    try {
+        return read_openexr(path);
+    } catch (const std::bad_alloc&) {
+        fail(path, "out of memory for " + format_bytes(pixel_bytes) + " of pixels");
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+    }
+}
+
+}  // namespace detail
+
+std::vector<unsigned char> encode_exr(const fs::path& path, const Image& image,
+                                      std::span<const ImageAttribute> metadata,
+                                      ExrPixelType pixel_type) {
+    detail::check_image_shape(path, image);
+    try {
+        return detail::encode_openexr(image, metadata, pixel_type, {0, 0, image.width, image.height});
+    } catch (const std::exception& e) {
+        fail(path, std::string("cannot encode the image: ") + e.what());
+    }
+}
 
 void write_exr(const fs::path& path, const Image& image, std::span<const ImageAttribute> metadata,
                ExrPixelType pixel_type, bool overwrite) {
-    check_before_write(path, image, overwrite);
-    write_atomically(path, overwrite, [&](const fs::path& tmp) {
-        detail::write_openexr(tmp, image, metadata, pixel_type,
-                              {0, 0, image.width, image.height});
-    });
+    check_replaceable(path, overwrite);
+    write_file_atomically(path, encode_exr(path, image, metadata, pixel_type), overwrite);
 }
 
 const ImageAttribute* ImageFile::find(const std::string& name) const noexcept {
@@ -68,16 +97,11 @@ const ImageAttribute* ImageFile::find(const std::string& name) const noexcept {
     return nullptr;
 }
 
-ImageFile read_exr(const fs::path& path) {
-    if (!fs::exists(path)) fail(path, "no such file");
-    if (detail::has_exr_magic(path)) {
-        try {
-            return detail::read_openexr(path).file;
-        } catch (const std::exception& e) {
-            fail(path, std::string("cannot read as OpenEXR: ") + e.what());
-        }
-    }
-    // Not OpenEXR: any other format goes through the OpenImageIO module.
+ImageFile read_exr(const fs::path& path, std::uint64_t max_pixel_bytes) {
+    detail::check_regular_file(path);
+    if (detail::has_exr_magic(path)) return detail::read_openexr_within(path, max_pixel_bytes).file;
+    // Not OpenEXR: any other format goes through the OpenImageIO module, whose decoder
+    // allocates before the size is known; the size is checked on the result.
     detail::DecodedImage d;
     std::string error;
     try {
@@ -86,6 +110,10 @@ ImageFile read_exr(const fs::path& path) {
         error = e.what();
     }
     if (!error.empty()) fail(path, error);
+    if (d.pixels.size() * sizeof(float) > max_pixel_bytes)
+        fail(path, "an estimated " + format_bytes(d.pixels.size() * sizeof(float)) +
+                       " of pixels, over the memory limit of " + format_bytes(max_pixel_bytes) +
+                       " (--max-memory)");
     ImageFile f;
     f.image = Image(d.width, d.height * d.depth, std::move(d.channels));
     f.image.pixels = std::move(d.pixels);
@@ -93,13 +121,25 @@ ImageFile read_exr(const fs::path& path) {
     return f;
 }
 
+bool has_image_writer(const fs::path& path) {
+    // OpenEXR is written without the OpenImageIO module; other formats only through it.
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".exr") return true;
+    try {
+        return detail::oiio_codecs().has_writer(path.filename().string().c_str());
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 float linear_to_srgb(float c) noexcept {
     // IEC 61966-2-1, the inverse of scene/texture.h's srgb_to_linear.
     return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
-void write_png_preview(const fs::path& path, const Image& image, bool overwrite) {
-    check_before_write(path, image, overwrite);
+std::vector<unsigned char> encode_png_preview(const fs::path& path, const Image& image) {
+    detail::check_image_shape(path, image);
     int src[3] = {image.channel_index("R"), image.channel_index("G"), image.channel_index("B")};
     if (src[0] < 0 || src[1] < 0 || src[2] < 0) {
         for (int c = 0; c < 3; ++c) src[c] = std::min(c, image.channel_count() - 1);
@@ -115,11 +155,21 @@ void write_png_preview(const fs::path& path, const Image& image, bool overwrite)
                 // Round to nearest: 255 * v + 0.5 truncated.
                 rgb[k++] = static_cast<unsigned char>(255.0f * linear_to_srgb(v) + 0.5f);
             }
-    write_atomically(path, overwrite, [&](const fs::path& tmp) {
-        const std::string error = detail::oiio_codecs().write_uint8(
-            tmp.string().c_str(), image.width, image.height, 3, rgb.data());
-        if (!error.empty()) throw std::runtime_error(error);
-    });
+    std::vector<unsigned char> bytes;
+    std::string error;
+    try {
+        error = detail::oiio_codecs().encode_uint8("image.png", image.width, image.height, 3, rgb.data(),
+                                                   bytes);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (!error.empty()) fail(path, "cannot encode the image: " + error);
+    return bytes;
+}
+
+void write_png_preview(const fs::path& path, const Image& image, bool overwrite) {
+    check_replaceable(path, overwrite);
+    write_file_atomically(path, encode_png_preview(path, image), overwrite);
 }
 
 }  // namespace tripla

@@ -5,6 +5,7 @@
 #include <ImfFloatAttribute.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfIO.h>
 #include <ImfInputFile.h>
 #include <ImfIntAttribute.h>
 #include <ImfOutputFile.h>
@@ -63,6 +64,25 @@ ChannelKey channel_key(const std::string& name) {
     return k;
 }
 
+/// An OpenEXR output stream into memory, so the file's bytes go through the caller's
+/// atomic file (image/atomic_file.h) and nothing is written under any name before commit.
+class MemoryOStream : public Imf::OStream {
+public:
+    explicit MemoryOStream(std::vector<unsigned char>& bytes) : Imf::OStream("memory"), bytes_(bytes) {}
+    void write(const char c[], int n) override {
+        const std::size_t end = position_ + static_cast<std::size_t>(n);
+        if (end > bytes_.size()) bytes_.resize(end);
+        std::copy(c, c + n, reinterpret_cast<char*>(bytes_.data()) + position_);
+        position_ = end;
+    }
+    std::uint64_t tellp() override { return position_; }
+    void seekp(std::uint64_t pos) override { position_ = static_cast<std::size_t>(pos); }
+
+private:
+    std::vector<unsigned char>& bytes_;
+    std::size_t position_ = 0;
+};
+
 }  // namespace
 
 bool has_exr_magic(const fs::path& path) {
@@ -73,9 +93,8 @@ bool has_exr_magic(const fs::path& path) {
            magic[3] == 0x01;
 }
 
-void write_openexr(const fs::path& path, const Image& image,
-                   std::span<const ImageAttribute> metadata, ExrPixelType pixel_type,
-                   const ExrPlacement& placement) {
+std::vector<unsigned char> encode_openexr(const Image& image, std::span<const ImageAttribute> metadata,
+                                          ExrPixelType pixel_type, const ExrPlacement& placement) {
     const Imath::Box2i display(Imath::V2i(0, 0),
                                Imath::V2i(placement.full_width - 1, placement.full_height - 1));
     const Imath::Box2i data(Imath::V2i(placement.x, placement.y),
@@ -111,9 +130,30 @@ void write_openexr(const fs::path& path, const Image& image,
         frame.insert(image.channels[c],
                      Imf::Slice::Make(type, base + c * element, data, x_stride, y_stride));
     }
-    Imf::OutputFile out(path.c_str(), header);
-    out.setFrameBuffer(frame);
-    out.writePixels(image.height);
+    std::vector<unsigned char> bytes;
+    MemoryOStream stream(bytes);
+    {
+        Imf::OutputFile out(stream, header);
+        out.setFrameBuffer(frame);
+        out.writePixels(image.height);
+    }  // the destructor writes the line offset table
+    return bytes;
+}
+
+OpenExrHeader read_openexr_header(const fs::path& path) {
+    Imf::InputFile in(path.c_str());
+    const Imf::Header& header = in.header();
+    const Imath::Box2i data = header.dataWindow();
+    const Imath::Box2i display = header.displayWindow();
+    OpenExrHeader h;
+    h.width = static_cast<long long>(data.max.x) - data.min.x + 1;
+    h.height = static_cast<long long>(data.max.y) - data.min.y + 1;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) ++h.channels;
+    h.placement = {data.min.x, data.min.y, display.max.x - display.min.x + 1,
+                   display.max.y - display.min.y + 1};
+    h.display_x = display.min.x;
+    h.display_y = display.min.y;
+    return h;
 }
 
 OpenExrFile read_openexr(const fs::path& path) {

@@ -9,11 +9,13 @@
 /// layers by name; within a layer R, G, B, A first, then the rest by name (so "R G B" reads
 /// back as R, G, B, although the file stores them sorted B, G, R). Metadata: string, int
 /// and float attributes, plus "compression" as its name ("zip", "none", ...).
-/// The caller does the atomic temp-file/commit dance (exr_io.cpp, exr_regions.cpp); these
-/// functions write exactly the path they are given. Errors throw std::runtime_error with
+/// Files are encoded into memory; the caller writes the bytes atomically (exr_io.cpp,
+/// exr_regions.cpp through image/atomic_file.h). Errors throw std::runtime_error with
 /// OpenEXR's message (callers prefix the file name). Thread safe for distinct paths.
+#include <cstdint>
 #include <filesystem>
 #include <span>
+#include <vector>
 
 #include "image/exr_io.h"
 #include "image/image.h"
@@ -30,9 +32,27 @@ struct ExrPlacement {
 /// True when the file starts with OpenEXR's magic number (20000630 little endian).
 bool has_exr_magic(const std::filesystem::path& path);
 
-void write_openexr(const std::filesystem::path& path, const Image& image,
-                   std::span<const ImageAttribute> metadata, ExrPixelType pixel_type,
-                   const ExrPlacement& placement);
+/// The OpenEXR file of `image` at `placement`, as bytes.
+std::vector<unsigned char> encode_openexr(const Image& image, std::span<const ImageAttribute> metadata,
+                                          ExrPixelType pixel_type, const ExrPlacement& placement);
+
+/// What a file's header claims, read before any pixel is allocated (a 240 KB file can claim
+/// 30000 x 30000 x 4 channels).
+struct OpenExrHeader {
+    long long width = 0, height = 0;
+    int channels = 0;
+    ExrPlacement placement;
+    int display_x = 0, display_y = 0;
+};
+OpenExrHeader read_openexr_header(const std::filesystem::path& path);
+
+/// Shared by exr_io.cpp and exr_regions.cpp; each throws ImageIoError naming `path`.
+/// An empty image or a pixel count that does not match its size.
+void check_image_shape(const std::filesystem::path& path, const Image& image);
+/// Not a regular file (a FIFO, device or directory would block or stream forever).
+void check_regular_file(const std::filesystem::path& path);
+/// read_openexr, after the header's pixel bytes were checked against `max_pixel_bytes`.
+OpenExrFile read_openexr_within(const std::filesystem::path& path, std::uint64_t max_pixel_bytes);
 
 struct OpenExrFile {
     ImageFile file;

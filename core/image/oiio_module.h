@@ -33,16 +33,22 @@ struct OiioCodecs {
     int abi_version;
     /// Reads the first subimage of any file OpenImageIO reads.
     std::string (*read_file)(const char* path, DecodedImage& out);
+    /// The size and channels of an image held in memory, from its header only (no pixels
+    /// decoded), so a caller can budget before decoding; `name` picks the reader.
+    std::string (*probe_memory)(const unsigned char* bytes, std::size_t size, const char* name,
+                                DecodedImage& out);
     /// Decodes an image held in memory; `name` (e.g. "image.png") picks the reader. Pixels
     /// are read only when the size passes `max_side` (0: no limit) and depth is 1.
     std::string (*decode_memory)(const unsigned char* bytes, std::size_t size, const char* name,
                                  int max_side, DecodedImage& out);
-    /// Writes 8-bit interleaved pixels; the extension of `path` picks the format.
-    std::string (*write_uint8)(const char* path, int width, int height, int channels,
-                               const unsigned char* pixels);
+    /// Encodes 8-bit interleaved pixels into `bytes`; the extension of `name` (e.g.
+    /// "p.png") picks the format.
+    std::string (*encode_uint8)(const char* name, int width, int height, int channels,
+                                const unsigned char* pixels, std::vector<unsigned char>& bytes);
+    /// Whether OpenImageIO has a writer for the extension of `name`.
+    bool (*has_writer)(const char* name);
 };
-
-inline constexpr int kOiioCodecsAbi = 1;
+inline constexpr int kOiioCodecsAbi = 2;
 
 /// The module's table, loading the module on the first call. Throws std::runtime_error when
 /// the module cannot be loaded.

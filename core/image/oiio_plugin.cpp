@@ -4,6 +4,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <exception>
 
 #include "image/oiio_module.h"
@@ -75,25 +76,53 @@ std::string decode_memory(const unsigned char* bytes, std::size_t size, const ch
     }
 }
 
-std::string write_uint8(const char* path, int width, int height, int channels,
-                        const unsigned char* pixels) noexcept {
+std::string probe_memory(const unsigned char* bytes, std::size_t size, const char* name,
+                         DecodedImage& out) noexcept {
     try {
-        auto out = OIIO::ImageOutput::create(path);
-        if (!out) return "no writer for this extension: " + OIIO::geterror();
-        const OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
-        bool ok = out->open(path, spec);
-        ok = ok && out->write_image(OIIO::TypeDesc::UINT8, pixels);
-        std::string error = ok ? std::string() : out->geterror();
-        ok = out->close() && ok;
-        if (!ok && error.empty()) error = out->geterror();
-        return ok ? std::string() : (error.empty() ? std::string("write failed") : error);
+        OIIO::Filesystem::IOMemReader reader(bytes, size);
+        auto in = OIIO::ImageInput::open(name, nullptr, &reader);
+        if (!in) return "cannot decode image: " + OIIO::geterror();
+        take_spec(in->spec(), out);
+        out.channels.resize(static_cast<std::size_t>(std::max(in->spec().nchannels, 0)));
+        return {};
     } catch (const std::exception& e) {
         return e.what();
     }
 }
 
+std::string encode_uint8(const char* name, int width, int height, int channels,
+                         const unsigned char* pixels, std::vector<unsigned char>& bytes) noexcept {
+    try {
+        auto out = OIIO::ImageOutput::create(name);
+        if (!out) return "no writer for this extension: " + OIIO::geterror();
+        // Encoded into memory (OpenImageIO's ioproxy), so the caller writes the bytes
+        // through its atomic file (image/atomic_file.h).
+        OIIO::Filesystem::IOVecOutput memory(bytes);
+        OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+        void* proxy = &memory;
+        spec.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+        bool ok = out->open(name, spec);
+        ok = ok && out->write_image(OIIO::TypeDesc::UINT8, pixels);
+        std::string error = ok ? std::string() : out->geterror();
+        ok = out->close() && ok;
+        if (!ok && error.empty()) error = out->geterror();
+        return ok ? std::string() : (error.empty() ? std::string("encoding failed") : error);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+}
+
+bool has_writer(const char* name) noexcept {
+    try {
+        return OIIO::ImageOutput::create(name) != nullptr;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 constexpr tripla::detail::OiioCodecs kCodecs = {tripla::detail::kOiioCodecsAbi, read_file,
-                                                decode_memory, write_uint8};
+                                                probe_memory, decode_memory, encode_uint8,
+                                                has_writer};
 
 }  // namespace
 
