@@ -46,13 +46,6 @@ struct OpenExrHeader {
 };
 OpenExrHeader read_openexr_header(const std::filesystem::path& path);
 
-/// Shared by exr_io.cpp and exr_regions.cpp; each throws ImageIoError naming `path`.
-/// An empty image or a pixel count that does not match its size.
-void check_image_shape(const std::filesystem::path& path, const Image& image);
-/// Not a regular file (a FIFO, device or directory would block or stream forever).
-void check_regular_file(const std::filesystem::path& path);
-/// read_openexr, after the header's pixel bytes were checked against `max_pixel_bytes`.
-OpenExrFile read_openexr_within(const std::filesystem::path& path, std::uint64_t max_pixel_bytes);
 
 struct OpenExrFile {
     ImageFile file;
@@ -61,5 +54,13 @@ struct OpenExrFile {
 };
 
 OpenExrFile read_openexr(const std::filesystem::path& path);
+
+/// Shared by exr_io.cpp and exr_regions.cpp; each throws ImageIoError naming `path`.
+/// An empty image or a pixel count that does not match its size.
+void check_image_shape(const std::filesystem::path& path, const Image& image);
+/// Not a regular file (a FIFO, device or directory would block or stream forever).
+void check_regular_file(const std::filesystem::path& path);
+/// read_openexr, after the header's pixel bytes were checked against `max_pixel_bytes`.
+OpenExrFile read_openexr_within(const std::filesystem::path& path, std::uint64_t max_pixel_bytes);
 
 }  // namespace tripla::detail
