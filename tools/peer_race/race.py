@@ -13,7 +13,8 @@ For every scene:
 4. equal spp: --runs alternating runs of each (tripla, Mitsuba, tripla, ...); medians of the
    whole-process wall time and of each renderer's own render time;
 5. equal error: the target is Mitsuba's relMSE at --spp; tripla renders at --spp, --spp/2,
-   ... and the smallest count that is at most the target is timed (--runs, median).
+   ... and the smallest count that is at most the target is timed (--runs, median), again
+   alternating with Mitsuba at --spp.
 relMSE is core/image/image_metrics' (via tripla_image_diff, epsilon 1e-2). Writes JSON and a
 markdown table with the command, machine and git revision.
 """
@@ -129,12 +130,18 @@ class Race:
                 break
             spp //= 2
         if chosen:
-            runs = [self.tripla(scene, chosen[0], 0, os.path.join(d, f'tripla_{chosen[0]}.exr')) for _ in range(a.runs)]
+            # Timed again, alternating with Mitsuba at --spp, so that the ratio comes from
+            # runs made under the same machine load (a shared machine drifts between phases).
+            runs, m_again = [], []
+            for _ in range(a.runs):
+                runs.append(self.tripla(scene, chosen[0], 0, os.path.join(d, f'tripla_{chosen[0]}.exr')))
+                m_again.append(self.mitsuba(scene, a.spp, 0, m_img))
             result['equal_error'] = {
                 'target_rel_mse': target, 'tripla_spp': chosen[0], 'tripla_rel_mse': chosen[1],
                 'tripla_wall_s': med(runs, 'wall_s'), 'tripla_render_s': med(runs, 'render_s'),
-                'speedup_wall': result['equal_spp']['mitsuba_wall_s'] / med(runs, 'wall_s'),
-                'speedup_render': result['equal_spp']['mitsuba_render_s'] / med(runs, 'render_s')}
+                'mitsuba_wall_s': med(m_again, 'wall_s'), 'mitsuba_render_s': med(m_again, 'render_s'),
+                'speedup_wall': med(m_again, 'wall_s') / med(runs, 'wall_s'),
+                'speedup_render': med(m_again, 'render_s') / med(runs, 'render_s')}
         else:
             result['equal_error'] = {'target_rel_mse': target, 'tripla_spp': None,
                                      'note': f'tripla at {a.spp} spp does not reach the target'}
