@@ -1,7 +1,6 @@
 #include "image/oiio_module.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>

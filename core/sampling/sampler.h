@@ -218,8 +218,9 @@ class SobolSampler;
 /// refills when the pixel seed changes). Not thread safe: one per thread or task.
 class SobolSeedCache {
 public:
-    /// Draws memoised per pixel: a path of the default --max-depth 8 makes 4 draws per
-    /// vertex plus the camera's, about 40; 256 covers depth 64. Later draws are hashed each
+    /// Draws memoised per pixel: a path makes the camera's draw plus at most 4 per vertex
+    /// (two for next-event estimation, the BSDF's, Russian roulette's), so at most 33 at the
+    /// default --max-depth 8, and 256 covers --max-depth 63. Later draws are hashed each
     /// time.
     static constexpr std::uint32_t capacity = 256;
 
