@@ -7,8 +7,9 @@
 
 namespace tripla {
 
-/// `text` with every byte outside printable ASCII (0x20..0x7e) written as \xNN and, past
-/// `max_chars` output characters, cut and ended with "... (N more bytes)".
-std::string one_line(std::string_view text, std::size_t max_chars);
+/// `text` with every byte outside printable ASCII (0x20..0x7e) written as \xNN, every
+/// single-quoted part (a parser's "last read: '...'") cut after `max_quoted` bytes with
+/// "...", and past `max_chars` output characters, cut and ended with "... (N more bytes)".
+std::string one_line(std::string_view text, std::size_t max_chars, std::size_t max_quoted = 60);
 
 }  // namespace tripla

@@ -169,6 +169,7 @@ def main():
     elif case == "truncated_data_uri":
         d["buffers"].append({"uri": "data:application/octet-stream;base64," +
                              base64.b64encode(b"\0" * 1500000).decode(), "byteLength": 1500000})
+        d["buffers"] = d.pop("buffers")  # last in the text, so the cut lands inside the URI
         text = json.dumps(d)
         path = os.path.join(out, "truncated.gltf")
         with open(path, "w") as f:

@@ -173,7 +173,7 @@ case $item in
     expect 0 "tex.png : is a directory" --info "$(gen image_dir)"
     f=$(gen truncated_data_uri)
     expect 1 "truncated.gltf: invalid JSON" --info "$f"
-    check "message of $(wc -c <"$work/err") bytes" test "$(wc -c <"$work/err")" -lt 600
+    check "message of $(wc -c <"$work/err") bytes" test "$(wc -c <"$work/err")" -lt 300
     expect 1 'not_json.gltf: invalid JSON' --info "$(gen png_as_gltf)"
     check "raw bytes in the message: $(od -c "$work/err" | head -3)" test -z "$(LC_ALL=C grep -P '[^\x20-\x7e\n]' "$work/err")"
     check "the 0x89 byte is not escaped" grep -qF '\x89' "$work/err"

@@ -5,15 +5,29 @@
 if(NOT TRIPLA_FUZZ)
     return()
 endif()
+# The fuzzed code is tripla_core without the renderer: clang 14 cannot compile
+# render/isect_dispatch.cpp (lambdas capturing structured bindings are C++20 that clang
+# supports from version 16), and no fuzz target reaches render().
+get_target_property(_core_sources tripla_core SOURCES)
+list(FILTER _core_sources EXCLUDE REGEX "isect_dispatch\\.cpp$")
+add_library(tripla_core_fuzz STATIC ${_core_sources})
+target_include_directories(tripla_core_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/core)
+target_link_libraries(tripla_core_fuzz PUBLIC tripla_fp
+    PUBLIC TBB::tbb
+    PRIVATE tripla_warnings TinyGLTF::TinyGLTF OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+            PkgConfig::GMPXX PkgConfig::MPFR)
+
+add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
+                                ${PROJECT_SOURCE_DIR}/tests/unit/scene/lsan_suppressions.cpp)
 add_executable(tripla_fuzz_exr_part fuzz_exr_part.cpp)
 add_executable(tripla_fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
 target_include_directories(tripla_fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_compile_definitions(tripla_fuzz_cli PRIVATE TRIPLA_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 target_link_libraries(tripla_fuzz_cli PRIVATE CLI11::CLI11)
-foreach(target tripla_fuzz_exr_part tripla_fuzz_cli)
+foreach(target tripla_fuzz_gltf tripla_fuzz_exr_part tripla_fuzz_cli)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(${target} PRIVATE tripla_core tripla_warnings)
+    target_link_libraries(${target} PRIVATE tripla_core_fuzz tripla_warnings)
 endforeach()
 # Seeds: the committed corpus, plus for the loader the shipped scenes and, when the Debian
 # package is installed, assimp's glTF 2 fixtures (read in place, not copied).

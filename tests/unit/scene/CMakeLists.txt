@@ -15,15 +15,9 @@ target_compile_definitions(tripla_tests_scene PRIVATE
     TRIPLA_APP="$<TARGET_FILE:tripla>")
 add_dependencies(tripla_tests_scene tripla)
 
-# Fuzz target of the loader (tests/unit/scene/fuzz_gltf.cpp says how to run it). With clang
-# and TRIPLA_FUZZ=ON it is a libFuzzer binary; the replay/mutation driver builds with any
-# compiler and runs under the sanitizers of the dev preset.
-if(TRIPLA_FUZZ)
-    add_executable(tripla_fuzz_gltf fuzz_gltf.cpp lsan_suppressions.cpp)
-    target_compile_options(tripla_fuzz_gltf PRIVATE -fsanitize=fuzzer)
-    target_link_options(tripla_fuzz_gltf PRIVATE -fsanitize=fuzzer)
-    target_link_libraries(tripla_fuzz_gltf PRIVATE tripla_core tripla_warnings)
-endif()
+# Fuzz target of the loader (tests/unit/scene/fuzz_gltf.cpp says how to run it): the
+# libFuzzer build is tests/fuzz/CMakeLists.txt's; the replay/mutation driver builds with
+# any compiler and runs under the sanitizers of the dev preset.
 add_executable(tripla_fuzz_gltf_replay EXCLUDE_FROM_ALL fuzz_gltf.cpp lsan_suppressions.cpp)
 target_compile_definitions(tripla_fuzz_gltf_replay PRIVATE TRIPLA_FUZZ_DRIVER)
 target_link_libraries(tripla_fuzz_gltf_replay PRIVATE tripla_core tripla_warnings)

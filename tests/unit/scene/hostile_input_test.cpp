@@ -335,6 +335,10 @@ TEST(GltfLoad, SparseCountBeyondIntIsNamed) {
 TEST(OneLine, EscapesBinaryAndCutsLongText) {
     EXPECT_EQ(one_line("ok \x89PNG\n", 100), "ok \\x89PNG\\x0a");
     EXPECT_EQ(one_line(std::string(1000, 'a'), 10), "aaaaaaaaaa... (990 more bytes)");
+    EXPECT_EQ(one_line("read: '" + std::string(1000, 'b') + "' at 3", 100, 4), "read: 'bbbb...' at 3");
+    EXPECT_EQ(one_line("read: '" + std::string(1000, 'b'), 100, 4), "read: 'bbbb...");
+    const std::string apostrophe = "node 8: the camera's world transform is degenerate: " + std::string(80, 'c');
+    EXPECT_EQ(one_line(apostrophe, 200, 4), apostrophe);
 }
 
 TEST(GltfLoad, ParserMessagesStayShortAndPrintable) {
@@ -346,7 +350,7 @@ TEST(GltfLoad, ParserMessagesStayShortAndPrintable) {
         load_text(t);
         FAIL() << "loaded";
     } catch (const SceneError& e) {
-        EXPECT_LT(std::strlen(e.what()), 600u) << std::strlen(e.what());
+        EXPECT_LT(std::strlen(e.what()), 300u) << e.what();
     }
     const std::vector<unsigned char> png = grey_png(4);
     try {
