@@ -40,7 +40,7 @@ set(_seeds_cli ${CMAKE_CURRENT_SOURCE_DIR}/corpus/cli)
 foreach(name gltf exr_part cli)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
     add_test(NAME tripla_fuzz_${name}_60s
-             COMMAND tripla_fuzz_${name} -max_total_time=60 -timeout=10 -rss_limit_mb=4096
+             COMMAND tripla_fuzz_${name} -max_total_time=60 -timeout=10 -rss_limit_mb=4096 -close_fd_mask=3
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${_seeds_${name}})
     set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 120)

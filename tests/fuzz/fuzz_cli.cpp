@@ -1,6 +1,7 @@
 // Fuzz target of the command-line parser: the input is split at NUL bytes into argv, and
 // parse_cli must return options or an exit code, never crash or read out of bounds.
-// CLI11 prints help and errors; stdout and stderr go to /dev/null. tests/fuzz/README.md.
+// CLI11 prints help and errors: run with -close_fd_mask=3 (libFuzzer keeps its own copy of
+// stderr for its reports). tests/fuzz/README.md.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -8,11 +9,6 @@
 #include <vector>
 
 #include "cli.h"
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) return 1;
-    return 0;
-}
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     std::vector<std::string> args{"tripla"};

@@ -1,11 +1,8 @@
 // Fuzz target of the glTF loader: any bytes must give a Scene or a SceneError, never a crash,
 // an out-of-bounds read (ASan) or undefined behaviour (UBSan).
 //
-// With clang (libFuzzer):
-//   cmake -S . -B build/fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DTRIPLA_FUZZ=ON
-//         -DCMAKE_C_COMPILER=clang -DTRIPLA_SANITIZE=ON      (one command)
-//   cmake --build build/fuzz --target tripla_fuzz_gltf
-//   build/fuzz/tests/unit/scene/tripla_fuzz_gltf -max_total_time=600 corpus/ scenes/
+// With clang (libFuzzer): the build and the commands are in tests/fuzz/README.md
+// (target tripla_fuzz_gltf, defined in tests/fuzz/CMakeLists.txt).
 // Without clang (GCC has no libFuzzer), the same entry point is built with a small driver
 // (TRIPLA_FUZZ_DRIVER) that replays the files given and then mutates them deterministically:
 //   build/dev/tests/unit/scene/tripla_fuzz_gltf_replay [-n ITERATIONS] FILE...
