@@ -46,6 +46,8 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         entry_of_triangle_[t] = static_cast<std::uint32_t>(entries_.size());
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
+        const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, &m});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -59,9 +61,12 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         if (!(power > 0.0) || !std::isfinite(power)) continue;
         entries_.push_back({Entry::Kind::punctual, i});
         area_.push_back(0.0f);
+        emitters_.push_back({});  // unused: keeps emitters_ indexed by entry
         weights.push_back(power);
     }
     if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
+    for (std::uint32_t i = 0; i < entries_.size(); ++i)
+        if (entries_[i].kind == Entry::Kind::triangle) emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
 }
 
 bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
@@ -69,17 +74,18 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
     const AliasTable::Sample pick = table_.sample(u_select);
     const Entry& e = entries_[pick.index];
     if (e.kind == Entry::Kind::triangle) {
-        const Triangle& tri = scene_.triangles[e.index];
+        const EmitterTriangle& tri = emitters_[pick.index];
         const Vec2f b = sample_uniform_triangle(u_point);
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
-        out.point_normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        out.point_normal = tri.normal;
+        out.point_spawn_normal = tri.spawn_normal;
         const Vec3f to = out.point - p;
         const float d2 = dot(to, to);
         if (!(d2 > 0.0f)) return false;
         out.distance = std::sqrt(d2);
         out.wi = to / out.distance;
-        const Material& m = scene_.materials[scene_.triangle_material[e.index]];
+        const Material& m = *tri.material;
         const float cos_light = dot(out.point_normal, -out.wi);
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
@@ -92,7 +98,9 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
             uv = {a * t0.u + b.x * t1.u + b.y * t2.u, a * t0.v + b.x * t1.v + b.y * t2.v};
         }
         out.radiance = emitted_radiance(scene_, m, uv, out.point_normal, -out.wi);
-        out.pdf = pick.pmf / area_[pick.index] * d2 / abs_cos;
+        // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
+        // quotient was stored per emitter.
+        out.pdf = tri.pmf_over_area * d2 / abs_cos;
         out.delta = false;
         return std::isfinite(out.pdf) && out.pdf > 0.0f;
     }
@@ -128,7 +136,7 @@ float LightSampler::pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_n
     const Vec3f to = q - p;
     const float d2 = dot(to, to);
     const float abs_cos = std::abs(dot(q_normal, to)) / std::sqrt(d2);
-    return table_.pmf(e) / area_[e] * d2 / abs_cos;
+    return emitters_[e].pmf_over_area * d2 / abs_cos;
 }
 
 }  // namespace tripla

@@ -1,12 +1,12 @@
 #include "scene/texture.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
+#include "image/oiio_module.h"
+#include "scene/memory_budget.h"
 #include "scene/scene_error.h"
 
 namespace tripla {
@@ -77,7 +77,8 @@ Rgba sample_texture(const Texture& t, float u, float v) noexcept {
     return lerp(top, bottom, fy);
 }
 
-Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what) {
+Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
+                       MemoryBudget* budget) {
     // OpenImageIO picks the reader from the file name's extension, so the in-memory bytes
     // get a name from their magic number. Only PNG and JPEG are glTF 2.0 core image types.
     const char* name = nullptr;
@@ -88,30 +89,43 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
         name = "image.jpg";
     if (name == nullptr) throw SceneError(what + ": not a PNG or JPEG image");
 
-    OIIO::Filesystem::IOMemReader reader(bytes.data(), bytes.size());
-    auto in = OIIO::ImageInput::open(name, nullptr, &reader);
-    if (!in) throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    const int channels = spec.nchannels;
     // 8192 per side: the largest textures glTF assets ship (8K); it also bounds what a
     // hostile header can make us allocate, 8192² texels × 16 bytes = 1 GiB.
     constexpr int kMaxSide = 8192;
-    if (spec.width <= 0 || spec.height <= 0 || spec.width > kMaxSide ||
-        spec.height > kMaxSide || spec.depth != 1 || channels < 1)
-        throw SceneError(what + ": unsupported image size " + std::to_string(spec.width) +
-                         "x" + std::to_string(spec.height) + "x" +
-                         std::to_string(channels) + " channels");
-    const auto w = static_cast<std::size_t>(spec.width);
-    const auto h = static_cast<std::size_t>(spec.height);
-    const auto nc = static_cast<std::size_t>(channels);
-    std::vector<float> pixels(w * h * nc);
-    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-        throw SceneError(what + ": cannot decode image: " + OIIO::geterror());
-    in->close();
+    const detail::OiioCodecs* codecs = nullptr;
+    detail::DecodedImage image;
+    std::string error;
+    try {
+        codecs = &detail::oiio_codecs();
+        // The header first, so the budget is checked before any pixel is decoded.
+        error = codecs->probe_memory(bytes.data(), bytes.size(), name, image);
+    } catch (const std::exception& e) {
+        error = e.what();
+    }
+    if (!error.empty()) throw SceneError(what + ": " + error);
+    if (image.width <= 0 || image.height <= 0 || image.width > kMaxSide ||
+        image.height > kMaxSide || image.depth != 1 || image.channels.empty())
+        throw SceneError(what + ": unsupported image size " + std::to_string(image.width) +
+                         "x" + std::to_string(image.height) + "x" +
+                         std::to_string(image.channels.size()) + " channels");
+    const auto w = static_cast<std::size_t>(image.width);
+    const auto h = static_cast<std::size_t>(image.height);
+    const auto nc = image.channels.size();
+    // The decoder's float pixels (freed below) and the kept RGBA texels.
+    const std::uint64_t decoded_bytes = w * h * nc * sizeof(float);
+    if (budget)
+        budget->reserve(decoded_bytes + w * h * sizeof(Rgba),
+                        what + " (" + std::to_string(w) + " x " + std::to_string(h) + " texels)");
+    error = codecs->decode_memory(bytes.data(), bytes.size(), name, kMaxSide, image);
+    if (!error.empty()) throw SceneError(what + ": " + error);
+    if (image.channels.size() != nc || static_cast<std::size_t>(image.width) != w ||
+        static_cast<std::size_t>(image.height) != h)
+        throw SceneError(what + ": the decoded image differs from its header");
+    const std::vector<float>& pixels = image.pixels;
 
     Texture t;
-    t.width = spec.width;
-    t.height = spec.height;
+    t.width = image.width;
+    t.height = image.height;
     t.srgb = srgb;
     t.texels.resize(w * h);
     for (std::size_t i = 0; i < w * h; ++i) {
@@ -133,6 +147,7 @@ Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const st
         }
         t.texels[i] = c;
     }
+    if (budget) budget->release(decoded_bytes);
     return t;
 }
 

@@ -2,7 +2,8 @@
 /// Decoded textures: RGBA float texels in linear space (sRGB textures are converted at
 /// load), row 0 at the top, since glTF puts uv (0, 0) at the image's top-left corner.
 /// `sample_texture` honours the glTF sampler's wrap modes and magnification filter; a NaN
-/// uv samples texel (0, 0) rather than reading out of bounds. Decoding uses OpenImageIO.
+/// uv samples texel (0, 0) rather than reading out of bounds. Decoding uses OpenImageIO
+/// through its dlopen'ed module (image/oiio_module.h), loaded by the first texture.
 /// Textures are immutable after load: sampling is thread safe.
 #include <cstdint>
 #include <span>
@@ -10,6 +11,8 @@
 #include <vector>
 
 namespace tripla {
+
+class MemoryBudget;
 
 struct Rgba {
     float r = 0, g = 0, b = 0, a = 1;
@@ -35,7 +38,10 @@ float srgb_to_linear(float c) noexcept;
 
 /// Decodes a PNG or JPEG image held in memory into RGBA texels (grey expands to RGB, a
 /// missing alpha is 1); with `srgb`, RGB (not alpha) is converted to linear. Throws
-/// SceneError naming `what` when the bytes are not a decodable image.
-Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what);
+/// SceneError naming `what` when the bytes are not a decodable image. With a `budget`, the
+/// decoded size (from the header, before any pixel is decoded) is reserved in it, and
+/// MemoryBudgetError is thrown when it does not fit.
+Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
+                       MemoryBudget* budget = nullptr);
 
 }  // namespace tripla
