@@ -14,8 +14,8 @@
 #include "progress.h"
 #include "signals.h"
 #include "render/render.h"
-#include "render/render_part.h"
-#include "render/scene_hash.h"
+#include "split/render_part.h"
+#include "scene/scene_hash.h"
 #include "render/timing_report.h"
 #include "scene/gltf_load.h"
 #include "scene/memory_budget.h"
@@ -138,7 +138,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     provenance.environment = o.render.environment;
     provenance.load_ms = context.load_ms;
 
-    const std::uint32_t spp = o.render.sample_count ? o.render.sample_count : o.render.spp - o.render.sample_first;
+    const std::uint32_t spp = tripla::samples_taken(o.render);
     const std::uint64_t samples = static_cast<std::uint64_t>(spp) * region.width() * region.height();
     tripla::app::ProgressBar bar(samples);
     tripla::RenderResult result;

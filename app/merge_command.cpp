@@ -8,8 +8,8 @@
 #include "image/exr_io.h"
 #include "image/exr_regions.h"
 #include "output.h"
-#include "render/merge_parts.h"
-#include "render/merged_report.h"
+#include "split/merge_parts.h"
+#include "split/merged_report.h"
 #include "scene/memory_budget.h"
 
 namespace tripla::app {

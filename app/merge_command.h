@@ -1,6 +1,6 @@
 #pragma once
 // `tripla merge PART.exr... -o out.exr [--report merged.json] [--force]`: reads the parts,
-// lets render/merge_parts.h check and combine them, writes the image and the report.
+// lets split/merge_parts.h check and combine them, writes the image and the report.
 #include "cli.h"
 
 namespace tripla::app {

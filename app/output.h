@@ -10,7 +10,7 @@
 #include "cli.h"
 #include "image/atomic_file.h"
 #include "render/render.h"
-#include "render/render_part.h"
+#include "split/render_part.h"
 #include "scene/scene.h"
 
 namespace tripla::app {
@@ -40,7 +40,7 @@ struct EncodedOutput {
 /// (image/atomic_file.h). Throws ImageIoError naming the file; then no output was made.
 void write_outputs(const std::vector<EncodedOutput>& outputs, bool force);
 
-/// The EXR (render/render_part.h: channels, metadata, a crop's data window) and, if asked,
+/// The EXR (split/render_part.h: channels, metadata, a crop's data window) and, if asked,
 /// the PNG preview of a render, encoded.
 std::vector<EncodedOutput> encode_images(const CliOptions& options, const RenderResult& result,
                                          const RenderProvenance& provenance);

@@ -10,7 +10,7 @@
 /// bit-identical for any thread count.
 /// Depth averages only the samples that hit (a finite depth); a pixel where every sample
 /// missed has depth +inf, and depth_hits says how many samples each average holds (what a
-/// merge of split renders weights by, render/merge_parts.cpp).
+/// merge of split renders weights by, split/merge_parts.cpp).
 /// Thread safety: add_sample on different pixels from different threads is safe; one
 /// pixel must be written by one thread at a time. averages() must not overlap writes.
 /// NaN/Inf: a non-finite radiance sample is counted as a sample of value 0 and in

@@ -3,13 +3,9 @@ target_sources(tripla_core PRIVATE
     camera_rays.cpp
     surface.cpp
     light_sampler.cpp
-    isect_dispatch.cpp
+    render.cpp
     timing_report.cpp
-    machine_info.cpp
-    scene_hash.cpp
-    render_part.cpp
-    merge_parts.cpp
-    merged_report.cpp)
+    machine_info.cpp)
 target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 
 # The build's provenance (render/machine_info.h): flags as configured, git revision stamped at

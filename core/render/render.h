@@ -12,7 +12,7 @@
 /// A part of a split render (`crop`, `sample_first`/`sample_count`) computes, for its pixels
 /// and sample indices, exactly the values of the whole render (the sampler and the camera
 /// ray take the pixel's coordinates in the full image), so merging parts reproduces it
-/// (render/merge_parts.h; tests/unit/render/split_merge_test.cpp).
+/// (split/merge_parts.h; tests/unit/render/split_merge_test.cpp).
 /// Thread safety: uses its own TBB arena; the scene is only read.
 #include <cstdint>
 #include <functional>

@@ -14,7 +14,7 @@ namespace tripla {
 
 /// The triangle record a render traverses with (`--isect`): an index into ShippedRecords,
 /// the registry of geom/records.h, whose first record is the default. render() chooses the
-/// record's template from it once (render/isect_dispatch.cpp); everything below is a
+/// record's template from it once (render/render.cpp); everything below is a
 /// template on the record type. Names, parsing and help are derived from the registry.
 struct IsectKind {
     std::uint8_t index = 0;
@@ -56,12 +56,18 @@ struct RenderOptions {
     AovSet aovs;
     double time_limit_s = 0;  ///< 0: none; else stop after the pass running at that time
 
-    // A part of a split render (`--crop`, `--sample-range`; render/merge_parts.h puts parts
+    // A part of a split render (`--crop`, `--sample-range`; split/merge_parts.h puts parts
     // back together). Every sample is a pure function of (pixel of the full image, sample
     // index, seed), so a part computes exactly the values the whole render would there.
     std::optional<PixelRegion> crop;  ///< only these pixels of the full image; nullopt: all
     std::uint32_t sample_first = 0;   ///< first sample index taken
     std::uint32_t sample_count = 0;   ///< samples taken from sample_first; 0: up to spp
 };
+
+/// The sample indices a render (or a part of one) takes per pixel: sample_count from
+/// sample_first, or all up to spp when sample_count is 0.
+inline std::uint32_t samples_taken(const RenderOptions& o) noexcept {
+    return o.sample_count ? o.sample_count : o.spp - o.sample_first;
+}
 
 }  // namespace tripla

@@ -1,5 +1,5 @@
 #pragma once
-// The render loop for one record type and one BSDF type (isect_dispatch.cpp instantiates
+// The render loop for one record type and one BSDF type (render/render.cpp instantiates
 // it): tiles of 16 x 16 pixels in parallel, one task per tile for all of its samples (with
 // --time-limit, one pass per sample index instead, so the render can stop between passes).
 #include <oneapi/tbb/blocked_range2d.h>
@@ -32,7 +32,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     // whole render's values).
     const PixelRegion region = options.crop ? *options.crop : PixelRegion{0, 0, width, height};
     const std::uint32_t sample_first = options.sample_first;
-    const std::uint32_t sample_count = options.sample_count ? options.sample_count : options.spp - sample_first;
+    const std::uint32_t sample_count = samples_taken(options);
     RenderResult result;
     result.width = region.width();
     result.height = region.height();

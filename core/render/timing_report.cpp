@@ -29,7 +29,7 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     j["spp_requested"] = s.spp_requested;
     j["spp"] = s.spp_done;
     // A part of a split render says which pixels and samples it holds (the whole image and
-    // [0, spp) otherwise); tripla merge sums the parts' reports (render/merged_report.h).
+    // [0, spp) otherwise); tripla merge sums the parts' reports (split/merged_report.h).
     j["region"] = {s.region.x0, s.region.y0, s.region.x1, s.region.y1};
     j["samples"] = {{"first", s.sample_first}, {"count", s.spp_done}};
     j["seed"] = c.seed;

@@ -9,6 +9,7 @@ target_sources(tripla_core PRIVATE
     memory_budget.cpp
     message_text.cpp
     regular_file.cpp
+    scene_hash.cpp
     texture.cpp)
 
 # Debian 12's OpenImageIOTargets.cmake lists /usr/include/opencv4 among the include

@@ -19,7 +19,7 @@
 #include <sys/stat.h>
 
 #include "geom/triangle_geometry.h"
-#include "render/scene_hash.h"
+#include "scene/scene_hash.h"
 #include "scene/accessor_reader.h"
 #include "scene/gltf_context.h"
 #include "scene/gltf_json_check.h"

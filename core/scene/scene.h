@@ -59,7 +59,7 @@ struct Scene {
     std::filesystem::path source;
     /// 64-bit FNV-1a of the bytes the load read: the scene file, then each external file
     /// (its URI relative to the scene, NUL, its bytes) in the order tinygltf read them.
-    /// render/scene_hash.h records it in every render's provenance.
+    /// scene/scene_hash.h records it in every render's provenance.
     std::uint64_t content_hash = 0;
     /// The peak of the loader's memory estimate (scene/memory_budget.h), in bytes.
     std::uint64_t estimated_bytes = 0;

@@ -1,3 +1,9 @@
+# `tripla --info` on valid and malformed scenes, through the built binary (GoogleTest).
+tripla_add_tests(tripla_tests_app LABEL quick TIMEOUT 60 SOURCES cli_test.cpp)
+target_compile_definitions(tripla_tests_app PRIVATE
+    TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TRIPLA_APP="$<TARGET_FILE:tripla>")
+add_dependencies(tripla_tests_app tripla)
 add_test(NAME tripla_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:tripla> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_cli PROPERTIES LABELS quick TIMEOUT 120)
 add_test(NAME tripla_split_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/split_cli_test.sh $<TARGET_FILE:tripla> ${PROJECT_SOURCE_DIR}/scenes)

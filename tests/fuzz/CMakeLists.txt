@@ -6,10 +6,10 @@ if(NOT TRIPLA_FUZZ)
     return()
 endif()
 # The fuzzed code is tripla_core without the renderer: clang 14 cannot compile
-# render/isect_dispatch.cpp (lambdas capturing structured bindings are C++20 that clang
+# render/render.cpp (lambdas capturing structured bindings are C++20 that clang
 # supports from version 16), and no fuzz target reaches render().
 get_target_property(_core_sources tripla_core SOURCES)
-list(FILTER _core_sources EXCLUDE REGEX "isect_dispatch\\.cpp$")
+list(FILTER _core_sources EXCLUDE REGEX "render/render\\.cpp$")
 add_library(tripla_core_fuzz STATIC ${_core_sources})
 target_include_directories(tripla_core_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/core)
 target_link_libraries(tripla_core_fuzz PUBLIC tripla_fp

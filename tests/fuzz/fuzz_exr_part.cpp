@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <string>
 
-#include "render/render_part.h"
+#include "split/render_part.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     // The readers take a path (OpenEXR decodes from its own file stream): one file per

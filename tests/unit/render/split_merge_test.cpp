@@ -1,7 +1,7 @@
-// Split renders put back together (render/merge_parts.h): crops merge to the whole render
+// Split renders put back together (split/merge_parts.h): crops merge to the whole render
 // bit for bit, sample ranges to float rounding (the bound is derived below), through files
 // too; parts that do not belong together are refused with the files named.
-#include "render/merge_parts.h"
+#include "split/merge_parts.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "render/merged_report.h"
+#include "split/merged_report.h"
 #include "render/render.h"
-#include "render/scene_hash.h"
+#include "scene/scene_hash.h"
 #include "scene/gltf_load.h"
 
 namespace tripla {

@@ -1,4 +1,4 @@
-#include "render/render_part.h"
+#include "split/render_part.h"
 
 #include <cinttypes>
 #include <cstdio>

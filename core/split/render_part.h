@@ -3,7 +3,7 @@
 /// a part of a split render: the whole image and all samples [0, spp) unless `--crop` or
 /// `--sample-range` chose fewer (render_options.h). The metadata says which part, of what
 /// (scene hash, seed, intersector, camera, depth, environment, resolution, spp), and how
-/// long it took, so that render/merge_parts.h can check that parts belong together and
+/// long it took, so that split/merge_parts.h can check that parts belong together and
 /// put them back.
 ///
 /// Channels: R, G, B; then albedo.R/G/B, N.X/Y/Z, Z when requested. An image that holds

@@ -5,7 +5,7 @@
 /// JSON written by nlohmann-json, keys in a fixed order. Thread safe.
 #include <string>
 
-#include "render/merge_parts.h"
+#include "split/merge_parts.h"
 
 namespace tripla {
 

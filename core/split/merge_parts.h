@@ -17,7 +17,7 @@
 #include <span>
 #include <vector>
 
-#include "render/render_part.h"
+#include "split/render_part.h"
 
 namespace tripla {
 

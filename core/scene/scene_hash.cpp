@@ -1,4 +1,4 @@
-#include "render/scene_hash.h"
+#include "scene/scene_hash.h"
 
 #include <cstdio>
 

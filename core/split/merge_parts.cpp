@@ -1,4 +1,4 @@
-#include "render/merge_parts.h"
+#include "split/merge_parts.h"
 
 #include <algorithm>
 #include <cmath>

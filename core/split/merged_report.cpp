@@ -1,4 +1,4 @@
-#include "render/merged_report.h"
+#include "split/merged_report.h"
 
 #include <nlohmann/json.hpp>
 
