@@ -65,8 +65,6 @@ struct RecordList {
             if (names[i] == name) return i;
         return std::nullopt;
     }
-    template <class R>
-    static constexpr bool contains = (std::is_same_v<R, Rs> || ...);
     /// The list as another variadic template, e.g. ::testing::Types.
     template <template <class...> class T>
     using into = T<Rs...>;

@@ -13,8 +13,6 @@ using RegisteredRecordTypes = AllRecords::into<::testing::Types>;
 /// Every record of the registry in its stand-alone TriangleRecord form (ScalarForm: a
 /// per-pack record with a frame of its own): the scalar record contract.
 using ScalarRecordTypes = AllRecords::map<ScalarForm>::into<::testing::Types>;
-/// The shipped records in scalar form: what the render can run.
-using ShippedScalarTypes = ShippedRecords::map<ScalarForm>::into<::testing::Types>;
 
 /// A (record, width) pair for the wide-BVH typed tests.
 template <class R, int W>
