@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "render/render_plan.h"
 #include "scene/memory_budget.h"
 
 namespace tripla::app {
@@ -67,10 +68,10 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->capture_default_str();
     app.add_option("--width", r.width, "image width in pixels (default 640)")
         ->check(kWholeNumber)
-        ->check(CLI::Range(1u, kMaxImageSide));
+        ->check(CLI::Range(1u, tripla::kMaxImageSide));
     app.add_option("--height", r.height, "image height (default: from the camera's aspect ratio, else 3/4 of the width)")
         ->check(kWholeNumber)
-        ->check(CLI::Range(1u, kMaxImageSide));
+        ->check(CLI::Range(1u, tripla::kMaxImageSide));
     app.add_option("--max-depth", r.max_depth, "bounces after the camera (1 = direct light only)")
         ->check(kWholeNumber)
         ->check(CLI::Range(1u, 1024u))
@@ -183,7 +184,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
             return std::nullopt;
         }
     }
-    // main() checks the crop and the range (render.h, split_error) once the scene is loaded:
+    // plan_render (render/render_plan.h) checks the crop and the range once the scene is loaded:
     // the image size may come from its camera.
     if (env.size() == 3) r.environment = {env[0], env[1], env[2]};
     for (const std::string& a : aovs) {

@@ -9,10 +9,6 @@
 
 namespace tripla::app {
 
-/// Largest --width and --height, and the largest height a camera's aspect ratio may give:
-/// 32768 = 2^15 (a 32768² float RGB image is already 12 GiB).
-inline constexpr std::uint32_t kMaxImageSide = 1u << 15;
-
 /// `tripla merge PART.exr... -o out.exr`: put a split render back together.
 struct MergeOptions {
     std::vector<std::string> parts;

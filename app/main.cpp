@@ -52,21 +52,6 @@ int print_info(const tripla::app::CliOptions& o) {
     }
 }
 
-// Render-time memory per triangle beyond the scene's own arrays: the leaf records (48 B,
-// geom/record_concept.h), tri_id, BVH nodes and the SAH builder's temporaries. Measured
-// (README, "Reliability", memory estimate): peak RSS minus the scene's arrays minus the
-// 130 MiB baseline of the process is 233 B per triangle at 2M triangles and 279 B at 500k;
-// 300 B covers both.
-constexpr std::uint64_t kRenderBytesPerTriangle = 300;
-
-// The film: per pixel three double sums and two counters (image/film.h), eight more
-// doubles with AOVs, and the result's floats (3 RGB + 7 AOV) and the EXR's copy of them.
-std::uint64_t film_bytes(std::uint64_t pixels, bool aovs) {
-    const std::uint64_t film = 3 * sizeof(double) + 2 * sizeof(std::uint32_t) + (aovs ? 8 * sizeof(double) : 0);
-    const std::uint64_t result = (3 + (aovs ? 7 : 0)) * sizeof(float) * 2;
-    return pixels * (film + result);
-}
-
 int render_scene(const tripla::app::CliOptions& o) {
     // Every output is checked before any work: distinct, writable, replaceable.
     if (const std::string why = tripla::app::check_outputs(
@@ -91,44 +76,23 @@ int render_scene(const tripla::app::CliOptions& o) {
         std::fprintf(stderr, "tripla: %s\n", e.what());
         return 1;
     }
-    // Choosing the camera may fail on a bad --camera: check before the long part.
-    try {
-        if (!o.render.camera.empty()) tripla::select_camera(scene.cameras, o.render.camera);
-    } catch (const tripla::SceneError& e) {
-        std::fprintf(stderr, "tripla: %s: --camera %s: %s\n", o.scene.c_str(), o.render.camera.c_str(), e.what());
-        return 1;
-    }
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "tripla: warning: %s: %s\n", o.scene.c_str(), w.c_str());
-    const tripla::ImageSize size = tripla::image_size(scene, o.render);
-    // The height may come from the camera's aspectRatio: the same cap as --height.
-    if (size.height == 0 || size.height > tripla::app::kMaxImageSide) {
+    // Every decision before the long part, made once (render/render_plan.h).
+    tripla::RenderPlan plan;
+    try {
+        plan = tripla::plan_render(scene, o.render);
+    } catch (const tripla::PlanError& e) {
+        std::fprintf(stderr, "tripla: %s: %s\n", o.scene.c_str(), e.what());
+        return e.kind == tripla::PlanError::Kind::bad_scene_choice ? 1 : 2;
+    }
+    if (const tripla::RenderMemory& m = plan.memory; m.total() > o.max_memory) {
         std::fprintf(stderr,
-                     "tripla: %s: the camera's aspectRatio gives a %u x %u image for --width %u; the height "
-                     "must be 1 to %u (set --height, or another --width)\n",
-                     o.scene.c_str(), size.width, size.height, size.width, tripla::app::kMaxImageSide);
-        return 2;
-    }
-    // A part of a split render must fit the image, whose height may come from the camera.
-    if (const std::string why = tripla::split_error(o.render, size); !why.empty()) {
-        std::fprintf(stderr, "tripla: %s\n", why.c_str());
-        return 2;
-    }
-    const tripla::PixelRegion region = o.render.crop.value_or(tripla::PixelRegion{0, 0, size.width, size.height});
-    {
-        const bool aovs = o.render.aovs.albedo || o.render.aovs.normal || o.render.aovs.depth;
-        const std::uint64_t scene_bytes = tripla::scene_bytes(scene);
-        const std::uint64_t accel = scene.triangles.size() * kRenderBytesPerTriangle;
-        const std::uint64_t film = film_bytes(std::uint64_t{region.width()} * region.height(), aovs);
-        const std::uint64_t total = scene_bytes + accel + film;
-        if (total > o.max_memory) {
-            std::fprintf(stderr,
-                         "tripla: %s: the render needs an estimated %s (scene %s, acceleration structure %s, "
-                         "image %s), over the memory limit of %s (--max-memory)\n",
-                         o.scene.c_str(), tripla::format_bytes(total).c_str(), tripla::format_bytes(scene_bytes).c_str(),
-                         tripla::format_bytes(accel).c_str(), tripla::format_bytes(film).c_str(),
-                         tripla::format_bytes(o.max_memory).c_str());
-            return 1;
-        }
+                     "tripla: %s: the render needs an estimated %s (scene %s, acceleration structure %s, "
+                     "image %s), over the memory limit of %s (--max-memory)\n",
+                     o.scene.c_str(), tripla::format_bytes(m.total()).c_str(), tripla::format_bytes(m.scene).c_str(),
+                     tripla::format_bytes(m.accel).c_str(), tripla::format_bytes(m.film).c_str(),
+                     tripla::format_bytes(o.max_memory).c_str());
+        return 1;
     }
     tripla::RenderProvenance provenance;
     provenance.scene_hash = tripla::scene_hash(scene);
@@ -138,12 +102,10 @@ int render_scene(const tripla::app::CliOptions& o) {
     provenance.environment = o.render.environment;
     provenance.load_ms = context.load_ms;
 
-    const std::uint32_t spp = tripla::samples_taken(o.render);
-    const std::uint64_t samples = static_cast<std::uint64_t>(spp) * region.width() * region.height();
-    tripla::app::ProgressBar bar(samples);
+    tripla::app::ProgressBar bar(plan.samples());
     tripla::RenderResult result;
     try {
-        result = tripla::render(scene, o.render, [&](double f) { bar.update(f); });
+        result = tripla::render(scene, plan, o.render, [&](double f) { bar.update(f); });
     } catch (const std::exception& e) {
         bar.finish();
         std::fprintf(stderr, "tripla: %s: %s\n", o.scene.c_str(), e.what());

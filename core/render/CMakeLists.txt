@@ -4,6 +4,7 @@ target_sources(tripla_core PRIVATE
     surface.cpp
     light_sampler.cpp
     render.cpp
+    render_plan.cpp
     timing_report.cpp
     machine_info.cpp)
 target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "render/render_options.h"
+#include "render/render_plan.h"
 #include "scene/scene.h"
 
 namespace tripla {
@@ -58,21 +59,12 @@ struct RenderResult {
 /// Progress: called from worker threads with the fraction done in [0, 1] (monotonic).
 using ProgressFn = std::function<void(double fraction_done)>;
 
-struct ImageSize {
-    std::uint32_t width = 0, height = 0;
-};
-
-/// The full image's size for these options: `width` (0: 640) and `height` (0: from the
-/// camera's aspect ratio). Throws std::invalid_argument on a bad camera choice.
-ImageSize image_size(const Scene& scene, const RenderOptions& options);
-
-/// Empty when the crop lies inside an image of `size` and the sample range inside
-/// [0, spp); else what is wrong, in the command line's words (e.g. "--crop 0,0,700,10
-/// reaches outside the 640 x 480 image").
-std::string split_error(const RenderOptions& options, ImageSize size);
-
-/// Throws std::invalid_argument (bad camera choice, zero size, a split_error) with a clear
-/// message.
+/// Plans (render/render_plan.h) and renders. Throws PlanError (a std::invalid_argument)
+/// when the plan is impossible.
 RenderResult render(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {});
+
+/// Renders a plan made by plan_render(scene, options) for the same scene and options.
+RenderResult render(const Scene& scene, const RenderPlan& plan, const RenderOptions& options,
+                    const ProgressFn& progress = {});
 
 }  // namespace tripla

@@ -24,15 +24,16 @@ namespace tripla::detail {
 inline constexpr std::uint32_t tile_size = 16;
 
 template <PackedRecord R, Bsdf B>
-RenderResult render_with(const Scene& scene, const RenderOptions& options, const Camera& camera,
-                         std::uint32_t width, std::uint32_t height, const ProgressFn& progress) {
+RenderResult render_with(const Scene& scene, const RenderPlan& plan, const RenderOptions& options,
+                         const ProgressFn& progress) {
     // The pixels [x0, x1) x [y0, y1) of the full width x height image and the sample
     // indices [sample_first, sample_first + sample_count). Buffers hold only the region; the
     // sampler and the camera ray take full-image coordinates (render.h: a part computes the
     // whole render's values).
-    const PixelRegion region = options.crop ? *options.crop : PixelRegion{0, 0, width, height};
-    const std::uint32_t sample_first = options.sample_first;
-    const std::uint32_t sample_count = samples_taken(options);
+    const auto [width, height] = plan.image;
+    const PixelRegion region = plan.region;
+    const std::uint32_t sample_first = plan.sample_first;
+    const std::uint32_t sample_count = plan.samples_per_pixel;
     RenderResult result;
     result.width = region.width();
     result.height = region.height();
@@ -42,7 +43,7 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     const Accel<R> accel(scene.triangles);
     const LightSampler lights(scene);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
-    const CameraRays camera_rays(camera, width, height);
+    const CameraRays camera_rays(plan.camera, width, height);
     // One pixel is written by the one task of its tile in each pass, passes in sample order
     // (Film's determinism contract).
     Film film(static_cast<int>(region.width()), static_cast<int>(region.height()), options.aovs);
