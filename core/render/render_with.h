@@ -30,7 +30,9 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     // indices [sample_first, sample_first + sample_count). Buffers hold only the region; the
     // sampler and the camera ray take full-image coordinates (render.h: a part computes the
     // whole render's values).
-    const auto [width, height] = plan.image;
+    // Not a structured binding: the lambdas below capture these, which clang 14 (the fuzz
+    // build, tests/fuzz/README.md) cannot do for one.
+    const std::uint32_t width = plan.image.width, height = plan.image.height;
     const PixelRegion region = plan.region;
     const std::uint32_t sample_first = plan.sample_first;
     const std::uint32_t sample_count = plan.samples_per_pixel;
