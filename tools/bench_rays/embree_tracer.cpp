@@ -14,12 +14,17 @@ struct EmbreeTracer::Impl {
     RTCScene scene = nullptr;
 };
 
-EmbreeTracer::EmbreeTracer(const std::vector<Triangle>& triangles) : impl_(new Impl) {
+EmbreeTracer::EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality quality) : impl_(new Impl) {
+    const RTCBuildQuality rtc_quality = quality == EmbreeQuality::low    ? RTC_BUILD_QUALITY_LOW
+                                        : quality == EmbreeQuality::high ? RTC_BUILD_QUALITY_HIGH
+                                                                         : RTC_BUILD_QUALITY_MEDIUM;
     const auto start = std::chrono::steady_clock::now();
     impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device) throw std::runtime_error("embree: rtcNewDevice failed");
     impl_->scene = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(impl_->scene, rtc_quality);
     RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryBuildQuality(geom, rtc_quality);
     const std::size_t n = triangles.size();
     // Embree pads buffers it allocates itself, as its 16-byte vertex loads require.
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(

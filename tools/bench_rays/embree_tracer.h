@@ -1,8 +1,9 @@
 #pragma once
 // Embree 3 on the same triangles and rays, for the in-run speed ratio and the ray-by-ray
 // agreement (compiled only when CMake finds embree; TRIPLA_HAVE_EMBREE). One geometry, the
-// scene triangles in primID order, so Embree's primID is RAYS.md's. Default scene flags and
-// build quality (what an Embree user gets without tuning).
+// scene triangles in primID order, so Embree's primID is RAYS.md's. Default scene flags; the
+// build quality is Embree's default (medium: what an Embree user gets without tuning) unless
+// asked (high: spatial splits, Embree's best trees for triangles).
 #include <memory>
 #include <vector>
 
@@ -12,9 +13,12 @@
 
 namespace tripla::bench {
 
+/// RTC_BUILD_QUALITY_LOW / MEDIUM / HIGH, set on the geometry and the scene.
+enum class EmbreeQuality { low, medium, high };
+
 class EmbreeTracer {
 public:
-    explicit EmbreeTracer(const std::vector<Triangle>& triangles);
+    explicit EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality quality = EmbreeQuality::medium);
     ~EmbreeTracer();
     EmbreeTracer(const EmbreeTracer&) = delete;
     EmbreeTracer& operator=(const EmbreeTracer&) = delete;

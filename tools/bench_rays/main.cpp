@@ -66,6 +66,7 @@ struct Options {
     int runs = 5;
     std::string json;
     bool embree = true;
+    std::string embree_quality = "medium";  ///< low, medium (Embree's default) or high
     std::uint64_t seed = default_seed;
     std::string camera;
     SahBuildOptions build;
@@ -457,11 +458,16 @@ int run(const Options& opt) {
     // Kept alive to the end of the run (the timing rounds call it).
     std::unique_ptr<EmbreeTracer> embree_ptr;
     if (opt.embree) {
-        embree_ptr = arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles); });
+        const EmbreeQuality quality = opt.embree_quality == "high"  ? EmbreeQuality::high
+                                      : opt.embree_quality == "low" ? EmbreeQuality::low
+                                                                    : EmbreeQuality::medium;
+        embree_ptr = arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles, quality); });
         const EmbreeTracer& embree = *embree_ptr;
-        report["embree"] = {{"version", EmbreeTracer::version()}, {"build_ms", embree.build_ms()}};
-        std::printf("embree %s build: %.1f ms on %d threads\n", EmbreeTracer::version(),
-                    embree.build_ms(), threads);
+        report["embree"] = {{"version", EmbreeTracer::version()},
+                            {"build_quality", opt.embree_quality},
+                            {"build_ms", embree.build_ms()}};
+        std::printf("embree %s build (quality %s): %.1f ms on %d threads\n", EmbreeTracer::version(),
+                    opt.embree_quality.c_str(), embree.build_ms(), threads);
         for (std::size_t s = 0; s < sets.size(); ++s) {
             const RaySet& set = sets[s];
             auto& hits = hit_store.emplace_back(set.rays.size(), HitRecord{});
@@ -654,6 +660,9 @@ int main(int argc, char** argv) {
     app.add_option("--runs", opt.runs, "timed runs per measurement (median)")->check(CLI::Range(5, 1000));
     app.add_option("--json", opt.json, "write the report as JSON");
     app.add_flag("!--no-embree", opt.embree, "skip the Embree comparison");
+    app.add_option("--embree-quality", opt.embree_quality,
+                   "Embree's build quality: low, medium (its default) or high (spatial splits)")
+        ->check(CLI::IsMember({"low", "medium", "high"}));
     app.add_option("--seed", opt.seed, "PCG32 seed of the diffuse rays");
     app.add_option("--camera", opt.camera, "camera index or name (default: first perspective)");
     app.add_option("--bins", opt.build.bins, "SAH bins per axis")->check(CLI::Range(2, 64));

@@ -40,8 +40,9 @@ def main():
                 w, med([x['collapse_ms'] for x in c]), c[0]['sah_cost'], c[0]['mean_children'],
                 c[0]['mean_lanes_filled']))
     if 'embree' in first:
-        print('Embree %s build: %.1f ms on %d threads' % (
-            first['embree']['version'], med([r['embree']['build_ms'] for r in runs]), m['threads']))
+        print('Embree %s build (quality %s): %.1f ms on %d threads' % (
+            first['embree']['version'], first['embree'].get('build_quality', 'medium'),
+            med([r['embree']['build_ms'] for r in runs]), m['threads']))
     print()
     bpt = {}
     for e in first['tripla']:
