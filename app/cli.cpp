@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "env_option.h"
 #include "scene/memory_budget.h"
 
 namespace tripla::app {
@@ -96,11 +97,30 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     app.add_option("--preview", o.preview, "also write an sRGB PNG preview (clamped, no tone mapping)");
     app.add_option("--time-limit", r.time_limit_s, "stop after the sample pass running at this many seconds")
         ->check(finite_number(true));
-    std::vector<float> env;
-    app.add_option("--env", env, "constant environment radiance R,G,B (default 0,0,0)")
-        ->delimiter(',')
-        ->expected(3)
-        ->check(finite_number(false));
+    std::string env;
+    const CLI::Validator env_component = finite_number(false);
+    app.add_option("--env", env,
+                   "environment: a constant radiance R,G,B (default 0,0,0), or an HDR latitude-longitude map "
+                   "(.exr or .hdr; OpenEXR's convention: +Y up, the image centre toward +Z)")
+        ->type_name("R,G,B|FILE")
+        ->check(CLI::Validator(
+            [env_component](std::string& s) { return check_env_value(s, [&](std::string& c) { return env_component(c); }); },
+            "R,G,B|FILE"));
+    app.add_option("--env-rotate", r.environment_rotate_deg,
+                   "turn the environment map about +Y by this many degrees (right-handed)")
+        ->type_name("DEG")
+        ->check(CLI::Validator(
+            [](std::string& s) {
+                char* end = nullptr;
+                const double v = std::strtod(s.c_str(), &end);
+                if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || std::abs(v) > 1e6)
+                    return "'" + s + "' is not a finite angle in degrees (at most 1e6 in magnitude)";
+                return std::string();
+            },
+            "DEG"));
+    app.add_option("--env-scale", r.environment_scale, "multiply the environment's radiance by this factor")
+        ->check(finite_number(false))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -185,7 +205,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     }
     // main() checks the crop and the range (render.h, split_error) once the scene is loaded:
     // the image size may come from its camera.
-    if (env.size() == 3) r.environment = {env[0], env[1], env[2]};
+    if (!env.empty()) apply_env_value(env, r, o.env_file);
     for (const std::string& a : aovs) {
         r.aovs.albedo = r.aovs.albedo || a == "albedo";
         r.aovs.normal = r.aovs.normal || a == "normal";

@@ -27,6 +27,7 @@ struct CliOptions {
     std::string output;   ///< EXR path; empty: <scene name>.exr in the working directory
     std::string report;   ///< timing report JSON path, or empty
     std::string preview;  ///< sRGB PNG path, or empty
+    std::string env_file;  ///< `--env FILE`: an HDR environment map (app/env_option.h), or empty
     bool info = false;
     bool force = false;   ///< replace existing output files
     std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)

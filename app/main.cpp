@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli.h"
+#include "env_option.h"
 #include "merge_command.h"
 #include "output.h"
 #include "progress.h"
@@ -71,7 +72,8 @@ int render_scene(const tripla::app::CliOptions& o) {
     // Every output is checked before any work: distinct, writable, replaceable.
     if (const std::string why = tripla::app::check_outputs(
             {{"--output", o.output, true}, {"--preview", o.preview, true}, {"--report", o.report, false}},
-            {o.scene}, o.force);
+            o.env_file.empty() ? std::vector<std::string>{o.scene} : std::vector<std::string>{o.scene, o.env_file},
+            o.force);
         !why.empty()) {
         std::fprintf(stderr, "tripla: %s\n", why.c_str());
         return 1;
@@ -114,6 +116,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         return 2;
     }
     const tripla::PixelRegion region = o.render.crop.value_or(tripla::PixelRegion{0, 0, size.width, size.height});
+    tripla::RenderOptions render_options = o.render;
     {
         const bool aovs = o.render.aovs.albedo || o.render.aovs.normal || o.render.aovs.depth;
         const std::uint64_t scene_bytes = tripla::scene_bytes(scene);
@@ -129,13 +132,27 @@ int render_scene(const tripla::app::CliOptions& o) {
                          tripla::format_bytes(o.max_memory).c_str());
             return 1;
         }
+        // The map is checked and budgeted from its header before its pixels are read.
+        if (!o.env_file.empty()) {
+            if (const std::string why = tripla::app::load_env_map(o.env_file, o.max_memory, total, render_options,
+                                                                  context.env_load_ms);
+                !why.empty()) {
+                std::fprintf(stderr, "tripla: %s\n", why.c_str());
+                return 1;
+            }
+            context.env_file = o.env_file;
+        }
     }
     tripla::RenderProvenance provenance;
     provenance.scene_hash = tripla::scene_hash(scene);
     provenance.scene = o.scene;
     provenance.seed = o.render.seed;
     provenance.max_depth = o.render.max_depth;
-    provenance.environment = o.render.environment;
+    provenance.environment = o.render.environment * o.render.environment_scale;
+    if (render_options.environment_map)
+        provenance.environment_map = tripla::environment_provenance(*render_options.environment_map,
+                                                                    render_options.environment_scale,
+                                                                    render_options.environment_rotate_deg);
     provenance.load_ms = context.load_ms;
 
     const std::uint32_t spp = tripla::samples_taken(o.render);
@@ -143,7 +160,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     tripla::app::ProgressBar bar(samples);
     tripla::RenderResult result;
     try {
-        result = tripla::render(scene, o.render, [&](double f) { bar.update(f); });
+        result = tripla::render(scene, render_options, [&](double f) { bar.update(f); });
     } catch (const std::exception& e) {
         bar.finish();
         std::fprintf(stderr, "tripla: %s: %s\n", o.scene.c_str(), e.what());

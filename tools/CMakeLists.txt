@@ -1,4 +1,4 @@
-foreach(tool study_isect bench_rays gen_scenes image_diff)
+foreach(tool study_isect bench_rays gen_scenes image_diff gen_env)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
         add_subdirectory(${tool})
     endif()

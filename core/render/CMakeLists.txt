@@ -3,6 +3,7 @@ target_sources(tripla_core PRIVATE
     camera_rays.cpp
     surface.cpp
     light_sampler.cpp
+    env_map_light.cpp
     render.cpp
     timing_report.cpp
     machine_info.cpp)

@@ -7,8 +7,9 @@
 /// Emission is counted once: a light reached by BSDF sampling contributes with the MIS
 /// weight of the BSDF strategy (in full at the camera vertex), and next-event estimation
 /// adds the light strategy's share; punctual lights are delta lights, found only by NEE
-/// (weight 1), and the constant environment only by escaping rays (weight 1), since NEE
-/// never samples it.
+/// (weight 1). The environment (render/env_map_light.h: a map or a constant) is a light
+/// like the area lights: NEE samples it, and an escaping ray adds its radiance with the
+/// BSDF strategy's MIS weight (in full at the camera vertex and after a specular bounce).
 ///
 /// Templated on the record R (through Accel<R>) and the BSDF B (LambertBsdf when every
 /// material is Lambertian, so such scenes never run specular code). One instance per
@@ -76,7 +77,7 @@ public:
             TraceHit th;
             std::uint32_t tri = 0;
             if (!accel_.closest(ray, th, tri)) {
-                L += throughput * options_.environment;
+                add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
             const SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
@@ -136,6 +137,20 @@ public:
     }
 
 private:
+    /// An escaped ray's environment radiance, MIS-weighted against NEE's environment samples.
+    void add_environment(Vec3f d, Spectrum throughput, bool prev_delta, float prev_bsdf_pdf,
+                         Spectrum& L) const noexcept {
+        const EnvironmentLight* env = lights_.environment();
+        if (!env) return;
+        const Spectrum Le = env->eval(d);
+        if (is_black(Le)) return;
+        if (prev_delta) {
+            L += throughput * Le;
+        } else {
+            L += throughput * Le * power_heuristic(prev_bsdf_pdf, lights_.pdf_environment(d));
+        }
+    }
+
     /// Next-event estimation: one light sample, MIS-weighted against the BSDF strategy
     /// unless the light is a delta light.
     void sample_lights(const SurfaceHit& sh, const ShadingFrame& sf, const B& bsdf, Vec3f wo_local,

@@ -34,7 +34,7 @@ float spot_falloff(const PunctualLight& l, Vec3f to_light) noexcept {
 
 }  // namespace
 
-LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
+LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environment) : scene_(scene) {
     std::vector<double> weights;
     entry_of_triangle_.assign(scene.triangles.size(), ~0u);
     for (std::uint32_t t : scene.emissive_triangles) {
@@ -64,7 +64,21 @@ LightSampler::LightSampler(const Scene& scene) : scene_(scene) {
         emitters_.push_back({});  // unused: keeps emitters_ indexed by entry
         weights.push_back(power);
     }
+    bool environment_entry = false;
+    if (environment && !environment->black()) {
+        // Escaping rays see it even if it cannot be an entry (a scene without finite bounds).
+        environment_ = environment;
+        const double power = environment->power(radius);
+        if (power > 0.0 && std::isfinite(power)) {
+            environment_entry = true;
+            entries_.push_back({Entry::Kind::environment, 0});
+            area_.push_back(0.0f);
+            emitters_.push_back({});  // unused: keeps emitters_ indexed by entry
+            weights.push_back(power);
+        }
+    }
     if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
+    if (environment_entry) environment_pmf_ = table_.pmf(static_cast<std::uint32_t>(entries_.size() - 1));
     for (std::uint32_t i = 0; i < entries_.size(); ++i)
         if (entries_[i].kind == Entry::Kind::triangle) emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
 }
@@ -103,6 +117,16 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         out.pdf = tri.pmf_over_area * d2 / abs_cos;
         out.delta = false;
         return std::isfinite(out.pdf) && out.pdf > 0.0f;
+    }
+    if (e.kind == Entry::Kind::environment) {
+        EnvironmentSample es;
+        if (!environment_->sample(u_point, es)) return false;
+        out.wi = es.wi;
+        out.distance = INFINITY;
+        out.radiance = es.radiance;
+        out.pdf = pick.pmf * es.pdf;
+        out.delta = false;
+        return out.pdf > 0.0f && std::isfinite(out.pdf);
     }
     const PunctualLight& l = scene_.lights[e.index];
     const Spectrum color = Spectrum{l.color.x, l.color.y, l.color.z} * l.intensity;

@@ -11,11 +11,14 @@
 /// Units (KHR_lights_punctual): point/spot intensity in candela, used as radiant intensity
 /// in the renderer's RGB units; directional intensity in lux, used as irradiance. Spot cone
 /// and range attenuation follow the extension's recommended formulas.
+/// The environment (render/env_map_light.h), when it carries light, is one more entry,
+/// weighted by its power estimate pi r^2 x the luminance integral over the sphere.
 /// Thread safety: immutable after construction.
 #include <cstdint>
 #include <vector>
 
 #include "math/vec2.h"
+#include "render/env_map_light.h"
 #include "render/surface.h"
 #include "sampling/alias_table.h"
 #include "scene/scene.h"
@@ -38,7 +41,8 @@ struct LightSample {
 
 class LightSampler {
 public:
-    explicit LightSampler(const Scene& scene);
+    /// `environment`, if given and not black, is sampled too; it must outlive the sampler.
+    explicit LightSampler(const Scene& scene, const EnvironmentLight* environment = nullptr);
 
     bool empty() const noexcept { return table_.empty(); }
 
@@ -50,9 +54,17 @@ public:
     /// `triangle` from reference point p: pmf x (1 / area) x d^2 / |cos at q|.
     float pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_normal) const noexcept;
 
+    /// The environment escaping rays see, or null when there is none that carries light.
+    const EnvironmentLight* environment() const noexcept { return environment_; }
+    /// Solid angle pdf with which sample() produces world direction w on the environment:
+    /// pmf x the environment's own pdf (0 without an environment entry).
+    float pdf_environment(Vec3f w) const noexcept {
+        return environment_pmf_ > 0.0f ? environment_pmf_ * environment_->pdf(w) : 0.0f;
+    }
+
 private:
     struct Entry {
-        enum class Kind : std::uint8_t { triangle, punctual } kind;
+        enum class Kind : std::uint8_t { triangle, punctual, environment } kind;
         std::uint32_t index;  ///< scene triangle or Scene::lights index
     };
     /// What sampling an emissive triangle reads, gathered once per entry: its vertices, unit
@@ -72,6 +84,8 @@ private:
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     AliasTable table_;
+    const EnvironmentLight* environment_ = nullptr;  ///< null when absent or black
+    float environment_pmf_ = 0;  ///< its entry's pmf; 0 when it has none
 };
 
 }  // namespace tripla

@@ -72,6 +72,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
     r.stats.bsdf = lambert ? "lambert" : "gltf";
     r.stats.camera = camera_name.empty() ? "camera" : camera_name;
     r.stats.lights = scene.emissive_triangles.size() + scene.lights.size();
+    if (r.stats.environment.sampled) ++r.stats.lights;
     return r;
 }
 

@@ -24,6 +24,15 @@
 
 namespace tripla {
 
+/// The environment map's part of a render (`--env FILE`): zeros without one.
+struct EnvironmentStats {
+    std::uint32_t width = 0, height = 0;  ///< of the map sampled (1 x 1 when uniform)
+    bool collapsed_uniform = false;       ///< a uniform map, sampled as the constant
+    double build_ms = 0;                  ///< building its sampling tables (TBB, all threads)
+    std::uint64_t table_bytes = 0;        ///< the tables' size (the texels not included)
+    bool sampled = false;                 ///< a light (map or constant) that carries light
+};
+
 struct RenderStats {
     std::string isect;          ///< record name
     std::string bsdf;           ///< "lambert" or "gltf"
@@ -41,8 +50,9 @@ struct RenderStats {
     std::size_t bvh_degenerate = 0;
     std::uint64_t camera_rays = 0, bounce_rays = 0, shadow_rays = 0;
     std::uint64_t nonfinite_samples = 0;
-    std::size_t lights = 0;     ///< light sampler entries (emissive triangles + punctual)
+    std::size_t lights = 0;     ///< light sampler entries (emissive triangles + punctual + environment)
     std::string camera;         ///< name of the camera used, or "auto-framed"
+    EnvironmentStats environment;
 };
 
 struct RenderResult {

@@ -2,6 +2,7 @@
 /// What `tripla` renders and how: the options the command line validates and passes to
 /// `render()`. Values only.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -11,6 +12,8 @@
 #include "shading/spectrum.h"
 
 namespace tripla {
+
+struct EnvironmentMap;
 
 /// The triangle record a render traverses with (`--isect`): an index into ShippedRecords,
 /// the registry of geom/records.h, whose first record is the default. render() chooses the
@@ -62,6 +65,11 @@ struct RenderOptions {
     std::optional<PixelRegion> crop;  ///< only these pixels of the full image; nullopt: all
     std::uint32_t sample_first = 0;   ///< first sample index taken
     std::uint32_t sample_count = 0;   ///< samples taken from sample_first; 0: up to spp
+
+    // The HDR environment (`--env FILE`, `--env-scale`, `--env-rotate`; render/env_map_light.h).
+    std::shared_ptr<const EnvironmentMap> environment_map;  ///< null: the constant `environment`
+    float environment_scale = 1;       ///< multiplies the map or the constant
+    float environment_rotate_deg = 0;  ///< turns the map about +Y (right-handed)
 };
 
 /// The sample indices a render (or a part of one) takes per pixel: sample_count from

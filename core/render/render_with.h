@@ -14,6 +14,7 @@
 #include "image/film.h"
 #include "render/accel.h"
 #include "render/camera_rays.h"
+#include "render/env_map_light.h"
 #include "render/integrator.h"
 #include "render/render.h"
 
@@ -40,7 +41,8 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     // whatever --threads says (it is a short phase; --threads caps the render).
     const std::uint32_t build_threads = static_cast<std::uint32_t>(tbb::this_task_arena::max_concurrency());
     const Accel<R> accel(scene.triangles);
-    const LightSampler lights(scene);
+    const EnvironmentLight environment = make_environment_light(options);
+    const LightSampler lights(scene, &environment);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
     const CameraRays camera_rays(camera, width, height);
     // One pixel is written by the one task of its tile in each pass, passes in sample order
@@ -146,6 +148,14 @@ RenderResult render_with(const Scene& scene, const RenderOptions& options, const
     st.sah_cost = accel.report().sah_cost;
     st.bytes_per_tri = accel.report().bytes_per_tri;
     st.bvh_degenerate = accel.report().degenerate;
+    if (options.environment_map) {
+        st.environment.width = environment.width();
+        st.environment.height = environment.height();
+        st.environment.build_ms = environment.build_ms();
+        st.environment.table_bytes = environment.table_bytes();
+        st.environment.collapsed_uniform = environment.collapsed_uniform();
+    }
+    st.environment.sampled = lights.environment() != nullptr;
     st.camera_rays = total.camera_rays;
     st.bounce_rays = total.bounce_rays;
     st.shadow_rays = total.shadow_rays;

@@ -44,6 +44,13 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
                 {"build_share", build_and_render_ms > 0 ? s.build_ms / build_and_render_ms : 0.0}};
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
+    if (!c.env_file.empty()) {
+        const EnvironmentStats& e = s.environment;
+        j["environment"] = {{"map", c.env_file}, {"width", e.width}, {"height", e.height},
+                            {"uniform_as_constant", e.collapsed_uniform},
+                            {"time_ms", {{"load", c.env_load_ms}, {"build", e.build_ms}}},
+                            {"table_bytes", e.table_bytes}, {"build_threads", s.build_threads}};
+    }
     j["nonfinite_samples_dropped"] = s.nonfinite_samples;
     const Provenance p = provenance();
     j["machine"] = {{"cpu", p.cpu}, {"hardware_threads", p.hardware_threads}, {"compiler", p.compiler},
@@ -60,6 +67,11 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
                   s.build_ms + s.render_ms > 0 ? 100.0 * s.build_ms / (s.build_ms + s.render_ms) : 0.0,
                   s.build_threads, s.render_ms, rays_per_second(s) * 1e-6);
     std::string summary = buf;
+    if (!c.env_file.empty()) {
+        std::snprintf(buf, sizeof buf, "; environment %ux%u: load %.0f ms, sampling tables %.1f ms", s.environment.width,
+                      s.environment.height, c.env_load_ms, s.environment.build_ms);
+        summary += buf;
+    }
     const PixelRegion& r = s.region;
     if (r.x0 != 0 || r.y0 != 0 || r.x1 != s.width || r.y1 != s.height || s.sample_first != 0 ||
         s.spp_done != s.spp_requested) {

@@ -15,6 +15,8 @@ struct ReportContext {
     std::size_t triangles = 0;
     std::uint32_t seed = 0;
     std::uint32_t max_depth = 0;
+    std::string env_file;    ///< `--env FILE`, or empty
+    double env_load_ms = 0;  ///< reading and checking it
 };
 
 /// The report as pretty-printed JSON text (keys in a fixed order).

@@ -1,6 +1,7 @@
 target_sources(tripla_core PRIVATE
     accessor_reader.cpp
     camera.cpp
+    environment_map.cpp
     scene_summary.cpp
     gltf_json_check.cpp
     gltf_load.cpp

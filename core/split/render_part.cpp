@@ -1,5 +1,7 @@
 #include "split/render_part.h"
 
+#include "scene/environment_map.h"
+
 #include <cinttypes>
 #include <cstdio>
 
@@ -52,6 +54,13 @@ int as_int(std::uint32_t v) { return static_cast<int>(v); }  // seeds above 2^31
 
 }  // namespace
 
+std::string environment_provenance(const EnvironmentMap& map, float scale, float rotate_deg) {
+    char buf[192];
+    std::snprintf(buf, sizeof buf, "map %s %ux%u scale %a rotate %a", map.content_hash.c_str(), map.width, map.height,
+                  static_cast<double>(scale), static_cast<double>(rotate_deg));
+    return buf;
+}
+
 RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     const RenderStats& s = r.stats;
     const bool all_samples = s.sample_first == 0 && s.spp_done == s.spp_requested;
@@ -86,7 +95,7 @@ RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     info.scene_hash = prov.scene_hash;
     info.isect = s.isect;
     info.camera = s.camera;
-    info.environment = environment_text(prov.environment);
+    info.environment = prov.environment_map.empty() ? environment_text(prov.environment) : prov.environment_map;
     info.seed = prov.seed;
     info.max_depth = prov.max_depth;
     info.width = s.width;

@@ -39,8 +39,17 @@ struct RenderProvenance {
     std::uint32_t seed = 0;
     std::uint32_t max_depth = 0;
     Spectrum environment{0, 0, 0};
+    /// With an environment map: environment_provenance's text, which tripla:environment
+    /// then holds instead of the constant's radiance.
+    std::string environment_map;
     double load_ms = 0;
 };
+
+struct EnvironmentMap;
+
+/// "map <file hash> <W>x<H> scale <hex float> rotate <hex float>": equal for renders that
+/// light the scene with the same map in the same way, whatever its file is called.
+std::string environment_provenance(const EnvironmentMap& map, float scale, float rotate_deg);
 
 /// What a render part's metadata says, parsed and checked.
 struct PartInfo {
