@@ -30,7 +30,7 @@ set(_hostile_items
     01_nested_json 02_unbounded_read 03_scene_hash 04_memory_budget 05_temporaries
     06_distinct_outputs 07_outputs_checked_first 08_failed_write 09_force_regular_only
     10_float_overflow 11_degenerate_camera 12_aspect_ratio_cap 13_messages 14_threads_clamp
-    15_glb_version)
+    15_glb_version 16_env_map)
 foreach(_item IN LISTS _hostile_items)
     string(SUBSTRING ${_item} 0 2 _number)
     add_test(NAME tripla_hostile_${_item}

@@ -62,6 +62,51 @@ def exr_header_only(width, height, channels):
     return b"\x76\x2f\x31\x01" + struct.pack("<I", 2) + header + offsets
 
 
+def exr_float_image(width, height, texel):
+    """An uncompressed float32 OpenEXR scanline file with channels B, G, R (sorted, as the
+    format stores them), texel(x, y) -> (r, g, b). OpenEXR 2 spec, 'The OpenEXR File Layout'."""
+
+    def attr(name, kind, data):
+        return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", len(data)) + data
+
+    chlist = b"".join(c.encode() + b"\0" + struct.pack("<iBBBBii", 2, 0, 0, 0, 0, 1, 1) for c in "BGR") + b"\0"
+    box = struct.pack("<iiii", 0, 0, width - 1, height - 1)
+    header = (attr("channels", "chlist", chlist) + attr("compression", "compression", b"\x00") +
+              attr("dataWindow", "box2i", box) + attr("displayWindow", "box2i", box) +
+              attr("lineOrder", "lineOrder", b"\x00") + attr("pixelAspectRatio", "float", struct.pack("<f", 1)) +
+              attr("screenWindowCenter", "v2f", struct.pack("<ff", 0, 0)) +
+              attr("screenWindowWidth", "float", struct.pack("<f", 1)) + b"\0")
+    line_bytes = 3 * 4 * width
+    start = 8 + len(header) + 8 * height
+    offsets = b"".join(struct.pack("<Q", start + y * (8 + line_bytes)) for y in range(height))
+    lines = b""
+    for y in range(height):
+        values = [texel(x, y) for x in range(width)]
+        lines += struct.pack("<ii", y, line_bytes)
+        for c in (2, 1, 0):  # B, G, R
+            lines += b"".join(struct.pack("<f", v[c]) for v in values)
+    return b"\x76\x2f\x31\x01" + struct.pack("<I", 2) + header + offsets + lines
+
+
+def radiance_hdr(width, height, texel, claim=None):
+    """A flat (not run-length encoded) Radiance RGBE file; `claim` = (w, h) puts another
+    size in its header than the pixels that follow."""
+    import math
+    w, h = claim or (width, height)
+    out = bytearray(b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n" % (h, w))
+    for y in range(height):
+        for x in range(width):
+            rgb = texel(x, y)
+            m = max(rgb)
+            if m < 1e-32:
+                out += b"\0\0\0\0"
+                continue
+            mantissa, exponent = math.frexp(m)
+            scale = mantissa * 256.0 / m
+            out += bytes([int(c * scale) for c in rgb] + [exponent + 128])
+    return bytes(out)
+
+
 def glb(doc, version):
     """A GLB with `doc` as its JSON chunk (buffers stay data URIs) and the given version."""
     text = json.dumps(doc).encode()
@@ -187,6 +232,32 @@ def main():
         d["accessors"][0]["sparse"] = {"count": 2 ** 31, "indices": {"bufferView": 0, "componentType": 5125},
                                        "values": {"bufferView": 0}}
         print(write_json(d, out, "sparse.gltf"))
+    elif case.startswith("env_"):
+        # Environment maps for --env FILE (issue 18): 8 x 4, a sky of 1 with one texel spoiled.
+        kind = case[len("env_"):]
+        sky = lambda x, y: (1.0, 1.0, 1.0)
+        spoiled = {"nan": float("nan"), "negative": -0.5, "inf": float("inf")}
+        if kind in spoiled:
+            data = exr_float_image(8, 4, lambda x, y: (1.0, spoiled[kind], 1.0) if (x, y) == (5, 2) else (1.0, 1.0, 1.0))
+            name = kind + ".exr"
+        elif kind == "good_exr":
+            data, name = exr_float_image(8, 4, lambda x, y: (2.0, 1.0, 0.5) if y < 2 else (0.1, 0.1, 0.1)), "good.exr"
+        elif kind == "truncated_exr":
+            data, name = exr_float_image(8, 4, sky)[:-60], "truncated.exr"
+        elif kind == "claims_exr":
+            data, name = exr_header_only(30000, 30000, ["B", "G", "R"]), "claims.exr"
+        elif kind == "good_hdr":
+            data, name = radiance_hdr(8, 4, lambda x, y: (2.0, 1.0, 0.5) if y < 2 else (0.1, 0.1, 0.1)), "good.hdr"
+        elif kind == "claims_hdr":
+            data, name = radiance_hdr(8, 4, sky, claim=(30000, 30000)), "claims.hdr"
+        elif kind == "text":
+            data, name = b"P3 not an image\n", "text.exr"
+        else:
+            sys.exit("unknown case " + case)
+        path = os.path.join(out, name)
+        with open(path, "wb") as f:
+            f.write(data)
+        print(path)
     elif case in ("glb_v1", "glb_v2"):
         path = os.path.join(out, case + ".glb")
         with open(path, "wb") as f:

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fifteen failures of issue 15 on hostile input, one ctest entry per item
+# The fifteen failures of issue 15 on hostile input and bad environment maps (16, issue 18), one ctest entry per item
 # (tripla_hostile_NN_<name>, tests/app/CMakeLists.txt). Inputs come from hostile_gen.py.
 # Every case asserts the exit code, the message, and that no output or temporary is left.
 # Usage: hostile_input_test.sh ITEM TRIPLA SCENES_DIR
@@ -195,6 +195,31 @@ case $item in
 15)  # GLB version 1 is refused; version 2 of the same content loads.
     expect 1 "GLB version 1: glTF 2.0 requires GLB version 2" --info "$(gen glb_v1)"
     expect 0 "triangles" --info "$(gen glb_v2)"
+    ;;
+16)  # --env FILE (issue 18): a bad map is one line naming the file and the reason, exit 1,
+    # nothing written; sizes are refused from the header; R,G,B keeps its checks.
+    env() { expect "$1" "$2" "$cornell" -o "$out/x.exr" "${fast[@]}" --env "${@:3}"; }
+    env 1 "nan.exr: texel (5, 2) G is nan: an environment map holds radiance" "$(gen env_nan)"
+    env 1 "negative.exr: texel (5, 2) G is -0.5" "$(gen env_negative)"
+    env 1 "inf.exr: texel (5, 2) G is inf" "$(gen env_inf)"
+    env 1 "truncated.exr: cannot read as OpenEXR" "$(gen env_truncated_exr)"
+    env 1 "text.exr: not an environment map: neither OpenEXR nor Radiance HDR" "$(gen env_text)"
+    env 1 "claims.exr (30000 x 30000 texels) needs an estimated 23 GiB" "$(gen env_claims_exr)" --max-memory 1G
+    env 1 "claims.hdr (30000 x 30000 texels) needs an estimated 23 GiB" "$(gen env_claims_hdr)" --max-memory 1G
+    env 1 "$work/missing.exr: cannot open the file: No such file or directory" "$work/missing.exr"
+    env 1 "$work: is a directory" "$work"
+    env 1 "/dev/zero: is not a regular file (it is a character device)" /dev/zero
+    check "a line per failure: $(cat "$work/err")" test "$(wc -l <"$work/err")" -eq 1
+    env 2 "--env: '1,2' is neither R,G,B (three numbers) nor an existing environment map file" 1,2
+    env 2 "--env-rotate: 'nan' is not a finite angle" 1,1,1 --env-rotate nan
+    env 2 "--env-scale: '-1' must be >= 0" 1,1,1 --env-scale -1
+    good=$(gen env_good_exr)
+    expect 1 "--output $good: the same file as the input $good" "$cornell" -o "$good" --force "${fast[@]}" --env "$good"
+    no_outputs
+    env 0 "environment 8x4" "$good" --env-rotate 30 --env-scale 2
+    env 0 "environment 8x4" "$(gen env_good_hdr)" -f
+    env 0 "wrote" 0.5,0.5,0.5 -f
+    rm -f "$out"/*
     ;;
 *)
     fail "unknown item $item"
