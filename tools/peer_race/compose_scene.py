@@ -4,7 +4,8 @@ scaled to fit a unit box, standing on the ground) with Lambertian white, a groun
 a single-sided area light above it, and a perspective camera. The glTF it writes is in
 gltf_to_mitsuba.py's subset, so both renderers get the same scene. Not part of the product.
 
-usage: compose_scene.py MESH.glb|.gltf OUT.gltf [--aspect 1.3333]
+usage: compose_scene.py MESH.glb|.gltf OUT.gltf [--aspect 1.3333] [--no-area-light]
+(--no-area-light: the mesh and ground only, for scenes lit by an environment map; env_peer.py)
 """
 import argparse
 import base64
@@ -55,6 +56,7 @@ def main():
     p.add_argument('mesh')
     p.add_argument('out')
     p.add_argument('--aspect', type=float, default=4 / 3)
+    p.add_argument('--no-area-light', action='store_true', help='leave the area light out')
     a = p.parse_args()
     pos, nrm, idx = flatten(a.mesh)
     lo = [min(v[i] for v in pos) for i in range(3)]
@@ -104,11 +106,13 @@ def main():
     pitch = -math.atan2(0.9 - 0.35, 2.2)
     camera_node = {'name': 'camera', 'camera': 0, 'translation': [0, 0.9, 2.2],
                    'rotation': [math.sin(pitch / 2), 0, 0, math.cos(pitch / 2)]}
+    nodes = [{'name': 'mesh', 'mesh': 0}, {'name': 'ground', 'mesh': 1}, {'name': 'light', 'mesh': 2}, camera_node]
+    if a.no_area_light:
+        meshes, nodes = meshes[:2], nodes[:2] + nodes[3:]
     gltf = {'asset': {'version': '2.0', 'generator': 'tripla tools/peer_race/compose_scene.py'},
             'extensionsUsed': ['KHR_materials_specular', 'KHR_materials_emissive_strength'],
-            'scene': 0, 'scenes': [{'nodes': [0, 1, 2, 3]}],
-            'nodes': [{'name': 'mesh', 'mesh': 0}, {'name': 'ground', 'mesh': 1}, {'name': 'light', 'mesh': 2},
-                      camera_node],
+            'scene': 0, 'scenes': [{'nodes': list(range(len(nodes)))}],
+            'nodes': nodes,
             'meshes': meshes, 'materials': materials, 'accessors': accessors, 'bufferViews': views,
             'buffers': [{'byteLength': len(blob),
                          'uri': 'data:application/octet-stream;base64,' + base64.b64encode(bytes(blob)).decode()}],
@@ -116,7 +120,7 @@ def main():
                          'perspective': {'yfov': math.radians(40), 'aspectRatio': a.aspect, 'znear': 0.01}}]}
     with open(a.out, 'w') as f:
         json.dump(gltf, f)
-    print(f'{a.out}: {len(idx) // 3 + 4} triangles')
+    print(f'{a.out}: {len(idx) // 3 + (2 if a.no_area_light else 4)} triangles')
 
 
 if __name__ == '__main__':

@@ -17,6 +17,12 @@ counts path vertices, so it is tripla's --max-depth + 1.
 
 usage: gltf_to_mitsuba.py SCENE.gltf|.glb OUT_DIR --width W --height H --spp N
        --max-depth D [--seed S] [--sampler independent] [--env R G B]
+       [--env-map FILE.exr [--env-scale S] [--env-rotate DEG]]
+--env-map: Mitsuba's `envmap` emitter with to_world = rotation about +Y by DEG, which is
+tripla's --env FILE --env-rotate DEG (both use OpenEXR's latitude-longitude convention:
++Y up, the image centre toward +Z; render/env_map_light.h). Mitsuba interpolates the map
+bilinearly where tripla reads texels as constant: env_peer.py hands Mitsuba a copy
+upsampled by repeating texels, so both see nearly the same radiance.
 """
 import argparse
 import base64
@@ -227,7 +233,11 @@ def convert(scene_path, out_dir, args):
              f'<integer name="height" value="{args.height}"/><rfilter type="box"/>'
              '<string name="pixel_format" value="rgb"/><string name="component_format" value="float32"/></film>',
              '  </sensor>']
-    if args.env and any(c > 0 for c in args.env):
+    if args.env_map:
+        lines.append(f'  <emitter type="envmap"><string name="filename" value="{os.path.abspath(args.env_map)}"/>'
+                     f'<float name="scale" value="{args.env_scale:.9g}"/>'
+                     f'<transform name="to_world"><rotate y="1" angle="{args.env_rotate:.9g}"/></transform></emitter>')
+    elif args.env and any(c > 0 for c in args.env):
         lines.append(f'  <emitter type="constant"><rgb name="radiance" value="{rgb(args.env)}"/></emitter>')
     for ply, m in shapes:
         lines.append(f'  <shape type="ply"><string name="filename" value="{ply}"/>')
@@ -252,6 +262,9 @@ def main():
     p.add_argument('--seed', type=int, default=0)
     p.add_argument('--sampler', default='independent')
     p.add_argument('--env', type=float, nargs=3, default=None)
+    p.add_argument('--env-map', default=None, help='latitude-longitude EXR (Mitsuba envmap)')
+    p.add_argument('--env-scale', type=float, default=1.0)
+    p.add_argument('--env-rotate', type=float, default=0.0, help='degrees about +Y')
     args = p.parse_args()
     try:
         n = convert(args.scene, args.out_dir, args)
