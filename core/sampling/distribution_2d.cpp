@@ -21,22 +21,30 @@ float clamp_unit(float u) noexcept {
 }
 
 /// Turns the weights w[0..n) into the CDF at the end of each cell, in place; returns the
-/// sum. Prefix sums in double, each divided by the sum and rounded once: the stored values
-/// are non-decreasing (rounding is monotone) and the last one is exactly 1. A row of zero
-/// weights gets the uniform CDF, so its table is valid although it is never chosen.
+/// sum, or -1 when a weight is negative or not finite (then w is left as it was). Prefix
+/// sums in double, each times 1 / sum and rounded to float: the stored values are
+/// non-decreasing (a product by a positive constant and rounding are both monotone) and the
+/// last one is set to exactly 1. A row of zero weights gets the uniform CDF, so its table is
+/// valid although it is never chosen.
 double weights_to_cdf(float* w, std::uint32_t n) {
     double sum = 0.0;
-    for (std::uint32_t i = 0; i < n; ++i) sum += static_cast<double>(w[i]);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!(w[i] >= 0.0f) || !std::isfinite(w[i])) return -1.0;
+        sum += static_cast<double>(w[i]);
+    }
     if (!(sum > 0.0)) {
         for (std::uint32_t i = 0; i < n; ++i)
             w[i] = static_cast<float>(static_cast<double>(i + 1) / static_cast<double>(n));
         w[n - 1] = 1.0f;
         return 0.0;
     }
+    // The reciprocal once: a division per cell was most of the build (measured: README,
+    // "Environment lighting").
+    const double inverse = 1.0 / sum;
     double prefix = 0.0;
     for (std::uint32_t i = 0; i < n; ++i) {
         prefix += static_cast<double>(w[i]);
-        w[i] = static_cast<float>(prefix / sum);
+        w[i] = static_cast<float>(prefix * inverse);
     }
     w[n - 1] = 1.0f;
     return sum;
@@ -60,24 +68,25 @@ Distribution2D::Distribution2D(std::uint32_t width, std::uint32_t height, std::v
         throw std::invalid_argument("Distribution2D: want " + std::to_string(width) + " x " +
                                     std::to_string(height) + " weights, got " +
                                     std::to_string(conditional_cdf_.size()));
-    for (std::size_t i = 0; i < conditional_cdf_.size(); ++i)
-        if (!std::isfinite(conditional_cdf_[i]) || conditional_cdf_[i] < 0.0f)
-            throw std::invalid_argument("Distribution2D: weight " + std::to_string(i) +
-                                        " is negative or not finite");
     std::vector<double> row_sum(height);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, height), [&](const tbb::blocked_range<std::uint32_t>& rows) {
         for (std::uint32_t y = rows.begin(); y < rows.end(); ++y)
             row_sum[y] = weights_to_cdf(conditional_cdf_.data() + std::size_t{y} * width, width);
     });
+    for (std::uint32_t y = 0; y < height; ++y)
+        if (row_sum[y] < 0.0)
+            throw std::invalid_argument("Distribution2D: row " + std::to_string(y) +
+                                        " has a negative or non-finite weight");
     // The marginal in one sequential pass, so its sums do not depend on the partition.
     marginal_cdf_.resize(height);
     total_ = 0.0;
     for (std::uint32_t y = 0; y < height; ++y) total_ += row_sum[y];
     if (!(total_ > 0.0)) return;
+    const double inverse = 1.0 / total_;
     double prefix = 0.0;
     for (std::uint32_t y = 0; y < height; ++y) {
         prefix += row_sum[y];
-        marginal_cdf_[y] = static_cast<float>(prefix / total_);
+        marginal_cdf_[y] = static_cast<float>(prefix * inverse);
     }
     marginal_cdf_[height - 1] = 1.0f;
 }
