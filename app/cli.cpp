@@ -105,7 +105,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->type_name("R,G,B|FILE")
         ->check(CLI::Validator(
             [env_component](std::string& s) { return check_env_value(s, [&](std::string& c) { return env_component(c); }); },
-            "R,G,B|FILE"));
+            ""));
     app.add_option("--env-rotate", r.environment_rotate_deg,
                    "turn the environment map about +Y by this many degrees (right-handed)")
         ->type_name("DEG")
@@ -117,7 +117,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                     return "'" + s + "' is not a finite angle in degrees (at most 1e6 in magnitude)";
                 return std::string();
             },
-            "DEG"));
+            ""));
     app.add_option("--env-scale", r.environment_scale, "multiply the environment's radiance by this factor")
         ->check(finite_number(false))
         ->capture_default_str();
