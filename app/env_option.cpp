@@ -20,19 +20,23 @@ bool names_a_path(const std::string& text) {
 std::vector<std::string> split_commas(const std::string& text) {
     std::vector<std::string> parts(1);
     for (const char c : text) {
-        if (c == ',') parts.emplace_back();
-        else parts.back() += c;
+        if (c == ',')
+            parts.emplace_back();
+        else
+            parts.back() += c;
     }
     return parts;
 }
 
 }  // namespace
 
-std::string check_env_value(const std::string& text, const std::function<std::string(std::string&)>& check_number) {
+std::string check_env_value(const std::string& text,
+                            const std::function<std::string(std::string&)>& check_number) {
     if (text.find(',') == std::string::npos || names_a_path(text)) return {};
     std::vector<std::string> parts = split_commas(text);
     if (parts.size() != 3)
-        return "'" + text + "' is neither R,G,B (three numbers) nor an existing environment map file";
+        return "'" + text +
+               "' is neither R,G,B (three numbers) nor an existing environment map file";
     for (std::string& p : parts)
         if (std::string why = check_number(p); !why.empty()) return why;
     return {};
@@ -44,21 +48,24 @@ void apply_env_value(const std::string& text, RenderOptions& options, std::strin
         return;
     }
     const std::vector<std::string> parts = split_commas(text);
-    options.environment = {std::strtof(parts[0].c_str(), nullptr), std::strtof(parts[1].c_str(), nullptr),
+    options.environment = {std::strtof(parts[0].c_str(), nullptr),
+                           std::strtof(parts[1].c_str(), nullptr),
                            std::strtof(parts[2].c_str(), nullptr)};
 }
 
-std::string load_env_map(const std::string& env_file, std::uint64_t max_memory, std::uint64_t other_bytes,
-                         RenderOptions& options, double& load_ms) {
+std::string load_env_map(const std::string& env_file, std::uint64_t max_memory,
+                         std::uint64_t other_bytes, RenderOptions& options, double& load_ms) {
     const auto start = std::chrono::steady_clock::now();
     MemoryBudget budget(max_memory);
     try {
         budget.reserve(other_bytes, "the scene, acceleration structure and image");
-        options.environment_map = std::make_shared<const EnvironmentMap>(load_environment_map(env_file, budget));
+        options.environment_map =
+            std::make_shared<const EnvironmentMap>(load_environment_map(env_file, budget));
     } catch (const SceneError& e) {
         return e.what();
     }
-    load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    load_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return {};
 }
 

@@ -13,7 +13,8 @@ namespace tripla::app {
 /// "--env: <reason>"). A value naming an existing path is a map file (checked when loaded);
 /// otherwise a value with a comma must be three numbers R,G,B, each passing `check_number`;
 /// anything else is a file name, whose absence the load reports with the file's name.
-std::string check_env_value(const std::string& text, const std::function<std::string(std::string&)>& check_number);
+std::string check_env_value(const std::string& text,
+                            const std::function<std::string(std::string&)>& check_number);
 
 /// Puts a checked --env value into `options.environment` (R,G,B) or `env_file` (a map).
 void apply_env_value(const std::string& text, RenderOptions& options, std::string& env_file);
@@ -22,7 +23,7 @@ void apply_env_value(const std::string& text, RenderOptions& options, std::strin
 /// `other_bytes` (the render's other estimates) is what the map and its tables may take.
 /// Returns the one-line error ("sky.exr: texel (3, 7) R is nan: ...") or empty; `load_ms`
 /// gets the time taken.
-std::string load_env_map(const std::string& env_file, std::uint64_t max_memory, std::uint64_t other_bytes,
-                         RenderOptions& options, double& load_ms);
+std::string load_env_map(const std::string& env_file, std::uint64_t max_memory,
+                         std::uint64_t other_bytes, RenderOptions& options, double& load_ms);
 
 }  // namespace tripla::app

@@ -49,8 +49,8 @@ Vec3f latlong_direction(double phi, double cos_theta) noexcept {
             static_cast<float>(-sin_theta * std::cos(phi))};
 }
 
-EnvironmentLight::EnvironmentLight(std::shared_ptr<const EnvironmentMap> map, float scale, float rotate_deg,
-                                   bool collapse_uniform)
+EnvironmentLight::EnvironmentLight(std::shared_ptr<const EnvironmentMap> map, float scale,
+                                   float rotate_deg, bool collapse_uniform)
     : map_(std::move(map)), scale_(scale) {
     if (!map_ || map_->texels.empty()) return;
     if (collapse_uniform && map_->texels.size() > 1 && all_texels_equal(*map_)) {
@@ -93,22 +93,26 @@ void EnvironmentLight::build(float rotate_deg) {
     // Weights: luminance x solid angle, in double, rounded once; rows in parallel.
     std::vector<float> weights(std::size_t{width_} * height_);
     const double scale = static_cast<double>(scale_);
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, height_), [&](const tbb::blocked_range<std::uint32_t>& rows) {
-        for (std::uint32_t y = rows.begin(); y < rows.end(); ++y) {
-            const double omega = dphi * (cos_top_[y] - cos_top_[y + 1]);
-            for (std::uint32_t x = 0; x < width_; ++x) {
-                const Spectrum& t = texel(x, y);
-                // Rec.709 luminance (shading/spectrum.h), in double: texels up to 3.4e38.
-                const double lum = 0.2126 * static_cast<double>(t.r) + 0.7152 * static_cast<double>(t.g) +
-                                   0.0722 * static_cast<double>(t.b);
-                const double w = lum * omega * scale;
-                weights[std::size_t{y} * width_ + x] =
-                    static_cast<float>(std::min(w, static_cast<double>(std::numeric_limits<float>::max())));
+    tbb::parallel_for(
+        tbb::blocked_range<std::uint32_t>(0, height_),
+        [&](const tbb::blocked_range<std::uint32_t>& rows) {
+            for (std::uint32_t y = rows.begin(); y < rows.end(); ++y) {
+                const double omega = dphi * (cos_top_[y] - cos_top_[y + 1]);
+                for (std::uint32_t x = 0; x < width_; ++x) {
+                    const Spectrum& t = texel(x, y);
+                    // Rec.709 luminance (shading/spectrum.h), in double: texels up to 3.4e38.
+                    const double lum = 0.2126 * static_cast<double>(t.r) +
+                                       0.7152 * static_cast<double>(t.g) +
+                                       0.0722 * static_cast<double>(t.b);
+                    const double w = lum * omega * scale;
+                    weights[std::size_t{y} * width_ + x] = static_cast<float>(
+                        std::min(w, static_cast<double>(std::numeric_limits<float>::max())));
+                }
             }
-        }
-    });
+        });
     distribution_ = Distribution2D(width_, height_, std::move(weights));
-    build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    build_ms_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 Vec3f EnvironmentLight::to_map(Vec3f w) const noexcept {
@@ -136,7 +140,8 @@ Spectrum EnvironmentLight::eval(Vec3f w) const noexcept {
 bool EnvironmentLight::sample(Vec2f u, EnvironmentSample& out) const noexcept {
     if (black()) return false;
     const Distribution2D::Sample s = distribution_.sample(u);
-    const double phi = 2.0 * kPiD * (static_cast<double>(s.x) + static_cast<double>(s.offset.x)) / width_;
+    const double phi =
+        2.0 * kPiD * (static_cast<double>(s.x) + static_cast<double>(s.offset.x)) / width_;
     const double cos_theta =
         cos_top_[s.y] - static_cast<double>(s.offset.y) * (cos_top_[s.y] - cos_top_[s.y + 1]);
     out.wi = to_world(latlong_direction(phi, cos_theta));
@@ -157,12 +162,14 @@ double EnvironmentLight::power(double scene_radius) const noexcept {
 }
 
 std::uint64_t EnvironmentLight::table_bytes() const noexcept {
-    return distribution_.bytes() + cos_top_.size() * sizeof(double) + texel_solid_angle_.size() * sizeof(float);
+    return distribution_.bytes() + cos_top_.size() * sizeof(double) +
+           texel_solid_angle_.size() * sizeof(float);
 }
 
 EnvironmentLight make_environment_light(const RenderOptions& options) {
     if (options.environment_map)
-        return EnvironmentLight(options.environment_map, options.environment_scale, options.environment_rotate_deg);
+        return EnvironmentLight(options.environment_map, options.environment_scale,
+                                options.environment_rotate_deg);
     return EnvironmentLight::constant(options.environment, options.environment_scale);
 }
 

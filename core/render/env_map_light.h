@@ -57,7 +57,7 @@ struct EnvironmentSample {
 };
 
 class EnvironmentLight {
-public:
+  public:
     /// No environment: black everywhere.
     EnvironmentLight() = default;
     EnvironmentLight(std::shared_ptr<const EnvironmentMap> map, float scale, float rotate_deg,
@@ -76,7 +76,8 @@ public:
     float pdf(Vec3f w) const noexcept;
 
     /// An estimate of the emitted power for choosing among lights: pi r^2 x the integral of
-    /// luminance over the sphere, r the scene's bounding radius (pbrt-v4's ImageInfiniteLight::Phi).
+    /// luminance over the sphere, r the scene's bounding radius (pbrt-v4's
+    /// ImageInfiniteLight::Phi).
     double power(double scene_radius) const noexcept;
 
     /// The texel that world direction w falls in, (x, y).
@@ -91,7 +92,7 @@ public:
     /// Wall time of building the tables.
     double build_ms() const noexcept { return build_ms_; }
 
-private:
+  private:
     void build(float rotate_deg);
     Vec3f to_map(Vec3f w) const noexcept;
     Vec3f to_world(Vec3f d) const noexcept;

@@ -52,7 +52,8 @@ double weights_to_cdf(float* w, std::uint32_t n) {
 
 /// Inverts a stored CDF: the first cell whose end is above u (a zero-width cell never is),
 /// and u's place within that cell's step.
-std::uint32_t invert(const float* cdf, std::uint32_t n, float u, float& offset, float& step) noexcept {
+std::uint32_t invert(const float* cdf, std::uint32_t n, float u, float& offset,
+                     float& step) noexcept {
     const std::uint32_t i = static_cast<std::uint32_t>(std::upper_bound(cdf, cdf + n, u) - cdf);
     const float start = i > 0 ? cdf[i - 1] : 0.0f;
     step = cdf[i] - start;
@@ -62,17 +63,20 @@ std::uint32_t invert(const float* cdf, std::uint32_t n, float u, float& offset, 
 
 }  // namespace
 
-Distribution2D::Distribution2D(std::uint32_t width, std::uint32_t height, std::vector<float> weights)
+Distribution2D::Distribution2D(std::uint32_t width, std::uint32_t height,
+                               std::vector<float> weights)
     : width_(width), height_(height), conditional_cdf_(std::move(weights)) {
     if (width == 0 || height == 0 || conditional_cdf_.size() != std::size_t{width} * height)
         throw std::invalid_argument("Distribution2D: want " + std::to_string(width) + " x " +
                                     std::to_string(height) + " weights, got " +
                                     std::to_string(conditional_cdf_.size()));
     std::vector<double> row_sum(height);
-    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, height), [&](const tbb::blocked_range<std::uint32_t>& rows) {
-        for (std::uint32_t y = rows.begin(); y < rows.end(); ++y)
-            row_sum[y] = weights_to_cdf(conditional_cdf_.data() + std::size_t{y} * width, width);
-    });
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, height),
+                      [&](const tbb::blocked_range<std::uint32_t>& rows) {
+                          for (std::uint32_t y = rows.begin(); y < rows.end(); ++y)
+                              row_sum[y] = weights_to_cdf(
+                                  conditional_cdf_.data() + std::size_t{y} * width, width);
+                      });
     for (std::uint32_t y = 0; y < height; ++y)
         if (row_sum[y] < 0.0)
             throw std::invalid_argument("Distribution2D: row " + std::to_string(y) +
@@ -95,8 +99,8 @@ Distribution2D::Sample Distribution2D::sample(Vec2f u) const noexcept {
     Sample s;
     float row_step = 0, cell_step = 0;
     s.y = invert(marginal_cdf_.data(), height_, clamp_unit(u.y), s.offset.y, row_step);
-    s.x = invert(conditional_cdf_.data() + std::size_t{s.y} * width_, width_, clamp_unit(u.x), s.offset.x,
-                 cell_step);
+    s.x = invert(conditional_cdf_.data() + std::size_t{s.y} * width_, width_, clamp_unit(u.x),
+                 s.offset.x, cell_step);
     s.pmf = row_step * cell_step;
     return s;
 }

@@ -30,7 +30,7 @@
 namespace tripla {
 
 class Distribution2D {
-public:
+  public:
     struct Sample {
         std::uint32_t x = 0, y = 0;  ///< the cell
         Vec2f offset;                ///< where in the cell, each coordinate in [0, 1)
@@ -59,7 +59,7 @@ public:
         return (width + 1) * height * sizeof(float);
     }
 
-private:
+  private:
     std::uint32_t width_ = 0, height_ = 0;
     std::vector<float> conditional_cdf_;  ///< per row, the CDF at the end of each cell
     std::vector<float> marginal_cdf_;     ///< the CDF at the end of each row

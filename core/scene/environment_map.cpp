@@ -30,7 +30,9 @@ bool is_openexr(const std::vector<unsigned char>& b) {
 }
 
 /// Radiance RGBE files start with "#?" and a program name ("#?RADIANCE", "#?RGBE").
-bool is_radiance(const std::vector<unsigned char>& b) { return b.size() >= 2 && b[0] == '#' && b[1] == '?'; }
+bool is_radiance(const std::vector<unsigned char>& b) {
+    return b.size() >= 2 && b[0] == '#' && b[1] == '?';
+}
 
 /// The bytes the header's size needs while loading: the decoder's floats, then the texels
 /// and sampling tables kept for the render.
@@ -41,12 +43,14 @@ std::uint64_t decoded_bytes(long long width, long long height, long long channel
 
 void check_size(const fs::path& path, long long width, long long height, long long channels) {
     if (width <= 0 || height <= 0 || channels <= 0 || width > kMaxSide || height > kMaxSide)
-        fail(path, "unsupported image size " + std::to_string(width) + " x " + std::to_string(height) + " with " +
-                       std::to_string(channels) + " channels (at most " + std::to_string(kMaxSide) + " per side)");
+        fail(path, "unsupported image size " + std::to_string(width) + " x " +
+                       std::to_string(height) + " with " + std::to_string(channels) +
+                       " channels (at most " + std::to_string(kMaxSide) + " per side)");
 }
 
 std::string texels_label(const fs::path& path, long long width, long long height) {
-    return path.string() + " (" + std::to_string(width) + " x " + std::to_string(height) + " texels)";
+    return path.string() + " (" + std::to_string(width) + " x " + std::to_string(height) +
+           " texels)";
 }
 
 /// OpenEXR through OpenEXR itself: the header first, for the budget.
@@ -71,8 +75,8 @@ Image read_exr_map(const fs::path& path, MemoryBudget& budget, std::uint64_t& te
 
 /// Radiance RGBE through the OpenImageIO module, from the bytes in memory: the header is
 /// probed before any pixel is decoded (a few bytes can claim 30000 x 30000).
-Image read_radiance_map(const fs::path& path, const std::vector<unsigned char>& bytes, MemoryBudget& budget,
-                        std::uint64_t& temporary) {
+Image read_radiance_map(const fs::path& path, const std::vector<unsigned char>& bytes,
+                        MemoryBudget& budget, std::uint64_t& temporary) {
     const detail::OiioCodecs* codecs = nullptr;
     detail::DecodedImage d;
     std::string error;
@@ -91,10 +95,13 @@ Image read_radiance_map(const fs::path& path, const std::vector<unsigned char>& 
                                                         static_cast<std::uint64_t>(d.height)),
                    texels_label(path, d.width, d.height));
     const int width = d.width, height = d.height;
-    error = codecs->decode_memory(bytes.data(), bytes.size(), "environment.hdr", static_cast<int>(kMaxSide), d);
+    error = codecs->decode_memory(bytes.data(), bytes.size(), "environment.hdr",
+                                  static_cast<int>(kMaxSide), d);
     if (!error.empty()) fail(path, "cannot read as Radiance HDR: " + error);
-    if (d.width != width || d.height != height || static_cast<long long>(d.channels.size()) != channels ||
-        d.pixels.size() != static_cast<std::size_t>(decoded_bytes(width, height, channels) / sizeof(float)))
+    if (d.width != width || d.height != height ||
+        static_cast<long long>(d.channels.size()) != channels ||
+        d.pixels.size() !=
+            static_cast<std::size_t>(decoded_bytes(width, height, channels) / sizeof(float)))
         fail(path, "the decoded image differs from its header");
     Image image(width, height, std::move(d.channels));
     image.pixels = std::move(d.pixels);
@@ -119,7 +126,8 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
     const std::uint64_t file_bytes = bytes.size();
     budget.reserve(file_bytes, path.string() + " (the file)");
     char hash[32];
-    std::snprintf(hash, sizeof hash, "fnv1a64:%016llx", static_cast<unsigned long long>(fnv1a64(bytes)));
+    std::snprintf(hash, sizeof hash, "fnv1a64:%016llx",
+                  static_cast<unsigned long long>(fnv1a64(bytes)));
 
     std::uint64_t temporary = 0;
     Image image;
@@ -132,12 +140,15 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
         bytes = {};
         budget.release(file_bytes);
     } else {
-        fail(path, "not an environment map: neither OpenEXR nor Radiance HDR (RGBE) by its first bytes");
+        fail(path,
+             "not an environment map: neither OpenEXR nor Radiance HDR (RGBE) by its first bytes");
     }
 
     int channel[3] = {image.channel_index("R"), image.channel_index("G"), image.channel_index("B")};
     if (channel[0] < 0 || channel[1] < 0 || channel[2] < 0) {
-        const int grey = image.channel_index("Y") >= 0 ? image.channel_index("Y") : image.channel_count() == 1 ? 0 : -1;
+        const int grey = image.channel_index("Y") >= 0 ? image.channel_index("Y")
+                         : image.channel_count() == 1  ? 0
+                                                       : -1;
         if (grey < 0) {
             std::string names;
             for (const std::string& c : image.channels) names += (names.empty() ? "" : ", ") + c;
@@ -160,11 +171,13 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
                 if (!std::isfinite(v[c]) || v[c] < 0.0f) {
                     char value[32];
                     std::snprintf(value, sizeof value, "%g", static_cast<double>(v[c]));
-                    fail(path, "texel (" + std::to_string(x) + ", " + std::to_string(y) + ") " + names[c] + " is " +
-                                   value + ": an environment map holds radiance, finite and >= 0");
+                    fail(path, "texel (" + std::to_string(x) + ", " + std::to_string(y) + ") " +
+                                   names[c] + " is " + value +
+                                   ": an environment map holds radiance, finite and >= 0");
                 }
             }
-            map.texels[static_cast<std::size_t>(y) * map.width + static_cast<std::size_t>(x)] = {v[0], v[1], v[2]};
+            map.texels[static_cast<std::size_t>(y) * map.width + static_cast<std::size_t>(x)] = {
+                v[0], v[1], v[2]};
         }
     budget.release(temporary);
     return map;

@@ -28,7 +28,8 @@ std::shared_ptr<const EnvironmentMap> map_of(std::uint32_t w, std::uint32_t h, S
     return m;
 }
 
-std::shared_ptr<const EnvironmentMap> one_bright_texel(std::uint32_t w, std::uint32_t h, std::uint32_t x, std::uint32_t y) {
+std::shared_ptr<const EnvironmentMap> one_bright_texel(std::uint32_t w, std::uint32_t h,
+                                                       std::uint32_t x, std::uint32_t y) {
     auto m = std::const_pointer_cast<EnvironmentMap>(map_of(w, h));
     m->texels[std::size_t{y} * w + x] = {5, 5, 5};
     return m;
@@ -40,7 +41,8 @@ std::shared_ptr<const EnvironmentMap> structured_map() {
     auto m = std::const_pointer_cast<EnvironmentMap>(map_of(40, 20));
     for (std::uint32_t y = 0; y < 20; ++y)
         for (std::uint32_t x = 0; x < 40; ++x) {
-            const float sky = y < 10 ? 1.0f + 0.2f * static_cast<float>(y) : (y >= 17 ? 0.0f : 0.3f);
+            const float sky =
+                y < 10 ? 1.0f + 0.2f * static_cast<float>(y) : (y >= 17 ? 0.0f : 0.3f);
             m->texels[y * 40 + x] = {sky, sky * 0.8f, x == 7 ? 0.0f : sky * 0.5f};
             if (x == 7) m->texels[y * 40 + x] = {};
         }
@@ -51,10 +53,10 @@ std::shared_ptr<const EnvironmentMap> structured_map() {
 TEST(EnvironmentLight, SingleBrightTexelPinsTheConvention) {
     // 4 x 2: texel (1, 0) spans u in [1/4, 1/2) (longitude from +X to +Z) above the horizon.
     const EnvironmentLight light(one_bright_texel(4, 2, 1, 0), 1.0f, 0.0f);
-    EXPECT_EQ(light.eval({1, 1, 1}).r, 5.0f);     // between +X and +Z, up
-    EXPECT_EQ(light.eval({1, 1, -1}).r, 0.0f);    // between +X and -Z: texel (0, 0)
-    EXPECT_EQ(light.eval({-1, 1, 1}).r, 0.0f);    // between -X and +Z: texel (2, 0)
-    EXPECT_EQ(light.eval({1, -1, 1}).r, 0.0f);    // below the horizon: row 1
+    EXPECT_EQ(light.eval({1, 1, 1}).r, 5.0f);   // between +X and +Z, up
+    EXPECT_EQ(light.eval({1, 1, -1}).r, 0.0f);  // between +X and -Z: texel (0, 0)
+    EXPECT_EQ(light.eval({-1, 1, 1}).r, 0.0f);  // between -X and +Z: texel (2, 0)
+    EXPECT_EQ(light.eval({1, -1, 1}).r, 0.0f);  // below the horizon: row 1
     // Every sample lands in the texel: x > 0, y > 0, z > 0, with the texel's radiance.
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> u01(0.0f, 1.0f);
@@ -110,7 +112,8 @@ TEST(EnvironmentLight, SampleAgreesWithEvalAndPdf) {
         ASSERT_GT(max_component(s.radiance), 0.0f);  // black texels are never sampled
         // Looked up again from the direction, the same texel except within rounding of its
         // edges.
-        if (s.radiance == light.eval(s.wi) && std::abs(light.pdf(s.wi) - s.pdf) <= 1e-5f * s.pdf) ++agree;
+        if (s.radiance == light.eval(s.wi) && std::abs(light.pdf(s.wi) - s.pdf) <= 1e-5f * s.pdf)
+            ++agree;
     }
     EXPECT_GE(agree, n - 20);
 }
@@ -125,7 +128,8 @@ TEST(EnvironmentLight, SamplesFollowThePdf) {
         double phi = std::atan2(static_cast<double>(d.x), -static_cast<double>(d.z));
         if (phi < 0) phi += 2 * kPiD;
         const int i = std::min(kPhi - 1, static_cast<int>(phi / (2 * kPiD) * kPhi));
-        const int j = std::min(kZ - 1, static_cast<int>((1.0 - static_cast<double>(d.y)) / 2.0 * kZ));
+        const int j =
+            std::min(kZ - 1, static_cast<int>((1.0 - static_cast<double>(d.y)) / 2.0 * kZ));
         return j * kPhi + i;
     };
     std::vector<double> expected(kPhi * kZ, 0.0), observed(kPhi * kZ, 0.0);
@@ -137,7 +141,8 @@ TEST(EnvironmentLight, SamplesFollowThePdf) {
                     const double phi = 2 * kPiD * (i + (a + 0.5) / kSub) / kPhi;
                     const double z = 1.0 - 2.0 * (j + (b + 0.5) / kSub) / kZ;
                     const double area = (2 * kPiD / (kPhi * kSub)) * (2.0 / (kZ * kSub));
-                    const double p = static_cast<double>(light.pdf(latlong_direction(phi, z))) * area;
+                    const double p =
+                        static_cast<double>(light.pdf(latlong_direction(phi, z))) * area;
                     expected[j * kPhi + i] += p;
                     integral += p;
                 }
@@ -153,7 +158,8 @@ TEST(EnvironmentLight, SamplesFollowThePdf) {
     for (double& e : expected) e *= n / integral;
     const test::ChiSquareResult r = test::chi_square(observed, expected);
     EXPECT_GT(r.dof, 300);
-    EXPECT_GT(r.p_value, test::kChiSquareSignificance) << "chi2 " << r.statistic << " dof " << r.dof;
+    EXPECT_GT(r.p_value, test::kChiSquareSignificance)
+        << "chi2 " << r.statistic << " dof " << r.dof;
     // Power: the same samples against the map turned by one more texel (9 degrees) fail.
     const EnvironmentLight turned(structured_map(), 1.0f, 46.0f);
     std::vector<double> wrong(kPhi * kZ, 0.0);
@@ -163,7 +169,8 @@ TEST(EnvironmentLight, SamplesFollowThePdf) {
                 for (int b = 0; b < kSub; ++b) {
                     const double phi = 2 * kPiD * (i + (a + 0.5) / kSub) / kPhi;
                     const double z = 1.0 - 2.0 * (j + (b + 0.5) / kSub) / kZ;
-                    wrong[j * kPhi + i] += static_cast<double>(turned.pdf(latlong_direction(phi, z)));
+                    wrong[j * kPhi + i] +=
+                        static_cast<double>(turned.pdf(latlong_direction(phi, z)));
                 }
     double wrong_sum = 0;
     for (double w : wrong) wrong_sum += w;
@@ -203,7 +210,8 @@ TEST(EnvironmentLight, UniformMapIsTheConstantEnvironment) {
     for (int i = 0; i < 20000; ++i) {
         EnvironmentSample s;
         ASSERT_TRUE(table.sample({u01(rng), u01(rng)}, s));
-        worst = std::max(worst, std::abs(static_cast<double>(s.pdf) / static_cast<double>(uniform) - 1.0));
+        worst = std::max(worst,
+                         std::abs(static_cast<double>(s.pdf) / static_cast<double>(uniform) - 1.0));
         ASSERT_EQ(s.radiance, c);
     }
     EXPECT_LT(worst, 3e-5) << "largest relative deviation of the pdf from 1 / (4 pi): " << worst;
@@ -249,7 +257,8 @@ TEST(EnvironmentLight, ScaleMultipliesTheRadiance) {
 
 TEST(EnvironmentLight, NonFiniteDirectionsStayInBounds) {
     const EnvironmentLight light(structured_map(), 1.0f, 10.0f);
-    for (const Vec3f d : {Vec3f{NAN, 0, 0}, Vec3f{0, 0, 0}, Vec3f{INFINITY, 1, 0}, Vec3f{0, NAN, 1}}) {
+    for (const Vec3f d :
+         {Vec3f{NAN, 0, 0}, Vec3f{0, 0, 0}, Vec3f{INFINITY, 1, 0}, Vec3f{0, NAN, 1}}) {
         const auto t = light.texel_of(d);
         EXPECT_LT(t[0], 40u);
         EXPECT_LT(t[1], 20u);

@@ -31,7 +31,8 @@ Scene white_sphere(int rings = 24, int segments = 48) {
     s.materials = {m};
     const auto point = [&](int i, int j) {
         const double theta = kPiD * i / rings, phi = 2 * kPiD * j / segments;
-        return Vec3f{static_cast<float>(std::sin(theta) * std::cos(phi)), static_cast<float>(std::cos(theta)),
+        return Vec3f{static_cast<float>(std::sin(theta) * std::cos(phi)),
+                     static_cast<float>(std::cos(theta)),
                      static_cast<float>(std::sin(theta) * std::sin(phi))};
     };
     const auto add = [&](Vec3f a, Vec3f b, Vec3f c) {
@@ -50,7 +51,8 @@ Scene white_sphere(int rings = 24, int segments = 48) {
     };
     for (int i = 0; i < rings; ++i)
         for (int j = 0; j < segments; ++j) {
-            const Vec3f p00 = point(i, j), p10 = point(i + 1, j), p11 = point(i + 1, j + 1), p01 = point(i, j + 1);
+            const Vec3f p00 = point(i, j), p10 = point(i + 1, j), p11 = point(i + 1, j + 1),
+                        p01 = point(i, j + 1);
             if (i > 0) add(p00, p10, p01);
             if (i + 1 < rings) add(p10, p11, p01);
         }
@@ -85,8 +87,10 @@ std::vector<SpherePixel> sphere_pixels(const RenderResult& r) {
     std::vector<SpherePixel> out;
     for (std::size_t p = 0; p < r.rgb.size() / 3; ++p) {
         if (r.albedo[3 * p] != 1.0f) continue;
-        const double v = (static_cast<double>(r.rgb[3 * p]) + static_cast<double>(r.rgb[3 * p + 1]) +
-                          static_cast<double>(r.rgb[3 * p + 2])) / 3.0;
+        const double v =
+            (static_cast<double>(r.rgb[3 * p]) + static_cast<double>(r.rgb[3 * p + 1]) +
+             static_cast<double>(r.rgb[3 * p + 2])) /
+            3.0;
         out.push_back({v, {r.normal[3 * p], r.normal[3 * p + 1], r.normal[3 * p + 2]}});
     }
     return out;
@@ -103,7 +107,8 @@ TEST(EnvironmentRender, UniformMapIsBitIdenticalToTheConstant) {
     EXPECT_TRUE(b.stats.environment.collapsed_uniform);
     ASSERT_EQ(a.rgb.size(), b.rgb.size());
     for (std::size_t i = 0; i < a.rgb.size(); ++i)
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.rgb[i]), std::bit_cast<std::uint32_t>(b.rgb[i])) << "value " << i;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(a.rgb[i]), std::bit_cast<std::uint32_t>(b.rgb[i]))
+            << "value " << i;
     // And it is the furnace's answer: a white Lambertian under a uniform c reflects c.
     double sum = 0;
     std::size_t n = 0;
@@ -135,12 +140,14 @@ TEST(EnvironmentRender, FurnaceUnderALinearSkyMatchesTheAnalyticRadiance) {
         double e = 0;
         for (int i = 0; i < kQ; ++i)
             for (int j = 0; j < kQ; ++j) {
-                const Vec3f w = latlong_direction(2 * kPiD * (i + 0.5) / kQ, 1.0 - 2.0 * (j + 0.5) / kQ);
+                const Vec3f w =
+                    latlong_direction(2 * kPiD * (i + 0.5) / kQ, 1.0 - 2.0 * (j + 0.5) / kQ);
                 const double cosine = dot(n, static_cast<Vec3d>(w));
                 if (cosine > 0) e += static_cast<double>(light.eval(w).r) * cosine;
             }
         e *= (2 * kPiD / kQ) * (2.0 / kQ) / kPiD;
-        EXPECT_NEAR(e, a + 2.0 / 3.0 * b * n.y, 1e-3) << "normal " << n.x << "," << n.y << "," << n.z;
+        EXPECT_NEAR(e, a + 2.0 / 3.0 * b * n.y, 1e-3)
+            << "normal " << n.x << "," << n.y << "," << n.z;
     }
     RenderOptions o = options(64);
     o.environment_map = map;
@@ -165,8 +172,8 @@ TEST(EnvironmentRender, FurnaceUnderALinearSkyMatchesTheAnalyticRadiance) {
 // One bright texel, (16, 15) of 64 x 32: longitudes [90, 95.6) degrees, i.e. from +X a little
 // toward +Z, just above the horizon. The sphere is lit where n . l > 0 and exactly black
 // where n . l < 0 (nothing else reflects light to it). --env-rotate 180 moves the light to
-// -X (the camera looks along -Z, so both sides are in view; EnvironmentLight.RotateTurnsTheMapAboutUp
-// pins the rotation's handedness).
+// -X (the camera looks along -Z, so both sides are in view;
+// EnvironmentLight.RotateTurnsTheMapAboutUp pins the rotation's handedness).
 TEST(EnvironmentRender, SingleBrightTexelLightsTheSideItFaces) {
     auto map = map_of(64, 32);
     map->texels[15 * 64 + 16] = {2000, 2000, 2000};
@@ -176,7 +183,8 @@ TEST(EnvironmentRender, SingleBrightTexelLightsTheSideItFaces) {
         o.environment_rotate_deg = rotate;
         const RenderResult r = render(white_sphere(), o);
         // The texel's centre direction, turned: (x, y, z) -> (-x, y, -z) for 180 degrees.
-        const Vec3d c = static_cast<Vec3d>(latlong_direction(2 * kPiD * 16.5 / 64, std::cos(kPiD * 15.5 / 32)));
+        const Vec3d c =
+            static_cast<Vec3d>(latlong_direction(2 * kPiD * 16.5 / 64, std::cos(kPiD * 15.5 / 32)));
         const Vec3d l = rotate == 0.0f ? c : Vec3d{-c.x, c.y, -c.z};
         int lit = 0, dark = 0;
         for (const SpherePixel& p : sphere_pixels(r)) {

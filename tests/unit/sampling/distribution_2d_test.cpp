@@ -4,7 +4,6 @@
 #include "sampling/distribution_2d.h"
 
 #include <gtest/gtest.h>
-
 #include <oneapi/tbb/task_arena.h>
 
 #include <bit>
@@ -44,7 +43,8 @@ TEST(Distribution2D, PmfIsTheNormalisedWeight) {
             const double want = static_cast<double>(w[y * kW + x]) / sum;
             // Two CDF differences (each the difference of two roundings, values <= 1) and a
             // product: within 4 ulps of 1 absolute per factor, relative to the factor.
-            EXPECT_NEAR(static_cast<double>(d.pmf(x, y)), want, 1e-6 * want + 1e-7) << x << "," << y;
+            EXPECT_NEAR(static_cast<double>(d.pmf(x, y)), want, 1e-6 * want + 1e-7)
+                << x << "," << y;
             pmf_sum += static_cast<double>(d.pmf(x, y));
         }
     EXPECT_NEAR(pmf_sum, 1.0, 1e-5);
@@ -62,7 +62,8 @@ TEST(Distribution2D, SamplesFollowThePmf) {
         const Distribution2D::Sample s = d.sample({u01(rng), u01(rng)});
         ASSERT_LT(s.x, kW);
         ASSERT_LT(s.y, kH);
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(s.pmf), std::bit_cast<std::uint32_t>(d.pmf(s.x, s.y)));
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(s.pmf),
+                  std::bit_cast<std::uint32_t>(d.pmf(s.x, s.y)));
         ASSERT_GE(s.offset.x, 0.0f);
         ASSERT_LT(s.offset.x, 1.0f);
         ASSERT_GE(s.offset.y, 0.0f);
@@ -70,10 +71,12 @@ TEST(Distribution2D, SamplesFollowThePmf) {
         observed[s.y * kW + s.x] += 1;
     }
     for (std::uint32_t y = 0; y < kH; ++y)
-        for (std::uint32_t x = 0; x < kW; ++x) expected[y * kW + x] = n * static_cast<double>(d.pmf(x, y));
+        for (std::uint32_t x = 0; x < kW; ++x)
+            expected[y * kW + x] = n * static_cast<double>(d.pmf(x, y));
     const test::ChiSquareResult r = test::chi_square(observed, expected);
     EXPECT_GT(r.dof, 200);
-    EXPECT_GT(r.p_value, test::kChiSquareSignificance) << "chi2 " << r.statistic << " dof " << r.dof;
+    EXPECT_GT(r.p_value, test::kChiSquareSignificance)
+        << "chi2 " << r.statistic << " dof " << r.dof;
 
     // The test's power: the same samples against a pmf with 5 % moved from odd to even rows.
     std::vector<double> wrong = expected;
@@ -116,8 +119,8 @@ TEST(Distribution2D, ZeroCellsAreNeverSampled) {
         ASSERT_GT(w[s.y * 64 + s.x], 0.0f) << s.x << "," << s.y;
     }
     // The grid's ends and values at and beyond them stay in the positive cells.
-    for (const Vec2f u : {Vec2f{0, 0}, Vec2f{0x1.fffffep-1f, 0x1.fffffep-1f}, Vec2f{1, 1}, Vec2f{-1, 2},
-                          Vec2f{NAN, NAN}}) {
+    for (const Vec2f u : {Vec2f{0, 0}, Vec2f{0x1.fffffep-1f, 0x1.fffffep-1f}, Vec2f{1, 1},
+                          Vec2f{-1, 2}, Vec2f{NAN, NAN}}) {
         const Distribution2D::Sample s = d.sample(u);
         EXPECT_GT(w[s.y * 64 + s.x], 0.0f) << u.x << "," << u.y;
     }
@@ -139,7 +142,8 @@ TEST(Distribution2D, SameTableForAnyThreadCount) {
     const Distribution2D one = build(1), two = build(2);
     for (std::uint32_t y = 0; y < kH; ++y)
         for (std::uint32_t x = 0; x < kW; ++x)
-            ASSERT_EQ(std::bit_cast<std::uint32_t>(one.pmf(x, y)), std::bit_cast<std::uint32_t>(two.pmf(x, y)));
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(one.pmf(x, y)),
+                      std::bit_cast<std::uint32_t>(two.pmf(x, y)));
 }
 
 TEST(Distribution2D, RejectsBadWeights) {
