@@ -217,6 +217,11 @@ case $item in
     expect 1 "--output $good: the same file as the input $good" "$cornell" -o "$good" --force "${fast[@]}" --env "$good"
     no_outputs
     env 0 "environment 8x4" "$good" --env-rotate 30 --env-scale 2
+    # Parts of a split render must use the same map, turned and scaled the same way.
+    part=(--width 16 --height 12 --spp 1 --env "$good")
+    expect 0 "wrote" "$cornell" -o "$work/q1.exr" --crop 0,0,16,6 "${part[@]}"
+    expect 0 "wrote" "$cornell" -o "$work/q2.exr" --crop 0,6,16,12 "${part[@]}" --env-rotate 10
+    expect 1 "rotate 0x1.4p+3 differs from $work/q1.exr's map" merge "$work/q1.exr" "$work/q2.exr" -o "$out/m.exr"
     env 0 "environment 8x4" "$(gen env_good_hdr)" -f
     env 0 "wrote" 0.5,0.5,0.5 -f
     rm -f "$out"/*
