@@ -22,6 +22,7 @@ RenderResult render(const Scene& scene, const RenderPlan& plan, const RenderOpti
     r.stats.bsdf = lambert ? "lambert" : "gltf";
     r.stats.camera = plan.camera_name;
     r.stats.lights = scene.emissive_triangles.size() + scene.lights.size();
+    if (r.stats.environment.sampled) ++r.stats.lights;
     return r;
 }
 
