@@ -101,6 +101,19 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->delimiter(',')
         ->expected(3)
         ->check(finite_number(false));
+    std::string light_units(light_units_name(o.light_units));
+    app.add_option("--light-units", light_units, light_units_help())
+        ->check(CLI::IsMember({std::string(light_units_name(LightUnits::photometric)),
+                               std::string(light_units_name(LightUnits::radiometric)),
+                               std::string(light_units_name(LightUnits::blender_raw))}))
+        ->capture_default_str();
+    // |EV| <= 64: 2^64 is far beyond any display scale and keeps 2^EV finite in float.
+    app.add_option("--exposure", o.exposure_ev,
+                   "display exposure in stops: the written image (EXR radiance and PNG preview, not the "
+                   "AOVs) is multiplied by 2^EV; +1 doubles, -1 halves")
+        ->type_name("EV")
+        ->check(CLI::Range(-64.0, 64.0))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -173,6 +186,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         r.threads = hw;
     }
     r.isect = *parse_isect(isect);
+    o.light_units = *parse_light_units(light_units);
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
     if (sample_range.size() == 2) {
         r.sample_first = sample_range[0];

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/render_options.h"
+#include "scene/light_units.h"
 
 namespace tripla::app {
 
@@ -31,6 +32,10 @@ struct CliOptions {
     bool force = false;   ///< replace existing output files
     std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)
     RenderOptions render;
+    /// --light-units: how KHR_lights_punctual intensities are read (scene/light_units.h).
+    LightUnits light_units = LightUnits::photometric;
+    /// --exposure: display scale 2^EV of the written radiance (image/exposure.h).
+    double exposure_ev = 0;
     std::optional<MergeOptions> merge;  ///< set: the merge subcommand, nothing else applies
 };
 

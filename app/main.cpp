@@ -13,6 +13,7 @@
 #include "output.h"
 #include "progress.h"
 #include "signals.h"
+#include "image/exposure.h"
 #include "render/render.h"
 #include "split/render_part.h"
 #include "scene/scene_hash.h"
@@ -27,9 +28,10 @@ double ms_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-tripla::LoadOptions load_options(std::uint64_t max_memory) {
+tripla::LoadOptions load_options(const tripla::app::CliOptions& o) {
     tripla::LoadOptions options;
-    options.max_memory_bytes = max_memory;
+    options.max_memory_bytes = o.max_memory;
+    options.light_units = o.light_units;
     return options;
 }
 
@@ -38,7 +40,7 @@ tripla::LoadOptions load_options(std::uint64_t max_memory) {
 int print_info(const tripla::app::CliOptions& o) {
     try {
         const auto start = std::chrono::steady_clock::now();
-        const tripla::Scene scene = tripla::load_gltf(o.scene, load_options(o.max_memory));
+        const tripla::Scene scene = tripla::load_gltf(o.scene, load_options(o));
         std::fputs(tripla::scene_summary(scene, ms_since(start)).c_str(), stdout);
         if (!o.render.camera.empty())
             std::printf("camera:     [%zu] selected\n", tripla::select_camera(scene.cameras, o.render.camera));
@@ -84,7 +86,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     tripla::Scene scene;
     try {
         const auto start = std::chrono::steady_clock::now();
-        scene = tripla::load_gltf(o.scene, load_options(o.max_memory));
+        scene = tripla::load_gltf(o.scene, load_options(o));
         context.load_ms = ms_since(start);
         context.triangles = scene.triangles.size();
     } catch (const tripla::SceneError& e) {
@@ -137,6 +139,8 @@ int render_scene(const tripla::app::CliOptions& o) {
     provenance.max_depth = o.render.max_depth;
     provenance.environment = o.render.environment;
     provenance.load_ms = context.load_ms;
+    provenance.light_units = tripla::light_units_name(o.light_units);
+    provenance.exposure_ev = o.exposure_ev;
 
     const std::uint32_t spp = tripla::samples_taken(o.render);
     const std::uint64_t samples = static_cast<std::uint64_t>(spp) * region.width() * region.height();
@@ -154,6 +158,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         const auto start = std::chrono::steady_clock::now();
         // Encoded and written as unnamed temporaries, then committed together: either every
         // output appears or none does.
+        tripla::apply_exposure(result.rgb, o.exposure_ev);
         std::vector<tripla::app::EncodedOutput> outputs = tripla::app::encode_images(o, result, provenance);
         context.write_ms = ms_since(start);
         if (!o.report.empty()) {

@@ -15,9 +15,16 @@ packages=(
 )
 # --fuzz: also clang 14 with libFuzzer and the sanitizer runtimes (tests/fuzz/README.md),
 # and clang-format-14. Not needed to build or test, so CI does without them.
-if [ "${1:-}" = "--fuzz" ]; then
-    packages+=(clang-14 libclang-rt-14-dev clang-format-14)
-fi
+# --blender: Debian's Blender 3.4 (about 400 MB installed), which only tools/blender_scenes
+# needs to regenerate scenes/blender and its Cycles references. The tests use the committed
+# files, so CI does without it.
+for option in "$@"; do
+    case "$option" in
+        --fuzz) packages+=(clang-14 libclang-rt-14-dev clang-format-14) ;;
+        --blender) packages+=(blender) ;;
+        *) echo "install_deps: unknown option '$option' (expected --fuzz or --blender)" >&2; exit 1 ;;
+    esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

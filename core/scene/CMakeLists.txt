@@ -6,6 +6,7 @@ target_sources(tripla_core PRIVATE
     gltf_load.cpp
     gltf_materials.cpp
     gltf_nodes.cpp
+    light_units.cpp
     memory_budget.cpp
     message_text.cpp
     regular_file.cpp

@@ -530,6 +530,7 @@ Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, Memo
     Scene scene;
     detail::GltfContext cx(model, options, scene);
     cx.budget = &budget;
+    scene.light_units = options.light_units;
     check_extensions(cx);
     if (model.scenes.empty()) detail::fail("the file has no scene");
     int scene_index = model.defaultScene;

@@ -24,6 +24,7 @@
 #include <span>
 #include <string>
 
+#include "scene/light_units.h"
 #include "scene/memory_budget.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
@@ -46,6 +47,8 @@ struct LoadOptions {
     /// Largest scene, buffer or image file read (scene/regular_file.h). tinygltf takes sizes
     /// as 32-bit unsigned, so 4 GiB - 1 is also the most it could accept.
     std::uint64_t max_file_bytes = 0xFFFFFFFFu;
+    /// How KHR_lights_punctual intensities convert to W/sr and W/m² (`--light-units`).
+    LightUnits light_units = LightUnits::photometric;
 };
 
 /// The extensions `load_gltf` implements (allowed in extensionsRequired).

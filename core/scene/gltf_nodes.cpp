@@ -114,14 +114,18 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
     if (!std::isfinite(gl.intensity) || gl.intensity < 0)
         fail(lwhat + ": intensity must be finite and >= 0");
     if (!std::isfinite(gl.range) || gl.range < 0) fail(lwhat + ": range must be finite and > 0");
-    l.intensity = finite_float(gl.intensity, lwhat + " intensity");
+    l.file_intensity = finite_float(gl.intensity, lwhat + " intensity");
+    // In W/sr or W/m² (scene/light_units.h); a scale <= 1 keeps a float-finite number finite.
+    l.intensity = static_cast<float>(gl.intensity * radiometric_scale(options.light_units, l.type));
     // range 0 is tinygltf's "absent" (infinite); a range beyond float is as good as none.
     l.range = static_cast<float>(std::min(gl.range, static_cast<double>(std::numeric_limits<float>::max())));
     // The emitted radiance is color x intensity in float.
     for (const float c : {l.color.x, l.color.y, l.color.z})
         if (!std::isfinite(c * l.intensity))
             fail(lwhat + ": color x intensity (" + number_text(c) + " x " +
-                 number_text(l.intensity) + ") overflows float");
+                 number_text(l.intensity) + " " +
+                 (l.type == PunctualLight::Type::directional ? "W/m2" : "W/sr") +
+                 ") overflows float");
     if (l.type == PunctualLight::Type::spot) {
         const double inner = gl.spot.innerConeAngle, outer = gl.spot.outerConeAngle;
         if (!(inner >= 0 && inner < outer && outer <= std::numbers::pi / 2))

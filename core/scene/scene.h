@@ -22,6 +22,7 @@
 #include "math/bounds.h"
 #include "scene/camera.h"
 #include "scene/light.h"
+#include "scene/light_units.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
 #include "scene/texture.h"
@@ -44,6 +45,7 @@ struct Scene {
     std::vector<Material> materials;  // the file's materials, then the default one if used
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
+    LightUnits light_units = LightUnits::photometric;  // how the load read their intensities
     /// Area lights: non-degenerate triangles whose material is emissive, ascending.
     std::vector<std::uint32_t> emissive_triangles;
     std::vector<Camera> cameras;  // in walk order (node order), one per camera node

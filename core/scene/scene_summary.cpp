@@ -63,12 +63,17 @@ std::string scene_summary(const Scene& s, double load_ms) {
     std::size_t texels = 0;
     for (const Texture& t : s.textures) texels += t.texels.size();
     out += format("textures:   %zu (%zu texels)\n", s.textures.size(), texels);
-    out += format("lights:     %zu emissive triangles, %zu punctual\n",
-                  s.emissive_triangles.size(), s.lights.size());
-    for (const PunctualLight& l : s.lights)
-        out += format("  %-11s %s at (%g, %g, %g), intensity %g\n", light_type(l.type),
-                      l.name.c_str(), l.position.x, l.position.y, l.position.z,
-                      static_cast<double>(l.intensity));
+    out += format("lights:     %zu emissive triangles, %zu punctual%s%s\n",
+                  s.emissive_triangles.size(), s.lights.size(),
+                  s.lights.empty() ? "" : ", --light-units ",
+                  s.lights.empty() ? "" : std::string(light_units_name(s.light_units)).c_str());
+    for (const PunctualLight& l : s.lights) {
+        const bool sun = l.type == PunctualLight::Type::directional;
+        out += format("  %-11s %s at (%g, %g, %g), intensity %g %s = %g %s\n", light_type(l.type),
+                      l.name.c_str(), l.position.x, l.position.y, l.position.z, l.file_intensity,
+                      std::string(file_intensity_unit(s.light_units, l.type)).c_str(),
+                      static_cast<double>(l.intensity), sun ? "W/m2" : "W/sr");
+    }
     out += format("cameras:    %zu\n", s.cameras.size());
     for (std::size_t i = 0; i < s.cameras.size(); ++i) {
         const Camera& c = s.cameras[i];

@@ -50,6 +50,8 @@ void check_same_render(const PartInfo& a, const PartInfo& b) {
     differ("camera", a.camera, b.camera);
     differ("max depth", std::to_string(a.max_depth), std::to_string(b.max_depth));
     differ("environment", a.environment, b.environment);
+    differ("light units", a.light_units, b.light_units);
+    differ("exposure", a.exposure, b.exposure);
 }
 
 bool overlap(std::uint64_t a0, std::uint64_t a1, std::uint64_t b0, std::uint64_t b1) { return a0 < b1 && b0 < a1; }

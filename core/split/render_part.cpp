@@ -48,6 +48,17 @@ double get_float(const RenderPart& part, const char* key) {
     return static_cast<double>(*f);
 }
 
+// An attribute that older parts lack: empty when absent.
+std::string get_optional_string(const RenderPart& part, const char* key) {
+    for (const ImageAttribute& a : part.metadata)
+        if (a.name == key) {
+            const auto* s = std::get_if<std::string>(&a.value);
+            if (!s) fail(part, std::string(key) + " is not a string");
+            return *s;
+        }
+    return {};
+}
+
 int as_int(std::uint32_t v) { return static_cast<int>(v); }  // seeds above 2^31 wrap and come back
 
 }  // namespace
@@ -87,6 +98,10 @@ RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     info.isect = s.isect;
     info.camera = s.camera;
     info.environment = environment_text(prov.environment);
+    info.light_units = prov.light_units;
+    char ev[64];
+    std::snprintf(ev, sizeof ev, "%a", prov.exposure_ev);
+    info.exposure = ev;
     info.seed = prov.seed;
     info.max_depth = prov.max_depth;
     info.width = s.width;
@@ -128,7 +143,9 @@ std::vector<ImageAttribute> part_metadata(const PartInfo& i) {
             {"tripla:load_ms", static_cast<float>(i.load_ms)},
             {"tripla:build_ms", static_cast<float>(i.build_ms)},
             {"tripla:render_ms", static_cast<float>(i.render_ms)},
-            {"tripla:rays", rays}};
+            {"tripla:rays", rays},
+            {"tripla:light_units", i.light_units},
+            {"tripla:exposure", i.exposure}};
 }
 
 void write_render_part(const std::filesystem::path& path, const RenderPart& part, bool overwrite) {
@@ -152,6 +169,8 @@ PartInfo part_info(const RenderPart& part) {
     i.isect = get_string(part, "tripla:isect");
     i.camera = get_string(part, "tripla:camera");
     i.environment = get_string(part, "tripla:environment");
+    i.light_units = get_optional_string(part, "tripla:light_units");
+    i.exposure = get_optional_string(part, "tripla:exposure");
     const std::string resolution = get_string(part, "tripla:resolution");
     if (std::sscanf(resolution.c_str(), "%u x %u", &i.width, &i.height) != 2)
         fail(part, "tripla:resolution \"" + resolution + "\" is not \"W x H\"");

@@ -17,7 +17,8 @@
 ///   holds), tripla:spp_total (of the whole render), tripla:sample_first, tripla:seed,
 ///   tripla:max_depth, tripla:threads, tripla:load_ms, tripla:build_ms, tripla:render_ms
 ///   (floats), tripla:rays (string "camera,bounce,shadow", 64-bit counts), tripla:parts
-///   (the number of renders merged into this image; 1 for a render). In a merged image the
+///   (the number of renders merged into this image; 1 for a render), tripla:light_units and
+///   tripla:exposure (strings: the --light-units mode, the --exposure EV as a hex float). In a merged image the
 ///   times and rays are sums over its parts (their work) and threads the most any part had.
 /// Values only; thread safe.
 #include <cstdint>
@@ -40,12 +41,17 @@ struct RenderProvenance {
     std::uint32_t max_depth = 0;
     Spectrum environment{0, 0, 0};
     double load_ms = 0;
+    std::string light_units = "photometric";  ///< --light-units (scene/light_units.h)
+    double exposure_ev = 0;                   ///< --exposure (image/exposure.h)
 };
 
 /// What a render part's metadata says, parsed and checked.
 struct PartInfo {
     std::string name;  ///< the file, for messages
     std::string scene, scene_hash, isect, camera, environment;
+    /// tripla:light_units and tripla:exposure (hex float): how lights were read and the
+    /// display scale applied; empty in parts written before they were recorded.
+    std::string light_units, exposure;
     std::uint32_t seed = 0, max_depth = 0;
     std::uint32_t width = 0, height = 0;  ///< the full image
     PixelRegion region;

@@ -8,6 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
+
+#include "image/exr_io.h"
 
 namespace {
 
@@ -60,6 +63,34 @@ TEST(CliInfo, UnknownCameraIsAnError) {
     const CliRun r = run("--info '" TRIPLA_SOURCE_DIR "/scenes/cornell-box.gltf' --camera nope");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("no camera named 'nope'"), std::string::npos) << r.err;
+}
+
+// --exposure 2 multiplies the written radiance by exactly 4 (a power of two: no rounding)
+// and records the EV; the AOVs are not scaled.
+TEST(CliExposure, ScalesTheWrittenRadianceByTwoToTheEv) {
+    const auto dir = std::filesystem::temp_directory_path() / ("tripla_cli_ev_" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir);
+    const std::string scene = "'" TRIPLA_SOURCE_DIR "/scenes/cornell-box.gltf' --spp 2 --width 16 --aov albedo";
+    ASSERT_EQ(run(scene + " -o '" + (dir / "ev0.exr").string() + "'").exit_code, 0);
+    ASSERT_EQ(run(scene + " --exposure 2 -o '" + (dir / "ev2.exr").string() + "'").exit_code, 0);
+    const tripla::ImageFile a = tripla::read_exr(dir / "ev0.exr");
+    const tripla::ImageFile b = tripla::read_exr(dir / "ev2.exr");
+    ASSERT_EQ(a.image.pixels.size(), b.image.pixels.size());
+    const int r = a.image.channel_index("R"), albedo = a.image.channel_index("albedo.R");
+    ASSERT_GE(r, 0);
+    ASSERT_GE(albedo, 0);
+    const std::size_t nc = a.image.channels.size();
+    double sum = 0;
+    for (std::size_t p = 0; p < a.image.pixels.size() / nc; ++p) {
+        EXPECT_EQ(b.image.pixels[p * nc + static_cast<std::size_t>(r)], 4.0f * a.image.pixels[p * nc + static_cast<std::size_t>(r)]);
+        EXPECT_EQ(b.image.pixels[p * nc + static_cast<std::size_t>(albedo)], a.image.pixels[p * nc + static_cast<std::size_t>(albedo)]);
+        sum += static_cast<double>(a.image.pixels[p * nc + static_cast<std::size_t>(r)]);
+    }
+    EXPECT_GT(sum, 0.0);  // the comparison saw light, not a black image
+    const tripla::ImageAttribute* ev = b.find("tripla:exposure");
+    ASSERT_NE(ev, nullptr);
+    EXPECT_EQ(std::get<std::string>(ev->value), "0x1p+1");
+    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -29,6 +29,14 @@ expect 1 "exists already" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 -
 check "existing output changed" test "$(cksum <"$work/ok.exr")" = "$before"
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16 --force
 expect 0 "triangles" --info "$scenes/cornell-box.gltf"
+# --light-units and --exposure (scene/light_units.h, image/exposure.h).
+expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
+expect 2 "--exposure" "$scenes/materials.gltf" --exposure 100
+expect 2 "--exposure" "$scenes/materials.gltf" --exposure bright
+expect 0 "40980 cd = 60 W/sr" --info "$scenes/materials.gltf"
+expect 0 "40980 W/sr = 40980 W/sr" --info "$scenes/materials.gltf" --light-units radiometric
+expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ev0.exr" --spp 1 --width 16
+expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ev2.exr" --spp 1 --width 16 --exposure 2
 check "temporary files left: $(ls -a "$work")" test -z "$(ls -a "$work" | grep tmp)"
 
 finish

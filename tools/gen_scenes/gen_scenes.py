@@ -382,11 +382,13 @@ def materials(path):
     g.node(name='glow', mesh=len(g.doc['meshes']) - 1, translation=[0.0, 0.25, 2.5],
            scale=[0.25, 0.25, 0.25])
 
+    # Photometric, as KHR_lights_punctual specifies: 683 lm/W x the radiometric 60 and
+    # 40 W/sr and 1.5 W/m^2 the renderer uses (core/scene/light_units.h; exact in double).
     g.doc['extensions'] = {'KHR_lights_punctual': {'lights': [
-        {'name': 'key', 'type': 'point', 'color': [1.0, 0.95, 0.9], 'intensity': 60.0},
-        {'name': 'rim', 'type': 'spot', 'color': [0.8, 0.9, 1.0], 'intensity': 40.0,
+        {'name': 'key', 'type': 'point', 'color': [1.0, 0.95, 0.9], 'intensity': 60.0 * 683},
+        {'name': 'rim', 'type': 'spot', 'color': [0.8, 0.9, 1.0], 'intensity': 40.0 * 683,
          'spot': {'innerConeAngle': 0.3, 'outerConeAngle': 0.5}},
-        {'name': 'sun', 'type': 'directional', 'intensity': 1.5}]}}
+        {'name': 'sun', 'type': 'directional', 'intensity': 1.5 * 683}]}}
     g.node(name='key_light', translation=[2.0, 4.0, 3.0],
            extensions={'KHR_lights_punctual': {'light': 0}})
     # The spot looks down its -z: tilted 60° down about x, from behind the spheres.

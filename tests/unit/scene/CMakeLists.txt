@@ -4,6 +4,7 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     bounds_test.cpp
     gltf_load_test.cpp
     hostile_input_test.cpp
+    light_units_test.cpp
     lsan_suppressions.cpp
     scenes_test.cpp
     texture_test.cpp

@@ -259,7 +259,8 @@ TEST(LoadGltf, CamerasInWalkOrderAndLights) {
     EXPECT_EQ(s.lights[0].type, PunctualLight::Type::spot);
     EXPECT_EQ(s.lights[0].position, (Vec3d{1, 2, 3}));
     EXPECT_EQ(s.lights[0].direction, (Vec3d{0, 0, -1}));
-    EXPECT_EQ(s.lights[0].intensity, 3.0f);
+    EXPECT_EQ(s.lights[0].file_intensity, 3.0);
+    EXPECT_EQ(s.lights[0].intensity, static_cast<float>(3.0 / 683.0));  // cd -> W/sr
 }
 
 TEST(FrameBounds, SeesTheWholeBoundingSphere) {

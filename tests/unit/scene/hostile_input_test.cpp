@@ -275,9 +275,9 @@ TEST(GltfLoad, ValuesThatOverflowFloatNameTheField) {
         g.root({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
         EXPECT_NE(message_of(g).find("light 0 intensity 1e+300 does not fit in a float"), std::string::npos)
             << message_of(g);
-        g.doc["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = 1e30;
+        g.doc["extensions"]["KHR_lights_punctual"]["lights"][0]["intensity"] = 6.83e32;  // 1e30 W/sr
         g.doc["extensions"]["KHR_lights_punctual"]["lights"][0]["color"] = {1e10, 1, 1};
-        EXPECT_NE(message_of(g).find("light 0: color x intensity (1e+10 x 1e+30) overflows float"), std::string::npos)
+        EXPECT_NE(message_of(g).find("light 0: color x intensity (1e+10 x 1e+30 W/sr) overflows float"), std::string::npos)
             << message_of(g);
     }
     TestGltf g = square();
