@@ -8,9 +8,10 @@
 /// Any positive weights are unbiased; power-proportional ones put samples where the light
 /// is (pbrt-v4 sec. 12.6.2).
 ///
-/// Units (KHR_lights_punctual): point/spot intensity in candela, used as radiant intensity
-/// in the renderer's RGB units; directional intensity in lux, used as irradiance. Spot cone
-/// and range attenuation follow the extension's recommended formulas.
+/// Units: PunctualLight::intensity is radiant intensity (W/sr, point and spot) or
+/// irradiance (W/m², directional) in the renderer's RGB units, converted from the file's
+/// candela or lux at load (scene/light_units.h). Spot cone and range attenuation follow the
+/// extension's recommended formulas.
 /// Thread safety: immutable after construction.
 #include <cstdint>
 #include <vector>
