@@ -2,6 +2,7 @@ target_sources(tripla_core PRIVATE
     render_options.cpp
     camera_rays.cpp
     surface.cpp
+    surface_attributes.cpp
     light_sampler.cpp
     render.cpp
     timing_report.cpp

@@ -81,7 +81,7 @@ public:
             }
             const SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
             const Material& material = *sh.material;
-            const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uv);
+            const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
             if (masked_out(material, params.alpha)) {
                 if (++pass_through > max_pass_through) break;
                 ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
@@ -96,7 +96,7 @@ public:
                 first->normal = sf.frame.z;
                 first->depth = th.t * length(ray.d);
             }
-            const Spectrum emitted = emitted_radiance(scene_, material, sh.uv, sh.ng, wo);
+            const Spectrum emitted = emitted_radiance(scene_, material, sh.uvs, sh.ng, wo);
             if (!is_black(emitted)) {
                 if (prev_delta) {
                     L += throughput * emitted;
@@ -183,7 +183,7 @@ private:
             std::uint32_t tri = 0;
             if (!accel_.closest(shadow, th, tri)) return true;
             const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
-            const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uv);
+            const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
             if (!masked_out(*h.material, p.alpha)) return false;
             // Step past the cut-out: the next hit must be strictly beyond it.
             shadow.t_min = std::nextafter(th.t, INFINITY);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/surface_attributes.h"
 #include "sampling/warp.h"
 
 namespace tripla {
@@ -90,14 +91,8 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
-        const TriangleVertices& iv = scene_.triangle_vertices[e.index];
-        TexCoord uv;
-        if (!scene_.vertex_uv.empty()) {
-            const float a = 1.0f - b.x - b.y;
-            const TexCoord &t0 = scene_.vertex_uv[iv[0]], &t1 = scene_.vertex_uv[iv[1]], &t2 = scene_.vertex_uv[iv[2]];
-            uv = {a * t0.u + b.x * t1.u + b.y * t2.u, a * t0.v + b.x * t1.v + b.y * t2.v};
-        }
-        out.radiance = emitted_radiance(scene_, m, uv, out.point_normal, -out.wi);
+        const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y);
+        out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
         // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
         // quotient was stored per emitter.
         out.pdf = tri.pmf_over_area * d2 / abs_cos;

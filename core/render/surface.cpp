@@ -1,5 +1,7 @@
 #include "render/surface.h"
 
+#include "render/surface_attributes.h"
+
 #include <cmath>
 
 namespace tripla {
@@ -17,21 +19,26 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
                      gamma * scene.vertex_normal[iv[2]];
     const float len2 = dot(ns, ns);
     h.ns = (len2 > 0.0f && std::isfinite(len2)) ? ns / std::sqrt(len2) : Vec3f{};
-    if (!scene.vertex_uv.empty()) {
-        const TexCoord& a = scene.vertex_uv[iv[0]];
-        const TexCoord& b = scene.vertex_uv[iv[1]];
-        const TexCoord& c = scene.vertex_uv[iv[2]];
-        h.uv = {alpha * a.u + beta * b.u + gamma * c.u, alpha * a.v + beta * b.v + gamma * c.v};
-    }
+    h.uvs = interpolate_uvs(scene, iv, beta, gamma);
+    h.uv = h.uvs.set[0];
+    h.vertex_color = interpolate_color(scene, iv, beta, gamma);
     h.material = &scene.materials[scene.triangle_material[triangle]];
     return h;
 }
 
 Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
                                      Vec3f wo) noexcept {
+    SurfaceUvs uvs;
+    uvs.set.fill(uv);
+    return emitted_radiance_of_emitter(scene, m, uvs, ng, wo);
+}
+
+Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng,
+                                     Vec3f wo) noexcept {
     if (!m.double_sided && !(dot(ng, wo) > 0.0f)) return {};
     Spectrum e{m.emissive.x, m.emissive.y, m.emissive.z};
     if (m.emissive_texture >= 0) {
+        const TexCoord uv = uvs.at(m.emissive_mapping);
         const Rgba c = sample_texture(scene.textures[static_cast<std::size_t>(m.emissive_texture)], uv.u, uv.v);
         e *= Spectrum{c.r, c.g, c.b};
     }

@@ -7,6 +7,7 @@
 
 #include "geom/spawn.h"
 #include "scene/scene.h"
+#include "scene/texture_mapping.h"
 #include "shading/spectrum.h"
 
 namespace tripla {
@@ -18,7 +19,9 @@ struct SurfaceHit {
     /// can make it differ from ng in the last bit): for offset_ray_origin_normalized.
     Vec3f spawn_normal;
     Vec3f ns;  ///< unit interpolated shading normal, or zero when unusable
-    TexCoord uv;
+    TexCoord uv;      ///< TEXCOORD_0 (= uvs.set[0])
+    SurfaceUvs uvs;   ///< every uv set the scene stores (render/surface_attributes.h)
+    Rgba vertex_color{1, 1, 1, 1};  ///< COLOR_0, white without vertex colours
     std::uint32_t triangle = 0;
     const Material* material = nullptr;
 };
@@ -35,6 +38,14 @@ inline Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord
                                  Vec3f wo) noexcept {
     if (!m.is_emissive()) return {};
     return emitted_radiance_of_emitter(scene, m, uv, ng, wo);
+}
+/// The same with every uv set, so the emissive texture reads its own set and transform.
+Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng,
+                                     Vec3f wo) noexcept;
+inline Spectrum emitted_radiance(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng,
+                                 Vec3f wo) noexcept {
+    if (!m.is_emissive()) return {};
+    return emitted_radiance_of_emitter(scene, m, uvs, ng, wo);
 }
 
 /// Alpha MASK (glTF 2.0 sec. 3.9.4): true when the surface is cut away at this point

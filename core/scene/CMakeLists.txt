@@ -6,12 +6,14 @@ target_sources(tripla_core PRIVATE
     gltf_load.cpp
     gltf_materials.cpp
     gltf_nodes.cpp
+    gltf_vertex_extras.cpp
     light_units.cpp
     memory_budget.cpp
     message_text.cpp
     regular_file.cpp
     scene_hash.cpp
-    texture.cpp)
+    texture.cpp
+    texture_mapping.cpp)
 
 # Debian 12's OpenImageIOTargets.cmake lists /usr/include/opencv4 among the include
 # directories of OpenImageIO::OpenImageIO, although libopenimageio-dev does not depend on

@@ -67,11 +67,21 @@ class GltfContext {
     /// Scene material index for a primitive's `material` (-1 = the default material).
     std::uint32_t material_index(int gltf_material, const std::string& what);
     bool material_needs_uv(std::uint32_t material) const;
+    /// Bit k set: a texture of the material reads TEXCOORD_k (gltf_materials.cpp).
+    std::uint32_t material_uv_sets(std::uint32_t material) const;
+    /// Bit k set: some material reads TEXCOORD_k, so every vertex stores set k.
+    std::uint32_t scene_uv_sets = 0;
+    /// A primitive with COLOR_0 has been read: every vertex from then on stores a colour.
+    bool vertex_colors = false;
     void add_camera(int camera, const Mat4d& world_from_camera, const std::string& what);
     void add_light(const tinygltf::Value& node_extension, const Mat4d& world_from_light,
                    const std::string& what);
     /// Appends the default material if used and drops uvs when no material reads them.
     void finish();
+
+    /// The uv set and KHR_texture_transform of a textureInfo (texCoord, extensions), checked.
+    TextureMapping texture_mapping(int tex_coord, const tinygltf::ExtensionMap& extensions,
+                                   const std::string& what);
 
   private:
     std::int32_t texture_index(const tinygltf::TextureInfo& info, bool srgb,

@@ -128,6 +128,13 @@ void texture_info(const json& t, const std::string& p) {
     opt(t, "texCoord", Kind::integer, p);
     opt(t, "scale", Kind::number, p);
     opt(t, "strength", Kind::number, p);
+    if (const json* ext = member(t, "extensions"))
+        opt_object(*ext, "KHR_texture_transform", p + ".extensions", [](const json& x, const std::string& xp) {
+            opt_array(x, "offset", Kind::number, 2, xp);
+            opt(x, "rotation", Kind::number, xp);
+            opt_array(x, "scale", Kind::number, 2, xp);
+            opt(x, "texCoord", Kind::integer, xp);
+        });
 }
 
 void check_material(const json& m, const std::string& p) {

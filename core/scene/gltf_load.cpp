@@ -23,6 +23,7 @@
 #include "scene/accessor_reader.h"
 #include "scene/gltf_context.h"
 #include "scene/gltf_json_check.h"
+#include "scene/gltf_vertex_extras.h"
 #include "scene/message_text.h"
 #include "scene/regular_file.h"
 
@@ -135,8 +136,9 @@ std::vector<double> read_attribute(const GltfContext& cx, int index, int compone
 
 namespace {
 
-constexpr std::array<std::string_view, 3> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular"};
+constexpr std::array<std::string_view, 4> kSupportedExtensions = {
+    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
+    "KHR_texture_transform"};
 
 bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
@@ -340,7 +342,7 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const bool has_normals = attribute("NORMAL") >= 0;
     const std::uint64_t per_vertex_read =
         3 * sizeof(double) + sizeof(Vec3f) + (has_normals ? 3 * sizeof(double) : 0) +
-        (needs_uv ? 2 * sizeof(double) : 0);
+        (needs_uv ? 2 * sizeof(double) : 0) + detail::extras_read_bytes_per_vertex(cx, p, material);
     const std::uint64_t transient =
         vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t);
     // The scene's arrays grow by doubling and are shrunk only at the end, so up to twice
@@ -350,7 +352,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint64_t kept_vertices = has_normals ? vertices : 3 * triangles_est;
     const std::uint64_t kept =
         2 * (triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
-             kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0)));
+             kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0) +
+                              detail::extras_kept_bytes_per_vertex(cx, p)));
     cx.budget->reserve(transient + kept,
                        what + " (" + std::to_string(triangles_est) + " triangles, instance " +
                            std::to_string(cx.scene.instance_count) + ")");
@@ -396,6 +399,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
         }
     }
 
+    const detail::VertexExtras extras = detail::read_vertex_extras(cx, p, material, vertex_count, what);
+
     // Positions in double, then rounded once to float (shared/RAYS.md).
     std::vector<Vec3f> world(vertex_count);
     for (std::size_t i = 0; i < vertex_count; ++i) {
@@ -432,7 +437,9 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
             uv.v = static_cast<float>(uvs[2 * src + 1]);
         }
         s.vertex_uv.push_back(uv);
+        detail::push_vertex_extras(cx, extras, src);
     };
+    detail::begin_vertex_extras(cx, extras);
     if (shared_vertices) {
         for (std::size_t i = 0; i < vertex_count; ++i) {
             const Vec3d n = object_from_world ? transform_normal(*object_from_world,
@@ -540,6 +547,12 @@ Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, Memo
                      " does not exist (the file has " + std::to_string(model.scenes.size()) +
                      " scenes)");
     cx.load_materials();
+    // TEXCOORD_1.. are stored up to the highest set a material reads (scene.h).
+    for (std::uint32_t k = kMaxUvSets - 1; k >= 1; --k)
+        if (cx.scene_uv_sets & (1u << k)) {
+            scene.extra_uv_sets.resize(k);
+            break;
+        }
     walk_scene(cx, scene_index);
     if (scene.triangles.empty())
         detail::fail("scene " + std::to_string(scene_index) + " contains no triangles");

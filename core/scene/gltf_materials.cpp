@@ -33,6 +33,19 @@ Wrap wrap_mode(int code, const std::string& what) {
     }
 }
 
+// Bit k: a texture of m reads TEXCOORD_k. Every texture a material reads is listed here
+// with its mapping; a texture added to Material must be too, or its uv set is not stored.
+std::uint32_t uv_sets_of(const Material& m) {
+    std::uint32_t sets = 0;
+    const auto add = [&](std::int32_t texture, const TextureMapping& mapping) {
+        if (texture >= 0 && mapping.uv_set < kMaxUvSets) sets |= 1u << mapping.uv_set;
+    };
+    add(m.base_color_texture, m.base_color_mapping);
+    add(m.metallic_roughness_texture, m.metallic_roughness_mapping);
+    add(m.emissive_texture, m.emissive_mapping);
+    return sets;
+}
+
 }  // namespace
 
 std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool srgb,
@@ -42,11 +55,6 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
         fail(what + " refers to texture " + std::to_string(info.index) + ", but the file has " +
              std::to_string(model.textures.size()) + " textures");
     if (!options.load_textures) return -1;
-    if (info.texCoord != 0) {
-        warn(what + " uses TEXCOORD_" + std::to_string(info.texCoord) +
-             ", only TEXCOORD_0 is supported; the factor is used alone");
-        return -1;
-    }
     const auto key = std::make_pair(info.index, srgb);
     if (const auto it = textures_.find(key); it != textures_.end()) return it->second;
     std::int32_t& slot = textures_[key];
@@ -109,6 +117,42 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
     decoded_[decoded_key] = slot;
     scene.textures.push_back(std::move(t));
     return slot;
+}
+
+TextureMapping GltfContext::texture_mapping(int tex_coord, const tinygltf::ExtensionMap& extensions,
+                                            const std::string& what) {
+    if (tex_coord < 0) fail(what + ": texCoord " + std::to_string(tex_coord) + " is negative");
+    const auto it = extensions.find("KHR_texture_transform");
+    if (it == extensions.end()) {
+        TextureMapping m;
+        m.uv_set = static_cast<std::uint32_t>(tex_coord);
+        return m;
+    }
+    const tinygltf::Value& ext = it->second;
+    const std::string ewhat = what + " KHR_texture_transform";
+    // A pair of finite numbers that fit a float (offset, scale), or the default.
+    const auto pair = [&](const char* key, double fallback, double out[2]) {
+        out[0] = out[1] = fallback;
+        if (!ext.IsObject() || !ext.Has(key)) return;
+        const tinygltf::Value& v = ext.Get(key);
+        if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
+            fail(ewhat + ": " + key + " must be 2 numbers");
+        for (int k = 0; k < 2; ++k)
+            out[k] = finite_float(v.Get(k).GetNumberAsDouble(), ewhat + " " + key);
+    };
+    double offset[2], scale[2];
+    pair("offset", 0, offset);
+    pair("scale", 1, scale);
+    const double rotation = number_or(ext, "rotation", 0, ewhat);
+    finite_float(rotation, ewhat + " rotation");
+    std::uint32_t set = static_cast<std::uint32_t>(tex_coord);
+    if (ext.IsObject() && ext.Has("texCoord")) {
+        const tinygltf::Value& t = ext.Get("texCoord");
+        if (!t.IsInt() || t.GetNumberAsInt() < 0)
+            fail(ewhat + ": texCoord must be a non-negative integer");
+        set = static_cast<std::uint32_t>(t.GetNumberAsInt());
+    }
+    return texture_transform(set, offset[0], offset[1], rotation, scale[0], scale[1]);
 }
 
 void GltfContext::load_materials() {
@@ -198,10 +242,26 @@ void GltfContext::load_materials() {
         if (gm.occlusionTexture.index >= 0)
             warn("occlusion textures are not used (a path tracer computes occlusion)");
 
-        m.base_color_texture = texture_index(pbr.baseColorTexture, true, what + " baseColorTexture");
-        m.metallic_roughness_texture =
-            texture_index(pbr.metallicRoughnessTexture, false, what + " metallicRoughnessTexture");
-        m.emissive_texture = texture_index(gm.emissiveTexture, true, what + " emissiveTexture");
+        // Each texture's uv set and transform first (checked even when textures are not
+        // loaded), then the texture itself unless it names a set beyond kMaxUvSets.
+        const auto textured = [&](const tinygltf::TextureInfo& info, bool srgb, const std::string& twhat,
+                                  TextureMapping& mapping) {
+            mapping = texture_mapping(info.texCoord, info.extensions, twhat);
+            const std::int32_t t = texture_index(info, srgb, twhat);
+            if (t >= 0 && mapping.uv_set >= kMaxUvSets) {
+                warn(twhat + " uses TEXCOORD_" + std::to_string(mapping.uv_set) + "; tripla reads TEXCOORD_0 to " +
+                     std::to_string(kMaxUvSets - 1) + ", so the factor is used alone");
+                mapping = {};
+                return std::int32_t{-1};
+            }
+            return t;
+        };
+        m.base_color_texture =
+            textured(pbr.baseColorTexture, true, what + " baseColorTexture", m.base_color_mapping);
+        m.metallic_roughness_texture = textured(pbr.metallicRoughnessTexture, false,
+                                                what + " metallicRoughnessTexture", m.metallic_roughness_mapping);
+        m.emissive_texture = textured(gm.emissiveTexture, true, what + " emissiveTexture", m.emissive_mapping);
+        scene_uv_sets |= uv_sets_of(m);
         scene.materials.push_back(std::move(m));
     }
 }
@@ -218,10 +278,12 @@ std::uint32_t GltfContext::material_index(int gltf_material, const std::string& 
 }
 
 bool GltfContext::material_needs_uv(std::uint32_t material) const {
-    if (material >= scene.materials.size()) return false;
-    const Material& m = scene.materials[material];
-    return m.base_color_texture >= 0 || m.metallic_roughness_texture >= 0 ||
-           m.emissive_texture >= 0;
+    return (material_uv_sets(material) & 1u) != 0;
+}
+
+std::uint32_t GltfContext::material_uv_sets(std::uint32_t material) const {
+    if (material >= scene.materials.size()) return 0;
+    return uv_sets_of(scene.materials[material]);
 }
 
 void GltfContext::finish() {
@@ -234,6 +296,8 @@ void GltfContext::finish() {
     for (std::uint32_t i = 0; i < scene.materials.size(); ++i)
         any_texture = any_texture || material_needs_uv(i);
     if (!any_texture) scene.vertex_uv.clear();
+    for (auto& set : scene.extra_uv_sets) set.shrink_to_fit();
+    scene.vertex_color.shrink_to_fit();
     // The arrays grew by doubling; the scene lives for the whole render, so return the slack
     // (up to half of each array: 104 -> 77 MiB for the 871k-triangle Stanford dragon).
     scene.triangles.shrink_to_fit();

@@ -1,12 +1,15 @@
 #pragma once
 /// A glTF 2.0 metallic-roughness material with the extensions tripla implements:
 /// KHR_materials_emissive_strength (folded into `emissive`) and KHR_materials_specular
-/// (factors only). Texture fields index Scene::textures, -1 for none; every texture is read
-/// with TEXCOORD_0. Factors multiply their textures, as in the spec. Values only.
+/// (factors only). Texture fields index Scene::textures, -1 for none; each texture reads
+/// the uv set and KHR_texture_transform of its TextureMapping (scene/texture_mapping.h).
+/// Factors multiply their textures, as in the spec; COLOR_0 multiplies the base colour
+/// (Scene::vertex_color). Values only.
 #include <cstdint>
 #include <string>
 
 #include "math/vec.h"
+#include "scene/texture_mapping.h"
 
 namespace tripla {
 
@@ -27,6 +30,9 @@ struct Material {
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;  // used by AlphaMode::mask only
     std::string name;
+    TextureMapping base_color_mapping;          // uv set and transform of each texture
+    TextureMapping metallic_roughness_mapping;
+    TextureMapping emissive_mapping;
 
     /// Emits light wherever it is hit: a non-black emissive factor (the texture can only
     /// scale it down to black, never up from black).

@@ -10,7 +10,8 @@
 /// - Degenerate triangles (zero area, repeated vertices) are kept in place, never dropped
 ///   or reordered, and counted in `degenerate_triangles`; the BVH leaves them out.
 /// - vertex_normal is unit length, or zero where the triangle that owns it is degenerate;
-///   vertex_uv is either empty (no material reads a texture) or as long as vertex_normal.
+///   vertex_uv is either empty (no material reads a texture) or as long as vertex_normal;
+///   so is each of extra_uv_sets, and vertex_color.
 /// - triangle_material indexes `materials`; texture fields of a material index `textures`.
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +42,12 @@ struct Scene {
     std::vector<TriangleVertices> triangle_vertices;
     std::vector<Vec3f> vertex_normal;  // world space
     std::vector<TexCoord> vertex_uv;   // TEXCOORD_0
+    /// TEXCOORD_1 .. TEXCOORD_7: extra_uv_sets[k - 1] holds set k per vertex, or is empty
+    /// when no material's texture reads set k (then no vertex stores it).
+    std::vector<std::vector<TexCoord>> extra_uv_sets;
+    /// COLOR_0 as linear RGBA per vertex ((1, 1, 1, 1) where a primitive has none), or
+    /// empty when no primitive has COLOR_0. Multiplies the base colour and alpha.
+    std::vector<Rgba> vertex_color;
 
     std::vector<Material> materials;  // the file's materials, then the default one if used
     std::vector<Texture> textures;

@@ -25,6 +25,13 @@ Spectrum min1(Spectrum a) noexcept {
 
 GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
                                     TexCoord uv) noexcept {
+    SurfaceUvs uvs;
+    uvs.set.fill(uv);
+    return resolve_material(m, textures, uvs);
+}
+
+GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
+                                    const SurfaceUvs& uvs, Rgba vertex_color) noexcept {
     GltfMaterialParams p;
     p.base_color = {m.base_color.x, m.base_color.y, m.base_color.z};
     p.alpha = m.alpha;
@@ -32,13 +39,17 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
     p.roughness = m.roughness;
     p.specular = m.specular;
     p.specular_color = {m.specular_color.x, m.specular_color.y, m.specular_color.z};
+    p.base_color *= Spectrum{vertex_color.r, vertex_color.g, vertex_color.b};
+    p.alpha *= vertex_color.a;
     if (m.base_color_texture >= 0) {
+        const TexCoord uv = uvs.at(m.base_color_mapping);
         const Rgba t = sample_texture(textures[static_cast<std::size_t>(m.base_color_texture)],
                                       uv.u, uv.v);
         p.base_color *= Spectrum{t.r, t.g, t.b};
         p.alpha *= t.a;
     }
     if (m.metallic_roughness_texture >= 0) {
+        const TexCoord uv = uvs.at(m.metallic_roughness_mapping);
         const Rgba t = sample_texture(
             textures[static_cast<std::size_t>(m.metallic_roughness_texture)], uv.u, uv.v);
         p.metallic *= t.b;

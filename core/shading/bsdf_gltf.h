@@ -45,6 +45,7 @@
 #include "scene/material.h"
 #include "scene/mesh.h"
 #include "scene/texture.h"
+#include "scene/texture_mapping.h"
 #include "shading/fresnel.h"
 #include "shading/ggx.h"
 #include "shading/spectrum.h"
@@ -75,6 +76,11 @@ struct GltfMaterialParams {
 /// G channel). `textures` is Scene::textures; uv is ignored for untextured materials.
 GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
                                     TexCoord uv) noexcept;
+/// The same where each texture reads its own uv set through its TextureMapping
+/// (KHR_texture_transform), and COLOR_0 multiplies base colour and alpha (glTF 2.0
+/// sec. 3.9.2). The TexCoord overload reads `uv` for every set, with white vertex colour.
+GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> textures,
+                                    const SurfaceUvs& uvs, Rgba vertex_color = {1, 1, 1, 1}) noexcept;
 
 /// True when the material has no specular lobe at any point: metallic factor 0 (the
 /// texture only scales it) and specularFactor 0. Such a material is Lambertian.

@@ -38,7 +38,7 @@ const Expectation kModels[] = {
     {"cameras/Cameras.gltf", 2, ""},
     {"glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", 12, "morph targets"},
     {"simple_skin/simple_skin.gltf", 8, "skins are not supported"},
-    {"textureTransform/TextureTransformTest.gltf", 24, "KHR_texture_transform"},
+    {"textureTransform/TextureTransformTest.gltf", 24, ""},  // implemented (issue 17)
     {"issue_3269/texcoord_crash.gltf", 10, ""},
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", -1, "no triangles"},
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf", 2, ""},

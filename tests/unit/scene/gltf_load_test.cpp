@@ -355,9 +355,9 @@ TEST(LoadGltfErrors, EmptyScenes) {
 TEST(LoadGltfErrors, UnsupportedRequiredExtension) {
     TestGltf g;
     g.root({{"mesh", g.mesh_of(kSquare, {0, 1, 2})}});
-    g.doc["extensionsUsed"] = {"KHR_texture_transform"};
-    g.doc["extensionsRequired"] = {"KHR_texture_transform"};
-    expect_error(g, "extensionsRequired names 'KHR_texture_transform'");
+    g.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    expect_error(g, "extensionsRequired names 'KHR_draco_mesh_compression'");
 }
 
 TEST(LoadGltfErrors, BadReferencesAndGraphs) {
