@@ -19,6 +19,7 @@
 #include "geom/spawn.h"
 #include "math/frame.h"
 #include "render/accel.h"
+#include "render/alpha_blend.h"
 #include "render/light_sampler.h"
 #include "render/render_options.h"
 #include "render/surface.h"
@@ -60,7 +61,8 @@ public:
     PathIntegrator(const Scene& scene, const Accel<R>& accel, const LightSampler& lights,
                    const RenderOptions& options)
         : scene_(scene), accel_(accel), lights_(lights), options_(options) {
-        for (const Material& m : scene.materials) has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask;
+        for (const Material& m : scene.materials)
+            has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend;
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
@@ -82,7 +84,7 @@ public:
             const SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
             const Material& material = *sh.material;
             const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
-            if (masked_out(material, params.alpha)) {
+            if (masked_out(material, params.alpha) || blended_out(material, params.alpha, ray.o, ray.d)) {
                 if (++pass_through > max_pass_through) break;
                 ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
                 ray.t_min = 0.0f;
@@ -177,14 +179,16 @@ private:
             shadow.t_max = 1.0f;  // the segment: t is in units of |d|
         }
         if (!has_mask_) return !accel_.occluded(shadow);
-        // Alpha MASK: walk the hits along the segment and pass the cut-away ones.
+        // Alpha MASK and BLEND: walk the hits along the segment and pass the cut-away ones
+        // (render/alpha_blend.h).
         for (int i = 0; i < 64; ++i) {
             TraceHit th;
             std::uint32_t tri = 0;
             if (!accel_.closest(shadow, th, tri)) return true;
             const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
             const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
-            if (!masked_out(*h.material, p.alpha)) return false;
+            if (!masked_out(*h.material, p.alpha) && !blended_out(*h.material, p.alpha, shadow.o, shadow.d))
+                return false;
             // Step past the cut-out: the next hit must be strictly beyond it.
             shadow.t_min = std::nextafter(th.t, INFINITY);
         }

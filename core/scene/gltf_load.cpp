@@ -226,8 +226,18 @@ void check_extensions(detail::GltfContext& cx) {
     for (const std::string& e : cx.model.extensionsRequired)
         if (!supported(e))
             detail::fail("extensionsRequired names '" + e + "', which tripla does not support");
-    for (const std::string& e : cx.model.extensionsUsed)
-        if (!supported(e)) cx.warn("extension '" + e + "' is used but not supported; ignored");
+    for (const std::string& e : cx.model.extensionsUsed) {
+        if (supported(e)) continue;
+        // The layers Blender's Principled BSDF exports: say what the image loses.
+        if (e == "KHR_materials_clearcoat")
+            cx.warn("KHR_materials_clearcoat is not implemented: clearcoat layers are left out (each material "
+                    "renders as its base layer)");
+        else if (e == "KHR_materials_sheen")
+            cx.warn("KHR_materials_sheen is not implemented: sheen layers are left out (each material renders "
+                    "as its base layer)");
+        else
+            cx.warn("extension '" + e + "' is used but not supported; ignored");
+    }
 }
 
 // Local transform of a node: `matrix` when present, else T·R·S.

@@ -230,7 +230,7 @@ void GltfContext::load_materials() {
         if (gm.alphaMode == "MASK") {
             m.alpha_mode = AlphaMode::mask;
         } else if (gm.alphaMode == "BLEND") {
-            warn(what + ": alphaMode BLEND is not supported; rendered as OPAQUE");
+            m.alpha_mode = AlphaMode::blend;  // stochastic transparency (render/alpha_blend.h)
         } else if (gm.alphaMode != "OPAQUE") {
             fail(what + ": alphaMode '" + gm.alphaMode + "' is not OPAQUE, MASK or BLEND");
         }
@@ -239,8 +239,7 @@ void GltfContext::load_materials() {
         m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
         if (gm.normalTexture.index >= 0)
             warn("normal textures are not supported; geometric shading normals are used");
-        if (gm.occlusionTexture.index >= 0)
-            warn("occlusion textures are not used (a path tracer computes occlusion)");
+        // occlusionTexture is ignored without a warning: a path tracer computes occlusion.
 
         // Each texture's uv set and transform first (checked even when textures are not
         // loaded), then the texture itself unless it names a set beyond kMaxUvSets.

@@ -41,6 +41,20 @@ std::size_t scene_bytes(const Scene& s) noexcept {
                     vector_bytes(s.lights) + vector_bytes(s.emissive_triangles) +
                     vector_bytes(s.cameras);
     for (const Texture& t : s.textures) b += vector_bytes(t.texels);
+    for (const auto& set : s.extra_uv_sets) b += vector_bytes(set);
+    return b + vector_bytes(s.extra_uv_sets) + vector_bytes(s.vertex_color);
+}
+
+MeshBytesPerTriangle mesh_bytes_per_triangle(const Scene& s) noexcept {
+    MeshBytesPerTriangle b;
+    if (s.triangles.empty()) return b;
+    const auto per = [&](std::size_t bytes) { return static_cast<double>(bytes) / static_cast<double>(s.triangles.size()); };
+    b.triangle = per(s.triangles.size() * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)));
+    b.normals = per(s.vertex_normal.size() * sizeof(Vec3f));
+    std::size_t uv = s.vertex_uv.size();
+    for (const auto& set : s.extra_uv_sets) uv += set.size();
+    b.uvs = per(uv * sizeof(TexCoord));
+    b.colours = per(s.vertex_color.size() * sizeof(Rgba));
     return b;
 }
 
@@ -57,8 +71,17 @@ std::string scene_summary(const Scene& s, double load_ms) {
                   s.degenerate_triangles, s.strip_fan_triangles);
     out += format("meshes:     %zu in %zu instances (%zu point/line primitives skipped)\n",
                   s.mesh_count, s.instance_count, s.skipped_primitives);
-    out += format("vertices:   %zu (normals%s)\n", s.vertex_normal.size(),
-                  s.vertex_uv.empty() ? "" : ", uvs");
+    std::string stored = "normals";
+    std::string sets;
+    if (!s.vertex_uv.empty()) sets += "0";
+    for (std::size_t k = 0; k < s.extra_uv_sets.size(); ++k)
+        if (!s.extra_uv_sets[k].empty()) sets += (sets.empty() ? "" : ",") + std::to_string(k + 1);
+    if (!sets.empty()) stored += ", uvs TEXCOORD_" + sets;
+    if (!s.vertex_color.empty()) stored += ", colours COLOR_0";
+    out += format("vertices:   %zu (%s)\n", s.vertex_normal.size(), stored.c_str());
+    const MeshBytesPerTriangle per = mesh_bytes_per_triangle(s);
+    out += format("per tri:    %.1f B (triangle %.0f, normals %.1f, uvs %.1f, colours %.1f)\n", per.total(),
+                  per.triangle, per.normals, per.uvs, per.colours);
     out += format("materials:  %zu\n", s.materials.size());
     std::size_t texels = 0;
     for (const Texture& t : s.textures) texels += t.texels.size();

@@ -1,5 +1,6 @@
-tripla_add_tests(tripla_tests_render LABEL quick TIMEOUT 120 SOURCES render_test.cpp light_sampler_test.cpp)
+tripla_add_tests(tripla_tests_render LABEL quick TIMEOUT 120 SOURCES render_test.cpp light_sampler_test.cpp alpha_blend_test.cpp)
 target_compile_definitions(tripla_tests_render PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 tripla_add_tests(tripla_tests_split LABEL quick TIMEOUT 120 SOURCES split_merge_test.cpp)
 target_compile_definitions(tripla_tests_split PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tripla_tests_split PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(tripla_tests_render PRIVATE nlohmann_json::nlohmann_json)
