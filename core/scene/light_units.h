@@ -17,10 +17,9 @@
 ///   Blender's "Unitless" (COMPAT) mode: P = I · 4π, sun = value.
 /// - `blender-raw`: point/spot numbers are Blender's radiant power in W, so the intensity
 ///   is value / 4π W/sr; directional as W/m². Blender's "Raw (Deprecated)" mode.
-/// Note: Blender 3.4's *exporter* writes a sun's W/m² unchanged as lux in SPEC mode while
-/// its importer divides by 683; `photometric` follows the importer (and the glTF spec),
-/// so such a sun is 683 x dimmer than in the original .blend, as it is in Blender after a
-/// re-import (README, "From Blender").
+/// Blender 3.4's exporter is the inverse of its importer in each mode (SPEC writes
+/// P / 4π · 683 cd and a sun's W/m² · 683 lx), so a Blender scene exported with defaults
+/// and read with `photometric` has Cycles' light values (README, "From Blender").
 /// Values only; thread safe.
 #include <optional>
 #include <string>

@@ -18,3 +18,11 @@ target_link_libraries(tripla_tests_regression PRIVATE tripla_regression_support)
 
 tripla_add_tests(tripla_tests_render_statistics LABEL slow TIMEOUT 300 SOURCES statistics_test.cpp)
 target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_support)
+
+# Blender's exports against Cycles (blender_case.h; README.md, "Blender scenes"). The files
+# are committed: no Blender is needed to build or run these.
+target_sources(tripla_regression_support PRIVATE blender_case.cpp)
+add_executable(tripla_blender_match blender_match.cpp)
+target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
+tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300 SOURCES blender_test.cpp)
+target_link_libraries(tripla_tests_blender PRIVATE tripla_regression_support)

@@ -1,0 +1,70 @@
+#include "blender_case.h"
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+#include "scene/gltf_load.h"
+
+namespace tripla::regression {
+
+namespace {
+
+// Thresholds: README.md here, table "Blender scenes", from `tripla_blender_match --seeds 8`
+// (64-spp renders with seeds 100..107 against the 4096-spp Cycles reference). rel_mse gets
+// 1.5 x its largest measured value, as the regression cases do. block_rel_mse and
+// mean_ratio are here a systematic tripla-vs-Cycles distance (the material model), the
+// same for every seed (max within 3 % of the mean), so they get 1.25 x the largest value:
+// the regression cases' 2 x is for noise, which would only widen the gate here.
+constexpr BlenderCase kCases[] = {
+    {"product", "product.glb", "product", LightUnits::photometric, {2.7e-2, 7.0e-3, 1.01e-1}},
+    {"textured", "textured.glb", "textured", LightUnits::photometric, {3.2e-2, 2.4e-2, 6.2e-2}},
+    // The same scene exported in Blender's "Unitless" and "Raw" lighting modes: the same
+    // Cycles scene after import, so the same reference, read with the matching units.
+    {"textured-unitless", "textured-unitless.glb", "textured", LightUnits::radiometric, {3.2e-2, 2.4e-2, 6.2e-2}},
+    {"textured-raw", "textured-raw.glb", "textured", LightUnits::blender_raw, {3.2e-2, 2.4e-2, 6.2e-2}},
+    {"vertex-colours", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {1.15e-2, 9.0e-3, 1.24e-1}},
+};
+
+}  // namespace
+
+std::span<const BlenderCase> blender_cases() { return kCases; }
+
+const BlenderCase& find_blender_case(std::string_view name) {
+    for (const BlenderCase& c : kCases)
+        if (c.name == name) return c;
+    throw std::invalid_argument("no Blender case named " + std::string(name));
+}
+
+std::filesystem::path blender_scene_path(const BlenderCase& c) {
+    return std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes" / "blender" / c.glb;
+}
+
+std::filesystem::path blender_reference_path(const BlenderCase& c) {
+    return std::filesystem::path(TRIPLA_SOURCE_DIR) / "tests" / "regression" / "refs" / "blender" /
+           (std::string(c.reference) + ".exr");
+}
+
+const Scene& blender_scene(const BlenderCase& c) {
+    static std::map<std::string, Scene, std::less<>> cache;
+    auto it = cache.find(c.name);
+    if (it == cache.end()) {
+        LoadOptions o;
+        o.light_units = c.light_units;
+        it = cache.emplace(std::string(c.name), load_gltf(blender_scene_path(c), o)).first;
+    }
+    return it->second;
+}
+
+Image render_blender(const Scene& scene, IsectKind isect, std::uint32_t spp, std::uint32_t seed) {
+    RenderOptions o;
+    o.isect = isect;
+    o.width = kBlenderWidth;
+    o.height = kBlenderHeight;
+    o.spp = spp;
+    o.seed = seed;
+    o.max_depth = kBlenderMaxDepth;
+    return rgb_image(render(scene, o));
+}
+
+}  // namespace tripla::regression

@@ -1,0 +1,106 @@
+// Blender 3.4's glTF exports (scenes/blender) rendered by tripla against Cycles rendering
+// the same files (refs/blender), and the proof that the comparison catches what issue 17
+// fixed: the 683x unit error, a texture without its KHR_texture_transform or on the wrong
+// uv set, and lost vertex colours. Numbers and commands: README.md here, "Blender scenes".
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "blender_case.h"
+#include "image/exr_io.h"
+
+namespace tripla::regression {
+namespace {
+
+Image blender_reference(const BlenderCase& c) {
+    const Image ref = read_exr(blender_reference_path(c)).image;
+    EXPECT_EQ(ref.width, static_cast<int>(kBlenderWidth)) << "regenerate with tools/blender_scenes/make_scenes.sh";
+    EXPECT_EQ(ref.height, static_cast<int>(kBlenderHeight));
+    EXPECT_EQ(ref.channels, (std::vector<std::string>{"R", "G", "B"}));
+    return ref;
+}
+
+class BlenderScenes : public ::testing::TestWithParam<const BlenderCase*> {};
+
+TEST_P(BlenderScenes, MatchCycles) {
+    const BlenderCase& c = *GetParam();
+    const Metrics m = compare(render_blender(blender_scene(c), IsectKind{}, kBlenderTestSpp, kTestSeed),
+                              blender_reference(c));
+    EXPECT_EQ(failures(m, c.thresholds), "") << to_string(m);
+}
+
+std::vector<const BlenderCase*> all_cases() {
+    std::vector<const BlenderCase*> out;
+    for (const BlenderCase& c : blender_cases()) out.push_back(&c);
+    return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Exports, BlenderScenes, ::testing::ValuesIn(all_cases()),
+                         [](const ::testing::TestParamInfo<const BlenderCase*>& param_info) {
+                             std::string n(param_info.param->name);
+                             for (char& ch : n)
+                                 if (ch == '-') ch = '_';
+                             return n;
+                         });
+
+// An edited copy of a case's scene must fail the case's thresholds.
+void expect_fails(const BlenderCase& c, const Scene& edited, const char* what) {
+    const Metrics m =
+        compare(render_blender(edited, IsectKind{}, kBlenderTestSpp, kTestSeed), blender_reference(c));
+    std::printf("%s: %s\n", what, to_string(m).c_str());  // README.md here, "Blender scenes"
+    EXPECT_NE(failures(m, c.thresholds), "") << what << " passed: " << to_string(m);
+}
+
+TEST(BlenderBias, LightsReadAsRadiometricFail) {
+    // tripla before issue 17: candela used as W/sr, 683 x too bright.
+    const BlenderCase& c = find_blender_case("product");
+    Scene s = blender_scene(c);
+    for (PunctualLight& l : s.lights) l.intensity = static_cast<float>(l.file_intensity);
+    expect_fails(c, s, "683 x brighter lights");
+}
+
+TEST(BlenderBias, TextureWithoutItsTransformFails) {
+    const BlenderCase& c = find_blender_case("textured");
+    Scene s = blender_scene(c);
+    bool edited = false;
+    for (Material& m : s.materials)
+        if (m.base_color_texture >= 0 && !m.base_color_mapping.identity) {
+            m.base_color_mapping = TextureMapping{};
+            edited = true;
+        }
+    ASSERT_TRUE(edited) << "the textured scene has no KHR_texture_transform";
+    expect_fails(c, s, "KHR_texture_transform ignored");
+}
+
+TEST(BlenderBias, TextureOnTheFirstUvSetFails) {
+    const BlenderCase& c = find_blender_case("vertex-colours");
+    Scene s = blender_scene(c);
+    ASSERT_FALSE(s.extra_uv_sets.empty()) << "the scene stores no TEXCOORD_1";
+    bool edited = false;
+    for (Material& m : s.materials)
+        if (m.base_color_texture >= 0 && m.base_color_mapping.uv_set == 1) {
+            m.base_color_mapping.uv_set = 0;
+            edited = true;
+        }
+    ASSERT_TRUE(edited);
+    // The file's TEXCOORD_0 is not stored (no texture reads it); make_scenes.py wrote
+    // TEXCOORD_1 = 2 x TEXCOORD_0 with u and v swapped, and the checker is symmetric in u
+    // and v, so TEXCOORD_1 / 2 reads what TEXCOORD_0 would.
+    s.vertex_uv = s.extra_uv_sets[0];
+    for (TexCoord& t : s.vertex_uv) t = {0.5f * t.u, 0.5f * t.v};
+    expect_fails(c, s, "texture read from another uv set");
+}
+
+TEST(BlenderBias, LostVertexColoursFail) {
+    const BlenderCase& c = find_blender_case("vertex-colours");
+    Scene s = blender_scene(c);
+    ASSERT_FALSE(s.vertex_color.empty()) << "the scene has no COLOR_0";
+    s.vertex_color.clear();
+    expect_fails(c, s, "COLOR_0 ignored");
+}
+
+}  // namespace
+}  // namespace tripla::regression
