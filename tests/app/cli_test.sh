@@ -36,6 +36,10 @@ expect 2 "--exposure" "$scenes/materials.gltf" --exposure bright
 expect 0 "40980 cd = 60 W/sr" --info "$scenes/materials.gltf"
 expect 0 "40980 W/sr = 40980 W/sr" --info "$scenes/materials.gltf" --light-units radiometric
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ev0.exr" --spp 1 --width 16
+# A malformed KHR_texture_transform: exit 1, one line naming the file and the field.
+printf '{"asset": {"version": "2.0"}, "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"offset": "left"}}}}}]}' >"$work/tt.gltf"
+expect 1 "tt.gltf: wrong type: materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform.offset must be an array of 2 numbers" --info "$work/tt.gltf"
+check "more than one line on stderr: $(cat "$work/err")" test "$(wc -l <"$work/err")" -eq 1
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ev2.exr" --spp 1 --width 16 --exposure 2
 check "temporary files left: $(ls -a "$work")" test -z "$(ls -a "$work" | grep tmp)"
 
