@@ -14,6 +14,7 @@
 #include "output.h"
 #include "progress.h"
 #include "signals.h"
+#include "image/exposure.h"
 #include "render/render.h"
 #include "split/render_part.h"
 #include "scene/scene_hash.h"
@@ -28,9 +29,10 @@ double ms_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-tripla::LoadOptions load_options(std::uint64_t max_memory) {
+tripla::LoadOptions load_options(const tripla::app::CliOptions& o) {
     tripla::LoadOptions options;
-    options.max_memory_bytes = max_memory;
+    options.max_memory_bytes = o.max_memory;
+    options.light_units = o.light_units;
     return options;
 }
 
@@ -39,7 +41,7 @@ tripla::LoadOptions load_options(std::uint64_t max_memory) {
 int print_info(const tripla::app::CliOptions& o) {
     try {
         const auto start = std::chrono::steady_clock::now();
-        const tripla::Scene scene = tripla::load_gltf(o.scene, load_options(o.max_memory));
+        const tripla::Scene scene = tripla::load_gltf(o.scene, load_options(o));
         std::fputs(tripla::scene_summary(scene, ms_since(start)).c_str(), stdout);
         if (!o.render.camera.empty())
             std::printf("camera:     [%zu] selected\n", tripla::select_camera(scene.cameras, o.render.camera));
@@ -71,7 +73,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     tripla::Scene scene;
     try {
         const auto start = std::chrono::steady_clock::now();
-        scene = tripla::load_gltf(o.scene, load_options(o.max_memory));
+        scene = tripla::load_gltf(o.scene, load_options(o));
         context.load_ms = ms_since(start);
         context.triangles = scene.triangles.size();
     } catch (const tripla::SceneError& e) {
@@ -118,6 +120,8 @@ int render_scene(const tripla::app::CliOptions& o) {
                                                                     render_options.environment_scale,
                                                                     render_options.environment_rotate_deg);
     provenance.load_ms = context.load_ms;
+    provenance.light_units = tripla::light_units_name(o.light_units);
+    provenance.exposure_ev = o.exposure_ev;
 
     tripla::app::ProgressBar bar(plan.samples());
     tripla::RenderResult result;
@@ -133,6 +137,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         const auto start = std::chrono::steady_clock::now();
         // Encoded and written as unnamed temporaries, then committed together: either every
         // output appears or none does.
+        tripla::apply_exposure(result.rgb, o.exposure_ev);
         std::vector<tripla::app::EncodedOutput> outputs = tripla::app::encode_images(o, result, provenance);
         context.write_ms = ms_since(start);
         if (!o.report.empty()) {
