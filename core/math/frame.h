@@ -72,4 +72,13 @@ inline bool reflects_above_geometry(const ShadingFrame& s, Vec3f wi) noexcept {
     return dot(wi, s.ng) > 0.0f;
 }
 
+/// The same rule for BSDFs that also transmit (Veach 1997, sec. 5.3; pbrt-v3 sec. 9.1):
+/// a direction with local z `wi_local_z` counts as reflection when it is above the shading
+/// horizon and as transmission when below, and either one is followed only when the
+/// geometric surface agrees (reflection leaves on wo's side, transmission on the other).
+inline bool geometry_agrees_with_shading(const ShadingFrame& s, Vec3f wi, float wi_local_z) noexcept {
+    const float g = dot(wi, s.ng);
+    return wi_local_z > 0.0f ? g > 0.0f : (wi_local_z < 0.0f && g < 0.0f);
+}
+
 }  // namespace tripla

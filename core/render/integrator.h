@@ -20,10 +20,12 @@
 #include "math/frame.h"
 #include "render/accel.h"
 #include "render/light_sampler.h"
+#include "render/normal_mapped_hit.h"
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "sampling/sampler.h"
 #include "shading/bsdf_gltf.h"
+#include "shading/bsdf_transmission.h"
 
 namespace tripla {
 
@@ -61,6 +63,7 @@ public:
                    const RenderOptions& options)
         : scene_(scene), accel_(accel), lights_(lights), options_(options) {
         for (const Material& m : scene.materials) has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask;
+        has_normal_maps_ = !scene.vertex_tangent.empty();
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
@@ -79,9 +82,11 @@ public:
                 L += throughput * options_.environment;
                 break;
             }
-            const SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
             const Material& material = *sh.material;
-            const GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uv);
+            GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uv);
+            if (has_normal_maps_ && material.normal_texture >= 0)
+                apply_normal_map(scene_, sh, th.beta, th.gamma);
             if (masked_out(material, params.alpha)) {
                 if (++pass_through > max_pass_through) break;
                 ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
@@ -90,6 +95,13 @@ public:
                 continue;
             }
             const Vec3f wo = -normalize(ray.d);
+            if constexpr (bsdf_transmits<B>) {
+                // Arriving at the back of the winding is arriving from the inside of the
+                // volume the mesh bounds (KHR_materials_volume): the segment just traced
+                // ran through its medium, which absorbs by Beer-Lambert.
+                params.from_inside = dot(sh.ng, wo) < 0.0f;
+                if (params.from_inside) throughput *= volume_transmittance(material, th.t * length(ray.d));
+            }
             const ShadingFrame sf = make_shading_frame(sh.ns, sh.ng, wo);
             if (first && depth == 0) {
                 first->albedo = params.base_color;
@@ -115,7 +127,11 @@ public:
             const BsdfSample bs = bsdf.sample(wo_local, {u.x, u.y}, u.z);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) break;
             const Vec3f wi = sf.frame.to_world(bs.wi);
-            if (!reflects_above_geometry(sf, wi)) break;
+            if constexpr (bsdf_transmits<B>) {
+                if (!geometry_agrees_with_shading(sf, wi, bs.wi.z)) break;
+            } else {
+                if (!reflects_above_geometry(sf, wi)) break;
+            }
             throughput *= bs.weight;
             prev_bsdf_pdf = bs.pdf;
             prev_delta = bs.is_delta;
@@ -147,8 +163,12 @@ private:
         const Vec2f u_point = sampler.get_2d();
         LightSample ls;
         if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
-        if (!reflects_above_geometry(sf, ls.wi)) return;
         const Vec3f wi_local = sf.frame.to_local(ls.wi);
+        if constexpr (bsdf_transmits<B>) {
+            if (!geometry_agrees_with_shading(sf, ls.wi, wi_local.z)) return;
+        } else {
+            if (!reflects_above_geometry(sf, ls.wi)) return;
+        }
         const Spectrum f = bsdf.eval(wo_local, wi_local);
         if (is_black(f)) return;
         ++counters.shadow_rays;
@@ -191,11 +211,24 @@ private:
         return false;
     }
 
+    /// Beer-Lambert transmittance exp(-sigma_a d) over distance d inside the material's
+    /// volume, sigma_a = -ln(attenuationColor) / attenuationDistance (KHR_materials_volume,
+    /// "Attenuation"); 1 for thin-walled materials and without attenuation.
+    static Spectrum volume_transmittance(const Material& m, float distance) noexcept {
+        if (m.thin_walled() || !std::isfinite(m.attenuation_distance)) return {1, 1, 1};
+        const auto channel = [&](float c) {
+            return c > 0.0f ? std::exp(std::log(c) / m.attenuation_distance * distance) : 0.0f;
+        };
+        return {channel(m.attenuation_color.x), channel(m.attenuation_color.y),
+                channel(m.attenuation_color.z)};
+    }
+
     const Scene& scene_;
     const Accel<R>& accel_;
     const LightSampler& lights_;
     const RenderOptions& options_;
     bool has_mask_ = false;
+    bool has_normal_maps_ = false;  ///< the scene stores tangents (scene/scene.h)
 };
 
 }  // namespace tripla

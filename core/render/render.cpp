@@ -63,13 +63,16 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
     const auto [width, height] = size_for(camera, options);
     if (const std::string why = split_error(options, {width, height}); !why.empty())
         throw std::invalid_argument(why);
-    const bool lambert = all_lambertian(scene.materials);
+    const bool transmission = any_transmission(scene.materials);
+    const bool lambert = !transmission && all_lambertian(scene.materials);
     const auto run = [&]<PackedRecord R>() {
+        if (transmission)
+            return detail::render_with<R, GltfTransmissionBsdf>(scene, options, camera, width, height, progress);
         return lambert ? detail::render_with<R, LambertBsdf>(scene, options, camera, width, height, progress)
                        : detail::render_with<R, GltfBsdf>(scene, options, camera, width, height, progress);
     };
     RenderResult r = ShippedRecords::visit(options.isect.index, run);
-    r.stats.bsdf = lambert ? "lambert" : "gltf";
+    r.stats.bsdf = transmission ? "gltf-transmission" : lambert ? "lambert" : "gltf";
     r.stats.camera = camera_name.empty() ? "camera" : camera_name;
     r.stats.lights = scene.emissive_triangles.size() + scene.lights.size();
     return r;

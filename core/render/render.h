@@ -26,7 +26,7 @@ namespace tripla {
 
 struct RenderStats {
     std::string isect;          ///< record name
-    std::string bsdf;           ///< "lambert" or "gltf"
+    std::string bsdf;           ///< "lambert", "gltf" or "gltf-transmission"
     std::uint32_t width = 0, height = 0;  ///< the full image
     PixelRegion region;         ///< the pixels rendered (the full image unless cropped)
     std::uint32_t spp_requested = 0;  ///< samples per pixel of the whole render

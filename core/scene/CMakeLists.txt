@@ -5,11 +5,14 @@ target_sources(tripla_core PRIVATE
     gltf_json_check.cpp
     gltf_load.cpp
     gltf_materials.cpp
+    gltf_material_extensions.cpp
     gltf_nodes.cpp
+    gltf_tangents.cpp
     memory_budget.cpp
     message_text.cpp
     regular_file.cpp
     scene_hash.cpp
+    tangents.cpp
     texture.cpp)
 
 # Debian 12's OpenImageIOTargets.cmake lists /usr/include/opencv4 among the include

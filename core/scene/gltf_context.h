@@ -16,6 +16,7 @@
 
 #include "scene/accessor_reader.h"
 #include "scene/gltf_load.h"
+#include "scene/tangents.h"
 
 namespace tripla::detail {
 
@@ -67,6 +68,12 @@ class GltfContext {
     /// Scene material index for a primitive's `material` (-1 = the default material).
     std::uint32_t material_index(int gltf_material, const std::string& what);
     bool material_needs_uv(std::uint32_t material) const;
+    /// True when the material reads a normal texture, so its vertices need tangents.
+    bool material_needs_tangents(std::uint32_t material) const;
+    /// True once load_materials found a normal-mapped material: from then on every vertex
+    /// of the scene gets a tangent (zero-cost default for the others), so
+    /// Scene::vertex_tangent stays parallel to vertex_normal.
+    bool scene_needs_tangents = false;
     void add_camera(int camera, const Mat4d& world_from_camera, const std::string& what);
     void add_light(const tinygltf::Value& node_extension, const Mat4d& world_from_light,
                    const std::string& what);
@@ -74,6 +81,12 @@ class GltfContext {
     void finish();
 
   private:
+    /// normalTexture and its scale (gltf_material_extensions.cpp).
+    void load_normal_texture(const tinygltf::Material& gm, Material& m, const std::string& what);
+    /// KHR_materials_transmission, KHR_materials_ior and KHR_materials_volume
+    /// (gltf_material_extensions.cpp).
+    void load_transmission_extensions(const tinygltf::Material& gm, Material& m,
+                                      const std::string& what);
     std::int32_t texture_index(const tinygltf::TextureInfo& info, bool srgb,
                                const std::string& what);
 
@@ -101,5 +114,22 @@ AccessorLayout layout_of(const GltfContext& cx, int index);
 /// AllowNormalized::yes) normalized u8/u16.
 std::vector<double> read_attribute(const GltfContext& cx, int index, int components,
                                    const char* semantic, AllowNormalized allow);
+
+/// One primitive's data for primitive_tangents (gltf_tangents.cpp): object-space values as
+/// read (normals and uvs may be empty), the triangle corner list, and the node transform.
+struct PrimitiveTangentInput {
+    const std::vector<double>& positions;
+    const std::vector<double>& normals;
+    const std::vector<double>& uvs;
+    const std::vector<std::uint32_t>& corners;
+    int tangent_accessor = -1;
+    const Mat4d& world_from_object;
+    bool mirrored = false;
+    std::string what;
+};
+
+/// The world-space tangent of each corner: TANGENT when given with NORMAL, else
+/// MikkTSpace. Throws SceneError for a bad TANGENT accessor.
+std::vector<VertexTangent> primitive_tangents(GltfContext& cx, const PrimitiveTangentInput& in);
 
 }  // namespace tripla::detail

@@ -157,6 +157,19 @@ void check_material(const json& m, const std::string& p) {
             opt_object(e, "specularTexture", pp, texture_info);
             opt_object(e, "specularColorTexture", pp, texture_info);
         });
+        opt_object(*ext, "KHR_materials_transmission", ep, [](const json& e, const std::string& pp) {
+            opt(e, "transmissionFactor", Kind::number, pp);
+            opt_object(e, "transmissionTexture", pp, texture_info);
+        });
+        opt_object(*ext, "KHR_materials_ior", ep, [](const json& e, const std::string& pp) {
+            opt(e, "ior", Kind::number, pp);
+        });
+        opt_object(*ext, "KHR_materials_volume", ep, [](const json& e, const std::string& pp) {
+            opt(e, "thicknessFactor", Kind::number, pp);
+            opt_object(e, "thicknessTexture", pp, texture_info);
+            opt(e, "attenuationDistance", Kind::number, pp);
+            opt_array(e, "attenuationColor", Kind::number, 3, pp);
+        });
     }
 }
 

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 #include <sys/stat.h>
 
@@ -135,8 +136,9 @@ std::vector<double> read_attribute(const GltfContext& cx, int index, int compone
 
 namespace {
 
-constexpr std::array<std::string_view, 3> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular"};
+constexpr std::array<std::string_view, 6> kSupportedExtensions = {
+    "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_materials_specular",
+    "KHR_materials_transmission", "KHR_materials_ior",               "KHR_materials_volume"};
 
 bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void*) {
@@ -328,6 +330,10 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     }
     const std::uint32_t material = cx.material_index(p.material, what);
     const bool needs_uv = cx.material_needs_uv(material);
+    // Tangents are stored for every vertex of a scene with a normal-mapped material (so the
+    // array stays parallel to vertex_normal) and computed only for this material's own.
+    const bool stores_tangents = cx.scene_needs_tangents;
+    const bool needs_tangents = cx.material_needs_tangents(material);
 
     // The memory estimate before anything is read: the accessors' values in double and the
     // index lists (freed when the primitive is done), then what the scene keeps per
@@ -350,7 +356,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint64_t kept_vertices = has_normals ? vertices : 3 * triangles_est;
     const std::uint64_t kept =
         2 * (triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
-             kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0)));
+             kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0) +
+                              (stores_tangents ? sizeof(VertexTangent) : 0)));
     cx.budget->reserve(transient + kept,
                        what + " (" + std::to_string(triangles_est) + " triangles, instance " +
                            std::to_string(cx.scene.instance_count) + ")");
@@ -418,11 +425,22 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::size_t first_vertex = s.vertex_normal.size();
     const bool shared_vertices = !normals.empty();
     const std::size_t new_vertices = shared_vertices ? vertex_count : corners.size();
-    if (first_vertex + new_vertices > std::numeric_limits<std::uint32_t>::max() ||
+    // Tangent seams can copy shared vertices, at most one per corner.
+    const std::size_t seam_copies = shared_vertices && needs_tangents ? corners.size() : 0;
+    if (first_vertex + new_vertices + seam_copies > std::numeric_limits<std::uint32_t>::max() ||
         s.triangles.size() + tri_count >= kNoRaysPrimId)
         detail::fail(what + ": the scene exceeds 2^32 vertices or triangles");
 
+    // World-space tangent of each corner (normal-mapped primitives only). Corners of one
+    // shared vertex may differ (a MikkTSpace mirror seam): such a corner gets its own copy
+    // of the vertex, made below (split_vertex).
+    const std::vector<VertexTangent> corner_tangent =
+        needs_tangents ? detail::primitive_tangents(
+                             cx, {pos, normals, uvs, corners, attribute("TANGENT"), world_from_object,
+                                  mirrored, what})
+                       : std::vector<VertexTangent>{};
     const auto push_vertex = [&](Vec3d n, std::size_t src) {
+        if (stores_tangents) s.vertex_tangent.push_back(VertexTangent{});
         const double len = length(n);
         s.vertex_normal.push_back(len > 0 && std::isfinite(len) ? static_cast<Vec3f>(n / len)
                                                                 : Vec3f{0, 0, 0});
@@ -442,6 +460,28 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
         }
     }
 
+    // The scene vertex of shared vertex v carrying tangent `tangent`: v itself when it has
+    // no tangent yet or the same one, else a copy (one per distinct tangent).
+    std::vector<bool> tangent_set(corner_tangent.empty() ? 0 : new_vertices, false);
+    std::unordered_multimap<std::uint32_t, std::uint32_t> copies;  // vertex v -> its copies
+    const auto split_vertex = [&](std::uint32_t v, const VertexTangent& tangent) -> std::uint32_t {
+        const auto scene_v = static_cast<std::uint32_t>(first_vertex + v);
+        if (!tangent_set[v]) {
+            tangent_set[v] = true;
+            s.vertex_tangent[scene_v] = tangent;
+            return scene_v;
+        }
+        if (s.vertex_tangent[scene_v] == tangent) return scene_v;
+        for (auto [it, end] = copies.equal_range(v); it != end; ++it)
+            if (s.vertex_tangent[it->second] == tangent) return it->second;
+        const auto copy = static_cast<std::uint32_t>(s.vertex_normal.size());
+        s.vertex_normal.push_back(s.vertex_normal[scene_v]);
+        s.vertex_uv.push_back(s.vertex_uv[scene_v]);
+        s.vertex_tangent.push_back(tangent);
+        copies.emplace(v, copy);
+        return copy;
+    };
+
     for (std::size_t t = 0; t < tri_count; ++t) {
         const std::uint32_t c0 = corners[3 * t], c1 = corners[3 * t + 1], c2 = corners[3 * t + 2];
         const Triangle tri{world[c0], world[c1], world[c2]};
@@ -452,7 +492,11 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
                                                                    : kNoRaysPrimId);
         const std::optional<TriangleGeometry> g = triangle_geometry(tri.v0, tri.v1, tri.v2);
         if (!g) ++s.degenerate_triangles;
-        if (shared_vertices) {
+        if (shared_vertices && !corner_tangent.empty()) {
+            s.triangle_vertices.push_back({split_vertex(c0, corner_tangent[3 * t]),
+                                           split_vertex(c1, corner_tangent[3 * t + 1]),
+                                           split_vertex(c2, corner_tangent[3 * t + 2])});
+        } else if (shared_vertices) {
             const auto base = static_cast<std::uint32_t>(first_vertex);
             s.triangle_vertices.push_back({base + c0, base + c1, base + c2});
         } else {
@@ -461,6 +505,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
             push_vertex(n, c0);
             push_vertex(n, c1);
             push_vertex(n, c2);
+            if (!corner_tangent.empty())
+                for (std::uint32_t k = 0; k < 3; ++k) s.vertex_tangent[base + k] = corner_tangent[3 * t + k];
             s.triangle_vertices.push_back({base, base + 1, base + 2});
         }
         if (g && s.materials.size() > material && s.materials[material].is_emissive())

@@ -193,8 +193,6 @@ void GltfContext::load_materials() {
         if (!std::isfinite(gm.alphaCutoff) || gm.alphaCutoff < 0)
             fail(what + ": alphaCutoff must be a finite number >= 0");
         m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
-        if (gm.normalTexture.index >= 0)
-            warn("normal textures are not supported; geometric shading normals are used");
         if (gm.occlusionTexture.index >= 0)
             warn("occlusion textures are not used (a path tracer computes occlusion)");
 
@@ -202,6 +200,8 @@ void GltfContext::load_materials() {
         m.metallic_roughness_texture =
             texture_index(pbr.metallicRoughnessTexture, false, what + " metallicRoughnessTexture");
         m.emissive_texture = texture_index(gm.emissiveTexture, true, what + " emissiveTexture");
+        load_normal_texture(gm, m, what);
+        load_transmission_extensions(gm, m, what);
         scene.materials.push_back(std::move(m));
     }
 }
@@ -221,7 +221,11 @@ bool GltfContext::material_needs_uv(std::uint32_t material) const {
     if (material >= scene.materials.size()) return false;
     const Material& m = scene.materials[material];
     return m.base_color_texture >= 0 || m.metallic_roughness_texture >= 0 ||
-           m.emissive_texture >= 0;
+           m.emissive_texture >= 0 || m.normal_texture >= 0 || m.transmission_texture >= 0;
+}
+
+bool GltfContext::material_needs_tangents(std::uint32_t material) const {
+    return material < scene.materials.size() && scene.materials[material].normal_texture >= 0;
 }
 
 void GltfContext::finish() {
@@ -234,6 +238,16 @@ void GltfContext::finish() {
     for (std::uint32_t i = 0; i < scene.materials.size(); ++i)
         any_texture = any_texture || material_needs_uv(i);
     if (!any_texture) scene.vertex_uv.clear();
+    // Tangents were stored for every vertex once a normal-mapped material existed; keep
+    // them only if a triangle uses one ("model only what a scene needs").
+    bool any_normal_map = false;
+    for (const std::uint32_t m : scene.triangle_material)
+        if (material_needs_tangents(m)) {
+            any_normal_map = true;
+            break;
+        }
+    if (!any_normal_map) scene.vertex_tangent.clear();
+    scene.vertex_tangent.shrink_to_fit();
     // The arrays grew by doubling; the scene lives for the whole render, so return the slack
     // (up to half of each array: 104 -> 77 MiB for the 871k-triangle Stanford dragon).
     scene.triangles.shrink_to_fit();

@@ -3,6 +3,7 @@
 /// KHR_materials_emissive_strength (folded into `emissive`) and KHR_materials_specular
 /// (factors only). Texture fields index Scene::textures, -1 for none; every texture is read
 /// with TEXCOORD_0. Factors multiply their textures, as in the spec. Values only.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -23,6 +24,20 @@ struct Material {
     std::int32_t emissive_texture = -1;            // sRGB-decoded
     float specular = 1;                  // KHR_materials_specular specularFactor
     Vec3f specular_color{1, 1, 1};       // KHR_materials_specular specularColorFactor
+    /// Normal map (glTF 2.0 sec. 3.9.3): linear RGB in tangent space, -1 for none;
+    /// normalTexture.scale scales the map's X and Y.
+    std::int32_t normal_texture = -1;
+    float normal_scale = 1;
+    /// KHR_materials_transmission: the fraction of the dielectric base that transmits
+    /// (transmissionFactor times the R channel of transmission_texture).
+    float transmission = 0;
+    std::int32_t transmission_texture = -1;
+    float ior = 1.5f;  ///< KHR_materials_ior (1.5 without it)
+    /// KHR_materials_volume: thickness 0 (or no extension) means thin-walled; > 0 means
+    /// the mesh bounds a homogeneous medium absorbing with sigma_a = -ln(color) / distance.
+    float thickness = 0;
+    Vec3f attenuation_color{1, 1, 1};
+    float attenuation_distance = INFINITY;
     bool double_sided = false;
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;  // used by AlphaMode::mask only
@@ -30,6 +45,9 @@ struct Material {
 
     /// Emits light wherever it is hit: a non-black emissive factor (the texture can only
     /// scale it down to black, never up from black).
+    bool has_transmission() const noexcept { return transmission > 0 || transmission_texture >= 0; }
+    bool thin_walled() const noexcept { return !(thickness > 0); }
+
     bool is_emissive() const noexcept {
         return emissive.x > 0 || emissive.y > 0 || emissive.z > 0;
     }

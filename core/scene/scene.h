@@ -24,6 +24,7 @@
 #include "scene/light.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
+#include "scene/tangents.h"
 #include "scene/texture.h"
 
 namespace tripla {
@@ -40,6 +41,9 @@ struct Scene {
     std::vector<TriangleVertices> triangle_vertices;
     std::vector<Vec3f> vertex_normal;  // world space
     std::vector<TexCoord> vertex_uv;   // TEXCOORD_0
+    /// World-space tangents for normal mapping (scene/tangents.h): empty unless a triangle
+    /// uses a normal-mapped material, else as long as vertex_normal.
+    std::vector<VertexTangent> vertex_tangent;
 
     std::vector<Material> materials;  // the file's materials, then the default one if used
     std::vector<Texture> textures;

@@ -37,10 +37,25 @@ std::size_t scene_bytes(const Scene& s) noexcept {
     std::size_t b = sizeof(Scene) + vector_bytes(s.triangles) + vector_bytes(s.triangle_material) +
                     vector_bytes(s.raysmd_prim_id) + vector_bytes(s.triangle_vertices) +
                     vector_bytes(s.vertex_normal) + vector_bytes(s.vertex_uv) +
+                    vector_bytes(s.vertex_tangent) +
                     vector_bytes(s.materials) + vector_bytes(s.textures) +
                     vector_bytes(s.lights) + vector_bytes(s.emissive_triangles) +
                     vector_bytes(s.cameras);
     for (const Texture& t : s.textures) b += vector_bytes(t.texels);
+    return b;
+}
+
+PerTriangleBytes per_triangle_bytes(const Scene& s) noexcept {
+    PerTriangleBytes b;
+    if (s.triangles.empty()) return b;
+    const auto per = [&](std::size_t count, std::size_t size) {
+        return static_cast<double>(count * size) / static_cast<double>(s.triangles.size());
+    };
+    b.triangle_arrays = per(s.triangles.size(), sizeof(Triangle) + sizeof(std::uint32_t) +
+                                                     sizeof(std::uint32_t) + sizeof(TriangleVertices));
+    b.normals = per(s.vertex_normal.size(), sizeof(Vec3f));
+    b.uvs = per(s.vertex_uv.size(), sizeof(TexCoord));
+    b.tangents = per(s.vertex_tangent.size(), sizeof(VertexTangent));
     return b;
 }
 
@@ -57,8 +72,13 @@ std::string scene_summary(const Scene& s, double load_ms) {
                   s.degenerate_triangles, s.strip_fan_triangles);
     out += format("meshes:     %zu in %zu instances (%zu point/line primitives skipped)\n",
                   s.mesh_count, s.instance_count, s.skipped_primitives);
-    out += format("vertices:   %zu (normals%s)\n", s.vertex_normal.size(),
-                  s.vertex_uv.empty() ? "" : ", uvs");
+    out += format("vertices:   %zu (normals%s%s)\n", s.vertex_normal.size(),
+                  s.vertex_uv.empty() ? "" : ", uvs", s.vertex_tangent.empty() ? "" : ", tangents");
+    const PerTriangleBytes per_tri = per_triangle_bytes(s);
+    out += format("per tri:    %.1f B (%.1f B triangle arrays, %.1f B normals, %.1f B uvs, %.1f B "
+                  "tangents)\n",
+                  per_tri.total(), per_tri.triangle_arrays, per_tri.normals, per_tri.uvs,
+                  per_tri.tangents);
     out += format("materials:  %zu\n", s.materials.size());
     std::size_t texels = 0;
     for (const Texture& t : s.textures) texels += t.texels.size();

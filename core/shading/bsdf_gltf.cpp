@@ -1,14 +1,11 @@
 #include "shading/bsdf_gltf.h"
 
 #include "math/assert.h"
+#include "shading/fresnel_dielectric.h"
 
 namespace tripla {
 
 namespace {
-
-/// The dielectric f0 of a material without KHR_materials_ior: ((1.5 - 1) / (1.5 + 1))^2
-/// (glTF 2.0 Appendix B.3.4).
-constexpr float kDielectricF0 = 0.04f;
 
 /// Floor on the probability of each lobe when both exist. The lobe weights below are
 /// estimates at the macro-normal; they can be 0 where the lobe is not (a black metal at
@@ -38,6 +35,13 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
         p.base_color *= Spectrum{t.r, t.g, t.b};
         p.alpha *= t.a;
     }
+    p.dielectric_f0 = dielectric_f0_from_ior(m.ior);
+    p.ior = m.ior;
+    p.thin_walled = m.thin_walled();
+    p.transmission = m.transmission;
+    if (m.transmission_texture >= 0)
+        p.transmission *= sample_texture(textures[static_cast<std::size_t>(m.transmission_texture)],
+                                         uv.u, uv.v).r;
     if (m.metallic_roughness_texture >= 0) {
         const Rgba t = sample_texture(
             textures[static_cast<std::size_t>(m.metallic_roughness_texture)], uv.u, uv.v);
@@ -61,7 +65,7 @@ GltfBsdf::GltfBsdf(const GltfMaterialParams& p) noexcept
       alpha_(ggx_alpha_from_roughness(p.roughness)),
       // KHR_materials_specular, "Implementation": the product with 0.04 is clamped
       // before the multiplication by specularFactor.
-      dielectric_f0_(min1(kDielectricF0 * p.specular_color) * specular_),
+      dielectric_f0_(min1(p.dielectric_f0 * p.specular_color) * specular_),
       has_specular_(metallic_ > 0.0f || specular_ > 0.0f),
       has_diffuse_(metallic_ < 1.0f && max_component(p.base_color) > 0.0f) {}
 

@@ -7,11 +7,12 @@
 /// The model, from Appendix B.3 ("complete model") and the KHR_materials_specular
 /// specification ("Implementation"), with w = (1 - |wo.h|)^5 and h the half vector:
 ///   specular_brdf   = V_GGX(alpha = roughness^2) D_GGX(alpha)
-///   dielectric F    = f0_d + (s - f0_d) w,    f0_d = min(0.04 specular_color, 1) s
+///   dielectric F    = f0_d + (s - f0_d) w,    f0_d = min(f0 specular_color, 1) s
 ///   dielectric_brdf = F_d specular_brdf + (1 - max_component(F_d)) base_color / pi
 ///   metal_brdf      = (base_color + (1 - base_color) w) specular_brdf
 ///   f               = mix(dielectric_brdf, metal_brdf, metallic)
-/// where s is specularFactor (1 and specular_color 1 without the extension, which gives
+/// where f0 = ((ior - 1) / (ior + 1))^2 (KHR_materials_ior; 0.04 for the default 1.5) and
+/// s is specularFactor (1 and specular_color 1 without the extension, which gives
 /// the core spec's f0 = 0.04, f90 = 1). This is the normative mix of Appendix B.3.5, not
 /// its "implementation" rewrite (1 - F) c_diff / pi, which differs for 0 < metallic < 1.
 ///
@@ -68,6 +69,16 @@ struct GltfMaterialParams {
     float roughness = 1;
     float specular = 1;
     Spectrum specular_color{1, 1, 1};
+    /// ((ior - 1) / (ior + 1))^2 of KHR_materials_ior (0.04 for the default 1.5).
+    float dielectric_f0 = 0.04f;
+    /// KHR_materials_transmission / ior / volume, read by GltfTransmissionBsdf only
+    /// (shading/bsdf_transmission.h).
+    float transmission = 0;
+    float ior = 1.5f;
+    bool thin_walled = true;
+    /// Set by the integrator for transmitting BSDFs: wo arrives from inside the volume
+    /// (the back of the winding), so the frame's +z side is the medium, not the outside.
+    bool from_inside = false;
 };
 
 /// The material's factors times its textures at uv (glTF 2.0 §3.9.2: base colour RGBA

@@ -6,6 +6,8 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     hostile_input_test.cpp
     lsan_suppressions.cpp
     scenes_test.cpp
+    tangents_test.cpp
+    gltf_normal_transmission_test.cpp
     texture_test.cpp
     transform_test.cpp)
 target_link_libraries(tripla_tests_scene PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,28 @@
+#pragma once
+/// Applies a material's normal map to a SurfaceHit (render/surface.h): interpolates the
+/// triangle's vertex tangents at (beta, gamma), reads the normal texture at the hit's uv
+/// and replaces sh.ns by shading/normal_mapping.h's normal. The integrator calls it only
+/// for scenes that store tangents and only at hits whose material has a normal texture,
+/// so scenes without normal maps run none of this. Pure function of an immutable scene.
+#include "render/surface.h"
+#include "shading/normal_mapping.h"
+
+namespace tripla {
+
+inline void apply_normal_map(const Scene& scene, SurfaceHit& sh, float beta, float gamma) noexcept {
+    const Material& m = *sh.material;
+    const TriangleVertices& iv = scene.triangle_vertices[sh.triangle];
+    const float alpha = 1.0f - beta - gamma;
+    const VertexTangent& t0 = scene.vertex_tangent[iv[0]];
+    const VertexTangent& t1 = scene.vertex_tangent[iv[1]];
+    const VertexTangent& t2 = scene.vertex_tangent[iv[2]];
+    const Vec3f tangent = alpha * t0.xyz + beta * t1.xyz + gamma * t2.xyz;
+    // A face's corners share their handedness (MikkTSpace groups by it); for a TANGENT
+    // attribute that mixes them, the interpolated sign decides.
+    const float w = alpha * t0.w + beta * t1.w + gamma * t2.w;
+    const Rgba texel =
+        sample_texture(scene.textures[static_cast<std::size_t>(m.normal_texture)], sh.uv.u, sh.uv.v);
+    sh.ns = normal_mapped(sh.ns, tangent, w, texel, m.normal_scale);
+}
+
+}  // namespace tripla

@@ -1,0 +1,97 @@
+// The material fields of glTF issue 17 part B: normalTexture (glTF 2.0 sec. 3.9.3) and
+// KHR_materials_transmission, KHR_materials_ior, KHR_materials_volume. Types were checked
+// by gltf_json_check.cpp; here out-of-range values are clamped with a warning and values
+// that do not fit a float are errors, like the other material fields (gltf_materials.cpp).
+#include <algorithm>
+#include <string>
+
+#include "scene/gltf_context.h"
+
+namespace tripla::detail {
+
+namespace {
+
+// A textureInfo object inside an extension (tinygltf parses only the core ones): index
+// and texCoord, with the extensions kept so a texture transform still applies.
+tinygltf::TextureInfo texture_info_of(const tinygltf::Value& v) {
+    tinygltf::TextureInfo t;
+    if (v.Has("index")) t.index = v.Get("index").GetNumberAsInt();
+    if (v.Has("texCoord")) t.texCoord = v.Get("texCoord").GetNumberAsInt();
+    if (v.Has("extensions") && v.Get("extensions").IsObject()) {
+        const tinygltf::Value& e = v.Get("extensions");
+        for (const std::string& k : e.Keys()) t.extensions[k] = e.Get(k);
+    }
+    return t;
+}
+
+}  // namespace
+
+void GltfContext::load_normal_texture(const tinygltf::Material& gm, Material& m,
+                                      const std::string& what) {
+    const tinygltf::NormalTextureInfo& n = gm.normalTexture;
+    if (n.index == -1) return;
+    m.normal_scale = finite_float(n.scale, what + " normalTexture.scale");
+    tinygltf::TextureInfo info;
+    info.index = n.index;
+    info.texCoord = n.texCoord;
+    info.extensions = n.extensions;
+    // Linear: a normal map holds vectors, not colours (glTF 2.0 sec. 3.9.3).
+    m.normal_texture = texture_index(info, false, what + " normalTexture");
+    if (m.normal_texture >= 0) scene_needs_tangents = true;
+}
+
+void GltfContext::load_transmission_extensions(const tinygltf::Material& gm, Material& m,
+                                               const std::string& what) {
+    const auto unit = [&](double x, const std::string& field) {
+        if (x < 0 || x > 1) warn(field + " " + number_text(x) + " is outside [0, 1]; clamped");
+        return static_cast<float>(std::clamp(x, 0.0, 1.0));
+    };
+    if (const auto it = gm.extensions.find("KHR_materials_transmission"); it != gm.extensions.end()) {
+        const tinygltf::Value& ext = it->second;
+        const std::string ewhat = what + " KHR_materials_transmission";
+        m.transmission = unit(number_or(ext, "transmissionFactor", 0, ewhat), ewhat + " transmissionFactor");
+        if (ext.IsObject() && ext.Has("transmissionTexture")) {
+            const int tex = texture_index(texture_info_of(ext.Get("transmissionTexture")), false,
+                                          ewhat + " transmissionTexture");
+            // The texture's R channel multiplies the factor: with factor 0 it adds nothing.
+            if (m.transmission > 0) m.transmission_texture = tex;
+        }
+    }
+    if (const auto it = gm.extensions.find("KHR_materials_ior"); it != gm.extensions.end()) {
+        const std::string ewhat = what + " KHR_materials_ior";
+        const double ior = number_or(it->second, "ior", 1.5, ewhat);
+        if (ior < 1) warn(ewhat + ": ior " + number_text(ior) + " is below 1; clamped to 1");
+        m.ior = finite_float(std::max(ior, 1.0), ewhat + " ior");
+    }
+    if (const auto it = gm.extensions.find("KHR_materials_volume"); it != gm.extensions.end()) {
+        const tinygltf::Value& ext = it->second;
+        const std::string ewhat = what + " KHR_materials_volume";
+        const double thickness = number_or(ext, "thicknessFactor", 0, ewhat);
+        if (thickness < 0) warn(ewhat + ": thicknessFactor " + number_text(thickness) + " is negative; clamped to 0");
+        m.thickness = finite_float(std::max(thickness, 0.0), ewhat + " thicknessFactor");
+        // A path tracer measures the thickness along each ray; the factor only decides
+        // thin-walled (0) or volume (> 0), and the thickness texture is not needed.
+        const double distance = number_or(ext, "attenuationDistance", INFINITY, ewhat);
+        if (!(distance > 0)) {
+            warn(ewhat + ": attenuationDistance " + number_text(distance) +
+                 " is not positive; no attenuation");
+        } else {
+            m.attenuation_distance = static_cast<float>(distance);  // +inf when absent
+            if (!(m.attenuation_distance > 0))
+                fail(ewhat + ": attenuationDistance " + number_text(distance) + " rounds to 0 as a float");
+        }
+        if (ext.IsObject() && ext.Has("attenuationColor")) {
+            const tinygltf::Value& c = ext.Get("attenuationColor");
+            if (!c.IsArray() || c.ArrayLen() != 3) fail(ewhat + ": attenuationColor must be 3 numbers");
+            float rgb[3];
+            for (int k = 0; k < 3; ++k) {
+                if (!c.Get(k).IsNumber() || !std::isfinite(c.Get(k).GetNumberAsDouble()))
+                    fail(ewhat + ": attenuationColor must be 3 finite numbers");
+                rgb[k] = unit(c.Get(k).GetNumberAsDouble(), ewhat + " attenuationColor");
+            }
+            m.attenuation_color = {rgb[0], rgb[1], rgb[2]};
+        }
+    }
+}
+
+}  // namespace tripla::detail

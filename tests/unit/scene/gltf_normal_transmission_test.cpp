@@ -1,0 +1,230 @@
+// The loader's normal maps (normalTexture, TANGENT, MikkTSpace when absent) and
+// KHR_materials_transmission / ior / volume: values, what the scene stores, and the bad-input
+// rules (wrong types and values are one-line SceneErrors naming the field).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "gltf_test_util.h"
+#include "image/exr_io.h"
+#include "image/image.h"
+
+namespace tripla {
+namespace {
+
+using nlohmann::json;
+using test::kSquare;
+using test::TestGltf;
+
+std::vector<unsigned char> flat_normal_png() {
+    Image img(2, 2, {"R", "G", "B"});
+    for (float& v : img.pixels) v = 0.5f;
+    return encode_png_preview("normal.png", img);
+}
+
+// The unit square with NORMAL +z and upright glTF uvs, material 0 with a normal map; the
+// document's image is a PNG in the buffer. `extra` attributes are added to the primitive.
+TestGltf normal_mapped_square(json material_extra = json::object(), json extra_attributes = json::object()) {
+    TestGltf g;
+    const int pos = g.positions(kSquare);
+    const std::vector<float> n = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const int nrm = g.accessor(g.view(n.data(), n.size() * 4), 5126, 4, "VEC3");
+    const std::vector<float> uv = {0, 1, 1, 1, 1, 0, 0, 0};
+    const int tex = g.accessor(g.view(uv.data(), uv.size() * 4), 5126, 4, "VEC2");
+    json attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", tex}};
+    for (const auto& [k, v] : extra_attributes.items()) attributes[k] = v;
+    const int idx = g.indices({0, 1, 2, 0, 2, 3});
+    const std::vector<unsigned char> png = flat_normal_png();
+    g.doc["images"] = {{{"bufferView", g.view(png.data(), png.size())}, {"mimeType", "image/png"}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    json material = {{"normalTexture", {{"index", 0}, {"scale", 0.5}}}};
+    for (const auto& [k, v] : material_extra.items()) material[k] = v;
+    g.doc["materials"] = {material};
+    g.root({{"mesh", g.mesh(json{{"attributes", attributes}, {"indices", idx}, {"material", 0}})}});
+    return g;
+}
+
+TEST(LoadGltfNormalMap, NormalTextureAndScaleWithMikkTSpaceTangents) {
+    const Scene s = normal_mapped_square().load();
+    ASSERT_EQ(s.materials.size(), 1u);
+    EXPECT_EQ(s.materials[0].normal_texture, 0);
+    EXPECT_EQ(s.materials[0].normal_scale, 0.5f);
+    EXPECT_FALSE(s.textures[0].srgb);  // a normal map is data, read linearly
+    ASSERT_EQ(s.vertex_tangent.size(), s.vertex_normal.size());
+    ASSERT_EQ(s.vertex_tangent.size(), 4u);  // no seam: no vertex was split
+    for (const VertexTangent& t : s.vertex_tangent) EXPECT_EQ(t, (VertexTangent{{1, 0, 0}, 1}));
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+}
+
+TEST(LoadGltfNormalMap, TangentAttributeIsUsedAndMirroredWithTheNode) {
+    TestGltf g;
+    const std::vector<float> t = {0, 1, 0, -1, 0, 1, 0, -1, 0, 1, 0, -1, 0, 1, 0, -1};
+    {
+        TestGltf probe = normal_mapped_square();
+        g = probe;
+    }
+    const int tan = g.accessor(g.view(t.data(), t.size() * 4), 5126, 4, "VEC4");
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = tan;
+    const Scene plain = g.load();
+    for (const VertexTangent& v : plain.vertex_tangent) EXPECT_EQ(v, (VertexTangent{{0, 1, 0}, -1}));
+    // A mirroring node (scale -1 in x) flips the handedness; y is unchanged.
+    g.doc["nodes"][0]["scale"] = {-1, 1, 1};
+    const Scene mirrored = g.load();
+    for (const VertexTangent& v : mirrored.vertex_tangent) EXPECT_EQ(v, (VertexTangent{{0, 1, 0}, 1}));
+}
+
+TEST(LoadGltfNormalMap, MirrorSeamSplitsSharedVertices) {
+    // Two squares sharing the edge x = 0 with the same uvs on it; the left one mirrors u,
+    // so the two shared vertices get two tangents each and are stored twice.
+    TestGltf g;
+    const std::vector<float> p = {-1, 0, 0, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1, 0, 0, 1, 1, 0};
+    const std::vector<float> n(18, 0);
+    std::vector<float> nz = n;
+    for (int i = 0; i < 6; ++i) nz[3 * i + 2] = 1;
+    const std::vector<float> uv = {1, 1, 0, 1, 0, 0, 1, 0, 1, 1, 1, 0};
+    const int pos = g.positions(p);
+    const int nrm = g.accessor(g.view(nz.data(), nz.size() * 4), 5126, 6, "VEC3");
+    const int tex = g.accessor(g.view(uv.data(), uv.size() * 4), 5126, 6, "VEC2");
+    const int idx = g.indices({0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2});
+    const std::vector<unsigned char> png = flat_normal_png();
+    g.doc["images"] = {{{"bufferView", g.view(png.data(), png.size())}, {"mimeType", "image/png"}}};
+    g.doc["textures"] = {{{"source", 0}}};
+    g.doc["materials"] = {{{"normalTexture", {{"index", 0}}}}};
+    g.root({{"mesh", g.mesh(json{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", tex}}},
+                                 {"indices", idx},
+                                 {"material", 0}})}});
+    const Scene s = g.load();
+    EXPECT_EQ(s.vertex_normal.size(), 8u);
+    ASSERT_EQ(s.vertex_tangent.size(), 8u);
+    for (std::size_t t = 0; t < 4; ++t) {
+        const float w = t < 2 ? -1.0f : 1.0f;
+        for (const std::uint32_t v : s.triangle_vertices[t]) EXPECT_EQ(s.vertex_tangent[v].w, w) << t;
+    }
+}
+
+TEST(LoadGltfNormalMap, SceneWithoutNormalMapsStoresNoTangents) {
+    TestGltf g;
+    g.root({{"mesh", g.mesh_of(kSquare, {0, 1, 2, 0, 2, 3})}});
+    EXPECT_TRUE(g.load().vertex_tangent.empty());
+    // A normal-mapped material that no primitive uses stores none either.
+    TestGltf unused = normal_mapped_square();
+    unused.doc["materials"].push_back(json::object());
+    unused.doc["meshes"][0]["primitives"][0]["material"] = 1;
+    const Scene s = unused.load();
+    EXPECT_TRUE(s.vertex_tangent.empty());
+    EXPECT_EQ(s.materials[0].normal_texture, 0);
+}
+
+TEST(LoadGltfNormalMap, BadFieldsAreOneLineErrors) {
+    EXPECT_EQ(normal_mapped_square({{"normalTexture", {{"index", 0}, {"scale", "big"}}}}).error(),
+              "test.gltf: wrong type: materials[0].normalTexture.scale must be a number");
+    EXPECT_EQ(normal_mapped_square({{"normalTexture", {{"index", 0}, {"texCoord", -1}}}}).error(),
+              "test.gltf: wrong type: materials[0].normalTexture.texCoord must be a non-negative integer");
+    EXPECT_EQ(normal_mapped_square({{"normalTexture", {{"index", 7}}}}).error(),
+              "test.gltf: material 0 normalTexture refers to texture 7, but the file has 1 textures");
+    EXPECT_EQ(normal_mapped_square({{"normalTexture", {{"index", 0}, {"scale", 1e300}}}}).error(),
+              "test.gltf: material 0 normalTexture.scale 1e+300 does not fit in a float (max 3.4e38)");
+
+    TestGltf vec3 = normal_mapped_square();
+    const std::vector<float> t3(12, 0);
+    vec3.doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] =
+        vec3.accessor(vec3.view(t3.data(), 48), 5126, 4, "VEC3");
+    EXPECT_NE(vec3.error().find("(TANGENT): must be VEC4"), std::string::npos) << vec3.error();
+
+    TestGltf nan = normal_mapped_square();
+    std::vector<float> t4 = {1, 0, 0, 1, 1, 0, 0, 1, NAN, 0, 0, 1, 1, 0, 0, 1};
+    const int acc = nan.accessor(nan.view(t4.data(), 64), 5126, 4, "VEC4");
+    nan.doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = acc;
+    EXPECT_EQ(nan.error(), "test.gltf: accessor " + std::to_string(acc) + ": TANGENT of vertex 2 is not finite");
+
+    TestGltf few = normal_mapped_square();
+    const int acc2 = few.accessor(few.view(t4.data(), 32), 5126, 2, "VEC4");
+    few.doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"] = acc2;
+    EXPECT_EQ(few.error(), "test.gltf: mesh 0 primitive 0: TANGENT has 2 vertices, POSITION 4");
+}
+
+TestGltf glass_square(json extensions) {
+    TestGltf g;
+    g.doc["materials"] = {{{"extensions", extensions}}};
+    g.root({{"mesh", g.mesh(json{{"attributes", {{"POSITION", g.positions(kSquare)}}},
+                                 {"indices", g.indices({0, 1, 2})},
+                                 {"material", 0}})}});
+    return g;
+}
+
+TEST(LoadGltfTransmission, FactorsOfTheThreeExtensions) {
+    TestGltf g = glass_square({{"KHR_materials_transmission", {{"transmissionFactor", 0.75}}},
+                               {"KHR_materials_ior", {{"ior", 1.33}}},
+                               {"KHR_materials_volume",
+                                {{"thicknessFactor", 0.5},
+                                 {"attenuationDistance", 2},
+                                 {"attenuationColor", {0.5, 1, 0.25}}}}});
+    g.doc["extensionsUsed"] = {"KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"};
+    g.doc["extensionsRequired"] = {"KHR_materials_transmission"};
+    const Scene s = g.load();
+    const Material& m = s.materials[0];
+    EXPECT_EQ(m.transmission, 0.75f);
+    EXPECT_EQ(m.ior, 1.33f);
+    EXPECT_EQ(m.thickness, 0.5f);
+    EXPECT_FALSE(m.thin_walled());
+    EXPECT_EQ(m.attenuation_distance, 2.0f);
+    EXPECT_EQ(m.attenuation_color, (Vec3f{0.5f, 1, 0.25f}));
+    EXPECT_TRUE(m.has_transmission());
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+}
+
+TEST(LoadGltfTransmission, DefaultsAreThinWalledWithoutAttenuation) {
+    const Scene s = glass_square({{"KHR_materials_transmission", {{"transmissionFactor", 1}}}}).load();
+    const Material& m = s.materials[0];
+    EXPECT_EQ(m.ior, 1.5f);
+    EXPECT_TRUE(m.thin_walled());
+    EXPECT_TRUE(std::isinf(m.attenuation_distance));
+    // No extension at all: nothing transmits.
+    TestGltf plain;
+    plain.root({{"mesh", plain.mesh_of(kSquare, {0, 1, 2})}});
+    EXPECT_FALSE(plain.load().materials[0].has_transmission());
+}
+
+TEST(LoadGltfTransmission, OutOfRangeValuesAreClampedWithAWarning) {
+    const Scene s = glass_square({{"KHR_materials_transmission", {{"transmissionFactor", 2}}},
+                                  {"KHR_materials_ior", {{"ior", 0.5}}},
+                                  {"KHR_materials_volume", {{"attenuationDistance", 0}, {"thicknessFactor", -1}}}})
+                        .load();
+    EXPECT_EQ(s.materials[0].transmission, 1.0f);
+    EXPECT_EQ(s.materials[0].ior, 1.0f);
+    EXPECT_TRUE(s.materials[0].thin_walled());
+    EXPECT_TRUE(std::isinf(s.materials[0].attenuation_distance));
+    EXPECT_EQ(s.warnings.size(), 4u);
+}
+
+TEST(LoadGltfTransmission, WrongTypesAreOneLineErrors) {
+    const auto error = [](json ext) { return glass_square(ext).error(); };
+    EXPECT_EQ(error({{"KHR_materials_transmission", {{"transmissionFactor", "1"}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_transmission.transmissionFactor "
+              "must be a number");
+    EXPECT_EQ(error({{"KHR_materials_transmission", {{"transmissionTexture", 3}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_transmission.transmissionTexture "
+              "must be an object");
+    EXPECT_EQ(error({{"KHR_materials_ior", {{"ior", true}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_ior.ior must be a number");
+    EXPECT_EQ(error({{"KHR_materials_volume", {{"attenuationColor", {1, 1}}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_volume.attenuationColor must be "
+              "an array of 3 numbers");
+    EXPECT_EQ(error({{"KHR_materials_volume", {{"attenuationDistance", {1}}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_volume.attenuationDistance must "
+              "be a number");
+    EXPECT_EQ(error({{"KHR_materials_volume", {{"thicknessFactor", nullptr}}}}),
+              "test.gltf: wrong type: materials[0].extensions.KHR_materials_volume.thicknessFactor must be a "
+              "number");
+    EXPECT_EQ(error({{"KHR_materials_ior", {{"ior", 1e300}}}}),
+              "test.gltf: material 0 KHR_materials_ior ior 1e+300 does not fit in a float (max 3.4e38)");
+    EXPECT_EQ(error({{"KHR_materials_transmission", {{"transmissionTexture", {{"index", 4}}}}}}),
+              "test.gltf: material 0 KHR_materials_transmission transmissionTexture refers to texture 4, but "
+              "the file has 0 textures");
+}
+
+}  // namespace
+}  // namespace tripla
