@@ -69,6 +69,7 @@ public:
     BsdfSample sample(Vec3f wo, Vec2f u2, float u1) const noexcept;
 
     bool is_smooth() const noexcept { return smooth_; }
+    bool is_thin_walled() const noexcept { return thin_walled_; }
     float eta() const noexcept { return eta_; }
 
 private:
