@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -54,6 +55,31 @@ TEST(CliInfo, MalformedFileGivesOneLineAndNonZeroExit) {
     EXPECT_TRUE(r.out.empty()) << r.out;
     EXPECT_EQ(r.err, "tripla: " + file.string() +
                          ": scene 0 refers to node 5, but the file has 0 nodes\n");
+}
+
+TEST(CliInfo, BadNormalMapAndTransmissionFieldsGiveOneLineAndExitOne) {
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("tripla_cli_bad_material_" + std::to_string(getpid()) + ".gltf");
+    const std::pair<const char*, const char*> cases[] = {
+        {R"({"normalTexture": {"index": 0, "scale": "strong"}})",
+         "wrong type: materials[0].normalTexture.scale must be a number"},
+        {R"({"extensions": {"KHR_materials_ior": {"ior": "high"}}})",
+         "wrong type: materials[0].extensions.KHR_materials_ior.ior must be a number"},
+        {R"({"extensions": {"KHR_materials_volume": {"attenuationColor": [1, 1]}}})",
+         "wrong type: materials[0].extensions.KHR_materials_volume.attenuationColor must be an "
+         "array of 3 numbers"},
+    };
+    for (const auto& [material, message] : cases) {
+        {
+            std::ofstream f(file);
+            f << R"({"asset": {"version": "2.0"}, "materials": [)" << material << "]}";
+        }
+        const CliRun r = run("--info '" + file.string() + "'");
+        EXPECT_EQ(r.exit_code, 1) << material;
+        EXPECT_TRUE(r.out.empty()) << r.out;
+        EXPECT_EQ(r.err, "tripla: " + file.string() + ": " + message + "\n");
+    }
+    std::filesystem::remove(file);
 }
 
 TEST(CliInfo, UnknownCameraIsAnError) {

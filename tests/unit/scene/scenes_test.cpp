@@ -40,6 +40,22 @@ TEST(GenScenes, RegeneratesTheCommittedScenes) {
     std::filesystem::remove_all(out);
 }
 
+// scenes/normal-glass.gltf has its own generator (issue 17 part B), checked the same way.
+TEST(GenScenes, RegeneratesTheNormalGlassScene) {
+    if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() / ("tripla_gen_normal_glass_" + std::to_string(getpid()));
+    std::filesystem::remove_all(out);
+    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes/gen_normal_glass.py").string() +
+                            "' --out '" + out.string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string committed = slurp(kSource / "scenes/normal-glass.gltf");
+    ASSERT_FALSE(committed.empty());
+    EXPECT_TRUE(committed == slurp(out / "normal-glass.gltf"))
+        << "scenes/normal-glass.gltf differs from a fresh run of tools/gen_scenes/gen_normal_glass.py";
+    std::filesystem::remove_all(out);
+}
+
 // The Khronos validator (npm package gltf-validator) through node; skipped where node or
 // the package is missing (`npm install gltf-validator` in tools/gen_scenes makes it available).
 TEST(GenScenes, KhronosValidatorFindsNoErrors) {

@@ -2,6 +2,7 @@ tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SOURCES
     frame_test.cpp
     ggx_test.cpp
     bsdf_gltf_test.cpp
-    dielectric_test.cpp)
+    dielectric_test.cpp
+    normal_mapping_test.cpp)
 tripla_add_tests(tripla_tests_shading_slow LABEL slow TIMEOUT 600 SOURCES
     bsdf_furnace_sweep_test.cpp)
