@@ -347,8 +347,17 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint64_t per_vertex_read =
         3 * sizeof(double) + sizeof(Vec3f) + (has_normals ? 3 * sizeof(double) : 0) +
         (needs_uv ? 2 * sizeof(double) : 0);
+    // Tangents (gltf_tangents.cpp): per corner, MikkTSpace's copies of position, normal and
+    // uv (8 doubles), its weld-table entry (8 words of key, an index and the hash node's
+    // links: ~96 B), two corner arrays and its output, plus the world tangents.
+    const std::uint64_t tangent_transient =
+        needs_tangents ? 3 * triangles_est *
+                             (8 * sizeof(double) + 96 + 2 * sizeof(std::uint32_t) +
+                              sizeof(std::uint8_t) + 2 * sizeof(VertexTangent) + sizeof(Vec3d))
+                       : 0;
     const std::uint64_t transient =
-        vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t);
+        vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t) +
+        tangent_transient;
     // The scene's arrays grow by doubling and are shrunk only at the end, so up to twice
     // their final size is held during the load: counted twice. Measured: a 2M-triangle
     // scene holds 92 B per triangle after the load and peaks at 169 B per triangle above

@@ -1,5 +1,6 @@
 // Materials and textures of the glTF loader: glTF 2.0 spec section 3.9 plus
-// KHR_materials_emissive_strength and KHR_materials_specular (factors). Factors outside
+// KHR_materials_emissive_strength and KHR_materials_specular (factors); normalTexture and
+// the transmission extensions are in gltf_material_extensions.cpp. Factors outside
 // their ranges are clamped with a warning; non-finite ones are errors.
 #include <algorithm>
 #include <string>

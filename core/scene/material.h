@@ -1,7 +1,8 @@
 #pragma once
 /// A glTF 2.0 metallic-roughness material with the extensions tripla implements:
-/// KHR_materials_emissive_strength (folded into `emissive`) and KHR_materials_specular
-/// (factors only). Texture fields index Scene::textures, -1 for none; every texture is read
+/// KHR_materials_emissive_strength (folded into `emissive`), KHR_materials_specular
+/// (factors only), KHR_materials_transmission, KHR_materials_ior and KHR_materials_volume
+/// (thickness only as thin-walled or not; shading/bsdf_transmission.h), and normal maps. Texture fields index Scene::textures, -1 for none; every texture is read
 /// with TEXCOORD_0. Factors multiply their textures, as in the spec. Values only.
 #include <cmath>
 #include <cstdint>

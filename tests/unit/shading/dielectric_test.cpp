@@ -4,6 +4,8 @@
 // undone) and the smooth delta limit.
 #include "shading/dielectric.h"
 
+#include "shading/bsdf_transmission.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -65,8 +67,8 @@ TEST(FresnelDielectric, RefractObeysSnellAndRoundTrips) {
 // Chi-square of sample() against pdf() over the whole sphere: 32 cells in cos(theta) in
 // [-1, 1] by 32 in phi; the expected counts integrate pdf() over each cell by a 12 x 6
 // midpoint rule (the lobes at roughness >= 0.5 are > 14 degrees wide, the subcells < 6).
-double sphere_p_value(const DielectricBsdf& sampled, const DielectricBsdf& evaluated, Vec3f wo,
-                      unsigned seed) {
+template <class B>
+double sphere_p_value(const B& sampled, const B& evaluated, Vec3f wo, unsigned seed) {
     constexpr int kZ = 32, kPhi = 32, kSubZ = 12, kSubPhi = 6, kN = 300000;
     std::vector<double> obs(kZ * kPhi, 0.0), expected(kZ * kPhi, 0.0);
     const auto cell = [&](Vec3f w) {
@@ -228,6 +230,51 @@ TEST(DielectricBsdf, SmoothLimitIsADeltaLobe) {
     const BsdfSample tt = thin.sample(wo, {0.5f, 0.5f}, 0.99f);
     EXPECT_EQ(tt.wi, -wo);
     EXPECT_EQ(tt.weight, (Spectrum{1, 1, 1}));
+}
+
+GltfMaterialParams glass_params(float transmission, float metallic, float roughness) {
+    GltfMaterialParams p;
+    p.base_color = {0.9f, 0.8f, 0.7f};
+    p.metallic = metallic;
+    p.roughness = roughness;
+    p.transmission = transmission;
+    p.ior = 1.5f;
+    p.thin_walled = false;
+    return p;
+}
+
+TEST(GltfTransmissionBsdf, MixtureSamplesFollowItsPdf) {
+    unsigned seed = 400;
+    for (const bool inside : {false, true})
+        for (float cos_o : {0.9f, 0.4f}) {
+            GltfMaterialParams p = glass_params(0.6f, 0.2f, 0.5f);
+            p.from_inside = inside;
+            const GltfTransmissionBsdf b(p);
+            EXPECT_GT(sphere_p_value(b, b, test::direction_at(cos_o, 0.3f), seed++),
+                      test::kChiSquareSignificance)
+                << "inside " << inside << " cos_o " << cos_o;
+        }
+}
+
+TEST(GltfTransmissionBsdf, ReducesToItsParts) {
+    // transmission 0: GltfBsdf bit for bit; transmission 1 on a dielectric: the interface.
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    const GltfMaterialParams opaque = glass_params(0.0f, 0.3f, 0.4f);
+    const GltfTransmissionBsdf t0(opaque);
+    const GltfBsdf g(opaque);
+    const GltfTransmissionBsdf t1(glass_params(1.0f, 0.0f, 0.4f));
+    const DielectricBsdf d(1.5f, 0.4f, {0.9f, 0.8f, 0.7f}, false);
+    for (int k = 0; k < 2000; ++k) {
+        const Vec3f wo = sample_uniform_hemisphere({u(rng), u(rng)});
+        const Vec3f wi = sample_uniform_sphere({u(rng), u(rng)});
+        ASSERT_EQ(t0.eval(wo, wi), g.eval(wo, wi));
+        ASSERT_EQ(t0.pdf(wo, wi), g.pdf(wo, wi));
+        ASSERT_EQ(t1.eval(wo, wi), d.eval(wo, wi));
+        ASSERT_EQ(t1.pdf(wo, wi), d.pdf(wo, wi));
+    }
+    // The metallic weight is kept: k = transmission (1 - metallic) of the glass.
+    EXPECT_FLOAT_EQ(GltfTransmissionBsdf(glass_params(0.5f, 0.5f, 0.4f)).glass_weight(), 0.25f);
 }
 
 }  // namespace
