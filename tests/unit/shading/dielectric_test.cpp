@@ -277,5 +277,22 @@ TEST(GltfTransmissionBsdf, ReducesToItsParts) {
     EXPECT_FLOAT_EQ(GltfTransmissionBsdf(glass_params(0.5f, 0.5f, 0.4f)).glass_weight(), 0.25f);
 }
 
+TEST(GltfBsdf, IorSetsTheDielectricF0) {
+    // KHR_materials_ior changes the opaque dielectric's f0 too (glTF 2.0 Appendix B.3.4):
+    // at normal incidence the Schlick weight is 0, so f scales with f0 exactly.
+    Material m;
+    m.base_color = {0, 0, 0};
+    m.metallic = 0;
+    m.roughness = 0.3f;
+    const GltfMaterialParams p15 = resolve_material(m, {}, {});
+    m.ior = 2.0f;
+    const GltfMaterialParams p20 = resolve_material(m, {}, {});
+    EXPECT_EQ(p15.dielectric_f0, 0.04f);
+    EXPECT_NEAR(p20.dielectric_f0, 1.0f / 9.0f, 1e-8f);
+    const Vec3f n{0, 0, 1};
+    const float f15 = GltfBsdf(p15).eval(n, n).r, f20 = GltfBsdf(p20).eval(n, n).r;
+    EXPECT_NEAR(f20 / f15, (1.0f / 9.0f) / 0.04f, 1e-5f);
+}
+
 }  // namespace
 }  // namespace tripla
