@@ -6,6 +6,7 @@
 #include <string>
 
 #include "scene/gltf_context.h"
+#include "shading/fresnel_dielectric.h"
 
 namespace tripla::detail {
 
@@ -62,6 +63,7 @@ void GltfContext::load_transmission_extensions(const tinygltf::Material& gm, Mat
         const double ior = number_or(it->second, "ior", 1.5, ewhat);
         if (ior < 1) warn(ewhat + ": ior " + number_text(ior) + " is below 1; clamped to 1");
         m.ior = finite_float(std::max(ior, 1.0), ewhat + " ior");
+        m.dielectric_f0 = dielectric_f0_from_ior(m.ior);
     }
     if (const auto it = gm.extensions.find("KHR_materials_volume"); it != gm.extensions.end()) {
         const tinygltf::Value& ext = it->second;

@@ -34,6 +34,9 @@ struct Material {
     float transmission = 0;
     std::int32_t transmission_texture = -1;
     float ior = 1.5f;  ///< KHR_materials_ior (1.5 without it)
+    /// ((ior - 1) / (ior + 1))^2, set with ior by the loader (shading/fresnel_dielectric.h
+    /// dielectric_f0_from_ior), so shading does not recompute it per hit.
+    float dielectric_f0 = 0.04f;
     /// KHR_materials_volume: thickness 0 (or no extension) means thin-walled; > 0 means
     /// the mesh bounds a homogeneous medium absorbing with sigma_a = -ln(color) / distance.
     float thickness = 0;

@@ -1,7 +1,6 @@
 #include "shading/bsdf_gltf.h"
 
 #include "math/assert.h"
-#include "shading/fresnel_dielectric.h"
 
 namespace tripla {
 
@@ -35,7 +34,7 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
         p.base_color *= Spectrum{t.r, t.g, t.b};
         p.alpha *= t.a;
     }
-    p.dielectric_f0 = dielectric_f0_from_ior(m.ior);
+    p.dielectric_f0 = m.dielectric_f0;
     p.ior = m.ior;
     p.thin_walled = m.thin_walled();
     p.transmission = m.transmission;

@@ -168,6 +168,7 @@ TEST(LoadGltfTransmission, FactorsOfTheThreeExtensions) {
     const Material& m = s.materials[0];
     EXPECT_EQ(m.transmission, 0.75f);
     EXPECT_EQ(m.ior, 1.33f);
+    EXPECT_NEAR(m.dielectric_f0, 0.0200593f, 1e-7f);  // (0.33 / 2.33)^2
     EXPECT_EQ(m.thickness, 0.5f);
     EXPECT_FALSE(m.thin_walled());
     EXPECT_EQ(m.attenuation_distance, 2.0f);

@@ -286,6 +286,7 @@ TEST(GltfBsdf, IorSetsTheDielectricF0) {
     m.roughness = 0.3f;
     const GltfMaterialParams p15 = resolve_material(m, {}, {});
     m.ior = 2.0f;
+    m.dielectric_f0 = dielectric_f0_from_ior(m.ior);  // as the loader sets it
     const GltfMaterialParams p20 = resolve_material(m, {}, {});
     EXPECT_EQ(p15.dielectric_f0, 0.04f);
     EXPECT_NEAR(p20.dielectric_f0, 1.0f / 9.0f, 1e-8f);
