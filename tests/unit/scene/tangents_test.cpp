@@ -3,8 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
 #include <vector>
+
+#include "scene/gltf_load.h"
 
 namespace tripla {
 namespace {
@@ -112,6 +120,72 @@ TEST(MikkTSpace, UvDegenerateFaceTakesItsVertexTangentSpace) {
     for (int c : {0, 1, 2, 3, 4}) expect_tangent(t[c], {1, 0, 0}, 1.0f, "from face 0-1-2");
     EXPECT_NEAR(dot(t[5].xyz, t[5].xyz), 1.0f, 1e-6f);
     EXPECT_NEAR(t[5].xyz.z, 0.0f, 1e-6f);
+}
+
+// A GLB with every TANGENT attribute removed from its JSON chunk (the binary chunk is kept).
+std::vector<unsigned char> without_tangents(const std::vector<unsigned char>& glb) {
+    const auto u32 = [&](std::size_t at) {
+        std::uint32_t v;
+        std::memcpy(&v, glb.data() + at, 4);
+        return v;
+    };
+    const std::uint32_t json_length = u32(12);
+    nlohmann::json doc = nlohmann::json::parse(glb.begin() + 20, glb.begin() + 20 + json_length);
+    for (auto& mesh : doc["meshes"])
+        for (auto& prim : mesh["primitives"]) prim["attributes"].erase("TANGENT");
+    std::string text = doc.dump();
+    while (text.size() % 4) text += ' ';
+    const std::vector<unsigned char> bin(glb.begin() + 20 + json_length, glb.end());
+    std::vector<unsigned char> out(12);
+    const auto put = [&](std::uint32_t v) {
+        const auto* b = reinterpret_cast<const unsigned char*>(&v);
+        out.insert(out.end(), b, b + 4);
+    };
+    std::memcpy(out.data(), glb.data(), 8);  // magic and version
+    put(static_cast<std::uint32_t>(text.size()));
+    put(0x4E4F534Au);  // "JSON"
+    out.insert(out.end(), text.begin(), text.end());
+    out.insert(out.end(), bin.begin(), bin.end());
+    const auto total = static_cast<std::uint32_t>(out.size());
+    std::memcpy(out.data() + 8, &total, 4);
+    return out;
+}
+
+TEST(MikkTSpace, MatchesBlendersTangents) {
+    // tests/unit/scene/data/blender_tangents.glb: Blender 3.4.1's exporter wrote TANGENT from
+    // the reference MikkTSpace (tools/gen_scenes/blender_tangents_fixture.py). Loading it as
+    // is and with TANGENT removed (so tripla computes its own) must give the same vertex
+    // split and handedness everywhere, and the same tangent up to float rounding except
+    // where the two groupings differ (tangents.h, "Difference from the reference").
+    std::ifstream in(TRIPLA_SOURCE_DIR "/tests/unit/scene/data/blender_tangents.glb", std::ios::binary);
+    const std::vector<unsigned char> glb{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    ASSERT_GT(glb.size(), 20u);
+    const Scene blender = load_gltf_from_memory(glb, "blender_tangents.glb", ".");
+    const std::vector<unsigned char> stripped = without_tangents(glb);
+    const Scene ours = load_gltf_from_memory(stripped, "stripped.glb", ".");
+    ASSERT_EQ(blender.triangles.size(), ours.triangles.size());
+    ASSERT_GT(blender.triangles.size(), 900u);
+    EXPECT_EQ(blender.vertex_normal.size(), ours.vertex_normal.size());  // same seam splits
+    std::vector<double> degrees;
+    int w_differs = 0;
+    for (std::size_t t = 0; t < ours.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const VertexTangent& a = blender.vertex_tangent[blender.triangle_vertices[t][k]];
+            const VertexTangent& b = ours.vertex_tangent[ours.triangle_vertices[t][k]];
+            w_differs += a.w != b.w;
+            const double c = double{dot(a.xyz, b.xyz)} / (double{length(a.xyz)} * double{length(b.xyz)});
+            degrees.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
+        }
+    std::sort(degrees.begin(), degrees.end());
+    const double p99 = degrees[degrees.size() * 99 / 100];
+    std::printf("%zu corners: w differs at %d; angle to Blender's tangent: median %.4f, p99 %.4f, "
+                "max %.3f degrees\n", degrees.size(), w_differs, degrees[degrees.size() / 2], p99,
+                degrees.back());
+    EXPECT_EQ(w_differs, 0);
+    // Measured: median 0.0000, p99 0.0198, max 4.82 degrees (4 corners above 1 degree).
+    EXPECT_LT(p99, 0.1);
+    const auto above_one = std::count_if(degrees.begin(), degrees.end(), [](double d) { return d > 1.0; });
+    EXPECT_LE(above_one, static_cast<long>(degrees.size() / 200));
 }
 
 }  // namespace
