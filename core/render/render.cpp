@@ -13,13 +13,15 @@ RenderResult render(const Scene& scene, const RenderOptions& options, const Prog
 
 RenderResult render(const Scene& scene, const RenderPlan& plan, const RenderOptions& options,
                     const ProgressFn& progress) {
-    const bool lambert = all_lambertian(scene.materials);
+    const bool transmission = any_transmission(scene.materials);
+    const bool lambert = !transmission && all_lambertian(scene.materials);
     const auto run = [&]<PackedRecord R>() {
+        if (transmission) return detail::render_with<R, GltfTransmissionBsdf>(scene, plan, options, progress);
         return lambert ? detail::render_with<R, LambertBsdf>(scene, plan, options, progress)
                        : detail::render_with<R, GltfBsdf>(scene, plan, options, progress);
     };
     RenderResult r = ShippedRecords::visit(options.isect.index, run);
-    r.stats.bsdf = lambert ? "lambert" : "gltf";
+    r.stats.bsdf = transmission ? "gltf-transmission" : lambert ? "lambert" : "gltf";
     r.stats.camera = plan.camera_name;
     r.stats.lights = scene.emissive_triangles.size() + scene.lights.size();
     if (r.stats.environment.sampled) ++r.stats.lights;

@@ -6,13 +6,16 @@ target_sources(tripla_core PRIVATE
     gltf_json_check.cpp
     gltf_load.cpp
     gltf_materials.cpp
+    gltf_material_extensions.cpp
     gltf_nodes.cpp
+    gltf_tangents.cpp
     gltf_vertex_extras.cpp
     light_units.cpp
     memory_budget.cpp
     message_text.cpp
     regular_file.cpp
     scene_hash.cpp
+    tangents.cpp
     texture.cpp
     texture_mapping.cpp)
 

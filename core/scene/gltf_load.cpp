@@ -15,6 +15,7 @@
 #include <iterator>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 #include <sys/stat.h>
 
@@ -136,8 +137,9 @@ std::vector<double> read_attribute(const GltfContext& cx, int index, int compone
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kSupportedExtensions = {
-    "KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_materials_specular",
+constexpr std::array<std::string_view, 7> kSupportedExtensions = {
+    "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_materials_specular",
+    "KHR_materials_transmission", "KHR_materials_ior",               "KHR_materials_volume",
     "KHR_texture_transform"};
 
 bool keep_image_bytes(tinygltf::Image* image, int, std::string*, std::string*, int, int,
@@ -340,6 +342,10 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     }
     const std::uint32_t material = cx.material_index(p.material, what);
     const bool needs_uv = cx.material_needs_uv(material);
+    // Tangents are stored for every vertex of a scene with a normal-mapped material (so the
+    // array stays parallel to vertex_normal) and computed only for this material's own.
+    const bool stores_tangents = cx.scene_needs_tangents;
+    const bool needs_tangents = cx.material_needs_tangents(material);
 
     // The memory estimate before anything is read: the accessors' values in double and the
     // index lists (freed when the primitive is done), then what the scene keeps per
@@ -353,8 +359,17 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint64_t per_vertex_read =
         3 * sizeof(double) + sizeof(Vec3f) + (has_normals ? 3 * sizeof(double) : 0) +
         (needs_uv ? 2 * sizeof(double) : 0) + detail::extras_read_bytes_per_vertex(cx, p, material);
+    // Tangents (gltf_tangents.cpp): per corner, MikkTSpace's copies of position, normal and
+    // uv (8 doubles), its weld-table entry (8 words of key, an index and the hash node's
+    // links: ~96 B), two corner arrays and its output, plus the world tangents.
+    const std::uint64_t tangent_transient =
+        needs_tangents ? 3 * triangles_est *
+                             (8 * sizeof(double) + 96 + 2 * sizeof(std::uint32_t) +
+                              sizeof(std::uint8_t) + 2 * sizeof(VertexTangent) + sizeof(Vec3d))
+                       : 0;
     const std::uint64_t transient =
-        vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t);
+        vertices * per_vertex_read + 2 * (index_count + 3 * triangles_est) * sizeof(std::uint32_t) +
+        tangent_transient;
     // The scene's arrays grow by doubling and are shrunk only at the end, so up to twice
     // their final size is held during the load: counted twice. Measured: a 2M-triangle
     // scene holds 92 B per triangle after the load and peaks at 169 B per triangle above
@@ -363,7 +378,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::uint64_t kept =
         2 * (triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +
              kept_vertices * (sizeof(Vec3f) + (needs_uv ? sizeof(TexCoord) : 0) +
-                              detail::extras_kept_bytes_per_vertex(cx, p)));
+                              detail::extras_kept_bytes_per_vertex(cx, p) +
+                              (stores_tangents ? sizeof(VertexTangent) : 0)));
     cx.budget->reserve(transient + kept,
                        what + " (" + std::to_string(triangles_est) + " triangles, instance " +
                            std::to_string(cx.scene.instance_count) + ")");
@@ -433,11 +449,22 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     const std::size_t first_vertex = s.vertex_normal.size();
     const bool shared_vertices = !normals.empty();
     const std::size_t new_vertices = shared_vertices ? vertex_count : corners.size();
-    if (first_vertex + new_vertices > std::numeric_limits<std::uint32_t>::max() ||
+    // Tangent seams can copy shared vertices, at most one per corner.
+    const std::size_t seam_copies = shared_vertices && needs_tangents ? corners.size() : 0;
+    if (first_vertex + new_vertices + seam_copies > std::numeric_limits<std::uint32_t>::max() ||
         s.triangles.size() + tri_count >= kNoRaysPrimId)
         detail::fail(what + ": the scene exceeds 2^32 vertices or triangles");
 
+    // World-space tangent of each corner (normal-mapped primitives only). Corners of one
+    // shared vertex may differ (a MikkTSpace mirror seam): such a corner gets its own copy
+    // of the vertex, made below (split_vertex).
+    const std::vector<VertexTangent> corner_tangent =
+        needs_tangents ? detail::primitive_tangents(
+                             cx, {pos, normals, uvs, corners, attribute("TANGENT"), world_from_object,
+                                  mirrored, what})
+                       : std::vector<VertexTangent>{};
     const auto push_vertex = [&](Vec3d n, std::size_t src) {
+        if (stores_tangents) s.vertex_tangent.push_back(VertexTangent{});
         const double len = length(n);
         s.vertex_normal.push_back(len > 0 && std::isfinite(len) ? static_cast<Vec3f>(n / len)
                                                                 : Vec3f{0, 0, 0});
@@ -459,6 +486,28 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
         }
     }
 
+    // The scene vertex of shared vertex v carrying tangent `tangent`: v itself when it has
+    // no tangent yet or the same one, else a copy (one per distinct tangent).
+    std::vector<bool> tangent_set(corner_tangent.empty() ? 0 : new_vertices, false);
+    std::unordered_multimap<std::uint32_t, std::uint32_t> copies;  // vertex v -> its copies
+    const auto split_vertex = [&](std::uint32_t v, const VertexTangent& tangent) -> std::uint32_t {
+        const auto scene_v = static_cast<std::uint32_t>(first_vertex + v);
+        if (!tangent_set[v]) {
+            tangent_set[v] = true;
+            s.vertex_tangent[scene_v] = tangent;
+            return scene_v;
+        }
+        if (s.vertex_tangent[scene_v] == tangent) return scene_v;
+        for (auto [it, end] = copies.equal_range(v); it != end; ++it)
+            if (s.vertex_tangent[it->second] == tangent) return it->second;
+        const auto copy = static_cast<std::uint32_t>(s.vertex_normal.size());
+        s.vertex_normal.push_back(s.vertex_normal[scene_v]);
+        s.vertex_uv.push_back(s.vertex_uv[scene_v]);
+        s.vertex_tangent.push_back(tangent);
+        copies.emplace(v, copy);
+        return copy;
+    };
+
     for (std::size_t t = 0; t < tri_count; ++t) {
         const std::uint32_t c0 = corners[3 * t], c1 = corners[3 * t + 1], c2 = corners[3 * t + 2];
         const Triangle tri{world[c0], world[c1], world[c2]};
@@ -469,7 +518,11 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
                                                                    : kNoRaysPrimId);
         const std::optional<TriangleGeometry> g = triangle_geometry(tri.v0, tri.v1, tri.v2);
         if (!g) ++s.degenerate_triangles;
-        if (shared_vertices) {
+        if (shared_vertices && !corner_tangent.empty()) {
+            s.triangle_vertices.push_back({split_vertex(c0, corner_tangent[3 * t]),
+                                           split_vertex(c1, corner_tangent[3 * t + 1]),
+                                           split_vertex(c2, corner_tangent[3 * t + 2])});
+        } else if (shared_vertices) {
             const auto base = static_cast<std::uint32_t>(first_vertex);
             s.triangle_vertices.push_back({base + c0, base + c1, base + c2});
         } else {
@@ -478,6 +531,8 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
             push_vertex(n, c0);
             push_vertex(n, c1);
             push_vertex(n, c2);
+            if (!corner_tangent.empty())
+                for (std::uint32_t k = 0; k < 3; ++k) s.vertex_tangent[base + k] = corner_tangent[3 * t + k];
             s.triangle_vertices.push_back({base, base + 1, base + 2});
         }
         if (g && s.materials.size() > material && s.materials[material].is_emissive())

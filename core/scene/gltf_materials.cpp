@@ -1,5 +1,6 @@
 // Materials and textures of the glTF loader: glTF 2.0 spec section 3.9 plus
-// KHR_materials_emissive_strength and KHR_materials_specular (factors). Factors outside
+// KHR_materials_emissive_strength and KHR_materials_specular (factors); normalTexture and
+// the transmission extensions are in gltf_material_extensions.cpp. Factors outside
 // their ranges are clamped with a warning; non-finite ones are errors.
 #include <algorithm>
 #include <string>
@@ -43,6 +44,8 @@ std::uint32_t uv_sets_of(const Material& m) {
     add(m.base_color_texture, m.base_color_mapping);
     add(m.metallic_roughness_texture, m.metallic_roughness_mapping);
     add(m.emissive_texture, m.emissive_mapping);
+    // Normal and transmission textures read TEXCOORD_0 (first_uv_set_texture_index).
+    if (m.normal_texture >= 0 || m.transmission_texture >= 0) sets |= 1u;
     return sets;
 }
 
@@ -237,8 +240,6 @@ void GltfContext::load_materials() {
         if (!std::isfinite(gm.alphaCutoff) || gm.alphaCutoff < 0)
             fail(what + ": alphaCutoff must be a finite number >= 0");
         m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
-        if (gm.normalTexture.index >= 0)
-            warn("normal textures are not supported; geometric shading normals are used");
         // occlusionTexture is ignored without a warning: a path tracer computes occlusion.
 
         // Each texture's uv set and transform first (checked even when textures are not
@@ -260,6 +261,8 @@ void GltfContext::load_materials() {
         m.metallic_roughness_texture = textured(pbr.metallicRoughnessTexture, false,
                                                 what + " metallicRoughnessTexture", m.metallic_roughness_mapping);
         m.emissive_texture = textured(gm.emissiveTexture, true, what + " emissiveTexture", m.emissive_mapping);
+        load_normal_texture(gm, m, what);
+        load_transmission_extensions(gm, m, what);
         scene_uv_sets |= uv_sets_of(m);
         scene.materials.push_back(std::move(m));
     }
@@ -285,6 +288,10 @@ std::uint32_t GltfContext::material_uv_sets(std::uint32_t material) const {
     return uv_sets_of(scene.materials[material]);
 }
 
+bool GltfContext::material_needs_tangents(std::uint32_t material) const {
+    return material < scene.materials.size() && scene.materials[material].normal_texture >= 0;
+}
+
 void GltfContext::finish() {
     if (default_material_used_) {
         Material m;  // glTF 2.0 spec 3.9.6: all factors at their defaults, no textures
@@ -297,6 +304,16 @@ void GltfContext::finish() {
     if (!any_texture) scene.vertex_uv.clear();
     for (auto& set : scene.extra_uv_sets) set.shrink_to_fit();
     scene.vertex_color.shrink_to_fit();
+    // Tangents were stored for every vertex once a normal-mapped material existed; keep
+    // them only if a triangle uses one ("model only what a scene needs").
+    bool any_normal_map = false;
+    for (const std::uint32_t m : scene.triangle_material)
+        if (material_needs_tangents(m)) {
+            any_normal_map = true;
+            break;
+        }
+    if (!any_normal_map) scene.vertex_tangent.clear();
+    scene.vertex_tangent.shrink_to_fit();
     // The arrays grew by doubling; the scene lives for the whole render, so return the slack
     // (up to half of each array: 104 -> 77 MiB for the 871k-triangle Stanford dragon).
     scene.triangles.shrink_to_fit();

@@ -26,6 +26,7 @@
 #include "scene/light_units.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
+#include "scene/tangents.h"
 #include "scene/texture.h"
 
 namespace tripla {
@@ -48,6 +49,9 @@ struct Scene {
     /// COLOR_0 as linear RGBA per vertex ((1, 1, 1, 1) where a primitive has none), or
     /// empty when no primitive has COLOR_0. Multiplies the base colour and alpha.
     std::vector<Rgba> vertex_color;
+    /// World-space tangents for normal mapping (scene/tangents.h): empty unless a triangle
+    /// uses a normal-mapped material, else as long as vertex_normal.
+    std::vector<VertexTangent> vertex_tangent;
 
     std::vector<Material> materials;  // the file's materials, then the default one if used
     std::vector<Texture> textures;

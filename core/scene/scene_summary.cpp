@@ -37,6 +37,7 @@ std::size_t scene_bytes(const Scene& s) noexcept {
     std::size_t b = sizeof(Scene) + vector_bytes(s.triangles) + vector_bytes(s.triangle_material) +
                     vector_bytes(s.raysmd_prim_id) + vector_bytes(s.triangle_vertices) +
                     vector_bytes(s.vertex_normal) + vector_bytes(s.vertex_uv) +
+                    vector_bytes(s.vertex_tangent) +
                     vector_bytes(s.materials) + vector_bytes(s.textures) +
                     vector_bytes(s.lights) + vector_bytes(s.emissive_triangles) +
                     vector_bytes(s.cameras);
@@ -55,6 +56,7 @@ MeshBytesPerTriangle mesh_bytes_per_triangle(const Scene& s) noexcept {
     for (const auto& set : s.extra_uv_sets) uv += set.size();
     b.uvs = per(uv * sizeof(TexCoord));
     b.colours = per(s.vertex_color.size() * sizeof(Rgba));
+    b.tangents = per(s.vertex_tangent.size() * sizeof(VertexTangent));
     return b;
 }
 
@@ -78,10 +80,11 @@ std::string scene_summary(const Scene& s, double load_ms) {
         if (!s.extra_uv_sets[k].empty()) sets += (sets.empty() ? "" : ",") + std::to_string(k + 1);
     if (!sets.empty()) stored += ", uvs TEXCOORD_" + sets;
     if (!s.vertex_color.empty()) stored += ", colours COLOR_0";
+    if (!s.vertex_tangent.empty()) stored += ", tangents";
     out += format("vertices:   %zu (%s)\n", s.vertex_normal.size(), stored.c_str());
     const MeshBytesPerTriangle per = mesh_bytes_per_triangle(s);
-    out += format("per tri:    %.1f B (triangle %.0f, normals %.1f, uvs %.1f, colours %.1f)\n", per.total(),
-                  per.triangle, per.normals, per.uvs, per.colours);
+    out += format("per tri:    %.1f B (triangle %.0f, normals %.1f, uvs %.1f, colours %.1f, tangents %.1f)\n",
+                  per.total(), per.triangle, per.normals, per.uvs, per.colours, per.tangents);
     out += format("materials:  %zu\n", s.materials.size());
     std::size_t texels = 0;
     for (const Texture& t : s.textures) texels += t.texels.size();

@@ -18,8 +18,9 @@ struct MeshBytesPerTriangle {
     double triangle = 0;  ///< Triangle + material + primID + TriangleVertices
     double normals = 0;
     double uvs = 0;      ///< TEXCOORD_0 and every extra set stored
-    double colours = 0;  ///< COLOR_0
-    double total() const noexcept { return triangle + normals + uvs + colours; }
+    double colours = 0;   ///< COLOR_0
+    double tangents = 0;  ///< only when a triangle uses a normal map (scene/tangents.h)
+    double total() const noexcept { return triangle + normals + uvs + colours + tangents; }
 };
 MeshBytesPerTriangle mesh_bytes_per_triangle(const Scene& scene) noexcept;
 
