@@ -128,6 +128,11 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                                std::string(light_units_name(LightUnits::radiometric)),
                                std::string(light_units_name(LightUnits::blender_raw))}))
         ->capture_default_str();
+    std::string shading(shading_convention_name(o.shading));
+    app.add_option("--shading", shading, shading_convention_help())
+        ->check(CLI::IsMember({std::string(shading_convention_name(ShadingConvention::gltf)),
+                               std::string(shading_convention_name(ShadingConvention::cycles))}))
+        ->capture_default_str();
     // |EV| <= 64: 2^64 is far beyond any display scale and keeps 2^EV finite in float.
     app.add_option("--exposure", o.exposure_ev,
                    "display exposure in stops: the written image (EXR radiance and PNG preview, not the "
@@ -208,6 +213,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     }
     r.isect = *parse_isect(isect);
     o.light_units = *parse_light_units(light_units);
+    o.shading = *parse_shading_convention(shading);
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
     if (sample_range.size() == 2) {
         r.sample_first = sample_range[0];

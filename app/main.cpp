@@ -33,6 +33,7 @@ tripla::LoadOptions load_options(const tripla::app::CliOptions& o) {
     tripla::LoadOptions options;
     options.max_memory_bytes = o.max_memory;
     options.light_units = o.light_units;
+    options.shading = o.shading;
     return options;
 }
 
@@ -121,6 +122,7 @@ int render_scene(const tripla::app::CliOptions& o) {
                                                                     render_options.environment_rotate_deg);
     provenance.load_ms = context.load_ms;
     provenance.light_units = tripla::light_units_name(o.light_units);
+    provenance.shading = tripla::shading_convention_name(o.shading);
     provenance.exposure_ev = o.exposure_ev;
 
     tripla::app::ProgressBar bar(plan.samples());

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/spot_falloff.h"
 #include "render/surface_attributes.h"
 #include "sampling/warp.h"
 
@@ -17,20 +18,6 @@ float range_window(float distance, float range) noexcept {
     if (range <= 0.0f) return 1.0f;
     const float r = distance / range;
     return std::clamp(1.0f - r * r * r * r, 0.0f, 1.0f);
-}
-
-/// KHR_lights_punctual's recommended spot falloff, squared smoothstep-like ramp between the
-/// outer and inner cone angles.
-float spot_falloff(const PunctualLight& l, Vec3f to_light) noexcept {
-    const float cos_outer = std::cos(l.outer_cone_angle);
-    const float cos_inner = std::cos(l.inner_cone_angle);
-    const float scale = 1.0f / std::max(0.001f, cos_inner - cos_outer);
-    const float offset = -cos_outer * scale;
-    const Vec3f dir{static_cast<float>(l.direction.x), static_cast<float>(l.direction.y),
-                    static_cast<float>(l.direction.z)};
-    const float cd = dot(dir, -to_light);
-    const float a = std::clamp(cd * scale + offset, 0.0f, 1.0f);
-    return a * a;
 }
 
 }  // namespace
@@ -144,7 +131,11 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
     out.point = lp;
     out.light_point = {lp, {0, 0, 0}};
     float falloff = range_window(out.distance, l.range) / d2;
-    if (l.type == PunctualLight::Type::spot) falloff *= spot_falloff(l, out.wi);
+    if (l.type == PunctualLight::Type::spot) {
+        const Vec3f axis{static_cast<float>(l.direction.x), static_cast<float>(l.direction.y),
+                         static_cast<float>(l.direction.z)};
+        falloff *= spot_falloff(l, dot(axis, -out.wi));
+    }
     out.radiance = color * falloff;
     return falloff > 0.0f;
 }

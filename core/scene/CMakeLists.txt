@@ -15,6 +15,7 @@ target_sources(tripla_core PRIVATE
     message_text.cpp
     regular_file.cpp
     scene_hash.cpp
+    shading_convention.cpp
     tangents.cpp
     texture.cpp
     texture_mapping.cpp)

@@ -598,6 +598,15 @@ void walk_scene(detail::GltfContext& cx, int scene_index) {
     }
 }
 
+/// --shading (scene/shading_convention.h), stored where shading reads it: each material's
+/// diffuse model and each spot's falloff (the default material included).
+void apply_shading_convention(Scene& scene, ShadingConvention c) {
+    scene.shading = c;
+    const bool cycles = c == ShadingConvention::cycles;
+    for (Material& m : scene.materials) m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
+    for (PunctualLight& l : scene.lights) l.spot_falloff = cycles ? SpotFalloff::cycles : SpotFalloff::gltf;
+}
+
 Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, MemoryBudget& budget) {
     Scene scene;
     detail::GltfContext cx(model, options, scene);
@@ -622,6 +631,7 @@ Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, Memo
     if (scene.triangles.empty())
         detail::fail("scene " + std::to_string(scene_index) + " contains no triangles");
     cx.finish();
+    apply_shading_convention(scene, options.shading);
     return scene;
 }
 

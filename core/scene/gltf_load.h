@@ -25,6 +25,7 @@
 #include <string>
 
 #include "scene/light_units.h"
+#include "scene/shading_convention.h"
 #include "scene/memory_budget.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
@@ -49,6 +50,8 @@ struct LoadOptions {
     std::uint64_t max_file_bytes = 0xFFFFFFFFu;
     /// How KHR_lights_punctual intensities convert to W/sr and W/m² (`--light-units`).
     LightUnits light_units = LightUnits::photometric;
+    /// glTF's BRDF and spot falloff, or Cycles' (`--shading`, scene/shading_convention.h).
+    ShadingConvention shading = ShadingConvention::gltf;
 };
 
 /// The extensions `load_gltf` implements (allowed in extensionsRequired).

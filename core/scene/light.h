@@ -9,6 +9,10 @@
 
 namespace tripla {
 
+/// How a spot's intensity falls off towards its cone (render/spot_falloff.h): the glTF
+/// extension's recommended ramp, or Blender's spot as Cycles renders it (--shading cycles).
+enum class SpotFalloff { gltf, cycles };
+
 struct PunctualLight {
     enum class Type { point, spot, directional };
     Type type = Type::point;
@@ -20,6 +24,7 @@ struct PunctualLight {
     float range = 0;            // 0 = infinite
     float inner_cone_angle = 0;            // radians, spot only
     float outer_cone_angle = 0.785398163f;  // π/4, the extension's default
+    SpotFalloff spot_falloff = SpotFalloff::gltf;  // spot only
     std::string name;
 };
 

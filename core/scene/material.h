@@ -18,6 +18,10 @@ namespace tripla {
 
 enum class AlphaMode { opaque, mask, blend };
 
+/// The dielectric diffuse lobe (scene/shading_convention.h): glTF's Lambertian weighted by
+/// 1 - F (Appendix B), or Burley's, unweighted, as in Cycles' Principled BSDF.
+enum class DiffuseModel { gltf_lambert, burley };
+
 struct Material {
     Vec3f base_color{1, 1, 1};  // linear RGB, baseColorFactor.rgb
     float alpha = 1;            // baseColorFactor.a
@@ -47,6 +51,7 @@ struct Material {
     Vec3f attenuation_color{1, 1, 1};
     float attenuation_distance = INFINITY;
     bool double_sided = false;
+    DiffuseModel diffuse_model = DiffuseModel::gltf_lambert;
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;  // used by AlphaMode::mask only
     std::string name;

@@ -24,6 +24,7 @@
 #include "scene/camera.h"
 #include "scene/light.h"
 #include "scene/light_units.h"
+#include "scene/shading_convention.h"
 #include "scene/material.h"
 #include "scene/mesh.h"
 #include "scene/tangents.h"
@@ -57,6 +58,7 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<PunctualLight> lights;
     LightUnits light_units = LightUnits::photometric;  // how the load read their intensities
+    ShadingConvention shading = ShadingConvention::gltf;  // --shading, applied by the load
     /// Area lights: non-degenerate triangles whose material is emissive, ascending.
     std::vector<std::uint32_t> emissive_triangles;
     std::vector<Camera> cameras;  // in walk order (node order), one per camera node

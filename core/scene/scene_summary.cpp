@@ -86,6 +86,7 @@ std::string scene_summary(const Scene& s, double load_ms) {
     out += format("per tri:    %.1f B (triangle %.0f, normals %.1f, uvs %.1f, colours %.1f, tangents %.1f)\n",
                   per.total(), per.triangle, per.normals, per.uvs, per.colours, per.tangents);
     out += format("materials:  %zu\n", s.materials.size());
+    out += format("shading:    %s\n", std::string(shading_convention_name(s.shading)).c_str());
     std::size_t texels = 0;
     for (const Texture& t : s.textures) texels += t.texels.size();
     out += format("textures:   %zu (%zu texels)\n", s.textures.size(), texels);

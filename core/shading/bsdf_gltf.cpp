@@ -1,6 +1,7 @@
 #include "shading/bsdf_gltf.h"
 
 #include "math/assert.h"
+#include "shading/burley_diffuse.h"
 
 namespace tripla {
 
@@ -47,6 +48,7 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
     p.dielectric_f0 = m.dielectric_f0;
     p.ior = m.ior;
     p.thin_walled = m.thin_walled();
+    p.burley_diffuse = m.diffuse_model == DiffuseModel::burley;
     p.transmission = m.transmission;
     if (m.transmission_texture >= 0)
         p.transmission *= sample_texture(textures[static_cast<std::size_t>(m.transmission_texture)],
@@ -61,7 +63,9 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
     return p;
 }
 
-bool is_lambertian(const Material& m) noexcept { return m.metallic == 0.0f && m.specular == 0.0f; }
+bool is_lambertian(const Material& m) noexcept {
+    return m.metallic == 0.0f && m.specular == 0.0f && m.diffuse_model == DiffuseModel::gltf_lambert;
+}
 
 bool all_lambertian(std::span<const Material> materials) noexcept {
     return std::all_of(materials.begin(), materials.end(),
@@ -73,17 +77,19 @@ GltfBsdf::GltfBsdf(const GltfMaterialParams& p) noexcept
       metallic_(std::clamp(p.metallic, 0.0f, 1.0f)),
       specular_(std::clamp(p.specular, 0.0f, 1.0f)),
       alpha_(ggx_alpha_from_roughness(p.roughness)),
+      roughness_(std::clamp(p.roughness, 0.0f, 1.0f)),
       // KHR_materials_specular, "Implementation": the product with 0.04 is clamped
       // before the multiplication by specularFactor.
       dielectric_f0_(min1(p.dielectric_f0 * p.specular_color) * specular_),
       has_specular_(metallic_ > 0.0f || specular_ > 0.0f),
-      has_diffuse_(metallic_ < 1.0f && max_component(p.base_color) > 0.0f) {}
+      has_diffuse_(metallic_ < 1.0f && max_component(p.base_color) > 0.0f),
+      burley_(p.burley_diffuse) {}
 
 Spectrum GltfBsdf::eval(Vec3f wo, Vec3f wi) const noexcept {
     if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return {};
     const Spectrum diffuse = base_color_ * kInvPi;
     // metallic 0, specular 0: F_d = 0; the same operations as LambertBsdf, bit for bit.
-    if (!has_specular_) return base_color_ * (kInvPi * wi.z);
+    if (!has_specular_ && !burley_) return base_color_ * (kInvPi * wi.z);
 
     const Vec3f h = normalize(wo + wi);
     const float w = schlick_weight(dot(wo, h));
@@ -94,7 +100,11 @@ Spectrum GltfBsdf::eval(Vec3f wo, Vec3f wi) const noexcept {
     const float dielectric = 1.0f - metallic_;
     // mix(dielectric_brdf, metal_brdf, metallic), grouped as specular + diffuse parts.
     const Spectrum fresnel = dielectric * f_dielectric_fresnel + metallic_ * f_metal_fresnel;
-    const float diffuse_weight = dielectric * (1.0f - max_component(f_dielectric_fresnel));
+    // Appendix B weights the diffuse lobe by 1 - F; Cycles' Principled diffuse is Burley's
+    // shape with no Fresnel weight (scene/shading_convention.h).
+    const float diffuse_weight =
+        dielectric * (burley_ ? burley_diffuse_factor(wo.z, wi.z, dot(wi, h), roughness_)
+                              : 1.0f - max_component(f_dielectric_fresnel));
     return (fresnel * spec + diffuse * diffuse_weight) * wi.z;
 }
 
@@ -129,7 +139,7 @@ float GltfBsdf::pdf(Vec3f wo, Vec3f wi) const noexcept {
 BsdfSample GltfBsdf::sample(Vec3f wo, Vec2f u2, float u1) const noexcept {
     BsdfSample s;
     if (!(wo.z > 0.0f)) return s;
-    if (!has_specular_) {
+    if (!has_specular_ && !burley_) {
         // The Lambertian path: same as LambertBsdf, weight exactly base_color.
         s.wi = sample_cosine_hemisphere(u2);
         if (!(s.wi.z > 0.0f)) return s;

@@ -77,6 +77,9 @@ struct GltfMaterialParams {
     float transmission = 0;
     float ior = 1.5f;
     bool thin_walled = true;
+    /// Material::diffuse_model == burley (--shading cycles): the dielectric diffuse lobe is
+    /// Burley's, not weighted by 1 - F (shading/burley_diffuse.h), instead of Appendix B's.
+    bool burley_diffuse = false;
     /// Set by the integrator for transmitting BSDFs: wo arrives from inside the volume
     /// (the back of the winding), so the frame's +z side is the medium, not the outside.
     bool from_inside = false;
@@ -94,7 +97,8 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
                                     const SurfaceUvs& uvs, Rgba vertex_color = {1, 1, 1, 1}) noexcept;
 
 /// True when the material has no specular lobe at any point: metallic factor 0 (the
-/// texture only scales it) and specularFactor 0. Such a material is Lambertian.
+/// texture only scales it) and specularFactor 0, and its diffuse is glTF's. Such a
+/// material is Lambertian.
 bool is_lambertian(const Material& m) noexcept;
 bool all_lambertian(std::span<const Material> materials) noexcept;
 
@@ -159,9 +163,11 @@ private:
     float metallic_;
     float specular_;
     float alpha_;
+    float roughness_;  // perceptual, for Burley's F_D90
     Spectrum dielectric_f0_;
     bool has_specular_;
     bool has_diffuse_;
+    bool burley_;
 };
 
 static_assert(Bsdf<LambertBsdf>);

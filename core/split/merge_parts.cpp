@@ -51,6 +51,7 @@ void check_same_render(const PartInfo& a, const PartInfo& b) {
     differ("max depth", std::to_string(a.max_depth), std::to_string(b.max_depth));
     differ("environment", a.environment, b.environment);
     differ("light units", a.light_units, b.light_units);
+    differ("shading", a.shading, b.shading);
     differ("exposure", a.exposure, b.exposure);
 }
 

@@ -108,6 +108,7 @@ RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     info.camera = s.camera;
     info.environment = prov.environment_map.empty() ? environment_text(prov.environment) : prov.environment_map;
     info.light_units = prov.light_units;
+    info.shading = prov.shading;
     char ev[64];
     std::snprintf(ev, sizeof ev, "%a", prov.exposure_ev);
     info.exposure = ev;
@@ -154,6 +155,7 @@ std::vector<ImageAttribute> part_metadata(const PartInfo& i) {
             {"tripla:render_ms", static_cast<float>(i.render_ms)},
             {"tripla:rays", rays},
             {"tripla:light_units", i.light_units},
+            {"tripla:shading", i.shading},
             {"tripla:exposure", i.exposure}};
 }
 
@@ -179,6 +181,7 @@ PartInfo part_info(const RenderPart& part) {
     i.camera = get_string(part, "tripla:camera");
     i.environment = get_string(part, "tripla:environment");
     i.light_units = get_optional_string(part, "tripla:light_units");
+    i.shading = get_optional_string(part, "tripla:shading");
     i.exposure = get_optional_string(part, "tripla:exposure");
     const std::string resolution = get_string(part, "tripla:resolution");
     if (std::sscanf(resolution.c_str(), "%u x %u", &i.width, &i.height) != 2)

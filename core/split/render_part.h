@@ -17,8 +17,9 @@
 ///   holds), tripla:spp_total (of the whole render), tripla:sample_first, tripla:seed,
 ///   tripla:max_depth, tripla:threads, tripla:load_ms, tripla:build_ms, tripla:render_ms
 ///   (floats), tripla:rays (string "camera,bounce,shadow", 64-bit counts), tripla:parts
-///   (the number of renders merged into this image; 1 for a render), tripla:light_units and
-///   tripla:exposure (strings: the --light-units mode, the --exposure EV as a hex float). In a merged image the
+///   (the number of renders merged into this image; 1 for a render), tripla:light_units,
+///   tripla:shading and tripla:exposure (strings: the --light-units mode, the --shading
+///   convention, the --exposure EV as a hex float). In a merged image the
 ///   times and rays are sums over its parts (their work) and threads the most any part had.
 /// Values only; thread safe.
 #include <cstdint>
@@ -45,6 +46,7 @@ struct RenderProvenance {
     std::string environment_map;
     double load_ms = 0;
     std::string light_units = "photometric";  ///< --light-units (scene/light_units.h)
+    std::string shading = "gltf";             ///< --shading (scene/shading_convention.h)
     double exposure_ev = 0;                   ///< --exposure (image/exposure.h)
 };
 
@@ -61,6 +63,8 @@ struct PartInfo {
     /// tripla:light_units and tripla:exposure (hex float): how lights were read and the
     /// display scale applied; empty in parts written before they were recorded.
     std::string light_units, exposure;
+    /// tripla:shading: glTF's or Cycles' BRDF and spot falloff; empty in older parts.
+    std::string shading;
     std::uint32_t seed = 0, max_depth = 0;
     std::uint32_t width = 0, height = 0;  ///< the full image
     PixelRegion region;

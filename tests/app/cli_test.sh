@@ -31,6 +31,8 @@ expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16
 expect 0 "triangles" --info "$scenes/cornell-box.gltf"
 # --light-units and --exposure (scene/light_units.h, image/exposure.h).
 expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
+expect 2 "--shading" "$scenes/materials.gltf" --shading blender
+expect 0 "shading:    cycles" --info "$scenes/materials.gltf" --shading cycles
 expect 2 "--exposure" "$scenes/materials.gltf" --exposure 100
 expect 2 "--exposure" "$scenes/materials.gltf" --exposure bright
 expect 0 "40980 cd = 60 W/sr" --info "$scenes/materials.gltf"

@@ -56,6 +56,8 @@ expect 0 "wrote" "$scene" -o "$d/ev1.exr" "${common[@]}" --aov albedo,depth --cr
 expect 1 "ev1.exr: exposure 0x1p+0 differs from $d/top.exr's 0x0p+0" merge "$d/top.exr" "$d/ev1.exr" -o "$d/bad.exr"
 expect 0 "wrote" "$scene" -o "$d/radio.exr" "${common[@]}" --aov albedo,depth --crop 0,13,40,30 --light-units radiometric
 expect 1 "radio.exr: light units radiometric differs from $d/top.exr's photometric" merge "$d/top.exr" "$d/radio.exr" -o "$d/bad.exr"
+expect 0 "wrote" "$scene" -o "$d/cycles.exr" "${common[@]}" --aov albedo,depth --crop 0,13,40,30 --shading cycles
+expect 1 "cycles.exr: shading cycles differs from $d/top.exr's gltf" merge "$d/top.exr" "$d/cycles.exr" -o "$d/bad.exr"
 oiiotool --pattern constant:color=1,1,1 40x30 3 -d float -o "$d/plain.exr"
 expect 1 "plain.exr: not a tripla render part" merge "$d/top.exr" "$d/plain.exr" -o "$d/bad.exr"
 # A merged image is a whole render: merging it with a part of the same render overlaps.

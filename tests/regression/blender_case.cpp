@@ -24,6 +24,12 @@ constexpr BlenderCase kCases[] = {
     {"textured-unitless", "textured-unitless.glb", "textured", LightUnits::radiometric, {3.2e-2, 2.4e-2, 6.2e-2}},
     {"textured-raw", "textured-raw.glb", "textured", LightUnits::blender_raw, {3.2e-2, 2.4e-2, 6.2e-2}},
     {"vertex-colours", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {1.15e-2, 9.0e-3, 1.24e-1}},
+    // --shading cycles (scene/shading_convention.h): Cycles' diffuse and spot falloff. What
+    // is left is noise (the max over seeds is up to 40 % above the mean), so these get the
+    // regression cases' 1.5 x / 2 x / 2 x of the largest measured value.
+    {"product-cycles", "product.glb", "product", LightUnits::photometric, {2.4e-2, 7.2e-4, 1.7e-2}, ShadingConvention::cycles},
+    {"textured-cycles", "textured.glb", "textured", LightUnits::photometric, {9.0e-4, 4.0e-5, 4.6e-3}, ShadingConvention::cycles},
+    {"vertex-colours-cycles", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {5.3e-4, 9.8e-5, 4.8e-3}, ShadingConvention::cycles},
 };
 
 }  // namespace
@@ -51,6 +57,7 @@ const Scene& blender_scene(const BlenderCase& c) {
     if (it == cache.end()) {
         LoadOptions o;
         o.light_units = c.light_units;
+        o.shading = c.shading;
         it = cache.emplace(std::string(c.name), load_gltf(blender_scene_path(c), o)).first;
     }
     return it->second;

@@ -24,6 +24,8 @@ struct BlenderCase {
     std::string_view reference;  ///< refs/blender/<reference>.exr
     LightUnits light_units = LightUnits::photometric;
     Thresholds thresholds;
+    /// --shading: glTF's BRDF and spot falloff, or Cycles' (scene/shading_convention.h).
+    ShadingConvention shading = ShadingConvention::gltf;
 };
 
 /// Cycles' max_bounces 4 (make_scenes.py): direct light plus 4 bounces is tripla's

@@ -102,5 +102,22 @@ TEST(BlenderBias, LostVertexColoursFail) {
     expect_fails(c, s, "COLOR_0 ignored");
 }
 
+// Under --shading cycles the gates are noise-sized, so a few per cent of bias fails, where
+// the glTF cases' gates must admit the 5-10 % model difference.
+TEST(BlenderBias, CyclesCasesCatchThreePercentBrighterLights) {
+    for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles"}) {
+        const BlenderCase& c = find_blender_case(name);
+        Scene s = blender_scene(c);
+        for (PunctualLight& l : s.lights) l.intensity *= 1.03f;
+        expect_fails(c, s, name);
+    }
+}
+
+TEST(BlenderBias, CyclesCasesCatchGltfShading) {
+    // The same files shaded by glTF's model: what --shading cycles changes is measurable.
+    const BlenderCase& c = find_blender_case("textured-cycles");
+    expect_fails(c, blender_scene(find_blender_case("textured")), "textured with --shading gltf");
+}
+
 }  // namespace
 }  // namespace tripla::regression

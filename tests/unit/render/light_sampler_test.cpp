@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "render/spot_falloff.h"
 #include "sampling/sampler.h"
 
 namespace tripla {
@@ -90,6 +91,55 @@ TEST(LightSampler, SpotConeCutsOff) {
     EXPECT_TRUE(lights.sample({0, 0, -1}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));   // on the axis
     EXPECT_FLOAT_EQ(ls.radiance.r, 1.0f);
     EXPECT_FALSE(lights.sample({1, 0, -1}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));  // 45°: outside
+}
+
+// The two spot models of render/spot_falloff.h, inner 0.1 and outer 0.2 rad.
+PunctualLight test_spot(SpotFalloff model) {
+    PunctualLight l;
+    l.type = PunctualLight::Type::spot;
+    l.inner_cone_angle = 0.1f;
+    l.outer_cone_angle = 0.2f;
+    l.spot_falloff = model;
+    return l;
+}
+
+TEST(SpotFalloff, GltfRampIsFlatInsideTheInnerCone) {
+    const PunctualLight l = test_spot(SpotFalloff::gltf);
+    EXPECT_FLOAT_EQ(spot_falloff(l, std::cos(0.05f)), 1.0f);
+    EXPECT_EQ(spot_falloff(l, std::cos(0.25f)), 0.0f);
+    // Half way between the cones' cosines: 0.5^2.
+    const float mid = 0.5f * (std::cos(0.1f) + std::cos(0.2f));
+    EXPECT_NEAR(spot_falloff(l, mid), 0.25f, 1e-3f);
+}
+
+TEST(SpotFalloff, CyclesIsCosineTimesSmoothstepOverTheBlendBand) {
+    // Blender's importer: spot_blend = 1 - 0.1 / 0.2 = 0.5, so the band is
+    // (1 - cos 0.2) * 0.5 wide in cosine, above cos 0.2.
+    const PunctualLight l = test_spot(SpotFalloff::cycles);
+    const float cos_outer = std::cos(0.2f), band = (1.0f - cos_outer) * 0.5f;
+    EXPECT_FLOAT_EQ(spot_falloff(l, 1.0f), 1.0f);
+    const float inside = std::cos(0.05f);  // above the band: cos itself, not 1
+    EXPECT_FLOAT_EQ(spot_falloff(l, inside), inside);
+    const float half = cos_outer + 0.5f * band;  // smoothstep(0.5) = 0.5
+    EXPECT_NEAR(spot_falloff(l, half), 0.5f * half, 1e-4f);
+    const float quarter = cos_outer + 0.25f * band;  // smoothstep(0.25) = 0.15625
+    EXPECT_NEAR(spot_falloff(l, quarter), 0.15625f * quarter, 1e-3f);
+    EXPECT_EQ(spot_falloff(l, std::cos(0.21f)), 0.0f);
+}
+
+TEST(SpotFalloff, LightSamplerUsesTheLightsModel) {
+    // A point 0.05 rad off the axis at distance 1: inside the inner cone, where the glTF
+    // ramp is 1 and Cycles gives cos 0.05.
+    for (const SpotFalloff model : {SpotFalloff::gltf, SpotFalloff::cycles}) {
+        Scene s;
+        PunctualLight l = test_spot(model);
+        l.direction = {0, 0, -1};
+        s.lights = {l};
+        const LightSampler lights(s);
+        LightSample ls;
+        ASSERT_TRUE(lights.sample({std::sin(0.05f), 0, -std::cos(0.05f)}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));
+        EXPECT_NEAR(ls.radiance.r, model == SpotFalloff::gltf ? 1.0f : std::cos(0.05f), 1e-5f);
+    }
 }
 
 }  // namespace

@@ -79,5 +79,24 @@ TEST(LightUnits, NamesRoundTrip) {
     EXPECT_FALSE(parse_light_units("candela").has_value());
 }
 
+// --shading (scene/shading_convention.h): the load stores the choice in each material and
+// spot, the default material included.
+TEST(ShadingConvention, CyclesSetsBurleyDiffuseAndCyclesSpots) {
+    const Scene g = three_lights().load();
+    EXPECT_EQ(g.shading, ShadingConvention::gltf);
+    ASSERT_FALSE(g.materials.empty());
+    for (const Material& m : g.materials) EXPECT_EQ(m.diffuse_model, DiffuseModel::gltf_lambert);
+    EXPECT_EQ(g.lights[1].spot_falloff, SpotFalloff::gltf);
+    LoadOptions o;
+    o.shading = ShadingConvention::cycles;
+    const Scene c = three_lights().load(o);
+    EXPECT_EQ(c.shading, ShadingConvention::cycles);
+    for (const Material& m : c.materials) EXPECT_EQ(m.diffuse_model, DiffuseModel::burley);
+    for (const PunctualLight& l : c.lights) EXPECT_EQ(l.spot_falloff, SpotFalloff::cycles);
+    for (const ShadingConvention v : {ShadingConvention::gltf, ShadingConvention::cycles})
+        EXPECT_EQ(parse_shading_convention(shading_convention_name(v)), v);
+    EXPECT_FALSE(parse_shading_convention("blender").has_value());
+}
+
 }  // namespace
 }  // namespace tripla

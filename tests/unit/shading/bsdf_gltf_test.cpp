@@ -358,6 +358,89 @@ TEST(GltfBsdf, SamplingAndEvalEstimatorsAgree) {
     }
 }
 
+// --shading cycles: Burley's diffuse (shading/burley_diffuse.h), as in Cycles 3.4's
+// Principled BSDF, in place of Appendix B's (1 - F) Lambertian.
+double burley_reference(Vec3f wo_f, Vec3f wi_f, double roughness) {
+    // In double, from the formula (Burley 2012, sec. 5.3), not from the float helper.
+    const Vec3d wo{wo_f.x, wo_f.y, wo_f.z}, wi{wi_f.x, wi_f.y, wi_f.z};
+    const Vec3d h = wo + wi;
+    const double cos_d = dot(wi, h) / length(h);
+    const double fd90 = 0.5 + 2.0 * roughness * cos_d * cos_d;
+    const double fl = std::pow(1.0 - wi.z, 5.0), fv = std::pow(1.0 - wo.z, 5.0);
+    return (1.0 + (fd90 - 1.0) * fl) * (1.0 + (fd90 - 1.0) * fv);
+}
+
+TEST(GltfBsdf, BurleyDiffuseHasItsFormulasValues) {
+    GltfMaterialParams p = white(0.0f, 1.0f, 0.0f);  // no specular lobe: f = diffuse only
+    p.base_color = {0.8f, 0.5f, 0.3f};
+    p.burley_diffuse = true;
+    // wo = wi at 60 degrees, roughness 1: cos_d = 1, F_D90 = 2.5, (1 - 0.5)^5 = 1/32, so
+    // the factor is (1 + 1.5 / 32)^2 = 1.095947265625.
+    const Vec3f w = direction_at(0.5f);
+    EXPECT_NEAR(GltfBsdf(p).eval(w, w).r, 0.8f * kInvPi * 1.095947265625f * 0.5f, 1e-6f);
+    // Normal incidence and view: the factor is 1 for every roughness.
+    for (float r : {0.0f, 0.5f, 1.0f}) {
+        p.roughness = r;
+        EXPECT_NEAR(GltfBsdf(p).eval({0, 0, 1}, {0, 0, 1}).g, 0.5f * kInvPi, 1e-7f) << r;
+    }
+    // Elsewhere against the double formula: smooth surfaces darken at grazing angles,
+    // rough ones brighten (F_D90 from 0.5 to 2.5).
+    std::mt19937 rng(45);
+    for (int k = 0; k < 2000; ++k) {
+        p.roughness = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
+        const Vec3f wo = random_upper(rng), wi = random_upper(rng);
+        const double expected = 0.8 * burley_reference(wo, wi, p.roughness) / M_PI * double{wi.z};
+        ASSERT_NEAR(GltfBsdf(p).eval(wo, wi).r, expected, 2e-5 * expected + 1e-9) << k;
+    }
+    // With the 4 % specular lobe: the diffuse is not weighted by 1 - F (Appendix B's 0.96).
+    p = white(0.0f, 1.0f);
+    p.burley_diffuse = true;
+    const Vec3f n{0, 0, 1};
+    EXPECT_NEAR(GltfBsdf(p).eval(n, n).r, 0.04f * 0.25f * kInvPi + 1.0f * kInvPi, 1e-6f);
+}
+
+TEST(GltfBsdf, BurleyDiffuseIsReciprocalAndSampledConsistently) {
+    std::mt19937 rng(46);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < 20000; ++k) {
+        GltfMaterialParams p = random_params(rng);
+        p.burley_diffuse = true;
+        const GltfBsdf b(p);
+        const Vec3f wo = random_upper(rng), wi = random_upper(rng);
+        const Spectrum a = b.eval(wo, wi) / wi.z, c = b.eval(wi, wo) / wo.z;
+        // 2e-5 relative, twice Reciprocity's: cos_d is wi.h in one order and wo.h in the
+        // other, equal in exact arithmetic, and F_D90 squares it.
+        ASSERT_NEAR(a.r, c.r, 2e-5f * std::max(a.r, 1e-3f)) << k;
+        const BsdfSample s = b.sample(wo, {u(rng), u(rng)}, u(rng));
+        if (s.pdf == 0.0f) continue;
+        EXPECT_EQ(s.pdf, b.pdf(wo, s.wi));
+        const Spectrum f = b.eval(wo, s.wi);
+        ASSERT_NEAR(s.weight.g, f.g / s.pdf, 1e-5f * std::max(1.0f, s.weight.g)) << k;
+    }
+    // The directions still follow the pdf (the diffuse lobe stays cosine-sampled).
+    unsigned seed = 300;
+    for (float spec : {0.0f, 1.0f}) {
+        GltfMaterialParams p = white(0.0f, 0.8f, spec);
+        p.burley_diffuse = true;
+        const GltfBsdf b(p);
+        EXPECT_GT(sample_p_value(b, b, direction_at(0.4f, 1.0f), seed++), test::kChiSquareSignificance) << spec;
+    }
+}
+
+TEST(GltfBsdf, BurleyMaterialsAreNotLambertian) {
+    // LambertBsdf has no Burley shape, so such a material must not select it.
+    Material m;
+    m.metallic = 0.0f;
+    m.specular = 0.0f;
+    m.diffuse_model = DiffuseModel::burley;
+    EXPECT_FALSE(is_lambertian(m));
+    GltfMaterialParams p = white(0.0f, 1.0f, 0.0f);
+    p.burley_diffuse = true;
+    const Vec3f w = direction_at(0.2f);
+    EXPECT_NE(GltfBsdf(p).eval(w, w), LambertBsdf(p).eval(w, w));
+    EXPECT_TRUE(resolve_material(m, {}, TexCoord{}).burley_diffuse);
+}
+
 TEST(ResolveMaterial, AppliesFactorsAndTextures) {
     Material m;
     m.base_color = {0.5f, 1.0f, 0.25f};
