@@ -599,11 +599,16 @@ void walk_scene(detail::GltfContext& cx, int scene_index) {
 }
 
 /// --shading (scene/shading_convention.h), stored where shading reads it: each material's
-/// diffuse model and each spot's falloff (the default material included).
+/// diffuse model, its volume, and each spot's falloff (the default material included).
 void apply_shading_convention(Scene& scene, ShadingConvention c) {
     scene.shading = c;
     const bool cycles = c == ShadingConvention::cycles;
-    for (Material& m : scene.materials) m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
+    for (Material& m : scene.materials) {
+        m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
+        // Cycles refracts a transmitting mesh as a solid: the thickness only marks "not
+        // thin-walled" (material.h), and without KHR_materials_volume nothing absorbs.
+        if (cycles && m.has_transmission() && m.thin_walled()) m.thickness = 1.0f;
+    }
     for (PunctualLight& l : scene.lights) l.spot_falloff = cycles ? SpotFalloff::cycles : SpotFalloff::gltf;
 }
 

@@ -59,11 +59,11 @@ struct Material {
     TextureMapping metallic_roughness_mapping;
     TextureMapping emissive_mapping;
 
-    /// Emits light wherever it is hit: a non-black emissive factor (the texture can only
-    /// scale it down to black, never up from black).
     bool has_transmission() const noexcept { return transmission > 0 || transmission_texture >= 0; }
     bool thin_walled() const noexcept { return !(thickness > 0); }
 
+    /// Emits light wherever it is hit: a non-black emissive factor (the texture can only
+    /// scale it down to black, never up from black).
     bool is_emissive() const noexcept {
         return emissive.x > 0 || emissive.y > 0 || emissive.z > 0;
     }

@@ -14,11 +14,14 @@
 ///   specular Fresnel term (shading/burley_diffuse.h); spots use Blender's cone
 ///   (spot_size = 2 outer, spot_blend = 1 - inner / outer, as the importer sets them) with
 ///   Cycles' attenuation: cos(angle to the axis) times a smoothstep over the blend band
-///   (render/spot_falloff.h).
+///   (render/spot_falloff.h). A transmitting material without KHR_materials_volume,
+///   thin-walled by that extension's rule, is a solid (a volume boundary with no
+///   absorption), since the importer makes it a Principled BSDF with Transmission, which
+///   Cycles refracts on entering and leaving the mesh.
 ///
 /// Measured against Cycles on the Blender scenes (README, "From Blender"): the image means
-/// differ by 5-10 % under `gltf` and by under 0.5 % under `cycles`. Everything else (the
-/// specular lobes, metals, glass, light units) is the same under both. The load stores the
+/// differ by 5-10 % under `gltf` and by under 1 % under `cycles`. Everything else (the
+/// specular lobes, metals, the glass BSDF itself, light units) is the same under both. The load stores the
 /// choice in each Material and PunctualLight, so shading reads no global state.
 #include <optional>
 #include <string>

@@ -24,12 +24,23 @@ constexpr BlenderCase kCases[] = {
     {"textured-unitless", "textured-unitless.glb", "textured", LightUnits::radiometric, {3.2e-2, 2.4e-2, 6.2e-2}},
     {"textured-raw", "textured-raw.glb", "textured", LightUnits::blender_raw, {3.2e-2, 2.4e-2, 6.2e-2}},
     {"vertex-colours", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {1.15e-2, 9.0e-3, 1.24e-1}},
+    {"normal-map", "normal-map.glb", "normal-map", LightUnits::photometric, {3.1e-2, 3.0e-3, 6.3e-2}},
+    // Blender's glass has no KHR_materials_volume: thin-walled by the extension's rule under
+    // --shading gltf, where Cycles refracts a solid sphere, hence the wide gates.
+    {"glass", "glass.glb", "glass", LightUnits::photometric, {2.0, 5.1e-1, 8.7e-2}},
     // --shading cycles (scene/shading_convention.h): Cycles' diffuse and spot falloff. What
     // is left is noise (the max over seeds is up to 40 % above the mean), so these get the
     // regression cases' 1.5 x / 2 x / 2 x of the largest measured value.
     {"product-cycles", "product.glb", "product", LightUnits::photometric, {2.4e-2, 7.2e-4, 1.7e-2}, ShadingConvention::cycles},
     {"textured-cycles", "textured.glb", "textured", LightUnits::photometric, {9.0e-4, 4.0e-5, 4.6e-3}, ShadingConvention::cycles},
     {"vertex-colours-cycles", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {5.3e-4, 9.8e-5, 4.8e-3}, ShadingConvention::cycles},
+    {"glass-cycles", "glass.glb", "glass", LightUnits::photometric, {1.0e-2, 2.3e-4, 2.4e-3}, ShadingConvention::cycles},
+    // Except the normal map: a systematic 2.5 % in the blue (most specular) channel, the same
+    // for every seed, so it gets the systematic rule. The likely cause (not isolated): the two
+    // keep a mapped normal consistent with the surface differently, Cycles by bending the
+    // normal, tripla by counting only directions above the geometric surface
+    // (shading/normal_mapping.h), which differ at the grazing light.
+    {"normal-map-cycles", "normal-map.glb", "normal-map", LightUnits::photometric, {3.6e-2, 3.9e-3, 3.3e-2}, ShadingConvention::cycles},
 };
 
 }  // namespace

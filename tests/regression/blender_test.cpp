@@ -105,12 +105,41 @@ TEST(BlenderBias, LostVertexColoursFail) {
 // Under --shading cycles the gates are noise-sized, so a few per cent of bias fails, where
 // the glTF cases' gates must admit the 5-10 % model difference.
 TEST(BlenderBias, CyclesCasesCatchThreePercentBrighterLights) {
-    for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles"}) {
+    for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles", "glass-cycles"}) {
         const BlenderCase& c = find_blender_case(name);
         Scene s = blender_scene(c);
         for (PunctualLight& l : s.lights) l.intensity *= 1.03f;
         expect_fails(c, s, name);
     }
+}
+
+TEST(BlenderBias, IgnoredNormalMapFails) {
+    // tripla before issue 17: the normal texture dropped, geometric shading normals.
+    const BlenderCase& c = find_blender_case("normal-map-cycles");
+    Scene s = blender_scene(c);
+    bool edited = false;
+    for (Material& m : s.materials)
+        if (m.normal_texture >= 0) {
+            m.normal_texture = -1;
+            edited = true;
+        }
+    ASSERT_TRUE(edited) << "the normal-map scene has no normal texture";
+    expect_fails(c, s, "normal map ignored");
+}
+
+TEST(BlenderBias, ThinWalledGlassFails) {
+    // Blender's glass (no KHR_materials_volume) read by the extension's rule, thin-walled,
+    // where Cycles refracts it as a solid.
+    const BlenderCase& c = find_blender_case("glass-cycles");
+    Scene s = blender_scene(c);
+    bool edited = false;
+    for (Material& m : s.materials)
+        if (m.has_transmission()) {
+            m.thickness = 0;
+            edited = true;
+        }
+    ASSERT_TRUE(edited) << "the glass scene has no transmitting material";
+    expect_fails(c, s, "glass thin-walled");
 }
 
 TEST(BlenderBias, CyclesCasesCatchGltfShading) {

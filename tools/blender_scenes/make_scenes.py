@@ -186,7 +186,78 @@ def vertex_colours():
     add_camera((0.0, -5.0, 2.4), (0, 0, 0.9))
 
 
-SCENES = {"product": product_shot, "textured": textured_cube, "vertex-colours": vertex_colours}
+def bump_normal_image(name, side=64, periods=4, amplitude=0.35):
+    """A tangent-space normal map (OpenGL convention, +Y up, as glTF and Blender's Normal
+    Map node read it) of the height field h = a sin(2 pi k x) sin(2 pi k y), non-colour."""
+    img = bpy.data.images.new(name, side, side, alpha=False)
+    img.colorspace_settings.name = 'Non-Color'
+    pixels = []
+    w = 2.0 * math.pi * periods
+    for y in range(side):
+        for x in range(side):
+            u, v = (x + 0.5) / side, (y + 0.5) / side
+            dx = amplitude * math.cos(w * u) * math.sin(w * v)
+            dy = amplitude * math.sin(w * u) * math.cos(w * v)
+            n = (-dx, -dy, 1.0)
+            length = math.sqrt(sum(c * c for c in n))
+            pixels += [0.5 + 0.5 * n[0] / length, 0.5 + 0.5 * n[1] / length, 0.5 + 0.5 * n[2] / length, 1.0]
+    img.pixels = pixels
+    img.pack()
+    return img
+
+
+def normal_map():
+    """A floor and a cube with the same normal map (Normal Map node, tangent space, the
+    UV map; the exporter writes no TANGENT, so both renderers compute MikkTSpace
+    tangents); a grazing point light and a sun."""
+    empty_file()
+    mat, bsdf = principled("bumpy", base=(0.7, 0.6, 0.5, 1), roughness=0.45)
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = bump_normal_image("bumps")
+    tex.interpolation = 'Closest'
+    nmap = nodes.new("ShaderNodeNormalMap")
+    nmap.space = 'TANGENT'
+    nmap.inputs["Strength"].default_value = 1.0
+    links.new(tex.outputs["Color"], nmap.inputs["Color"])
+    links.new(nmap.outputs["Normal"], bsdf.inputs["Normal"])
+    floor(mat, size=6)
+    add_object(bpy.ops.mesh.primitive_cube_add, mat, size=1.4, location=(0.3, 0.4, 0.7),
+               rotation=(0, 0, math.radians(25)))
+    add_light('POINT', "grazing", 1500.0, (-4.0, 1.0, 1.2))
+    add_light('SUN', "sun", 1.0, (0, 0, 5), rotation=(35, 0, -30))
+    add_camera((2.6, -4.0, 2.8), (0, 0.2, 0.4))
+
+
+def glass():
+    """A solid glass sphere (Principled transmission 1, roughness 0, IOR 1.5) in front of a
+    red cube and an emissive panel on a back wall, a floor; a point light. The exporter
+    writes KHR_materials_transmission and KHR_materials_ior but no KHR_materials_volume."""
+    empty_file()
+    mat, bsdf = principled("glass", base=(1, 1, 1, 1), roughness=0.0)
+    bsdf.inputs["Transmission"].default_value = 1.0
+    bsdf.inputs["IOR"].default_value = 1.5
+    red, _ = principled("red", base=(0.7, 0.1, 0.08, 1), roughness=0.6)
+    grey, _ = principled("floor", base=(0.6, 0.6, 0.6, 1), roughness=0.9)
+    panel, pbsdf = principled("panel", base=(0, 0, 0, 1), roughness=1.0)
+    pbsdf.inputs["Emission"].default_value = (1.0, 0.9, 0.7, 1.0)
+    pbsdf.inputs["Emission Strength"].default_value = 4.0
+    floor(grey)
+    add_object(bpy.ops.mesh.primitive_plane_add, grey, size=8, location=(0, 3.0, 4.0),
+               rotation=(math.radians(90), 0, 0))
+    add_object(bpy.ops.mesh.primitive_plane_add, panel, size=1.5, location=(-0.8, 2.95, 1.6),
+               rotation=(math.radians(90), 0, 0))
+    add_object(bpy.ops.mesh.primitive_cube_add, red, size=1.0, location=(0.9, 1.6, 0.5),
+               rotation=(0, 0, math.radians(20)))
+    add_object(bpy.ops.mesh.primitive_uv_sphere_add, mat, radius=0.8, location=(0, 0, 0.8),
+               segments=48, ring_count=24)
+    bpy.ops.object.shade_smooth()
+    add_light('POINT', "key", 1200.0, (2.5, -2.5, 4.0))
+    add_camera((0.0, -5.0, 1.8), (0, 0.5, 0.8))
+
+
+SCENES = {"product": product_shot, "textured": textured_cube, "vertex-colours": vertex_colours,
+          "normal-map": normal_map, "glass": glass}
 
 
 def export(path, lighting_mode='SPEC'):

@@ -98,5 +98,27 @@ TEST(ShadingConvention, CyclesSetsBurleyDiffuseAndCyclesSpots) {
     EXPECT_FALSE(parse_shading_convention("blender").has_value());
 }
 
+TEST(ShadingConvention, CyclesMakesGlassWithoutAVolumeSolid) {
+    // KHR_materials_transmission without KHR_materials_volume: thin-walled by the
+    // extension's rule, a solid as Blender imports it; a volume's own thickness is kept.
+    TestGltf g;
+    g.doc["extensionsUsed"] = {"KHR_materials_transmission", "KHR_materials_volume"};
+    g.doc["materials"] = {{{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}}}}},
+                          {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 1}}},
+                                           {"KHR_materials_volume", {{"thicknessFactor", 0.25}}}}}}};
+    const int pos = g.positions(test::kSquare), idx = g.indices({0, 1, 2});
+    for (int m = 0; m < 2; ++m)
+        g.root({{"mesh", g.mesh({{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"material", m}})}});
+    const Scene a = g.load();
+    EXPECT_TRUE(a.materials[0].thin_walled());
+    EXPECT_EQ(a.materials[1].thickness, 0.25f);
+    LoadOptions o;
+    o.shading = ShadingConvention::cycles;
+    const Scene c = g.load(o);
+    EXPECT_FALSE(c.materials[0].thin_walled());
+    EXPECT_EQ(c.materials[1].thickness, 0.25f);
+    EXPECT_EQ(c.materials[0].attenuation_distance, INFINITY);
+}
+
 }  // namespace
 }  // namespace tripla
