@@ -1,6 +1,6 @@
 #pragma once
 /// Applies a material's normal map to a SurfaceHit (render/surface.h): interpolates the
-/// triangle's vertex tangents at (beta, gamma), reads the normal texture at the hit's uv
+/// triangle's vertex tangents at (beta, gamma), reads the normal texture at its uv set and transform
 /// and replaces sh.ns by shading/normal_mapping.h's normal. The integrator calls it only
 /// for scenes that store tangents and only at hits whose material has a normal texture,
 /// so scenes without normal maps run none of this. Pure function of an immutable scene.
@@ -20,8 +20,8 @@ inline void apply_normal_map(const Scene& scene, SurfaceHit& sh, float beta, flo
     // A face's corners share their handedness (MikkTSpace groups by it); for a TANGENT
     // attribute that mixes them, the interpolated sign decides.
     const float w = alpha * t0.w + beta * t1.w + gamma * t2.w;
-    const Rgba texel =
-        sample_texture(scene.textures[static_cast<std::size_t>(m.normal_texture)], sh.uv.u, sh.uv.v);
+    const TexCoord uv = sh.uvs.at(m.normal_mapping);
+    const Rgba texel = sample_texture(scene.textures[static_cast<std::size_t>(m.normal_texture)], uv.u, uv.v);
     sh.ns = normal_mapped(sh.ns, tangent, w, texel, m.normal_scale);
 }
 

@@ -92,7 +92,10 @@ class GltfContext {
 
   private:
     /// normalTexture and its scale (gltf_material_extensions.cpp).
-    std::int32_t first_uv_set_texture_index(const tinygltf::TextureInfo& info, const std::string& what);
+    /// A texture with its uv set and KHR_texture_transform (stored in `mapping`); -1 and the
+    /// identity mapping for a set beyond kMaxUvSets, with a warning (gltf_materials.cpp).
+    std::int32_t mapped_texture_index(const tinygltf::TextureInfo& info, bool srgb, const std::string& what,
+                                      TextureMapping& mapping);
     void load_normal_texture(const tinygltf::Material& gm, Material& m, const std::string& what);
     /// KHR_materials_transmission, KHR_materials_ior and KHR_materials_volume
     /// (gltf_material_extensions.cpp).
@@ -128,10 +131,14 @@ std::vector<double> read_attribute(const GltfContext& cx, int index, int compone
 
 /// One primitive's data for primitive_tangents (gltf_tangents.cpp): object-space values as
 /// read (normals and uvs may be empty), the triangle corner list, and the node transform.
+/// `uvs` is the normal texture's set and `uv_mapping` its KHR_texture_transform: MikkTSpace
+/// runs on the transformed uvs, so the tangent frame follows the texture's own axes (a
+/// rotated normal map is lit as the rotated map, not as the unrotated one).
 struct PrimitiveTangentInput {
     const std::vector<double>& positions;
     const std::vector<double>& normals;
     const std::vector<double>& uvs;
+    const TextureMapping& uv_mapping;
     const std::vector<std::uint32_t>& corners;
     int tangent_accessor = -1;
     const Mat4d& world_from_object;

@@ -458,11 +458,13 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     // World-space tangent of each corner (normal-mapped primitives only). Corners of one
     // shared vertex may differ (a MikkTSpace mirror seam): such a corner gets its own copy
     // of the vertex, made below (split_vertex).
-    const std::vector<VertexTangent> corner_tangent =
-        needs_tangents ? detail::primitive_tangents(
-                             cx, {pos, normals, uvs, corners, attribute("TANGENT"), world_from_object,
-                                  mirrored, what})
-                       : std::vector<VertexTangent>{};
+    // MikkTSpace reads the normal texture's own uv set and transform.
+    const std::vector<VertexTangent> corner_tangent = [&] {
+        if (!needs_tangents) return std::vector<VertexTangent>{};
+        const TextureMapping& nm = cx.scene.materials[material].normal_mapping;
+        return detail::primitive_tangents(cx, {pos, normals, nm.uv_set == 0 ? uvs : extras.uv[nm.uv_set], nm, corners,
+                                               attribute("TANGENT"), world_from_object, mirrored, what});
+    }();
     const auto push_vertex = [&](Vec3d n, std::size_t src) {
         if (stores_tangents) s.vertex_tangent.push_back(VertexTangent{});
         const double len = length(n);

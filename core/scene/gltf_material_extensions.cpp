@@ -27,19 +27,6 @@ tinygltf::TextureInfo texture_info_of(const tinygltf::Value& v) {
 
 }  // namespace
 
-// Normal and transmission textures are read with TEXCOORD_0 and no KHR_texture_transform:
-// the tangents (tangents.h) come from set 0, and a transform would also have to turn the
-// tangent frame. Anything else is a warning and the factor alone.
-std::int32_t GltfContext::first_uv_set_texture_index(const tinygltf::TextureInfo& info, const std::string& what) {
-    if (info.index == -1) return -1;
-    if (info.texCoord != 0 || info.extensions.count("KHR_texture_transform")) {
-        warn(what + " uses " + (info.texCoord != 0 ? "TEXCOORD_" + std::to_string(info.texCoord) : std::string("KHR_texture_transform")) +
-             "; tripla reads normal and transmission textures with TEXCOORD_0 and no transform, so the factor is used alone");
-        return -1;
-    }
-    return texture_index(info, false, what);
-}
-
 void GltfContext::load_normal_texture(const tinygltf::Material& gm, Material& m,
                                       const std::string& what) {
     const tinygltf::NormalTextureInfo& n = gm.normalTexture;
@@ -49,8 +36,9 @@ void GltfContext::load_normal_texture(const tinygltf::Material& gm, Material& m,
     info.index = n.index;
     info.texCoord = n.texCoord;
     info.extensions = n.extensions;
-    // Linear: a normal map holds vectors, not colours (glTF 2.0 sec. 3.9.3).
-    m.normal_texture = first_uv_set_texture_index(info, what + " normalTexture");
+    // Linear: a normal map holds vectors, not colours (glTF 2.0 sec. 3.9.3). Its uv set and
+    // transform also give the tangent frame (gltf_tangents.cpp).
+    m.normal_texture = mapped_texture_index(info, false, what + " normalTexture", m.normal_mapping);
     if (m.normal_texture >= 0) scene_needs_tangents = true;
 }
 
@@ -65,8 +53,8 @@ void GltfContext::load_transmission_extensions(const tinygltf::Material& gm, Mat
         const std::string ewhat = what + " KHR_materials_transmission";
         m.transmission = unit(number_or(ext, "transmissionFactor", 0, ewhat), ewhat + " transmissionFactor");
         if (ext.IsObject() && ext.Has("transmissionTexture")) {
-            const int tex =
-                first_uv_set_texture_index(texture_info_of(ext.Get("transmissionTexture")), ewhat + " transmissionTexture");
+            const int tex = mapped_texture_index(texture_info_of(ext.Get("transmissionTexture")), false,
+                                                 ewhat + " transmissionTexture", m.transmission_mapping);
             // The texture's R channel multiplies the factor: with factor 0 it adds nothing.
             if (m.transmission > 0) m.transmission_texture = tex;
         }

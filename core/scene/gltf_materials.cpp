@@ -44,8 +44,8 @@ std::uint32_t uv_sets_of(const Material& m) {
     add(m.base_color_texture, m.base_color_mapping);
     add(m.metallic_roughness_texture, m.metallic_roughness_mapping);
     add(m.emissive_texture, m.emissive_mapping);
-    // Normal and transmission textures read TEXCOORD_0 (first_uv_set_texture_index).
-    if (m.normal_texture >= 0 || m.transmission_texture >= 0) sets |= 1u;
+    add(m.normal_texture, m.normal_mapping);
+    add(m.transmission_texture, m.transmission_mapping);
     return sets;
 }
 
@@ -242,25 +242,12 @@ void GltfContext::load_materials() {
         m.alpha_cutoff = static_cast<float>(gm.alphaCutoff);
         // occlusionTexture is ignored without a warning: a path tracer computes occlusion.
 
-        // Each texture's uv set and transform first (checked even when textures are not
-        // loaded), then the texture itself unless it names a set beyond kMaxUvSets.
-        const auto textured = [&](const tinygltf::TextureInfo& info, bool srgb, const std::string& twhat,
-                                  TextureMapping& mapping) {
-            mapping = texture_mapping(info.texCoord, info.extensions, twhat);
-            const std::int32_t t = texture_index(info, srgb, twhat);
-            if (t >= 0 && mapping.uv_set >= kMaxUvSets) {
-                warn(twhat + " uses TEXCOORD_" + std::to_string(mapping.uv_set) + "; tripla reads TEXCOORD_0 to " +
-                     std::to_string(kMaxUvSets - 1) + ", so the factor is used alone");
-                mapping = {};
-                return std::int32_t{-1};
-            }
-            return t;
-        };
         m.base_color_texture =
-            textured(pbr.baseColorTexture, true, what + " baseColorTexture", m.base_color_mapping);
-        m.metallic_roughness_texture = textured(pbr.metallicRoughnessTexture, false,
-                                                what + " metallicRoughnessTexture", m.metallic_roughness_mapping);
-        m.emissive_texture = textured(gm.emissiveTexture, true, what + " emissiveTexture", m.emissive_mapping);
+            mapped_texture_index(pbr.baseColorTexture, true, what + " baseColorTexture", m.base_color_mapping);
+        m.metallic_roughness_texture = mapped_texture_index(
+            pbr.metallicRoughnessTexture, false, what + " metallicRoughnessTexture", m.metallic_roughness_mapping);
+        m.emissive_texture =
+            mapped_texture_index(gm.emissiveTexture, true, what + " emissiveTexture", m.emissive_mapping);
         load_normal_texture(gm, m, what);
         load_transmission_extensions(gm, m, what);
         scene_uv_sets |= uv_sets_of(m);
@@ -277,6 +264,21 @@ std::uint32_t GltfContext::material_index(int gltf_material, const std::string& 
         fail(what + " refers to material " + std::to_string(gltf_material) +
              ", but the file has " + std::to_string(model.materials.size()) + " materials");
     return static_cast<std::uint32_t>(gltf_material);
+}
+
+// The texture's uv set and transform first (checked even when textures are not loaded),
+// then the texture itself unless it names a set beyond kMaxUvSets.
+std::int32_t GltfContext::mapped_texture_index(const tinygltf::TextureInfo& info, bool srgb, const std::string& what,
+                                               TextureMapping& mapping) {
+    mapping = texture_mapping(info.texCoord, info.extensions, what);
+    const std::int32_t t = texture_index(info, srgb, what);
+    if (t >= 0 && mapping.uv_set >= kMaxUvSets) {
+        warn(what + " uses TEXCOORD_" + std::to_string(mapping.uv_set) + "; tripla reads TEXCOORD_0 to " +
+             std::to_string(kMaxUvSets - 1) + ", so the factor is used alone");
+        mapping = {};
+        return -1;
+    }
+    return t;
 }
 
 bool GltfContext::material_needs_uv(std::uint32_t material) const {

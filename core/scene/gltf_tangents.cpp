@@ -75,8 +75,10 @@ std::vector<VertexTangent> primitive_tangents(GltfContext& cx, const PrimitiveTa
             normals[c] = unit_or_zero(cross(p1 - p0, p2 - p0));
         }
         if (!in.uvs.empty()) {
-            uvs[2 * c] = in.uvs[2 * v];
-            uvs[2 * c + 1] = in.uvs[2 * v + 1];
+            const double u = in.uvs[2 * v], w = in.uvs[2 * v + 1];
+            const auto m = [&](std::size_t i) { return static_cast<double>(in.uv_mapping.m[i]); };
+            uvs[2 * c] = in.uv_mapping.identity ? u : m(0) * u + m(1) * w + m(2);
+            uvs[2 * c + 1] = in.uv_mapping.identity ? w : m(3) * u + m(4) * w + m(5);
         }
         view_corners[c] = static_cast<std::uint32_t>(c);
     }

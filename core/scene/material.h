@@ -58,6 +58,8 @@ struct Material {
     TextureMapping base_color_mapping;          // uv set and transform of each texture
     TextureMapping metallic_roughness_mapping;
     TextureMapping emissive_mapping;
+    TextureMapping normal_mapping;        // tangents come from its set, transformed (gltf_tangents.cpp)
+    TextureMapping transmission_mapping;
 
     bool has_transmission() const noexcept { return transmission > 0 || transmission_texture >= 0; }
     bool thin_walled() const noexcept { return !(thickness > 0); }

@@ -50,9 +50,10 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
     p.thin_walled = m.thin_walled();
     p.burley_diffuse = m.diffuse_model == DiffuseModel::burley;
     p.transmission = m.transmission;
-    if (m.transmission_texture >= 0)
-        p.transmission *= sample_texture(textures[static_cast<std::size_t>(m.transmission_texture)],
-                                         uvs.set[0].u, uvs.set[0].v).r;  // TEXCOORD_0, untransformed
+    if (m.transmission_texture >= 0) {
+        const TexCoord uv = uvs.at(m.transmission_mapping);
+        p.transmission *= sample_texture(textures[static_cast<std::size_t>(m.transmission_texture)], uv.u, uv.v).r;
+    }
     if (m.metallic_roughness_texture >= 0) {
         const TexCoord uv = uvs.at(m.metallic_roughness_mapping);
         const Rgba t = sample_texture(

@@ -105,6 +105,40 @@ TEST(LoadGltfNormalMap, MirrorSeamSplitsSharedVertices) {
     }
 }
 
+TEST(LoadGltfNormalMap, TangentsFollowTheTexturesTransform) {
+    // KHR_texture_transform rotation pi/2: u' = v = 1 - y (kSquare's uvs are u = x,
+    // v = 1 - y), so the texture's u axis, and the tangent, point along -y; a rotation keeps
+    // the handedness.
+    TestGltf g = normal_mapped_square(
+        {{"normalTexture", {{"index", 0}, {"extensions", {{"KHR_texture_transform", {{"rotation", M_PI / 2}}}}}}}});
+    g.doc["extensionsUsed"] = {"KHR_texture_transform"};
+    const Scene s = g.load();
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+    ASSERT_FALSE(s.materials[0].normal_mapping.identity);
+    ASSERT_EQ(s.vertex_tangent.size(), 4u);
+    for (const VertexTangent& t : s.vertex_tangent) {
+        EXPECT_NEAR(t.xyz.x, 0.0f, 1e-6f);
+        EXPECT_NEAR(t.xyz.y, -1.0f, 1e-6f);
+        EXPECT_EQ(t.w, 1.0f);
+    }
+}
+
+TEST(LoadGltfNormalMap, TangentsComeFromTheTexturesUvSet) {
+    // TEXCOORD_1 = (1 - u, v) of TEXCOORD_0: mirrored in u, so the tangent is -x with the
+    // other handedness; TEXCOORD_0 is then read by no texture and not stored.
+    const std::vector<float> uv1 = {1, 1, 0, 1, 0, 0, 1, 0};
+    TestGltf g = normal_mapped_square({{"normalTexture", {{"index", 0}, {"texCoord", 1}}}});
+    const int tex1 = g.accessor(g.view(uv1.data(), uv1.size() * 4), 5126, 4, "VEC2");
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = tex1;
+    const Scene s = g.load();
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+    EXPECT_EQ(s.materials[0].normal_mapping.uv_set, 1u);
+    EXPECT_EQ(s.extra_uv_sets[0].size(), 4u);
+    EXPECT_TRUE(s.vertex_uv.empty());
+    ASSERT_EQ(s.vertex_tangent.size(), 4u);
+    for (const VertexTangent& t : s.vertex_tangent) EXPECT_EQ(t, (VertexTangent{{-1, 0, 0}, -1}));
+}
+
 TEST(LoadGltfNormalMap, SceneWithoutNormalMapsStoresNoTangents) {
     TestGltf g;
     g.root({{"mesh", g.mesh_of(kSquare, {0, 1, 2, 0, 2, 3})}});
@@ -175,6 +209,30 @@ TEST(LoadGltfTransmission, FactorsOfTheThreeExtensions) {
     EXPECT_EQ(m.attenuation_color, (Vec3f{0.5f, 1, 0.25f}));
     EXPECT_TRUE(m.has_transmission());
     EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+}
+
+TEST(LoadGltfTransmission, TextureReadsItsUvSetAndTransform) {
+    TestGltf g = normal_mapped_square();  // the square with a PNG texture 0 and TEXCOORD_0
+    g.doc["materials"][0] = {{"extensions",
+                              {{"KHR_materials_transmission",
+                                {{"transmissionFactor", 1},
+                                 {"transmissionTexture",
+                                  {{"index", 0},
+                                   {"texCoord", 2},
+                                   {"extensions", {{"KHR_texture_transform", {{"scale", {2, 2}}}}}}}}}}}}};
+    g.doc["extensionsUsed"] = {"KHR_materials_transmission", "KHR_texture_transform"};
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_2"] =
+        g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"];
+    const Scene s = g.load();
+    EXPECT_TRUE(s.warnings.empty()) << s.warnings[0];
+    const Material& m = s.materials[0];
+    EXPECT_EQ(m.transmission_texture, 0);
+    EXPECT_EQ(m.transmission_mapping.uv_set, 2u);
+    const TexCoord scaled = m.transmission_mapping.apply({0.25f, 0.5f});
+    EXPECT_EQ(scaled.u, 0.5f);
+    EXPECT_EQ(scaled.v, 1.0f);
+    EXPECT_EQ(s.extra_uv_sets[1].size(), 4u);  // TEXCOORD_2 stored, TEXCOORD_0 not
+    EXPECT_TRUE(s.vertex_uv.empty());
 }
 
 TEST(LoadGltfTransmission, DefaultsAreThinWalledWithoutAttenuation) {
