@@ -1,12 +1,13 @@
 // Blender 3.4's glTF exports (scenes/blender) rendered by tripla against Cycles rendering
 // the same files (refs/blender), and the proof that the comparison catches what issue 17
 // fixed: the 683x unit error, a texture without its KHR_texture_transform or on the wrong
-// uv set, and lost vertex colours. Numbers and commands: README.md here, "Blender scenes".
+// uv set, lost vertex colours, an ignored normal map and thin-walled Blender glass. Numbers and commands: README.md here, "Blender scenes".
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blender_case.h"
@@ -54,6 +55,14 @@ void expect_fails(const BlenderCase& c, const Scene& edited, const char* what) {
     EXPECT_NE(failures(m, c.thresholds), "") << what << " passed: " << to_string(m);
 }
 
+// Applies `edit` to every material; true when it changed one (it returns whether it did).
+template <class Edit>
+bool edit_materials(Scene& s, Edit edit) {
+    bool edited = false;
+    for (Material& m : s.materials) edited = edit(m) || edited;
+    return edited;
+}
+
 TEST(BlenderBias, LightsReadAsRadiometricFail) {
     // tripla before issue 17: candela used as W/sr, 683 x too bright.
     const BlenderCase& c = find_blender_case("product");
@@ -65,13 +74,11 @@ TEST(BlenderBias, LightsReadAsRadiometricFail) {
 TEST(BlenderBias, TextureWithoutItsTransformFails) {
     const BlenderCase& c = find_blender_case("textured");
     Scene s = blender_scene(c);
-    bool edited = false;
-    for (Material& m : s.materials)
-        if (m.base_color_texture >= 0 && !m.base_color_mapping.identity) {
-            m.base_color_mapping = TextureMapping{};
-            edited = true;
-        }
-    ASSERT_TRUE(edited) << "the textured scene has no KHR_texture_transform";
+    ASSERT_TRUE(edit_materials(s, [](Material& m) {
+        if (m.base_color_texture < 0 || m.base_color_mapping.identity) return false;
+        m.base_color_mapping = TextureMapping{};
+        return true;
+    })) << "the textured scene has no KHR_texture_transform";
     expect_fails(c, s, "KHR_texture_transform ignored");
 }
 
@@ -79,13 +86,11 @@ TEST(BlenderBias, TextureOnTheFirstUvSetFails) {
     const BlenderCase& c = find_blender_case("vertex-colours");
     Scene s = blender_scene(c);
     ASSERT_FALSE(s.extra_uv_sets.empty()) << "the scene stores no TEXCOORD_1";
-    bool edited = false;
-    for (Material& m : s.materials)
-        if (m.base_color_texture >= 0 && m.base_color_mapping.uv_set == 1) {
-            m.base_color_mapping.uv_set = 0;
-            edited = true;
-        }
-    ASSERT_TRUE(edited);
+    ASSERT_TRUE(edit_materials(s, [](Material& m) {
+        if (m.base_color_texture < 0 || m.base_color_mapping.uv_set != 1) return false;
+        m.base_color_mapping.uv_set = 0;
+        return true;
+    }));
     // The file's TEXCOORD_0 is not stored (no texture reads it); make_scenes.py wrote
     // TEXCOORD_1 = 2 x TEXCOORD_0 with u and v swapped, and the checker is symmetric in u
     // and v, so TEXCOORD_1 / 2 reads what TEXCOORD_0 would.
@@ -117,13 +122,8 @@ TEST(BlenderBias, IgnoredNormalMapFails) {
     // tripla before issue 17: the normal texture dropped, geometric shading normals.
     const BlenderCase& c = find_blender_case("normal-map-cycles");
     Scene s = blender_scene(c);
-    bool edited = false;
-    for (Material& m : s.materials)
-        if (m.normal_texture >= 0) {
-            m.normal_texture = -1;
-            edited = true;
-        }
-    ASSERT_TRUE(edited) << "the normal-map scene has no normal texture";
+    ASSERT_TRUE(edit_materials(s, [](Material& m) { return std::exchange(m.normal_texture, -1) >= 0; }))
+        << "the normal-map scene has no normal texture";
     expect_fails(c, s, "normal map ignored");
 }
 
@@ -132,13 +132,11 @@ TEST(BlenderBias, ThinWalledGlassFails) {
     // where Cycles refracts it as a solid.
     const BlenderCase& c = find_blender_case("glass-cycles");
     Scene s = blender_scene(c);
-    bool edited = false;
-    for (Material& m : s.materials)
-        if (m.has_transmission()) {
-            m.thickness = 0;
-            edited = true;
-        }
-    ASSERT_TRUE(edited) << "the glass scene has no transmitting material";
+    ASSERT_TRUE(edit_materials(s, [](Material& m) {
+        if (!m.has_transmission()) return false;
+        m.thickness = 0;
+        return true;
+    })) << "the glass scene has no transmitting material";
     expect_fails(c, s, "glass thin-walled");
 }
 
