@@ -135,6 +135,12 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->type_name("EV")
         ->check(CLI::Range(-64.0, 64.0))
         ->capture_default_str();
+    std::string instancing = "auto";
+    app.add_option("--instancing", instancing,
+                   "meshes drawn by several nodes: auto = stored once and traced through a two-level BVH "
+                   "(unless emissive), off = copied per node into one flattened BVH")
+        ->check(CLI::IsMember({std::string("auto"), std::string("off")}))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -208,6 +214,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     }
     r.isect = *parse_isect(isect);
     o.light_units = *parse_light_units(light_units);
+    o.instancing = instancing == "off" ? Instancing::flatten : Instancing::automatic;
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
     if (sample_range.size() == 2) {
         r.sample_first = sample_range[0];

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/render_options.h"
+#include "scene/instances.h"
 #include "scene/light_units.h"
 
 namespace tripla::app {
@@ -31,6 +32,8 @@ struct CliOptions {
     RenderOptions render;
     /// --light-units: how KHR_lights_punctual intensities are read (scene/light_units.h).
     LightUnits light_units = LightUnits::photometric;
+    /// --instancing auto|off (scene/instances.h).
+    Instancing instancing = Instancing::automatic;
     /// --exposure: display scale 2^EV of the written radiance (image/exposure.h).
     double exposure_ev = 0;
     std::optional<MergeOptions> merge;  ///< set: the merge subcommand, nothing else applies

@@ -33,6 +33,7 @@ tripla::LoadOptions load_options(const tripla::app::CliOptions& o) {
     tripla::LoadOptions options;
     options.max_memory_bytes = o.max_memory;
     options.light_units = o.light_units;
+    options.instancing = o.instancing;
     return options;
 }
 

@@ -80,12 +80,12 @@ public:
         int pass_through = 0;
         for (std::uint32_t depth = 0;;) {
             TraceHit th;
-            std::uint32_t tri = 0;
-            if (!accel_.closest(ray, th, tri)) {
+            std::uint32_t tri = 0, instance = kNoInstance;
+            if (!accel_.closest(ray, th, tri, instance)) {
                 add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
-            SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma);
             const Material& material = *sh.material;
             GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
             if (has_normal_maps_ && material.normal_texture >= 0)
@@ -218,9 +218,9 @@ private:
         // (render/alpha_blend.h).
         for (int i = 0; i < 64; ++i) {
             TraceHit th;
-            std::uint32_t tri = 0;
-            if (!accel_.closest(shadow, th, tri)) return true;
-            const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            std::uint32_t tri = 0, instance = kNoInstance;
+            if (!accel_.closest(shadow, th, tri, instance)) return true;
+            const SurfaceHit h = make_surface_hit(scene_, tri, instance, th.beta, th.gamma);
             const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
             if (!masked_out(*h.material, p.alpha) && !blended_out(*h.material, p.alpha, shadow.o, shadow.d))
                 return false;

@@ -16,10 +16,17 @@ inline void apply_normal_map(const Scene& scene, SurfaceHit& sh, float beta, flo
     const VertexTangent& t0 = scene.vertex_tangent[iv[0]];
     const VertexTangent& t1 = scene.vertex_tangent[iv[1]];
     const VertexTangent& t2 = scene.vertex_tangent[iv[2]];
-    const Vec3f tangent = alpha * t0.xyz + beta * t1.xyz + gamma * t2.xyz;
+    Vec3f tangent = alpha * t0.xyz + beta * t1.xyz + gamma * t2.xyz;
     // A face's corners share their handedness (MikkTSpace groups by it); for a TANGENT
     // attribute that mixes them, the interpolated sign decides.
-    const float w = alpha * t0.w + beta * t1.w + gamma * t2.w;
+    float w = alpha * t0.w + beta * t1.w + gamma * t2.w;
+    if (sh.instance) {
+        // Object-space tangents of a prototype (scene/instances.h): a tangent is a direction
+        // in the surface, so it maps by M itself; a mirroring M flips the handedness, as the
+        // loader does for a flattened copy (gltf_tangents.cpp).
+        tangent = transform_vector(sh.instance->world_from_object, tangent);
+        if (determinant3(sh.instance->world_from_object) < 0) w = -w;
+    }
     const Rgba texel =
         sample_texture(scene.textures[static_cast<std::size_t>(m.normal_texture)], sh.uv.u, sh.uv.v);
     sh.ns = normal_mapped(sh.ns, tangent, w, texel, m.normal_scale);

@@ -49,6 +49,10 @@ struct RenderStats {
     double sah_cost = 0;
     double bytes_per_tri = 0;
     std::size_t bvh_degenerate = 0;
+    /// Instancing (scene/instances.h, render/accel.h): 0 instances for one flattened BVH.
+    std::size_t instances = 0, prototypes = 0;
+    std::uint64_t drawn_triangles = 0;  ///< triangles traced, each instance's counted
+    std::size_t accel_bytes = 0;        ///< nodes, packs, slot maps, top level
     std::uint64_t camera_rays = 0, bounce_rays = 0, shadow_rays = 0;
     std::uint64_t nonfinite_samples = 0;
     std::size_t lights = 0;     ///< light sampler entries (emissive triangles + punctual + environment)

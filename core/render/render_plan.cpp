@@ -15,6 +15,11 @@ namespace {
 // 300 B covers both.
 constexpr std::uint64_t kRenderBytesPerTriangle = 300;
 
+// Per instance (scene/instances.h), beyond the scene's 100 B record: the top-level build's
+// box, id and refs (24 + 4 + 2 x 32 B) and about two 32-byte nodes and a slot in the
+// finished top level (render/accel.h, one instance per leaf).
+constexpr std::uint64_t kRenderBytesPerInstance = 24 + 4 + 2 * 32 + 2 * 32 + 4;
+
 // The film: per pixel three double sums and two counters (image/film.h), eight more
 // doubles with AOVs, and the result's floats (3 RGB + 7 AOV) and the EXR's copy of them.
 std::uint64_t film_bytes(std::uint64_t pixels, bool aovs) {
@@ -81,7 +86,8 @@ RenderPlan plan_render(const Scene& scene, const RenderOptions& options) {
     plan.samples_per_pixel = samples_taken(options);
 
     plan.memory.scene = scene_bytes(scene);
-    plan.memory.accel = scene.triangles.size() * kRenderBytesPerTriangle;
+    // Unique triangles: a prototype's BVH is built once however many instances draw it.
+    plan.memory.accel = scene.triangles.size() * kRenderBytesPerTriangle + scene.instances.size() * kRenderBytesPerInstance;
     plan.memory.film = film_bytes(std::uint64_t{plan.region.width()} * plan.region.height(), options.aovs.any());
     return plan;
 }

@@ -2,6 +2,8 @@
 
 #include "render/surface_attributes.h"
 
+#include "geom/instance_point.h"
+
 #include <cmath>
 
 namespace tripla {
@@ -23,6 +25,25 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     h.uv = h.uvs.set[0];
     h.vertex_color = interpolate_color(scene, iv, beta, gamma);
     h.material = &scene.materials[scene.triangle_material[triangle]];
+    return h;
+}
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uint32_t instance, float beta,
+                            float gamma) {
+    SurfaceHit h = make_surface_hit(scene, triangle, beta, gamma);
+    if (instance == kNoInstance) return h;
+    const MeshInstance& inst = scene.instances[instance];
+    h.instance = &inst;
+    h.point = instance_point_to_world(h.point, inst);
+    // cross(M a, M b) = det(M) M^-T cross(a, b): the world winding's normal.
+    const Vec3f ng = normalize(transform_normal(inst.object_from_world, h.ng));
+    h.ng = determinant3(inst.world_from_object) < 0 ? -ng : ng;
+    h.spawn_normal = normalize(h.ng);
+    if (h.ns.x != 0.0f || h.ns.y != 0.0f || h.ns.z != 0.0f) {
+        const Vec3f ns = transform_normal(inst.object_from_world, h.ns);
+        const float len2 = dot(ns, ns);
+        h.ns = (len2 > 0.0f && std::isfinite(len2)) ? ns / std::sqrt(len2) : Vec3f{};
+    }
     return h;
 }
 

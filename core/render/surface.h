@@ -24,9 +24,20 @@ struct SurfaceHit {
     Rgba vertex_color{1, 1, 1, 1};  ///< COLOR_0, white without vertex colours
     std::uint32_t triangle = 0;
     const Material* material = nullptr;
+    /// The instance the triangle was hit through (scene/instances.h), or null for a
+    /// flattened triangle. Everything above is in world space either way.
+    const MeshInstance* instance = nullptr;
 };
 
 SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma);
+
+/// The same for a hit through `instance` (kNoInstance: a flattened triangle, the function
+/// above): computed from the prototype's object-space vertices, then taken to world space.
+/// The point and its error bound by geom/instance_point.h; normals by the inverse
+/// transpose, ng negated for a mirroring transform so that it follows the world-space
+/// winding like a flattened copy's (v1 - v0) x (v2 - v0) does.
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uint32_t instance, float beta,
+                            float gamma);
 
 /// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
 /// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the

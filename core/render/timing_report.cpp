@@ -42,6 +42,10 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate},
                 {"build_threads", s.build_threads},
                 {"build_share", build_and_render_ms > 0 ? s.build_ms / build_and_render_ms : 0.0}};
+    if (s.instances > 0)
+        j["instancing"] = {{"instances", s.instances}, {"prototypes", s.prototypes},
+                           {"unique_triangles", c.triangles}, {"drawn_triangles", s.drawn_triangles},
+                           {"accel_bytes", s.accel_bytes}};
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
     if (!c.env_file.empty()) {
@@ -67,6 +71,11 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
                   s.build_ms + s.render_ms > 0 ? 100.0 * s.build_ms / (s.build_ms + s.render_ms) : 0.0,
                   s.build_threads, s.render_ms, rays_per_second(s) * 1e-6);
     std::string summary = buf;
+    if (s.instances > 0) {
+        std::snprintf(buf, sizeof buf, "; %zu instances of %zu meshes: %zu unique triangles drawn as %llu",
+                      s.instances, s.prototypes, c.triangles, static_cast<unsigned long long>(s.drawn_triangles));
+        summary += buf;
+    }
     if (!c.env_file.empty()) {
         std::snprintf(buf, sizeof buf, "; environment %ux%u: load %.0f ms, sampling tables %.1f ms", s.environment.width,
                       s.environment.height, c.env_load_ms, s.environment.build_ms);

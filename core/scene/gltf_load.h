@@ -49,6 +49,10 @@ struct LoadOptions {
     std::uint64_t max_file_bytes = 0xFFFFFFFFu;
     /// How KHR_lights_punctual intensities convert to W/sr and W/m² (`--light-units`).
     LightUnits light_units = LightUnits::photometric;
+    /// Meshes referenced by several nodes: copied per node (flatten, every triangle in world
+    /// space in RAYS.md order, what tools writing RAYS.md files need) or stored once and
+    /// instanced by the rule of scene/instances.h (`tripla --instancing auto`, the default).
+    Instancing instancing = Instancing::flatten;
 };
 
 /// The extensions `load_gltf` implements (allowed in extensionsRequired).

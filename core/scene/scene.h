@@ -22,6 +22,7 @@
 #include "geom/triangle.h"
 #include "math/bounds.h"
 #include "scene/camera.h"
+#include "scene/instances.h"
 #include "scene/light.h"
 #include "scene/light_units.h"
 #include "scene/material.h"
@@ -61,10 +62,18 @@ struct Scene {
     std::vector<std::uint32_t> emissive_triangles;
     std::vector<Camera> cameras;  // in walk order (node order), one per camera node
     Bounds3f bounds;              // world bounds of the (finite) vertices
+    /// Meshes drawn by several nodes without copies (scene/instances.h): empty unless the
+    /// load used Instancing::automatic and some mesh qualified. Prototype triangles follow
+    /// the world-space ones in the arrays above, in object space.
+    std::vector<MeshPrototype> prototypes;
+    std::vector<MeshInstance> instances;
 
     // What the load found, for `tripla --info` and the tests.
     std::size_t mesh_count = 0;            // meshes referenced by the walked nodes
     std::size_t instance_count = 0;        // nodes with a mesh visited by the walk
+    /// Triangles the render traces, counting each instance's prototype once per instance
+    /// (= triangles.size() when nothing is instanced).
+    std::uint64_t drawn_triangle_count = 0;
     std::size_t degenerate_triangles = 0;  // zero-area triangles (geom/triangle_geometry.h)
     std::size_t strip_fan_triangles = 0;   // triangles converted from strips and fans
     std::size_t skipped_primitives = 0;    // points and lines
@@ -77,5 +86,10 @@ struct Scene {
     /// The peak of the loader's memory estimate (scene/memory_budget.h), in bytes.
     std::uint64_t estimated_bytes = 0;
 };
+
+/// The flattened (world-space) triangles are [0, world_triangle_count(s)) (scene/instances.h).
+inline std::uint32_t world_triangle_count(const Scene& s) noexcept {
+    return s.prototypes.empty() ? static_cast<std::uint32_t>(s.triangles.size()) : s.prototypes.front().first_triangle;
+}
 
 }  // namespace tripla

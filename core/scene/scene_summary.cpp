@@ -40,7 +40,7 @@ std::size_t scene_bytes(const Scene& s) noexcept {
                     vector_bytes(s.vertex_tangent) +
                     vector_bytes(s.materials) + vector_bytes(s.textures) +
                     vector_bytes(s.lights) + vector_bytes(s.emissive_triangles) +
-                    vector_bytes(s.cameras);
+                    vector_bytes(s.cameras) + vector_bytes(s.prototypes) + vector_bytes(s.instances);
     for (const Texture& t : s.textures) b += vector_bytes(t.texels);
     for (const auto& set : s.extra_uv_sets) b += vector_bytes(set);
     return b + vector_bytes(s.extra_uv_sets) + vector_bytes(s.vertex_color);
@@ -73,6 +73,10 @@ std::string scene_summary(const Scene& s, double load_ms) {
                   s.degenerate_triangles, s.strip_fan_triangles);
     out += format("meshes:     %zu in %zu instances (%zu point/line primitives skipped)\n",
                   s.mesh_count, s.instance_count, s.skipped_primitives);
+    if (!s.instances.empty())
+        out += format("instancing: %zu meshes stored once, drawn by %zu nodes: %zu unique triangles trace as %llu\n",
+                      s.prototypes.size(), s.instances.size(), s.triangles.size(),
+                      static_cast<unsigned long long>(s.drawn_triangle_count));
     std::string stored = "normals";
     std::string sets;
     if (!s.vertex_uv.empty()) sets += "0";

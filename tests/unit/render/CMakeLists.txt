@@ -6,3 +6,6 @@ tripla_add_tests(tripla_tests_split LABEL quick TIMEOUT 120 SOURCES split_merge_
 target_compile_definitions(tripla_tests_split PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tripla_tests_split PRIVATE nlohmann_json::nlohmann_json)
 target_link_libraries(tripla_tests_render PRIVATE nlohmann_json::nlohmann_json)
+tripla_add_tests(tripla_tests_instancing LABEL quick TIMEOUT 120 SOURCES instancing_test.cpp)
+target_compile_definitions(tripla_tests_instancing PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tripla_tests_instancing PRIVATE nlohmann_json::nlohmann_json)

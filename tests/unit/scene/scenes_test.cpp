@@ -73,3 +73,21 @@ TEST(GenScenes, KhronosValidatorFindsNoErrors) {
 }
 
 }  // namespace
+
+// scenes/instanced.gltf (issue 18, instancing) has its own generator too.
+namespace {
+TEST(GenScenes, RegeneratesTheInstancedScene) {
+    if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
+    const std::filesystem::path out =
+        std::filesystem::temp_directory_path() / ("tripla_gen_instanced_" + std::to_string(getpid()));
+    std::filesystem::remove_all(out);
+    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes/gen_instanced.py").string() +
+                            "' --out '" + out.string() + "'";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string committed = slurp(kSource / "scenes/instanced.gltf");
+    ASSERT_FALSE(committed.empty());
+    EXPECT_TRUE(committed == slurp(out / "instanced.gltf"))
+        << "scenes/instanced.gltf differs from a fresh run of tools/gen_scenes/gen_instanced.py";
+    std::filesystem::remove_all(out);
+}
+}  // namespace
