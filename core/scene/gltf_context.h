@@ -57,6 +57,7 @@ class GltfContext {
     Scene& scene;
     MemoryBudget* budget = nullptr;  // the load's (scene/memory_budget.h); set before use
     std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
+    std::size_t draw = 0;            // 1-based walk index of the node whose mesh is being added
 
     /// Records a warning once (repeats of the same text are dropped).
     void warn(const std::string& w) {

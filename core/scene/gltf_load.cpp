@@ -384,8 +384,10 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
                               detail::extras_kept_bytes_per_vertex(cx, p) +
                               (stores_tangents ? sizeof(VertexTangent) : 0)));
     cx.budget->reserve(transient + kept,
-                       what + " (" + std::to_string(triangles_est) + " triangles, instance " +
-                           std::to_string(cx.scene.instance_count) + ")");
+                       what + " (" + std::to_string(triangles_est) + " triangles, " +
+                           (prototype ? std::string("stored once for its instances")
+                                      : "instance " + std::to_string(cx.draw)) +
+                           ")");
 
     const std::vector<double> pos =
         detail::read_attribute(cx, pos_acc, 3, "POSITION", detail::AllowNormalized::no);
@@ -676,6 +678,7 @@ void add_mesh_draws(detail::GltfContext& cx, const std::vector<MeshDraw>& draws)
     std::vector<std::uint32_t> prototype_of(m.meshes.size(), no_prototype);
     std::vector<Mat4d> instance_world;  // the double transforms, for the world bounds
     for (const MeshDraw& d : draws) {
+        ++cx.draw;
         const auto mi = static_cast<std::size_t>(d.mesh);
         const std::optional<MeshInstance> inst = instanced[mi] ? instance_of(d.world_from_object) : std::nullopt;
         if (!inst) {

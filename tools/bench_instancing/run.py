@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Instancing benchmark (issue 18): scene data, peak RSS, BVH build time and Mrays/s of
+tripla with `--instancing off` (one flattened BVH) and `--instancing auto` (two levels) on
+scenes made by make_instances.py. Peak RSS is /usr/bin/time -v's "Maximum resident set
+size"; scene data is `tripla --info`'s; build ms and Mrays/s come from the render's
+--report JSON. Each render is repeated --runs times (after one untimed warm-up of the
+first) and the medians are printed as a markdown table. A flattened scene that does not
+fit in the memory limit is refused by tripla's estimate before it loads; the table says so.
+Not a test (timings never are).
+
+usage: run.py TRIPLA OUTDIR [--runs 3] [--spp 4] [--width 320] [--height 240] [--max-memory 4G]
+"""
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+CASES = [  # name, instances, triangles of the mesh
+    ('1 x 3,936', 1, 3936),
+    ('500 x 3,936', 500, 3936),
+    ('5,000 x 100k (issue 15)', 5000, 100_000),
+    ('10,000 x 100k', 10_000, 100_000),
+]
+
+
+def peak_rss_kib(stderr):
+    m = re.search(r'Maximum resident set size \(kbytes\): (\d+)', stderr)
+    return int(m.group(1)) if m else None
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument('tripla')
+    p.add_argument('out')
+    p.add_argument('--runs', type=int, default=3)
+    p.add_argument('--spp', type=int, default=4)
+    p.add_argument('--width', type=int, default=320)
+    p.add_argument('--height', type=int, default=240)
+    p.add_argument('--max-memory', default='4G',
+                   help="tripla's --max-memory: a flattened billion-triangle scene is refused by the "
+                        "estimate instead of filling a shared machine (default 4G)")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    rows = []
+    for name, instances, triangles in CASES:
+        scene = os.path.join(a.out, 'inst_%d_%d.glb' % (instances, triangles))
+        if not os.path.exists(scene):
+            subprocess.run([sys.executable, os.path.join(HERE, 'make_instances.py'), scene,
+                            '--instances', str(instances), '--triangles', str(triangles)], check=True)
+        for mode in ('off', 'auto'):
+            info = subprocess.run([a.tripla, '--info', scene, '--instancing', mode, '--max-memory', a.max_memory],
+                                  capture_output=True, text=True)
+            m = re.search(r'memory:\s+([\d.]+) MiB scene data', info.stdout)
+            scene_mib = float(m.group(1)) if m else None
+            runs = []
+            refused = None
+            for k in range(a.runs + 1):
+                report = os.path.join(a.out, 'report.json')
+                cmd = ['/usr/bin/time', '-v', a.tripla, scene, '--instancing', mode, '--env', '1,1,1',
+                       '--spp', str(a.spp), '--width', str(a.width), '--height', str(a.height),
+                       '-o', os.path.join(a.out, 'render.exr'), '--report', report, '-f', '--max-memory', a.max_memory]
+                r = subprocess.run(cmd, capture_output=True, text=True)
+                if r.returncode != 0:
+                    refused = [line for line in r.stderr.splitlines() if line.startswith('tripla:')]
+                    refused = refused[0] if refused else 'exit %d' % r.returncode
+                    runs.append({'rss': peak_rss_kib(r.stderr)})
+                    break
+                if k == 0 and a.runs > 1:
+                    continue  # warm-up
+                with open(report) as f:
+                    j = json.load(f)
+                runs.append({'rss': peak_rss_kib(r.stderr), 'build_ms': j['time_ms']['build'],
+                             'load_ms': j['time_ms']['load'], 'mrays': j['rays']['mrays_per_s']})
+            row = {'case': name, 'mode': mode, 'scene_mib': scene_mib,
+                   'rss_mib': statistics.median(x['rss'] for x in runs) / 1024.0 if runs[0]['rss'] else None}
+            if refused:
+                row['refused'] = refused
+            else:
+                for key in ('build_ms', 'load_ms', 'mrays'):
+                    row[key] = statistics.median(x[key] for x in runs)
+            rows.append(row)
+            print(json.dumps(row), flush=True)
+    with open(os.path.join(a.out, 'results.json'), 'w') as f:
+        json.dump(rows, f, indent=1)
+    print()
+    print('| scene | --instancing | scene data MiB | peak RSS MiB | load ms | build ms | Mrays/s |')
+    print('|---|---|---:|---:|---:|---:|---:|')
+    for r in rows:
+        if 'refused' in r:
+            print('| %s | %s | %s | %s | refused: %s | | |' % (
+                r['case'], r['mode'], '%.2f' % r['scene_mib'] if r['scene_mib'] else '-',
+                '%.0f' % r['rss_mib'] if r['rss_mib'] else '-', r['refused'].replace('|', '/')))
+        else:
+            print('| %s | %s | %.2f | %.0f | %.0f | %.0f | %.2f |' % (
+                r['case'], r['mode'], r['scene_mib'], r['rss_mib'], r['load_ms'], r['build_ms'], r['mrays']))
+
+
+if __name__ == '__main__':
+    main()
