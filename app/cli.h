@@ -8,6 +8,7 @@
 #include "render/render_options.h"
 #include "scene/instances.h"
 #include "scene/light_units.h"
+#include "scene/shading_convention.h"
 
 namespace tripla::app {
 
@@ -34,6 +35,8 @@ struct CliOptions {
     LightUnits light_units = LightUnits::photometric;
     /// --instancing auto|off (scene/instances.h).
     Instancing instancing = Instancing::automatic;
+    /// --shading: glTF's BRDF and spot falloff, or Cycles' (scene/shading_convention.h).
+    ShadingConvention shading = ShadingConvention::gltf;
     /// --exposure: display scale 2^EV of the written radiance (image/exposure.h).
     double exposure_ev = 0;
     std::optional<MergeOptions> merge;  ///< set: the merge subcommand, nothing else applies

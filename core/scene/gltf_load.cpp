@@ -732,6 +732,15 @@ void add_mesh_draws(detail::GltfContext& cx, const std::vector<MeshDraw>& draws)
     cx.budget->release(s.instances.size() * sizeof(Mat4d));
 }
 
+/// --shading (scene/shading_convention.h), stored where shading reads it: each material's
+/// diffuse model and each spot's falloff (the default material included).
+void apply_shading_convention(Scene& scene, ShadingConvention c) {
+    scene.shading = c;
+    const bool cycles = c == ShadingConvention::cycles;
+    for (Material& m : scene.materials) m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
+    for (PunctualLight& l : scene.lights) l.spot_falloff = cycles ? SpotFalloff::cycles : SpotFalloff::gltf;
+}
+
 Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, MemoryBudget& budget) {
     Scene scene;
     detail::GltfContext cx(model, options, scene);
@@ -758,6 +767,7 @@ Scene build_scene(const tinygltf::Model& model, const LoadOptions& options, Memo
     if (scene.triangles.empty())
         detail::fail("scene " + std::to_string(scene_index) + " contains no triangles");
     cx.finish();
+    apply_shading_convention(scene, options.shading);
     return scene;
 }
 

@@ -25,6 +25,7 @@
 #include <string>
 
 #include "scene/light_units.h"
+#include "scene/shading_convention.h"
 #include "scene/memory_budget.h"
 #include "scene/scene.h"
 #include "scene/scene_error.h"
@@ -53,6 +54,8 @@ struct LoadOptions {
     /// space in RAYS.md order, what tools writing RAYS.md files need) or stored once and
     /// instanced by the rule of scene/instances.h (`tripla --instancing auto`, the default).
     Instancing instancing = Instancing::flatten;
+    /// glTF's BRDF and spot falloff, or Cycles' (`--shading`, scene/shading_convention.h).
+    ShadingConvention shading = ShadingConvention::gltf;
 };
 
 /// The extensions `load_gltf` implements (allowed in extensionsRequired).
