@@ -12,8 +12,10 @@
 #include "geom/records.h"
 #include "render/accel.h"
 #include "render/render.h"
+#include "render/render_plan.h"
 #include "render/surface.h"
 #include "scene/gltf_load.h"
+#include "scene/scene_summary.h"
 
 namespace tripla {
 namespace {
@@ -195,6 +197,49 @@ TEST(InstancedAccel, FindsTheFlattenedHitsWithTheSameShading) {
         SCOPED_TRACE(std::string(R::name()));
         expect_same_hits_as_flattened<R>();
     });
+}
+
+// The loader's budget and plan_render's estimate count each prototype once plus a small
+// record per instance (issue 15: 100k triangles x 5,000 nodes were estimated, and held, as
+// 5.2 GB of copies).
+TEST(InstancedMemory, EstimatesCountUniqueTrianglesAndInstances) {
+    test::TestGltf g;
+    std::vector<float> xyz;
+    std::vector<std::uint16_t> idx;
+    // A strip of 2,000 triangles, drawn by 200 nodes.
+    for (int i = 0; i <= 1000; ++i) {
+        xyz.insert(xyz.end(), {static_cast<float>(i), 0.0f, 0.0f, static_cast<float>(i), 1.0f, 0.0f});
+        if (i < 1000) {
+            const auto v = static_cast<std::uint16_t>(2 * i);
+            idx.insert(idx.end(), {v, static_cast<std::uint16_t>(v + 2), static_cast<std::uint16_t>(v + 1),
+                                   static_cast<std::uint16_t>(v + 1), static_cast<std::uint16_t>(v + 2),
+                                   static_cast<std::uint16_t>(v + 3)});
+        }
+    }
+    const int m = g.mesh_of(xyz, idx);
+    for (int i = 0; i < 200; ++i) g.root({{"mesh", m}, {"translation", {0, 2 * i, 0}}});
+    const Scene flat = g.load(with(Instancing::flatten));
+    const Scene inst = g.load(with(Instancing::automatic));
+    ASSERT_EQ(flat.triangles.size(), 400000u);
+    ASSERT_EQ(inst.triangles.size(), 2000u);
+    ASSERT_EQ(inst.instances.size(), 200u);
+    // The load's peak: one copy's worth plus the instance records (and the file itself).
+    const Scene one = [&] {
+        test::TestGltf g1;
+        g1.root({{"mesh", g1.mesh_of(xyz, idx)}});
+        return g1.load();
+    }();
+    EXPECT_LT(inst.estimated_bytes, 2 * one.estimated_bytes + 200 * 400);
+    EXPECT_LT(inst.estimated_bytes * 50, flat.estimated_bytes);
+    // Scene data: within 2x one copy's plus 100 bytes per instance (issue 18's target).
+    EXPECT_LE(scene_bytes(inst), 2 * scene_bytes(one) + 200 * 100);
+    RenderOptions o;
+    o.width = 32;
+    o.height = 32;
+    const RenderMemory a = plan_render(flat, o).memory, b = plan_render(inst, o).memory;
+    // 200 copies against one copy and 200 instances.
+    EXPECT_LT(b.accel * 50, a.accel);
+    EXPECT_GT(b.accel * 250, a.accel);
 }
 
 RenderOptions small(std::uint32_t spp, std::uint32_t threads) {
