@@ -6,9 +6,16 @@ size"; scene data is `tripla --info`'s; build ms and Mrays/s come from the rende
 --report JSON. Each render is repeated --runs times (after one untimed warm-up of the
 first) and the medians are printed as a markdown table. A flattened scene that does not
 fit in the memory limit is refused by tripla's estimate before it loads; the table says so.
-Not a test (timings never are).
+
+With --bench-rays, each instanced case is also traced by `tripla_bench_rays --instances`
+(tools/bench_rays: the render's two-level Accel against Embree's instances on the same
+RAYS.md ray sets, validated ray by ray against Embree, 1 thread, interleaved rounds): a
+second table gives both acceleration structures' bytes and build times, Mrays/s per ray set
+and the ratio tripla / Embree (median of the per-round ratios of the one run). Not a test
+(timings never are).
 
 usage: run.py TRIPLA OUTDIR [--runs 3] [--spp 4] [--width 320] [--height 240] [--max-memory 4G]
+              [--bench-rays TRIPLA_BENCH_RAYS [--bench-runs 5] [--min-agreement F]]
 """
 import argparse
 import json
@@ -43,9 +50,16 @@ def main():
     p.add_argument('--max-memory', default='4G',
                    help="tripla's --max-memory: a flattened billion-triangle scene is refused by the "
                         "estimate instead of filling a shared machine (default 4G)")
+    p.add_argument('--bench-rays', help='tripla_bench_rays: also time the two-level path against '
+                                        "Embree's instances (second table)")
+    p.add_argument('--bench-runs', type=int, default=5, help='interleaved rounds of tripla_bench_rays (>= 5)')
+    p.add_argument('--min-agreement', type=float,
+                   help="tripla_bench_rays --min-agreement (its default: 0.9999); a case below it is "
+                        'reported as failed validation, without numbers')
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
     rows = []
+    ray_rows = []
     for name, instances, triangles in CASES:
         scene = os.path.join(a.out, 'inst_%d_%d.glb' % (instances, triangles))
         if not os.path.exists(scene):
@@ -84,8 +98,11 @@ def main():
                     row[key] = statistics.median(x[key] for x in runs)
             rows.append(row)
             print(json.dumps(row), flush=True)
+        if a.bench_rays and instances > 1:
+            ray_rows.append(bench_rays(a, name, scene))
+            print(json.dumps(ray_rows[-1]), flush=True)
     with open(os.path.join(a.out, 'results.json'), 'w') as f:
-        json.dump(rows, f, indent=1)
+        json.dump({'render': rows, 'rays': ray_rows}, f, indent=1)
     print()
     print('| scene | --instancing | scene data MiB | peak RSS MiB | load ms | build ms | Mrays/s |')
     print('|---|---|---:|---:|---:|---:|---:|')
@@ -97,6 +114,49 @@ def main():
         else:
             print('| %s | %s | %.2f | %.0f | %.0f | %.0f | %.2f |' % (
                 r['case'], r['mode'], r['scene_mib'], r['rss_mib'], r['load_ms'], r['build_ms'], r['mrays']))
+    if ray_rows:
+        print_ray_table(ray_rows)
+
+
+def bench_rays(a, name, scene):
+    """One tripla_bench_rays --instances run (planes, 1 thread) on rays it generates."""
+    rays = os.path.join(a.out, 'rays_' + os.path.splitext(os.path.basename(scene))[0])
+    report = os.path.join(a.out, 'bench_rays.json')
+    cmd = [a.bench_rays, '--scene', scene, '--instances', '--gen-rays', rays, '--isect', 'planes',
+           '--threads', '1', '--runs', str(a.bench_runs), '--json', report]
+    if a.min_agreement is not None:
+        cmd += ['--min-agreement', str(a.min_agreement)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode not in (0, 2):
+        sys.exit('%s failed:\n%s' % (' '.join(cmd), r.stderr))
+    with open(report) as f:
+        j = json.load(f)
+    t = j['tripla'][0]
+    row = {'case': name, 'passed': j['validation']['passed'], 'tripla_bytes': t['bytes'],
+           'tripla_build_ms': t['build_ms'], 'embree_bytes': j['embree']['bytes'],
+           'embree_build_ms': j['embree']['build_ms'], 'sets': []}
+    for s, e in zip(t['sets'], j['embree']['sets']):
+        row['sets'].append({'set': s['set'], 'rays': s['rays'], 'tripla': s['st_mrays_per_s'],
+                            'embree': e['st_mrays_per_s'], 'ratio': s['st_ratio_vs_embree'],
+                            'agreement': s['embree_agreement']['agreement']})
+    return row
+
+
+def print_ray_table(ray_rows):
+    print()
+    print('| scene | accel MiB tripla / Embree | build ms tripla / Embree | set | rays | '
+          'tripla Mrays/s | Embree Mrays/s | tripla / Embree | agree with Embree |')
+    print('|---|---:|---:|---|---:|---:|---:|---:|---:|')
+    for r in ray_rows:
+        if not r['passed']:
+            print('| %s | validation failed (see bench_rays.json) | | | | | | | |' % r['case'])
+            continue
+        for k, s in enumerate(r['sets']):
+            head = ('%s | %.2f / %.2f | %.0f / %.0f' % (
+                r['case'], r['tripla_bytes'] / 2**20, r['embree_bytes'] / 2**20,
+                r['tripla_build_ms'], r['embree_build_ms'])) if k == 0 else ' | | '
+            print('| %s | %s | %d | %.2f | %.2f | %.2f | %.4f %% |' % (
+                head, s['set'], s['rays'], s['tripla'], s['embree'], s['ratio'], 100 * s['agreement']))
 
 
 if __name__ == '__main__':

@@ -2,9 +2,13 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 namespace tripla::bench {
@@ -12,19 +16,29 @@ namespace tripla::bench {
 struct EmbreeTracer::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    std::vector<RTCScene> prototypes;  ///< one scene per instanced prototype
+    /// Per geometry of the top scene (geomID, or instID[0] for an instance's hit): the index
+    /// of its first triangle in the tripla Scene, so that a hit reports the Scene's triangle.
+    std::vector<unsigned> first_triangle;
+    /// Bytes Embree holds (its memory monitor: BVHs, its copies of the transforms, and the
+    /// vertex and index buffers it allocated for us), updated from any thread.
+    std::atomic<std::int64_t> bytes{0};
 };
 
-EmbreeTracer::EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality quality) : impl_(new Impl) {
-    const RTCBuildQuality rtc_quality = quality == EmbreeQuality::low    ? RTC_BUILD_QUALITY_LOW
-                                        : quality == EmbreeQuality::high ? RTC_BUILD_QUALITY_HIGH
-                                                                         : RTC_BUILD_QUALITY_MEDIUM;
-    const auto start = std::chrono::steady_clock::now();
-    impl_->device = rtcNewDevice(nullptr);
-    if (!impl_->device) throw std::runtime_error("embree: rtcNewDevice failed");
-    impl_->scene = rtcNewScene(impl_->device);
-    rtcSetSceneBuildQuality(impl_->scene, rtc_quality);
-    RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    rtcSetGeometryBuildQuality(geom, rtc_quality);
+namespace {
+
+RTCBuildQuality rtc_quality_of(EmbreeQuality quality) {
+    return quality == EmbreeQuality::low    ? RTC_BUILD_QUALITY_LOW
+           : quality == EmbreeQuality::high ? RTC_BUILD_QUALITY_HIGH
+                                            : RTC_BUILD_QUALITY_MEDIUM;
+}
+
+/// One triangle geometry of `triangles` (their vertices in order, primID = index) attached
+/// to `scene`; returns its geomID.
+unsigned attach_triangles(RTCDevice device, RTCScene scene, std::span<const Triangle> triangles,
+                          RTCBuildQuality quality) {
+    RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetGeometryBuildQuality(geom, quality);
     const std::size_t n = triangles.size();
     // Embree pads buffers it allocates itself, as its 16-byte vertex loads require.
     auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
@@ -34,16 +48,82 @@ EmbreeTracer::EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality
     std::memcpy(vertices, triangles.data(), n * sizeof(Triangle));
     for (std::size_t i = 0; i < 3 * n; ++i) indices[i] = static_cast<unsigned>(i);
     rtcCommitGeometry(geom);
-    rtcAttachGeometry(impl_->scene, geom);
+    const unsigned id = rtcAttachGeometry(scene, geom);
     rtcReleaseGeometry(geom);
+    return id;
+}
+
+bool count_bytes(void* bytes, ssize_t delta, bool /*post*/) {
+    static_cast<std::atomic<std::int64_t>*>(bytes)->fetch_add(delta, std::memory_order_relaxed);
+    return true;  // never refuse an allocation
+}
+
+RTCDevice new_device(std::atomic<std::int64_t>& bytes) {
+    RTCDevice device = rtcNewDevice(nullptr);
+    if (!device) throw std::runtime_error("embree: rtcNewDevice failed");
+    rtcSetDeviceMemoryMonitorFunction(device, count_bytes, &bytes);
+    return device;
+}
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+EmbreeTracer::EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality quality) : impl_(new Impl) {
+    const RTCBuildQuality rtc_quality = rtc_quality_of(quality);
+    const auto start = std::chrono::steady_clock::now();
+    impl_->device = new_device(impl_->bytes);
+    impl_->scene = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(impl_->scene, rtc_quality);
+    attach_triangles(impl_->device, impl_->scene, triangles, rtc_quality);
+    impl_->first_triangle = {0};
     rtcCommitScene(impl_->scene);
-    build_ms_ =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    build_ms_ = ms_since(start);
+}
+
+EmbreeTracer::EmbreeTracer(const Scene& scene, EmbreeQuality quality) : impl_(new Impl) {
+    const RTCBuildQuality rtc_quality = rtc_quality_of(quality);
+    const auto start = std::chrono::steady_clock::now();
+    impl_->device = new_device(impl_->bytes);
+    impl_->scene = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(impl_->scene, rtc_quality);
+    const std::span<const Triangle> all(scene.triangles);
+    const std::uint32_t world = world_triangle_count(scene);
+    const auto record = [&](unsigned geom_id, unsigned first) {
+        if (impl_->first_triangle.size() <= geom_id) impl_->first_triangle.resize(geom_id + 1, 0);
+        impl_->first_triangle[geom_id] = first;
+    };
+    if (world > 0) record(attach_triangles(impl_->device, impl_->scene, all.first(world), rtc_quality), 0);
+    for (const MeshPrototype& p : scene.prototypes) {
+        RTCScene proto = rtcNewScene(impl_->device);
+        rtcSetSceneBuildQuality(proto, rtc_quality);
+        attach_triangles(impl_->device, proto, all.subspan(p.first_triangle, p.triangle_count), rtc_quality);
+        rtcCommitScene(proto);
+        impl_->prototypes.push_back(proto);
+    }
+    for (const MeshInstance& inst : scene.instances) {
+        RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_INSTANCE);
+        rtcSetGeometryInstancedScene(geom, impl_->prototypes[inst.prototype]);
+        // The same float 3x4 tripla traces with; Embree inverts it itself.
+        rtcSetGeometryTransform(geom, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, &inst.world_from_object.m[0][0]);
+        rtcCommitGeometry(geom);
+        record(rtcAttachGeometry(impl_->scene, geom), scene.prototypes[inst.prototype].first_triangle);
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(impl_->scene);
+    build_ms_ = ms_since(start);
 }
 
 EmbreeTracer::~EmbreeTracer() {
     if (impl_->scene) rtcReleaseScene(impl_->scene);
+    for (RTCScene p : impl_->prototypes) rtcReleaseScene(p);
     if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+std::size_t EmbreeTracer::bytes() const noexcept {
+    return static_cast<std::size_t>(std::max<std::int64_t>(0, impl_->bytes.load()));
 }
 
 const char* EmbreeTracer::version() { return RTC_VERSION_STRING; }
@@ -69,10 +149,14 @@ void EmbreeTracer::intersect(const std::vector<Ray>& rays, std::size_t begin, st
         rh.ray.flags = 0;
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(impl_->scene, &context, &rh);
-        hits[i] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID
-                      ? HitRecord{}
-                      : HitRecord{rh.ray.tfar, rh.hit.primID, rh.hit.u, rh.hit.v};
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+            hits[i] = HitRecord{};
+            continue;
+        }
+        const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+        hits[i] = HitRecord{rh.ray.tfar, impl_->first_triangle[top] + rh.hit.primID, rh.hit.u, rh.hit.v};
     }
 }
 

@@ -1,7 +1,10 @@
 #pragma once
 // Embree 3 on the same triangles and rays, for the in-run speed ratio and the ray-by-ray
 // agreement (compiled only when CMake finds embree; TRIPLA_HAVE_EMBREE). One geometry, the
-// scene triangles in primID order, so Embree's primID is RAYS.md's. Default scene flags; the
+// scene triangles in primID order, so Embree's primID is RAYS.md's; or (--instances) Embree's
+// own two levels: one scene per prototype in object space, one RTC_GEOMETRY_TYPE_INSTANCE
+// per instance with its float world_from_object, and the flattened triangles as one geometry
+// beside them, a hit reporting the tripla Scene's triangle index. Default scene flags; the
 // build quality is Embree's default (medium: what an Embree user gets without tuning) unless
 // asked (high: spatial splits, Embree's best trees for triangles).
 #include <memory>
@@ -10,6 +13,7 @@
 #include "geom/ray.h"
 #include "geom/triangle.h"
 #include "ray_io.h"
+#include "scene/scene.h"
 
 namespace tripla::bench {
 
@@ -19,11 +23,16 @@ enum class EmbreeQuality { low, medium, high };
 class EmbreeTracer {
 public:
     explicit EmbreeTracer(const std::vector<Triangle>& triangles, EmbreeQuality quality = EmbreeQuality::medium);
+    /// The scene's instances as Embree instances (scene/instances.h); hits report
+    /// Scene::triangles indices.
+    explicit EmbreeTracer(const Scene& scene, EmbreeQuality quality = EmbreeQuality::medium);
     ~EmbreeTracer();
     EmbreeTracer(const EmbreeTracer&) = delete;
     EmbreeTracer& operator=(const EmbreeTracer&) = delete;
 
     double build_ms() const noexcept { return build_ms_; }
+    /// What Embree's memory monitor counts as held after the build.
+    std::size_t bytes() const noexcept;
     /// rtcIntersect1 (closest) or rtcOccluded1 (occluded records) for rays [begin, end).
     void intersect(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
                    std::vector<HitRecord>& hits) const;

@@ -3,7 +3,9 @@
 // it), validates every tracer ray by ray before timing it, and reports Mrays/s (median of
 // >= 5 timed runs after one untimed warm-up) single- and multi-threaded, the ratio to
 // Embree, build and collapse times, SAH costs, bytes per triangle, node visits and triangle
-// tests per ray, as a markdown table and JSON. See tools/bench_rays/README.md.
+// tests per ray, as a markdown table and JSON. With --instances, the scene's shared meshes
+// are instanced instead (issue 18) and the render's two-level BVH is timed against Embree's
+// instances on the same rays (two_level_bench.h, run_instances). See tools/bench_rays/README.md.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
@@ -38,6 +40,7 @@
 #include "ray_gen.h"
 #include "ray_io.h"
 #include "record_bench.h"
+#include "two_level_bench.h"
 #include "scene/gltf_load.h"
 #ifdef TRIPLA_HAVE_EMBREE
 #include "embree_tracer.h"
@@ -75,6 +78,9 @@ struct Options {
     /// reaches 99.98 % on diffuse rays: run it with --min-agreement 0.999).
     double min_agreement = 0.9999;
     double t_tolerance = 1e-4;
+    /// Load with Instancing::automatic and time tripla's two-level path against Embree's
+    /// instances (two_level_bench.h) instead of the flattened BVHs.
+    bool instances = false;
 };
 
 /// The scene as the benchmark sees it: triangles (Scene order), the RAYS.md primID of each,
@@ -87,10 +93,29 @@ struct BenchScene {
     std::size_t degenerate = 0;
 };
 
+/// The camera RAYS.md's primary rays come from: --camera, else the first perspective camera,
+/// else one framing the bounds.
+CameraFrame camera_frame(const Options& opt, const std::vector<Camera>& cameras, const Bounds3f& bounds) {
+    std::optional<Camera> camera;
+    if (!opt.camera.empty()) {
+        camera = cameras[select_camera(cameras, opt.camera)];
+    } else {
+        for (const auto& c : cameras)
+            if (c.type == Camera::Type::perspective) {
+                camera = c;
+                break;
+            }
+    }
+    if (!camera) camera = frame_bounds(bounds);
+    const Mat4d& m = camera->world_from_camera;
+    const auto column = [&](int c) { return normalize(Vec3d{m(0, c), m(1, c), m(2, c)}); };
+    return CameraFrame{camera_eye(*camera), column(0), column(1), column(2), camera->yfov};
+}
+
 BenchScene load_scene(const Options& opt) {
     BenchScene s;
     const fs::path path(opt.scene);
-    std::optional<Camera> camera;
+    std::vector<Camera> cameras;
     if (path.extension() == ".tri") {
         s.triangles = read_triangles(path);
         s.prim_id.resize(s.triangles.size());
@@ -104,20 +129,9 @@ BenchScene load_scene(const Options& opt) {
         s.triangles = std::move(scene.triangles);
         s.prim_id = std::move(scene.raysmd_prim_id);
         s.bounds = scene.bounds;
-        if (!opt.camera.empty()) {
-            camera = scene.cameras[select_camera(scene.cameras, opt.camera)];
-        } else {
-            for (const auto& c : scene.cameras)
-                if (c.type == Camera::Type::perspective) {
-                    camera = c;
-                    break;
-                }
-        }
+        cameras = std::move(scene.cameras);
     }
-    if (!camera) camera = frame_bounds(s.bounds);
-    const Mat4d& m = camera->world_from_camera;
-    const auto column = [&](int c) { return normalize(Vec3d{m(0, c), m(1, c), m(2, c)}); };
-    s.camera = CameraFrame{camera_eye(*camera), column(0), column(1), column(2), camera->yfov};
+    s.camera = camera_frame(opt, cameras, s.bounds);
     return s;
 }
 
@@ -128,6 +142,9 @@ struct Agreement {
     std::size_t t_within_relative = 0;  ///< of both_hit: |dt| <= tol max(t_a, t_b) alone
     double max_scaled_dt = 0.0;         ///< max |dt| / max(t_a, t_b, |O|_inf), same prim
     double max_rel_t = 0.0;             ///< max |dt| / max(t_a, t_b), same prim
+    /// Of both_hit beyond the t tolerance: the first (tripla) or the second (Embree) array's
+    /// hit is the closer one, i.e. the other tracer passed through that surface (a hole).
+    std::size_t first_closer = 0, second_closer = 0;
     double fraction() const { return rays ? static_cast<double>(agree) / static_cast<double>(rays) : 1.0; }
     Json json() const {
         return {{"rays", rays},
@@ -139,7 +156,9 @@ struct Agreement {
                 {"agree", agree},
                 {"agreement", fraction()},
                 {"max_scaled_dt_same_prim", max_scaled_dt},
-                {"max_rel_t_same_prim", max_rel_t}};
+                {"max_rel_t_same_prim", max_rel_t},
+                {"t_beyond_tolerance_first_closer", first_closer},
+                {"t_beyond_tolerance_second_closer", second_closer}};
     }
 };
 
@@ -179,6 +198,8 @@ Agreement compare_hits(const std::vector<HitRecord>& a, const std::vector<HitRec
         if (scaled <= tol) {
             ++g.t_within;
             ++g.agree;
+        } else {
+            ++(ta < tb ? g.first_closer : g.second_closer);
         }
     }
     return g;
@@ -215,11 +236,42 @@ std::vector<RaySet> load_ray_sets(const Options& opt) {
     return sets;
 }
 
+/// Writes the ray sets of `gen` (primary rays and the secondary rays made from their hits)
+/// into --gen-rays with rays.json, and `primary_hits` as primary_hits.bin when given.
+std::vector<RaySet> write_ray_sets(const Options& opt, const CameraFrame& camera, const Bounds3f& bounds,
+                                   RaySets gen, const std::vector<HitRecord>* primary_hits,
+                                   const char* primary_hits_by) {
+    const fs::path dir(opt.gen_rays);
+    fs::create_directories(dir);
+    write_rays(dir / "primary.bin", gen.primary);
+    write_rays(dir / "diffuse.bin", gen.diffuse);
+    write_rays(dir / "shadow.bin", gen.shadow);
+    if (primary_hits) write_hits(dir / "primary_hits.bin", *primary_hits);
+    const auto vec = [](Vec3d v) { return Json::array({v.x, v.y, v.z}); };
+    const Bounds3d b(bounds);
+    Json j{{"scene", opt.scene},
+           {"width", image_width},
+           {"height", image_height},
+           {"seed", opt.seed},
+           {"counts", {{"primary", gen.primary.size()}, {"diffuse", gen.diffuse.size()},
+                       {"shadow", gen.shadow.size()}}},
+           {"camera", {{"eye", vec(camera.eye)}, {"right", vec(camera.right)},
+                       {"up", vec(camera.up)}, {"back", vec(camera.back)},
+                       {"yfov", camera.yfov}}},
+           {"light", vec(gen.light)},
+           {"bounds", {{"lo", vec(b.lo)}, {"hi", vec(b.hi)}}},
+           {"primary_hits_by", primary_hits_by}};
+    std::ofstream(dir / "rays.json") << j.dump(2) << "\n";
+    std::printf("wrote %s: %zu primary, %zu diffuse, %zu shadow rays\n", opt.gen_rays.c_str(),
+                gen.primary.size(), gen.diffuse.size(), gen.shadow.size());
+    return {{"primary", std::move(gen.primary), Query::Closest},
+            {"diffuse", std::move(gen.diffuse), Query::Closest},
+            {"shadow", std::move(gen.shadow), Query::Any}};
+}
+
 std::vector<RaySet> generate_ray_sets(const Options& opt, const BenchScene& scene,
                                       const RecordBench<PlanesTri>& planes,
                                       tbb::task_arena* arena) {
-    const fs::path dir(opt.gen_rays);
-    fs::create_directories(dir);
     RaySets gen;
     gen.primary = primary_rays(scene.camera);
     const std::vector<HitRecord> primary_hits = planes.closest(gen.primary, arena);
@@ -231,28 +283,36 @@ std::vector<RaySet> generate_ray_sets(const Options& opt, const BenchScene& scen
     for (auto& h : scene_hits)
         if (h.hit()) h.prim = scene_index[h.prim];
     secondary_rays(scene.triangles, scene.bounds, gen.primary, scene_hits, opt.seed, gen);
-    write_rays(dir / "primary.bin", gen.primary);
-    write_rays(dir / "diffuse.bin", gen.diffuse);
-    write_rays(dir / "shadow.bin", gen.shadow);
-    write_hits(dir / "primary_hits.bin", primary_hits);
-    const auto vec = [](Vec3d v) { return Json::array({v.x, v.y, v.z}); };
-    const Bounds3d b(scene.bounds);
-    Json j{{"scene", opt.scene},
-           {"width", image_width},
-           {"height", image_height},
-           {"seed", opt.seed},
-           {"counts", {{"primary", gen.primary.size()}, {"diffuse", gen.diffuse.size()},
-                       {"shadow", gen.shadow.size()}}},
-           {"camera", {{"eye", vec(scene.camera.eye)}, {"right", vec(scene.camera.right)},
-                       {"up", vec(scene.camera.up)}, {"back", vec(scene.camera.back)},
-                       {"yfov", scene.camera.yfov}}},
-           {"light", vec(gen.light)},
-           {"bounds", {{"lo", vec(b.lo)}, {"hi", vec(b.hi)}}},
-           {"primary_hits_by", "tripla binary BVH, planes"}};
-    std::ofstream(dir / "rays.json") << j.dump(2) << "\n";
-    return {{"primary", std::move(gen.primary), Query::Closest},
-            {"diffuse", std::move(gen.diffuse), Query::Closest},
-            {"shadow", std::move(gen.shadow), Query::Any}};
+    return write_ray_sets(opt, scene.camera, scene.bounds, std::move(gen), &primary_hits,
+                          "tripla binary BVH, planes");
+}
+
+/// The same ray sets for an instanced scene, from the two-level path's primary hits: each
+/// hit triangle is taken to world space by its instance's float world_from_object (as
+/// render/surface.cpp shades it), so the secondary rays follow RAYS.md's rules on the world
+/// geometry. primary_hits.bin is not written: an instanced hit has no RAYS.md primID here.
+std::vector<RaySet> generate_instanced_ray_sets(const Options& opt, const Scene& scene, const CameraFrame& camera,
+                                                const TwoLevelBench<PlanesTri>& planes, tbb::task_arena* arena) {
+    RaySets gen;
+    gen.primary = primary_rays(camera);
+    std::vector<HitRecord> hits;
+    std::vector<std::uint32_t> instances;
+    planes.closest(gen.primary, hits, instances, arena);
+    // One world triangle per hit, indexed by the hit (secondary_rays reads hit.prim).
+    std::vector<Triangle> world;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+        if (!hits[i].hit()) continue;
+        Triangle t = scene.triangles[hits[i].prim];
+        if (instances[i] != kNoInstance) {
+            const Affine3f& m = scene.instances[instances[i]].world_from_object;
+            t = Triangle{transform_point(m, t.v0), transform_point(m, t.v1), transform_point(m, t.v2)};
+        }
+        hits[i].prim = static_cast<std::uint32_t>(world.size());
+        world.push_back(t);
+    }
+    secondary_rays(world, scene.bounds, gen.primary, hits, opt.seed, gen);
+    return write_ray_sets(opt, camera, scene.bounds, std::move(gen), nullptr,
+                          "tripla two-level (render Accel), planes; primary_hits.bin not written");
 }
 
 /// FNV-1a over the node bytes and the leaf order: equal across runs, thread counts and
@@ -312,6 +372,163 @@ std::string percent(double f) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.4f %%", 100.0 * f);
     return buf;
+}
+
+/// One tracer of a ray set, as the timing rounds call it.
+struct Timed {
+    std::string bvh, isect;
+    std::function<void(tbb::task_arena*)> fn;
+    std::size_t entry = 0;  ///< index into report["tripla"] (unused for Embree)
+    Row row;
+};
+
+/// Every tracer of every set (Embree first when built), with what their closures refer to.
+struct Tracers {
+    explicit Tracers(std::size_t sets) : per_set(sets), embree_hits(sets, nullptr) {}
+    std::vector<std::vector<Timed>> per_set;
+    std::deque<std::vector<HitRecord>> hit_store;  // stable addresses for the closures
+    std::vector<std::vector<HitRecord>*> embree_hits;
+    std::vector<std::shared_ptr<const void>> keep_alive;  // the benches and Embree, to the end of the run
+};
+
+#ifdef TRIPLA_HAVE_EMBREE
+EmbreeQuality embree_quality(const Options& opt) {
+    return opt.embree_quality == "high"  ? EmbreeQuality::high
+           : opt.embree_quality == "low" ? EmbreeQuality::low
+                                         : EmbreeQuality::medium;
+}
+
+/// Adds Embree (built by the caller) as the first tracer of every set and traces each set
+/// once into the hits the others are compared with.
+void add_embree(std::shared_ptr<const EmbreeTracer> tracer, const std::vector<RaySet>& sets, int threads,
+                tbb::task_arena& arena, Tracers& tracers, Json& report, const Options& opt) {
+    const EmbreeTracer& embree = *tracer;
+    tracers.keep_alive.push_back(std::move(tracer));
+    report["embree"] = {{"version", EmbreeTracer::version()},
+                        {"build_quality", opt.embree_quality},
+                        {"instances", opt.instances},
+                        {"build_ms", embree.build_ms()},
+                        {"bytes", embree.bytes()}};
+    std::printf("embree %s build (quality %s%s): %.1f ms on %d threads, %zu bytes\n", EmbreeTracer::version(),
+                opt.embree_quality.c_str(), opt.instances ? ", instances" : "", embree.build_ms(), threads,
+                embree.bytes());
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+        const RaySet& set = sets[s];
+        auto& hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+        tracers.embree_hits[s] = &hits;
+        auto fn = [&embree, &set, &hits](tbb::task_arena* a) {
+            for_blocks(a, set.rays.size(), [&](std::size_t b, std::size_t e) {
+                if (set.query == Query::Closest) embree.intersect(set.rays, b, e, hits);
+                else embree.occluded(set.rays, b, e, hits);
+            });
+        };
+        fn(&arena);
+        Row row{set.name, "embree", "", set.rays.size(), 0, 0, 0, 0, 0, 0, "", ""};
+        tracers.per_set[s].push_back(Timed{"embree", "", fn, 0, row});
+    }
+}
+#endif
+
+/// Compares `hits` of set s with Embree's ray by ray into the row and the set's JSON.
+void agree_with_embree(const Tracers& tracers, std::size_t s, const RaySet& set,
+                       const std::vector<HitRecord>& hits, const Options& opt, Row& row, Json& sj, bool& ok) {
+    if (!tracers.embree_hits[s]) return;
+    const Agreement g = compare_hits(hits, *tracers.embree_hits[s], set.rays, opt.t_tolerance);
+    sj["embree_agreement"] = g.json();
+    row.agree = percent(g.fraction());
+    row.same_prim = g.both_hit ? percent(static_cast<double>(g.same_prim) / static_cast<double>(g.both_hit)) : "";
+    if (g.fraction() < opt.min_agreement) ok = false;
+}
+
+/// Times every tracer of each set in interleaved rounds, then prints the table and writes
+/// the JSON. Mrays/s is the median over rounds; the ratio to Embree is the median of the
+/// per-round ratios (same rays, same round). Returns the exit code.
+int time_and_report(const Options& opt, const std::vector<RaySet>& sets, Tracers& tracers, int threads,
+                    tbb::task_arena& arena, Json& report, bool ok) {
+    const bool have_embree = !sets.empty() && tracers.embree_hits[0];
+    const auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    for (std::size_t s = 0; s < sets.size(); ++s) {
+        auto& ts = tracers.per_set[s];
+        const double n = static_cast<double>(sets[s].rays.size());
+        for (const bool multi : {false, true}) {
+            std::vector<std::vector<double>> ms(ts.size()), wall(ts.size());
+            for (int round = 0; round <= opt.runs; ++round)
+                for (std::size_t k = 0; k < ts.size(); ++k) {
+                    const auto t0 = std::chrono::steady_clock::now();
+                    const double c0 = thread_cpu_ms();
+                    ts[k].fn(multi ? &arena : nullptr);
+                    // 1 thread: thread CPU time (see thread_cpu_ms); wall time kept beside it.
+                    if (round > 0) ms[k].push_back(multi ? ms_since(t0) : thread_cpu_ms() - c0);
+                    if (round > 0 && !multi) wall[k].push_back(ms_since(t0));
+                }
+            for (std::size_t k = 0; k < ts.size(); ++k) {
+                const double mrays = n / median(ms[k]) / 1e3;
+                double ratio = 0.0;
+                if (have_embree) {
+                    std::vector<double> r;
+                    for (int i = 0; i < opt.runs; ++i) r.push_back(ms[0][static_cast<std::size_t>(i)] / ms[k][static_cast<std::size_t>(i)]);
+                    ratio = median(r);
+                }
+                (multi ? ts[k].row.mt : ts[k].row.st) = mrays;
+                (multi ? ts[k].row.mt_ratio : ts[k].row.st_ratio) = ratio;
+                if (ts[k].bvh == "embree") {
+                    report["embree"]["sets"][s]["set"] = sets[s].name;
+                    report["embree"]["sets"][s][multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                    continue;
+                }
+                Json& sj = report["tripla"][ts[k].entry]["sets"][s];
+                sj[multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                sj[multi ? "mt_ms" : "st_cpu_ms"] = median(ms[k]);
+                if (!multi) sj["st_wall_mrays_per_s"] = n / median(wall[k]) / 1e3;
+                if (have_embree) sj[multi ? "mt_ratio_vs_embree" : "st_ratio_vs_embree"] = ratio;
+            }
+        }
+    }
+
+    std::printf("\n1 thread: rays per second of thread CPU time; %d threads: wall time. Medians of %d "
+                "interleaved rounds.\n", threads, opt.runs);
+    std::printf("\n| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | "
+                "%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |\n"
+                "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                threads, threads);
+    for (const auto& ts : tracers.per_set)
+        for (const Timed& t : ts) {
+            const Row& r = t.row;
+            if (t.bvh == "embree") {
+                std::printf("| %s | %zu | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |\n",
+                            r.set.c_str(), r.rays, r.st, r.mt);
+                continue;
+            }
+            char st_ratio[16] = "", mt_ratio[16] = "";
+            if (have_embree) {
+                std::snprintf(st_ratio, sizeof st_ratio, "%.2f", r.st_ratio);
+                std::snprintf(mt_ratio, sizeof mt_ratio, "%.2f", r.mt_ratio);
+            }
+            // The two-level path runs the render's Accel, which keeps no counters.
+            char visits[16] = "", tris[16] = "";
+            if (t.bvh != "two-level") {
+                std::snprintf(visits, sizeof visits, "%.1f", r.visits);
+                std::snprintf(tris, sizeof tris, "%.1f", r.tris);
+            }
+            std::printf("| %s | %zu | %s | %s | %.2f | %.2f | %s | %s | %s | %s | %s | %s |\n",
+                        r.set.c_str(), r.rays, r.bvh.c_str(), r.isect.c_str(), r.st, r.mt, st_ratio,
+                        mt_ratio, visits, tris, r.agree.c_str(), r.same_prim.c_str());
+        }
+    if (opt.instances)
+        report["validation"] = {{"embree_instances", "every ray: agreement with Embree's instances"}};
+    else
+        report["validation"] = {{"brute_force_rays_per_set", opt.validate},
+                                {"brute_force_tolerance", "exact: same hit/miss, bit-identical t"},
+                                {"wide_vs_binary_tolerance", "every ray: same hit/miss, bit-identical t"}};
+    report["validation"]["min_agreement"] = opt.min_agreement;
+    report["validation"]["t_tolerance"] = opt.t_tolerance;
+    report["validation"]["passed"] = ok;
+    if (!opt.json.empty()) std::ofstream(opt.json) << report.dump(2) << "\n";
+    if (!ok) std::fprintf(stderr, "VALIDATION FAILED (see the table and JSON)\n");
+    return ok ? 0 : 2;
 }
 
 int run(const Options& opt) {
@@ -426,8 +643,6 @@ int run(const Options& opt) {
     if (!opt.gen_rays.empty()) {
         const RecordBench<PlanesTri> planes(scene.triangles, scene.prim_id, bvh, nullptr, 1);
         sets = generate_ray_sets(opt, scene, planes, &arena);
-        std::printf("wrote %s: %zu primary, %zu diffuse, %zu shadow rays\n", opt.gen_rays.c_str(),
-                    sets[0].rays.size(), sets[1].rays.size(), sets[2].rays.size());
         if (opt.gen_only) return ok ? 0 : 2;
     }
     if (!opt.rays.empty()) {
@@ -441,58 +656,22 @@ int run(const Options& opt) {
     }
 
     // Every tracer of a set (Embree first, then each record on each layout) is validated and
-    // traced once with counters, then timed in interleaved rounds: round r runs every tracer
-    // once, so a change of machine load hits all of them alike; round 0 is the warm-up.
-    // Mrays/s is the median over rounds; the ratio to Embree is the median of the per-round
-    // ratios (same rays, same round).
-    struct Timed {
-        std::string bvh, isect;
-        std::function<void(tbb::task_arena*)> fn;
-        std::size_t entry = 0;  ///< index into report["tripla"] (unused for Embree)
-        Row row;
-    };
-    std::vector<std::vector<Timed>> tracers(sets.size());
-    std::deque<std::vector<HitRecord>> hit_store;  // stable addresses for the closures
-    std::vector<std::vector<HitRecord>*> embree_hits(sets.size(), nullptr);
+    // traced once with counters, then timed in interleaved rounds (time_and_report): round r
+    // runs every tracer once, so a change of machine load hits all of them alike.
+    Tracers tracers(sets.size());
 #ifdef TRIPLA_HAVE_EMBREE
-    // Kept alive to the end of the run (the timing rounds call it).
-    std::unique_ptr<EmbreeTracer> embree_ptr;
-    if (opt.embree) {
-        const EmbreeQuality quality = opt.embree_quality == "high"  ? EmbreeQuality::high
-                                      : opt.embree_quality == "low" ? EmbreeQuality::low
-                                                                    : EmbreeQuality::medium;
-        embree_ptr = arena.execute([&] { return std::make_unique<EmbreeTracer>(scene.triangles, quality); });
-        const EmbreeTracer& embree = *embree_ptr;
-        report["embree"] = {{"version", EmbreeTracer::version()},
-                            {"build_quality", opt.embree_quality},
-                            {"build_ms", embree.build_ms()}};
-        std::printf("embree %s build (quality %s): %.1f ms on %d threads\n", EmbreeTracer::version(),
-                    opt.embree_quality.c_str(), embree.build_ms(), threads);
-        for (std::size_t s = 0; s < sets.size(); ++s) {
-            const RaySet& set = sets[s];
-            auto& hits = hit_store.emplace_back(set.rays.size(), HitRecord{});
-            embree_hits[s] = &hits;
-            auto fn = [&embree, &set, &hits](tbb::task_arena* a) {
-                for_blocks(a, set.rays.size(), [&](std::size_t b, std::size_t e) {
-                    if (set.query == Query::Closest) embree.intersect(set.rays, b, e, hits);
-                    else embree.occluded(set.rays, b, e, hits);
-                });
-            };
-            fn(&arena);
-            Row row{set.name, "embree", "", set.rays.size(), 0, 0, 0, 0, 0, 0, "", ""};
-            tracers[s].push_back(Timed{"embree", "", fn, 0, row});
-        }
-    }
+    if (opt.embree)
+        add_embree(arena.execute([&] { return std::make_shared<const EmbreeTracer>(scene.triangles, embree_quality(opt)); }),
+                   sets, threads, arena, tracers, report, opt);
 #endif
 
-    std::vector<std::shared_ptr<void>> benches;  // keeps every RecordBench alive for the timing
     bool wrote_hits = false;
     for (const auto& isect : opt.isects) {
         with_record(isect, [&](auto tag) {
             using R = decltype(tag);
             auto bench = std::make_shared<RecordBench<R>>(scene.triangles, scene.prim_id, bvh,
                                                           want_wide ? &wide : nullptr, opt.runs);
-            benches.push_back(bench);
+            tracers.keep_alive.push_back(bench);
             std::vector<std::vector<HitRecord>*> binary_hits(sets.size(), nullptr);
             for (const Layout l : layouts) {
                 const std::string bvh_name(layout_name(l));
@@ -504,20 +683,12 @@ int run(const Options& opt) {
                 report["tripla"].push_back(bench->describe(l));
                 for (std::size_t s = 0; s < sets.size(); ++s) {
                     const RaySet& set = sets[s];
-                    auto& hits = hit_store.emplace_back();
+                    auto& hits = tracers.hit_store.emplace_back();
                     Json sj = bench->validate(l, set, hits, opt.validate, &arena, ok);
                     Row row{set.name, bvh_name, isect, set.rays.size(), 0, 0, 0, 0,
                             sj["node_visits_per_ray"].get<double>(),
                             sj["tri_tests_per_ray"].get<double>(), "n/a", "n/a"};
-                    if (embree_hits[s]) {
-                        const Agreement g = compare_hits(hits, *embree_hits[s], set.rays, opt.t_tolerance);
-                        sj["embree_agreement"] = g.json();
-                        row.agree = percent(g.fraction());
-                        row.same_prim = g.both_hit ? percent(static_cast<double>(g.same_prim) /
-                                                             static_cast<double>(g.both_hit))
-                                                   : "";
-                        if (g.fraction() < opt.min_agreement) ok = false;
-                    }
+                    agree_with_embree(tracers, s, set, hits, opt, row, sj, ok);
                     if (l == Layout::Binary) {
                         binary_hits[s] = &hits;
                     } else if (binary_hits[s]) {
@@ -548,89 +719,102 @@ int run(const Options& opt) {
                     }
                     // The timed runs write into a buffer of their own, so that the validated
                     // hits stay what the comparisons above saw.
-                    auto& timed_hits = hit_store.emplace_back(set.rays.size(), HitRecord{});
-                    tracers[s].push_back(Timed{bvh_name, isect, bench->timer(l, set, timed_hits), entry, row});
+                    auto& timed_hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+                    tracers.per_set[s].push_back(Timed{bvh_name, isect, bench->timer(l, set, timed_hits), entry, row});
                 }
             }
             return Json{};
         });
     }
 
-    const bool have_embree = !tracers.empty() && !tracers[0].empty() && tracers[0][0].bvh == "embree";
-    const auto median = [](std::vector<double> v) {
-        std::sort(v.begin(), v.end());
-        return v[v.size() / 2];
-    };
-    for (std::size_t s = 0; s < sets.size(); ++s) {
-        auto& ts = tracers[s];
-        const double n = static_cast<double>(sets[s].rays.size());
-        for (const bool multi : {false, true}) {
-            std::vector<std::vector<double>> ms(ts.size()), wall(ts.size());
-            for (int round = 0; round <= opt.runs; ++round)
-                for (std::size_t k = 0; k < ts.size(); ++k) {
-                    const auto t0 = std::chrono::steady_clock::now();
-                    const double c0 = thread_cpu_ms();
-                    ts[k].fn(multi ? &arena : nullptr);
-                    // 1 thread: thread CPU time (see thread_cpu_ms); wall time kept beside it.
-                    if (round > 0) ms[k].push_back(multi ? ms_since(t0) : thread_cpu_ms() - c0);
-                    if (round > 0 && !multi) wall[k].push_back(ms_since(t0));
-                }
-            for (std::size_t k = 0; k < ts.size(); ++k) {
-                const double mrays = n / median(ms[k]) / 1e3;
-                double ratio = 0.0;
-                if (have_embree) {
-                    std::vector<double> r;
-                    for (int i = 0; i < opt.runs; ++i) r.push_back(ms[0][static_cast<std::size_t>(i)] / ms[k][static_cast<std::size_t>(i)]);
-                    ratio = median(r);
-                }
-                (multi ? ts[k].row.mt : ts[k].row.st) = mrays;
-                (multi ? ts[k].row.mt_ratio : ts[k].row.st_ratio) = ratio;
-                if (ts[k].bvh == "embree") {
-                    report["embree"]["sets"][s]["set"] = sets[s].name;
-                    report["embree"]["sets"][s][multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
-                    continue;
-                }
-                Json& sj = report["tripla"][ts[k].entry]["sets"][s];
-                sj[multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
-                sj[multi ? "mt_ms" : "st_cpu_ms"] = median(ms[k]);
-                if (!multi) sj["st_wall_mrays_per_s"] = n / median(wall[k]) / 1e3;
-                if (have_embree) sj[multi ? "mt_ratio_vs_embree" : "st_ratio_vs_embree"] = ratio;
-            }
-        }
-    }
+    return time_and_report(opt, sets, tracers, threads, arena, report, ok);
+}
 
-    std::printf("\n1 thread: rays per second of thread CPU time; %d threads: wall time. Medians of %d "
-                "interleaved rounds.\n", threads, opt.runs);
-    std::printf("\n| set | rays | bvh | isect | 1-thread Mrays/s | %d-thread Mrays/s | 1t / Embree | "
-                "%dt / Embree | visits/ray | tris/ray | agree with Embree | same prim |\n"
-                "|---|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-                threads, threads);
-    for (const auto& ts : tracers)
-        for (const Timed& t : ts) {
-            const Row& r = t.row;
-            if (t.bvh == "embree") {
-                std::printf("| %s | %zu | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |\n",
-                            r.set.c_str(), r.rays, r.st, r.mt);
-                continue;
+/// --instances: tripla's two-level path (two_level_bench.h, the render's Accel) against
+/// Embree's instances on the scene loaded with Instancing::automatic, validated ray by ray
+/// against Embree and timed like the flattened tracers.
+int run_instances(const Options& opt) {
+    if (!opt.hits.empty() || !opt.compare.empty() || !opt.dump_tris.empty())
+        throw std::invalid_argument("--hits, --compare and --dump-tris need RAYS.md primIDs, which an instanced "
+                                    "hit does not have: run them without --instances (flattened)");
+    const int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency());
+    tbb::task_arena arena(threads);
+    LoadOptions lo;
+    lo.load_textures = false;
+    lo.instancing = Instancing::automatic;
+    const Scene scene = load_gltf(opt.scene, lo);
+    if (scene.instances.empty())
+        throw std::invalid_argument(opt.scene + ": no mesh is drawn by two or more nodes, nothing to instance "
+                                    "(run without --instances)");
+    const CameraFrame camera = camera_frame(opt, scene.cameras, scene.bounds);
+    Json report{{"machine", machine_json(threads)},
+                {"scene", {{"file", opt.scene},
+                           {"stored_triangles", scene.triangles.size()},
+                           {"flattened_triangles", world_triangle_count(scene)},
+                           {"prototypes", scene.prototypes.size()},
+                           {"instances", scene.instances.size()},
+                           {"drawn_triangles", scene.drawn_triangle_count}}},
+                {"command", opt.command}};
+    std::printf("scene %s: %zu triangles stored (%u flattened), %zu prototypes, %zu instances, %llu drawn\n",
+                opt.scene.c_str(), scene.triangles.size(), world_triangle_count(scene), scene.prototypes.size(),
+                scene.instances.size(), static_cast<unsigned long long>(scene.drawn_triangle_count));
+
+    std::vector<RaySet> sets;
+    if (!opt.gen_rays.empty()) {
+        const auto planes = arena.execute([&] { return std::make_unique<TwoLevelBench<PlanesTri>>(scene); });
+        sets = generate_instanced_ray_sets(opt, scene, camera, *planes, &arena);
+        if (opt.gen_only) return 0;
+    }
+    if (!opt.rays.empty()) {
+        auto more = load_ray_sets(opt);
+        for (auto& s : more) sets.push_back(std::move(s));
+    }
+    if (sets.empty()) throw std::invalid_argument("--instances needs --rays or --gen-rays");
+
+    bool ok = true;
+    Tracers tracers(sets.size());
+#ifdef TRIPLA_HAVE_EMBREE
+    if (opt.embree)
+        add_embree(arena.execute([&] { return std::make_shared<const EmbreeTracer>(scene, embree_quality(opt)); }),
+                   sets, threads, arena, tracers, report, opt);
+#endif
+    for (const auto& isect : opt.isects) {
+        with_record(isect, [&](auto tag) {
+            using R = decltype(tag);
+            if constexpr (!PackedRecord<R>) {
+                std::printf("(%s has no SIMD pack form, which the render's Accel needs: no two-level run)\n",
+                            isect.c_str());
+            } else {
+                // Built once, as a render builds it (its build_ms is the render's build time).
+                auto bench = arena.execute([&] { return std::make_shared<const TwoLevelBench<R>>(scene); });
+                tracers.keep_alive.push_back(bench);
+                const std::size_t entry = report["tripla"].size();
+                report["tripla"].push_back(bench->describe());
+                std::printf("two-level %s build: %.1f ms on %d threads, %zu bytes\n", isect.c_str(),
+                            report["tripla"][entry]["build_ms"].template get<double>(), threads,
+                            report["tripla"][entry]["bytes"].template get<std::size_t>());
+                for (std::size_t s = 0; s < sets.size(); ++s) {
+                    const RaySet& set = sets[s];
+                    auto& hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+                    bench->timer(set, hits)(&arena);
+                    std::size_t hit_count = 0;
+                    for (const auto& h : hits) hit_count += h.hit();
+                    Json sj{{"set", set.name}, {"rays", set.rays.size()},
+                            {"query", set.query == Query::Closest ? "closest" : "any"},
+                            {"hit_fraction", set.rays.empty() ? 0.0
+                                                              : static_cast<double>(hit_count) /
+                                                                    static_cast<double>(set.rays.size())}};
+                    Row row{set.name, "two-level", isect, set.rays.size(), 0, 0, 0, 0, 0, 0, "n/a", "n/a"};
+                    agree_with_embree(tracers, s, set, hits, opt, row, sj, ok);
+                    report["tripla"][entry]["sets"].push_back(std::move(sj));
+                    auto& timed_hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+                    tracers.per_set[s].push_back(Timed{"two-level", isect, bench->timer(set, timed_hits), entry, row});
+                }
             }
-            char st_ratio[16] = "", mt_ratio[16] = "";
-            if (have_embree) {
-                std::snprintf(st_ratio, sizeof st_ratio, "%.2f", r.st_ratio);
-                std::snprintf(mt_ratio, sizeof mt_ratio, "%.2f", r.mt_ratio);
-            }
-            std::printf("| %s | %zu | %s | %s | %.2f | %.2f | %s | %s | %.1f | %.1f | %s | %s |\n",
-                        r.set.c_str(), r.rays, r.bvh.c_str(), r.isect.c_str(), r.st, r.mt, st_ratio,
-                        mt_ratio, r.visits, r.tris, r.agree.c_str(), r.same_prim.c_str());
-        }
-    report["validation"] = {{"brute_force_rays_per_set", opt.validate},
-                            {"brute_force_tolerance", "exact: same hit/miss, bit-identical t"},
-                            {"wide_vs_binary_tolerance", "every ray: same hit/miss, bit-identical t"},
-                            {"min_agreement", opt.min_agreement},
-                            {"t_tolerance", opt.t_tolerance},
-                            {"passed", ok}};
-    if (!opt.json.empty()) std::ofstream(opt.json) << report.dump(2) << "\n";
-    if (!ok) std::fprintf(stderr, "VALIDATION FAILED (see the table and JSON)\n");
-    return ok ? 0 : 2;
+            return Json{};
+        });
+    }
+    return time_and_report(opt, sets, tracers, threads, arena, report, ok);
 }
 
 }  // namespace
@@ -672,10 +856,13 @@ int main(int argc, char** argv) {
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
     app.add_option("--t-tolerance", opt.t_tolerance, "|dt| / max(t, |O|_inf) that still agrees");
+    app.add_flag("--instances", opt.instances,
+                 "load meshes drawn by several nodes as instances and time tripla's two-level BVH "
+                 "against Embree's instances (no --hits, --compare, --dump-tris)");
     CLI11_PARSE(app, argc, argv);
     for (int i = 0; i < argc; ++i) opt.command += (i ? " " : "") + std::string(argv[i]);
     try {
-        return tripla::bench::run(opt);
+        return opt.instances ? tripla::bench::run_instances(opt) : tripla::bench::run(opt);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "tripla_bench_rays: %s\n", e.what());
         return 1;
