@@ -15,7 +15,7 @@ and the ratio tripla / Embree (median of the per-round ratios of the one run). N
 (timings never are).
 
 usage: run.py TRIPLA OUTDIR [--runs 3] [--spp 4] [--width 320] [--height 240] [--max-memory 4G]
-              [--bench-rays TRIPLA_BENCH_RAYS [--bench-runs 5] [--min-agreement F]]
+              [--bench-rays TRIPLA_BENCH_RAYS [--bench-runs 5] [--min-agreement F]] [--tables-only]
 """
 import argparse
 import json
@@ -56,7 +56,12 @@ def main():
     p.add_argument('--min-agreement', type=float,
                    help="tripla_bench_rays --min-agreement (its default: 0.9999); a case below it is "
                         'reported as failed validation, without numbers')
+    p.add_argument('--tables-only', action='store_true', help="print the tables of OUTDIR's results.json again")
     a = p.parse_args()
+    if a.tables_only:
+        with open(os.path.join(a.out, 'results.json')) as f:
+            j = json.load(f)
+        return print_tables(j['render'], j['rays'])
     os.makedirs(a.out, exist_ok=True)
     rows = []
     ray_rows = []
@@ -103,14 +108,24 @@ def main():
             print(json.dumps(ray_rows[-1]), flush=True)
     with open(os.path.join(a.out, 'results.json'), 'w') as f:
         json.dump({'render': rows, 'rays': ray_rows}, f, indent=1)
+    print_tables(rows, ray_rows)
+
+
+def refusal(text):
+    """tripla's budget message, shortened to where and by how much it stopped."""
+    m = re.search(r'instance (\d+)\) needs .* over the memory limit of ([\d.]+ GiB)', text)
+    return 'refused by the estimate at node %s (over %s)' % m.groups() if m else text.replace('|', '/')
+
+
+def print_tables(rows, ray_rows):
     print()
     print('| scene | --instancing | scene data MiB | peak RSS MiB | load ms | build ms | Mrays/s |')
     print('|---|---|---:|---:|---:|---:|---:|')
     for r in rows:
         if 'refused' in r:
-            print('| %s | %s | %s | %s | refused: %s | | |' % (
+            print('| %s | %s | %s | %s | %s | | |' % (
                 r['case'], r['mode'], '%.2f' % r['scene_mib'] if r['scene_mib'] else '-',
-                '%.0f' % r['rss_mib'] if r['rss_mib'] else '-', r['refused'].replace('|', '/')))
+                '%.0f' % r['rss_mib'] if r['rss_mib'] else '-', refusal(r['refused'])))
         else:
             print('| %s | %s | %.2f | %.0f | %.0f | %.0f | %.2f |' % (
                 r['case'], r['mode'], r['scene_mib'], r['rss_mib'], r['load_ms'], r['build_ms'], r['mrays']))
