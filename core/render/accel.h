@@ -42,23 +42,13 @@ class Accel {
 public:
     static constexpr int width = 8;
 
-    /// One BVH over world-space triangles (what every scene without instances gets).
-    explicit Accel(std::span<const Triangle> triangles) {
-        const auto start = std::chrono::steady_clock::now();
-        const Bounds3f unused = build_level(world_, triangles, 0);
-        static_cast<void>(unused);
-        report_.build_ms = ms_since(start);
-        report_.bytes_per_tri = wide_bytes_per_tri(world_.wide, world_.leaves, triangles.size());
-        report_.bytes = level_bytes(world_);
-    }
-
-    /// The scene's flattened triangles, plus one bottom-level BVH per prototype and the
-    /// top level over its instances when it has any.
+    /// One BVH over the scene's flattened triangles (all of them for a scene without
+    /// instances), plus one bottom-level BVH per prototype and the top level over its
+    /// instances when it has any.
     explicit Accel(const Scene& scene) : instances_(scene.instances) {
         const auto start = std::chrono::steady_clock::now();
         const std::span<const Triangle> all(scene.triangles);
-        const Bounds3f unused = build_level(world_, all.first(world_triangle_count(scene)), 0);
-        static_cast<void>(unused);
+        build_level(world_, all.first(world_triangle_count(scene)), 0);
         const double world_sah = report_.sah_cost;
         report_.bytes = level_bytes(world_);
         if (!scene.instances.empty()) build_top(scene, all);

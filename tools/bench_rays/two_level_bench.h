@@ -10,7 +10,6 @@
 // BVH by tests/unit/render/instancing_test.cpp.
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <functional>
 #include <vector>
 

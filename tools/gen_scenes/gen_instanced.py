@@ -5,14 +5,14 @@ Usage: gen_instanced.py [--out DIR]   (default: the repository's scenes/ folder)
 
 Uses gen_scenes.py's writer (same conventions: one .gltf with data URIs, float32 little
 endian, fixed JSON formatting). The scene, lit by two emissive quads (one mesh drawn by two
-nodes: emissive meshes stay flattened, scenes/instances.h's rule) and a point light:
+nodes: emissive meshes stay flattened, core/scene/instances.h's rule) and a point light:
 - a floor and a back wall, one node each (flattened);
 - a smooth, glossy UV sphere drawn by six nodes: translated, rotated, non-uniformly
   scaled (0.6, 1.2, 0.6), mirrored (scale -1 in x), scaled by 0.5;
 - a block of two primitives (a red top, white sides: materials per primitive) drawn by
   four nodes, one of them mirrored, two below a rotated parent node (transform chains).
 `tripla --instancing auto` stores the sphere and the block once each (2 prototypes, 10
-instances); `--instancing off` copies them per node. tests/unit/render/instancing_render_test.cpp
+instances); `--instancing off` copies them per node. tests/unit/render/instancing_test.cpp
 renders both and compares; tests/unit/scene/scenes_test.cpp regenerates the file.
 """
 import argparse

@@ -72,10 +72,7 @@ TEST(GenScenes, KhronosValidatorFindsNoErrors) {
     }
 }
 
-}  // namespace
-
 // scenes/instanced.gltf (issue 18, instancing) has its own generator too.
-namespace {
 TEST(GenScenes, RegeneratesTheInstancedScene) {
     if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
     const std::filesystem::path out =
@@ -90,4 +87,5 @@ TEST(GenScenes, RegeneratesTheInstancedScene) {
         << "scenes/instanced.gltf differs from a fresh run of tools/gen_scenes/gen_instanced.py";
     std::filesystem::remove_all(out);
 }
+
 }  // namespace
