@@ -34,6 +34,9 @@ constexpr BlenderCase kCases[] = {
     {"product-cycles", "product.glb", "product", LightUnits::photometric, {2.4e-2, 7.2e-4, 1.7e-2}, ShadingConvention::cycles},
     {"textured-cycles", "textured.glb", "textured", LightUnits::photometric, {9.0e-4, 4.0e-5, 4.6e-3}, ShadingConvention::cycles},
     {"vertex-colours-cycles", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {5.3e-4, 9.8e-5, 4.8e-3}, ShadingConvention::cycles},
+    // 500 linked duplicates (one glTF mesh, 500 nodes, every seventh mirrored): traced as
+    // instances of one prototype (issue 18), against Cycles' own copies.
+    {"duplicates-cycles", "duplicates.glb", "duplicates", LightUnits::photometric, {2.8e-3, 6.4e-5, 7.5e-3}, ShadingConvention::cycles},
     {"glass-cycles", "glass.glb", "glass", LightUnits::photometric, {1.0e-2, 2.3e-4, 2.4e-3}, ShadingConvention::cycles},
     // Except the normal map: a systematic 2.5 % in the blue (most specular) channel, the same
     // for every seed, so it gets the systematic rule. The likely cause (not isolated): the two
@@ -69,6 +72,7 @@ const Scene& blender_scene(const BlenderCase& c) {
         LoadOptions o;
         o.light_units = c.light_units;
         o.shading = c.shading;
+        o.instancing = Instancing::automatic;  // as `tripla` loads it (--instancing auto)
         it = cache.emplace(std::string(c.name), load_gltf(blender_scene_path(c), o)).first;
     }
     return it->second;

@@ -40,7 +40,8 @@ const BlenderCase& find_blender_case(std::string_view name);
 std::filesystem::path blender_scene_path(const BlenderCase& c);
 std::filesystem::path blender_reference_path(const BlenderCase& c);
 
-/// Loads the case's .glb with its light units (once per process; not thread safe).
+/// Loads the case's .glb with its light units and shading, instancing shared meshes as
+/// `tripla` does (once per process; not thread safe).
 const Scene& blender_scene(const BlenderCase& c);
 
 /// Renders `scene` as the case's test does: the file's camera, kBlenderWidth x height,

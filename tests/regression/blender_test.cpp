@@ -110,12 +110,21 @@ TEST(BlenderBias, LostVertexColoursFail) {
 // Under --shading cycles the gates are noise-sized, so a few per cent of bias fails, where
 // the glTF cases' gates must admit the 5-10 % model difference.
 TEST(BlenderBias, CyclesCasesCatchThreePercentBrighterLights) {
-    for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles", "glass-cycles"}) {
+    for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles", "glass-cycles",
+                             "duplicates-cycles"}) {
         const BlenderCase& c = find_blender_case(name);
         Scene s = blender_scene(c);
         for (PunctualLight& l : s.lights) l.intensity *= 1.03f;
         expect_fails(c, s, name);
     }
+}
+
+TEST(BlenderInstancing, LinkedDuplicatesAreInstancedNotCopied) {
+    const Scene& s = blender_scene(find_blender_case("duplicates-cycles"));
+    ASSERT_EQ(s.prototypes.size(), 1u);
+    EXPECT_EQ(s.instances.size(), 500u);
+    EXPECT_EQ(world_triangle_count(s), 2u);  // the floor; the icosahedron's 20 are stored once
+    EXPECT_EQ(s.triangles.size(), 22u);
 }
 
 TEST(BlenderBias, IgnoredNormalMapFails) {

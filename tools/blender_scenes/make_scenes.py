@@ -256,8 +256,34 @@ def glass():
     add_camera((0.0, -5.0, 1.8), (0, 0.5, 0.8))
 
 
+def duplicates():
+    """500 linked duplicates (one mesh shared by 500 objects, as Alt+D makes them; the
+    exporter writes one glTF mesh and 500 nodes) of a flat-shaded icosphere on a floor,
+    seeded rotations and sizes, every seventh mirrored in x; a point light and a sun."""
+    import random
+    empty_file()
+    red, _ = principled("gem", base=(0.75, 0.2, 0.1, 1), roughness=0.4)
+    grey, _ = principled("floor", base=(0.55, 0.55, 0.55, 1), roughness=0.8)
+    floor(grey, size=16)
+    gem = add_object(bpy.ops.mesh.primitive_ico_sphere_add, red, subdivisions=1, radius=1.0,
+                     location=(0, 0, 0))
+    rng = random.Random(17)
+    collection = bpy.context.scene.collection
+    for i in range(500):
+        obj = gem if i == 0 else gem.copy()  # copy() shares the mesh data: a linked duplicate
+        if i > 0:
+            collection.objects.link(obj)
+        size = rng.uniform(0.12, 0.22)
+        obj.location = (-3.0 + 0.25 * (i % 25), -1.5 + 0.3 * (i // 25), size)
+        obj.rotation_euler = (rng.uniform(0, math.pi), rng.uniform(0, math.pi), rng.uniform(0, math.pi))
+        obj.scale = (-size if i % 7 == 3 else size, size, size)
+    add_light('POINT', "key", 800.0, (2.0, -3.0, 3.5))
+    add_light('SUN', "sun", 1.5, (0, 0, 5), rotation=(45, 0, -40))
+    add_camera((0.0, -6.5, 3.6), (0, 1.0, 0))
+
+
 SCENES = {"product": product_shot, "textured": textured_cube, "vertex-colours": vertex_colours,
-          "normal-map": normal_map, "glass": glass}
+          "normal-map": normal_map, "glass": glass, "duplicates": duplicates}
 
 
 def export(path, lighting_mode='SPEC'):
