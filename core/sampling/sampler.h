@@ -25,9 +25,11 @@
 /// (pixel, sample), which is cheap to construct (no allocation).
 #include <bit>
 #include <cstdint>
+#include <cstring>
 
 #include "math/vec.h"
 #include "math/vec2.h"
+#include "sampling/sobol_block.h"
 
 namespace tripla {
 
@@ -156,6 +158,16 @@ constexpr SobolReversedTables make_sobol_reversed_tables() {
 
 inline constexpr SobolReversedTables kSobolReversedTables = make_sobol_reversed_tables();
 
+constexpr SobolInterleavedTables make_sobol_interleaved_tables() {
+    SobolInterleavedTables tables{};
+    for (int b = 0; b < 4; ++b)
+        for (int v = 0; v < 256; ++v)
+            for (int d = 0; d < kSobolDimensions; ++d) tables.t[b][v][d] = kSobolReversedTables.t[d][b][v];
+    return tables;
+}
+
+inline constexpr SobolInterleavedTables kSobolInterleavedTables = make_sobol_interleaved_tables();
+
 constexpr std::uint32_t sobol_reversed(std::uint32_t y, int dim) noexcept {
     const auto& t = kSobolReversedTables.t[dim];
     return t[0][y & 0xffu] ^ t[1][(y >> 8) & 0xffu] ^ t[2][(y >> 16) & 0xffu] ^ t[3][y >> 24];
@@ -165,14 +177,10 @@ constexpr std::uint32_t sobol_reversed(std::uint32_t y, int dim) noexcept {
 /// Burley derived): every step is a bijection in which output bit k depends only on input
 /// bits <= k (adding, and xor with a product by an even constant, carry only upwards). On
 /// bit-reversed values that is exactly an Owen scramble: each digit is flipped by a
-/// function of the more significant digits only, so nets stay nets.
+/// function of the more significant digits only, so nets stay nets. (sampling/sobol_block.h
+/// holds the same steps as laine_karras_scalar and on 8 lanes.)
 constexpr std::uint32_t laine_karras_permutation(std::uint32_t x, std::uint32_t seed) noexcept {
-    x += seed;
-    x ^= x * 0x6c50b47cu;
-    x ^= x * 0xb82f1e52u;
-    x ^= x * 0xc7afe638u;
-    x ^= x * 0x8d22f6e6u;
-    return x;
+    return laine_karras_scalar(x, seed);
 }
 
 /// Owen scrambling of a 32-bit binary fraction (Burley 2020, §3, listing 3).
@@ -253,19 +261,16 @@ public:
         }
     }
 
-    float get_1d() noexcept {
-        const Pattern p = next_pattern();
-        return component(p, 0);
-    }
+    float get_1d() noexcept { return draw()[0]; }
     Vec2f get_2d() noexcept {
-        const Pattern p = next_pattern();
-        return {component(p, 0), component(p, 1)};
+        const float* v = draw();
+        return {v[0], v[1]};
     }
     /// Components 0 and 1 are the (0,2)-stratified pair (put the 2D part of a 3D draw, such
     /// as a BSDF direction, there, and the 1D lobe choice in z).
     Vec3f get_3d() noexcept {
-        const Pattern p = next_pattern();
-        return {component(p, 0), component(p, 1), component(p, 2)};
+        const float* v = draw();
+        return {v[0], v[1], v[2]};
     }
 
     /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
@@ -273,12 +278,7 @@ public:
 
 private:
     using Seeds = SobolSeedCache::Seeds;
-
-    struct Pattern {
-        const std::uint32_t* component_seed;  ///< 3 seeds
-        /// The scrambled sample index before its final bit reversal (sobol_reversed's y).
-        std::uint32_t shuffled_reversed;
-    };
+    static_assert(sizeof(Seeds) == 16 && sizeof(detail::SobolSeedPair) == 2 * sizeof(Seeds));
 
     [[gnu::always_inline]] Seeds make_seeds(std::uint32_t pattern) const noexcept {
         const std::uint32_t seed = detail::hash_combine(pixel_seed_, pattern);
@@ -289,32 +289,41 @@ private:
         return s;
     }
 
-    [[gnu::always_inline]] Pattern next_pattern() noexcept {
+    /// Pattern k's seeds: from the cache, or hashed (and memoised when k is the cache's next).
+    Seeds seeds_of(std::uint32_t k) noexcept {
+        if (cache_ && k < cache_->filled_) return cache_->seeds_[k];
+        const Seeds s = make_seeds(k);
+        if (cache_ && k == cache_->filled_ && k < SobolSeedCache::capacity) {
+            cache_->seeds_[k] = s;
+            ++cache_->filled_;
+        }
+        return s;
+    }
+
+    /// The components of the next pattern. Patterns are made two at a time
+    /// (sampling/sobol_block.h); a draw's values depend only on its pattern number, so making
+    /// one ahead changes none of them.
+    [[gnu::always_inline]] const float* draw() noexcept {
         const std::uint32_t k = pattern_++;
-        const Seeds* s = &scratch_;
-        if (cache_ && k < cache_->filled_) {
-            s = &cache_->seeds_[k];
+        if (k - block_first_ >= 2u) fill_block(k);  // unsigned: also k < block_first_
+        return &block_[4 * (k - block_first_)];
+    }
+
+    void fill_block(std::uint32_t k) noexcept {
+        detail::SobolSeedPair pair;
+        if (cache_ && k + 1 < cache_->filled_) {
+            std::memcpy(pair.v, &cache_->seeds_[k], sizeof pair.v);  // adjacent in the cache
         } else {
-            scratch_ = make_seeds(k);
-            if (cache_ && k == cache_->filled_ && k < SobolSeedCache::capacity) {
-                cache_->seeds_[k] = scratch_;
-                ++cache_->filled_;
-            }
+            const Seeds both[2] = {seeds_of(k), seeds_of(k + 1)};
+            std::memcpy(pair.v, both, sizeof pair.v);
         }
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
-        // are still a net, while each pattern visits them in its own order (padding). Its
-        // output reversal is folded into sobol_reversed.
-        return {s->component,
-                detail::laine_karras_permutation(sample_index_reversed_, s->shuffle)};
-    }
-
-    [[gnu::always_inline]] static float component(const Pattern& p, int dim) noexcept {
-        // nested_uniform_scramble(sobol(reverse(y), dim), seed) with the two inner
-        // reversals folded into sobol_reversed.
-        const std::uint32_t x = detail::sobol_reversed(p.shuffled_reversed, dim);
-        return detail::to_unit_float(
-            detail::reverse_bits(detail::laine_karras_permutation(x, p.component_seed[dim])));
+        // are still a net, while each pattern visits them in its own order (padding). The
+        // index shuffle's output reversal and the component scramble's input reversal are
+        // folded into sobol_reversed.
+        detail::sobol_block(sample_index_reversed_, pair, detail::kSobolInterleavedTables, block_);
+        block_first_ = k;
     }
 
     // Any constant differing from the dimension numbers 0-3 keeps the index shuffle seed
@@ -325,7 +334,10 @@ private:
     std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
     SobolSeedCache* cache_;
-    Seeds scratch_{};  ///< the seeds of an uncached draw
+    /// Components 0-3 of patterns block_first_ and block_first_ + 1. Initially none: 2 puts
+    /// pattern 0 outside the block (0 - 2 wraps to 2^32 - 2).
+    std::uint32_t block_first_ = 2;
+    alignas(32) float block_[8];
 };
 
 }  // namespace tripla

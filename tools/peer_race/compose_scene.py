@@ -4,7 +4,9 @@ scaled to fit a unit box, standing on the ground) with Lambertian white, a groun
 a single-sided area light above it, and a perspective camera. The glTF it writes is in
 gltf_to_mitsuba.py's subset, so both renderers get the same scene. Not part of the product.
 
-usage: compose_scene.py MESH.glb|.gltf OUT.gltf [--aspect 1.3333] [--no-area-light]
+usage: compose_scene.py MESH.glb|.gltf OUT.gltf|OUT.glb [--aspect 1.3333] [--no-area-light]
+(OUT.glb: binary glTF, the buffer as its BIN chunk, as Mitsuba gets binary PLY; OUT.gltf: the
+buffer as a base64 data URI, which tinygltf decodes a character at a time, issue 13)
 (--no-area-light: the mesh and ground only, for scenes lit by an environment map; env_peer.py)
 """
 import argparse
@@ -49,6 +51,19 @@ def flatten(path):
                    else list(range(len(pos))))
             indices += [base + i for i in idx[: len(idx) // 3 * 3]]
     return positions, (normals if with_normals else None), indices
+
+
+def write_glb(path, gltf, blob):
+    """glTF 2.0 sec. 4.4: a 12-byte header, a JSON chunk padded with spaces and a BIN chunk
+    padded with zeros, both to 4 bytes."""
+    text = json.dumps(gltf).encode()
+    text += b' ' * (-len(text) % 4)
+    blob += b'\0' * (-len(blob) % 4)
+    total = 12 + 8 + len(text) + 8 + len(blob)
+    with open(path, 'wb') as f:
+        f.write(struct.pack('<III', 0x46546C67, 2, total))
+        f.write(struct.pack('<II', len(text), 0x4E4F534A) + text)
+        f.write(struct.pack('<II', len(blob), 0x004E4942) + blob)
 
 
 def main():
@@ -114,12 +129,15 @@ def main():
             'scene': 0, 'scenes': [{'nodes': list(range(len(nodes)))}],
             'nodes': nodes,
             'meshes': meshes, 'materials': materials, 'accessors': accessors, 'bufferViews': views,
-            'buffers': [{'byteLength': len(blob),
-                         'uri': 'data:application/octet-stream;base64,' + base64.b64encode(bytes(blob)).decode()}],
+            'buffers': [{'byteLength': len(blob)}],
             'cameras': [{'name': 'view', 'type': 'perspective',
                          'perspective': {'yfov': math.radians(40), 'aspectRatio': a.aspect, 'znear': 0.01}}]}
-    with open(a.out, 'w') as f:
-        json.dump(gltf, f)
+    if a.out.endswith('.glb'):
+        write_glb(a.out, gltf, bytes(blob))
+    else:
+        gltf['buffers'][0]['uri'] = 'data:application/octet-stream;base64,' + base64.b64encode(bytes(blob)).decode()
+        with open(a.out, 'w') as f:
+            json.dump(gltf, f)
     print(f'{a.out}: {len(idx) // 3 + (2 if a.no_area_light else 4)} triangles')
 
 

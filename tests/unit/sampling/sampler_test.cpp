@@ -352,3 +352,28 @@ TEST(SobolSampler, PaddedDrawsAreIndependent) {
 
 }  // namespace
 }  // namespace tripla
+
+// The AVX2 pass (sampling/sobol_block.h) against the scalar steps it replaces, lane by lane,
+// component 3 (seeded with the shuffle seed) included, over seeds and indices from a hash.
+TEST(SobolBlock, EqualsTheScalarComponents) {
+    using namespace detail;
+    int lanes = 0;
+    for (std::uint32_t trial = 0; trial < 2000; ++trial) {
+        SobolSeedPair seeds;
+        for (int i = 0; i < 8; ++i) seeds.v[i] = mix32(trial * 8u + static_cast<std::uint32_t>(i));
+        const std::uint32_t index_reversed = trial < 40 ? reverse_bits(trial) : mix32(~trial);
+        float out[8];
+        sobol_block(index_reversed, seeds, kSobolInterleavedTables, out);
+        for (int p = 0; p < 2; ++p)
+            for (int d = 0; d < 4; ++d) {
+                const std::uint32_t shuffle = seeds.v[4 * p];
+                const std::uint32_t seed = d < 3 ? seeds.v[4 * p + 1 + d] : shuffle;
+                const std::uint32_t y = laine_karras_permutation(index_reversed, shuffle);
+                const float expected =
+                    to_unit_float(reverse_bits(laine_karras_permutation(sobol_reversed(y, d), seed)));
+                ASSERT_EQ(out[4 * p + d], expected) << "trial " << trial << " lane " << 4 * p + d;
+                ++lanes;
+            }
+    }
+    EXPECT_EQ(lanes, 2000 * 8);
+}
