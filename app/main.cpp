@@ -99,6 +99,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         return 1;
     }
     tripla::RenderOptions render_options = o.render;
+    render_options.phase_times = !o.report.empty();  // the report's trace / shade / sample / film
     // The map is checked and budgeted from its header before its pixels are read.
     if (!o.env_file.empty()) {
         if (const std::string why = tripla::app::load_env_map(o.env_file, o.max_memory, plan.memory.total(),

@@ -7,6 +7,7 @@ target_sources(tripla_core PRIVATE
     env_map_light.cpp
     render.cpp
     render_plan.cpp
+    phase_timer.cpp
     timing_report.cpp
     machine_info.cpp)
 target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)

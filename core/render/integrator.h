@@ -23,6 +23,7 @@
 #include "render/alpha_blend.h"
 #include "render/light_sampler.h"
 #include "render/normal_mapped_hit.h"
+#include "render/phase_timer.h"
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "sampling/sampler.h"
@@ -70,6 +71,13 @@ public:
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
+        NoPhaseTimer untimed;
+        return radiance(ray, sampler, counters, first, untimed);
+    }
+
+    /// The same with every traced ray passed through `timer` (render/phase_timer.h).
+    template <class Timer>
+    Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first, Timer& timer) const {
         Spectrum L{}, throughput{1, 1, 1};
         float prev_bsdf_pdf = 0.0f;
         bool prev_delta = true;  // the camera vertex: emission seen directly counts in full
@@ -81,7 +89,7 @@ public:
         for (std::uint32_t depth = 0;;) {
             TraceHit th;
             std::uint32_t tri = 0;
-            if (!accel_.closest(ray, th, tri)) {
+            if (!timer.trace([&] { return accel_.closest(ray, th, tri); })) {
                 add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
@@ -124,9 +132,9 @@ public:
 
             const B bsdf(params);
             const Vec3f wo_local = sf.frame.to_local(wo);
-            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L);
+            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L, timer);
 
-            const Vec3f u = sampler.get_3d();
+            const Vec3f u = timer.sample([&] { return sampler.get_3d(); });
             const BsdfSample bs = bsdf.sample(wo_local, {u.x, u.y}, u.z);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) break;
             const Vec3f wi = sf.frame.to_world(bs.wi);
@@ -141,7 +149,7 @@ public:
             prev_p = sh.point.p;
             if (depth >= 3) {
                 const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
-                if (sampler.get_1d() >= survive) break;
+                if (timer.sample([&] { return sampler.get_1d(); }) >= survive) break;
                 throughput = throughput / survive;
             }
             ray = Ray{offset_ray_origin_normalized(sh.point, sh.spawn_normal, wi), 0.0f, wi, INFINITY};
@@ -171,13 +179,14 @@ private:
 
     /// Next-event estimation: one light sample, MIS-weighted against the BSDF strategy
     /// unless the light is a delta light.
+    template <class Timer>
     void sample_lights(const SurfaceHit& sh, const ShadingFrame& sf, const B& bsdf, Vec3f wo_local,
                        Spectrum throughput, SobolSampler& sampler, PathCounters& counters,
-                       Spectrum& L) const {
+                       Spectrum& L, Timer& timer) const {
         // Both draws are made whether or not there are lights, so the sampler's dimensions
         // line up for every path.
-        const Vec2f u_select = sampler.get_2d();
-        const Vec2f u_point = sampler.get_2d();
+        const Vec2f u_select = timer.sample([&] { return sampler.get_2d(); });
+        const Vec2f u_point = timer.sample([&] { return sampler.get_2d(); });
         LightSample ls;
         if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
         const Vec3f wi_local = sf.frame.to_local(ls.wi);
@@ -189,7 +198,7 @@ private:
         const Spectrum f = bsdf.eval(wo_local, wi_local);
         if (is_black(f)) return;
         ++counters.shadow_rays;
-        if (!visible(sh, ls)) return;
+        if (!visible(sh, ls, timer)) return;
         if (ls.delta) {
             L += throughput * f * ls.radiance / ls.pdf;
         } else {
@@ -200,7 +209,8 @@ private:
 
     /// The shadow ray from the hit to the light sample: both ends offset off their
     /// surfaces, so neither the receiver nor the emitter can block it.
-    bool visible(const SurfaceHit& sh, const LightSample& ls) const noexcept {
+    template <class Timer>
+    bool visible(const SurfaceHit& sh, const LightSample& ls, Timer& timer) const noexcept {
         Ray shadow;
         shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
         shadow.t_min = 0.0f;
@@ -213,13 +223,13 @@ private:
             shadow.d = target - shadow.o;
             shadow.t_max = 1.0f;  // the segment: t is in units of |d|
         }
-        if (!has_mask_) return !accel_.occluded(shadow);
+        if (!has_mask_) return !timer.trace([&] { return accel_.occluded(shadow); });
         // Alpha MASK and BLEND: walk the hits along the segment and pass the cut-away ones
         // (render/alpha_blend.h).
         for (int i = 0; i < 64; ++i) {
             TraceHit th;
             std::uint32_t tri = 0;
-            if (!accel_.closest(shadow, th, tri)) return true;
+            if (!timer.trace([&] { return accel_.closest(shadow, th, tri); })) return true;
             const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
             const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
             if (!masked_out(*h.material, p.alpha) && !blended_out(*h.material, p.alpha, shadow.o, shadow.d))

@@ -105,7 +105,10 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
-        const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y);
+        // The uvs matter only to an emissive texture (emitted_radiance_of_emitter).
+        const SurfaceUvs uvs = m.emissive_texture >= 0
+                                   ? interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y)
+                                   : SurfaceUvs{};
         out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
         // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
         // quotient was stored per emitter.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "render/phase_shares.h"
 #include "render/render_options.h"
 #include "render/render_plan.h"
 #include "scene/scene.h"
@@ -54,6 +55,7 @@ struct RenderStats {
     std::size_t lights = 0;     ///< light sampler entries (emissive triangles + punctual + environment)
     std::string camera;         ///< name of the camera used, or "auto-framed"
     EnvironmentStats environment;
+    PhaseShares phases;  ///< with RenderOptions::phase_times (render/phase_timer.h)
 };
 
 struct RenderResult {

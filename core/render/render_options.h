@@ -70,6 +70,9 @@ struct RenderOptions {
     std::shared_ptr<const EnvironmentMap> environment_map;  ///< null: the constant `environment`
     float environment_scale = 1;       ///< multiplies the map or the constant
     float environment_rotate_deg = 0;  ///< turns the map about +Y (right-handed)
+    /// Profile the render's phases (trace / shade / sample / film, render/phase_timer.h);
+    /// `tripla --report` sets it. Images are the same bits either way.
+    bool phase_times = false;
 };
 
 /// The sample indices a render (or a part of one) takes per pixel: sample_count from

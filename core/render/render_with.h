@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <utility>
 
 #include "image/film.h"
@@ -16,6 +17,7 @@
 #include "render/camera_rays.h"
 #include "render/env_map_light.h"
 #include "render/integrator.h"
+#include "render/phase_timer.h"
 #include "render/render.h"
 
 namespace tripla::detail {
@@ -58,6 +60,8 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     const int threads = options.threads ? static_cast<int>(options.threads)
                                         : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
+    std::optional<PhaseProfile> profile;
+    if (options.phase_times) profile.emplace();
     const auto start = std::chrono::steady_clock::now();
     std::uint32_t passes = 0;
     std::atomic<std::uint64_t> tiles_done{0};
@@ -65,19 +69,33 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
         ((region.width() + tile_size - 1) / tile_size) *
         static_cast<std::uint64_t>((region.height() + tile_size - 1) / tile_size);
     const std::uint64_t total_tiles = tiles_per_pass * sample_count;
-    // One camera sample of pixel (x, y), full-image coordinates, added to the film.
-    const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c,
-                                 SobolSeedCache* seeds) {
+    // One camera sample of pixel (x, y), full-image coordinates, added to the film; with
+    // PhaseTimer, its phases are tagged for the profile (render/phase_timer.h).
+    const auto sample_with = [&]<class Timer>(std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c,
+                                              SobolSeedCache* seeds, Timer& timer) {
         SobolSampler sampler(static_cast<std::size_t>(y) * width + x, s, options.seed, seeds);
-        const Vec2f jitter = sampler.get_2d();
+        const Vec2f jitter = timer.sample([&] { return sampler.get_2d(); });
         const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
         FirstHit first;
-        const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr);
+        const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr, timer);
         const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
-        if (aovs)
-            film.add_sample(fx, fy, L, AovSample{first.albedo, first.normal, first.depth});
-        else
-            film.add_sample(fx, fy, L);
+        timer.in(Phase::film, [&] {
+            if (aovs)
+                film.add_sample(fx, fy, L, AovSample{first.albedo, first.normal, first.depth});
+            else
+                film.add_sample(fx, fy, L);
+        });
+    };
+    const bool time_phases = options.phase_times;
+    const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c,
+                                 SobolSeedCache* seeds) {
+        if (time_phases) {
+            PhaseTimer timer;
+            timer.in(Phase::shade, [&] { sample_with(x, y, s, c, seeds, timer); });
+        } else {
+            NoPhaseTimer untimed;
+            sample_with(x, y, s, c, seeds, untimed);
+        }
     };
     const tbb::blocked_range2d<std::uint32_t> tiles(region.y0, region.y1, tile_size, region.x0,
                                                      region.x1, tile_size);
@@ -125,6 +143,10 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     }
     const double render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (profile) {
+        result.stats.phases = profile->shares();
+        profile.reset();
+    }
     if (progress) progress(1.0);
 
     FilmAverages averages = film.averages();

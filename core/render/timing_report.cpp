@@ -1,6 +1,7 @@
 #include "render/timing_report.h"
 
 #include "render/machine_info.h"
+#include "render/phase_timer.h"
 
 #include <nlohmann/json.hpp>
 
@@ -51,6 +52,20 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
                             {"time_ms", {{"load", c.env_load_ms}, {"build", e.build_ms}}},
                             {"table_bytes", e.table_bytes}, {"build_threads", s.build_threads}};
     }
+    if (s.phases.signals > 0) {
+        // render/phase_timer.h: shares of the profiling signals, scaled to the render's time.
+        const PhaseShares& p = s.phases;
+        j["phases"] = {{"signals", p.signals},
+                       {"tick_us", kPhaseTickUs},
+                       {"share", {{"trace", p.trace}, {"shade", p.shade}, {"sample", p.sample}, {"film", p.film},
+                                  {"other", p.other}}},
+                       {"render_ms",
+                        {{"trace", p.trace * s.render_ms},
+                         {"shade", p.shade * s.render_ms},
+                         {"sample", p.sample * s.render_ms},
+                         {"film", p.film * s.render_ms},
+                         {"other", p.other * s.render_ms}}}};
+    }
     j["nonfinite_samples_dropped"] = s.nonfinite_samples;
     const Provenance p = provenance();
     j["machine"] = {{"cpu", p.cpu}, {"hardware_threads", p.hardware_threads}, {"compiler", p.compiler},
@@ -70,6 +85,12 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
     if (!c.env_file.empty()) {
         std::snprintf(buf, sizeof buf, "; environment %ux%u: load %.0f ms, sampling tables %.1f ms", s.environment.width,
                       s.environment.height, c.env_load_ms, s.environment.build_ms);
+        summary += buf;
+    }
+    if (s.phases.signals > 0) {
+        const PhaseShares& p = s.phases;
+        std::snprintf(buf, sizeof buf, "; render: trace %.0f %%, shade %.0f %%, sample %.0f %%, film %.0f %%, other %.0f %%",
+                      100 * p.trace, 100 * p.shade, 100 * p.sample, 100 * p.film, 100 * p.other);
         summary += buf;
     }
     const PixelRegion& r = s.region;
