@@ -11,7 +11,8 @@ For every scene:
    relMSE against the reference at most --block-factor x Mitsuba's (both images carry
    their own noise plus the reference's). A scene that fails is reported and not timed;
 4. equal spp: --runs alternating runs of each (tripla, Mitsuba, tripla, ...); medians of the
-   whole-process wall time and of each renderer's own render time;
+   whole-process wall time, of each renderer's own render time and of the whole process's
+   CPU time (user + system: on a shared, loaded machine it depends less on the load);
 5. equal error: the target is Mitsuba's relMSE at --spp; tripla renders at --spp, --spp/2,
    ... and the smallest count that is at most the target is timed (--runs, median), again
    alternating with Mitsuba at --spp.
@@ -27,18 +28,24 @@ import shlex
 import statistics
 import subprocess
 import sys
+import resource
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
 def run(cmd, **kw):
+    """Runs cmd; returns the process, its wall seconds and its CPU seconds (user + system of
+    the waited-for children, which on a shared machine depends less on the load than wall)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     p = subprocess.run(cmd, stdin=subprocess.DEVNULL, capture_output=True, text=True, **kw)
     wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if p.returncode != 0:
         sys.exit(f'race: failed ({p.returncode}): {shlex.join(cmd)}\n{p.stderr}{p.stdout}')
-    return p, wall
+    return p, wall, cpu
 
 
 def diff(image_diff, test, ref):
@@ -61,19 +68,19 @@ class Race:
         cmd = [self.a.tripla, scene['path'], '--spp', str(spp), '--seed', str(seed), '--width', str(s['width']),
                '--height', str(s['height']), '--max-depth', str(self.a.max_depth), '--threads',
                str(self.a.threads), '-o', out, '--force', '--report', out + '.json']
-        _, wall = run(cmd)
+        _, wall, cpu = run(cmd)
         with open(out + '.json') as f:
             report = json.load(f)
-        return {'wall_s': wall, 'render_s': report['time_ms']['render'] / 1e3,
+        return {'wall_s': wall, 'cpu_s': cpu, 'render_s': report['time_ms']['render'] / 1e3,
                 'build_s': report['time_ms']['build'] / 1e3, 'command': shlex.join(cmd)}
 
     def mitsuba(self, scene, spp, seed, out):
         xml = os.path.join(self.a.work_dir, scene['name'], 'scene.xml')
         cmd = [self.a.python, os.path.join(HERE, 'mitsuba_render.py'), xml, out, '--spp', str(spp),
                '--seed', str(seed), '--threads', str(self.a.threads)]
-        p, wall = run(cmd)
+        p, wall, cpu = run(cmd)
         r = json.loads(p.stdout.strip().splitlines()[-1])
-        return {'wall_s': wall, 'render_s': r['render_s'], 'load_s': r['load_s'], 'command': shlex.join(cmd)}
+        return {'wall_s': wall, 'cpu_s': cpu, 'render_s': r['render_s'], 'load_s': r['load_s'], 'command': shlex.join(cmd)}
 
     def race_scene(self, scene):
         a, name = self.a, scene['name']
@@ -117,7 +124,10 @@ class Race:
             'mitsuba_render_s': med(m_runs, 'render_s'),
             'speedup_wall': med(m_runs, 'wall_s') / med(t_runs, 'wall_s'),
             'speedup_render': med(m_runs, 'render_s') / med(t_runs, 'render_s'),
-            'tripla_wall_runs_s': [r['wall_s'] for r in t_runs], 'mitsuba_wall_runs_s': [r['wall_s'] for r in m_runs]}
+            'tripla_cpu_s': med(t_runs, 'cpu_s'), 'mitsuba_cpu_s': med(m_runs, 'cpu_s'),
+            'speedup_cpu': med(m_runs, 'cpu_s') / med(t_runs, 'cpu_s'),
+            'tripla_wall_runs_s': [r['wall_s'] for r in t_runs], 'mitsuba_wall_runs_s': [r['wall_s'] for r in m_runs],
+            'tripla_cpu_runs_s': [r['cpu_s'] for r in t_runs], 'mitsuba_cpu_runs_s': [r['cpu_s'] for r in m_runs]}
         target = m_err['rel_mse']
         spp, chosen = a.spp, None
         while spp >= 1:
@@ -141,7 +151,8 @@ class Race:
                 'tripla_wall_s': med(runs, 'wall_s'), 'tripla_render_s': med(runs, 'render_s'),
                 'mitsuba_wall_s': med(m_again, 'wall_s'), 'mitsuba_render_s': med(m_again, 'render_s'),
                 'speedup_wall': med(m_again, 'wall_s') / med(runs, 'wall_s'),
-                'speedup_render': med(m_again, 'render_s') / med(runs, 'render_s')}
+                'speedup_render': med(m_again, 'render_s') / med(runs, 'render_s'),
+                'speedup_cpu': med(m_again, 'cpu_s') / med(runs, 'cpu_s')}
         else:
             result['equal_error'] = {'target_rel_mse': target, 'tripla_spp': None,
                                      'note': f'tripla at {a.spp} spp does not reach the target'}
@@ -171,7 +182,7 @@ def cpu_name():
 
 
 def markdown(results, meta):
-    rows = ['| scene | px | spp | tripla s | Mitsuba s | speed-up (wall / render) | equal error: tripla spp, s | speed-up | agree |',
+    rows = ['| scene | px | spp | tripla s | Mitsuba s | speed-up (wall / render / cpu) | equal error: tripla spp, s | speed-up (wall / render / cpu) | agree |',
             '|---|---|---|---|---|---|---|---|---|']
     for r in results:
         if 'equal_spp' not in r:
@@ -179,9 +190,10 @@ def markdown(results, meta):
             continue
         e, q = r['equal_spp'], r['equal_error']
         eq = (f'{q["tripla_spp"]}, {q["tripla_wall_s"]:.2f}' if q.get('tripla_spp') else 'not reached')
-        eqs = (f'{q["speedup_wall"]:.2f}x / {q["speedup_render"]:.2f}x' if q.get('tripla_spp') else '-')
+        eqs = (f'{q["speedup_wall"]:.2f}x / {q["speedup_render"]:.2f}x / {q["speedup_cpu"]:.2f}x'
+               if q.get('tripla_spp') else '-')
         rows.append(f'| {r["scene"]} | {r["width"]}x{r["height"]} | {r["spp"]} | {e["tripla_wall_s"]:.2f} | '
-                    f'{e["mitsuba_wall_s"]:.2f} | {e["speedup_wall"]:.2f}x / {e["speedup_render"]:.2f}x | {eq} | {eqs} | yes |')
+                    f'{e["mitsuba_wall_s"]:.2f} | {e["speedup_wall"]:.2f}x / {e["speedup_render"]:.2f}x / {e["speedup_cpu"]:.2f}x | {eq} | {eqs} | yes |')
     return '\n'.join(rows) + f'\n\n{meta["machine"]}, {meta["threads"]} threads, tripla {meta["git"]}, ' \
         f'Mitsuba {meta["mitsuba"]}; `{meta["command"]}`\n'
 
