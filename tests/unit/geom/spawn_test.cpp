@@ -120,5 +120,36 @@ TEST(OffsetRayOrigin, NormalizedFormGivesTheSameBits) {
     EXPECT_GT(below, trials / 4);  // both sides of the surface were exercised
 }
 
+// The SIMD rounding step against the scalar definition, next_float_up/down per component,
+// on the values where the definition has a special case (both zeros, subnormals, the
+// largest floats, infinities, NaN) and on every sign of the direction, in every lane.
+TEST(StepAwayFromSurface, EqualsNextFloatUpAndDown) {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float values[] = {0.0f, -0.0f, 1.0f, -1.0f, 0x1p-149f, -0x1p-149f, 0x1p-126f, -0x1p-126f,
+                            std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), inf, -inf,
+                            std::numeric_limits<float>::quiet_NaN(), 3.5e-20f, -123456.7f, 8388608.0f};
+    const float aways[] = {1.0f, -1.0f, 0.0f, -0.0f, 1e-30f, -inf, std::numeric_limits<float>::quiet_NaN()};
+    const auto definition = [](float p, float away) {
+        if (away > 0.0f) return next_float_up(p);
+        if (away < 0.0f) return next_float_down(p);
+        return p;
+    };
+    const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+    int cases = 0;
+    for (const float p : values)
+        for (const float away : aways)
+            for (int lane = 0; lane < 3; ++lane) {
+                Vec3f pv{2.0f, -2.0f, 0.5f}, av{1.0f, -1.0f, 0.0f};
+                pv[lane] = p;
+                av[lane] = away;
+                const Vec3f r = step_away_from_surface(pv, av);
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_EQ(bits(r[k]), bits(definition(pv[k], av[k])))
+                        << "p " << p << " away " << away << " lane " << lane << " component " << k;
+                ++cases;
+            }
+    EXPECT_EQ(cases, 16 * 7 * 3);
+}
+
 }  // namespace
 }  // namespace tripla
