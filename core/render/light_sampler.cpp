@@ -92,11 +92,15 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
-        // The uvs matter only to an emissive texture (emitted_radiance_of_emitter).
-        const SurfaceUvs uvs = m.emissive_texture >= 0
-                                   ? interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y)
-                                   : SurfaceUvs{};
-        out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
+        // The uvs matter only to an emissive texture (emitted_radiance_of_emitter). Without
+        // one, the emission is the factor itself: the side was checked above (cos_light), and
+        // no 64-byte SurfaceUvs is zeroed nor a call made per light sample.
+        if (m.emissive_texture >= 0) {
+            const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y);
+            out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
+        } else {
+            out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
+        }
         // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
         // quotient was stored per emitter.
         out.pdf = tri.pmf_over_area * d2 / abs_cos;
