@@ -240,7 +240,9 @@ private:
     };
     std::uint32_t pixel_seed_ = 0;
     std::uint32_t filled_ = 0;
-    Seeds seeds_[capacity];
+    /// Draw k's Seeds in words 4k .. 4k + 3, as plain words so that a block of patterns
+    /// reads its seeds straight from here (sampling/sobol_block.h).
+    alignas(32) std::uint32_t words_[4 * capacity];
 };
 
 class SobolSampler {
@@ -291,10 +293,14 @@ private:
 
     /// Pattern k's seeds: from the cache, or hashed (and memoised when k is the cache's next).
     Seeds seeds_of(std::uint32_t k) noexcept {
-        if (cache_ && k < cache_->filled_) return cache_->seeds_[k];
-        const Seeds s = make_seeds(k);
+        Seeds s;
+        if (cache_ && k < cache_->filled_) {
+            std::memcpy(&s, &cache_->words_[4 * k], sizeof s);
+            return s;
+        }
+        s = make_seeds(k);
         if (cache_ && k == cache_->filled_ && k < SobolSeedCache::capacity) {
-            cache_->seeds_[k] = s;
+            std::memcpy(&cache_->words_[4 * k], &s, sizeof s);
             ++cache_->filled_;
         }
         return s;
@@ -302,7 +308,8 @@ private:
 
     /// The components of the next pattern. Patterns are made two at a time
     /// (sampling/sobol_block.h); a draw's values depend only on its pattern number, so making
-    /// one ahead changes none of them.
+    /// one ahead changes none of them. (Four at a time, two passes side by side, measured no
+    /// faster: cpu 0.99x on Cornell, 1.01x on engine-lit, issue 13.)
     [[gnu::always_inline]] const float* draw() noexcept {
         const std::uint32_t k = pattern_++;
         if (k - block_first_ >= 2u) fill_block(k);  // unsigned: also k < block_first_
@@ -310,19 +317,22 @@ private:
     }
 
     void fill_block(std::uint32_t k) noexcept {
-        detail::SobolSeedPair pair;
+        // The seed words of patterns k and k + 1: read in the cache when it has both (the
+        // pixel's later samples), else made (and memoised, in order).
+        alignas(32) std::uint32_t made[8];
+        const std::uint32_t* words = made;
         if (cache_ && k + 1 < cache_->filled_) {
-            std::memcpy(pair.v, &cache_->seeds_[k], sizeof pair.v);  // adjacent in the cache
+            words = &cache_->words_[4 * k];  // adjacent in the cache
         } else {
             const Seeds both[2] = {seeds_of(k), seeds_of(k + 1)};
-            std::memcpy(pair.v, both, sizeof pair.v);
+            std::memcpy(made, both, sizeof made);
         }
         // Burley 2020, §4: the sample index is Owen-scrambled too, which shuffles the order
         // of the points within every aligned block of 2^m samples, so the first 2^m samples
         // are still a net, while each pattern visits them in its own order (padding). The
         // index shuffle's output reversal and the component scramble's input reversal are
         // folded into sobol_reversed.
-        detail::sobol_block(sample_index_reversed_, pair, detail::kSobolInterleavedTables, block_);
+        detail::sobol_block(sample_index_reversed_, words, detail::kSobolInterleavedTables, block_);
         block_first_ = k;
     }
 

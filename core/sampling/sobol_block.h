@@ -74,13 +74,16 @@ struct SobolInterleavedTables {
 /// component_seed[d]))), with `tables` = SobolReversedTables interleaved by dimension
 /// (sampling/sampler.h, kSobolInterleavedTables). Component 3 has no seed of its own (the
 /// sampler never returns it) and gets the shuffle seed.
-inline void sobol_block(std::uint32_t sample_index_reversed, const SobolSeedPair& seeds,
+/// `seed_words` points to the eight seed words (the layout of SobolSeedPair): the sampler
+/// passes its seed cache's words directly, as a copy to the stack first (a store of four
+/// dwords or a rep movs, then one 32-byte load) stalls the load on store forwarding.
+inline void sobol_block(std::uint32_t sample_index_reversed, const std::uint32_t* seed_words,
                         const SobolInterleavedTables& tables, float* out) noexcept {
-    const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(seeds.v));
+    const __m256i s = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(seed_words));
     const __m256i component_seed = _mm256_permutevar8x32_epi32(s, _mm256_setr_epi32(1, 2, 3, 0, 5, 6, 7, 4));
     // The index shuffle is one value per pattern: two scalar chains side by side.
-    const std::uint32_t y[2] = {laine_karras_scalar(sample_index_reversed, seeds.v[0]),
-                                laine_karras_scalar(sample_index_reversed, seeds.v[4])};
+    const std::uint32_t y[2] = {laine_karras_scalar(sample_index_reversed, seed_words[0]),
+                                laine_karras_scalar(sample_index_reversed, seed_words[4])};
     // sobol_reversed(y, d) for d = 0-3 at once: four 16-byte reads per pattern (AVX2 gathers
     // measured slower on Zen 4: 57 % of this function's cycles).
     __m128i x[2];
@@ -97,6 +100,11 @@ inline void sobol_block(std::uint32_t sample_index_reversed, const SobolSeedPair
     const __m256 value =
         _mm256_mul_ps(_mm256_cvtepi32_ps(_mm256_srli_epi32(scrambled, 8)), _mm256_set1_ps(0x1p-24f));
     _mm256_storeu_ps(out, value);
+}
+
+inline void sobol_block(std::uint32_t sample_index_reversed, const SobolSeedPair& seeds,
+                        const SobolInterleavedTables& tables, float* out) noexcept {
+    sobol_block(sample_index_reversed, seeds.v, tables, out);
 }
 
 }  // namespace tripla::detail
