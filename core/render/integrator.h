@@ -14,8 +14,12 @@
 /// Templated on the record R (through Accel<R>) and the BSDF B (LambertBsdf when every
 /// material is Lambertian, so such scenes never run specular code). One instance per
 /// render; `radiance` is reentrant (each call gets its own sampler) and thread safe.
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "geom/spawn.h"
 #include "math/frame.h"
@@ -68,6 +72,14 @@ public:
         for (const Material& m : scene.materials)
             has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend;
         has_normal_maps_ = !scene.vertex_tangent.empty();
+        // 24 bytes per triangle for the render (render_plan.cpp's per-triangle allowance
+        // covers it: it is sized by the BVH build's peak, whose temporaries are gone by now).
+        normals_.resize(scene.triangles.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scene.triangles.size(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i)
+                                  normals_[i] = triangle_normals(scene.triangles[i]);
+                          });
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
@@ -93,7 +105,7 @@ public:
                 add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
-            SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            SurfaceHit sh = make_surface_hit(scene_, tri, th.beta, th.gamma, normals_[tri]);
             const Material& material = *sh.material;
             GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
             if (has_normal_maps_ && material.normal_texture >= 0)
@@ -230,7 +242,7 @@ private:
             TraceHit th;
             std::uint32_t tri = 0;
             if (!timer.trace([&] { return accel_.closest(shadow, th, tri); })) return true;
-            const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma);
+            const SurfaceHit h = make_surface_hit(scene_, tri, th.beta, th.gamma, normals_[tri]);
             const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
             if (!masked_out(*h.material, p.alpha) && !blended_out(*h.material, p.alpha, shadow.o, shadow.d))
                 return false;
@@ -258,6 +270,7 @@ private:
     const RenderOptions& options_;
     bool has_mask_ = false;
     bool has_normal_maps_ = false;  ///< the scene stores tangents (scene/scene.h)
+    std::vector<TriangleNormals> normals_;  ///< per scene triangle (render/surface.h)
 };
 
 }  // namespace tripla

@@ -7,12 +7,17 @@
 namespace tripla {
 
 SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma) {
+    return make_surface_hit(scene, triangle, beta, gamma, triangle_normals(scene.triangles[triangle]));
+}
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma,
+                            const TriangleNormals& normals) {
     SurfaceHit h;
     const Triangle& t = scene.triangles[triangle];
     h.triangle = triangle;
     h.point = surface_point(t.v0, t.v1, t.v2, beta, gamma);
-    h.ng = normalize(cross(t.v1 - t.v0, t.v2 - t.v0));
-    h.spawn_normal = normalize(h.ng);
+    h.ng = normals.ng;
+    h.spawn_normal = normals.spawn_normal;
     const float alpha = 1.0f - beta - gamma;
     const TriangleVertices& iv = scene.triangle_vertices[triangle];
     const Vec3f ns = alpha * scene.vertex_normal[iv[0]] + beta * scene.vertex_normal[iv[1]] +

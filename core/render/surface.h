@@ -26,7 +26,23 @@ struct SurfaceHit {
     const Material* material = nullptr;
 };
 
+/// A triangle's unit geometric normal (SurfaceHit::ng) and its normalize once more
+/// (SurfaceHit::spawn_normal), as make_surface_hit makes them: two dependent square roots
+/// and divisions, the longest chain of a hit (issue 13), so the integrator makes them once
+/// per triangle and render (hit_normals) and passes them in.
+struct TriangleNormals {
+    Vec3f ng;
+    Vec3f spawn_normal;
+};
+inline TriangleNormals triangle_normals(const Triangle& t) noexcept {
+    const Vec3f ng = normalize(cross(t.v1 - t.v0, t.v2 - t.v0));
+    return {ng, normalize(ng)};
+}
+
 SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma);
+/// The same with the triangle's normals made already (triangle_normals): the same bits.
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma,
+                            const TriangleNormals& normals);
 
 /// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
 /// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the
