@@ -350,9 +350,6 @@ TEST(SobolSampler, PaddedDrawsAreIndependent) {
     }
 }
 
-}  // namespace
-}  // namespace tripla
-
 // The AVX2 pass (sampling/sobol_block.h) against the scalar steps it replaces, lane by lane,
 // component 3 (seeded with the shuffle seed) included, over seeds and indices from a hash.
 TEST(SobolBlock, EqualsTheScalarComponents) {
@@ -377,3 +374,6 @@ TEST(SobolBlock, EqualsTheScalarComponents) {
     }
     EXPECT_EQ(lanes, 2000 * 8);
 }
+
+}  // namespace
+}  // namespace tripla
