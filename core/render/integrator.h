@@ -14,8 +14,12 @@
 /// Templated on the record R (through Accel<R>) and the BSDF B (LambertBsdf when every
 /// material is Lambertian, so such scenes never run specular code). One instance per
 /// render; `radiance` is reentrant (each call gets its own sampler) and thread safe.
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include "geom/spawn.h"
 #include "math/frame.h"
@@ -23,6 +27,7 @@
 #include "render/alpha_blend.h"
 #include "render/light_sampler.h"
 #include "render/normal_mapped_hit.h"
+#include "render/phase_timer.h"
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "sampling/sampler.h"
@@ -67,9 +72,24 @@ public:
         for (const Material& m : scene.materials)
             has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend;
         has_normal_maps_ = !scene.vertex_tangent.empty();
+        // 24 bytes per triangle for the render (render_plan.cpp's per-triangle allowance
+        // covers it: it is sized by the BVH build's peak, whose temporaries are gone by now).
+        normals_.resize(scene.triangles.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scene.triangles.size(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i)
+                                  normals_[i] = triangle_normals(scene.triangles[i]);
+                          });
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
+        NoPhaseTimer untimed;
+        return radiance(ray, sampler, counters, first, untimed);
+    }
+
+    /// The same with every traced ray passed through `timer` (render/phase_timer.h).
+    template <class Timer>
+    Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first, Timer& timer) const {
         Spectrum L{}, throughput{1, 1, 1};
         float prev_bsdf_pdf = 0.0f;
         bool prev_delta = true;  // the camera vertex: emission seen directly counts in full
@@ -81,11 +101,11 @@ public:
         for (std::uint32_t depth = 0;;) {
             TraceHit th;
             std::uint32_t tri = 0, instance = kNoInstance;
-            if (!accel_.closest(ray, th, tri, instance)) {
+            if (!timer.trace([&] { return accel_.closest(ray, th, tri, instance); })) {
                 add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
-            SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma);
+            SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma, normals_[tri]);
             const Material& material = *sh.material;
             GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
             if (has_normal_maps_ && material.normal_texture >= 0)
@@ -124,9 +144,9 @@ public:
 
             const B bsdf(params);
             const Vec3f wo_local = sf.frame.to_local(wo);
-            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L);
+            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L, timer);
 
-            const Vec3f u = sampler.get_3d();
+            const Vec3f u = timer.sample([&] { return sampler.get_3d(); });
             const BsdfSample bs = bsdf.sample(wo_local, {u.x, u.y}, u.z);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) break;
             const Vec3f wi = sf.frame.to_world(bs.wi);
@@ -141,7 +161,7 @@ public:
             prev_p = sh.point.p;
             if (depth >= 3) {
                 const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
-                if (sampler.get_1d() >= survive) break;
+                if (timer.sample([&] { return sampler.get_1d(); }) >= survive) break;
                 throughput = throughput / survive;
             }
             ray = Ray{offset_ray_origin_normalized(sh.point, sh.spawn_normal, wi), 0.0f, wi, INFINITY};
@@ -171,13 +191,14 @@ private:
 
     /// Next-event estimation: one light sample, MIS-weighted against the BSDF strategy
     /// unless the light is a delta light.
+    template <class Timer>
     void sample_lights(const SurfaceHit& sh, const ShadingFrame& sf, const B& bsdf, Vec3f wo_local,
                        Spectrum throughput, SobolSampler& sampler, PathCounters& counters,
-                       Spectrum& L) const {
+                       Spectrum& L, Timer& timer) const {
         // Both draws are made whether or not there are lights, so the sampler's dimensions
         // line up for every path.
-        const Vec2f u_select = sampler.get_2d();
-        const Vec2f u_point = sampler.get_2d();
+        const Vec2f u_select = timer.sample([&] { return sampler.get_2d(); });
+        const Vec2f u_point = timer.sample([&] { return sampler.get_2d(); });
         LightSample ls;
         if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
         const Vec3f wi_local = sf.frame.to_local(ls.wi);
@@ -189,7 +210,7 @@ private:
         const Spectrum f = bsdf.eval(wo_local, wi_local);
         if (is_black(f)) return;
         ++counters.shadow_rays;
-        if (!visible(sh, ls)) return;
+        if (!visible(sh, ls, timer)) return;
         if (ls.delta) {
             L += throughput * f * ls.radiance / ls.pdf;
         } else {
@@ -200,7 +221,8 @@ private:
 
     /// The shadow ray from the hit to the light sample: both ends offset off their
     /// surfaces, so neither the receiver nor the emitter can block it.
-    bool visible(const SurfaceHit& sh, const LightSample& ls) const noexcept {
+    template <class Timer>
+    bool visible(const SurfaceHit& sh, const LightSample& ls, Timer& timer) const noexcept {
         Ray shadow;
         shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
         shadow.t_min = 0.0f;
@@ -213,14 +235,14 @@ private:
             shadow.d = target - shadow.o;
             shadow.t_max = 1.0f;  // the segment: t is in units of |d|
         }
-        if (!has_mask_) return !accel_.occluded(shadow);
+        if (!has_mask_) return !timer.trace([&] { return accel_.occluded(shadow); });
         // Alpha MASK and BLEND: walk the hits along the segment and pass the cut-away ones
         // (render/alpha_blend.h).
         for (int i = 0; i < 64; ++i) {
             TraceHit th;
             std::uint32_t tri = 0, instance = kNoInstance;
-            if (!accel_.closest(shadow, th, tri, instance)) return true;
-            const SurfaceHit h = make_surface_hit(scene_, tri, instance, th.beta, th.gamma);
+            if (!timer.trace([&] { return accel_.closest(shadow, th, tri, instance); })) return true;
+            const SurfaceHit h = make_surface_hit(scene_, tri, instance, th.beta, th.gamma, normals_[tri]);
             const GltfMaterialParams p = resolve_material(*h.material, scene_.textures, h.uvs, h.vertex_color);
             if (!masked_out(*h.material, p.alpha) && !blended_out(*h.material, p.alpha, shadow.o, shadow.d))
                 return false;
@@ -248,6 +270,7 @@ private:
     const RenderOptions& options_;
     bool has_mask_ = false;
     bool has_normal_maps_ = false;  ///< the scene stores tangents (scene/scene.h)
+    std::vector<TriangleNormals> normals_;  ///< per scene triangle (render/surface.h)
 };
 
 }  // namespace tripla
