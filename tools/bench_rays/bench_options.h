@@ -1,0 +1,47 @@
+#pragma once
+/// tripla_bench_rays' command-line options (parsed in main.cpp).
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bvh/build_sah.h"
+#include "bvh/collapse_wide.h"
+#include "geom/records.h"
+#include "ray_gen.h"
+
+namespace tripla::bench {
+
+struct Options {
+    std::string scene;
+    std::string rays;
+    std::string gen_rays;
+    bool gen_only = false;
+    std::string hits;
+    std::string compare;
+    bool occluded = false;
+    std::string dump_tris;
+    /// Default: the default record and the projection record, the design's comparison.
+    std::vector<std::string> isects{std::string(ShippedRecords::names[0]), std::string(ProjectionTri::name())};
+    std::vector<std::string> layouts{"binary", "wide4", "wide8"};
+    std::string command;  ///< the command line, for the report
+    WideCollapseOptions collapse;
+    int threads = 0;
+    int runs = 5;
+    std::string json;
+    bool embree = true;
+    std::string embree_quality = "medium";  ///< low, medium (Embree's default) or high
+    std::uint64_t seed = default_seed;
+    std::string camera;
+    SahBuildOptions build;
+    std::size_t validate = 4096;
+    /// 99.99 %: issue 4's target on closed meshes (2CylinderEngine.glb, which is not closed,
+    /// reaches 99.98 % on diffuse rays: run it with --min-agreement 0.999).
+    double min_agreement = 0.9999;
+    double t_tolerance = 1e-4;
+    /// Load with Instancing::automatic and time tripla's two-level path against Embree's
+    /// instances (two_level_bench.h) instead of the flattened BVHs.
+    bool instances = false;
+};
+
+}  // namespace tripla::bench
