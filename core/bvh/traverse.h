@@ -23,6 +23,7 @@
 #include "bvh/leaf_records.h"
 #include "bvh/slab_test.h"
 #include "bvh/trace_query.h"
+#include "bvh/walk_binary.h"
 #include "geom/hit.h"
 #include "geom/ray.h"
 #include "geom/record_concept.h"
@@ -40,28 +41,12 @@ bool trace(const Bvh& bvh, const LeafRecords<R>& leaves, const Ray& ray, TraceHi
         return false;
     const detail::BoxRay box_ray = detail::prepare_box_ray(ray);
     const typename R::RayPrep prep = R::prepare(ray);
-    const BvhNode* nodes = bvh.nodes.data();
     const R* records = leaves.records.data();
-
     float t_max = ray.t_max;
-    bool found = false;
-    float t_entry = 0.0f;
-    if constexpr (S == Stats::On) ++counters.box_tests;
-    if (!detail::slab_test(nodes[0], box_ray, ray.t_min, t_max, t_entry)) return false;
-
-    struct Entry {
-        std::uint32_t node;
-        float t_entry;
-    };
-    Entry stack[bvh_max_depth];
-    std::uint32_t stack_size = 0;
-    std::uint32_t current = 0;
-    for (;;) {
-        const BvhNode& node = nodes[current];
-        if constexpr (S == Stats::On) ++counters.node_visits;
-        if (node.is_leaf()) {
-            const std::uint32_t end = node.first + node.count;
-            for (std::uint32_t i = node.first; i < end; ++i) {
+    return detail::walk_binary<Q, S>(
+        bvh.nodes.data(), box_ray, ray.t_min, t_max, counters, [&](std::uint32_t begin, std::uint32_t end) {
+            bool found = false;
+            for (std::uint32_t i = begin; i < end; ++i) {
                 if constexpr (S == Stats::On) ++counters.tri_tests;
                 TriHit h;
                 if (records[i].intersect(prep, t_max, h)) {
@@ -71,41 +56,8 @@ bool trace(const Bvh& bvh, const LeafRecords<R>& leaves, const Ray& ray, TraceHi
                     found = true;
                 }
             }
-        } else {
-            const std::uint32_t left = node.first;
-            float t_left = 0.0f;
-            float t_right = 0.0f;
-            if constexpr (S == Stats::On) counters.box_tests += 2;
-            const bool hit_left =
-                detail::slab_test(nodes[left], box_ray, ray.t_min, t_max, t_left);
-            const bool hit_right =
-                detail::slab_test(nodes[left + 1], box_ray, ray.t_min, t_max, t_right);
-            if (hit_left && hit_right) {
-                // Nearest child first; the other waits with its entry distance so that it
-                // can be skipped once a closer hit is known.
-                const bool left_first = t_left <= t_right;
-                current = left_first ? left : left + 1;
-                TRIPLA_ASSERT(stack_size < bvh_max_depth);
-                stack[stack_size++] =
-                    Entry{left_first ? left + 1 : left, left_first ? t_right : t_left};
-                continue;
-            }
-            if (hit_left || hit_right) {
-                current = hit_left ? left : left + 1;
-                continue;
-            }
-        }
-        // Pop the next node whose box may still hold a hit closer than t_max (the entry
-        // distance is compared with the same widening as in slab_test).
-        for (;;) {
-            if (stack_size == 0) return found;
-            const Entry e = stack[--stack_size];
-            if (e.t_entry <= t_max * detail::slab_far_scale) {
-                current = e.node;
-                break;
-            }
-        }
-    }
+            return found;
+        });
 }
 
 }  // namespace tripla
