@@ -91,8 +91,11 @@ inline GroupedPairs mesh_pairs(const std::vector<Triangle>& mesh, const std::vec
             beta = rng.uniform(-0.25, 1.25);
             gamma = rng.uniform(-0.25, 1.25);
         } else {
-            const double along = rng.uniform(), off = std::pow(10.0, -rng.uniform(1.0, 8.0)) *
-                                                       (rng.uniform() < 0.5 ? -1.0 : 1.0);
+            // Separate statements: the order of two draws in one expression is unspecified
+            // (tests/hard/case_determinism_test.cpp).
+            const double along = rng.uniform();
+            const double magnitude = std::pow(10.0, -rng.uniform(1.0, 8.0));
+            const double off = magnitude * (rng.uniform() < 0.5 ? -1.0 : 1.0);
             switch (rng.bits() % 3) {
                 case 0: beta = along; gamma = off; break;                         // edge AB
                 case 1: beta = off; gamma = along; break;                         // edge AC

@@ -75,13 +75,17 @@ TYPED_TEST(PairCaseTest, MisclassifiesOnlyWithinSixteenUlpsOfABoundary) {
 TYPED_TEST(PairCaseTest, ExactlyDecidableCasesAreNeverMisclassified) {
     using R = ScalarForm<TypeParam>;
     // Well-conditioned: axis-aligned with zero direction components, tiny at the origin
-    // (pure scaling), moderate slivers and angles, degenerate and non-finite input.
+    // (pure scaling), moderate slivers and angles, degenerate and non-finite input. A record
+    // that widens its edges may accept exact misses within its bound, so for it the claim is
+    // on false misses (its false hits: planes_robust_test.cpp); on grazing angle=1e-02, rays
+    // drawn in another order gave planes-local-robust one such false hit, 0.014 outside an
+    // edge with a bound of 0.016 (case_determinism_test.cpp).
     for (const auto& [name, param] :
          {std::pair{"zero_dir_component", "axis-aligned"}, {"tiny", "size=1e-06,at=0"}, {"sliver", "aspect=1e+02"},
           {"grazing", "angle=1e-02"}, {"degenerate", "all kinds"}, {"nan_input", "rays"}}) {
         const PairFixture& f = find(name, param);
         const hard::PairStats s = hard::evaluate<R>(f.c, f.truth);
-        EXPECT_EQ(s.misclassified(), 0u) << name << " " << param;
+        EXPECT_EQ(R::widens_edges ? s.false_misses : s.misclassified(), 0u) << name << " " << param;
     }
 }
 

@@ -51,6 +51,10 @@ Shape random_shape(Rng& rng, double size) {
 
 /// Places `shape` so that its point at (beta, gamma) is at `target`, with the whole pair
 /// (triangle and ray origin) translated by `shift`, and rounds everything to float.
+/// Callers draw at most one random argument inline and the others in statements before the
+/// call: C++ leaves the order of argument evaluation unspecified (GCC went right to left,
+/// clang left to right), and the cases must be the same bits with every compiler
+/// (tests/hard/case_determinism_test.cpp). The statements keep GCC's order.
 void emit(PairCase& out, const Shape& s, double beta, double gamma, Vec3d origin, Vec3d dir,
           double t, Vec3d shift) {
     const Vec3d target = origin + t * dir;
@@ -92,8 +96,9 @@ PairCase random_pairs(int count, std::uint64_t seed) {
         const Shape s = random_shape(rng, 1.0);
         double beta, gamma;
         target_barycentrics(rng, i, beta, gamma);
-        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), rng.unit_vector(), rng.uniform(2, 8),
-             {});
+        const double distance = rng.uniform(2, 8);
+        const Vec3d dir = rng.unit_vector();
+        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), dir, distance, {});
     }
     return out;
 }
@@ -129,8 +134,9 @@ PairCase sliver(double aspect, int count, std::uint64_t seed) {
         const Shape s{a, x, along * x + (1.0 / aspect) * y};
         double beta, gamma;
         target_barycentrics(rng, i, beta, gamma);
-        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), non_grazing_direction(rng, unit_normal(s)),
-             rng.uniform(2, 8), {});
+        const double distance = rng.uniform(2, 8);
+        const Vec3d dir = non_grazing_direction(rng, unit_normal(s));
+        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), dir, distance, {});
     }
     return out;
 }
@@ -143,8 +149,9 @@ PairCase far_origin(double offset, int count, std::uint64_t seed) {
         double beta, gamma;
         target_barycentrics(rng, i, beta, gamma);
         const Vec3d shift = offset * rng.unit_vector();
-        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), non_grazing_direction(rng, unit_normal(s)),
-             rng.uniform(2, 8), shift);
+        const double distance = rng.uniform(2, 8);
+        const Vec3d dir = non_grazing_direction(rng, unit_normal(s));
+        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), dir, distance, shift);
     }
     return out;
 }
@@ -158,8 +165,9 @@ PairCase tiny(double size, bool at_unit_distance, int count, std::uint64_t seed)
         double beta, gamma;
         target_barycentrics(rng, i, beta, gamma);
         const Vec3d shift = at_unit_distance ? rng.unit_vector() : Vec3d{};
-        emit(out, s, beta, gamma, size * rng.uniform_in_cube(1.0),
-             non_grazing_direction(rng, unit_normal(s)), size * rng.uniform(2, 8), shift);
+        const double distance = size * rng.uniform(2, 8);
+        const Vec3d dir = non_grazing_direction(rng, unit_normal(s));
+        emit(out, s, beta, gamma, size * rng.uniform_in_cube(1.0), dir, distance, shift);
     }
     return out;
 }
@@ -171,13 +179,15 @@ PairCase grazing(double angle, int count, std::uint64_t seed) {
         const Shape s = random_shape(rng, 1.0);
         const Vec3d n = unit_normal(s);
         const Vec3d in_plane = orthogonal(n);
-        const Vec3d u = normalize(std::cos(rng.uniform(0, 6.283185307179586)) * in_plane +
-                                  std::sin(rng.uniform(0, 6.283185307179586)) * cross(n, in_plane));
+        const double phi_sin = rng.uniform(0, 6.283185307179586);
+        const double phi_cos = rng.uniform(0, 6.283185307179586);
+        const Vec3d u = normalize(std::cos(phi_cos) * in_plane + std::sin(phi_sin) * cross(n, in_plane));
         const double side = (i / 2) % 2 == 0 ? 1.0 : -1.0;
         const Vec3d d = std::cos(angle) * u + (side * std::sin(angle)) * n;
         double beta, gamma;
         target_barycentrics(rng, i, beta, gamma);
-        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), d, rng.uniform(2, 8), {});
+        const double distance = rng.uniform(2, 8);
+        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), d, distance, {});
     }
     return out;
 }
@@ -225,8 +235,9 @@ PairCase t_range_ends(int count, std::uint64_t seed) {
         const Shape s = random_shape(rng, 1.0);
         // Well inside the triangle, so only the t range decides.
         const double beta = rng.uniform(0.2, 0.4), gamma = rng.uniform(0.2, 0.4);
-        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), non_grazing_direction(rng, unit_normal(s)),
-             rng.uniform(2, 8), {});
+        const double distance = rng.uniform(2, 8);
+        const Vec3d dir = non_grazing_direction(rng, unit_normal(s));
+        emit(out, s, beta, gamma, rng.uniform_in_cube(1.0), dir, distance, {});
         const ExactResult exact = exact_intersect(out.tris.back(), out.rays.back());
         float t = round_to_float(exact.t);
         const int ulps = static_cast<int>(rng.bits() % 4);

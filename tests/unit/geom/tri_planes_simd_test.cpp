@@ -130,7 +130,9 @@ TEST(PlanesDppsTri, DppsAgreesWithScalarNearEdges) {
         test::Rng rng(static_cast<std::uint64_t>(seed));
         test::Case c;
         c.tri = test::random_triangle(rng);
-        const double delta = std::pow(10.0, rng.uniform(-9.0, -4.0)) * (rng.uniform() < 0.5 ? -1 : 1);
+        // Two statements: the order of two draws in one expression is unspecified.
+        const double magnitude = std::pow(10.0, rng.uniform(-9.0, -4.0));
+        const double delta = magnitude * (rng.uniform() < 0.5 ? -1 : 1);
         const double s = rng.uniform();
         double beta, gamma;
         switch (seed % 3) {
