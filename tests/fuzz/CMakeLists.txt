@@ -9,7 +9,8 @@ endif()
 add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
                                 ${PROJECT_SOURCE_DIR}/tests/unit/scene/lsan_suppressions.cpp)
 add_executable(tripla_fuzz_exr_part fuzz_exr_part.cpp)
-add_executable(tripla_fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp)
+# The app sources that parse_cli calls (cli.cpp; env_option.cpp: --env, issue 18).
+add_executable(tripla_fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp ${PROJECT_SOURCE_DIR}/app/env_option.cpp)
 target_include_directories(tripla_fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
 target_compile_definitions(tripla_fuzz_cli PRIVATE TRIPLA_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 target_link_libraries(tripla_fuzz_cli PRIVATE CLI11::CLI11)
@@ -26,11 +27,16 @@ if(EXISTS /usr/share/assimp/models/glTF2)
 endif()
 set(_seeds_exr_part ${CMAKE_CURRENT_SOURCE_DIR}/corpus/exr_part)
 set(_seeds_cli ${CMAKE_CURRENT_SOURCE_DIR}/corpus/cli)
+# In CI (the sanitize workflow) these must fail only for a real finding, never from the
+# machine's speed or luck: -seed=1 makes the sequence of mutations the same on every run (a
+# run only goes further on a faster machine), and -timeout=60 (s per input) is far above the
+# slowest input seen in the recorded hour (tests/fuzz/README.md), so a loaded CI machine does
+# not turn a slow input into a "timeout" crash; a real hang still is one.
 foreach(name gltf exr_part cli)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
     add_test(NAME tripla_fuzz_${name}_60s
-             COMMAND tripla_fuzz_${name} -max_total_time=60 -timeout=10 -rss_limit_mb=4096 -close_fd_mask=3
+             COMMAND tripla_fuzz_${name} -max_total_time=60 -seed=1 -timeout=60 -rss_limit_mb=4096 -close_fd_mask=3
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${_seeds_${name}})
-    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 120)
+    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 300)
 endforeach()
