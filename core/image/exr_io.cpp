@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "image/atomic_file.h"
+#include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
 #include "scene/memory_budget.h"
@@ -46,6 +47,9 @@ void check_regular_file(const fs::path& path) {
 }
 
 OpenExrFile read_openexr_within(const fs::path& path, std::uint64_t max_pixel_bytes) {
+    // Before OpenEXR allocates what the header's attributes claim (image/exr_header_scan.h).
+    if (const auto overclaim = exr_header_overclaim(path))
+        fail(path, "cannot read as OpenEXR: " + *overclaim);
     OpenExrHeader h;
     try {
         h = read_openexr_header(path);
