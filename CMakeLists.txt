@@ -46,6 +46,17 @@ option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(TRIPLA_FUZZ)
     target_compile_options(tripla_fp INTERFACE -fsanitize=fuzzer-no-link)
 endif()
+# TRIPLA_TEST_SCOPE: `all` builds every tool and test. `input` (the sanitize-ci preset, which CI
+# runs) builds only what reads untrusted input, so that the suite's second, sanitized build
+# fits in CI's time (tests/fuzz/README.md, "CI"): tripla, tripla_image_diff, the scene and
+# image unit tests, the app's checks (GoogleTest and shell, the hostile-input items) and the
+# fuzz targets. Left out: the other unit areas, the hard cases, the image regression, the
+# study and benchmark tools, which take trusted, generated input.
+set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or input (untrusted-input paths only)")
+set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all input)
+if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|input)$")
+    message(FATAL_ERROR "TRIPLA_TEST_SCOPE is '${TRIPLA_TEST_SCOPE}'; expected all or input")
+endif()
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
@@ -62,7 +73,9 @@ add_subdirectory(core)
 # The seeded geometry helpers and the named hard-case generators are shared by the tests and
 # by tools/study_isect, so they are built even without tests.
 add_subdirectory(tests/support)
-add_subdirectory(tests/hard/cases)
+if(TRIPLA_TEST_SCOPE STREQUAL "all")
+    add_subdirectory(tests/hard/cases)
+endif()
 add_subdirectory(app)
 add_subdirectory(tools)
 

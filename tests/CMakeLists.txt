@@ -2,6 +2,14 @@
 # own ctest entry (gtest_discover_tests) with a label and a timeout.
 include(GoogleTest)
 
+# TRIPLA_TESTS_PER_EXECUTABLE (the sanitize preset): one ctest entry per test executable,
+# which runs all its TESTs in one process, instead of one entry per TEST. Under ASan a process
+# that builds its shared fixtures (exact references, meshes, BVHs) once per TEST costs seconds,
+# so per-TEST entries would not fit in CI's time (tests/fuzz/README.md, "CI"). Its timeout:
+# 1500 s, far above any executable's measured time under the sanitizers, so that a slow CI
+# machine cannot make it fail; a hang still fails.
+option(TRIPLA_TESTS_PER_EXECUTABLE "One ctest entry per test executable (sanitize preset)" OFF)
+
 # tripla_add_tests(<name> LABEL <quick|slow|regression> TIMEOUT <s> SOURCES <files...>)
 function(tripla_add_tests name)
     cmake_parse_arguments(arg "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
@@ -12,19 +20,30 @@ function(tripla_add_tests name)
     # them OpenImageIO's ~260 shared libraries, 0.3 s of start-up per test) into every test.
     target_link_libraries(${name} PRIVATE tripla_core tripla_test_support tripla_warnings
                                           GTest::gtest GTest::gtest_main stdc++)
+    if(TRIPLA_TESTS_PER_EXECUTABLE)
+        add_test(NAME ${name} COMMAND ${name})
+        set_tests_properties(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 1500)
+        return()
+    endif()
     gtest_discover_tests(${name}
         PROPERTIES LABELS ${arg_LABEL} TIMEOUT ${arg_TIMEOUT}
         DISCOVERY_TIMEOUT 60)
 endfunction()
 
-add_subdirectory(hard)
-foreach(area math geom bvh scene sampling shading render image)
+# TRIPLA_TEST_SCOPE=input (root CMakeLists.txt): the areas that parse untrusted input only.
+if(TRIPLA_TEST_SCOPE STREQUAL "input")
+    set(_unit_areas scene image)
+else()
+    set(_unit_areas math geom bvh scene sampling shading render image)
+    add_subdirectory(hard)
+endif()
+foreach(area IN LISTS _unit_areas)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/CMakeLists.txt)
         add_subdirectory(unit/${area})
     endif()
 endforeach()
 add_subdirectory(app)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regression/CMakeLists.txt)
+if(TRIPLA_TEST_SCOPE STREQUAL "all" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regression/CMakeLists.txt)
     add_subdirectory(regression)
 endif()
 add_subdirectory(fuzz)

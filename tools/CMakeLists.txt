@@ -1,4 +1,9 @@
-foreach(tool study_isect bench_rays gen_scenes image_diff gen_env)
+# TRIPLA_TEST_SCOPE=input (root CMakeLists.txt): only image_diff, which a shell test runs.
+set(_tools study_isect bench_rays gen_scenes image_diff gen_env)
+if(TRIPLA_TEST_SCOPE STREQUAL "input")
+    set(_tools image_diff)
+endif()
+foreach(tool IN LISTS _tools)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
         add_subdirectory(${tool})
     endif()

@@ -12,15 +12,19 @@ packages=(
     # glTF 2.0 fixtures (Khronos samples, malformed files) for the loader tests, and
     # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
     assimp-testmodels
+    # clang 14 with libFuzzer and the sanitizer runtimes: the test command's second build
+    # (the sanitize preset: the suite under ASan + UBSan, and the fuzz targets;
+    # tests/fuzz/README.md). About 50 MB to download.
+    clang-14 libclang-rt-14-dev
 )
-# --fuzz: also clang 14 with libFuzzer and the sanitizer runtimes (tests/fuzz/README.md),
-# and clang-format-14. Not needed to build or test, so CI does without them.
+# --fuzz: also clang-format-14 (the committed .clang-format); clang 14 itself is installed
+# always now. Not needed to build or test, so CI does without it.
 # --blender: Debian's Blender 3.4 (about 400 MB installed), which only tools/blender_scenes
 # needs to regenerate scenes/blender and its Cycles references. The tests use the committed
 # files, so CI does without it.
 for option in "$@"; do
     case "$option" in
-        --fuzz) packages+=(clang-14 libclang-rt-14-dev clang-format-14) ;;
+        --fuzz) packages+=(clang-format-14) ;;
         --blender) packages+=(blender) ;;
         *) echo "install_deps: unknown option '$option' (expected --fuzz or --blender)" >&2; exit 1 ;;
     esac

@@ -10,7 +10,12 @@ scenes=$3
 . "$(dirname "$0")/check_lib.sh"
 gen() { python3 "$(dirname "$0")/hostile_gen.py" "$1" "$scenes/cornell-box.gltf" "$work"; }
 # `timeout` turns a hang into exit 124, so a case that blocks fails instead of stalling CI.
-expect() { local want=$1 text=$2; shift 2; expect_run "$want" "$text" timeout 60 "$tripla" "$@"; }
+# TRIPLA_TEST_HANG_SECONDS: the sanitize test presets raise it (CMakePresets.json), since under
+# ASan item 04's 2 GiB of instances take 17 s of CPU, over a minute on a loaded machine.
+expect() {
+    local want=$1 text=$2; shift 2
+    expect_run "$want" "$text" timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" "$tripla" "$@"
+}
 # Nothing but the inputs in the scratch folder: no output, no temporary (.tmp-*).
 out=$work/out.d
 mkdir "$out"

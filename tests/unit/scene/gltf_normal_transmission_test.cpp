@@ -42,7 +42,10 @@ TestGltf normal_mapped_square(json material_extra = json::object(), json extra_a
     g.doc["textures"] = {{{"source", 0}}};
     json material = {{"normalTexture", {{"index", 0}, {"scale", 0.5}}}};
     for (const auto& [k, v] : material_extra.items()) material[k] = v;
-    g.doc["materials"] = {material};
+    // json::array, not {material}: a braced list of one json is a copy under clang 14 and a
+    // one-element array under GCC 12 (checked with both on `d["x"] = {m}`), and the
+    // materials must be an array on both.
+    g.doc["materials"] = json::array({material});
     g.root({{"mesh", g.mesh(json{{"attributes", attributes}, {"indices", idx}, {"material", 0}})}});
     return g;
 }
