@@ -38,5 +38,7 @@ foreach(name gltf exr_part cli)
              COMMAND tripla_fuzz_${name} -max_total_time=60 -seed=1 -timeout=60 -rss_limit_mb=4096 -close_fd_mask=3
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${_seeds_${name}})
-    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 300)
+    # COST: ctest -j2 starts these first. They last 60 s of wall time whatever else runs, so
+    # started last they would leave one core idle for the third one's minute.
+    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000)
 endforeach()
