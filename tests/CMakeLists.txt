@@ -2,11 +2,11 @@
 # own ctest entry (gtest_discover_tests) with a label and a timeout.
 include(GoogleTest)
 
-# TRIPLA_TESTS_PER_EXECUTABLE (the sanitize preset): one ctest entry per test executable,
-# which runs all its TESTs in one process, instead of one entry per TEST. Under ASan a process
-# that builds its shared fixtures (exact references, meshes, BVHs) once per TEST costs seconds,
-# so per-TEST entries would not fit in CI's time (tests/fuzz/README.md, "CI"). Its timeout:
-# 1500 s, far above any executable's measured time under the sanitizers, so that a slow CI
+# TRIPLA_TESTS_PER_EXECUTABLE (the sanitize presets): one ctest entry per test executable,
+# which runs all its TESTs in one process, instead of one entry per TEST. Under ASan each
+# process starts slowly and builds its shared fixtures (exact references, meshes, BVHs) again;
+# one process per TEST would pay that once per TEST (tests/fuzz/README.md, "CI"). Its timeout:
+# 1500 s, far above the 16 s of sanitize-ci's longest (tripla_tests_scene), so that a slow
 # machine cannot make it fail; a hang still fails.
 option(TRIPLA_TESTS_PER_EXECUTABLE "One ctest entry per test executable (sanitize preset)" OFF)
 
