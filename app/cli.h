@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/render_options.h"
+#include "scene/instances.h"
 #include "scene/light_units.h"
 #include "scene/shading_convention.h"
 
@@ -32,6 +33,8 @@ struct CliOptions {
     RenderOptions render;
     /// --light-units: how KHR_lights_punctual intensities are read (scene/light_units.h).
     LightUnits light_units = LightUnits::photometric;
+    /// --instancing auto|off (scene/instances.h).
+    Instancing instancing = Instancing::automatic;
     /// --shading: glTF's BRDF and spot falloff, or Cycles' (scene/shading_convention.h).
     ShadingConvention shading = ShadingConvention::gltf;
     /// --exposure: display scale 2^EV of the written radiance (image/exposure.h).

@@ -2,17 +2,24 @@
 
 #include "render/surface_attributes.h"
 
+#include "geom/instance_point.h"
+
 #include <cmath>
 
 namespace tripla {
 
 SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma) {
+    return make_surface_hit(scene, triangle, beta, gamma, triangle_normals(scene.triangles[triangle]));
+}
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float beta, float gamma,
+                            const TriangleNormals& normals) {
     SurfaceHit h;
     const Triangle& t = scene.triangles[triangle];
     h.triangle = triangle;
     h.point = surface_point(t.v0, t.v1, t.v2, beta, gamma);
-    h.ng = normalize(cross(t.v1 - t.v0, t.v2 - t.v0));
-    h.spawn_normal = normalize(h.ng);
+    h.ng = normals.ng;
+    h.spawn_normal = normals.spawn_normal;
     const float alpha = 1.0f - beta - gamma;
     const TriangleVertices& iv = scene.triangle_vertices[triangle];
     const Vec3f ns = alpha * scene.vertex_normal[iv[0]] + beta * scene.vertex_normal[iv[1]] +
@@ -23,6 +30,30 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, float be
     h.uv = h.uvs.set[0];
     h.vertex_color = interpolate_color(scene, iv, beta, gamma);
     h.material = &scene.materials[scene.triangle_material[triangle]];
+    return h;
+}
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uint32_t instance, float beta,
+                            float gamma) {
+    return make_surface_hit(scene, triangle, instance, beta, gamma, triangle_normals(scene.triangles[triangle]));
+}
+
+SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uint32_t instance, float beta,
+                            float gamma, const TriangleNormals& normals) {
+    SurfaceHit h = make_surface_hit(scene, triangle, beta, gamma, normals);
+    if (instance == kNoInstance) return h;
+    const MeshInstance& inst = scene.instances[instance];
+    h.instance = &inst;
+    h.point = instance_point_to_world(h.point, inst);
+    // cross(M a, M b) = det(M) M^-T cross(a, b): the world winding's normal.
+    const Vec3f ng = normalize(transform_normal(inst.object_from_world, h.ng));
+    h.ng = determinant3(inst.world_from_object) < 0 ? -ng : ng;
+    h.spawn_normal = normalize(h.ng);
+    if (h.ns.x != 0.0f || h.ns.y != 0.0f || h.ns.z != 0.0f) {
+        const Vec3f ns = transform_normal(inst.object_from_world, h.ns);
+        const float len2 = dot(ns, ns);
+        h.ns = (len2 > 0.0f && std::isfinite(len2)) ? ns / std::sqrt(len2) : Vec3f{};
+    }
     return h;
 }
 

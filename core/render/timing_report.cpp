@@ -1,6 +1,7 @@
 #include "render/timing_report.h"
 
 #include "render/machine_info.h"
+#include "render/phase_timer.h"
 
 #include <nlohmann/json.hpp>
 
@@ -42,6 +43,10 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate},
                 {"build_threads", s.build_threads},
                 {"build_share", build_and_render_ms > 0 ? s.build_ms / build_and_render_ms : 0.0}};
+    if (s.instances > 0)
+        j["instancing"] = {{"instances", s.instances}, {"prototypes", s.prototypes},
+                           {"unique_triangles", c.triangles}, {"drawn_triangles", s.drawn_triangles},
+                           {"accel_bytes", s.accel_bytes}};
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
     if (!c.env_file.empty()) {
@@ -50,6 +55,20 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
                             {"uniform_as_constant", e.collapsed_uniform},
                             {"time_ms", {{"load", c.env_load_ms}, {"build", e.build_ms}}},
                             {"table_bytes", e.table_bytes}, {"build_threads", s.build_threads}};
+    }
+    if (s.phases.signals > 0) {
+        // render/phase_timer.h: shares of the profiling signals, scaled to the render's time.
+        const PhaseShares& p = s.phases;
+        j["phases"] = {{"signals", p.signals},
+                       {"tick_us", kPhaseTickUs},
+                       {"share", {{"trace", p.trace}, {"shade", p.shade}, {"sample", p.sample}, {"film", p.film},
+                                  {"other", p.other}}},
+                       {"render_ms",
+                        {{"trace", p.trace * s.render_ms},
+                         {"shade", p.shade * s.render_ms},
+                         {"sample", p.sample * s.render_ms},
+                         {"film", p.film * s.render_ms},
+                         {"other", p.other * s.render_ms}}}};
     }
     j["nonfinite_samples_dropped"] = s.nonfinite_samples;
     const Provenance p = provenance();
@@ -67,9 +86,20 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
                   s.build_ms + s.render_ms > 0 ? 100.0 * s.build_ms / (s.build_ms + s.render_ms) : 0.0,
                   s.build_threads, s.render_ms, rays_per_second(s) * 1e-6);
     std::string summary = buf;
+    if (s.instances > 0) {
+        std::snprintf(buf, sizeof buf, "; %zu instances of %zu meshes: %zu unique triangles drawn as %llu",
+                      s.instances, s.prototypes, c.triangles, static_cast<unsigned long long>(s.drawn_triangles));
+        summary += buf;
+    }
     if (!c.env_file.empty()) {
         std::snprintf(buf, sizeof buf, "; environment %ux%u: load %.0f ms, sampling tables %.1f ms", s.environment.width,
                       s.environment.height, c.env_load_ms, s.environment.build_ms);
+        summary += buf;
+    }
+    if (s.phases.signals > 0) {
+        const PhaseShares& p = s.phases;
+        std::snprintf(buf, sizeof buf, "; render: trace %.0f %%, shade %.0f %%, sample %.0f %%, film %.0f %%, other %.0f %%",
+                      100 * p.trace, 100 * p.shade, 100 * p.sample, 100 * p.film, 100 * p.other);
         summary += buf;
     }
     const PixelRegion& r = s.region;
