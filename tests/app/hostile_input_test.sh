@@ -11,7 +11,7 @@ scenes=$3
 gen() { python3 "$(dirname "$0")/hostile_gen.py" "$1" "$scenes/cornell-box.gltf" "$work"; }
 # `timeout` turns a hang into exit 124, so a case that blocks fails instead of stalling CI.
 # TRIPLA_TEST_HANG_SECONDS: the sanitize test presets raise it (CMakePresets.json), since under
-# ASan item 04's 2 GiB of instances take 17 s of CPU, over a minute on a loaded machine.
+# ASan item 04's 2 GiB of copied instances take 17 s of CPU, over a minute on a loaded machine.
 expect() {
     local want=$1 text=$2; shift 2
     expect_run "$want" "$text" timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" "$tripla" "$@"
