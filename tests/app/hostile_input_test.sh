@@ -59,8 +59,9 @@ case $item in
     f=$(gen instanced)
     # 100k triangles drawn by 5,000 nodes: copied, 5.2 GB before issue 18, refused by the
     # estimate; instanced (the default since issue 18), the mesh is stored once and renders.
-    expect 1 "over the memory limit of 2.00 GiB (--max-memory)" "$f" -o "$out/i.exr" --max-memory 2G --instancing off
-    expect 0 "5000 instances of 1 meshes" "$f" -o "$out/i.exr" --max-memory 2G "${fast[@]}"
+    # 512M: the copies are refused after ~0.5 GiB of them (2G took 64 s under ASan).
+    expect 1 "over the memory limit of 512 MiB (--max-memory)" "$f" -o "$out/i.exr" --max-memory 512M --instancing off
+    expect 0 "5000 instances of 1 meshes" "$f" -o "$out/i.exr" --max-memory 512M "${fast[@]}"
     rm -f "$out"/*
     f=$(gen exr_claims_30000)
     expect 1 "claims.exr (30000 x 30000 x 4 channels) needs an estimated 13 GiB" \
