@@ -15,14 +15,13 @@ nodes: emissive meshes stay flattened, core/scene/instances.h's rule) and a poin
 instances); `--instancing off` copies them per node. tests/unit/render/instancing_test.cpp
 renders both and compares; tests/unit/scene/scenes_test.cpp regenerates the file.
 """
-import argparse
 import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
-from gen_scenes import Gltf, lambert, quads_mesh, uv_sphere  # noqa: E402
+from gen_scenes import Gltf, generator_main, lambert, quads_mesh, uv_sphere  # noqa: E402
 
 
 def quaternion(axis, degrees):
@@ -100,12 +99,7 @@ def instanced(path):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    parser.add_argument('--out', default=os.path.join(here, '..', '..', 'scenes'))
-    args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True)
-    instanced(os.path.join(args.out, 'instanced.gltf'))
+    generator_main(__doc__, {'instanced.gltf': instanced})
 
 
 if __name__ == '__main__':

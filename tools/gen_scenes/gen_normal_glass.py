@@ -13,7 +13,6 @@ endian, fixed JSON formatting). The scene:
 - an emissive quad above and a point light; one perspective camera.
 tests/unit/scene/scenes_test.cpp regenerates it and compares with the committed file.
 """
-import argparse
 import math
 import os
 import sys
@@ -21,7 +20,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import struct  # noqa: E402
 
-from gen_scenes import ARRAY_BUFFER, FLOAT, LINEAR, REPEAT, Gltf, uv_sphere  # noqa: E402
+from gen_scenes import ARRAY_BUFFER, FLOAT, LINEAR, REPEAT, Gltf, generator_main, uv_sphere  # noqa: E402
 
 BUMPS = 4        # bumps per side of the normal map
 TEXELS = 64      # normal map side, texels
@@ -123,12 +122,7 @@ def normal_glass(path):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    parser.add_argument('--out', default=os.path.join(here, '..', '..', 'scenes'))
-    args = parser.parse_args()
-    os.makedirs(args.out, exist_ok=True)
-    normal_glass(os.path.join(args.out, 'normal-glass.gltf'))
+    generator_main(__doc__, {'normal-glass.gltf': normal_glass})
 
 
 if __name__ == '__main__':

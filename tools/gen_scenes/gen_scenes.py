@@ -417,14 +417,20 @@ def materials(path):
 SCENES = {'cornell-box.gltf': cornell_box, 'furnace.gltf': furnace, 'materials.gltf': materials}
 
 
-def main():
+def generator_main(doc, scenes):
+    """The command line every scene generator shares: `--out DIR` (default: the repository's
+    scenes/), then make(DIR/name) for each {name: make} of `scenes`."""
     here = os.path.dirname(os.path.abspath(__file__))
-    parser = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    parser = argparse.ArgumentParser(description=doc.split('\n')[0])
     parser.add_argument('--out', default=os.path.join(here, '..', '..', 'scenes'))
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    for name, make in SCENES.items():
+    for name, make in scenes.items():
         make(os.path.join(args.out, name))
+
+
+def main():
+    generator_main(__doc__, SCENES)
 
 
 if __name__ == '__main__':

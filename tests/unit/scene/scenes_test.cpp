@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <span>
 #include <string>
 
 namespace {
@@ -23,37 +24,39 @@ bool have(const char* command) {
     return std::system((std::string("command -v ") + command + " >/dev/null 2>&1").c_str()) == 0;
 }
 
-TEST(GenScenes, RegeneratesTheCommittedScenes) {
+// Runs tools/gen_scenes/<script> into a fresh folder and expects each of `names` to equal
+// the committed scenes/<name> byte for byte.
+void expect_generator_reproduces(const char* script, std::span<const char* const> names) {
     if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
-    const std::filesystem::path out =
-        std::filesystem::temp_directory_path() / ("tripla_gen_scenes_" + std::to_string(getpid()));
+    const std::filesystem::path out = std::filesystem::temp_directory_path() /
+                                      ("tripla_" + std::string(script) + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(out);
-    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes/gen_scenes.py").string() +
-                            "' --out '" + out.string() + "'";
+    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes" / script).string() + "' --out '" +
+                            out.string() + "'";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    for (const char* name : kScenes) {
+    for (const char* name : names) {
         const std::string committed = slurp(kSource / "scenes" / name);
         ASSERT_FALSE(committed.empty()) << name;
         EXPECT_TRUE(committed == slurp(out / name))
-            << name << " differs from a fresh run of tools/gen_scenes/gen_scenes.py";
+            << "scenes/" << name << " differs from a fresh run of tools/gen_scenes/" << script;
     }
     std::filesystem::remove_all(out);
 }
 
-// scenes/normal-glass.gltf has its own generator (issue 17 part B), checked the same way.
+TEST(GenScenes, RegeneratesTheCommittedScenes) {
+    expect_generator_reproduces("gen_scenes.py", kScenes);
+}
+
+// scenes/normal-glass.gltf (issue 17 part B) and scenes/instanced.gltf (issue 18) have their
+// own generators, checked the same way.
 TEST(GenScenes, RegeneratesTheNormalGlassScene) {
-    if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
-    const std::filesystem::path out =
-        std::filesystem::temp_directory_path() / ("tripla_gen_normal_glass_" + std::to_string(getpid()));
-    std::filesystem::remove_all(out);
-    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes/gen_normal_glass.py").string() +
-                            "' --out '" + out.string() + "'";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    const std::string committed = slurp(kSource / "scenes/normal-glass.gltf");
-    ASSERT_FALSE(committed.empty());
-    EXPECT_TRUE(committed == slurp(out / "normal-glass.gltf"))
-        << "scenes/normal-glass.gltf differs from a fresh run of tools/gen_scenes/gen_normal_glass.py";
-    std::filesystem::remove_all(out);
+    const char* const names[] = {"normal-glass.gltf"};
+    expect_generator_reproduces("gen_normal_glass.py", names);
+}
+
+TEST(GenScenes, RegeneratesTheInstancedScene) {
+    const char* const names[] = {"instanced.gltf"};
+    expect_generator_reproduces("gen_instanced.py", names);
 }
 
 // The Khronos validator (npm package gltf-validator) through node; skipped where node or
@@ -70,22 +73,6 @@ TEST(GenScenes, KhronosValidatorFindsNoErrors) {
             "node '" + script.string() + "' '" + (kSource / "scenes" / name).string() + "'";
         EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     }
-}
-
-// scenes/instanced.gltf (issue 18, instancing) has its own generator too.
-TEST(GenScenes, RegeneratesTheInstancedScene) {
-    if (!have("python3")) GTEST_SKIP() << "python3 not found (tools/install_deps.sh installs it)";
-    const std::filesystem::path out =
-        std::filesystem::temp_directory_path() / ("tripla_gen_instanced_" + std::to_string(getpid()));
-    std::filesystem::remove_all(out);
-    const std::string cmd = "python3 '" + (kSource / "tools/gen_scenes/gen_instanced.py").string() +
-                            "' --out '" + out.string() + "'";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    const std::string committed = slurp(kSource / "scenes/instanced.gltf");
-    ASSERT_FALSE(committed.empty());
-    EXPECT_TRUE(committed == slurp(out / "instanced.gltf"))
-        << "scenes/instanced.gltf differs from a fresh run of tools/gen_scenes/gen_instanced.py";
-    std::filesystem::remove_all(out);
 }
 
 }  // namespace
