@@ -52,19 +52,10 @@ void expect_hash(const std::string& what, std::uint64_t got, std::uint64_t want)
 }
 
 TEST(HardCases, PairCasesAreTheSameOnEveryCompiler) {
-    // The seeds and sizes of tests/hard/pair_cases_test.cpp.
-    std::uint64_t seed = 200;
+    // The cases, seeds and sizes of tests/hard/pair_cases_test.cpp, then two random sets.
     const int n = 2000;
-    std::vector<hard::PairCase> list;
-    for (double aspect : {1e2, 1e4, 1e7}) list.push_back(hard::sliver(aspect, n, seed++));
-    for (double offset : {1e3, 1e4, 1e5, 1e7}) list.push_back(hard::far_origin(offset, n, seed++));
-    list.push_back(hard::tiny(1e-6, false, n, seed++));
-    list.push_back(hard::tiny(1e-6, true, n, seed++));
-    for (double angle : {1e-2, 1e-4, 1e-7}) list.push_back(hard::grazing(angle, n, seed++));
-    list.push_back(hard::zero_dir_component(n, seed++));
-    list.push_back(hard::t_range_ends(n, seed++));
-    list.push_back(hard::degenerate(n, seed++));
-    list.push_back(hard::nan_input(n, seed++));
+    std::vector<hard::PairCase> list = hard::named_pair_cases(n, 200);
+    std::uint64_t seed = 200 + list.size();
     list.push_back(hard::random_pairs(n, seed++));
     list.push_back(hard::random_blocks(100, 20, seed++));
     const std::uint64_t want[] = {

@@ -20,18 +20,7 @@ struct PairFixture {
 
 const std::vector<PairFixture>& cases() {
     static std::vector<PairFixture> all = [] {
-        std::vector<hard::PairCase> list;
-        std::uint64_t seed = 200;
-        const int n = 2000;
-        for (double aspect : {1e2, 1e4, 1e7}) list.push_back(hard::sliver(aspect, n, seed++));
-        for (double offset : {1e3, 1e4, 1e5, 1e7}) list.push_back(hard::far_origin(offset, n, seed++));
-        list.push_back(hard::tiny(1e-6, false, n, seed++));
-        list.push_back(hard::tiny(1e-6, true, n, seed++));
-        for (double angle : {1e-2, 1e-4, 1e-7}) list.push_back(hard::grazing(angle, n, seed++));
-        list.push_back(hard::zero_dir_component(n, seed++));
-        list.push_back(hard::t_range_ends(n, seed++));
-        list.push_back(hard::degenerate(n, seed++));
-        list.push_back(hard::nan_input(n, seed++));
+        std::vector<hard::PairCase> list = hard::named_pair_cases(2000, 200);
         std::vector<PairFixture> out;
         for (auto& c : list) {
             auto truth = hard::exact_truth(c);

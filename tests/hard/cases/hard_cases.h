@@ -73,6 +73,12 @@ PairCase degenerate(int count, std::uint64_t seed);
 /// Rays with NaN or infinite components and NaN t ranges.
 PairCase nan_input(int count, std::uint64_t seed);
 
+/// The named pair cases the hard tests run (tests/hard/pair_cases_test.cpp), `count` pairs
+/// each, with seeds first_seed, first_seed + 1, ... in this order: slivers (aspect 1e2, 1e4,
+/// 1e7), far origins (1e3, 1e4, 1e5, 1e7), tiny at 0 and at 1, grazing (1e-2, 1e-4, 1e-7),
+/// zero direction components, t-range ends, degenerate, NaN input: 16 cases.
+std::vector<PairCase> named_pair_cases(int count, std::uint64_t first_seed);
+
 /// Rays at points of shared edges (vertex_targets = false) or at shared vertices of a
 /// jittered subdivided icosahedron (320 triangles) of radius `scale` centred at
 /// `offset` * (1, 1, 1) / sqrt(3). Each ray comes from outside against the outward normal of

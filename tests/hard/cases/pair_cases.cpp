@@ -291,4 +291,19 @@ PairCase nan_input(int count, std::uint64_t seed) {
     return out;
 }
 
+std::vector<PairCase> named_pair_cases(int count, std::uint64_t first_seed) {
+    std::uint64_t seed = first_seed;
+    std::vector<PairCase> list;
+    for (double aspect : {1e2, 1e4, 1e7}) list.push_back(sliver(aspect, count, seed++));
+    for (double offset : {1e3, 1e4, 1e5, 1e7}) list.push_back(far_origin(offset, count, seed++));
+    list.push_back(tiny(1e-6, false, count, seed++));
+    list.push_back(tiny(1e-6, true, count, seed++));
+    for (double angle : {1e-2, 1e-4, 1e-7}) list.push_back(grazing(angle, count, seed++));
+    list.push_back(zero_dir_component(count, seed++));
+    list.push_back(t_range_ends(count, seed++));
+    list.push_back(degenerate(count, seed++));
+    list.push_back(nan_input(count, seed++));
+    return list;
+}
+
 }  // namespace tripla::hard
