@@ -10,7 +10,6 @@ product.
 usage: make_instances.py OUT.glb --instances N [--triangles T | --mesh MESH.glb] [--seed S]
 """
 import argparse
-import json
 import math
 import os
 import random
@@ -18,6 +17,7 @@ import struct
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'peer_race'))
+import compose_scene  # noqa: E402
 
 
 def sphere(triangles):
@@ -62,7 +62,6 @@ def main():
     a = p.parse_args()
 
     if a.mesh:
-        import compose_scene  # noqa: E402
         pos, _, idx = compose_scene.flatten(a.mesh)
         lo = [min(v[i] for v in pos) for i in range(3)]
         hi = [max(v[i] for v in pos) for i in range(3)]
@@ -105,16 +104,9 @@ def main():
         'cameras': [{'type': 'perspective', 'perspective': {'yfov': math.radians(60), 'znear': 0.01}}],
         'accessors': accessors, 'bufferViews': views, 'buffers': [{'byteLength': len(blob)}],
     }
-    while len(blob) % 4:
-        blob.append(0)
-    text = json.dumps(gltf, separators=(',', ':')).encode()
-    text += b' ' * (-len(text) % 4)
-    with open(a.out, 'wb') as f:
-        f.write(struct.pack('<III', 0x46546C67, 2, 12 + 8 + len(text) + 8 + len(blob)))
-        f.write(struct.pack('<II', len(text), 0x4E4F534A) + text)
-        f.write(struct.pack('<II', len(blob), 0x004E4942) + bytes(blob))
+    compose_scene.write_glb(a.out, gltf, bytes(blob))
     print('%s: %d instances of a %d-triangle %s (%d triangles drawn), %d bytes' % (
-        a.out, a.instances, len(idx) // 3, name, a.instances * (len(idx) // 3), 12 + 16 + len(text) + len(blob)))
+        a.out, a.instances, len(idx) // 3, name, a.instances * (len(idx) // 3), os.path.getsize(a.out)))
 
 
 if __name__ == '__main__':

@@ -8,7 +8,6 @@ node into world-space triangles, as the bench needs. Not part of the product.
 usage: make_big_scene.py OUT.glb MESH.glb [MESH.glb ...] [--min-triangles 5000000]
 """
 import argparse
-import json
 import math
 import os
 import struct
@@ -67,17 +66,10 @@ def main():
         'cameras': [{'type': 'perspective', 'perspective': {'yfov': math.radians(60), 'znear': 0.01}}],
         'accessors': accessors, 'bufferViews': views, 'buffers': [{'byteLength': len(blob)}],
     }
-    while len(blob) % 4:
-        blob.append(0)
-    text = json.dumps(gltf, separators=(',', ':')).encode()
-    text += b' ' * (-len(text) % 4)
-    with open(a.out, 'wb') as f:
-        f.write(struct.pack('<III', 0x46546C67, 2, 12 + 8 + len(text) + 8 + len(blob)))
-        f.write(struct.pack('<II', len(text), 0x4E4F534A) + text)
-        f.write(struct.pack('<II', len(blob), 0x004E4942) + bytes(blob))
+    compose_scene.write_glb(a.out, gltf, bytes(blob))
     print('%s: %d triangles in %d nodes (%s), %d bytes' % (
         a.out, total, len(placed), ', '.join('%d x %s' % (placed.count(i), m['name']) for i, m in enumerate(meshes)),
-        12 + 16 + len(text) + len(blob)))
+        os.path.getsize(a.out)))
 
 
 if __name__ == '__main__':

@@ -56,7 +56,7 @@ def flatten(path):
 def write_glb(path, gltf, blob):
     """glTF 2.0 sec. 4.4: a 12-byte header, a JSON chunk padded with spaces and a BIN chunk
     padded with zeros, both to 4 bytes."""
-    text = json.dumps(gltf).encode()
+    text = json.dumps(gltf, separators=(',', ':')).encode()
     text += b' ' * (-len(text) % 4)
     blob += b'\0' * (-len(blob) % 4)
     total = 12 + 8 + len(text) + 8 + len(blob)
