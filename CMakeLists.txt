@@ -40,22 +40,21 @@ if(TRIPLA_SANITIZE)
     target_compile_options(tripla_fp INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(tripla_fp INTERFACE -fsanitize=address,undefined)
 endif()
-# libFuzzer builds (clang only, tests/fuzz/README.md): everything carries libFuzzer's
-# coverage instrumentation; the fuzz targets themselves link -fsanitize=fuzzer.
+# libFuzzer builds (clang only, tests/fuzz/README.md): the code that reads untrusted input
+# carries libFuzzer's coverage instrumentation (core/CMakeLists.txt); the fuzz targets
+# themselves link -fsanitize=fuzzer.
 option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-if(TRIPLA_FUZZ)
-    target_compile_options(tripla_fp INTERFACE -fsanitize=fuzzer-no-link)
-endif()
-# TRIPLA_TEST_SCOPE: `all` builds every tool and test. `input` (the sanitize-ci preset, which CI
-# runs) builds only what reads untrusted input, so that the suite's second, sanitized build
-# fits in CI's time (tests/fuzz/README.md, "CI"): tripla, tripla_image_diff, the scene and
-# image unit tests, the app's checks (GoogleTest and shell, the hostile-input items) and the
-# fuzz targets. Left out: the other unit areas, the hard cases, the image regression, the
-# study and benchmark tools, which take trusted, generated input.
-set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or input (untrusted-input paths only)")
-set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all input)
-if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|input)$")
-    message(FATAL_ERROR "TRIPLA_TEST_SCOPE is '${TRIPLA_TEST_SCOPE}'; expected all or input")
+# TRIPLA_TEST_SCOPE: `all` builds every tool and test. `tests` (the sanitize-ci preset, which CI
+# runs) builds what the test suite runs and nothing else, so that the suite's second,
+# sanitized build fits in CI's time (tests/fuzz/README.md, "CI"): tripla, tripla_image_diff,
+# every test executable and the fuzz targets. Left out: the study and benchmark tools
+# (tools/study_isect, tools/bench_rays, tools/gen_env) and the regression's reference writer
+# and Blender comparison (tripla_regression_refs, tripla_blender_match), which no test runs;
+# the GCC `ci` build compiles them with warnings as errors.
+set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or tests (what the test suite runs)")
+set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all tests)
+if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|tests)$")
+    message(FATAL_ERROR "TRIPLA_TEST_SCOPE is '${TRIPLA_TEST_SCOPE}'; expected all or tests")
 endif()
 
 find_package(PkgConfig REQUIRED)
@@ -73,9 +72,7 @@ add_subdirectory(core)
 # The seeded geometry helpers and the named hard-case generators are shared by the tests and
 # by tools/study_isect, so they are built even without tests.
 add_subdirectory(tests/support)
-if(TRIPLA_TEST_SCOPE STREQUAL "all")
-    add_subdirectory(tests/hard/cases)
-endif()
+add_subdirectory(tests/hard/cases)
 add_subdirectory(app)
 add_subdirectory(tools)
 

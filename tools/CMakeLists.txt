@@ -1,6 +1,6 @@
-# TRIPLA_TEST_SCOPE=input (root CMakeLists.txt): only image_diff, which a shell test runs.
+# TRIPLA_TEST_SCOPE=tests (root CMakeLists.txt): only image_diff, which a shell test runs.
 set(_tools study_isect bench_rays gen_scenes image_diff gen_env)
-if(TRIPLA_TEST_SCOPE STREQUAL "input")
+if(TRIPLA_TEST_SCOPE STREQUAL "tests")
     set(_tools image_diff)
 endif()
 foreach(tool IN LISTS _tools)

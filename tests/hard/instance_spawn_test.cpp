@@ -120,8 +120,10 @@ void expect_no_reintersection() {
         }
         // Every aimed ray hits, except on the sheared instances whose thin axis (0.01 of the
         // radius) is a few float spacings or less at the offset: there the rounded world
-        // ray misses the sliver (measured 41 to 391 of 400 hits, all five records).
-        EXPECT_GE(hits, r.squash < 0.5 ? 25 : 400)
+        // ray misses the sliver (measured 41 to 391 of 400 hits, all five records, with
+        // GCC 12; 20 at offset 1e6 with clang 14, whose instance transforms round
+        // differently in the last bits). The floor only makes sure the spawn check above ran.
+        EXPECT_GE(hits, r.squash < 0.5 ? 10 : 400)
             << "offset " << r.offset << " scale " << r.scale << " mirrored " << r.mirrored
             << " squash " << r.squash;
         EXPECT_GE(spawned, hits);

@@ -6,9 +6,13 @@ target_include_directories(tripla_regression_support PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(tripla_regression_support PUBLIC tripla_core PRIVATE tripla_warnings)
 target_compile_definitions(tripla_regression_support PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(tripla_regression_refs make_refs.cpp)
-target_link_libraries(tripla_regression_refs PRIVATE tripla_regression_support tripla_warnings
-                                                     CLI11::CLI11)
+# The two tools here (reference writer, Blender comparison) are not run by the tests, so the
+# `tests` scope (root CMakeLists.txt) leaves them out.
+if(TRIPLA_TEST_SCOPE STREQUAL "all")
+    add_executable(tripla_regression_refs make_refs.cpp)
+    target_link_libraries(tripla_regression_refs PRIVATE tripla_regression_support tripla_warnings
+                                                         CLI11::CLI11)
+endif()
 target_sources(tripla_regression_support PRIVATE scene_edit.cpp)
 
 # Each TEST is its own process under ctest, so every test renders what it needs; the
@@ -22,7 +26,9 @@ target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_s
 # Blender's exports against Cycles (blender_case.h; README.md, "Blender scenes"). The files
 # are committed: no Blender is needed to build or run these.
 target_sources(tripla_regression_support PRIVATE blender_case.cpp)
-add_executable(tripla_blender_match blender_match.cpp)
-target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
+if(TRIPLA_TEST_SCOPE STREQUAL "all")
+    add_executable(tripla_blender_match blender_match.cpp)
+    target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
+endif()
 tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300 SOURCES blender_test.cpp)
 target_link_libraries(tripla_tests_blender PRIVATE tripla_regression_support)
