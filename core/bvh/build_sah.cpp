@@ -86,9 +86,9 @@ public:
             // so that a zero-area node (all triangles on one line) needs no division (A and w
             // are both half areas; the factor 2 cancels exactly).
             const double a = half_area(rb.box);
-            const double leaf_cost = double{options_.triangle_cost} * n * a;
-            const double split_cost = double{options_.traversal_cost} * a +
-                                      double{options_.triangle_cost} * best.weighted;
+            const double leaf_cost = static_cast<double>(options_.triangle_cost) * n * a;
+            const double split_cost = static_cast<double>(options_.traversal_cost) * a +
+                                      static_cast<double>(options_.triangle_cost) * best.weighted;
             const bool leaf_ok = n <= options_.max_leaf_size;
             if (leaf_ok && (!best.found || leaf_cost <= split_cost))
                 return make_leaf(out, begin, n, src);
@@ -258,9 +258,9 @@ public:
         Split best = best_sweep_split(st, s, e);
         // The leaf test of build() (Wald 2007, eq. (2), multiplied by A).
         const double a = half_area(box);
-        const double leaf_cost = double{options_.triangle_cost} * n * a;
-        const double split_cost =
-            double{options_.traversal_cost} * a + double{options_.triangle_cost} * best.weighted;
+        const double leaf_cost = static_cast<double>(options_.triangle_cost) * n * a;
+        const double split_cost = static_cast<double>(options_.traversal_cost) * a +
+                                  static_cast<double>(options_.triangle_cost) * best.weighted;
         if (n <= options_.max_leaf_size && leaf_cost <= split_cost) {
             place(best.axis);
             return make_leaf(out, st.begin + s, n, refs_);

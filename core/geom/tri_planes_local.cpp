@@ -2,13 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "math/float_bits.h"
 
 namespace tripla {
 
 LocalFrame LocalFrame::around(std::span<const Triangle> tris) {
-    Vec3d lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    Vec3d lo{inf, inf, inf}, hi{-inf, -inf, -inf};
     for (const Triangle& t : tris)
         for (const Vec3f& v : {t.v0, t.v1, t.v2}) {
             if (!is_finite(v)) continue;

@@ -56,9 +56,10 @@ struct PlanesLocalTri {
     static constexpr bool widens_edges = false;
     template <int W>
     using Pack = PlanesPack<W>;
-    static PlanesLocalTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
+    static PlanesLocalTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& group_frame,
                                    DegenerateCount& degenerate) {
-        return PlanesLocalTri{PlanesTri{local_planes_coefficients(a, b, c, frame, degenerate)}};
+        return PlanesLocalTri{
+            PlanesTri{local_planes_coefficients(a, b, c, group_frame, degenerate)}};
     }
     static Ray prepare(const Ray& local_ray) noexcept { return local_ray; }
     bool intersect(const Ray& local_ray, float t_max, TriHit& hit) const noexcept {
@@ -80,10 +81,10 @@ struct PlanesLocalRobustTri {
     static constexpr bool widens_edges = true;
     template <int W>
     using Pack = PlanesRobustPack<W>;
-    static PlanesLocalRobustTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& frame,
+    static PlanesLocalRobustTri in_frame(Vec3f a, Vec3f b, Vec3f c, const LocalFrame& group_frame,
                                          DegenerateCount& degenerate) {
         return PlanesLocalRobustTri{
-            PlanesRobustTri{local_planes_coefficients(a, b, c, frame, degenerate)}};
+            PlanesRobustTri{local_planes_coefficients(a, b, c, group_frame, degenerate)}};
     }
     static PlanesRobustRay prepare(const Ray& local_ray) noexcept {
         return PlanesRobustRay::of(local_ray);

@@ -21,7 +21,8 @@ Image box_downsample(const Image& in, int block) {
             const int y1 = std::min(in.height, (by + 1) * block);
             for (int y = by * block; y < y1; ++y)
                 for (int x = bx * block; x < x1; ++x)
-                    for (int c = 0; c < nc; ++c) sum[static_cast<std::size_t>(c)] += double{in.at(x, y, c)};
+                    for (int c = 0; c < nc; ++c)
+                        sum[static_cast<std::size_t>(c)] += static_cast<double>(in.at(x, y, c));
             const double n = static_cast<double>((x1 - bx * block) * (y1 - by * block));
             for (int c = 0; c < nc; ++c)
                 out.at(bx, by, c) = static_cast<float>(sum[static_cast<std::size_t>(c)] / n);

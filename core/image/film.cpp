@@ -25,23 +25,23 @@ void Film::add_sample(int x, int y, Spectrum radiance) noexcept {
         ++p.nonfinite;
         return;
     }
-    p.rgb[0] += double{radiance.r};
-    p.rgb[1] += double{radiance.g};
-    p.rgb[2] += double{radiance.b};
+    p.rgb[0] += static_cast<double>(radiance.r);
+    p.rgb[1] += static_cast<double>(radiance.g);
+    p.rgb[2] += static_cast<double>(radiance.b);
 }
 
 void Film::add_sample(int x, int y, Spectrum radiance, const AovSample& aov) noexcept {
     add_sample(x, y, radiance);
     if (aov_sums_.empty()) return;
     double* a = &aov_sums_[offset(x, y) * kAovValues];
-    a[0] += double{aov.albedo.r};
-    a[1] += double{aov.albedo.g};
-    a[2] += double{aov.albedo.b};
-    a[3] += double{aov.normal.x};
-    a[4] += double{aov.normal.y};
-    a[5] += double{aov.normal.z};
+    a[0] += static_cast<double>(aov.albedo.r);
+    a[1] += static_cast<double>(aov.albedo.g);
+    a[2] += static_cast<double>(aov.albedo.b);
+    a[3] += static_cast<double>(aov.normal.x);
+    a[4] += static_cast<double>(aov.normal.y);
+    a[5] += static_cast<double>(aov.normal.z);
     if (std::isfinite(aov.depth)) {
-        a[6] += double{aov.depth};
+        a[6] += static_cast<double>(aov.depth);
         a[7] += 1.0;
     }
 }

@@ -32,13 +32,14 @@ bool pixel_finite(const Image& img, int x, int y) {
 }  // namespace
 
 double pixel_error(const Image& t, const Image& r, int x, int y, const ImageDiffOptions& o) {
-    if (!pixel_finite(t, x, y) || !pixel_finite(r, x, y)) return NAN;
+    if (!pixel_finite(t, x, y) || !pixel_finite(r, x, y)) return static_cast<double>(NAN);
     double e = 0;
     for (int c = 0; c < t.channel_count(); ++c) {
-        const double d = std::abs(double{t.at(x, y, c)} - double{r.at(x, y, c)});
+        const double d =
+            std::abs(static_cast<double>(t.at(x, y, c)) - static_cast<double>(r.at(x, y, c)));
         e = std::max(e, o.pixel_error == PixelErrorKind::absolute
                             ? d
-                            : d / (std::abs(double{r.at(x, y, c)}) + o.epsilon));
+                            : d / (std::abs(static_cast<double>(r.at(x, y, c))) + o.epsilon));
     }
     return e;
 }
@@ -58,7 +59,8 @@ ImageDiff compare_images(const Image& t, const Image& r, const ImageDiffOptions&
             }
             ++d.compared_pixels;
             for (int c = 0; c < nc; ++c) {
-                const double tv = t.at(x, y, c), rv = r.at(x, y, c);
+                const double tv = static_cast<double>(t.at(x, y, c));
+                const double rv = static_cast<double>(r.at(x, y, c));
                 const double diff = tv - rv;
                 sum_rel += diff * diff / (rv * rv + o.epsilon);
                 sum_abs += std::abs(diff);

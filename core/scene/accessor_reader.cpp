@@ -62,7 +62,7 @@ double decode(const unsigned char* p, int type, bool normalized) noexcept {
         case ComponentType::f32: {
             float v;
             std::memcpy(&v, p, 4);
-            return v;
+            return static_cast<double>(v);
         }
     }
     return 0;  // unreachable: the type was validated

@@ -74,7 +74,8 @@ void GltfContext::load_transmission_extensions(const tinygltf::Material& gm, Mat
         m.thickness = finite_float(std::max(thickness, 0.0), ewhat + " thicknessFactor");
         // A path tracer measures the thickness along each ray; the factor only decides
         // thin-walled (0) or volume (> 0), and the thickness texture is not needed.
-        const double distance = number_or(ext, "attenuationDistance", INFINITY, ewhat);
+        const double distance =
+            number_or(ext, "attenuationDistance", static_cast<double>(INFINITY), ewhat);
         if (!(distance > 0)) {
             warn(ewhat + ": attenuationDistance " + number_text(distance) +
                  " is not positive; no attenuation");

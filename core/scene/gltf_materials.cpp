@@ -141,7 +141,8 @@ TextureMapping GltfContext::texture_mapping(int tex_coord, const tinygltf::Exten
         if (!v.IsArray() || v.ArrayLen() != 2 || !v.Get(0).IsNumber() || !v.Get(1).IsNumber())
             fail(ewhat + ": " + key + " must be 2 numbers");
         for (int k = 0; k < 2; ++k)
-            out[k] = finite_float(v.Get(k).GetNumberAsDouble(), ewhat + " " + key);
+            out[k] =
+                static_cast<double>(finite_float(v.Get(k).GetNumberAsDouble(), ewhat + " " + key));
     };
     double offset[2], scale[2];
     pair("offset", 0, offset);
@@ -201,8 +202,9 @@ void GltfContext::load_materials() {
                                          what + " emissiveFactor");
             radiance[k] = f * strength_f;
             if (!std::isfinite(radiance[k]))
-                fail(what + ": emissiveFactor x emissiveStrength (" + number_text(f) + " x " +
-                     number_text(strength_f) + ") overflows float");
+                fail(what + ": emissiveFactor x emissiveStrength (" +
+                     number_text(static_cast<double>(f)) + " x " +
+                     number_text(static_cast<double>(strength_f)) + ") overflows float");
         }
         m.emissive = {radiance[0], radiance[1], radiance[2]};
 

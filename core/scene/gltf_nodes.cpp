@@ -114,7 +114,7 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
     if (!std::isfinite(gl.intensity) || gl.intensity < 0)
         fail(lwhat + ": intensity must be finite and >= 0");
     if (!std::isfinite(gl.range) || gl.range < 0) fail(lwhat + ": range must be finite and > 0");
-    l.file_intensity = finite_float(gl.intensity, lwhat + " intensity");
+    l.file_intensity = static_cast<double>(finite_float(gl.intensity, lwhat + " intensity"));
     // In W/sr or W/m² (scene/light_units.h); a scale <= 1 keeps a float-finite number finite.
     l.intensity = static_cast<float>(gl.intensity * radiometric_scale(options.light_units, l.type));
     // range 0 is tinygltf's "absent" (infinite); a range beyond float is as good as none.
@@ -122,8 +122,8 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
     // The emitted radiance is color x intensity in float.
     for (const float c : {l.color.x, l.color.y, l.color.z})
         if (!std::isfinite(c * l.intensity))
-            fail(lwhat + ": color x intensity (" + number_text(c) + " x " +
-                 number_text(l.intensity) + " " +
+            fail(lwhat + ": color x intensity (" + number_text(static_cast<double>(c)) + " x " +
+                 number_text(static_cast<double>(l.intensity)) + " " +
                  (l.type == PunctualLight::Type::directional ? "W/m2" : "W/sr") +
                  ") overflows float");
     if (l.type == PunctualLight::Type::spot) {

@@ -17,8 +17,8 @@ namespace tripla {
 /// ratios cancel near the Brewster angle and near grazing, where float would lose most of
 /// their digits (tests/unit/shading/dielectric_test.cpp, FresnelDielectric.KnownValues).
 inline float fresnel_dielectric(float cos_i, float eta) noexcept {
-    double c = std::clamp(double{cos_i}, -1.0, 1.0);
-    double e = eta;
+    double c = std::clamp(static_cast<double>(cos_i), -1.0, 1.0);
+    double e = static_cast<double>(eta);
     if (c < 0) {
         e = 1.0 / e;
         c = -c;
@@ -47,7 +47,7 @@ inline bool refract(Vec3f w, Vec3f n, float eta, Vec3f& wt) noexcept {
 /// Appendix B.3.4, KHR_materials_ior), in double and rounded once: 1.5 gives 0.04f exactly,
 /// the constant the core spec uses.
 inline float dielectric_f0_from_ior(float ior) noexcept {
-    const double r = (double{ior} - 1.0) / (double{ior} + 1.0);
+    const double r = (static_cast<double>(ior) - 1.0) / (static_cast<double>(ior) + 1.0);
     return static_cast<float>(r * r);
 }
 

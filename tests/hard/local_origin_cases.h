@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -43,7 +44,8 @@ inline std::vector<Triangle> translated(const std::vector<Triangle>& mesh, Vec3d
 /// Groups of `leaf_size` consecutive triangles in Morton order of their centroids (10 bits
 /// per axis in the mesh's box), a stand-in for BVH leaves; returns each triangle's frame.
 inline std::vector<LocalFrame> leaf_frames(const std::vector<Triangle>& mesh, std::size_t leaf_size) {
-    Vec3d lo{INFINITY, INFINITY, INFINITY}, hi{-INFINITY, -INFINITY, -INFINITY};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    Vec3d lo{inf, inf, inf}, hi{-inf, -inf, -inf};
     std::vector<Vec3d> centroid(mesh.size());
     for (std::size_t i = 0; i < mesh.size(); ++i) {
         centroid[i] = (Vec3d(mesh[i].v0) + Vec3d(mesh[i].v1) + Vec3d(mesh[i].v2)) / 3.0;

@@ -7,13 +7,15 @@ namespace tripla::regression {
 namespace {
 
 Vec3f moved(Vec3f p, Vec3d offset) {
-    return {static_cast<float>(double{p.x} + offset.x), static_cast<float>(double{p.y} + offset.y),
-            static_cast<float>(double{p.z} + offset.z)};
+    return {static_cast<float>(static_cast<double>(p.x) + offset.x),
+            static_cast<float>(static_cast<double>(p.y) + offset.y),
+            static_cast<float>(static_cast<double>(p.z) + offset.z)};
 }
 
 Vec3d moved(Vec3d p, Vec3d offset) {
-    return {double{static_cast<float>(p.x + offset.x)}, double{static_cast<float>(p.y + offset.y)},
-            double{static_cast<float>(p.z + offset.z)}};
+    return {static_cast<double>(static_cast<float>(p.x + offset.x)),
+            static_cast<double>(static_cast<float>(p.y + offset.y)),
+            static_cast<double>(static_cast<float>(p.z + offset.z))};
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ Estimate furnace_deviation(const Scene& scene, IsectKind isect) {
         const RenderResult r = render(scene, o);
         double sum = 0;
         for (std::size_t i = 0; i < r.rgb.size(); ++i)
-            sum += double{r.rgb[i]} - (1.0 - double{r.albedo[i]});
+            sum += static_cast<double>(r.rgb[i]) - (1.0 - static_cast<double>(r.albedo[i]));
         per_seed.push_back(sum / static_cast<double>(r.rgb.size()));
     }
     double mean = 0, var = 0;
@@ -170,10 +170,11 @@ TEST_P(FarFromOrigin, ImageUnchanged) {
     const Case& c = *p.c;
     const Scene& scene = cached_scene(c.scene);
     const Vec3f diag = scene.bounds.hi - scene.bounds.lo;
-    const double size = std::sqrt(double{dot(diag, diag)});
+    const double size = std::sqrt(static_cast<double>(dot(diag, diag)));
     const Vec3d dir = Vec3d{0.48, 0.6, -0.64} * (p.scale * size);
-    const Vec3d offset{double{static_cast<float>(dir.x)}, double{static_cast<float>(dir.y)},
-                       double{static_cast<float>(dir.z)}};
+    const Vec3d offset{static_cast<double>(static_cast<float>(dir.x)),
+                       static_cast<double>(static_cast<float>(dir.y)),
+                       static_cast<double>(static_cast<float>(dir.z))};
     const float far_coordinate = static_cast<float>(max_component(abs(offset)));
     const double spacing = static_cast<double>(std::nextafter(far_coordinate, INFINITY) - far_coordinate);
     const double tolerance = c.thresholds.mean_ratio + 64.0 * spacing / size;

@@ -28,9 +28,11 @@ Agreement compare_hits(const std::vector<HitRecord>& a, const std::vector<HitRec
             continue;
         }
         ++g.both_hit;
-        const double ta = a[i].t, tb = b[i].t;
+        const double ta = static_cast<double>(a[i].t), tb = static_cast<double>(b[i].t);
         const Vec3f& o = rays[i].o;
-        const double o_inf = std::max({std::abs(double{o.x}), std::abs(double{o.y}), std::abs(double{o.z})});
+        const double o_inf =
+            std::max({std::abs(static_cast<double>(o.x)), std::abs(static_cast<double>(o.y)),
+                      std::abs(static_cast<double>(o.z))});
         const double dt = std::abs(ta - tb);
         const double rel = dt / std::max({ta, tb, 1e-30});
         const double scaled = dt / std::max({ta, tb, o_inf, 1e-30});
@@ -70,8 +72,8 @@ std::size_t layout_mismatches(const std::vector<HitRecord>& wide,
             continue;
         if (++bad <= 5)
             std::fprintf(stderr, "%s: ray %zu: wide t=%a prim %u, binary t=%a prim %u\n",
-                         what.c_str(), i, double{wide[i].t}, wide[i].prim, double{binary[i].t},
-                         binary[i].prim);
+                         what.c_str(), i, static_cast<double>(wide[i].t), wide[i].prim,
+                         static_cast<double>(binary[i].t), binary[i].prim);
     }
     return bad;
 }

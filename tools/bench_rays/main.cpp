@@ -98,7 +98,8 @@ int run(const Options& opt) {
     timed_build(arena, bvh, mt_report, mt_cpu_unused);
     const bool same = bvh.tri_ids == bvh_st.tri_ids && bvh.nodes.size() == bvh_st.nodes.size() &&
                       std::memcmp(bvh.nodes.data(), bvh_st.nodes.data(), bvh.nodes.size() * sizeof(BvhNode)) == 0;
-    const BvhSummary summary = summarize(bvh, opt.build.traversal_cost, opt.build.triangle_cost);
+    const BvhSummary summary = summarize(bvh, static_cast<double>(opt.build.traversal_cost),
+                                         static_cast<double>(opt.build.triangle_cost));
     const double nt = static_cast<double>(scene.triangles.size());
     report["build"] = {{"bins", opt.build.bins},
                        {"sweep_below", opt.build.sweep_below},

@@ -43,7 +43,7 @@ void secondary_rays(const std::vector<Triangle>& triangles, const Bounds3f& boun
         if (!h.hit()) continue;
         const Triangle& t = triangles[h.prim];
         const Vec3d v0(t.v0), v1(t.v1), v2(t.v2);
-        const double u = h.u, v = h.v;
+        const double u = static_cast<double>(h.u), v = static_cast<double>(h.v);
         const Vec3d p = (1.0 - u - v) * v0 + u * v1 + v * v2;
         const Vec3d n = cross(v1 - v0, v2 - v0);
         if (dot(n, n) == 0.0) continue;  // zero-area triangles give no secondary rays

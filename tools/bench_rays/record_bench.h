@@ -258,9 +258,11 @@ public:
                              "brute-force mismatch (%s, %s) %s ray %zu: o=(%a,%a,%a) d=(%a,%a,%a) "
                              "got %d t=%a, want %d t=%a\n",
                              std::string(layout_name(L)).c_str(), std::string(R::name()).c_str(),
-                             set.name.c_str(), i, double{r.o.x}, double{r.o.y}, double{r.o.z},
-                             double{r.d.x}, double{r.d.y}, double{r.d.z}, got, double{h.t}, want,
-                             double{ref[k].t});
+                             set.name.c_str(), i, static_cast<double>(r.o.x),
+                             static_cast<double>(r.o.y), static_cast<double>(r.o.z),
+                             static_cast<double>(r.d.x), static_cast<double>(r.d.y),
+                             static_cast<double>(r.d.z), got, static_cast<double>(h.t), want,
+                             static_cast<double>(ref[k].t));
             }
         }
         return mismatches;

@@ -33,7 +33,7 @@
 namespace tripla {
 namespace {
 
-constexpr double u = float_unit_roundoff;
+constexpr double u = static_cast<double>(float_unit_roundoff);
 
 struct Scales {
     double kappa;    ///< condition of n.O + d
@@ -42,11 +42,11 @@ struct Scales {
 };
 
 Scales scales(const PlanesCoefficients& r, const Ray& ray, double t) {
-    double s_t = std::abs(static_cast<double>(r.d)), num = r.d;
+    double s_t = std::abs(static_cast<double>(r.d)), num = static_cast<double>(r.d);
     double s_beta = std::abs(static_cast<double>(r.d_beta));
     double s_gamma = std::abs(static_cast<double>(r.d_gamma));
     for (int i = 0; i < 3; ++i) {
-        const double o = ray.o[i], d = ray.d[i];
+        const double o = static_cast<double>(ray.o[i]), d = static_cast<double>(ray.d[i]);
         s_t += std::abs(static_cast<double>(r.n[i]) * o);
         num += static_cast<double>(r.n[i]) * o;
         const double p_scale = std::abs(o) + std::abs(t * d);
@@ -88,7 +88,7 @@ struct Agreement {
     }
     if (!scalar_hit) return ::testing::AssertionSuccess();
     ++agg.both_hit;
-    const Scales s = scales(scalar, c.ray, hs.t);
+    const Scales s = scales(scalar, c.ray, static_cast<double>(hs.t));
     const double t_ulps = 5.0 * s.kappa + 2.0;
     if (!(ulp_distance(hs.t, hv.t) <= t_ulps))
         return failure() << "t " << hs.t << " vs " << hv.t << ": " << ulp_distance(hs.t, hv.t)

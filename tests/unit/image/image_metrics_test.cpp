@@ -24,7 +24,7 @@ TEST(ImageMetrics, HandComputedValues) {
     o.threshold = 0.2;
     const ImageDiff d = compare_images(test, ref, o);
     // rel_mse = (0.25 / 1.01 + 0.01 / 0.01) / 6 (0.1f as a double is 0.100000001...).
-    const double d01 = double{0.1f};
+    const double d01 = static_cast<double>(0.1f);
     EXPECT_NEAR(d.rel_mse, (0.25 / 1.01 + d01 * d01 / 0.01) / 6, 1e-12);
     EXPECT_NEAR(d.mean_abs_error, (0.5 + d01) / 6, 1e-12);
     EXPECT_EQ(d.max_abs_error, 0.5);

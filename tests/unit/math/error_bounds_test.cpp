@@ -25,7 +25,8 @@ TEST(DifferenceOfProducts, WithinOneAndAHalfUlpOnCancellation) {
     int cancelling = 0;
     for (int trial = 0; trial < 100000; ++trial) {
         const float a = dist(rng), b = dist(rng), c = dist(rng);
-        const double ad = a, bd = b, cd = c;
+        const double ad = static_cast<double>(a), bd = static_cast<double>(b),
+                     cd = static_cast<double>(c);
         // d chosen so that a*b and c*d nearly cancel: the hard regime for the naive formula.
         const float d = trial % 2 ? static_cast<float>(ad * bd / cd) : dist(rng);
         const double exact = ad * bd - cd * static_cast<double>(d);

@@ -64,7 +64,8 @@ __attribute__((noinline)) RoundedRay make_rounded(const double* q, const double*
                                                   double* diff) {
     RoundedRay ray{};
     double o[3];
-    for (int i = 0; i < 3; ++i) ray.o[i] = round_to_float(q[i] + r * u[i]), o[i] = ray.o[i];
+    for (int i = 0; i < 3; ++i)
+        ray.o[i] = round_to_float(q[i] + r * u[i]), o[i] = static_cast<double>(ray.o[i]);
     for (int i = 0; i < 3; ++i) diff[i] = q[i] - o[i];
     for (int i = 0; i < 3; ++i) ray.d[i] = static_cast<float>(diff[i]);
     return ray;

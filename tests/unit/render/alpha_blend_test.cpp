@@ -30,7 +30,7 @@ TEST(RayHashFloat, IsUniformAndDeterministic) {
         for (int k = 0; k < 3; ++k) below[k] += u < thresholds[k];
     }
     for (int k = 0; k < 3; ++k) {
-        const double t = thresholds[k], sigma = std::sqrt(t * (1 - t) / n);
+        const double t = static_cast<double>(thresholds[k]), sigma = std::sqrt(t * (1 - t) / n);
         EXPECT_NEAR(below[k] / static_cast<double>(n), t, 5 * sigma) << "threshold " << t;
     }
 }

@@ -91,7 +91,10 @@ std::vector<SpherePixel> sphere_pixels(const RenderResult& r) {
             (static_cast<double>(r.rgb[3 * p]) + static_cast<double>(r.rgb[3 * p + 1]) +
              static_cast<double>(r.rgb[3 * p + 2])) /
             3.0;
-        out.push_back({v, {r.normal[3 * p], r.normal[3 * p + 1], r.normal[3 * p + 2]}});
+        out.push_back(
+            {v,
+             {static_cast<double>(r.normal[3 * p]), static_cast<double>(r.normal[3 * p + 1]),
+              static_cast<double>(r.normal[3 * p + 2])}});
     }
     return out;
 }

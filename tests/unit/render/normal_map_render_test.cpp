@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 #include "render/render.h"
@@ -53,14 +54,15 @@ Texture strong_normal_texture() {
 // the environment).
 struct SphereStats {
     int pixels = 0;
-    double mean = 0, std_error = 0, min = INFINITY, max = -INFINITY;
+    double mean = 0, std_error = 0, min = std::numeric_limits<double>::infinity(),
+           max = -std::numeric_limits<double>::infinity();
 };
 SphereStats sphere_stats(const RenderResult& r, float base) {
     SphereStats s;
     double sum = 0, sum2 = 0;
     for (std::size_t p = 0; p < r.rgb.size() / 3; ++p) {
         if (r.albedo[3 * p] != base) continue;
-        const double v = r.rgb[3 * p];
+        const double v = static_cast<double>(r.rgb[3 * p]);
         sum += v, sum2 += v * v, ++s.pixels;
         s.min = std::min(s.min, v), s.max = std::max(s.max, v);
     }
@@ -119,7 +121,8 @@ TEST(NormalMapRender, FurnaceDoesNotGainEnergyNorTurnsBlack) {
         const RenderResult r = render(s, furnace_options(32));
         const SphereStats st = sphere_stats(r, 1.0f);
         std::printf("metallic %.0f: %d sphere pixels, mean %.4f +- %.4f, min %.4f, max %.6f\n",
-                    double{base.metallic}, st.pixels, st.mean, st.std_error, st.min, st.max);
+                    static_cast<double>(base.metallic), st.pixels, st.mean, st.std_error, st.min,
+                    st.max);
         ASSERT_GT(st.pixels, 150);
         for (const float v : r.rgb) ASSERT_LE(v, 1.1f) << "metallic " << base.metallic;
         // No black pixel: wo below a tilted shading normal falls back to the geometric

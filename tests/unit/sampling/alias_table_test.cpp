@@ -21,8 +21,8 @@ TEST(AliasTable, PmfIsNormalisedWeight) {
     double sum = 0;
     for (std::uint32_t i = 0; i < t.size(); ++i) {
         // One rounding of w_i / sum to float: within half an ulp, i.e. 2^-24 relative.
-        EXPECT_NEAR(double{t.pmf(i)}, w[i] / 8.25, w[i] / 8.25 * 0x1p-24) << i;
-        sum += double{t.pmf(i)};
+        EXPECT_NEAR(static_cast<double>(t.pmf(i)), w[i] / 8.25, w[i] / 8.25 * 0x1p-24) << i;
+        sum += static_cast<double>(t.pmf(i));
     }
     EXPECT_NEAR(sum, 1.0, 5 * 0x1p-24);
 }
@@ -82,7 +82,7 @@ TEST(AliasTable, FrequenciesMatchPmf) {
     std::vector<double> obs(t.size(), 0.0), expected(t.size());
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int i = 0; i < kN; ++i) ++obs[t.sample({u(rng), u(rng)}).index];
-    for (std::uint32_t i = 0; i < t.size(); ++i) expected[i] = t.pmf(i) * kN;
+    for (std::uint32_t i = 0; i < t.size(); ++i) expected[i] = static_cast<double>(t.pmf(i) * kN);
     EXPECT_GT(test::chi_square(obs, expected).p_value, test::kChiSquareSignificance);
 
     // Power check: the same counts against uniform probabilities must be rejected.
@@ -102,8 +102,8 @@ TEST(AliasTable, RejectsInvalidWeights) {
     EXPECT_THROW(AliasTable(V{}), std::invalid_argument);
     EXPECT_THROW(AliasTable(V{0, 0}), std::invalid_argument);
     EXPECT_THROW(AliasTable(V{1, -1}), std::invalid_argument);
-    EXPECT_THROW(AliasTable(V{1, NAN}), std::invalid_argument);
-    EXPECT_THROW(AliasTable(V{1, INFINITY}), std::invalid_argument);
+    EXPECT_THROW(AliasTable(V{1, static_cast<double>(NAN)}), std::invalid_argument);
+    EXPECT_THROW(AliasTable(V{1, static_cast<double>(INFINITY)}), std::invalid_argument);
     EXPECT_THROW(AliasTable(V{1e308, 1e308}), std::invalid_argument);  // sum overflows
 }
 

@@ -80,16 +80,20 @@ test::ChiSquareResult direction_chi_square(const std::function<Vec3f(Vec2f)>& wa
 // factor like 2 or pi).
 constexpr double kIntegralTol = 1e-4;
 
-double hemisphere_pdf(Vec3f w) { return w.z >= 0 ? double{uniform_hemisphere_pdf()} : 0.0; }
-double cosine_pdf(Vec3f w) { return double{cosine_hemisphere_pdf(w.z)}; }
-double sphere_pdf(Vec3f) { return double{uniform_sphere_pdf()}; }
+double hemisphere_pdf(Vec3f w) {
+    return w.z >= 0 ? static_cast<double>(uniform_hemisphere_pdf()) : 0.0;
+}
+double cosine_pdf(Vec3f w) { return static_cast<double>(cosine_hemisphere_pdf(w.z)); }
+double sphere_pdf(Vec3f) { return static_cast<double>(uniform_sphere_pdf()); }
 
 TEST(Warp, DirectionPdfsIntegrateToOne) {
     EXPECT_NEAR(integrate_sphere(hemisphere_pdf), 1.0, kIntegralTol);
     EXPECT_NEAR(integrate_sphere(cosine_pdf), 1.0, kIntegralTol);
     EXPECT_NEAR(integrate_sphere(sphere_pdf), 1.0, kIntegralTol);
     for (float c : {-0.5f, 0.0f, 0.8f}) {  // cone edges fall on z grid lines: exact cells
-        auto cone = [c](Vec3f w) { return w.z >= c ? double{uniform_cone_pdf(c)} : 0.0; };
+        auto cone = [c](Vec3f w) {
+            return w.z >= c ? static_cast<double>(uniform_cone_pdf(c)) : 0.0;
+        };
         EXPECT_NEAR(integrate_sphere(cone, 500), 1.0, 1e-3) << c;  // edge cells: 1/500 step
     }
 }
@@ -123,7 +127,7 @@ TEST(Warp, SphereSamplesFollowPdf) {
 TEST(Warp, ConeSamplesFollowPdf) {
     const float c = 0.3f;  // the cone edge is on a z grid line (cells of width 0.1)
     auto warp = [c](Vec2f u) { return sample_uniform_cone(u, c); };
-    auto pdf = [c](Vec3f w) { return w.z >= c ? double{uniform_cone_pdf(c)} : 0.0; };
+    auto pdf = [c](Vec3f w) { return w.z >= c ? static_cast<double>(uniform_cone_pdf(c)) : 0.0; };
     EXPECT_GT(direction_chi_square(warp, pdf, 4).p_value, test::kChiSquareSignificance);
 }
 TEST(Warp, ChiSquareDetectsWrongPdf) {
@@ -139,7 +143,8 @@ TEST(Warp, DiskIsUniform) {
     std::mt19937 rng(6);
     for (int i = 0; i < kN; ++i) {
         const Vec2f d = sample_uniform_disk_concentric(uniform2(rng));
-        const double r2 = double{d.x} * double{d.x} + double{d.y} * double{d.y};
+        const double r2 = static_cast<double>(d.x) * static_cast<double>(d.x) +
+                          static_cast<double>(d.y) * static_cast<double>(d.y);
         ASSERT_LE(r2, 1.0 + 1e-6);
         double phi = std::atan2(double(d.y), double(d.x));
         if (phi < 0) phi += 2 * M_PI;
@@ -148,7 +153,8 @@ TEST(Warp, DiskIsUniform) {
         ++obs[static_cast<std::size_t>(ir * kPhi + ip)];
     }
     EXPECT_GT(test::chi_square(obs, expected).p_value, test::kChiSquareSignificance);
-    EXPECT_NEAR(double{uniform_disk_pdf()} * M_PI, 1.0, 1e-7);  // 1 / area of the unit disk
+    // 1 / area of the unit disk
+    EXPECT_NEAR(static_cast<double>(uniform_disk_pdf()) * M_PI, 1.0, 1e-7);
 }
 
 TEST(Warp, TriangleStaysInside) {

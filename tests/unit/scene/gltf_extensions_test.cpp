@@ -76,7 +76,8 @@ TEST(TextureTransform, EqualsBlendersMappingNode) {
     const double c = std::cos(rot), s = std::sin(rot);
     const TextureMapping m = texture_transform(0, ox - sy * s, 1 - oy - sy * c, rot, sx, sy);
     for (const TexCoord uv : {TexCoord{0.1f, 0.2f}, TexCoord{0.9f, 0.35f}, TexCoord{-1.5f, 2.0f}}) {
-        const double x = uv.u, y = 1.0 - static_cast<double>(uv.v);  // Blender uv
+        // Blender uv
+        const double x = static_cast<double>(uv.u), y = 1.0 - static_cast<double>(uv.v);
         const double bx = c * sx * x - s * sy * y + ox, by = s * sx * x + c * sy * y + oy;
         const TexCoord g = m.apply(uv);
         EXPECT_NEAR(g.u, bx, 1e-5);

@@ -173,7 +173,9 @@ TEST(MikkTSpace, MatchesBlendersTangents) {
             const VertexTangent& a = blender.vertex_tangent[blender.triangle_vertices[t][k]];
             const VertexTangent& b = ours.vertex_tangent[ours.triangle_vertices[t][k]];
             w_differs += a.w != b.w;
-            const double c = double{dot(a.xyz, b.xyz)} / (double{length(a.xyz)} * double{length(b.xyz)});
+            const double c =
+                static_cast<double>(dot(a.xyz, b.xyz)) /
+                (static_cast<double>(length(a.xyz)) * static_cast<double>(length(b.xyz)));
             degrees.push_back(std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
         }
     std::sort(degrees.begin(), degrees.end());

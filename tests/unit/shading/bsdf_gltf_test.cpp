@@ -179,7 +179,7 @@ double integrate_pdf(const GltfBsdf& b, Vec3f wo) {
             const double phi = (j + 0.5) / kP * 2 * M_PI;
             const Vec3f wi{static_cast<float>(st * std::cos(phi)),
                            static_cast<float>(st * std::sin(phi)), static_cast<float>(ct)};
-            sum += double{b.pdf(wo, wi)} * st;
+            sum += static_cast<double>(b.pdf(wo, wi)) * st;
         }
     }
     return sum * (M_PI / 2 / kT) * (2 * M_PI / kP);
@@ -222,8 +222,8 @@ double sample_p_value(const GltfBsdf& b, const GltfBsdf& pdf_bsdf, Vec3f wo, uns
             ++obs[kT * kP];  // the "no sample" cell
             continue;
         }
-        const double theta = std::acos(std::min(1.0, double{s.wi.z}));
-        double phi = std::atan2(double{s.wi.y}, double{s.wi.x});
+        const double theta = std::acos(std::min(1.0, static_cast<double>(s.wi.z)));
+        double phi = std::atan2(static_cast<double>(s.wi.y), static_cast<double>(s.wi.x));
         if (phi < 0) phi += 2 * M_PI;
         const int it = std::min(static_cast<int>(theta / (M_PI / 2) * kT), kT - 1);
         const int ip = std::min(static_cast<int>(phi / (2 * M_PI) * kP), kP - 1);
@@ -240,7 +240,7 @@ double sample_p_value(const GltfBsdf& b, const GltfBsdf& pdf_bsdf, Vec3f wo, uns
                     const Vec3f wi{static_cast<float>(std::sin(theta) * std::cos(phi)),
                                    static_cast<float>(std::sin(theta) * std::sin(phi)),
                                    static_cast<float>(std::cos(theta))};
-                    sum += double{pdf_bsdf.pdf(wo, wi)} * std::sin(theta);
+                    sum += static_cast<double>(pdf_bsdf.pdf(wo, wi)) * std::sin(theta);
                 }
             const double cell = sum / (kSub * kSub) * (M_PI / 2 / kT) * (2 * M_PI / kP);
             expected[static_cast<std::size_t>(it * kP + ip)] = cell * kN;
@@ -287,7 +287,8 @@ TEST(GltfBsdf, WhiteLambertianFurnaceIsOne) {
         constexpr int kN = 100000;
         for (int k = 0; k < kN; ++k) {
             const Vec3f wi = sample_uniform_hemisphere({u(rng), u(rng)});
-            const double w = double{b.eval(wo, wi).r} / double{uniform_hemisphere_pdf()};
+            const double w = static_cast<double>(b.eval(wo, wi).r) /
+                             static_cast<double>(uniform_hemisphere_pdf());
             sum += w;
             sum2 += w * w;
         }
@@ -362,7 +363,7 @@ TEST(GltfBsdf, SamplingAndEvalEstimatorsAgree) {
 // Principled BSDF, in place of Appendix B's (1 - F) Lambertian.
 double burley_reference(Vec3f wo_f, Vec3f wi_f, double roughness) {
     // In double, from the formula (Burley 2012, sec. 5.3), not from the float helper.
-    const Vec3d wo{wo_f.x, wo_f.y, wo_f.z}, wi{wi_f.x, wi_f.y, wi_f.z};
+    const Vec3d wo(wo_f), wi(wi_f);
     const Vec3d h = wo + wi;
     const double cos_d = dot(wi, h) / length(h);
     const double fd90 = 0.5 + 2.0 * roughness * cos_d * cos_d;
@@ -389,7 +390,8 @@ TEST(GltfBsdf, BurleyDiffuseHasItsFormulasValues) {
     for (int k = 0; k < 2000; ++k) {
         p.roughness = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng);
         const Vec3f wo = random_upper(rng), wi = random_upper(rng);
-        const double expected = 0.8 * burley_reference(wo, wi, p.roughness) / M_PI * double{wi.z};
+        const double expected = 0.8 * burley_reference(wo, wi, static_cast<double>(p.roughness)) /
+                                M_PI * static_cast<double>(wi.z);
         ASSERT_NEAR(GltfBsdf(p).eval(wo, wi).r, expected, 2e-5 * expected + 1e-9) << k;
     }
     // With the 4 % specular lobe: the diffuse is not weighted by 1 - F (Appendix B's 0.96).

@@ -38,7 +38,7 @@ Estimate albedo_by_sampling(const B& bsdf, Vec3f wo, int n, unsigned seed) {
     for (int k = 0; k < n; ++k) {
         const Vec2f u2{u(rng), u(rng)};
         const BsdfSample s = bsdf.sample(wo, u2, u(rng));
-        const double w = s.pdf > 0 ? double{s.weight.r} : 0.0;
+        const double w = s.pdf > 0 ? static_cast<double>(s.weight.r) : 0.0;
         sum += w;
         sum2 += w * w;
     }
@@ -58,7 +58,8 @@ Estimate albedo_by_cosine_eval(const B& bsdf, Vec3f wo, int n, unsigned seed) {
     for (int k = 0; k < n; ++k) {
         const Vec3f wi = sample_cosine_hemisphere({u(rng), u(rng)});
         if (!(wi.z > 0)) continue;
-        const double w = double{bsdf.eval(wo, wi).r} / double{cosine_hemisphere_pdf(wi.z)};
+        const double w = static_cast<double>(bsdf.eval(wo, wi).r) /
+                         static_cast<double>(cosine_hemisphere_pdf(wi.z));
         sum += w;
         sum2 += w * w;
     }

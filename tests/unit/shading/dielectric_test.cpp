@@ -72,9 +72,10 @@ double sphere_p_value(const B& sampled, const B& evaluated, Vec3f wo, unsigned s
     constexpr int kZ = 32, kPhi = 32, kSubZ = 12, kSubPhi = 6, kN = 300000;
     std::vector<double> obs(kZ * kPhi, 0.0), expected(kZ * kPhi, 0.0);
     const auto cell = [&](Vec3f w) {
-        double phi = std::atan2(double{w.y}, double{w.x});
+        double phi = std::atan2(static_cast<double>(w.y), static_cast<double>(w.x));
         if (phi < 0) phi += 2 * M_PI;
-        const int iz = std::clamp(static_cast<int>((double{w.z} + 1.0) / 2.0 * kZ), 0, kZ - 1);
+        const int iz =
+            std::clamp(static_cast<int>((static_cast<double>(w.z) + 1.0) / 2.0 * kZ), 0, kZ - 1);
         const int ip = std::clamp(static_cast<int>(phi / (2 * M_PI) * kPhi), 0, kPhi - 1);
         return static_cast<std::size_t>(iz * kPhi + ip);
     };
@@ -93,7 +94,7 @@ double sphere_p_value(const B& sampled, const B& evaluated, Vec3f wo, unsigned s
             const double phi = (ip + 0.5) * dphi;
             const Vec3f wi{static_cast<float>(r * std::cos(phi)), static_cast<float>(r * std::sin(phi)),
                            static_cast<float>(z)};
-            expected[cell(wi)] += double{evaluated.pdf(wo, wi)} * dz * dphi * kN;
+            expected[cell(wi)] += static_cast<double>(evaluated.pdf(wo, wi)) * dz * dphi * kN;
         }
     }
     return test::chi_square(obs, expected).p_value;
@@ -144,7 +145,8 @@ TEST(DielectricBsdf, GeneralisedReciprocity) {
             ++tested;
             transmissions += wo.z * wi.z < 0;
             const float lhs = f_oi / (n_of(wo) * n_of(wo)), rhs = f_io / (n_of(wi) * n_of(wi));
-            max_rel = std::max(max_rel, double{std::abs(lhs - rhs)} / double{rhs});
+            max_rel = std::max(max_rel,
+                               static_cast<double>(std::abs(lhs - rhs)) / static_cast<double>(rhs));
         }
     }
     // Float rounding only: the two evaluations build the half vector from different sums
@@ -168,9 +170,10 @@ test::Estimate interface_albedo(const DielectricBsdf& b, Vec3f wo, int n, unsign
         const Vec2f u2{u(rng), u(rng)};
         const BsdfSample s = b.sample(wo, u2, u(rng));
         if (!(s.pdf > 0)) continue;
-        double w = s.weight.r;
+        double w = static_cast<double>(s.weight.r);
         if (s.wi.z * wo.z < 0 && !b.is_thin_walled()) {
-            const double etap = wo.z > 0 ? double{b.eta()} : 1.0 / double{b.eta()};
+            const double etap =
+                wo.z > 0 ? static_cast<double>(b.eta()) : 1.0 / static_cast<double>(b.eta());
             w *= etap * etap;
         }
         sum += w;
@@ -190,7 +193,8 @@ TEST(DielectricBsdf, WhiteFurnaceNeverGainsEnergy) {
                 const DielectricBsdf b(c.eta, roughness, {1, 1, 1}, c.thin);
                 const test::Estimate e = interface_albedo(b, test::direction_at(cos_o), 100000, seed++);
                 std::printf("%-13s roughness %.1f cos_o %.2f albedo %.4f +- %.4f\n", c.name,
-                            double{roughness}, double{cos_o}, e.mean, e.std_error);
+                            static_cast<double>(roughness), static_cast<double>(cos_o), e.mean,
+                            e.std_error);
                 EXPECT_LE(e.mean, 1.0 + test::kSigmas * e.std_error + test::kRoundingSlack)
                     << c.name << " roughness " << roughness << " cos_o " << cos_o;
                 if (roughness == 0.0f) {

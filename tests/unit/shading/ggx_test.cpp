@@ -24,9 +24,10 @@ struct LobeGrid {
     void for_each(const std::function<void(Vec3f, double)>& f) const {
         for (int i = 0; i < ns; ++i) {
             const double s = (i + 0.5) / ns;
-            const double t = double{alpha} * s / (1.0 - s);
+            const double t = static_cast<double>(alpha) * s / (1.0 - s);
             const double theta = std::atan(t);
-            const double dtheta_ds = double{alpha} / ((1.0 - s) * (1.0 - s)) / (1.0 + t * t);
+            const double dtheta_ds =
+                static_cast<double>(alpha) / ((1.0 - s) * (1.0 - s)) / (1.0 + t * t);
             for (int j = 0; j < nphi; ++j) {
                 const double phi = 2.0 * M_PI * (j + 0.5) / nphi;
                 const Vec3f m{static_cast<float>(std::sin(theta) * std::cos(phi)),
@@ -49,8 +50,9 @@ constexpr double kTol = 2e-4;
 TEST(Ggx, DistributionIsNormalised) {
     for (float alpha : kAlphas) {
         double sum = 0;
-        LobeGrid{alpha, 2000, 1}.for_each(
-            [&](Vec3f m, double w) { sum += double{ggx_d(m, alpha)} * double{m.z} * w; });
+        LobeGrid{alpha, 2000, 1}.for_each([&](Vec3f m, double w) {
+            sum += static_cast<double>(ggx_d(m, alpha)) * static_cast<double>(m.z) * w;
+        });
         EXPECT_NEAR(sum, 1.0, kTol) << "alpha " << alpha;
     }
 }
@@ -63,10 +65,11 @@ TEST(Ggx, VisibleAreaIdentity) {
             const Vec3f wo{std::sqrt(1.0f - cos_o * cos_o), 0.0f, cos_o};
             double sum = 0;
             LobeGrid{alpha, 1000, 256}.for_each([&](Vec3f m, double w) {
-                sum += double{ggx_g1(wo, alpha)} * std::max(0.0, double{dot(wo, m)}) *
-                       double{ggx_d(m, alpha)} * w;
+                sum += static_cast<double>(ggx_g1(wo, alpha)) *
+                       std::max(0.0, static_cast<double>(dot(wo, m))) *
+                       static_cast<double>(ggx_d(m, alpha)) * w;
             });
-            EXPECT_NEAR(sum / double{cos_o}, 1.0, 1e-3) << alpha << " " << cos_o;
+            EXPECT_NEAR(sum / static_cast<double>(cos_o), 1.0, 1e-3) << alpha << " " << cos_o;
         }
     }
 }
@@ -109,25 +112,27 @@ double vndf_p_value(Vec3f wo, float alpha_sample, float alpha_pdf, unsigned seed
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     for (int k = 0; k < kN; ++k) {
         const Vec3f m = ggx_sample_vndf(wo, alpha_sample, {u(rng), u(rng)});
-        const double sin_t = std::sqrt(std::max(0.0, 1.0 - double{m.z} * double{m.z}));
-        const double t = sin_t / double{m.z} / double{alpha_pdf};
+        const double sin_t =
+            std::sqrt(std::max(0.0, 1.0 - static_cast<double>(m.z) * static_cast<double>(m.z)));
+        const double t = sin_t / static_cast<double>(m.z) / static_cast<double>(alpha_pdf);
         const double s = t / (1.0 + t);
-        double phi = std::atan2(double{m.y}, double{m.x});
+        double phi = std::atan2(static_cast<double>(m.y), static_cast<double>(m.x));
         if (phi < 0) phi += 2 * M_PI;
         const int is = std::min(static_cast<int>(s * kS), kS - 1);
         const int ip = std::min(static_cast<int>(phi / (2 * M_PI) * kPhi), kPhi - 1);
         ++obs[static_cast<std::size_t>(is * kPhi + ip)];
     }
     LobeGrid{alpha_pdf, kS * kSub, kPhi * kSub}.for_each([&](Vec3f m, double w) {
-        const double sin_t = std::sqrt(std::max(0.0, 1.0 - double{m.z} * double{m.z}));
-        const double t = sin_t / double{m.z} / double{alpha_pdf};
+        const double sin_t =
+            std::sqrt(std::max(0.0, 1.0 - static_cast<double>(m.z) * static_cast<double>(m.z)));
+        const double t = sin_t / static_cast<double>(m.z) / static_cast<double>(alpha_pdf);
         const double s = t / (1.0 + t);
-        double phi = std::atan2(double{m.y}, double{m.x});
+        double phi = std::atan2(static_cast<double>(m.y), static_cast<double>(m.x));
         if (phi < 0) phi += 2 * M_PI;
         const int is = std::min(static_cast<int>(s * kS), kS - 1);
         const int ip = std::min(static_cast<int>(phi / (2 * M_PI) * kPhi), kPhi - 1);
         expected[static_cast<std::size_t>(is * kPhi + ip)] +=
-            double{ggx_pdf_vndf(wo, m, alpha_pdf)} * w * kN;
+            static_cast<double>(ggx_pdf_vndf(wo, m, alpha_pdf)) * w * kN;
     });
     return test::chi_square(obs, expected).p_value;
 }
