@@ -2,6 +2,10 @@
 
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
 #include "math/assert.h"
 #include "math/bounds.h"
 
@@ -16,13 +20,44 @@ struct ChildSet {
     int size = 0;
 };
 
-double area(const BvhNode& n) { return surface_area(static_cast<Bounds3d>(n.bounds())); }
+/// Subtrees of at least this many triangles are split into parallel tasks, in both passes;
+/// below it a task is a few microseconds of work, near TBB's cost of spawning one.
+constexpr std::uint32_t parallel_triangles = 4096;
+
+/// The collapse's per-binary-node state. Written bottom-up (a node after everything below
+/// it), read top-down.
+struct CollapseState {
+    const Bvh& bvh;
+    std::vector<double> area;               ///< surface area of the node's box
+    std::vector<std::uint32_t> tris;        ///< triangles below
+    std::vector<double> cost;               ///< SAH cost as chosen, leaf or node
+    std::vector<char> as_leaf;              ///< becomes one wide leaf (a run of packs)
+    std::vector<std::uint32_t> wide_nodes;  ///< wide nodes its wide subtree takes (0 for a leaf)
+    std::vector<std::uint32_t> packs;       ///< packs its wide subtree takes
+
+    explicit CollapseState(const Bvh& b)
+        : bvh(b), area(b.nodes.size()), tris(b.nodes.size()), cost(b.nodes.size()),
+          as_leaf(b.nodes.size()), wide_nodes(b.nodes.size()), packs(b.nodes.size()) {}
+};
+
+/// Triangles below binary node b, from the slots of its leftmost and rightmost leaves: a
+/// build_sah subtree holds one contiguous slot range. O(depth); only the parallel split
+/// asks it, near the root, and only as a hint (the result never depends on it).
+std::uint32_t slot_span(const Bvh& bvh, std::uint32_t b) {
+    std::uint32_t lo = b, hi = b;
+    while (!bvh.nodes[lo].is_leaf()) lo = bvh.nodes[lo].first;
+    while (!bvh.nodes[hi].is_leaf()) hi = bvh.nodes[hi].first + 1;
+    const std::uint32_t first = bvh.nodes[lo].first;
+    const std::uint32_t end = bvh.nodes[hi].first + bvh.nodes[hi].count;
+    return end > first ? end - first : 0;
+}
 
 /// Greedy opening (header comment): starting from b's two children, replace the inner child
 /// of largest area that is not a chosen leaf by its two children, until W children. Ties go
 /// to the lowest position, so the result depends on the Bvh alone.
 template <int W>
-ChildSet<W> open_children(const Bvh& bvh, const std::vector<char>& as_leaf, std::uint32_t b) {
+ChildSet<W> open_children(const CollapseState& st, std::uint32_t b) {
+    const Bvh& bvh = st.bvh;
     ChildSet<W> set;
     set.node[set.size++] = bvh.nodes[b].first;
     set.node[set.size++] = bvh.nodes[b].first + 1;
@@ -31,8 +66,8 @@ ChildSet<W> open_children(const Bvh& bvh, const std::vector<char>& as_leaf, std:
         double best_area = -1.0;
         for (int i = 0; i < set.size; ++i) {
             const std::uint32_t x = set.node[i];
-            if (bvh.nodes[x].is_leaf() || as_leaf[x]) continue;
-            const double a = area(bvh.nodes[x]);
+            if (bvh.nodes[x].is_leaf() || st.as_leaf[x]) continue;
+            const double a = st.area[x];
             if (a > best_area) {
                 best = i;
                 best_area = a;
@@ -46,91 +81,89 @@ ChildSet<W> open_children(const Bvh& bvh, const std::vector<char>& as_leaf, std:
     return set;
 }
 
-}  // namespace
-
 template <int W>
-WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
-    WideBvh<W> wide;
-    if (bvh.empty()) return wide;
-    const std::size_t n_nodes = bvh.nodes.size();
+constexpr std::uint32_t packs_for(std::uint32_t n) {
+    return (n + W - 1) / W;
+}
 
-    // Pre-order list of reachable binary nodes; reversed, it visits children before parents.
-    std::vector<std::uint32_t> order;
-    order.reserve(n_nodes);
-    {
-        std::vector<std::uint32_t> stack{0};
-        while (!stack.empty()) {
-            const std::uint32_t b = stack.back();
-            stack.pop_back();
-            order.push_back(b);
-            if (!bvh.nodes[b].is_leaf()) {
-                stack.push_back(bvh.nodes[b].first + 1);
-                stack.push_back(bvh.nodes[b].first);
-            }
-        }
+/// Bottom-up over the subtree of b: triangle count, SAH cost, the leaf decision, and the
+/// wide nodes and packs of its wide subtree. A node reads only nodes below it, so the two
+/// subtrees of a node are independent tasks and the result does not depend on the schedule.
+template <int W>
+void cost_subtree(CollapseState& st, const WideCollapseOptions& options, std::uint32_t b,
+                  bool parallel) {
+    const BvhNode& node = st.bvh.nodes[b];
+    const double a = st.area[b];
+    if (node.is_leaf()) {
+        st.tris[b] = node.count;
+        st.cost[b] = options.pack_cost * a * packs_for<W>(node.count);
+        st.as_leaf[b] = 1;
+        st.packs[b] = packs_for<W>(node.count);
+        return;
     }
-
-    // Bottom-up: triangle count, SAH cost and the leaf decision of every binary node.
-    std::vector<std::uint32_t> tris(n_nodes, 0);
-    std::vector<double> cost(n_nodes, 0.0);
-    std::vector<char> as_leaf(n_nodes, 0);
-    const auto packs_for = [](std::uint32_t n) { return (n + W - 1) / W; };
+    const std::uint32_t left = node.first, right = node.first + 1;
+    if (parallel && slot_span(st.bvh, b) >= parallel_triangles) {
+        tbb::parallel_invoke([&] { cost_subtree<W>(st, options, left, true); },
+                             [&] { cost_subtree<W>(st, options, right, true); });
+    } else {
+        cost_subtree<W>(st, options, left, false);
+        cost_subtree<W>(st, options, right, false);
+    }
+    const std::uint32_t tris = st.tris[left] + st.tris[right];
+    st.tris[b] = tris;
+    const ChildSet<W> set = open_children<W>(st, b);
+    double node_cost = options.node_cost * a;
+    for (int i = 0; i < set.size; ++i) node_cost += st.cost[set.node[i]];
     const std::uint32_t max_leaf_tris = options.max_leaf_packs * static_cast<std::uint32_t>(W);
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-        const std::uint32_t b = *it;
-        const BvhNode& node = bvh.nodes[b];
-        const double a = area(node);
-        if (node.is_leaf()) {
-            tris[b] = node.count;
-            cost[b] = options.pack_cost * a * packs_for(node.count);
-            as_leaf[b] = 1;
-            continue;
-        }
-        tris[b] = tris[node.first] + tris[node.first + 1];
-        const ChildSet<W> set = open_children<W>(bvh, as_leaf, b);
-        double node_cost = options.node_cost * a;
-        for (int i = 0; i < set.size; ++i) node_cost += cost[set.node[i]];
-        const double leaf_cost = tris[b] <= max_leaf_tris
-                                     ? options.pack_cost * a * packs_for(tris[b])
-                                     : std::numeric_limits<double>::infinity();
-        as_leaf[b] = leaf_cost <= node_cost;
-        cost[b] = as_leaf[b] ? leaf_cost : node_cost;
+    const double leaf_cost = tris <= max_leaf_tris ? options.pack_cost * a * packs_for<W>(tris)
+                                                   : std::numeric_limits<double>::infinity();
+    const bool leaf = leaf_cost <= node_cost;
+    st.as_leaf[b] = leaf;
+    st.cost[b] = leaf ? leaf_cost : node_cost;
+    if (leaf) {
+        st.wide_nodes[b] = 0;
+        st.packs[b] = packs_for<W>(tris);
+        return;
     }
+    std::uint32_t nodes = 1, packs = 0;
+    for (int i = 0; i < set.size; ++i) {
+        nodes += st.wide_nodes[set.node[i]];
+        packs += st.packs[set.node[i]];
+    }
+    st.wide_nodes[b] = nodes;
+    st.packs[b] = packs;
+}
 
-    // Top down: lay out wide nodes depth first; leaves append their packs in visit order.
-    const auto make_node = [&wide]() {
-        WideNode<W> n;
-        for (int i = 0; i < W; ++i) {
-            n.lo_x[i] = n.lo_y[i] = n.lo_z[i] = std::numeric_limits<float>::infinity();
-            n.hi_x[i] = n.hi_y[i] = n.hi_z[i] = -std::numeric_limits<float>::infinity();
-            n.child[i] = 0;
-            n.packs[i] = WideNode<W>::empty_slot;
-        }
-        wide.nodes.push_back(n);
-        return static_cast<std::uint32_t>(wide.nodes.size() - 1);
-    };
-    std::vector<std::uint32_t> stack;  // reused by every leaf: one allocation, not one per leaf
-    const auto emit_leaf = [&](std::uint32_t b, std::uint32_t& first_pack) {
-        first_pack = static_cast<std::uint32_t>(wide.pack_count());
-        stack.assign(1, b);
+/// The wide tree's arrays, sized by the bottom-up pass and written top-down by disjoint
+/// tasks at precomputed offsets.
+template <int W>
+struct Layout {
+    const CollapseState& st;
+    WideBvh<W>& wide;
+
+    /// Lanes of the leaf made from binary node b, from pack `first_pack` on: its binary
+    /// leaves' slots in depth-first order (left first), padded to whole packs.
+    void emit_leaf(std::uint32_t b, std::uint32_t first_pack) const {
+        std::uint32_t* lane = wide.lane_slots.data() + std::size_t{first_pack} * W;
+        std::uint32_t stack[2 * bvh_max_depth + 2];
+        int top = 0;
+        stack[top++] = b;
         std::uint32_t lanes = 0;
-        while (!stack.empty()) {
-            const BvhNode& n = bvh.nodes[stack.back()];
-            stack.pop_back();
+        while (top > 0) {
+            const BvhNode& n = st.bvh.nodes[stack[--top]];
             if (n.is_leaf()) {
-                for (std::uint32_t s = n.first; s < n.first + n.count; ++s, ++lanes)
-                    wide.lane_slots.push_back(s);
+                for (std::uint32_t s = n.first; s < n.first + n.count; ++s) lane[lanes++] = s;
             } else {
-                stack.push_back(n.first + 1);
-                stack.push_back(n.first);
+                stack[top++] = n.first + 1;
+                stack[top++] = n.first;
             }
         }
-        while (wide.lane_slots.size() % W != 0) wide.lane_slots.push_back(WideBvh<W>::no_slot);
-        TRIPLA_ASSERT(lanes == tris[b]);
-        return static_cast<std::uint32_t>(wide.pack_count() - first_pack);
-    };
-    const auto set_child = [&wide](std::uint32_t w, int i, const BvhNode& box,
-                                   std::uint32_t child, std::uint32_t packs) {
+        TRIPLA_ASSERT(lanes == st.tris[b]);
+        for (; lanes % W != 0; ++lanes) lane[lanes] = WideBvh<W>::no_slot;
+    }
+
+    void set_child(std::uint32_t w, int i, const BvhNode& box, std::uint32_t child,
+                   std::uint32_t packs) const {
         WideNode<W>& n = wide.nodes[w];
         n.lo_x[i] = box.lo.x;
         n.lo_y[i] = box.lo.y;
@@ -140,36 +173,89 @@ WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
         n.hi_z[i] = box.hi.z;
         n.child[i] = child;
         n.packs[i] = packs;
-    };
-
-    const std::uint32_t root = make_node();
-    if (as_leaf[0]) {
-        std::uint32_t first = 0;
-        const std::uint32_t packs = emit_leaf(0, first);
-        set_child(root, 0, bvh.nodes[0], first, packs);
-        return wide;
     }
-    struct Work {
-        std::uint32_t binary, wide;
-    };
-    std::vector<Work> work{{0, root}};
-    while (!work.empty()) {
-        const Work job = work.back();
-        work.pop_back();
-        const ChildSet<W> set = open_children<W>(bvh, as_leaf, job.binary);
-        for (int i = 0; i < set.size; ++i) {
-            const std::uint32_t c = set.node[i];
-            if (as_leaf[c]) {
-                std::uint32_t first = 0;
-                const std::uint32_t packs = emit_leaf(c, first);
-                set_child(job.wide, i, bvh.nodes[c], first, packs);
-            } else {
-                const std::uint32_t w = make_node();
-                set_child(job.wide, i, bvh.nodes[c], w, 0);
-                work.push_back({c, w});
-            }
+
+    static void clear(WideNode<W>& n) {
+        for (int i = 0; i < W; ++i) {
+            n.lo_x[i] = n.lo_y[i] = n.lo_z[i] = std::numeric_limits<float>::infinity();
+            n.hi_x[i] = n.hi_y[i] = n.hi_z[i] = -std::numeric_limits<float>::infinity();
+            n.child[i] = 0;
+            n.packs[i] = WideNode<W>::empty_slot;
         }
     }
+
+    /// Wide node w for the inner binary node b. Its inner children take the wide nodes
+    /// [next_node, next_node + k) and its leaf children the packs from next_pack on, in child
+    /// order; then the subtrees follow, the last child's first. That is the order of the
+    /// sequential depth-first layout this replaced (a stack of nodes to expand, each node's
+    /// children allocated when it is expanded), so the tree is the same bit for bit.
+    void lay_out(std::uint32_t b, std::uint32_t w, std::uint32_t next_node,
+                 std::uint32_t next_pack, bool parallel) const {
+        WideNode<W>& node = wide.nodes[w];
+        clear(node);
+        const ChildSet<W> set = open_children<W>(st, b);
+        struct Sub {
+            std::uint32_t binary, wide, first_node, first_pack;
+        };
+        Sub subs[W];
+        int inner = 0;
+        for (int i = 0; i < set.size; ++i) {
+            const std::uint32_t c = set.node[i];
+            if (st.as_leaf[c]) {
+                emit_leaf(c, next_pack);
+                set_child(w, i, st.bvh.nodes[c], next_pack, st.packs[c]);
+                next_pack += st.packs[c];
+            } else {
+                set_child(w, i, st.bvh.nodes[c], next_node, 0);
+                subs[inner++] = {c, next_node++, 0, 0};
+            }
+        }
+        for (int j = inner - 1; j >= 0; --j) {
+            subs[j].first_node = next_node;
+            subs[j].first_pack = next_pack;
+            next_node += st.wide_nodes[subs[j].binary] - 1;
+            next_pack += st.packs[subs[j].binary];
+        }
+        const auto expand = [&](const Sub& s, bool in_parallel) {
+            lay_out(s.binary, s.wide, s.first_node, s.first_pack, in_parallel);
+        };
+        if (parallel && st.tris[b] >= parallel_triangles) {
+            tbb::parallel_for(0, inner, [&](int j) {
+                expand(subs[j], st.tris[subs[j].binary] >= parallel_triangles);
+            });
+        } else {
+            for (int j = inner - 1; j >= 0; --j) expand(subs[j], false);
+        }
+    }
+};
+
+}  // namespace
+
+template <int W>
+WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
+    WideBvh<W> wide;
+    if (bvh.empty()) return wide;
+    const std::size_t n_nodes = bvh.nodes.size();
+    CollapseState st(bvh);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_nodes, 4096),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                          for (std::size_t i = r.begin(); i < r.end(); ++i)
+                              st.area[i] = surface_area(static_cast<Bounds3d>(bvh.nodes[i].bounds()));
+                      });
+    cost_subtree<W>(st, options, 0, true);
+
+    const Layout<W> layout{st, wide};
+    if (st.as_leaf[0]) {
+        wide.nodes.resize(1);
+        wide.lane_slots.resize(std::size_t{st.packs[0]} * W);
+        Layout<W>::clear(wide.nodes[0]);
+        layout.emit_leaf(0, 0);
+        layout.set_child(0, 0, bvh.nodes[0], 0, st.packs[0]);
+        return wide;
+    }
+    wide.nodes.resize(st.wide_nodes[0]);
+    wide.lane_slots.resize(std::size_t{st.packs[0]} * W);
+    layout.lay_out(0, 0, 1, 0, true);
     return wide;
 }
 

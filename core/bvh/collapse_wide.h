@@ -25,8 +25,10 @@
 /// Invariants (tests/unit/bvh/wide_bvh_simd_test.cpp): every binary leaf slot is in exactly
 /// one lane; every child box contains the boxes of everything below it (they are binary
 /// node boxes); a lane's record equals the binary LeafRecords record of its slot; depth
-/// <= bvh_max_depth (collapsing never deepens the tree). Deterministic (sequential, no
-/// floating-point choice depends on anything but the Bvh). Thread safety: immutable after
+/// <= bvh_max_depth (collapsing never deepens the tree). Deterministic: both passes run in
+/// parallel over disjoint subtrees (TBB), each node's choice reads only the nodes below it,
+/// and the top-down layout writes at offsets counted bottom-up, so the tree is the same for
+/// any thread count and schedule (WideBvh.CollapseIsTheSameOnAnyThreadCount). Thread safety: immutable after
 /// the collapse; any number of threads may traverse.
 #include <cstddef>
 #include <cstdint>

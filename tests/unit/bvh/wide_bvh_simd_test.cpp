@@ -8,6 +8,7 @@
 // triangle has exactly the same t (shared edges and vertices), where the traversal order
 // decides. Any hit: hit iff brute force hits, and the reported hit is a real hit.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cstring>
@@ -189,6 +190,28 @@ TYPED_TEST(WideBvhSimd, CollapseIsDeterministic) {
     ASSERT_EQ(a.nodes.size(), b.nodes.size());
     EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(WideNode<W>)), 0);
     EXPECT_EQ(a.lane_slots, b.lane_slots);
+}
+
+TYPED_TEST(WideBvhSimd, CollapseIsTheSameOnAnyThreadCount) {
+    // Both passes split into parallel tasks at subtrees of 4096 triangles; 60k triangles
+    // give several levels of them. The tree must not depend on the schedule.
+    constexpr int W = TypeParam::width;
+    const auto tris = test::random_soup(60000, 0.02, 11);
+    const Bvh bvh = build_sah(tris);
+    tbb::task_arena one(1);
+    const WideBvh<W> reference = one.execute([&] { return collapse_wide<W>(bvh); });
+    EXPECT_GT(reference.nodes.size(), 1000u);
+    for (int threads : {2, 3, 4}) {
+        tbb::task_arena arena(threads);
+        for (int run = 0; run < 3; ++run) {
+            const WideBvh<W> other = arena.execute([&] { return collapse_wide<W>(bvh); });
+            ASSERT_EQ(reference.nodes.size(), other.nodes.size()) << threads << " threads";
+            EXPECT_EQ(std::memcmp(reference.nodes.data(), other.nodes.data(),
+                                  reference.nodes.size() * sizeof(WideNode<W>)), 0)
+                << threads << " threads";
+            EXPECT_EQ(reference.lane_slots, other.lane_slots) << threads << " threads";
+        }
+    }
 }
 
 TYPED_TEST(WideBvhSimd, MatchesBruteForceAndBinaryOnRandomSoup) {
