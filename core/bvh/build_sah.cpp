@@ -45,8 +45,12 @@ class Builder {
 public:
     /// `refs` holds the input and receives the refs in leaf order; `spare` is as long and
     /// takes the other side of each binned partition (ping-pong buffers).
-    Builder(const SahBuildOptions& options, PrimRef* refs, PrimRef* spare, BvhNode* slots)
-        : options_(options), refs_(refs), spare_(spare), slots_(slots) {}
+    /// `subtree_nodes` is as long as `slots` and receives, per used slot, the node count of
+    /// its subtree (compact() places the subtrees in parallel by it).
+    Builder(const SahBuildOptions& options, PrimRef* refs, PrimRef* spare, BvhNode* slots,
+            std::uint32_t* subtree_nodes)
+        : options_(options), refs_(refs), spare_(spare), slots_(slots),
+          subtree_nodes_(subtree_nodes) {}
 
     /// Builds the subtree of `node` over refs [begin, end). Its descendants take the slots
     /// [desc_base, desc_base + 2 (end - begin) - 2): a subtree over n primitives has at most
@@ -134,7 +138,7 @@ public:
             left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb);
             right_nodes = build(left + 1, right_desc, mid, end, depth + 1, dst, rbp);
         }
-        return 1 + left_nodes + right_nodes;
+        return subtree_nodes_[node] = 1 + left_nodes + right_nodes;
     }
 
     /// Builds the exact-sweep subtree over refs [begin, end) (box known). The centroid keys
@@ -312,7 +316,7 @@ public:
             build_left();
             build_right();
         }
-        return 1 + left_nodes + right_nodes;
+        return subtree_nodes_[node] = 1 + left_nodes + right_nodes;
     }
 
     std::size_t median_splits() const noexcept { return median_splits_.load(); }
@@ -320,10 +324,11 @@ public:
 private:
     /// A leaf over [begin, begin + n); its refs are copied to refs_ if `src` is the spare.
     std::uint32_t make_leaf(BvhNode& out, std::uint32_t begin, std::uint32_t n,
-                            const PrimRef* src) const noexcept {
+                            const PrimRef* src) noexcept {
         if (src != refs_) std::memcpy(refs_ + begin, src + begin, n * sizeof(PrimRef));
         out.first = begin;
         out.count = n;
+        subtree_nodes_[&out - slots_] = 1;
         return 1;
     }
 
@@ -333,33 +338,45 @@ private:
     PrimRef* refs_;
     PrimRef* spare_;
     BvhNode* slots_;
+    std::uint32_t* subtree_nodes_;
     std::atomic<std::size_t> median_splits_{0};
 };
 
 /// Copies the used slots into depth-first order of sibling pairs after the root and one
-/// padding node (bvh.h layout).
-CacheAlignedVector<BvhNode> compact(const BvhNode* slots, std::uint32_t node_count) {
-    CacheAlignedVector<BvhNode> nodes;
-    nodes.reserve(std::size_t{node_count} + 1);
-    nodes.push_back(slots[0]);
-    nodes.push_back(BvhNode{{0, 0, 0}, 0, {0, 0, 0}, 0});
-    struct Pending {
-        std::uint32_t out, slot;
-    };
-    std::vector<Pending> stack{{0, 0}};
-    while (!stack.empty()) {
-        const Pending p = stack.back();
-        stack.pop_back();
-        const BvhNode& s = slots[p.slot];
-        if (s.is_leaf()) continue;
-        const auto child = static_cast<std::uint32_t>(nodes.size());
-        nodes.push_back(slots[s.first]);
-        nodes.push_back(slots[s.first + 1]);
-        nodes[p.out].first = child;
-        stack.push_back({child + 1, s.first + 1});
-        stack.push_back({child, s.first});
+/// padding node (bvh.h layout): the pair of a node's children first, then the left child's
+/// descendants, then the right child's. `subtree_nodes[slot]` (from Builder) sizes each
+/// region, so the two subtrees of a large node are copied by parallel tasks into regions
+/// known in advance; the layout is the depth-first one whatever the schedule.
+void compact_into(const BvhNode* slots, const std::uint32_t* subtree_nodes, BvhNode* nodes,
+                  std::uint32_t out, std::uint32_t slot, std::uint32_t region) {
+    for (;;) {
+        const BvhNode& s = slots[slot];
+        if (s.is_leaf()) return;
+        const std::uint32_t left = s.first, right = s.first + 1;
+        nodes[out].first = region;
+        nodes[region] = slots[left];
+        nodes[region + 1] = slots[right];
+        const std::uint32_t left_region = region + 2;
+        const std::uint32_t right_region = left_region + subtree_nodes[left] - 1;
+        if (subtree_nodes[slot] >= 2 * parallel_threshold) {
+            tbb::parallel_invoke(
+                [&] { compact_into(slots, subtree_nodes, nodes, region, left, left_region); },
+                [&] { compact_into(slots, subtree_nodes, nodes, region + 1, right, right_region); });
+            return;
+        }
+        compact_into(slots, subtree_nodes, nodes, region, left, left_region);
+        out = region + 1;  // the right subtree in this loop: no recursion for it
+        slot = right;
+        region = right_region;
     }
-    TRIPLA_ASSERT(nodes.size() == std::size_t{node_count} + 1);
+}
+
+CacheAlignedVector<BvhNode> compact(const BvhNode* slots, const std::uint32_t* subtree_nodes,
+                                    std::uint32_t node_count) {
+    CacheAlignedVector<BvhNode> nodes(std::size_t{node_count} + 1);
+    nodes[0] = slots[0];
+    nodes[1] = BvhNode{{0, 0, 0}, 0, {0, 0, 0}, 0};
+    compact_into(slots, subtree_nodes, nodes.data(), 0, 0, 2);
     return nodes;
 }
 
@@ -379,11 +396,15 @@ Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
     // written before they are read.
     const RawArray<BvhNode> slots(2 * std::size_t{n});
     const RawArray<PrimRef> spare(n);
-    Builder builder(options, refs, spare.get(), slots.get());
+    const RawArray<std::uint32_t> subtree_nodes(2 * std::size_t{n});
+    Builder builder(options, refs, spare.get(), slots.get(), subtree_nodes.get());
     const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs);
-    bvh.nodes = compact(slots.get(), node_count);
+    bvh.nodes = compact(slots.get(), subtree_nodes.get(), node_count);
     bvh.tri_ids.resize(n);
-    for (std::uint32_t i = 0; i < n; ++i) bvh.tri_ids[i] = refs[i].id;
+    tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n, reduce_grain),
+                      [&](const tbb::blocked_range<std::uint32_t>& r) {
+                          for (std::uint32_t i = r.begin(); i < r.end(); ++i) bvh.tri_ids[i] = refs[i].id;
+                      });
     if (report) report->median_splits = builder.median_splits();
     return bvh;
 }
