@@ -128,7 +128,7 @@ public:
         const RangeBounds* lb = left_bounds ? &*left_bounds : nullptr;
         const RangeBounds* rbp = right_bounds ? &*right_bounds : nullptr;
         std::uint32_t left_nodes = 0, right_nodes = 0;
-        if (n >= parallel_threshold) {
+        if (n >= options_.task_min) {
             tbb::parallel_invoke(
                 [&] { left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb); },
                 [&] {
@@ -310,7 +310,7 @@ public:
         const auto build_right = [&] {
             right_nodes = sweep_node(st, left + 1, right_desc, s + m, e, depth + 1, right_box, axis);
         };
-        if (n >= parallel_threshold) {
+        if (n >= options_.task_min) {
             tbb::parallel_invoke(build_left, build_right);
         } else {
             build_left();
@@ -348,7 +348,8 @@ private:
 /// region, so the two subtrees of a large node are copied by parallel tasks into regions
 /// known in advance; the layout is the depth-first one whatever the schedule.
 void compact_into(const BvhNode* slots, const std::uint32_t* subtree_nodes, BvhNode* nodes,
-                  std::uint32_t out, std::uint32_t slot, std::uint32_t region) {
+                  std::uint32_t out, std::uint32_t slot, std::uint32_t region,
+                  std::uint32_t task_min) {
     for (;;) {
         const BvhNode& s = slots[slot];
         if (s.is_leaf()) return;
@@ -358,13 +359,13 @@ void compact_into(const BvhNode* slots, const std::uint32_t* subtree_nodes, BvhN
         nodes[region + 1] = slots[right];
         const std::uint32_t left_region = region + 2;
         const std::uint32_t right_region = left_region + subtree_nodes[left] - 1;
-        if (subtree_nodes[slot] >= 2 * parallel_threshold) {
+        if (subtree_nodes[slot] >= 2 * task_min) {
             tbb::parallel_invoke(
-                [&] { compact_into(slots, subtree_nodes, nodes, region, left, left_region); },
-                [&] { compact_into(slots, subtree_nodes, nodes, region + 1, right, right_region); });
+                [&] { compact_into(slots, subtree_nodes, nodes, region, left, left_region, task_min); },
+                [&] { compact_into(slots, subtree_nodes, nodes, region + 1, right, right_region, task_min); });
             return;
         }
-        compact_into(slots, subtree_nodes, nodes, region, left, left_region);
+        compact_into(slots, subtree_nodes, nodes, region, left, left_region, task_min);
         out = region + 1;  // the right subtree in this loop: no recursion for it
         slot = right;
         region = right_region;
@@ -372,11 +373,11 @@ void compact_into(const BvhNode* slots, const std::uint32_t* subtree_nodes, BvhN
 }
 
 CacheAlignedVector<BvhNode> compact(const BvhNode* slots, const std::uint32_t* subtree_nodes,
-                                    std::uint32_t node_count) {
+                                    std::uint32_t node_count, std::uint32_t task_min) {
     CacheAlignedVector<BvhNode> nodes(std::size_t{node_count} + 1);
     nodes[0] = slots[0];
     nodes[1] = BvhNode{{0, 0, 0}, 0, {0, 0, 0}, 0};
-    compact_into(slots, subtree_nodes, nodes.data(), 0, 0, 2);
+    compact_into(slots, subtree_nodes, nodes.data(), 0, 0, 2, task_min);
     return nodes;
 }
 
@@ -399,7 +400,7 @@ Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
     const RawArray<std::uint32_t> subtree_nodes(2 * std::size_t{n});
     Builder builder(options, refs, spare.get(), slots.get(), subtree_nodes.get());
     const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs);
-    bvh.nodes = compact(slots.get(), subtree_nodes.get(), node_count);
+    bvh.nodes = compact(slots.get(), subtree_nodes.get(), node_count, std::max(options.task_min, 2u));
     bvh.tri_ids.resize(n);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n, reduce_grain),
                       [&](const tbb::blocked_range<std::uint32_t>& r) {

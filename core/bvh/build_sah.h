@@ -42,6 +42,15 @@ struct SahBuildOptions {
     std::uint32_t max_leaf_size = 8;
     /// Nodes with at most this many triangles use the exact sweep instead of bins (0 = off).
     std::uint32_t sweep_below = 0;
+    /// Nodes with at least this many triangles build their two subtrees as parallel tasks
+    /// (and compact() copies them in parallel). It decides how the work is split, never the
+    /// tree (BuildSah.DeterministicAcrossRunsAndThreadCounts). 4096 rather than the 2^14 of
+    /// the parallel bin and bound passes: SAH splits are uneven, and 2 threads need the finer
+    /// tasks to balance. With the parallel compact(), 2-thread wall time on 2CylinderEngine /
+    /// elephant / armadillo 30.7 / 19.4 / 10.2 ms -> 26.6 / 15.4 / 9.9 ms (medians of 5
+    /// alternated runs of `tripla_bench_rays --bvh binary --runs 9 --no-embree --task-min`,
+    /// tools/bench_rays/README.md, "Binary build on 2 threads").
+    std::uint32_t task_min = 4096;
 };
 
 struct SahBuildReport {

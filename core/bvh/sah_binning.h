@@ -20,10 +20,9 @@
 
 namespace tripla::detail::sah {
 
-/// Nodes with at least this many primitives reduce their bounds and bins in parallel and
-/// build their two subtrees as parallel tasks; below it a TBB task costs a visible share of
-/// the serial work it would split off. Chosen, not tuned (issue #4 follow-up: measure on a
-/// quiet machine). Determinism does not depend on it.
+/// Nodes with at least this many primitives reduce their bounds and bins in parallel; below
+/// it one chunk's bin-set merge costs a visible share of the pass. Determinism does not
+/// depend on it.
 constexpr std::uint32_t parallel_threshold = 1u << 14;
 /// Primitives per parallel reduction chunk: large enough to amortise one bin-set merge.
 constexpr std::size_t reduce_grain = 4096;

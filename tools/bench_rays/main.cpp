@@ -102,6 +102,7 @@ int run(const Options& opt) {
     const double nt = static_cast<double>(scene.triangles.size());
     report["build"] = {{"bins", opt.build.bins},
                        {"sweep_below", opt.build.sweep_below},
+                       {"task_min", opt.build.task_min},
                        {"traversal_cost", opt.build.traversal_cost},
                        {"triangle_cost", opt.build.triangle_cost},
                        {"max_leaf_size", opt.build.max_leaf_size},
@@ -286,6 +287,8 @@ int main(int argc, char** argv) {
     app.add_option("--camera", opt.camera, "camera index or name (default: first perspective)");
     app.add_option("--bins", opt.build.bins, "SAH bins per axis")->check(CLI::Range(2, 64));
     app.add_option("--sweep-below", opt.build.sweep_below, "full-sweep SAH for nodes up to this size");
+    app.add_option("--task-min", opt.build.task_min, "nodes of at least this many triangles build their subtrees as parallel tasks")
+        ->check(CLI::Range(2u, 1u << 30));
     app.add_option("--sah-traversal-cost", opt.build.traversal_cost, "SAH inner-node cost");
     app.add_option("--max-leaf", opt.build.max_leaf_size, "largest leaf");
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");

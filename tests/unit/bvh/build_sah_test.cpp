@@ -192,6 +192,14 @@ TEST(BuildSah, DeterministicAcrossRunsAndThreadCounts) {
         const Bvh other = arena.execute([&] { return build_sah(tris, options); });
         EXPECT_TRUE(identical(reference, other)) << threads << " threads";
     }
+    // The task split (subtrees and compact() in parallel) decides the schedule, not the tree.
+    for (const std::uint32_t task_min : {64u, 4096u, 1u << 20}) {
+        SahBuildOptions split = options;
+        split.task_min = task_min;
+        tbb::task_arena arena(2);
+        const Bvh other = arena.execute([&] { return build_sah(tris, split); });
+        EXPECT_TRUE(identical(reference, other)) << "task_min " << task_min;
+    }
 }
 
 /// Triangles under `node`, in leaf order.
