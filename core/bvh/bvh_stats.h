@@ -8,6 +8,9 @@
 #include <cstdint>
 #include <vector>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
 #include "bvh/bvh.h"
 #include "math/bounds.h"
 
@@ -21,6 +24,33 @@ struct BvhSummary {
     double mean_leaf_size = 0.0;
     double sah_cost = 0.0;
 };
+
+/// The SAH cost alone (BvhSummary::sah_cost), for the renderer's report: a parallel sum over
+/// the node array (every node but the padding slot is reachable, bvh.h), in fixed chunks
+/// whose partial sums are added in chunk order, so it is the same for any thread count.
+/// summarize() walked the tree on one thread: 2.7 % of a 2-thread stanford-dragon render's
+/// start-up (`perf record`, tripla d5fe723).
+inline double sah_cost(const Bvh& bvh, double traversal_cost, double triangle_cost) {
+    if (bvh.empty()) return 0.0;
+    const auto node_cost = [&](std::size_t i) {
+        const BvhNode& n = bvh.nodes[i];
+        const double a = surface_area(static_cast<Bounds3d>(n.bounds()));
+        return n.is_leaf() ? triangle_cost * a * n.count : traversal_cost * a;
+    };
+    const std::size_t count = bvh.nodes.size();
+    constexpr std::size_t chunk = 8192;
+    const double cost = tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, count, chunk), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& r, double sum) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i)
+                if (i != 1) sum += node_cost(i);
+            return sum;
+        },
+        [](double x, double y) { return x + y; });
+    const double root_area = surface_area(static_cast<Bounds3d>(bvh.nodes[0].bounds()));
+    // A root of zero area (every triangle on one line) has no meaningful normalisation.
+    return root_area > 0.0 ? cost / root_area : 0.0;
+}
 
 inline BvhSummary summarize(const Bvh& bvh, double traversal_cost, double triangle_cost) {
     BvhSummary s;

@@ -144,7 +144,7 @@ private:
         level.leaves = make_wide_leaves<R, width>(level.wide, bvh.tri_ids, triangles);
         // The binary nodes are only the source of the wide ones; the slot -> triangle map stays.
         level.tri_ids = std::move(bvh.tri_ids);
-        report_.sah_cost = summarize(bvh, 1.0, 1.0).sah_cost;  // SahBuildOptions defaults; nodes only
+        report_.sah_cost = sah_cost(bvh, 1.0, 1.0);  // SahBuildOptions defaults; nodes only
         report_.degenerate += build.degenerate;
         return bvh.empty() ? Bounds3f{} : bvh.nodes[0].bounds();
     }

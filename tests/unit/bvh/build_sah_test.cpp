@@ -167,6 +167,22 @@ TEST(BuildSah, GeometricallySpacedTrianglesHitTheDepthGuard) {
     EXPECT_GT(report.median_splits, 0u) << "the depth guard must have fired";
 }
 
+TEST(BuildSah, ParallelSahCostEqualsTheTreeWalk) {
+    // sah_cost() sums the node array in parallel chunks; summarize() walks the tree. The same
+    // terms in another order: equal to rounding, and the same bits for any thread count.
+    const auto tris = test::random_soup(50000, 0.02, 12);
+    const Bvh bvh = build_sah(tris);
+    const double walked = summarize(bvh, 1.0, 2.0).sah_cost;
+    const double summed = sah_cost(bvh, 1.0, 2.0);
+    EXPECT_GT(walked, 1.0);
+    EXPECT_NEAR(summed, walked, 1e-12 * walked);
+    for (int threads : {1, 2, 3}) {
+        tbb::task_arena arena(threads);
+        EXPECT_EQ(arena.execute([&] { return sah_cost(bvh, 1.0, 2.0); }), summed) << threads;
+    }
+    EXPECT_EQ(sah_cost(Bvh{}, 1.0, 1.0), 0.0);
+}
+
 TEST(BuildSah, LeafCreationFollowsSahCost) {
     const auto tris = test::random_soup(4000, 0.05, 3);
     SahBuildOptions cheap_nodes;
