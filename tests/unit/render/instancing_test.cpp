@@ -12,6 +12,7 @@
 #include "geom/records.h"
 #include "render/accel.h"
 #include "render/render.h"
+#include "small_render.h"
 #include "render/render_plan.h"
 #include "render/surface.h"
 #include "scene/gltf_load.h"
@@ -243,13 +244,7 @@ TEST(InstancedMemory, EstimatesCountUniqueTrianglesAndInstances) {
 }
 
 RenderOptions small(std::uint32_t spp, std::uint32_t threads) {
-    RenderOptions o;
-    o.width = 64;
-    o.height = 48;
-    o.spp = spp;
-    o.threads = threads;
-    o.seed = 3;
-    return o;
+    return test::small_render(64, 48, spp, threads, 3);
 }
 
 double mean(const std::vector<float>& v) {

@@ -1,6 +1,7 @@
 // Whole renders of the project's scenes at low resolution: determinism across thread counts,
 // the furnace scene's analytic radiance, and agreement of the two records.
 #include "render/render.h"
+#include "small_render.h"
 
 #include <gtest/gtest.h>
 
@@ -23,13 +24,7 @@ const Scene& scene(const char* name) {
 }
 
 RenderOptions small(std::uint32_t spp, std::uint32_t threads) {
-    RenderOptions o;
-    o.width = 48;
-    o.height = 36;
-    o.spp = spp;
-    o.threads = threads;
-    o.seed = 7;
-    return o;
+    return test::small_render(48, 36, spp, threads, 7);
 }
 
 TEST(Render, SameImageForAnyThreadCount) {
