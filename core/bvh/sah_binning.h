@@ -96,39 +96,43 @@ struct Binner {
     }
 };
 
-/// Per axis and bin: the union of the boxes and the number of primitives. Raw arrays (no
-/// default member initialisers) and only the first `used` bins per axis initialised: a
-/// std::array of Box4 constructed all 3 x 64 boxes, twice per node with a join, which was
-/// ~10 % of fill_bins on stanford-dragon (most binned nodes have few primitives).
+/// Per axis and bin: the union of the boxes and the number of primitives. A bin's box is one
+/// AVX register (lo.x, lo.y, lo.z, -, -hi.x, -hi.y, -hi.z, -), so that a union is one MINPS
+/// instead of a MINPS and a MAXPS on two registers (one load and one store per bin update
+/// instead of two): max(a, b) = -min(-a, -b) exactly, and with the operands in grow()'s order
+/// (candidate first) MINPS returns the same operand as MAXPS does for equal values (+0 and
+/// -0 included), so every box is bit for bit grow()'s. Lanes 3 and 7 hold whatever follows
+/// the coordinates and are never read. Raw arrays (no default member initialisers) and only
+/// the first `used` bins per axis initialised: a std::array of Box4 constructed all 3 x 64
+/// boxes, twice per node with a join, which was ~10 % of fill_bins on stanford-dragon (most
+/// binned nodes have few primitives).
 struct BinSet {
-    __m128 lo[3 * max_bins];
-    __m128 hi[3 * max_bins];
+    __m256 box_lo_neg_hi[3 * max_bins];
     std::uint32_t count[3 * max_bins];
     explicit BinSet(int used) noexcept {
-        const Box4 empty;
+        const __m256 empty = _mm256_set1_ps(std::numeric_limits<float>::infinity());
         for (int a = 0; a < 3; ++a)
             for (int k = 0; k < used; ++k) {
-                lo[a * max_bins + k] = empty.lo;
-                hi[a * max_bins + k] = empty.hi;
+                box_lo_neg_hi[a * max_bins + k] = empty;
                 count[a * max_bins + k] = 0;
             }
     }
     Box4 box(int axis, int k) const noexcept {
-        return {lo[axis * max_bins + k], hi[axis * max_bins + k]};
+        const __m256 b = box_lo_neg_hi[axis * max_bins + k];
+        return {_mm256_castps256_ps128(b),
+                _mm_xor_ps(_mm256_extractf128_ps(b, 1), _mm_set1_ps(-0.0f))};
     }
     std::uint32_t n(int axis, int k) const noexcept { return count[axis * max_bins + k]; }
-    /// Bins in the box and count of `box`: the union stays lane for lane grow().
-    void add(int i, const Box4& b) noexcept {
-        lo[i] = _mm_min_ps(b.lo, lo[i]);
-        hi[i] = _mm_max_ps(b.hi, hi[i]);
+    /// Bins `lo_neg_hi` (a box in this set's form) into bin i.
+    void add(int i, __m256 lo_neg_hi) noexcept {
+        box_lo_neg_hi[i] = _mm256_min_ps(lo_neg_hi, box_lo_neg_hi[i]);
         ++count[i];
     }
     void merge(const BinSet& o, int used) noexcept {
         for (int a = 0; a < 3; ++a)
             for (int k = 0; k < used; ++k) {
                 const int i = a * max_bins + k;
-                lo[i] = _mm_min_ps(o.lo[i], lo[i]);
-                hi[i] = _mm_max_ps(o.hi[i], hi[i]);
+                box_lo_neg_hi[i] = _mm256_min_ps(o.box_lo_neg_hi[i], box_lo_neg_hi[i]);
                 count[i] += o.count[i];
             }
     }
@@ -146,15 +150,18 @@ constexpr std::uint32_t two_sets_from = 256;
 inline void bin_range(const PrimRef* refs, std::uint32_t b, std::uint32_t e, const Binner& binner,
                BinSet& acc) {
     const __m128 top = _mm_set1_ps(static_cast<float>(binner.bins - 1));
+    // Flips the sign of the upper half (hi) of a PrimRef: the BinSet form of its box.
+    const __m256 negate_hi = _mm256_setr_ps(0.0f, 0.0f, 0.0f, 0.0f, -0.0f, -0.0f, -0.0f, -0.0f);
     const auto add = [&](BinSet& set, const PrimRef& r) {
         const __m256 ref = _mm256_loadu_ps(&r.lo.x);
         const Box4 box{_mm256_castps256_ps128(ref), _mm256_extractf128_ps(ref, 1)};
+        const __m256 lo_neg_hi = _mm256_xor_ps(ref, negate_hi);
         // Binner::indices in registers.
         const __m128 x = _mm_mul_ps(_mm_sub_ps(centroid4(box), binner.origin4), binner.scale4);
         const __m128i k = _mm_cvttps_epi32(_mm_max_ps(_mm_min_ps(x, top), _mm_setzero_ps()));
-        set.add(_mm_extract_epi32(k, 0), box);
-        set.add(max_bins + _mm_extract_epi32(k, 1), box);
-        set.add(2 * max_bins + _mm_extract_epi32(k, 2), box);
+        set.add(_mm_extract_epi32(k, 0), lo_neg_hi);
+        set.add(max_bins + _mm_extract_epi32(k, 1), lo_neg_hi);
+        set.add(2 * max_bins + _mm_extract_epi32(k, 2), lo_neg_hi);
     };
     std::uint32_t i = b;
     if (e - b >= two_sets_from) {
