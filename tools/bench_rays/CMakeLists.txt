@@ -3,7 +3,7 @@ add_executable(tripla_bench_rays main.cpp bench_scene.cpp hit_agreement.cpp trac
 target_link_libraries(tripla_bench_rays PRIVATE tripla_core tripla_warnings TBB::tbb
                                                 nlohmann_json::nlohmann_json CLI11::CLI11)
 if(embree_FOUND)
-    target_sources(tripla_bench_rays PRIVATE embree_tracer.cpp)
+    target_sources(tripla_bench_rays PRIVATE embree_tracer.cpp embree_topology.cpp)
     target_link_libraries(tripla_bench_rays PRIVATE embree)
     target_compile_definitions(tripla_bench_rays PRIVATE TRIPLA_HAVE_EMBREE=1)
 endif()

@@ -26,6 +26,9 @@ struct Options {
     std::vector<std::string> layouts{"binary", "wide4", "wide8"};
     std::string command;  ///< the command line, for the report
     WideCollapseOptions collapse;
+    /// Where the wide8 topology comes from: "tripla" (collapse_wide), or Embree's builder,
+    /// "embree" / "embree-high" (embree_topology.h, a diagnostic).
+    std::string wide8_tree = "tripla";
     int threads = 0;
     int runs = 5;
     std::string json;

@@ -30,6 +30,9 @@
 #include "ray_io.h"
 #include "record_bench.h"
 #include "tracers.h"
+#ifdef TRIPLA_HAVE_EMBREE
+#include "embree_topology.h"
+#endif
 
 namespace tripla::bench {
 namespace {
@@ -140,6 +143,23 @@ int run(const Options& opt) {
     if (want_wide) {
         const double c4 = median_cpu_ms(opt.runs, [&] { wide.wide4 = collapse_wide<4>(bvh, opt.collapse); });
         const double c8 = median_cpu_ms(opt.runs, [&] { wide.wide8 = collapse_wide<8>(bvh, opt.collapse); });
+        if (opt.wide8_tree != "tripla") {
+#ifdef TRIPLA_HAVE_EMBREE
+            // Diagnostic: Embree's builder's 8-wide tree under tripla's traversal.
+            EmbreeTopologyOptions eo;
+            eo.spatial_splits = opt.wide8_tree == "embree-high";
+            eo.traversal_cost = static_cast<float>(opt.collapse.node_cost);
+            eo.intersection_cost = static_cast<float>(opt.collapse.pack_cost);
+            EmbreeTopology et = embree_wide8(bvh, scene.triangles, eo);
+            wide.wide8 = std::move(et.wide);
+            std::printf("wide8 tree from Embree's builder (%s): %.1f ms, %zu references\n",
+                        opt.wide8_tree.c_str(), et.build_ms, et.references);
+            report["wide8_tree"] = {{"builder", opt.wide8_tree}, {"build_ms", et.build_ms},
+                                    {"references", et.references}};
+#else
+            throw std::invalid_argument("--wide8-tree " + opt.wide8_tree + " needs Embree");
+#endif
+        }
         const WideSummary s4 = summarize_wide(wide.wide4, opt.collapse);
         const WideSummary s8 = summarize_wide(wide.wide8, opt.collapse);
         const auto wj = [&](double ms, const WideSummary& s, std::size_t node_bytes) {
@@ -155,7 +175,9 @@ int run(const Options& opt) {
                               {"wide4", wj(c4, s4, sizeof(WideNode<4>))},
                               {"wide8", wj(c8, s8, sizeof(WideNode<8>))}};
         for (const auto& [name, ms, s, bytes] :
-             {std::tuple{"wide4", c4, s4, sizeof(WideNode<4>)}, std::tuple{"wide8", c8, s8, sizeof(WideNode<8>)}})
+             {std::tuple{"wide4", c4, s4, sizeof(WideNode<4>)},
+              std::tuple{opt.wide8_tree == "tripla" ? "wide8" : "wide8 (Embree's tree; the time is tripla's collapse)",
+                         c8, s8, sizeof(WideNode<8>)}})
             std::printf("%s collapse: %.1f ms CPU (1 thread); SAH cost %.2f (C_node %.1f, C_pack %.1f), "
                         "%zu nodes, %.2f children/node, %zu packs, %.2f tris/pack, %.1f node bytes/tri\n",
                         name, ms, s.sah_cost, opt.collapse.node_cost, opt.collapse.pack_cost,
@@ -276,6 +298,10 @@ int main(int argc, char** argv) {
     app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
     app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
     app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");
+    app.add_option("--wide8-tree", opt.wide8_tree,
+                   "wide8 topology: tripla (the collapse), embree or embree-high (Embree's builder, "
+                   "a diagnostic of tree against traversal)")
+        ->check(CLI::IsMember({"tripla", "embree", "embree-high"}));
     app.add_option("--collapse-max-packs", opt.collapse.max_leaf_packs, "wide collapse: packs per leaf");
     app.add_option("--threads", opt.threads, "threads for the multi-threaded runs (0 = all)");
     app.add_option("--runs", opt.runs, "timed runs per measurement (median)")->check(CLI::Range(5, 1000));
