@@ -190,6 +190,20 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
                     stack[stack_size++] = Entry{node.child[i], node.packs[i], entry[i]};
                 }
                 TRIPLA_ASSERT(stack_size <= stack_capacity);
+            } else if (std::popcount(mask) == 2) {
+                // Two hit children: the nearer is taken, the farther pushed, in the order the
+                // insertion sort below gives (on equal entries the higher lane first).
+                // (& (W - 1) changes nothing, W being a power of two; it shows GCC's
+                // -Warray-bounds that j < W.)
+                const int j = std::countr_zero(mask & (mask - 1)) & (W - 1);
+                const Entry other{node.child[j], node.packs[j], entry[j]};
+                TRIPLA_ASSERT(other.packs != WideNode<W>::empty_slot);
+                if (next.t_entry < other.t_entry) {
+                    stack[stack_size++] = other;
+                } else {
+                    stack[stack_size++] = next;
+                    next = other;
+                }
             } else if ((mask & (mask - 1)) != 0) {
                 // Insertion sort of the hit children by entry distance, farthest first.
                 Entry sorted[W];
