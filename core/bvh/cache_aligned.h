@@ -1,7 +1,8 @@
 #pragma once
-/// A std::vector whose storage starts on a 64-byte cache line. BVH nodes (32 bytes) then sit
-/// two to a line with sibling pairs never straddling a line (bvh.h), and 48-byte records
-/// pack four to three lines. Thread safety: as std::vector.
+/// Aligned storage for the BVH's arrays: a std::vector whose storage starts on a 64-byte cache
+/// line (BVH nodes, 32 bytes, then sit two to a line with sibling pairs never straddling a
+/// line, bvh.h, and 48-byte records pack four to three lines), and the raw allocation behind
+/// it and the builder's RawArray (raw_array.h). Thread safety: as std::vector.
 #include <cstddef>
 #include <new>
 #include <vector>
@@ -15,39 +16,47 @@ namespace tripla {
 /// 64 bytes: the line size of every x86-64-v3 CPU we target.
 inline constexpr std::size_t cache_line_bytes = 64;
 
-/// Arrays of at least this size start on a 2 MiB boundary and are advised to the kernel as
-/// transparent huge pages: a large BVH's nodes and packs then take a few TLB entries instead
-/// of one per 4 KiB.
+/// Blocks of at least this size start on a 2 MiB boundary, are rounded up to whole 2 MiB and
+/// are advised to the kernel as transparent huge pages (Linux, THP in "madvise" mode as on
+/// Debian): the memory is fresh for every BVH (glibc maps and unmaps such blocks), and faulting
+/// it in as 4 KiB pages cost the builder ~50 ms of system time per stanford-dragon build (23k
+/// faults, /usr/bin/time); traversal of a large tree on 4 KiB pages missed the TLB on most
+/// node and pack loads (tools/bench_rays/README.md: stanford-dragon's diffuse rays 0.75 ->
+/// 0.78-0.82 of Embree's speed on huge pages).
 inline constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
+
+namespace detail {
+inline std::size_t allocation_bytes(std::size_t bytes) noexcept {
+    return bytes < huge_page_bytes ? bytes : (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+}
+inline std::align_val_t allocation_alignment(std::size_t bytes) noexcept {
+    return std::align_val_t{bytes < huge_page_bytes ? cache_line_bytes : huge_page_bytes};
+}
+}  // namespace detail
+
+/// `bytes` of uninitialised storage, cache-line aligned, huge-page backed from 2 MiB up.
+inline void* allocate_aligned(std::size_t bytes) {
+    void* p = ::operator new(detail::allocation_bytes(bytes), detail::allocation_alignment(bytes));
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    // Only advice: without THP the pages are simply 4 KiB, so the result is ignored.
+    if (bytes >= huge_page_bytes) (void)madvise(p, detail::allocation_bytes(bytes), MADV_HUGEPAGE);
+#endif
+    return p;
+}
+/// Frees what allocate_aligned(bytes) returned (the same `bytes`).
+inline void deallocate_aligned(void* p, std::size_t bytes) noexcept {
+    ::operator delete(p, detail::allocation_bytes(bytes), detail::allocation_alignment(bytes));
+}
 
 template <class T>
 struct CacheAlignedAllocator {
-    static constexpr std::size_t round_up(std::size_t bytes) noexcept {
-        return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
-    }
     using value_type = T;
     CacheAlignedAllocator() noexcept = default;
     template <class U>
     CacheAlignedAllocator(const CacheAlignedAllocator<U>&) noexcept {}
 
-    T* allocate(std::size_t n) {
-        const std::size_t bytes = n * sizeof(T);
-        if (bytes < huge_page_bytes)
-            return static_cast<T*>(::operator new(bytes, std::align_val_t{cache_line_bytes}));
-        void* p = ::operator new(round_up(bytes), std::align_val_t{huge_page_bytes});
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-        // Only advice (ignored without transparent huge pages).
-        (void)madvise(p, round_up(bytes), MADV_HUGEPAGE);
-#endif
-        return static_cast<T*>(p);
-    }
-    void deallocate(T* p, std::size_t n) noexcept {
-        const std::size_t bytes = n * sizeof(T);
-        if (bytes < huge_page_bytes)
-            ::operator delete(p, std::align_val_t{cache_line_bytes});
-        else
-            ::operator delete(p, std::align_val_t{huge_page_bytes});
-    }
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_aligned(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t n) noexcept { deallocate_aligned(p, n * sizeof(T)); }
     template <class U>
     friend bool operator==(const CacheAlignedAllocator&, const CacheAlignedAllocator<U>&) {
         return true;
