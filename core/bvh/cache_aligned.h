@@ -45,7 +45,7 @@ inline void* allocate_aligned(std::size_t bytes) {
 }
 /// Frees what allocate_aligned(bytes) returned (the same `bytes`).
 inline void deallocate_aligned(void* p, std::size_t bytes) noexcept {
-    ::operator delete(p, detail::allocation_bytes(bytes), detail::allocation_alignment(bytes));
+    ::operator delete(p, detail::allocation_alignment(bytes));
 }
 
 template <class T>
