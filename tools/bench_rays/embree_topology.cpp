@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -26,13 +28,20 @@ struct BuildLeaf {
     std::uint32_t slot[8];
 };
 
+[[noreturn]] void fail(const char* what) {
+    std::fprintf(stderr, "embree topology: %s\n", what);
+    std::abort();
+}
+
 struct Context {
     const Bvh& bvh;
     const std::vector<Triangle>& triangles;
 };
 
 void* create_node(RTCThreadLocalAllocator alloc, unsigned int count, void*) {
-    if (count > 8) throw std::logic_error("embree topology: more than 8 children");
+    // maxBranchingFactor and maxLeafSize are 8, so these cannot fire; an exception must not
+    // cross Embree's C frames, hence abort.
+    if (count > 8) fail("more than 8 children");
     auto* n = static_cast<BuildNode*>(rtcThreadLocalAlloc(alloc, sizeof(BuildNode), 16));
     n->leaf = false;
     n->count = count;
@@ -47,7 +56,7 @@ void set_bounds(void* node, const RTCBounds** bounds, unsigned int count, void*)
     for (unsigned i = 0; i < count; ++i) n->bounds[i] = *bounds[i];
 }
 void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
-    if (count > 8) throw std::logic_error("embree topology: a leaf of more than 8 primitives");
+    if (count > 8) fail("a leaf of more than 8 primitives");
     auto* l = static_cast<BuildLeaf*>(rtcThreadLocalAlloc(alloc, sizeof(BuildLeaf), 16));
     l->leaf = true;
     l->count = static_cast<unsigned>(count);
