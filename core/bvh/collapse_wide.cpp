@@ -164,24 +164,7 @@ struct Layout {
 
     void set_child(std::uint32_t w, int i, const BvhNode& box, std::uint32_t child,
                    std::uint32_t packs) const {
-        WideNode<W>& n = wide.nodes[w];
-        n.lo_x[i] = box.lo.x;
-        n.lo_y[i] = box.lo.y;
-        n.lo_z[i] = box.lo.z;
-        n.hi_x[i] = box.hi.x;
-        n.hi_y[i] = box.hi.y;
-        n.hi_z[i] = box.hi.z;
-        n.child[i] = child;
-        n.packs[i] = packs;
-    }
-
-    static void clear(WideNode<W>& n) {
-        for (int i = 0; i < W; ++i) {
-            n.lo_x[i] = n.lo_y[i] = n.lo_z[i] = std::numeric_limits<float>::infinity();
-            n.hi_x[i] = n.hi_y[i] = n.hi_z[i] = -std::numeric_limits<float>::infinity();
-            n.child[i] = 0;
-            n.packs[i] = WideNode<W>::empty_slot;
-        }
+        wide.nodes[w].set_child(i, box.lo, box.hi, child, packs);
     }
 
     /// Wide node w for the inner binary node b. Its inner children take the wide nodes
@@ -192,7 +175,7 @@ struct Layout {
     void lay_out(std::uint32_t b, std::uint32_t w, std::uint32_t next_node,
                  std::uint32_t next_pack, bool parallel) const {
         WideNode<W>& node = wide.nodes[w];
-        clear(node);
+        node.clear();
         const ChildSet<W> set = open_children<W>(st, b);
         struct Sub {
             std::uint32_t binary, wide, first_node, first_pack;
@@ -248,7 +231,7 @@ WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
     if (st.as_leaf[0]) {
         wide.nodes.resize(1);
         wide.lane_slots.resize(std::size_t{st.packs[0]} * W);
-        Layout<W>::clear(wide.nodes[0]);
+        wide.nodes[0].clear();
         layout.emit_leaf(0, 0);
         layout.set_child(0, 0, bvh.nodes[0], 0, st.packs[0]);
         return wide;

@@ -32,6 +32,7 @@
 /// the collapse; any number of threads may traverse.
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -60,6 +61,27 @@ struct alignas(64) WideNode {
     float hi_x[W], hi_y[W], hi_z[W];
     std::uint32_t child[W];
     std::uint32_t packs[W];
+
+    /// Every slot empty: the empty box and `packs == empty_slot`.
+    void clear() noexcept {
+        for (int i = 0; i < W; ++i) {
+            lo_x[i] = lo_y[i] = lo_z[i] = std::numeric_limits<float>::infinity();
+            hi_x[i] = hi_y[i] = hi_z[i] = -std::numeric_limits<float>::infinity();
+            child[i] = 0;
+            packs[i] = empty_slot;
+        }
+    }
+    /// Slot i: the box [lo, hi] and its child reference (see above).
+    void set_child(int i, Vec3f lo, Vec3f hi, std::uint32_t child_ref, std::uint32_t pack_count) noexcept {
+        lo_x[i] = lo.x;
+        lo_y[i] = lo.y;
+        lo_z[i] = lo.z;
+        hi_x[i] = hi.x;
+        hi_y[i] = hi.y;
+        hi_z[i] = hi.z;
+        child[i] = child_ref;
+        packs[i] = pack_count;
+    }
 };
 static_assert(sizeof(WideNode<8>) == 256 && sizeof(WideNode<4>) == 128);
 

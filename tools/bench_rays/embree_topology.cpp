@@ -139,25 +139,10 @@ public:
 private:
     WideBvh<8>& wide_;
 
-    void clear(std::size_t w) {
-        WideNode<8>& n = wide_.nodes[w];
-        for (int i = 0; i < 8; ++i) {
-            n.lo_x[i] = n.lo_y[i] = n.lo_z[i] = std::numeric_limits<float>::infinity();
-            n.hi_x[i] = n.hi_y[i] = n.hi_z[i] = -std::numeric_limits<float>::infinity();
-            n.child[i] = 0;
-            n.packs[i] = WideNode<8>::empty_slot;
-        }
-    }
+    void clear(std::size_t w) { wide_.nodes[w].clear(); }
     void set_child(std::size_t w, unsigned i, const RTCBounds& b, std::uint32_t child, std::uint32_t packs) {
-        WideNode<8>& n = wide_.nodes[w];
-        n.lo_x[i] = b.lower_x;
-        n.lo_y[i] = b.lower_y;
-        n.lo_z[i] = b.lower_z;
-        n.hi_x[i] = b.upper_x;
-        n.hi_y[i] = b.upper_y;
-        n.hi_z[i] = b.upper_z;
-        n.child[i] = child;
-        n.packs[i] = packs;
+        wide_.nodes[w].set_child(static_cast<int>(i), Vec3f{b.lower_x, b.lower_y, b.lower_z},
+                                 Vec3f{b.upper_x, b.upper_y, b.upper_z}, child, packs);
     }
     std::uint32_t emit_leaf(const BuildLeaf* leaf) {
         const auto pack = static_cast<std::uint32_t>(wide_.lane_slots.size() / 8);
