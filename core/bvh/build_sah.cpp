@@ -26,6 +26,7 @@
 
 #include "bvh/raw_array.h"
 #include "bvh/sah_binning.h"
+#include "bvh/presplit.h"
 #include "bvh/sah_partition.h"
 #include "bvh/sah_prim_ref.h"
 #include "bvh/sah_sweep.h"
@@ -382,8 +383,8 @@ CacheAlignedVector<BvhNode> compact(const BvhNode* slots, const std::uint32_t* s
 }
 
 /// Builds over refs[0, n) (the array is reordered into leaf order).
-Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
-                    const SahBuildOptions& options, SahBuildReport* report) {
+Bvh build_from_refs(PrimRef* refs, std::size_t count, const SahBuildOptions& options,
+                    SahBuildReport* report) {
     if (options.bins < 2 || options.bins > max_bins)
         throw std::invalid_argument("SahBuildOptions::bins must be in [2, 64]");
     if (options.max_leaf_size < 1) throw std::invalid_argument("max_leaf_size must be >= 1");
@@ -392,7 +393,6 @@ Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
     Bvh bvh;
     if (count == 0) return bvh;
     const auto n = static_cast<std::uint32_t>(count);
-    PrimRef* refs = refs_array.get();
     // Uninitialised: only the used slots are written and read, and the spare refs are
     // written before they are read.
     const RawArray<BvhNode> slots(2 * std::size_t{n});
@@ -408,6 +408,27 @@ Bvh build_from_refs(const RawArray<PrimRef>& refs_array, std::size_t count,
                       });
     if (report) report->median_splits = builder.median_splits();
     return bvh;
+}
+
+/// Pre-split references of one triangle that fell into the same leaf are one lane there:
+/// each leaf keeps the first occurrence of each id (leaves hold at most max_leaf_size), and
+/// tri_ids is rewritten without the repeats, leaves in node order.
+void remove_repeats_in_leaves(Bvh& bvh) {
+    std::vector<std::uint32_t> ids;
+    ids.reserve(bvh.tri_ids.size());
+    for (std::size_t i = 0; i < bvh.nodes.size(); ++i) {
+        BvhNode& node = bvh.nodes[i];
+        if (i == 1 || !node.is_leaf()) continue;  // nodes[1] is padding (bvh.h)
+        const std::size_t first = ids.size();
+        for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+            const std::uint32_t id = bvh.tri_ids[k];
+            if (std::find(ids.begin() + static_cast<std::ptrdiff_t>(first), ids.end(), id) == ids.end())
+                ids.push_back(id);
+        }
+        node.first = static_cast<std::uint32_t>(first);
+        node.count = static_cast<std::uint32_t>(ids.size() - first);
+    }
+    bvh.tri_ids = std::move(ids);
 }
 
 double ms_since(std::chrono::steady_clock::time_point start) {
@@ -426,8 +447,8 @@ Bvh build_sah(std::span<const Bounds3f> boxes, std::span<const std::uint32_t> id
         TRIPLA_ASSERT(!is_empty(boxes[i]) && is_finite(boxes[i].lo) && is_finite(boxes[i].hi));
         refs.get()[i] = PrimRef{boxes[i].lo, ids[i], boxes[i].hi, 0};
     }
-    if (report) *report = SahBuildReport{0.0, ms_since(start), boxes.size(), 0, 0};
-    Bvh bvh = build_from_refs(refs, boxes.size(), options, report);
+    if (report) *report = SahBuildReport{0.0, ms_since(start), boxes.size(), 0, 0, boxes.size()};
+    Bvh bvh = build_from_refs(refs.get(), boxes.size(), options, report);
     if (report) report->build_ms = ms_since(start);
     return bvh;
 }
@@ -462,8 +483,20 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                                                                         Bounds3f{t.v2}));
         refs.get()[kept++] = PrimRef{box.lo, static_cast<std::uint32_t>(i), box.hi, 0};
     }
-    if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - kept, 0};
-    Bvh bvh = build_from_refs(refs, kept, options, report);
+    if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - kept, 0, kept};
+    if (!(options.presplit > 0.0f)) {
+        Bvh bvh = build_from_refs(refs.get(), kept, options, report);
+        if (report) report->build_ms = ms_since(start);
+        return bvh;
+    }
+    const auto split_start = std::chrono::steady_clock::now();
+    std::vector<PrimRef> split = presplit(triangles, std::span<const PrimRef>(refs.get(), kept), options.presplit);
+    if (report) {
+        report->presplit_ms = ms_since(split_start);
+        report->references = split.size();
+    }
+    Bvh bvh = build_from_refs(split.data(), split.size(), options, report);
+    remove_repeats_in_leaves(bvh);
     if (report) report->build_ms = ms_since(start);
     return bvh;
 }

@@ -5,7 +5,8 @@
 ///
 /// Contract:
 /// - Degenerate triangles (triangle_geometry() says so: non-finite vertex, zero area) are
-///   left out; every other triangle lands in exactly one leaf.
+///   left out; every other triangle lands in exactly one leaf (in one or more, never twice
+///   in the same, with SahBuildOptions::presplit).
 /// - A node becomes a leaf when that is cheaper under the SAH than its best split (and it has
 ///   at most `max_leaf_size` triangles), not at a fixed size.
 /// - Deterministic: the same input and options give a bit-identical Bvh on every run and for
@@ -51,6 +52,11 @@ struct SahBuildOptions {
     /// alternated runs of `tripla_bench_rays --bvh binary --runs 9 --no-embree --task-min`,
     /// tools/bench_rays/README.md, "Binary build on 2 threads").
     std::uint32_t task_min = 4096;
+    /// Extra references from triangle pre-splitting, as a fraction of the triangles (0 = off;
+    /// bvh/presplit.h, Karras & Aila 2013 sec. 4, whose budget this is). With it a triangle
+    /// may sit in several leaves (never twice in one), so "exactly one leaf" becomes "at
+    /// least one". Only the triangle build uses it.
+    float presplit = 0.0f;
 };
 
 struct SahBuildReport {
@@ -59,6 +65,8 @@ struct SahBuildReport {
     std::size_t triangles = 0;      ///< input triangles
     std::size_t degenerate = 0;     ///< left out
     std::size_t median_splits = 0;  ///< nodes split at the object median (depth guard, ties)
+    std::size_t references = 0;     ///< the refs built over (more than kept triangles when presplit)
+    double presplit_ms = 0.0;       ///< of build_ms, the pre-splitting
 };
 
 /// Builds from triangles, leaving out degenerate ones. primIDs are the span indices.

@@ -118,6 +118,10 @@ int run(const Options& opt) {
                        {"mtris_per_s_1_thread", nt / st_report.build_ms / 1e3},
                        {"degenerate", mt_report.degenerate},
                        {"median_splits", mt_report.median_splits},
+                       {"presplit", opt.build.presplit},
+                       {"references", mt_report.references},
+                       {"leaf_slots", bvh.tri_ids.size()},
+                       {"presplit_ms_1_thread", st_report.presplit_ms},
                        {"identical_for_1_and_n_threads", same},
                        {"bvh_hash", bvh_hash(bvh)},
                        {"sah_cost", summary.sah_cost},
@@ -136,6 +140,11 @@ int run(const Options& opt) {
                 summary.sah_cost, summary.leaves, summary.depth, summary.mean_leaf_size,
                 static_cast<double>(bvh.nodes.size() * sizeof(BvhNode)) / nt,
                 static_cast<unsigned long long>(bvh_hash(bvh)), same ? "" : "  NOT DETERMINISTIC");
+    if (opt.build.presplit > 0.0f)
+        std::printf("presplit %.2f: %zu references for %zu kept triangles (%.1f ms of the 1-thread build), "
+                    "%zu leaf slots after repeats in a leaf are dropped\n",
+                    static_cast<double>(opt.build.presplit), mt_report.references,
+                    mt_report.triangles - mt_report.degenerate, st_report.presplit_ms, bvh.tri_ids.size());
     bool ok = same;
 
     // The wide topologies: collapsed once (sequential, so 1 thread), shared by the records.
@@ -318,6 +327,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(2u, 1u << 30));
     app.add_option("--sah-traversal-cost", opt.build.traversal_cost, "SAH inner-node cost");
     app.add_option("--max-leaf", opt.build.max_leaf_size, "largest leaf");
+    app.add_option("--presplit", opt.build.presplit,
+                   "triangle pre-splitting: extra references as a fraction of the triangles (0 = off)")
+        ->check(CLI::Range(0.0f, 4.0f));
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
     app.add_option("--t-tolerance", opt.t_tolerance, "|dt| / max(t, |O|_inf) that still agrees");

@@ -132,6 +132,40 @@ TYPED_TEST(Traverse, MatchesBruteForceWithFullSweepAndLargeLeaves) {
     expect_matches_brute_force<TypeParam>(tris, rays, "sweep", options);
 }
 
+/// Long thin triangles across the scene (the case pre-splitting is for), with a soup of small
+/// ones around them.
+std::vector<Triangle> slivers_and_soup(std::uint64_t seed) {
+    auto tris = test::random_soup(1500, 0.1, seed);
+    test::Rng rng(seed + 1);
+    for (int i = 0; i < 300; ++i) {
+        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
+        const Vec3d c = 0.5 * (a + b) + rng.uniform_in_cube(0.02);
+        tris.push_back(Triangle{test::to_float(a), test::to_float(b), test::to_float(c)});
+    }
+    return tris;
+}
+
+TYPED_TEST(Traverse, MatchesBruteForceWithPresplitTriangles) {
+    // A widening record may accept a hit just outside its triangle; pieces bound only the
+    // triangle itself, so such hits may be culled there (bvh/presplit.h).
+    if constexpr (TypeParam::widens_edges) GTEST_SKIP() << "pieces bound the exact triangle only";
+    SahBuildOptions options;
+    options.presplit = 0.5f;
+    const auto tris = slivers_and_soup(21);
+    const Bvh bvh = build_sah(tris, options);
+    ASSERT_GT(bvh.tri_ids.size(), tris.size() + tris.size() / 10) << "the slivers must be split";
+    const auto rays = test::random_rays(3000, 22);
+    const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "slivers", options);
+    EXPECT_GT(o.hits, o.rays / 10) << "a fair share of random rays must hit";
+    // Far from the origin: the crossing points' outward rounding at large coordinates.
+    auto far = tris;
+    for (Triangle& t : far)
+        for (Vec3f* v : {&t.v0, &t.v1, &t.v2}) *v = *v + Vec3f{4096.0f, -2048.0f, 1024.0f};
+    auto far_rays = rays;
+    for (Ray& r : far_rays) r.o = r.o + Vec3f{4096.0f, -2048.0f, 1024.0f};
+    expect_matches_brute_force<TypeParam>(far, far_rays, "slivers far from the origin", options);
+}
+
 TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
     // A flat grid in z = 0 with integer vertices: every leaf box is flat in z and has faces
     // on integer x and y planes. Rays straight down (d = (+-0, +-0, -1)) from origins on
