@@ -139,6 +139,23 @@ class Race:
             else:
                 break
             spp //= 2
+        # Between the passing power of two and the failing half, bisection on the count
+        # (relMSE falls roughly as 1/spp, so 16 passing with half the target's error means
+        # ~8-10 would too; the halving alone could not say so). Monotone as the halving is:
+        # each count is one render with seed 0.
+        if chosen:
+            failing = spp if spp >= 1 else 0
+            for _ in range(a.refine_steps):
+                if chosen[0] - failing <= 1:
+                    break
+                mid = (chosen[0] + failing) // 2
+                img = os.path.join(d, f'tripla_{mid}.exr')
+                self.tripla(scene, mid, 0, img)
+                e = diff(a.image_diff, img, ref)['rel_mse']
+                if e <= target:
+                    chosen = (mid, e)
+                else:
+                    failing = mid
         if chosen:
             # Timed again, alternating with Mitsuba at --spp, so that the ratio comes from
             # runs made under the same machine load (a shared machine drifts between phases).
@@ -209,6 +226,8 @@ def main():
     p.add_argument('--max-depth', type=int, default=8)
     p.add_argument('--threads', type=int, default=2)
     p.add_argument('--runs', type=int, default=3)
+    p.add_argument('--refine-steps', type=int, default=4,
+                   help='equal error: bisection steps on the spp between the passing power of two and the failing half')
     p.add_argument('--mean-tolerance', type=float, default=0.01)
     p.add_argument('--block-factor', type=float, default=2.0)
     p.add_argument('--work-dir', default='build/peer_race')
