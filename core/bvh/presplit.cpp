@@ -9,7 +9,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <limits>
+
+#include "math/float_bits.h"
 
 namespace tripla::detail::sah {
 namespace {
@@ -57,16 +58,15 @@ double half_area(const Bounds3f& b) noexcept {
     return dx * dy + dy * dz + dz * dx;
 }
 
-/// The largest float <= x and the smallest float >= x.
+/// The largest float <= x and the smallest float >= x. round_to_float: GCC 12 at -O3 may
+/// compare the unrounded double otherwise (shared/numerics, fact 2), which would skip the step.
 float round_down(double x) noexcept {
-    float f = static_cast<float>(x);
-    if (static_cast<double>(f) > x) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-    return f;
+    const float f = round_to_float(x);
+    return static_cast<double>(f) > x ? next_float_down(f) : f;
 }
 float round_up(double x) noexcept {
-    float f = static_cast<float>(x);
-    if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    return f;
+    const float f = round_to_float(x);
+    return static_cast<double>(f) < x ? next_float_up(f) : f;
 }
 
 Bounds3f intersect(const Bounds3f& a, const Bounds3f& b) noexcept {
