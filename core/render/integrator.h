@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "geom/spawn.h"
@@ -72,6 +73,16 @@ public:
         for (const Material& m : scene.materials)
             has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend;
         has_normal_maps_ = !scene.vertex_tangent.empty();
+        // A material that reads no texture, in a scene without vertex colours, resolves to
+        // the same parameters at every point: made once here (resolve_material multiplies
+        // by white, exactly), not at every path vertex.
+        constant_params_.resize(scene.materials.size());
+        for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+            const Material& m = scene.materials[i];
+            if (scene.vertex_color.empty() && m.base_color_texture < 0 && m.metallic_roughness_texture < 0 &&
+                m.transmission_texture < 0)
+                constant_params_[i] = resolve_material(m, scene.textures, SurfaceUvs{});
+        }
         // 24 bytes per triangle for the render (render_plan.cpp's per-triangle allowance
         // covers it: it is sized by the BVH build's peak, whose temporaries are gone by now).
         normals_.resize(scene.triangles.size());
@@ -107,7 +118,10 @@ public:
             }
             SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma, normals_[tri]);
             const Material& material = *sh.material;
-            GltfMaterialParams params = resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
+            const std::optional<GltfMaterialParams>& constant =
+                constant_params_[static_cast<std::size_t>(sh.material - scene_.materials.data())];
+            GltfMaterialParams params =
+                constant ? *constant : resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
             if (has_normal_maps_ && material.normal_texture >= 0)
                 apply_normal_map(scene_, sh, th.beta, th.gamma);
             if (masked_out(material, params.alpha) || blended_out(material, params.alpha, ray.o, ray.d)) {
@@ -271,6 +285,8 @@ private:
     bool has_mask_ = false;
     bool has_normal_maps_ = false;  ///< the scene stores tangents (scene/scene.h)
     std::vector<TriangleNormals> normals_;  ///< per scene triangle (render/surface.h)
+    /// Per material: its parameters when they are the same at every point (see above).
+    std::vector<std::optional<GltfMaterialParams>> constant_params_;
 };
 
 }  // namespace tripla
