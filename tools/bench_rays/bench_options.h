@@ -29,6 +29,8 @@ struct Options {
     /// Where the wide8 topology comes from: "tripla" (collapse_wide), or Embree's builder,
     /// "embree" / "embree-high" (embree_topology.h, a diagnostic).
     std::string wide8_tree = "tripla";
+    /// "dfs" (the collapse's pack order) or "shuffled" (leaf_order.h, a diagnostic).
+    std::string wide8_leaf_order = "dfs";
     int threads = 0;
     int runs = 5;
     std::string json;

@@ -21,6 +21,7 @@
 
 #include "bench_options.h"
 #include "bench_scene.h"
+#include "leaf_order.h"
 #include "bvh/build_sah.h"
 #include "bvh/bvh_stats.h"
 #include "bvh/collapse_wide.h"
@@ -169,6 +170,11 @@ int run(const Options& opt) {
             throw std::invalid_argument("--wide8-tree " + opt.wide8_tree + " needs Embree");
 #endif
         }
+        if (opt.wide8_leaf_order == "shuffled") {
+            shuffle_leaves(wide.wide8, 7);
+            std::printf("wide8 leaves in shuffled order (--wide8-leaf-order, a diagnostic)\n");
+            report["wide8_leaf_order"] = opt.wide8_leaf_order;
+        }
         const WideSummary s4 = summarize_wide(wide.wide4, opt.collapse);
         const WideSummary s8 = summarize_wide(wide.wide8, opt.collapse);
         const auto wj = [&](double ms, const WideSummary& s, std::size_t node_bytes) {
@@ -311,6 +317,9 @@ int main(int argc, char** argv) {
                    "wide8 topology: tripla (the collapse), embree or embree-high (Embree's builder, "
                    "a diagnostic of tree against traversal)")
         ->check(CLI::IsMember({"tripla", "embree", "embree-high"}));
+    app.add_option("--wide8-leaf-order", opt.wide8_leaf_order,
+                   "wide8 pack order: dfs (the collapse's) or shuffled (leaves at random places, a diagnostic of locality)")
+        ->check(CLI::IsMember({"dfs", "shuffled"}));
     app.add_option("--collapse-max-packs", opt.collapse.max_leaf_packs, "wide collapse: packs per leaf");
     app.add_option("--threads", opt.threads, "threads for the multi-threaded runs (0 = all)");
     app.add_option("--runs", opt.runs, "timed runs per measurement (median)")->check(CLI::Range(5, 1000));
