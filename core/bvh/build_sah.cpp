@@ -464,14 +464,8 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
                       [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t i = r.begin(); i < r.end(); ++i) {
                               const Triangle& t = triangles[i];
-                              // A repeated vertex makes the cross product exactly zero, the
-                              // verdict triangle_geometry reaches only through its exact (GMP)
-                              // path; on 2CylinderEngine.glb most of the 11,160 degenerate
-                              // triangles are of this kind.
                               keep[i] = surely_non_degenerate(t.v0, t.v1, t.v2) ||
-                                        (!(same_point(t.v0, t.v1) || same_point(t.v1, t.v2) ||
-                                           same_point(t.v0, t.v2)) &&
-                                         triangle_geometry(t.v0, t.v1, t.v2).has_value());
+                                        triangle_geometry(t.v0, t.v1, t.v2).has_value();
                           }
                       });
     const RawArray<PrimRef> refs(n);

@@ -28,8 +28,6 @@ struct PrimRef {
 };
 static_assert(sizeof(PrimRef) == 32);
 
-inline bool same_point(Vec3f a, Vec3f b) noexcept { return a.x == b.x && a.y == b.y && a.z == b.z; }
-
 /// A sufficient condition for triangle_geometry(v0, v1, v2) to return a value, made of the
 /// same double arithmetic as its own first test, so it never gives another verdict: finite
 /// vertices, a cross product component beyond its rounding bound (triangle_geometry.cpp

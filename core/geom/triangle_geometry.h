@@ -29,7 +29,8 @@ std::optional<TriangleGeometry> triangle_geometry(Vec3f v0, Vec3f v1, Vec3f v2);
 /// triangle as degenerate. `out` must be as long as `in`.
 bool round_coefficients(std::span<const double> in, std::span<float> out) noexcept;
 
-/// Exact test of (v1 - v0) x (v2 - v0) == 0 for float vertices (GMP integers).
+/// Exact test of (v1 - v0) x (v2 - v0) == 0 for float vertices (GMP integers; a repeated
+/// vertex is answered without them).
 bool exactly_collinear(Vec3f v0, Vec3f v1, Vec3f v2);
 
 }  // namespace tripla

@@ -28,6 +28,21 @@ TEST(TriangleGeometry, NearlyCollinearIsNotDegenerate) {
     EXPECT_TRUE(triangle_geometry(p, q, r).has_value());
 }
 
+TEST(TriangleGeometry, RepeatedVerticesAreCollinearInEveryPosition) {
+    // The shortcut before the exact product: each pair, signed zeros (the same real), far
+    // from the origin; and a vertex one ulp away from its twin is not a repeat.
+    const Vec3f p{1e6f, -3e5f, 7e4f}, q{1e6f + 64.0f, -3e5f, 7e4f - 32.0f};
+    EXPECT_TRUE(exactly_collinear(p, p, q));
+    EXPECT_TRUE(exactly_collinear(q, p, p));
+    EXPECT_TRUE(exactly_collinear(p, q, p));
+    EXPECT_TRUE(exactly_collinear(Vec3f{0.0f, 1.0f, 2.0f}, Vec3f{-0.0f, 1.0f, 2.0f}, q));
+    EXPECT_FALSE(triangle_geometry(q, p, p).has_value());
+    const Vec3f p_next{next_float_up(p.x), p.y, p.z};
+    const Vec3f r{1e6f, -3e5f + 128.0f, 7e4f};
+    EXPECT_FALSE(exactly_collinear(p, p_next, r));
+    EXPECT_TRUE(triangle_geometry(p, p_next, r).has_value());
+}
+
 TEST(TriangleGeometry, NonFiniteVerticesAreDegenerate) {
     const float inf = std::numeric_limits<float>::infinity();
     const float nan = std::numeric_limits<float>::quiet_NaN();
