@@ -66,10 +66,11 @@ void expect_pieces_hold_triangle(const Triangle& t, int axis, float plane, const
     for (int e = 0; e < 3; ++e) {
         const Vec3d a = v[e], c = v[(e + 1) % 3];
         if (!((a[axis] < p && c[axis] > p) || (a[axis] > p && c[axis] < p))) continue;
-        const long double s = (static_cast<long double>(p) - a[axis]) / (static_cast<long double>(c[axis]) - a[axis]);
+        const auto wide = [](double x) { return static_cast<long double>(x); };
+        const long double s = (wide(p) - wide(a[axis])) / (wide(c[axis]) - wide(a[axis]));
         for (int k = 0; k < 3; ++k) {
             if (k == axis) continue;
-            const long double x = a[k] + s * (static_cast<long double>(c[k]) - a[k]);
+            const long double x = wide(a[k]) + s * (wide(c[k]) - wide(a[k]));
             EXPECT_LE(static_cast<long double>(left.lo[k]), x) << what << " edge " << e;
             EXPECT_GE(static_cast<long double>(left.hi[k]), x) << what << " edge " << e;
             EXPECT_LE(static_cast<long double>(right.lo[k]), x) << what << " edge " << e;
