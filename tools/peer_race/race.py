@@ -129,11 +129,15 @@ class Race:
             'tripla_wall_runs_s': [r['wall_s'] for r in t_runs], 'mitsuba_wall_runs_s': [r['wall_s'] for r in m_runs],
             'tripla_cpu_runs_s': [r['cpu_s'] for r in t_runs], 'mitsuba_cpu_runs_s': [r['cpu_s'] for r in m_runs]}
         target = m_err['rel_mse']
+
+        def rel_mse_at(count):
+            img = os.path.join(d, f'tripla_{count}.exr')
+            self.tripla(scene, count, 0, img)
+            return diff(a.image_diff, img, ref)['rel_mse']
+
         spp, chosen = a.spp, None
         while spp >= 1:
-            img = os.path.join(d, f'tripla_{spp}.exr')
-            self.tripla(scene, spp, 0, img)
-            e = diff(a.image_diff, img, ref)['rel_mse']
+            e = rel_mse_at(spp)
             if e <= target:
                 chosen = (spp, e)
             else:
@@ -149,9 +153,7 @@ class Race:
                 if chosen[0] - failing <= 1:
                     break
                 mid = (chosen[0] + failing) // 2
-                img = os.path.join(d, f'tripla_{mid}.exr')
-                self.tripla(scene, mid, 0, img)
-                e = diff(a.image_diff, img, ref)['rel_mse']
+                e = rel_mse_at(mid)
                 if e <= target:
                     chosen = (mid, e)
                 else:
