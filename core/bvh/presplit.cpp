@@ -78,8 +78,8 @@ Bounds3f intersect(const Bounds3f& a, const Bounds3f& b) noexcept {
 float priority(const Grid& grid, const Triangle& t, const PrimRef& r, double scene_half_area) noexcept {
     const Bounds3f box{r.lo, r.hi};
     const Vec3d a(t.v0);
-    const double area = 0.5 * std::sqrt(dot(cross(Vec3d(t.v1) - a, Vec3d(t.v2) - a),
-                                            cross(Vec3d(t.v1) - a, Vec3d(t.v2) - a)));
+    const Vec3d n = cross(Vec3d(t.v1) - a, Vec3d(t.v2) - a);
+    const double area = 0.5 * std::sqrt(dot(n, n));
     const double excess = half_area(box) - 2.0 * area;
     if (!(excess > 0.0)) return 0.0f;
     int level = 0;
