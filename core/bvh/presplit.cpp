@@ -172,8 +172,8 @@ void split_piece(const Triangle& t, const Bounds3f& box, int axis, float plane, 
 std::vector<PrimRef> presplit(std::span<const Triangle> triangles, std::span<const PrimRef> refs,
                               float budget) {
     const std::size_t n = refs.size();
-    std::vector<PrimRef> out(refs.begin(), refs.end());
-    if (!(budget > 0.0f) || n == 0) return out;
+    const auto unsplit = [&] { return std::vector<PrimRef>(refs.begin(), refs.end()); };
+    if (!(budget > 0.0f) || n == 0) return unsplit();
 
     // The scene box (min/max are exact and order-free, so the reduction is deterministic).
     const Bounds3f scene = tbb::parallel_reduce(
@@ -191,7 +191,7 @@ std::vector<PrimRef> presplit(std::span<const Triangle> triangles, std::span<con
         grid.inv_extent[a] = grid.extent[a] > 0.0 ? 1.0 / grid.extent[a] : 0.0;
     }
     const double scene_half_area = half_area(scene);
-    if (!(scene_half_area > 0.0) || !std::isfinite(scene_half_area)) return out;
+    if (!(scene_half_area > 0.0) || !std::isfinite(scene_half_area)) return unsplit();
 
     std::vector<float> p(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -215,7 +215,7 @@ std::vector<PrimRef> presplit(std::span<const Triangle> triangles, std::span<con
     const auto allowed = static_cast<std::uint64_t>(static_cast<double>(budget) * static_cast<double>(n));
     double sum_p = 0.0;  // in index order: the same on every run
     for (std::size_t i = 0; i < n; ++i) sum_p += static_cast<double>(p[i]);
-    if (!(sum_p > 0.0) || allowed == 0) return out;
+    if (!(sum_p > 0.0) || allowed == 0) return unsplit();
     // sum floor(D p) <= D sum p, so D = allowed / sum p is within budget; double until it is not.
     double lo = static_cast<double>(allowed) / sum_p, hi = lo;
     for (int i = 0; i < 40 && total(hi) <= allowed; ++i) {
@@ -232,7 +232,8 @@ std::vector<PrimRef> presplit(std::span<const Triangle> triangles, std::span<con
     std::vector<std::size_t> offset(n + 1);
     offset[0] = 0;
     for (std::size_t i = 0; i < n; ++i) offset[i + 1] = offset[i] + splits_of(lo, i) + 1;
-    out.resize(offset[n]);
+    // Every slot is written by emit before the compaction below reads it.
+    std::vector<PrimRef> out(offset[n]);
     std::vector<std::uint32_t> made(n);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain / 4), [&](const tbb::blocked_range<std::size_t>& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
