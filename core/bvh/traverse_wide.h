@@ -39,7 +39,6 @@
 #include <limits>
 
 #include "bvh/collapse_wide.h"
-#include "bvh/quantized_node.h"
 #include "bvh/slab_test.h"
 #include "bvh/trace_query.h"
 #include "geom/ray.h"
@@ -52,32 +51,11 @@ namespace tripla {
 
 namespace detail {
 
-/// Where a node type keeps its six rows of child planes (byte offsets of lo x, y, z and hi
-/// x, y, z): WideNode's float rows, or QuantizedNode8's byte rows (quantized_node.h).
-template <class Node>
-struct NodeRows;
-
-template <int W>
-struct NodeRows<WideNode<W>> {
-    static constexpr std::uint32_t lo[3] = {offsetof(WideNode<W>, lo_x), offsetof(WideNode<W>, lo_y),
-                                            offsetof(WideNode<W>, lo_z)};
-    static constexpr std::uint32_t hi[3] = {offsetof(WideNode<W>, hi_x), offsetof(WideNode<W>, hi_y),
-                                            offsetof(WideNode<W>, hi_z)};
-};
-
-template <>
-struct NodeRows<QuantizedNode8> {
-    static constexpr std::uint32_t lo[3] = {offsetof(QuantizedNode8, q_lo_x), offsetof(QuantizedNode8, q_lo_y),
-                                            offsetof(QuantizedNode8, q_lo_z)};
-    static constexpr std::uint32_t hi[3] = {offsetof(QuantizedNode8, q_hi_x), offsetof(QuantizedNode8, q_hi_y),
-                                            offsetof(QuantizedNode8, q_hi_z)};
-};
-
 /// The per-ray part of the wide box test: origin and reciprocal direction broadcast to all
-/// lanes, and, per axis, the byte offsets in the node of the near and far planes' rows, picked
+/// lanes, and, per axis, the byte offsets in WideNode of the near and far planes' rows, picked
 /// once per ray from the direction's sign bit (a branch-free form of per-octant traversal:
 /// the node loop then loads the right rows with no test on the direction).
-template <int W, class Node = WideNode<W>>
+template <int W>
 struct WideBoxRay {
     using F = typename Lanes<W>::F;
     F o[3];
@@ -87,11 +65,15 @@ struct WideBoxRay {
 
     [[gnu::always_inline]] explicit WideBoxRay(const BoxRay& r) noexcept {
         using L = Lanes<W>;
+        constexpr std::uint32_t lo[3] = {offsetof(WideNode<W>, lo_x), offsetof(WideNode<W>, lo_y),
+                                         offsetof(WideNode<W>, lo_z)};
+        constexpr std::uint32_t hi[3] = {offsetof(WideNode<W>, hi_x), offsetof(WideNode<W>, hi_y),
+                                         offsetof(WideNode<W>, hi_z)};
         for (int a = 0; a < 3; ++a) {
             o[a] = L::set1(r.o[a]);
             inv_d[a] = L::set1(r.inv_d[a]);
-            near_offset[a] = r.negative[a] ? NodeRows<Node>::hi[a] : NodeRows<Node>::lo[a];
-            far_offset[a] = r.negative[a] ? NodeRows<Node>::lo[a] : NodeRows<Node>::hi[a];
+            near_offset[a] = r.negative[a] ? hi[a] : lo[a];
+            far_offset[a] = r.negative[a] ? lo[a] : hi[a];
         }
     }
 };
@@ -120,34 +102,6 @@ template <int W>
     return L::mask(L::le(t_entry, L::mul(t_exit, L::set1(slab_far_scale))));
 }
 
-/// The same test on a quantised node: each plane row decoded as fma(q, scale, origin) (the
-/// decode quantize_nodes checked its bytes with, so the decoded box contains the child's
-/// float box), then the slab test above, operation for operation; slots without a child are
-/// masked out by `valid`.
-[[gnu::always_inline]] inline unsigned wide_box_mask(const QuantizedNode8& node,
-                                                     const WideBoxRay<8, QuantizedNode8>& r, __m256 t_min,
-                                                     float t_max, float* entry) noexcept {
-    using L = Lanes<8>;
-    const char* base = reinterpret_cast<const char*>(&node);
-    const auto row = [&](std::uint32_t offset, __m256 scale, __m256 origin) {
-        const __m128i bytes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(base + offset));
-        return _mm256_fmadd_ps(_mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bytes)), scale, origin);
-    };
-    __m256 t_entry = t_min;
-    __m256 t_exit = L::set1(std::numeric_limits<float>::infinity());
-    for (int a = 0; a < 3; ++a) {
-        const __m256 scale = _mm256_broadcast_ss(&node.scale[a]);
-        const __m256 origin = _mm256_broadcast_ss(&node.origin[a]);
-        const __m256 near_plane = row(r.near_offset[a], scale, origin);
-        const __m256 far_plane = row(r.far_offset[a], scale, origin);
-        t_entry = L::max_keep(L::mul(L::sub(near_plane, r.o[a]), r.inv_d[a]), t_entry);
-        t_exit = L::min_keep(L::mul(L::sub(far_plane, r.o[a]), r.inv_d[a]), t_exit);
-    }
-    t_exit = L::min_keep(L::set1(t_max), t_exit);
-    L::store(entry, t_entry);
-    return L::mask(L::le(t_entry, L::mul(t_exit, L::set1(slab_far_scale)))) & node.valid;
-}
-
 /// wide_box_mask with the broadcasts given separately (the form the tests call).
 template <int W>
 inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
@@ -159,23 +113,23 @@ inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
 
 }  // namespace detail
 
-/// The traversal over any node type with the wide box test above (WideNode<W>, or
-/// QuantizedNode8 for W = 8): `nodes` (root first, non-empty) and `lane_slots` of the
-/// WideBvh<W> the nodes were made from.
-template <PackedRecord R, int W, Query Q, Stats S, class Node>
-bool trace_wide_nodes(const Node* nodes, const std::uint32_t* lane_slots, const WideLeaves<R, W>& leaves,
-                      const Ray& ray, TraceHit& hit, [[maybe_unused]] TraversalCounters& counters) noexcept {
+template <PackedRecord R, int W, Query Q, Stats S>
+bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray& ray,
+                TraceHit& hit, [[maybe_unused]] TraversalCounters& counters) noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
     using Pack = PackOf<R, W>;
+    if (bvh.empty()) return false;
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
-    const detail::WideBoxRay<W, Node> box_ray(detail::prepare_box_ray(ray));
+    const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
     const F t_min = L::set1(ray.t_min);
     // The pack ray is made once per ray; the leaves' frames shift it into a pack's frame
     // where the record is stored per pack (WideLeaves::frame_view; a no-op otherwise).
     const typename Pack::RayPrep prep = Pack::prepare(ray);
     const auto frames = leaves.frame_view();
+    const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
+    const std::uint32_t* lane_slots = bvh.lane_slots.data();
 
     struct Entry {
         std::uint32_t child;  ///< node index, or first pack of a leaf
@@ -214,25 +168,25 @@ bool trace_wide_nodes(const Node* nodes, const std::uint32_t* lane_slots, const 
     // (compared with the box test's widening, so an entry accepted there is not dropped here).
     std::uint32_t current = 0;
     for (;;) {
-        const Node& node = nodes[current];
+        const WideNode<W>& node = nodes[current];
         if constexpr (S == Stats::On) {
             ++counters.node_visits;
             counters.box_tests += W;
         }
-        const unsigned mask = detail::wide_box_mask(node, box_ray, t_min, t_max, entry);
+        const unsigned mask = detail::wide_box_mask<W>(node, box_ray, t_min, t_max, entry);
         // `next` is the child to visit now: the nearest hit child, else the top of the stack.
         Entry next{0, 0, 0.0f};
         bool have_next = mask != 0;
         if (mask != 0) {
             int i = std::countr_zero(mask);
             next = Entry{node.child[i], node.packs[i], entry[i]};
-            TRIPLA_ASSERT(next.packs != Node::empty_slot);  // empty boxes never pass
+            TRIPLA_ASSERT(next.packs != WideNode<W>::empty_slot);  // empty boxes never pass
             if ((mask & (mask - 1)) != 0 && Q == Query::Any) {
                 // Any hit: the order does not change the answer, only how soon it is found;
                 // the lowest child is taken at once and the others are pushed unsorted.
                 for (unsigned m = mask & (mask - 1); m != 0; m &= m - 1) {
                     i = std::countr_zero(m);
-                    TRIPLA_ASSERT(node.packs[i] != Node::empty_slot);
+                    TRIPLA_ASSERT(node.packs[i] != WideNode<W>::empty_slot);
                     stack[stack_size++] = Entry{node.child[i], node.packs[i], entry[i]};
                 }
                 TRIPLA_ASSERT(stack_size <= stack_capacity);
@@ -243,7 +197,7 @@ bool trace_wide_nodes(const Node* nodes, const std::uint32_t* lane_slots, const 
                 // -Warray-bounds that j < W.)
                 const int j = std::countr_zero(mask & (mask - 1)) & (W - 1);
                 const Entry other{node.child[j], node.packs[j], entry[j]};
-                TRIPLA_ASSERT(other.packs != Node::empty_slot);
+                TRIPLA_ASSERT(other.packs != WideNode<W>::empty_slot);
                 if (next.t_entry < other.t_entry) {
                     stack[stack_size++] = other;
                 } else {
@@ -257,7 +211,7 @@ bool trace_wide_nodes(const Node* nodes, const std::uint32_t* lane_slots, const 
                 for (unsigned m = mask; m != 0; m &= m - 1) {
                     i = std::countr_zero(m);
                     const Entry item{node.child[i], node.packs[i], entry[i]};
-                    TRIPLA_ASSERT(item.packs != Node::empty_slot);
+                    TRIPLA_ASSERT(item.packs != WideNode<W>::empty_slot);
                     int j = count++;
                     for (; j > 0 && sorted[j - 1].t_entry < item.t_entry; --j) sorted[j] = sorted[j - 1];
                     sorted[j] = item;
@@ -283,13 +237,6 @@ bool trace_wide_nodes(const Node* nodes, const std::uint32_t* lane_slots, const 
         }
         current = next.child;
     }
-}
-
-template <PackedRecord R, int W, Query Q, Stats S>
-bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray& ray,
-                TraceHit& hit, TraversalCounters& counters) noexcept {
-    if (bvh.empty()) return false;
-    return trace_wide_nodes<R, W, Q, S>(bvh.nodes.data(), bvh.lane_slots.data(), leaves, ray, hit, counters);
 }
 
 }  // namespace tripla

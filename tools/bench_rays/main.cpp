@@ -52,9 +52,9 @@ std::uint64_t bvh_hash(const Bvh& bvh) {
 }
 
 Layout parse_layout(const std::string& name) {
-    for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8, Layout::Wide8Quantized})
+    for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8})
         if (name == layout_name(l)) return l;
-    throw std::invalid_argument("unknown --bvh " + name + " (binary, wide4, wide8, wide8q)");
+    throw std::invalid_argument("unknown --bvh " + name + " (binary, wide4, wide8)");
 }
 
 int run(const Options& opt) {
@@ -174,12 +174,6 @@ int run(const Options& opt) {
             shuffle_leaves(wide.wide8, 7);
             std::printf("wide8 leaves in shuffled order (--wide8-leaf-order, a diagnostic)\n");
             report["wide8_leaf_order"] = opt.wide8_leaf_order;
-        }
-        if (std::find(layouts.begin(), layouts.end(), Layout::Wide8Quantized) != layouts.end()) {
-            const double q8 = median_cpu_ms(opt.runs, [&] { wide.wide8_quantized = quantize_nodes(wide.wide8); });
-            std::printf("wide8 nodes quantised (wide8q): %.1f ms CPU, %zu nodes of %zu bytes\n", q8,
-                        wide.wide8_quantized.size(), sizeof(QuantizedNode8));
-            report["wide8_quantize_ms"] = q8;
         }
         const WideSummary s4 = summarize_wide(wide.wide4, opt.collapse);
         const WideSummary s8 = summarize_wide(wide.wide8, opt.collapse);
@@ -316,7 +310,7 @@ int main(int argc, char** argv) {
     for (const std::string_view name : tripla::AllRecords::names)
         record_names += (record_names.empty() ? "" : ", ") + std::string(name);
     app.add_option("--isect", opt.isects, "records: " + record_names)->delimiter(',');
-    app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8, wide8q (wide8 with quantised nodes)")->delimiter(',');
+    app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
     app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
     app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");
     app.add_option("--wide8-tree", opt.wide8_tree,

@@ -28,7 +28,6 @@
 
 #include "bvh/collapse_wide.h"
 #include "bvh/leaf_records.h"
-#include "bvh/quantized_node.h"
 #include "bvh/brute_force.h"
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
@@ -39,14 +38,13 @@ namespace tripla::bench {
 
 using Json = nlohmann::ordered_json;
 
-enum class Layout { Binary, Wide4, Wide8, Wide8Quantized };
+enum class Layout { Binary, Wide4, Wide8 };
 
 inline std::string_view layout_name(Layout l) {
     switch (l) {
         case Layout::Binary: return "binary";
         case Layout::Wide4: return "wide4";
         case Layout::Wide8: return "wide8";
-        case Layout::Wide8Quantized: return "wide8q";
     }
     return "?";
 }
@@ -82,8 +80,6 @@ struct RaySet {
 struct WideTopology {
     WideBvh<4> wide4;
     WideBvh<8> wide8;
-    /// wide8's nodes quantised (bvh/quantized_node.h); the same lanes and packs.
-    CacheAlignedVector<QuantizedNode8> wide8_quantized;
 };
 
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -175,12 +171,8 @@ public:
         } else if constexpr (has_wide_pack) {
             if constexpr (L == Layout::Wide4)
                 return trace_wide<R, 4, Q, S>(wide_->wide4, w4_, ray, h, c);
-            else if constexpr (L == Layout::Wide8)
-                return trace_wide<R, 8, Q, S>(wide_->wide8, w8_, ray, h, c);
             else
-                return !wide_->wide8.empty() &&
-                       trace_wide_nodes<R, 8, Q, S>(wide_->wide8_quantized.data(), wide_->wide8.lane_slots.data(),
-                                                    w8_, ray, h, c);
+                return trace_wide<R, 8, Q, S>(wide_->wide8, w8_, ray, h, c);
         } else {
             return false;  // unreachable: supports() is false
         }
@@ -311,11 +303,7 @@ public:
                 j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide4, w4_, triangles_.size());
             } else {
                 j["wide_leaves_ms"] = wide8_ms_;
-                double bytes = wide_bytes_per_tri(wide_->wide8, w8_, triangles_.size());
-                if constexpr (L == Layout::Wide8Quantized)
-                    bytes -= static_cast<double>(wide_->wide8.nodes.size() * (sizeof(WideNode<8>) - sizeof(QuantizedNode8))) /
-                             static_cast<double>(std::max<std::size_t>(triangles_.size(), 1));
-                j["bytes_per_tri"] = bytes;
+                j["bytes_per_tri"] = wide_bytes_per_tri(wide_->wide8, w8_, triangles_.size());
             }
         }
         j["record_degenerate"] = leaves_.degenerate;
@@ -326,10 +314,9 @@ public:
         switch (l) {
             case Layout::Binary: return describe<Layout::Binary>();
             case Layout::Wide4: return describe<Layout::Wide4>();
-            case Layout::Wide8: return describe<Layout::Wide8>();
-            case Layout::Wide8Quantized: break;
+            case Layout::Wide8: break;
         }
-        return describe<Layout::Wide8Quantized>();
+        return describe<Layout::Wide8>();
     }
     Json validate(Layout l, const RaySet& set, std::vector<HitRecord>& hits, std::size_t n,
                   tbb::task_arena* arena, bool& ok) const {
@@ -366,13 +353,10 @@ private:
             case Layout::Wide4:
                 return closest ? f.template operator()<Layout::Wide4, Query::Closest>()
                                : f.template operator()<Layout::Wide4, Query::Any>();
-            case Layout::Wide8:
-                return closest ? f.template operator()<Layout::Wide8, Query::Closest>()
-                               : f.template operator()<Layout::Wide8, Query::Any>();
-            case Layout::Wide8Quantized: break;
+            case Layout::Wide8: break;
         }
-        return closest ? f.template operator()<Layout::Wide8Quantized, Query::Closest>()
-                       : f.template operator()<Layout::Wide8Quantized, Query::Any>();
+        return closest ? f.template operator()<Layout::Wide8, Query::Closest>()
+                       : f.template operator()<Layout::Wide8, Query::Any>();
     }
 
     const std::vector<Triangle>& triangles_;
