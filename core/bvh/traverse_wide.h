@@ -63,8 +63,6 @@ struct WideBoxRay {
     std::uint32_t near_offset[3];
     std::uint32_t far_offset[3];
 
-    /// Uninitialised (the interleaved traversal's ray slots, traverse_wide_interleaved.h).
-    WideBoxRay() = default;
     [[gnu::always_inline]] explicit WideBoxRay(const BoxRay& r) noexcept {
         using L = Lanes<W>;
         constexpr std::uint32_t lo[3] = {offsetof(WideNode<W>, lo_x), offsetof(WideNode<W>, lo_y),

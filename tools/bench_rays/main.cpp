@@ -52,9 +52,9 @@ std::uint64_t bvh_hash(const Bvh& bvh) {
 }
 
 Layout parse_layout(const std::string& name) {
-    for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8, Layout::Wide8Interleaved})
+    for (const Layout l : {Layout::Binary, Layout::Wide4, Layout::Wide8})
         if (name == layout_name(l)) return l;
-    throw std::invalid_argument("unknown --bvh " + name + " (binary, wide4, wide8, wide8i)");
+    throw std::invalid_argument("unknown --bvh " + name + " (binary, wide4, wide8)");
 }
 
 int run(const Options& opt) {
@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
     for (const std::string_view name : tripla::AllRecords::names)
         record_names += (record_names.empty() ? "" : ", ") + std::string(name);
     app.add_option("--isect", opt.isects, "records: " + record_names)->delimiter(',');
-    app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8, wide8i (wide8 traced 8 rays at a time, interleaved)")->delimiter(',');
+    app.add_option("--bvh", opt.layouts, "BVH layouts: binary, wide4, wide8")->delimiter(',');
     app.add_option("--collapse-node-cost", opt.collapse.node_cost, "wide collapse: SAH cost of a node");
     app.add_option("--collapse-pack-cost", opt.collapse.pack_cost, "wide collapse: SAH cost of a pack");
     app.add_option("--wide8-tree", opt.wide8_tree,

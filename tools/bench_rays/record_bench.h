@@ -31,7 +31,6 @@
 #include "bvh/brute_force.h"
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
-#include "bvh/traverse_wide_interleaved.h"
 #include "geom/records.h"
 #include "ray_io.h"
 
@@ -39,14 +38,13 @@ namespace tripla::bench {
 
 using Json = nlohmann::ordered_json;
 
-enum class Layout { Binary, Wide4, Wide8, Wide8Interleaved };
+enum class Layout { Binary, Wide4, Wide8 };
 
 inline std::string_view layout_name(Layout l) {
     switch (l) {
         case Layout::Binary: return "binary";
         case Layout::Wide4: return "wide4";
         case Layout::Wide8: return "wide8";
-        case Layout::Wide8Interleaved: return "wide8i";
     }
     return "?";
 }
@@ -171,15 +169,10 @@ public:
         if constexpr (L == Layout::Binary) {
             return trace<Scalar, Q, S>(bvh_, leaves_, ray, h, c);
         } else if constexpr (has_wide_pack) {
-            if constexpr (L == Layout::Wide4) {
+            if constexpr (L == Layout::Wide4)
                 return trace_wide<R, 4, Q, S>(wide_->wide4, w4_, ray, h, c);
-            } else if constexpr (L == Layout::Wide8) {
+            else
                 return trace_wide<R, 8, Q, S>(wide_->wide8, w8_, ray, h, c);
-            } else {
-                bool found = false;
-                trace_wide_interleaved<R, 8, Q>(wide_->wide8, w8_, &ray, 1, &h, &found);
-                return found;
-            }
         } else {
             return false;  // unreachable: supports() is false
         }
@@ -188,22 +181,6 @@ public:
     template <Layout L, Query Q, Stats S>
     void trace_range(const std::vector<Ray>& rays, std::size_t b, std::size_t e,
                      std::vector<HitRecord>& hits, TraversalCounters& counters) const {
-        if constexpr (L == Layout::Wide8Interleaved && has_wide_pack) {
-            // Blocks of rays through the interleaved traversal (no counters: it has none).
-            constexpr std::size_t block = 1024;
-            TraceHit th[block];
-            bool found[block];
-            for (std::size_t first = b; first < e; first += block) {
-                const std::size_t count = std::min(block, e - first);
-                trace_wide_interleaved<R, 8, Q>(wide_->wide8, w8_, rays.data() + first, count, th, found);
-                for (std::size_t k = 0; k < count; ++k)
-                    hits[first + k] = !found[k]          ? HitRecord{}
-                                      : Q == Query::Any ? HitRecord::occluded()
-                                                        : HitRecord{th[k].t, prim_id_[leaves_.tri_ids[th[k].slot]],
-                                                                    th[k].beta, th[k].gamma};
-            }
-            return;
-        }
         for (std::size_t i = b; i < e; ++i) {
             TraceHit h;
             if (trace_one<L, Q, S>(rays[i], h, counters)) {
@@ -337,10 +314,9 @@ public:
         switch (l) {
             case Layout::Binary: return describe<Layout::Binary>();
             case Layout::Wide4: return describe<Layout::Wide4>();
-            case Layout::Wide8: return describe<Layout::Wide8>();
-            case Layout::Wide8Interleaved: break;
+            case Layout::Wide8: break;
         }
-        return describe<Layout::Wide8Interleaved>();
+        return describe<Layout::Wide8>();
     }
     Json validate(Layout l, const RaySet& set, std::vector<HitRecord>& hits, std::size_t n,
                   tbb::task_arena* arena, bool& ok) const {
@@ -377,13 +353,10 @@ private:
             case Layout::Wide4:
                 return closest ? f.template operator()<Layout::Wide4, Query::Closest>()
                                : f.template operator()<Layout::Wide4, Query::Any>();
-            case Layout::Wide8:
-                return closest ? f.template operator()<Layout::Wide8, Query::Closest>()
-                               : f.template operator()<Layout::Wide8, Query::Any>();
-            case Layout::Wide8Interleaved: break;
+            case Layout::Wide8: break;
         }
-        return closest ? f.template operator()<Layout::Wide8Interleaved, Query::Closest>()
-                       : f.template operator()<Layout::Wide8Interleaved, Query::Any>();
+        return closest ? f.template operator()<Layout::Wide8, Query::Closest>()
+                       : f.template operator()<Layout::Wide8, Query::Any>();
     }
 
     const std::vector<Triangle>& triangles_;
