@@ -13,7 +13,7 @@
 namespace tripla {
 
 /// Brute force over all records in order, no BVH: the traversal's oracle in the tests and
-/// in the benchmark's validation. `hit.slot` is the index into `records`. Same acceptance
+/// in the benchmark's validation. `hit.id` is the index into `records`. Same acceptance
 /// rule as trace (t_max shrinks to each accepted hit, so ties go to the last record).
 template <TriangleRecord R, Query Q>
 bool trace_brute_force(std::span<const R> records, const Ray& ray, TraceHit& hit) noexcept {

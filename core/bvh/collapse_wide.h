@@ -41,6 +41,7 @@
 
 #include "bvh/bvh.h"
 #include "bvh/cache_aligned.h"
+#include "bvh/trace_query.h"
 #include "geom/local_frame.h"
 #include "geom/record_concept.h"
 #include "geom/triangle.h"
@@ -106,7 +107,8 @@ struct WideBvh {
     /// nodes[0] is the root (empty vector for an empty Bvh).
     CacheAlignedVector<WideNode<W>> nodes;
     /// lane_slots[p * W + i]: the binary leaf slot (index into Bvh::tri_ids and
-    /// LeafRecords) held by lane i of pack p, or TraceHit-style no_slot for a padding lane.
+    /// LeafRecords) held by lane i of pack p, or no_slot for a padding lane. The topology
+    /// only: the traversal reads the leaves' lane_ids instead.
     std::vector<std::uint32_t> lane_slots;
     std::size_t pack_count() const noexcept { return lane_slots.size() / W; }
     bool empty() const noexcept { return nodes.empty(); }
@@ -150,6 +152,12 @@ struct WideLeaves {
     /// to; empty for global records. 12 bytes per pack, kept out of the pack so that packs
     /// stay 48 bytes per triangle and cache-line aligned.
     std::vector<LocalFrame> frames;
+    /// lane_ids[p * W + i]: the triangle index (the primID, Bvh::tri_ids of the lane's
+    /// slot) of lane i of pack p, or TraceHit::no_id for a padding lane: what trace_wide
+    /// reports as TraceHit::id, so that a hit names its triangle with one lookup, not two
+    /// (lane -> slot -> triangle: on the 5.4 M scene that second random read cost 12 % of
+    /// the primary rays' time, tools/bench_rays/README.md, "One lookup per hit").
+    std::vector<std::uint32_t> lane_ids;
 
     /// What the traversal asks to shift the pack ray into pack p's frame (a no-op for global
     /// records), taken once per ray.
@@ -174,6 +182,7 @@ WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, std::span<const std::u
     using Lane = typename Leaves::Pack::Record;
     Leaves out;
     out.packs.resize(wide.pack_count());
+    out.lane_ids.assign(wide.lane_slots.size(), TraceHit::no_id);
     if constexpr (Leaves::per_pack_frames) out.frames.resize(wide.pack_count());
     constexpr std::size_t grain = 1024;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.packs.size(), grain),
@@ -184,7 +193,9 @@ WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, std::span<const std::u
             Triangle tris[W];
             while (count < static_cast<std::size_t>(W) &&
                    wide.lane_slots[p * W + count] != WideBvh<W>::no_slot) {
-                tris[count] = triangles[tri_ids[wide.lane_slots[p * W + count]]];
+                const std::uint32_t id = tri_ids[wide.lane_slots[p * W + count]];
+                out.lane_ids[p * W + count] = id;
+                tris[count] = triangles[id];
                 ++count;
             }
             // The builder left degenerate triangles out; a record-specific failure (a
@@ -223,7 +234,7 @@ struct WideSummary {
 template <int W>
 WideSummary summarize_wide(const WideBvh<W>& wide, const WideCollapseOptions& options = {});
 
-/// Bytes the wide traversal reads per triangle: nodes, packs and the lane-to-slot map,
+/// Bytes the wide traversal reads per triangle: nodes, packs and the lane-to-triangle map,
 /// divided by the scene's triangle count (compare bytes_per_tri in leaf_records.h).
 template <PackedRecord R, int W>
 double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves,
@@ -232,7 +243,7 @@ double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves
     const double bytes = static_cast<double>(wide.nodes.size() * sizeof(WideNode<W>) +
                                              leaves.packs.size() * sizeof(PackOf<R, W>) +
                                              leaves.frames.size() * sizeof(LocalFrame) +
-                                             wide.lane_slots.size() * sizeof(std::uint32_t));
+                                             leaves.lane_ids.size() * sizeof(std::uint32_t));
     return bytes / static_cast<double>(triangles);
 }
 

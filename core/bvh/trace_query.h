@@ -23,13 +23,16 @@ struct TraversalCounters {
     }
 };
 
-/// A traversal result: t, the barycentrics of vertices 1 and 2, and the leaf slot.
+/// A traversal result: t, the barycentrics of vertices 1 and 2, and which record was hit,
+/// `id`, in each traversal's terms: trace() (traverse.h) gives the binary leaf slot of the
+/// record (LeafRecords::tri_ids maps it to the triangle), trace_wide() the triangle's index
+/// itself (WideLeaves::lane_ids, looked up once per ray), brute force the record's index.
 struct TraceHit {
-    static constexpr std::uint32_t no_slot = 0xFFFFFFFFu;
+    static constexpr std::uint32_t no_id = 0xFFFFFFFFu;
     float t = std::numeric_limits<float>::infinity();
     float beta = 0.0f;
     float gamma = 0.0f;
-    std::uint32_t slot = no_slot;
+    std::uint32_t id = no_id;
 };
 
 }  // namespace tripla

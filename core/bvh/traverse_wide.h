@@ -13,7 +13,8 @@
 /// uses): returns true iff some record accepts the ray with t in [ray.t_min, ray.t_max];
 /// Query::Closest writes the smallest such t (bit-identical to trace() and to brute force,
 /// since each pack lane computes exactly the scalar record's t) with its barycentrics and
-/// its binary leaf slot (LeafRecords::tri_ids maps it to the primID); ties between
+/// its triangle's index (TraceHit::id, from WideLeaves::lane_ids; trace() gives the
+/// binary leaf slot instead, which LeafRecords::tri_ids maps to the same index); ties between
 /// triangles at exactly the same t may resolve differently from trace(). Query::Any writes
 /// some accepted hit. `counters.tri_tests` counts pack lanes tested, padding included.
 ///
@@ -129,7 +130,6 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     const auto frames = leaves.frame_view();
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
-    const std::uint32_t* lane_slots = bvh.lane_slots.data();
 
     struct Entry {
         std::uint32_t child;  ///< node index, or first pack of a leaf
@@ -143,6 +143,12 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     std::uint32_t stack_size = 0;
     float t_max = ray.t_max;
     bool found = false;
+    // The lane of the current hit (p * W + lane); its triangle is looked up once, on return.
+    std::size_t hit_lane = 0;
+    const auto answer = [&] {
+        hit.id = leaves.lane_ids[hit_lane];
+        return true;
+    };
     alignas(32) float entry[W];
 
     // Tests the packs of one leaf; true when an any-hit query is answered.
@@ -153,8 +159,10 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
             TriHit h;
             const int lane = packs[p].intersect(frames.enter(prep, p), t_max, h);
             if (lane < 0) continue;
-            hit = TraceHit{h.t, h.beta, h.gamma,
-                           lane_slots[static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane)]};
+            hit.t = h.t;
+            hit.beta = h.beta;
+            hit.gamma = h.gamma;
+            hit_lane = static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane);
             if constexpr (Q == Query::Any) return true;
             t_max = h.t;
             found = true;
@@ -227,13 +235,13 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
         // is next.
         for (;;) {
             if (!have_next) {
-                if (stack_size == 0) return found;
+                if (stack_size == 0) return found && answer();
                 next = stack[--stack_size];
                 if (!(next.t_entry <= t_max * detail::slab_far_scale)) continue;
             }
             have_next = false;
             if (next.packs == 0) break;
-            if (leaf(next.child, next.packs)) return true;
+            if (leaf(next.child, next.packs)) return answer();
         }
         current = next.child;
     }

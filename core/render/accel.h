@@ -34,7 +34,7 @@ struct AccelReport {
     std::size_t degenerate = 0;  ///< triangles left out of the BVH
     std::size_t instances = 0;   ///< instances in the top-level BVH (0: one flattened BVH)
     std::size_t prototypes = 0;  ///< bottom-level BVHs besides the flattened one
-    std::size_t bytes = 0;       ///< nodes, packs, slot maps and the top level
+    std::size_t bytes = 0;       ///< nodes, packs, lane ids and the top level
 };
 
 template <PackedRecord R>
@@ -67,7 +67,7 @@ public:
         TraversalCounters unused;
         instance = kNoInstance;
         bool found = trace_wide<R, width, Query::Closest, Stats::Off>(world_.wide, world_.leaves, ray, hit, unused);
-        if (found) triangle = world_.tri_ids[hit.slot];
+        if (found) triangle = hit.id;
         if (top_.empty()) return found;
         float t_max = found ? hit.t : ray.t_max;
         return trace_instances<Query::Closest>(top_, ray, t_max, [&](std::uint32_t id, float& t) {
@@ -79,7 +79,7 @@ public:
                                                                          to_object(inst, ray, t), h, c))
                        return false;
                    hit = h;
-                   triangle = proto.first_triangle + proto.tri_ids[h.slot];
+                   triangle = proto.first_triangle + h.id;
                    instance = id;
                    t = h.t;
                    return true;
@@ -115,7 +115,8 @@ public:
 private:
     /// One wide BVH over triangles [first_triangle, first_triangle + n) of the scene.
     struct Level {
-        std::vector<std::uint32_t> tri_ids;  ///< slot -> triangle index within the level
+        /// The nodes (lane_slots, the topology's slot map, is dropped once the leaves are
+        /// made: the leaves' lane_ids name the triangles within the level).
         WideBvh<width> wide;
         WideLeaves<R, width> leaves;
         std::uint32_t first_triangle = 0;
@@ -142,17 +143,17 @@ private:
         Bvh bvh = build_sah(triangles, {}, &build);
         level.wide = collapse_wide<width>(bvh);
         level.leaves = make_wide_leaves<R, width>(level.wide, bvh.tri_ids, triangles);
-        // The binary nodes are only the source of the wide ones; the slot -> triangle map stays.
-        level.tri_ids = std::move(bvh.tri_ids);
+        // The binary tree and both slot maps were only the source of the wide tree and its
+        // leaves; a hit names its triangle through leaves.lane_ids.
+        level.wide.lane_slots = {};
         report_.sah_cost = sah_cost(bvh, 1.0, 1.0);  // SahBuildOptions defaults; nodes only
         report_.degenerate += build.degenerate;
         return bvh.empty() ? Bounds3f{} : bvh.nodes[0].bounds();
     }
 
     static std::size_t level_bytes(const Level& l) noexcept {
-        return l.tri_ids.size() * sizeof(std::uint32_t) + l.wide.nodes.size() * sizeof(WideNode<width>) +
-               l.wide.lane_slots.size() * sizeof(std::uint32_t) + l.leaves.packs.size() * sizeof(PackOf<R, width>) +
-               l.leaves.frames.size() * sizeof(LocalFrame);
+        return l.wide.nodes.size() * sizeof(WideNode<width>) + l.leaves.lane_ids.size() * sizeof(std::uint32_t) +
+               l.leaves.packs.size() * sizeof(PackOf<R, width>) + l.leaves.frames.size() * sizeof(LocalFrame);
     }
 
     /// The prototypes' BVHs and the top level over the instances' world boxes.

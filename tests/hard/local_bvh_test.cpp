@@ -56,7 +56,7 @@ struct WideLocal {
                    ? trace_wide<Local, W, Query::Closest, Stats::Off>(wide, packs, ray, hit, unused)
                    : trace_wide<Local, W, Query::Any, Stats::Off>(wide, packs, ray, hit, unused);
     }
-    std::uint32_t triangle(const TraceHit& hit) const { return bvh.tri_ids[hit.slot]; }
+    std::uint32_t triangle(const TraceHit& hit) const { return hit.id; }
 };
 
 /// Brute force over every triangle, each as a Local record in the frame its pack uses.

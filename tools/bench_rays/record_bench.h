@@ -158,6 +158,11 @@ public:
             if (wide) {
                 wide4_ms_ = median_ms(runs, [&] { w4_ = make_wide_leaves<R, 4>(wide->wide4, bvh.tri_ids, triangles); });
                 wide8_ms_ = median_ms(runs, [&] { w8_ = make_wide_leaves<R, 8>(wide->wide8, bvh.tri_ids, triangles); });
+                // The wide leaves name the RAYS.md primID of a hit directly (their lane ids
+                // mapped once, here, untimed), as Embree's leaves hold the primIDs it returns.
+                for (auto* ids : {&w4_.lane_ids, &w8_.lane_ids})
+                    for (std::uint32_t& id : *ids)
+                        if (id != TraceHit::no_id) id = prim_id_[id];
             }
         }
     }
@@ -184,9 +189,9 @@ public:
         for (std::size_t i = b; i < e; ++i) {
             TraceHit h;
             if (trace_one<L, Q, S>(rays[i], h, counters)) {
-                hits[i] = Q == Query::Any ? HitRecord::occluded()
-                                          : HitRecord{h.t, prim_id_[leaves_.tri_ids[h.slot]],
-                                                      h.beta, h.gamma};
+                // The binary BVH names a leaf slot, the wide leaves the primID itself.
+                const std::uint32_t prim = L == Layout::Binary ? prim_id_[leaves_.tri_ids[h.id]] : h.id;
+                hits[i] = Q == Query::Any ? HitRecord::occluded() : HitRecord{h.t, prim, h.beta, h.gamma};
             } else {
                 hits[i] = HitRecord{};
             }
@@ -238,7 +243,7 @@ public:
             TraceHit h;
             TraversalCounters unused;
             const bool got = trace_one<L, Q, Stats::Off>(set.rays[i], h, unused);
-            const bool want = ref[k].slot != TraceHit::no_slot;
+            const bool want = ref[k].id != TraceHit::no_id;
             if constexpr (R::widens_edges) {
                 if (want && widened_hit_culled(got, h.t, ref[k])) continue;
             }

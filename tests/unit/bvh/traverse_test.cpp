@@ -69,8 +69,8 @@ void check_against_brute_force(const std::vector<Triangle>& tris, const std::vec
         if (got) {
             ++out.hits;
             ASSERT_EQ(bvh_hit.t, ref_hit.t) << what << " ray " << i << ": " << test::hex(ray);
-            const std::uint32_t prim = leaves.tri_ids[bvh_hit.slot];
-            if (prim != ref_hit.slot) {
+            const std::uint32_t prim = leaves.tri_ids[bvh_hit.id];
+            if (prim != ref_hit.id) {
                 ++out.ties;
                 TriHit h;
                 ASSERT_TRUE(direct[prim].intersect(R::prepare(ray), ray.t_max, h));
@@ -85,7 +85,7 @@ void check_against_brute_force(const std::vector<Triangle>& tris, const std::vec
         ASSERT_EQ(any, want) << what << " any-hit ray " << i << ": " << test::hex(ray);
         if (any) {
             TriHit h;
-            EXPECT_TRUE(leaves.records[any_hit.slot].intersect(R::prepare(ray), ray.t_max, h));
+            EXPECT_TRUE(leaves.records[any_hit.id].intersect(R::prepare(ray), ray.t_max, h));
         }
     }
 }

@@ -93,22 +93,28 @@ void check_rays(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
             ++out.hits;
             ASSERT_EQ(wide_hit.t, ref_hit.t) << what << " ray " << i << ": " << test::hex(ray);
             ASSERT_EQ(wide_hit.t, bin_hit.t) << what << " ray " << i << ": " << test::hex(ray);
-            ASSERT_LT(wide_hit.slot, b.leaves.tri_ids.size());
-            const std::uint32_t prim = b.leaves.tri_ids[wide_hit.slot];
+            // The wide traversal names the triangle itself, the binary one its leaf slot.
+            ASSERT_LT(wide_hit.id, b.direct.size());
+            const std::uint32_t prim = wide_hit.id;
+            if (b.leaves.tri_ids[bin_hit.id] == prim) {
+                EXPECT_EQ(bin_hit.beta, wide_hit.beta);
+                EXPECT_EQ(bin_hit.gamma, wide_hit.gamma);
+            }
             // The reported hit is that triangle's own hit, bit for bit.
             TriHit own;
             ASSERT_TRUE(b.direct[prim].intersect(R::prepare(ray), ray.t_max, own));
             EXPECT_EQ(own.t, wide_hit.t);
             EXPECT_EQ(own.beta, wide_hit.beta);
             EXPECT_EQ(own.gamma, wide_hit.gamma);
-            if (prim != ref_hit.slot) ++out.ties;
+            if (prim != ref_hit.id) ++out.ties;
         }
         TraceHit any_hit;
         const bool any =
             trace_wide<R, W, Query::Any, Stats::Off>(b.wide, b.wide_leaves, ray, any_hit, counters);
         ASSERT_EQ(any, want) << what << " any-hit ray " << i << ": " << test::hex(ray);
         if (any) {
-            const std::uint32_t prim = b.leaves.tri_ids[any_hit.slot];
+            ASSERT_LT(any_hit.id, b.direct.size());
+            const std::uint32_t prim = any_hit.id;
             TriHit own;
             ASSERT_TRUE(b.direct[prim].intersect(R::prepare(ray), ray.t_max, own));
             EXPECT_EQ(own.t, any_hit.t);
