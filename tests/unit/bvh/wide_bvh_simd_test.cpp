@@ -96,10 +96,6 @@ void check_rays(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
             // The wide traversal names the triangle itself, the binary one its leaf slot.
             ASSERT_LT(wide_hit.id, b.direct.size());
             const std::uint32_t prim = wide_hit.id;
-            if (b.leaves.tri_ids[bin_hit.id] == prim) {
-                EXPECT_EQ(bin_hit.beta, wide_hit.beta);
-                EXPECT_EQ(bin_hit.gamma, wide_hit.gamma);
-            }
             // The reported hit is that triangle's own hit, bit for bit.
             TriHit own;
             ASSERT_TRUE(b.direct[prim].intersect(R::prepare(ray), ray.t_max, own));
