@@ -29,6 +29,7 @@
 #include "bvh/presplit.h"
 #include "bvh/sah_partition.h"
 #include "bvh/sah_prim_ref.h"
+#include "bvh/sah_spatial.h"
 #include "bvh/sah_sweep.h"
 #include "geom/triangle_geometry.h"
 #include "math/assert.h"
@@ -48,10 +49,19 @@ public:
     /// takes the other side of each binned partition (ping-pong buffers).
     /// `subtree_nodes` is as long as `slots` and receives, per used slot, the node count of
     /// its subtree (compact() places the subtrees in parallel by it).
+    /// With spatial splits (`triangles` non-empty, the refs' ids indexing it), the ref
+    /// arrays hold `capacity` refs and the root's range owns all of them: each range
+    /// [begin, end) owns [begin, cap_end), and the slack cap_end - end is what spatial splits
+    /// below it may add (Stich et al. 2009, sec. 4.4: a reference budget). Splits hand the
+    /// slack to the children in proportion to their references; a child's range starts at
+    /// the parent's begin plus the capacity of the children before it. Without them,
+    /// cap_end == end everywhere and the tree is the one built before they existed.
     Builder(const SahBuildOptions& options, PrimRef* refs, PrimRef* spare, BvhNode* slots,
-            std::uint32_t* subtree_nodes)
+            std::uint32_t* subtree_nodes, std::span<const Triangle> triangles = {},
+            double root_half_area = 0.0)
         : options_(options), refs_(refs), spare_(spare), slots_(slots),
-          subtree_nodes_(subtree_nodes) {}
+          subtree_nodes_(subtree_nodes), triangles_(triangles),
+          min_overlap_(static_cast<double>(options.spatial_alpha) * root_half_area) {}
 
     /// Builds the subtree of `node` over refs [begin, end). Its descendants take the slots
     /// [desc_base, desc_base + 2 (end - begin) - 2): a subtree over n primitives has at most
@@ -61,10 +71,13 @@ public:
     /// saves one pass over the primitives per level); otherwise they are computed here.
     /// `src` (refs_ or spare_) holds the range's refs; leaves are always written to refs_.
     /// Returns the number of nodes of the subtree (compact() allocates exactly that).
+    /// `cap_end` (0: end) ends the refs the range owns (see the constructor); its
+    /// descendants' slots are [desc_base, desc_base + 2 (cap_end - begin) - 2).
     std::uint32_t build(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
                std::uint32_t end, std::uint32_t depth, PrimRef* src,
-               const RangeBounds* known = nullptr) {
+               const RangeBounds* known = nullptr, std::uint32_t cap_end = 0) {
         const std::uint32_t n = end - begin;
+        if (cap_end < end) cap_end = end;
         const RangeBounds rb = known ? *known : range_bounds(src, begin, end);
         BvhNode& out = slots_[node];
         out.lo = lanes3(rb.box.lo);
@@ -77,6 +90,9 @@ public:
         bool split = false;
         PrimRef* dst = src;  // where the children's refs are
         std::optional<RangeBounds> left_bounds, right_bounds;
+        // The right child's refs start at right_begin and end at right_end; both children
+        // own their capacity (left: [begin, right_begin), right: [right_begin, cap_end)).
+        std::uint32_t right_begin = 0, right_end = end;
         if (!forced) {
             // A node with no more primitives than bins is swept exactly: n - 1 candidate
             // splits per axis instead of bins - 1, so the sweep is both exact and cheaper.
@@ -92,20 +108,39 @@ public:
             // are both half areas; the factor 2 cancels exactly).
             const double a = half_area(rb.box);
             const double leaf_cost = static_cast<double>(options_.triangle_cost) * n * a;
-            const double split_cost = static_cast<double>(options_.traversal_cost) * a +
-                                      static_cast<double>(options_.triangle_cost) * best.weighted;
             const bool leaf_ok = n <= options_.max_leaf_size;
+            // A spatial split is tried only where the object split's children overlap by
+            // more than spatial_alpha of the root's area (Stich et al. 2009, sec. 4.5, their
+            // lambda > alpha SA(root)), and only with slack left for the pieces.
+            SpatialSplit spatial;
+            if (!triangles_.empty() && cap_end > end && best.found &&
+                half_area_of_overlap(best.left_box, best.right_box) > min_overlap_) {
+                const SpatialGrid grid(to_bounds(rb.box), options_.bins);
+                SpatialBins sbins(grid.bins);
+                fill_spatial_bins(triangles_, src, begin, end, grid, sbins);
+                spatial = best_spatial_split(sbins, grid);
+                if (spatial.found && !(spatial.weighted < best.weighted)) spatial.found = false;
+            }
+            const double best_weighted = spatial.found ? spatial.weighted : best.weighted;
+            const double split_cost = static_cast<double>(options_.traversal_cost) * a +
+                                      static_cast<double>(options_.triangle_cost) * best_weighted;
             if (leaf_ok && (!best.found || leaf_cost <= split_cost))
                 return make_leaf(out, begin, n, src);
-            if (best.found) {
+            if (spatial.found && split_spatially(spatial, begin, end, cap_end, src, mid, right_begin, right_end)) {
+                split = true;
+                dst = other(src);
+                spatial_splits_.fetch_add(1, std::memory_order_relaxed);
+            } else if (best.found) {
                 split = true;
                 dst = other(src);
                 mid = begin + best.left_count;
+                right_begin = begin + share_of_capacity(best.left_count, n, cap_end - begin);
+                right_end = right_begin + (n - best.left_count);
                 const Bounds3f cb = to_bounds(rb.centroids);
                 const float threshold = first_of_bin(binner, best.axis, best.position,
                                                      cb.lo[best.axis], cb.hi[best.axis]);
                 const auto [left_c, right_c] =
-                    partition(src + begin, src + end, dst + begin, dst + mid, best.axis, threshold);
+                    partition(src + begin, src + end, dst + begin, dst + right_begin, best.axis, threshold, dst + mid);
                 left_bounds = RangeBounds{best.left_box, left_c};
                 right_bounds = RangeBounds{best.right_box, right_c};
             }
@@ -115,29 +150,34 @@ public:
             // Object median on the widest centroid axis: halves n, so the depth stays within
             // bvh_max_depth and coincident centroids terminate —
             // tests/unit/bvh/build_sah_test.cpp, CoincidentCentroidsKeepDepthBounded.
+            // (The right child keeps all the slack.)
             mid = begin + n / 2;
+            right_begin = mid;
+            right_end = end;
             const int axis = max_extent_axis(to_bounds(rb.centroids));
             std::nth_element(src + begin, src + mid, src + end, CentroidLess{axis});
             median_splits_.fetch_add(1, std::memory_order_relaxed);
         }
-        TRIPLA_ASSERT(mid > begin && mid < end);
+        TRIPLA_ASSERT(mid > begin && right_begin >= mid && right_end > right_begin && right_end <= cap_end);
         const std::uint32_t left = desc_base;
         out.first = left;
         out.count = 0;
         const std::uint32_t left_desc = desc_base + 2;
-        const std::uint32_t right_desc = left_desc + 2 * (mid - begin) - 2;
+        const std::uint32_t right_desc = left_desc + 2 * (right_begin - begin) - 2;
         const RangeBounds* lb = left_bounds ? &*left_bounds : nullptr;
         const RangeBounds* rbp = right_bounds ? &*right_bounds : nullptr;
         std::uint32_t left_nodes = 0, right_nodes = 0;
+        const auto build_left = [&] {
+            left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb, right_begin);
+        };
+        const auto build_right = [&] {
+            right_nodes = build(left + 1, right_desc, right_begin, right_end, depth + 1, dst, rbp, cap_end);
+        };
         if (n >= options_.task_min) {
-            tbb::parallel_invoke(
-                [&] { left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb); },
-                [&] {
-                    right_nodes = build(left + 1, right_desc, mid, end, depth + 1, dst, rbp);
-                });
+            tbb::parallel_invoke(build_left, build_right);
         } else {
-            left_nodes = build(left, left_desc, begin, mid, depth + 1, dst, lb);
-            right_nodes = build(left + 1, right_desc, mid, end, depth + 1, dst, rbp);
+            build_left();
+            build_right();
         }
         return subtree_nodes_[node] = 1 + left_nodes + right_nodes;
     }
@@ -321,8 +361,52 @@ public:
     }
 
     std::size_t median_splits() const noexcept { return median_splits_.load(); }
+    std::size_t spatial_splits() const noexcept { return spatial_splits_.load(); }
 
 private:
+    /// The capacity of a child with `count` of the parent's `n` refs: its refs plus its
+    /// share of the slack, rounded down (so the other child's share is at least its own).
+    static std::uint32_t share_of_capacity(std::uint32_t count, std::uint32_t n, std::uint32_t capacity) noexcept {
+        const std::uint64_t slack = capacity - n;
+        return count + static_cast<std::uint32_t>(slack * count / n);
+    }
+
+    static double half_area_of_overlap(const Box4& a, const Box4& b) noexcept {
+        const Box4 o{_mm_max_ps(a.lo, b.lo), _mm_min_ps(a.hi, b.hi)};
+        alignas(16) float lo[4], hi[4];
+        _mm_store_ps(lo, o.lo);
+        _mm_store_ps(hi, o.hi);
+        for (int k = 0; k < 3; ++k)
+            if (!(lo[k] <= hi[k])) return 0.0;
+        return half_area(o);
+    }
+
+    /// Partitions [begin, end) of `src` at `split` into the other buffer: the left refs from
+    /// begin (ending at mid), the right ones from right_begin (ending at right_end), with
+    /// the slack left after the pieces shared between the two. False (nothing changed) when
+    /// the pieces would not fit the range's capacity or a side would be empty.
+    bool split_spatially(const SpatialSplit& split, std::uint32_t begin, std::uint32_t end, std::uint32_t cap_end,
+                         const PrimRef* src, std::uint32_t& mid, std::uint32_t& right_begin,
+                         std::uint32_t& right_end) {
+        std::vector<PrimRef> left, right;
+        if (!spatial_partition(triangles_, src, begin, end, split, left, right)) return false;
+        const std::size_t total = left.size() + right.size();
+        if (total > cap_end - begin) return false;
+        const auto nl = static_cast<std::uint32_t>(left.size()), nr = static_cast<std::uint32_t>(right.size());
+        const auto count = static_cast<std::uint32_t>(total);
+        // The slack after the split, shared as share_of_capacity shares it.
+        const std::uint32_t capacity = cap_end - begin;
+        const std::uint32_t left_capacity = nl + static_cast<std::uint32_t>(
+                                                     std::uint64_t{capacity - count} * nl / count);
+        PrimRef* dst = other(src);
+        mid = begin + nl;
+        right_begin = begin + left_capacity;
+        right_end = right_begin + nr;
+        std::memcpy(dst + begin, left.data(), nl * sizeof(PrimRef));
+        std::memcpy(dst + right_begin, right.data(), nr * sizeof(PrimRef));
+        return true;
+    }
+
     /// A leaf over [begin, begin + n); its refs are copied to refs_ if `src` is the spare.
     std::uint32_t make_leaf(BvhNode& out, std::uint32_t begin, std::uint32_t n,
                             const PrimRef* src) noexcept {
@@ -340,7 +424,10 @@ private:
     PrimRef* spare_;
     BvhNode* slots_;
     std::uint32_t* subtree_nodes_;
+    std::span<const Triangle> triangles_;  ///< empty: no spatial splits
+    double min_overlap_ = 0.0;
     std::atomic<std::size_t> median_splits_{0};
+    std::atomic<std::size_t> spatial_splits_{0};
 };
 
 /// Copies the used slots into depth-first order of sibling pairs after the root and one
@@ -382,9 +469,13 @@ CacheAlignedVector<BvhNode> compact(const BvhNode* slots, const std::uint32_t* s
     return nodes;
 }
 
-/// Builds over refs[0, n) (the array is reordered into leaf order).
+void remove_repeats_in_leaves(Bvh& bvh);
+
+/// Builds over refs[0, n) (the array is reordered into leaf order). With `triangles` (the
+/// refs' ids index it) and options.spatial_splits > 0, spatial splits may add up to
+/// spatial_splits x n references; each leaf then keeps one lane per triangle.
 Bvh build_from_refs(PrimRef* refs, std::size_t count, const SahBuildOptions& options,
-                    SahBuildReport* report) {
+                    SahBuildReport* report, std::span<const Triangle> triangles = {}) {
     if (options.bins < 2 || options.bins > max_bins)
         throw std::invalid_argument("SahBuildOptions::bins must be in [2, 64]");
     if (options.max_leaf_size < 1) throw std::invalid_argument("max_leaf_size must be >= 1");
@@ -393,14 +484,43 @@ Bvh build_from_refs(PrimRef* refs, std::size_t count, const SahBuildOptions& opt
     Bvh bvh;
     if (count == 0) return bvh;
     const auto n = static_cast<std::uint32_t>(count);
+    const bool spatial = !triangles.empty() && options.spatial_splits > 0.0f;
+    if (options.spatial_splits < 0.0f || !(options.spatial_splits <= 4.0f))
+        throw std::invalid_argument("SahBuildOptions::spatial_splits must be in [0, 4]");
+    // With spatial splits the refs live in a buffer of the budget's capacity (zeroed: the
+    // ranges' unused tails are read by the tri_ids copy below, never by a leaf).
+    const std::size_t capacity =
+        spatial ? std::min<std::size_t>(count + static_cast<std::size_t>(static_cast<double>(options.spatial_splits) *
+                                                                         static_cast<double>(count)),
+                                        (std::size_t{1} << 31) - 1)
+                : count;
+    std::vector<PrimRef> wide_refs;
+    if (spatial) {
+        wide_refs.resize(capacity);
+        std::memcpy(wide_refs.data(), refs, count * sizeof(PrimRef));
+        refs = wide_refs.data();
+    }
+    const auto cap = static_cast<std::uint32_t>(capacity);
     // Uninitialised: only the used slots are written and read, and the spare refs are
     // written before they are read.
-    const RawArray<BvhNode> slots(2 * std::size_t{n});
-    const RawArray<PrimRef> spare(n);
-    const RawArray<std::uint32_t> subtree_nodes(2 * std::size_t{n});
-    Builder builder(options, refs, spare.get(), slots.get(), subtree_nodes.get());
-    const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs);
+    const RawArray<BvhNode> slots(2 * std::size_t{cap});
+    const RawArray<PrimRef> spare(cap);
+    const RawArray<std::uint32_t> subtree_nodes(2 * std::size_t{cap});
+    const double root_area = spatial ? half_area(range_bounds(refs, 0, n).box) : 0.0;
+    Builder builder(options, refs, spare.get(), slots.get(), subtree_nodes.get(),
+                    spatial ? triangles : std::span<const Triangle>{}, root_area);
+    const std::uint32_t node_count = builder.build(0, 2, 0, n, 0, refs, nullptr, cap);
     bvh.nodes = compact(slots.get(), subtree_nodes.get(), node_count, std::max(options.task_min, 2u));
+    if (spatial) {
+        bvh.tri_ids.resize(capacity);
+        for (std::size_t i = 0; i < capacity; ++i) bvh.tri_ids[i] = refs[i].id;
+        remove_repeats_in_leaves(bvh);
+        if (report) {
+            report->median_splits = builder.median_splits();
+            report->spatial_splits = builder.spatial_splits();
+        }
+        return bvh;
+    }
     bvh.tri_ids.resize(n);
     tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, n, reduce_grain),
                       [&](const tbb::blocked_range<std::uint32_t>& r) {
@@ -410,9 +530,9 @@ Bvh build_from_refs(PrimRef* refs, std::size_t count, const SahBuildOptions& opt
     return bvh;
 }
 
-/// Pre-split references of one triangle that fell into the same leaf are one lane there:
-/// each leaf keeps the first occurrence of each id (leaves hold at most max_leaf_size), and
-/// tri_ids is rewritten without the repeats, leaves in node order.
+/// Pre-split (or spatially split) references of one triangle that fell into the same leaf
+/// are one lane there: each leaf keeps the first occurrence of each id (leaves hold at most
+/// max_leaf_size), and tri_ids is rewritten without the repeats, leaves in node order.
 void remove_repeats_in_leaves(Bvh& bvh) {
     std::vector<std::uint32_t> ids;
     ids.reserve(bvh.tri_ids.size());
@@ -479,7 +599,7 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
     }
     if (report) *report = SahBuildReport{0.0, ms_since(start), n, n - kept, 0, kept};
     if (!(options.presplit > 0.0f)) {
-        Bvh bvh = build_from_refs(refs.get(), kept, options, report);
+        Bvh bvh = build_from_refs(refs.get(), kept, options, report, triangles);
         if (report) report->build_ms = ms_since(start);
         return bvh;
     }
@@ -489,8 +609,8 @@ Bvh build_sah(std::span<const Triangle> triangles, const SahBuildOptions& option
         report->presplit_ms = ms_since(split_start);
         report->references = split.size();
     }
-    Bvh bvh = build_from_refs(split.data(), split.size(), options, report);
-    remove_repeats_in_leaves(bvh);
+    Bvh bvh = build_from_refs(split.data(), split.size(), options, report, triangles);
+    if (!(options.spatial_splits > 0.0f)) remove_repeats_in_leaves(bvh);
     if (report) report->build_ms = ms_since(start);
     return bvh;
 }

@@ -57,6 +57,15 @@ struct SahBuildOptions {
     /// may sit in several leaves (never twice in one), so "exactly one leaf" becomes "at
     /// least one". Only the triangle build uses it.
     float presplit = 0.0f;
+    /// Spatial splits (bvh/sah_spatial.h; Stich, Friedrich & Dietrich 2009, "SBVH"): the
+    /// most extra references they may add, as a fraction of the triangles (0 = off; Embree's
+    /// high build quality uses spatial splits). A triangle may then sit in several leaves,
+    /// as with presplit. Only the triangle build uses it.
+    float spatial_splits = 0.0f;
+    /// A node tries spatial splits only when its best object split's children overlap by
+    /// more than this fraction of the root's surface area (the paper's alpha, sec. 4.5,
+    /// which recommends 1e-5).
+    float spatial_alpha = 1e-5f;
 };
 
 struct SahBuildReport {
@@ -67,6 +76,7 @@ struct SahBuildReport {
     std::size_t median_splits = 0;  ///< nodes split at the object median (depth guard, ties)
     std::size_t references = 0;     ///< the refs built over (more than kept triangles when presplit)
     double presplit_ms = 0.0;       ///< of build_ms, the pre-splitting
+    std::size_t spatial_splits = 0;  ///< nodes split spatially
 };
 
 /// Builds from triangles, leaving out degenerate ones. primIDs are the span indices.

@@ -91,10 +91,12 @@ inline float first_of_bin(const Binner& binner, int axis, int position, float lo
 /// build, mostly in its two side branches. Each side's refs are a set function of the input,
 /// so the tree does not depend on this order (sweeps sort, bins are order-free, nth_element
 /// uses a total order).
+/// `left_end` is where the left side must end (null: at `right`, the sides adjacent; a
+/// range with spare capacity for spatial splits has a gap between them).
 inline std::pair<Box4, Box4> partition(const PrimRef* src, const PrimRef* src_end, PrimRef* left,
-                                PrimRef* right, int axis, float threshold) {
+                                PrimRef* right, int axis, float threshold, PrimRef* left_end = nullptr) {
     const __m128 t = _mm_set1_ps(threshold);
-    [[maybe_unused]] PrimRef* const right_begin = right;
+    [[maybe_unused]] PrimRef* const right_begin = left_end ? left_end : right;
     Box4 left_c, right_c;
     for (; src < src_end; ++src) {
         const __m256 ref = _mm256_loadu_ps(&src->lo.x);

@@ -120,6 +120,8 @@ int run(const Options& opt) {
                        {"degenerate", mt_report.degenerate},
                        {"median_splits", mt_report.median_splits},
                        {"presplit", opt.build.presplit},
+                       {"spatial_splits_budget", opt.build.spatial_splits},
+                       {"spatial_splits", mt_report.spatial_splits},
                        {"references", mt_report.references},
                        {"leaf_slots", bvh.tri_ids.size()},
                        {"presplit_ms_1_thread", st_report.presplit_ms},
@@ -146,6 +148,10 @@ int run(const Options& opt) {
                     "%zu leaf slots after repeats in a leaf are dropped\n",
                     static_cast<double>(opt.build.presplit), mt_report.references,
                     mt_report.triangles - mt_report.degenerate, st_report.presplit_ms, bvh.tri_ids.size());
+    if (opt.build.spatial_splits > 0.0f)
+        std::printf("spatial splits (budget %.2f): %zu nodes split spatially, %zu leaf slots for %zu kept triangles\n",
+                    static_cast<double>(opt.build.spatial_splits), mt_report.spatial_splits, bvh.tri_ids.size(),
+                    mt_report.triangles - mt_report.degenerate);
     bool ok = same;
 
     // The wide topologies: collapsed once (sequential, so 1 thread), shared by the records.
@@ -339,6 +345,12 @@ int main(int argc, char** argv) {
     app.add_option("--presplit", opt.build.presplit,
                    "triangle pre-splitting: extra references as a fraction of the triangles (0 = off)")
         ->check(CLI::Range(0.0f, 4.0f));
+    app.add_option("--spatial-splits", opt.build.spatial_splits,
+                   "spatial splits (SBVH): most extra references, as a fraction of the triangles (0 = off)")
+        ->check(CLI::Range(0.0f, 4.0f));
+    app.add_option("--spatial-alpha", opt.build.spatial_alpha,
+                   "spatial splits only where the object split's children overlap by more than this fraction of the root's area")
+        ->check(CLI::Range(0.0f, 1.0f));
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
     app.add_option("--t-tolerance", opt.t_tolerance, "|dt| / max(t, |O|_inf) that still agrees");

@@ -1,6 +1,7 @@
 tripla_add_tests(tripla_tests_bvh LABEL quick TIMEOUT 60 SOURCES
     build_sah_test.cpp
     presplit_test.cpp
+    spatial_split_test.cpp
     leaf_records_test.cpp
     traverse_test.cpp
     wide_bvh_simd_test.cpp)

@@ -166,6 +166,29 @@ TYPED_TEST(Traverse, MatchesBruteForceWithPresplitTriangles) {
     expect_matches_brute_force<TypeParam>(far, far_rays, "slivers far from the origin", options);
 }
 
+TYPED_TEST(Traverse, MatchesBruteForceWithSpatialSplits) {
+    // As with pre-splitting, a widening record's hit just outside its triangle may be culled
+    // where a piece ends (bvh/sah_spatial.h clips with split_piece).
+    if constexpr (TypeParam::widens_edges) GTEST_SKIP() << "pieces bound the exact triangle only";
+    SahBuildOptions options;
+    options.spatial_splits = 0.5f;
+    const auto tris = slivers_and_soup(31);
+    SahBuildReport report;
+    const Bvh bvh = build_sah(tris, options, &report);
+    ASSERT_GT(report.spatial_splits, 0u) << "the slivers must be split";
+    ASSERT_GT(bvh.tri_ids.size(), tris.size()) << "split triangles sit in several leaves";
+    const auto rays = test::random_rays(3000, 32);
+    const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "spatial slivers", options);
+    EXPECT_GT(o.hits, o.rays / 10) << "a fair share of random rays must hit";
+    // Far from the origin: the clip's outward rounding at large coordinates.
+    auto far = tris;
+    for (Triangle& t : far)
+        for (Vec3f* v : {&t.v0, &t.v1, &t.v2}) *v = *v + Vec3f{4096.0f, -2048.0f, 1024.0f};
+    auto far_rays = rays;
+    for (Ray& r : far_rays) r.o = r.o + Vec3f{4096.0f, -2048.0f, 1024.0f};
+    expect_matches_brute_force<TypeParam>(far, far_rays, "spatial slivers far from the origin", options);
+}
+
 TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
     // A flat grid in z = 0 with integer vertices: every leaf box is flat in z and has faces
     // on integer x and y planes. Rays straight down (d = (+-0, +-0, -1)) from origins on

@@ -257,6 +257,27 @@ TYPED_TEST(WideBvhSimd, MatchesBruteForceWithLargeBinaryLeaves) {
     EXPECT_GT(o.hits, o.rays / 5);
 }
 
+TYPED_TEST(WideBvhSimd, MatchesBruteForceWithSpatialSplits) {
+    // Long thin triangles across a soup: spatial splits put their pieces in several leaves,
+    // which the collapse and the packs must keep as one lane per leaf.
+    using R = typename TypeParam::Record;
+    constexpr int W = TypeParam::width;
+    if constexpr (R::widens_edges) GTEST_SKIP() << "pieces bound the exact triangle only";
+    auto tris = test::random_soup(1500, 0.1, 41);
+    test::Rng rng(42);
+    for (int i = 0; i < 300; ++i) {
+        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
+        tris.push_back(Triangle{test::to_float(a), test::to_float(b),
+                                test::to_float(0.5 * (a + b) + rng.uniform_in_cube(0.02))});
+    }
+    SahBuildOptions options;
+    options.spatial_splits = 0.5f;
+    ASSERT_GT(build_sah(tris, options).tri_ids.size(), tris.size()) << "the slivers must be split";
+    Outcome o;
+    check_rays<R, W>(tris, test::random_rays(3000, 43), "spatial splits", o, options);
+    EXPECT_GT(o.hits, o.rays / 10);
+}
+
 TYPED_TEST(WideBvhSimd, ZeroDirectionComponentsOnBoxFaces) {
     // As the binary test: a flat integer grid in z = 0, rays straight down from origins on
     // slab planes (0 * inf in the slab test) and rays lying in the plane z = +-0.
