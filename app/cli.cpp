@@ -146,6 +146,12 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                    "(unless emissive), off = copied per node into one flattened BVH")
         ->check(CLI::IsMember({std::string("auto"), std::string("off")}))
         ->capture_default_str();
+    std::string bvh_quality = "fast";
+    app.add_option("--bvh-quality", bvh_quality,
+                   "BVH build: fast, or high = with spatial splits (up to 30 % more references; a slower build "
+                   "and faster tracing on long, overlapping triangles, e.g. CAD models)")
+        ->check(CLI::IsMember({std::string("fast"), std::string("high")}))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -220,6 +226,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     r.isect = *parse_isect(isect);
     o.light_units = *parse_light_units(light_units);
     o.instancing = instancing == "off" ? Instancing::flatten : Instancing::automatic;
+    r.bvh_quality = bvh_quality == "high" ? BvhQuality::high : BvhQuality::fast;
     o.shading = *parse_shading_convention(shading);
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
     if (sample_range.size() == 2) {

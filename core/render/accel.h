@@ -29,6 +29,7 @@ namespace tripla {
 
 struct AccelReport {
     double build_ms = 0;     ///< binary SAH build, leaf records, collapse and packs
+    std::size_t spatial_splits = 0;  ///< nodes split spatially (SahBuildOptions::spatial_splits)
     double sah_cost = 0;     ///< of the binary BVH, normalised by the root area
     double bytes_per_tri = 0;
     std::size_t degenerate = 0;  ///< triangles left out of the BVH
@@ -45,7 +46,8 @@ public:
     /// One BVH over the scene's flattened triangles (all of them for a scene without
     /// instances), plus one bottom-level BVH per prototype and the top level over its
     /// instances when it has any.
-    explicit Accel(const Scene& scene) : instances_(scene.instances) {
+    explicit Accel(const Scene& scene, const SahBuildOptions& build_options = {})
+        : instances_(scene.instances), build_options_(build_options) {
         const auto start = std::chrono::steady_clock::now();
         const std::span<const Triangle> all(scene.triangles);
         build_level(world_, all.first(world_triangle_count(scene)), 0);
@@ -140,7 +142,7 @@ private:
         level.first_triangle = first;
         if (triangles.empty()) return {};  // every mesh of the scene is instanced
         SahBuildReport build;
-        Bvh bvh = build_sah(triangles, {}, &build);
+        Bvh bvh = build_sah(triangles, build_options_, &build);
         level.wide = collapse_wide<width>(bvh);
         level.leaves = make_wide_leaves<R, width>(level.wide, bvh.tri_ids, triangles);
         // The binary tree and both slot maps were only the source of the wide tree and its
@@ -148,6 +150,7 @@ private:
         level.wide.lane_slots = {};
         report_.sah_cost = sah_cost(bvh, 1.0, 1.0);  // SahBuildOptions defaults; nodes only
         report_.degenerate += build.degenerate;
+        report_.spatial_splits += build.spatial_splits;
         return bvh.empty() ? Bounds3f{} : bvh.nodes[0].bounds();
     }
 
@@ -200,6 +203,7 @@ private:
     std::vector<Level> prototypes_;
     Bvh top_;  ///< over instance ids; empty for a scene without instances
     std::span<const MeshInstance> instances_;
+    SahBuildOptions build_options_;  ///< of every triangle level (the top level keeps its own)
     AccelReport report_;
 };
 

@@ -50,6 +50,8 @@ struct RenderStats {
     double sah_cost = 0;
     double bytes_per_tri = 0;
     std::size_t bvh_degenerate = 0;
+    BvhQuality bvh_quality = BvhQuality::fast;
+    std::size_t bvh_spatial_splits = 0;  ///< nodes split spatially (bvh_quality high)
     /// Instancing (scene/instances.h, render/accel.h): 0 instances for one flattened BVH.
     std::size_t instances = 0, prototypes = 0;
     std::uint64_t drawn_triangles = 0;  ///< triangles traced, each instance's counted

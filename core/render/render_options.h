@@ -8,10 +8,14 @@
 #include <string_view>
 #include <vector>
 
+#include "bvh/build_sah.h"
 #include "image/film.h"
 #include "shading/spectrum.h"
 
 namespace tripla {
+
+/// The BVH build quality: fast (binned SAH) or high (with spatial splits; render/accel.h).
+enum class BvhQuality : std::uint8_t { fast, high };
 
 struct EnvironmentMap;
 
@@ -73,7 +77,19 @@ struct RenderOptions {
     /// Profile the render's phases (trace / shade / sample / film, render/phase_timer.h);
     /// `tripla --report` sets it. Images are the same bits either way.
     bool phase_times = false;
+    /// The BVH build (`--bvh-quality`): fast, or high with spatial splits (bvh/sah_spatial.h),
+    /// which cost build time and memory and pay on scenes of long, overlapping triangles.
+    BvhQuality bvh_quality = BvhQuality::fast;
 };
+
+/// The triangle levels' build options of a BVH quality: high adds spatial splits with a
+/// budget of 30 % more references, the value measured in tools/bench_rays/README.md
+/// ("Spatial splits").
+inline SahBuildOptions sah_build_options(BvhQuality quality) noexcept {
+    SahBuildOptions o;
+    if (quality == BvhQuality::high) o.spatial_splits = 0.3f;
+    return o;
+}
 
 /// The sample indices a render (or a part of one) takes per pixel: sample_count from
 /// sample_first, or all up to spp when sample_count is 0.

@@ -87,7 +87,11 @@ RenderPlan plan_render(const Scene& scene, const RenderOptions& options) {
 
     plan.memory.scene = scene_bytes(scene);
     // Unique triangles: a prototype's BVH is built once however many instances draw it.
-    plan.memory.accel = scene.triangles.size() * kRenderBytesPerTriangle + scene.instances.size() * kRenderBytesPerInstance;
+    // Spatial splits add up to their budget in references, each with its share of the above.
+    const double references = 1.0 + static_cast<double>(sah_build_options(options.bvh_quality).spatial_splits);
+    plan.memory.accel = static_cast<std::uint64_t>(static_cast<double>(scene.triangles.size() * kRenderBytesPerTriangle) *
+                                                   references) +
+                        scene.instances.size() * kRenderBytesPerInstance;
     plan.memory.film = film_bytes(std::uint64_t{plan.region.width()} * plan.region.height(), options.aovs.any());
     return plan;
 }

@@ -45,7 +45,8 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     // Built outside the render's arena, so the BVH build runs on all hardware threads
     // whatever --threads says (it is a short phase; --threads caps the render).
     const std::uint32_t build_threads = static_cast<std::uint32_t>(tbb::this_task_arena::max_concurrency());
-    const Accel<R> accel(scene);  // two levels when the scene has instances (render/accel.h)
+    // Two levels when the scene has instances (render/accel.h).
+    const Accel<R> accel(scene, sah_build_options(options.bvh_quality));
     const EnvironmentLight environment = make_environment_light(options);
     const LightSampler lights(scene, &environment);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
@@ -173,6 +174,8 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     st.sah_cost = accel.report().sah_cost;
     st.bytes_per_tri = accel.report().bytes_per_tri;
     st.bvh_degenerate = accel.report().degenerate;
+    st.bvh_quality = options.bvh_quality;
+    st.bvh_spatial_splits = accel.report().spatial_splits;
     st.instances = accel.report().instances;
     st.prototypes = accel.report().prototypes;
     st.drawn_triangles = scene.drawn_triangle_count;

@@ -42,6 +42,8 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     const double build_and_render_ms = s.build_ms + s.render_ms;
     j["bvh"] = {{"sah_cost", s.sah_cost}, {"bytes_per_tri", s.bytes_per_tri}, {"degenerate_left_out", s.bvh_degenerate},
                 {"build_threads", s.build_threads},
+                {"quality", s.bvh_quality == BvhQuality::high ? "high" : "fast"},
+                {"spatial_splits", s.bvh_spatial_splits},
                 {"build_share", build_and_render_ms > 0 ? s.build_ms / build_and_render_ms : 0.0}};
     if (s.instances > 0)
         j["instancing"] = {{"instances", s.instances}, {"prototypes", s.prototypes},

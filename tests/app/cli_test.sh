@@ -29,6 +29,9 @@ expect 1 "exists already" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 -
 check "existing output changed" test "$(cksum <"$work/ok.exr")" = "$before"
 expect 0 "wrote" "$scenes/cornell-box.gltf" -o "$work/ok.exr" --spp 1 --width 16 --force
 expect 0 "triangles" --info "$scenes/cornell-box.gltf"
+expect 2 "--bvh-quality" "$scenes/cornell-box.gltf" --bvh-quality best
+expect 0 "wrote" "$scenes/materials.gltf" -o "$work/hq.exr" --spp 1 --width 16 --bvh-quality high --report "$work/hq.json"
+check "the report names the high BVH quality" grep -q '"quality": *"high"' "$work/hq.json"
 # --light-units and --exposure (scene/light_units.h, image/exposure.h).
 expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
 expect 2 "--shading" "$scenes/materials.gltf" --shading blender

@@ -113,5 +113,28 @@ TEST(Render, EveryRecordAgreesWithTheDefaultWithinNoise) {
     EXPECT_GE(others, 1u);
 }
 
+TEST(Render, HighQualityBvhTracesTheSameScene) {
+    // --bvh-quality high (spatial splits) changes the tree, not the surfaces: every ray finds
+    // the same hit unless it ties on a shared edge, so nearly every value is the same bits.
+    for (const char* name : {"materials.gltf", "instanced.gltf"}) {
+        RenderOptions o = small(4, 2);
+        const RenderResult fast = render(scene(name), o);
+        o.bvh_quality = BvhQuality::high;
+        const RenderResult high = render(scene(name), o);
+        EXPECT_EQ(fast.stats.bvh_spatial_splits, 0u);
+        EXPECT_GT(high.stats.bvh_spatial_splits, 0u) << name;
+        ASSERT_EQ(fast.rgb.size(), high.rgb.size());
+        std::size_t same = 0;
+        double a = 0, b = 0;
+        for (std::size_t i = 0; i < fast.rgb.size(); ++i) {
+            same += std::bit_cast<std::uint32_t>(fast.rgb[i]) == std::bit_cast<std::uint32_t>(high.rgb[i]);
+            a += static_cast<double>(fast.rgb[i]);
+            b += static_cast<double>(high.rgb[i]);
+        }
+        EXPECT_GE(same, fast.rgb.size() * 99 / 100) << name;
+        EXPECT_NEAR(b / a, 1.0, 0.005) << name;
+    }
+}
+
 }  // namespace
 }  // namespace tripla
