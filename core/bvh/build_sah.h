@@ -63,9 +63,11 @@ struct SahBuildOptions {
     /// as with presplit. Only the triangle build uses it.
     float spatial_splits = 0.0f;
     /// A node tries spatial splits only when its best object split's children overlap by
-    /// more than this fraction of the root's surface area (the paper's alpha, sec. 4.5,
-    /// which recommends 1e-5).
-    float spatial_alpha = 1e-5f;
+    /// more than this fraction of the root's surface area (the paper's alpha, sec. 4.5).
+    /// 1e-3, not the paper's 1e-5: on 2CylinderEngine and stanford-dragon 1e-5 took 1.8x and
+    /// 2.6x the build time for a binary SAH cost 0.1 % and 0.7 % lower (83.65 against 83.72,
+    /// 47.71 against 48.07; tools/bench_rays/README.md, "Spatial splits").
+    float spatial_alpha = 1e-3f;
 };
 
 struct SahBuildReport {

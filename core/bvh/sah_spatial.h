@@ -38,6 +38,7 @@ namespace tripla::detail::sah {
 struct SpatialGrid {
     float lo[3] = {0, 0, 0};
     float width[3] = {0, 0, 0};
+    float inv_width[3] = {0, 0, 0};
     bool usable[3] = {false, false, false};
     int bins = 0;
 
@@ -48,14 +49,15 @@ struct SpatialGrid {
             // A flat axis (or one whose slabs round to nothing) has no spatial split.
             usable[a] = width[a] > 0.0f && std::isfinite(width[a]) &&
                         plane(a, 1) > box.lo[a] && plane(a, bin_count - 1) < box.hi[a];
+            inv_width[a] = usable[a] ? 1.0f / width[a] : 0.0f;
         }
     }
     float plane(int axis, int k) const noexcept { return lo[axis] + static_cast<float>(k) * width[axis]; }
     /// The slab k with plane(k) <= x < plane(k + 1) (slab 0 and bins - 1 take what is
-    /// beyond): an estimate by division, then corrected against plane() itself, so that
-    /// binning and the planes agree exactly.
+    /// beyond): an estimate, then corrected against plane() itself, so that binning and the
+    /// planes agree exactly.
     int slab(float x, int axis) const noexcept {
-        const float f = (x - lo[axis]) / width[axis];
+        const float f = (x - lo[axis]) * inv_width[axis];
         int k = f >= static_cast<float>(bins - 1) ? bins - 1 : f > 0.0f ? static_cast<int>(f) : 0;
         while (k > 0 && x < plane(axis, k)) --k;
         while (k < bins - 1 && x >= plane(axis, k + 1)) ++k;
