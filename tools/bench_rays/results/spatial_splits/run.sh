@@ -8,10 +8,19 @@ set -e
 cd "$(dirname "$0")/../../../.."
 B=build/release/tools/bench_rays/tripla_bench_rays
 out=tools/bench_rays/results/spatial_splits
-for m in 2CylinderEngine elephant armadillo stanford-dragon; do
+big=/tmp/tripla_big5m.glb
+for m in ${MESHES:-2CylinderEngine elephant armadillo stanford-dragon big5m}; do
   scene=scenes/fetched/$m.glb
+  reps="1 2"
+  if [ $m = big5m ]; then
+    # The 5.4 M-triangle scene of ../release_wide8/run.sh, once (each invocation takes minutes).
+    scene=$big
+    reps=1
+    [ -f $big ] || python3 tools/bench_rays/make_big_scene.py $big scenes/fetched/stanford-dragon.glb \
+        scenes/fetched/elephant.glb scenes/fetched/armadillo.glb scenes/fetched/2CylinderEngine.glb
+  fi
   [ -d /tmp/tripla_rays/$m ] || $B --scene $scene --gen-rays /tmp/tripla_rays/$m --gen-only --validate 16 >/dev/null
-  for rep in 1 2; do
+  for rep in $reps; do
     for sp in 0 0.3; do
       for q in medium high; do
         $B --scene $scene --rays /tmp/tripla_rays/$m --bvh wide8 --isect planes --threads 1 --runs 5 \
