@@ -8,7 +8,6 @@
 #include <string_view>
 #include <vector>
 
-#include "bvh/build_sah.h"
 #include "image/film.h"
 #include "shading/spectrum.h"
 
@@ -82,13 +81,10 @@ struct RenderOptions {
     BvhQuality bvh_quality = BvhQuality::fast;
 };
 
-/// The triangle levels' build options of a BVH quality: high adds spatial splits with a
-/// budget of 30 % more references, the value measured in tools/bench_rays/README.md
-/// ("Spatial splits").
-inline SahBuildOptions sah_build_options(BvhQuality quality) noexcept {
-    SahBuildOptions o;
-    if (quality == BvhQuality::high) o.spatial_splits = 0.3f;
-    return o;
+/// The spatial-split budget of a BVH quality (SahBuildOptions::spatial_splits): high allows
+/// 30 % more references, the value measured in tools/bench_rays/README.md ("Spatial splits").
+constexpr float spatial_split_budget(BvhQuality quality) noexcept {
+    return quality == BvhQuality::high ? 0.3f : 0.0f;
 }
 
 /// The sample indices a render (or a part of one) takes per pixel: sample_count from

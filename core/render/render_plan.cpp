@@ -88,7 +88,7 @@ RenderPlan plan_render(const Scene& scene, const RenderOptions& options) {
     plan.memory.scene = scene_bytes(scene);
     // Unique triangles: a prototype's BVH is built once however many instances draw it.
     // Spatial splits add up to their budget in references, each with its share of the above.
-    const double references = 1.0 + static_cast<double>(sah_build_options(options.bvh_quality).spatial_splits);
+    const double references = 1.0 + static_cast<double>(spatial_split_budget(options.bvh_quality));
     plan.memory.accel = static_cast<std::uint64_t>(static_cast<double>(scene.triangles.size() * kRenderBytesPerTriangle) *
                                                    references) +
                         scene.instances.size() * kRenderBytesPerInstance;

@@ -46,7 +46,9 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     // whatever --threads says (it is a short phase; --threads caps the render).
     const std::uint32_t build_threads = static_cast<std::uint32_t>(tbb::this_task_arena::max_concurrency());
     // Two levels when the scene has instances (render/accel.h).
-    const Accel<R> accel(scene, sah_build_options(options.bvh_quality));
+    SahBuildOptions build_options;
+    build_options.spatial_splits = spatial_split_budget(options.bvh_quality);
+    const Accel<R> accel(scene, build_options);
     const EnvironmentLight environment = make_environment_light(options);
     const LightSampler lights(scene, &environment);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);

@@ -111,16 +111,7 @@ std::vector<PrimRef> refs_of(const std::vector<Triangle>& tris) {
 }
 
 /// Long diagonal triangles in a soup of small ones.
-std::vector<Triangle> slivers_in_soup() {
-    auto tris = test::random_soup(2000, 0.05, 7);
-    test::Rng rng(8);
-    for (int i = 0; i < 200; ++i) {
-        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
-        tris.push_back(Triangle{test::to_float(a), test::to_float(b),
-                                test::to_float(0.5 * (a + b) + rng.uniform_in_cube(0.01))});
-    }
-    return tris;
-}
+std::vector<Triangle> slivers_in_soup() { return test::slivers_in_soup(2000, 0.05, 200, 0.01, 7); }
 
 TEST(Presplit, WithinBudgetInsideTheTriangleBoxAndCoveringEveryTriangle) {
     const auto tris = slivers_in_soup();

@@ -22,14 +22,7 @@ namespace {
 
 /// Long diagonal triangles across a soup of small ones (`slivers` of them).
 std::vector<Triangle> slivers_in_soup(std::size_t soup, int slivers, std::uint64_t seed) {
-    auto tris = test::random_soup(soup, 0.05, seed);
-    test::Rng rng(seed + 1);
-    for (int i = 0; i < slivers; ++i) {
-        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
-        tris.push_back(Triangle{test::to_float(a), test::to_float(b),
-                                test::to_float(0.5 * (a + b) + rng.uniform_in_cube(0.01))});
-    }
-    return tris;
+    return test::slivers_in_soup(soup, 0.05, slivers, 0.01, seed);
 }
 
 bool holds(const Bounds3f& b, const Vec3d& p) {

@@ -26,6 +26,20 @@ inline std::vector<Triangle> random_soup(std::size_t n, double size, std::uint64
     return tris;
 }
 
+/// Long thin diagonal triangles across [-1, 1]^3 (`slivers` of them, each `thickness` wide at
+/// its third vertex) after a random_soup(soup, soup_size, seed): the case pre-splitting and
+/// spatial splits are for.
+inline std::vector<Triangle> slivers_in_soup(std::size_t soup, double soup_size, int slivers, double thickness,
+                                             std::uint64_t seed) {
+    auto tris = random_soup(soup, soup_size, seed);
+    Rng rng(seed + 1);
+    for (int i = 0; i < slivers; ++i) {
+        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
+        tris.push_back(Triangle{to_float(a), to_float(b), to_float(0.5 * (a + b) + rng.uniform_in_cube(thickness))});
+    }
+    return tris;
+}
+
 /// Closed UV sphere of radius r: `rings` x `segments` quads as two triangles each. The two
 /// triangles of each quad at the poles have two coincident vertices: degenerate on purpose.
 inline std::vector<Triangle> uv_sphere(int rings, int segments, double r) {

@@ -134,15 +134,18 @@ TYPED_TEST(Traverse, MatchesBruteForceWithFullSweepAndLargeLeaves) {
 
 /// Long thin triangles across the scene (the case pre-splitting is for), with a soup of small
 /// ones around them.
-std::vector<Triangle> slivers_and_soup(std::uint64_t seed) {
-    auto tris = test::random_soup(1500, 0.1, seed);
-    test::Rng rng(seed + 1);
-    for (int i = 0; i < 300; ++i) {
-        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
-        const Vec3d c = 0.5 * (a + b) + rng.uniform_in_cube(0.02);
-        tris.push_back(Triangle{test::to_float(a), test::to_float(b), test::to_float(c)});
-    }
-    return tris;
+std::vector<Triangle> slivers_and_soup(std::uint64_t seed) { return test::slivers_in_soup(1500, 0.1, 300, 0.02, seed); }
+
+/// The same check on the scene and rays moved far from the origin, where the pieces' outward
+/// rounding works at large coordinates.
+template <class R>
+void expect_matches_brute_force_far_away(std::vector<Triangle> tris, std::vector<Ray> rays, const char* what,
+                                         const SahBuildOptions& options) {
+    const Vec3f offset{4096.0f, -2048.0f, 1024.0f};
+    for (Triangle& t : tris)
+        for (Vec3f* v : {&t.v0, &t.v1, &t.v2}) *v = *v + offset;
+    for (Ray& r : rays) r.o = r.o + offset;
+    expect_matches_brute_force<R>(tris, rays, what, options);
 }
 
 TYPED_TEST(Traverse, MatchesBruteForceWithPresplitTriangles) {
@@ -157,13 +160,7 @@ TYPED_TEST(Traverse, MatchesBruteForceWithPresplitTriangles) {
     const auto rays = test::random_rays(3000, 22);
     const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "slivers", options);
     EXPECT_GT(o.hits, o.rays / 10) << "a fair share of random rays must hit";
-    // Far from the origin: the crossing points' outward rounding at large coordinates.
-    auto far = tris;
-    for (Triangle& t : far)
-        for (Vec3f* v : {&t.v0, &t.v1, &t.v2}) *v = *v + Vec3f{4096.0f, -2048.0f, 1024.0f};
-    auto far_rays = rays;
-    for (Ray& r : far_rays) r.o = r.o + Vec3f{4096.0f, -2048.0f, 1024.0f};
-    expect_matches_brute_force<TypeParam>(far, far_rays, "slivers far from the origin", options);
+    expect_matches_brute_force_far_away<TypeParam>(tris, rays, "slivers far from the origin", options);
 }
 
 TYPED_TEST(Traverse, MatchesBruteForceWithSpatialSplits) {
@@ -180,13 +177,7 @@ TYPED_TEST(Traverse, MatchesBruteForceWithSpatialSplits) {
     const auto rays = test::random_rays(3000, 32);
     const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "spatial slivers", options);
     EXPECT_GT(o.hits, o.rays / 10) << "a fair share of random rays must hit";
-    // Far from the origin: the clip's outward rounding at large coordinates.
-    auto far = tris;
-    for (Triangle& t : far)
-        for (Vec3f* v : {&t.v0, &t.v1, &t.v2}) *v = *v + Vec3f{4096.0f, -2048.0f, 1024.0f};
-    auto far_rays = rays;
-    for (Ray& r : far_rays) r.o = r.o + Vec3f{4096.0f, -2048.0f, 1024.0f};
-    expect_matches_brute_force<TypeParam>(far, far_rays, "spatial slivers far from the origin", options);
+    expect_matches_brute_force_far_away<TypeParam>(tris, rays, "spatial slivers far from the origin", options);
 }
 
 TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {

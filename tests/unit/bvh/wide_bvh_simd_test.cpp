@@ -263,13 +263,7 @@ TYPED_TEST(WideBvhSimd, MatchesBruteForceWithSpatialSplits) {
     using R = typename TypeParam::Record;
     constexpr int W = TypeParam::width;
     if constexpr (R::widens_edges) GTEST_SKIP() << "pieces bound the exact triangle only";
-    auto tris = test::random_soup(1500, 0.1, 41);
-    test::Rng rng(42);
-    for (int i = 0; i < 300; ++i) {
-        const Vec3d a = rng.uniform_in_cube(1.0), b = rng.uniform_in_cube(1.0);
-        tris.push_back(Triangle{test::to_float(a), test::to_float(b),
-                                test::to_float(0.5 * (a + b) + rng.uniform_in_cube(0.02))});
-    }
+    const auto tris = test::slivers_in_soup(1500, 0.1, 300, 0.02, 41);
     SahBuildOptions options;
     options.spatial_splits = 0.5f;
     ASSERT_GT(build_sah(tris, options).tri_ids.size(), tris.size()) << "the slivers must be split";
