@@ -13,6 +13,7 @@
 
 #include "bvh/build_sah.h"
 #include "support/random_geometry.h"
+#include "same_tree.h"
 #include "test_meshes.h"
 
 namespace tripla {
@@ -145,12 +146,9 @@ TEST(Presplit, SameOnAnyThreadCountAndOncePerLeaf) {
     const auto tris = slivers_in_soup();
     SahBuildOptions options;
     options.presplit = 0.3f;
-    tbb::task_arena one(1), two(2);
-    const Bvh a = one.execute([&] { return build_sah(tris, options); });
-    const Bvh b = two.execute([&] { return build_sah(tris, options); });
-    ASSERT_EQ(a.tri_ids, b.tri_ids);
-    ASSERT_EQ(a.nodes.size(), b.nodes.size());
-    EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNode)), 0);
+    Bvh a;
+    test::expect_same_tree_on_one_and_two_threads(tris, options, a);
+    if (HasFatalFailure()) return;
     EXPECT_GT(a.tri_ids.size(), tris.size());
     std::vector<int> in_leaves(tris.size(), 0);
     for (std::size_t i = 0; i < a.nodes.size(); ++i) {

@@ -15,6 +15,7 @@
 #include "bvh/bvh_stats.h"
 #include "geom/triangle_geometry.h"
 #include "support/random_geometry.h"
+#include "same_tree.h"
 #include "test_meshes.h"
 
 namespace tripla {
@@ -109,12 +110,9 @@ TEST(SpatialSplits, SameTreeOnAnyThreadCount) {
     const auto tris = slivers_in_soup(30000, 2000, 11);
     SahBuildOptions options;
     options.spatial_splits = 0.3f;
-    tbb::task_arena one(1), two(2);
-    const Bvh a = one.execute([&] { return build_sah(tris, options); });
-    const Bvh b = two.execute([&] { return build_sah(tris, options); });
-    ASSERT_EQ(a.tri_ids, b.tri_ids);
-    ASSERT_EQ(a.nodes.size(), b.nodes.size());
-    EXPECT_EQ(std::memcmp(a.nodes.data(), b.nodes.data(), a.nodes.size() * sizeof(BvhNode)), 0);
+    Bvh a;
+    test::expect_same_tree_on_one_and_two_threads(tris, options, a);
+    if (HasFatalFailure()) return;
     EXPECT_GT(a.tri_ids.size(), tris.size());
 }
 
