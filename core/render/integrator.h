@@ -109,19 +109,7 @@ public:
         // Mask cut-outs a ray may pass before it counts as stuck (each one is a surface).
         constexpr int max_pass_through = 64;
         int pass_through = 0;
-        VertexDraws draws;
-        bool drawn = false;  // draws holds the next vertex's values (kept across pass-throughs)
         for (std::uint32_t depth = 0;;) {
-            // The vertex's draws are made before its ray is traced, though they are used only
-            // after: they depend on the pattern number alone, not on the hit, so the sampler's
-            // dependent chains (sampling/sobol_block.h) run while the traversal does instead
-            // of stalling the BSDF and light sampling that wait for them. Same patterns in the
-            // same order as drawing each where it is used (Russian roulette's from depth 3), so
-            // the same values; unused when the path ends at this vertex.
-            if (!drawn) {
-                draws = timer.sample([&] { return make_vertex_draws(sampler, depth + 1 >= kRouletteDepth); });
-                drawn = true;
-            }
             TraceHit th;
             std::uint32_t tri = 0, instance = kNoInstance;
             if (!timer.trace([&] { return accel_.closest(ray, th, tri, instance); })) {
@@ -170,11 +158,9 @@ public:
 
             const B bsdf(params);
             const Vec3f wo_local = sf.frame.to_local(wo);
-            drawn = false;
-            sample_lights(sh, sf, bsdf, wo_local, throughput, draws.light_select, draws.light_point, counters, L,
-                          timer);
+            sample_lights(sh, sf, bsdf, wo_local, throughput, sampler, counters, L, timer);
 
-            const Vec3f u = draws.bsdf;
+            const Vec3f u = timer.sample([&] { return sampler.get_3d(); });
             const BsdfSample bs = bsdf.sample(wo_local, {u.x, u.y}, u.z);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) break;
             const Vec3f wi = sf.frame.to_world(bs.wi);
@@ -187,9 +173,9 @@ public:
             prev_bsdf_pdf = bs.pdf;
             prev_delta = bs.is_delta;
             prev_p = sh.point.p;
-            if (depth >= kRouletteDepth) {
+            if (depth >= 3) {
                 const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
-                if (draws.roulette >= survive) break;
+                if (timer.sample([&] { return sampler.get_1d(); }) >= survive) break;
                 throughput = throughput / survive;
             }
             ray = Ray{offset_ray_origin_normalized(sh.point, sh.spawn_normal, wi), 0.0f, wi, INFINITY};
@@ -203,27 +189,6 @@ public:
     }
 
 private:
-    /// Russian roulette starts at the vertex of this depth (counted from 1 at the first hit).
-    static constexpr std::uint32_t kRouletteDepth = 3;
-
-    /// One path vertex's sampler draws, in the order the vertex uses them.
-    struct VertexDraws {
-        Vec2f light_select, light_point;  ///< next-event estimation: which light, where on it
-        Vec3f bsdf;                       ///< the BSDF's direction (x, y) and lobe choice (z)
-        float roulette = 0;               ///< Russian roulette (drawn only from kRouletteDepth)
-    };
-
-    /// Both light draws are made whether or not there are lights, so the sampler's dimensions
-    /// line up for every path.
-    static VertexDraws make_vertex_draws(SobolSampler& sampler, bool roulette) noexcept {
-        VertexDraws d;
-        d.light_select = sampler.get_2d();
-        d.light_point = sampler.get_2d();
-        d.bsdf = sampler.get_3d();
-        if (roulette) d.roulette = sampler.get_1d();
-        return d;
-    }
-
     /// An escaped ray's environment radiance, MIS-weighted against NEE's environment samples.
     void add_environment(Vec3f d, Spectrum throughput, bool prev_delta, float prev_bsdf_pdf,
                          Spectrum& L) const noexcept {
@@ -242,8 +207,12 @@ private:
     /// unless the light is a delta light.
     template <class Timer>
     void sample_lights(const SurfaceHit& sh, const ShadingFrame& sf, const B& bsdf, Vec3f wo_local,
-                       Spectrum throughput, Vec2f u_select, Vec2f u_point, PathCounters& counters,
+                       Spectrum throughput, SobolSampler& sampler, PathCounters& counters,
                        Spectrum& L, Timer& timer) const {
+        // Both draws are made whether or not there are lights, so the sampler's dimensions
+        // line up for every path.
+        const Vec2f u_select = timer.sample([&] { return sampler.get_2d(); });
+        const Vec2f u_point = timer.sample([&] { return sampler.get_2d(); });
         LightSample ls;
         if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
         const Vec3f wi_local = sf.frame.to_local(ls.wi);
