@@ -152,12 +152,18 @@ inline void spatial_bin_range(std::span<const Triangle> triangles, const PrimRef
             if (v[2][a] < v[1][a]) std::swap(v[1], v[2]);
             if (v[1][a] < v[0][a]) std::swap(v[0], v[1]);
             const Bounds3f ref_box{r.lo, r.hi};
+            // Each interior plane bounds two slabs: its cross-section is made once, as the
+            // upper face of slab k and then the lower face of slab k + 1 (box unions are exact
+            // min / max, so the pieces are those of making it twice).
+            Bounds3f lower_face;
+            add_cross_section(lower_face, v[0], v[1], v[2], a, r.lo[a]);
             for (int k = first; k <= last; ++k) {
                 const float slab_lo = k == first ? r.lo[a] : grid.plane(a, k);
                 const float slab_hi = k == last ? r.hi[a] : grid.plane(a, k + 1);
-                Bounds3f piece;
-                add_cross_section(piece, v[0], v[1], v[2], a, slab_lo);
-                add_cross_section(piece, v[0], v[1], v[2], a, slab_hi);
+                Bounds3f upper_face;
+                add_cross_section(upper_face, v[0], v[1], v[2], a, slab_hi);
+                Bounds3f piece = bounds_union(lower_face, upper_face);
+                lower_face = upper_face;
                 for (const Vec3f& p : v)
                     if (p[a] > slab_lo && p[a] < slab_hi) piece = expand(piece, p);
                 for (int d = 0; d < 3; ++d) {
