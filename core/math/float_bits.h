@@ -1,6 +1,6 @@
 #pragma once
-/// Bit-level float helpers: next float up/down, ulp distance, a branch-free select, and a float
-/// rounding that the GCC 12 SLP vectorizer cannot undo. All functions are pure and thread safe.
+/// Bit-level float helpers: next float up/down, ulp distance, and a float rounding that the
+/// GCC 12 SLP vectorizer cannot undo. All functions are pure and thread safe.
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -38,15 +38,6 @@ inline float next_float_down(float v) noexcept {
     std::uint32_t bits = std::bit_cast<std::uint32_t>(v);
     bits = (bits >> 31) != 0 ? bits + 1 : bits - 1;
     return std::bit_cast<float>(bits);
-}
-
-/// c ? a : b by bit masks, for a condition the branch predictor cannot learn (a coin flip per
-/// call): GCC 12 compiles the ternary of floats to a branch, even duplicating the code after
-/// it. Returns a's or b's exact bits (NaN payloads and signed zeros included).
-inline float select_without_branch(bool c, float a, float b) noexcept {
-    const std::uint32_t mask = 0u - static_cast<std::uint32_t>(c);
-    return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) |
-                                (std::bit_cast<std::uint32_t>(b) & ~mask));
 }
 
 /// Number of representable floats between a and b (0 when equal; +0 and -0 are equal).

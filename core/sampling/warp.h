@@ -10,7 +10,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "math/float_bits.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 
@@ -30,14 +29,14 @@ inline Vec2f sample_uniform_disk_concentric(Vec2f u) noexcept {
     const float ox = 2.0f * u.x - 1.0f;
     const float oy = 2.0f * u.y - 1.0f;
     if (ox == 0.0f && oy == 0.0f) return {0.0f, 0.0f};
-    // The octant test is a coin flip for uniform u, so a branch on it mispredicts half the
-    // time (the costliest lines of the path integrator's own body, issue 13): both cases
-    // are one quotient and selects, the same operations on the same values as
-    // r = ox, theta = (pi / 4) (oy / ox) and r = oy, theta = pi / 2 - (pi / 4) (ox / oy).
-    const bool x_major = std::abs(ox) > std::abs(oy);
-    const float r = select_without_branch(x_major, ox, oy);
-    const float quarter = (kPi / 4.0f) * (select_without_branch(x_major, oy, ox) / r);
-    const float theta = select_without_branch(x_major, quarter, (kPi / 2.0f) - quarter);
+    float r, theta;
+    if (std::abs(ox) > std::abs(oy)) {
+        r = ox;
+        theta = (kPi / 4.0f) * (oy / ox);
+    } else {
+        r = oy;
+        theta = (kPi / 2.0f) - (kPi / 4.0f) * (ox / oy);
+    }
     return {r * std::cos(theta), r * std::sin(theta)};
 }
 inline constexpr float uniform_disk_pdf() noexcept { return kInvPi; }
