@@ -10,9 +10,19 @@ include(GoogleTest)
 # machine cannot make it fail; a hang still fails.
 option(TRIPLA_TESTS_PER_EXECUTABLE "One ctest entry per test executable (sanitize preset)" OFF)
 
-# tripla_add_tests(<name> LABEL <quick|slow|regression> TIMEOUT <s> SOURCES <files...>)
+# tripla_add_tests(<name> LABEL <quick|slow|regression> TIMEOUT <s>
+#                  [SANITIZED_SUBSET <gtest filter> | NOT_SANITIZED] SOURCES <files...>)
+# The statistical suites repeat one render path at many samples, seeds and offsets; a
+# sanitizer finds a memory or UB error on a path, not on its thousandth sample, and these
+# suites were most of the sanitized suite's time (CI, tests/fuzz/README.md). So under
+# TRIPLA_TESTS_PER_EXECUTABLE a suite may run only SANITIZED_SUBSET, the TESTs that take each
+# of its paths once, or (NOT_SANITIZED) not at all when its code is the quick suites' code;
+# the GCC `ci` workflow always runs every TEST.
 function(tripla_add_tests name)
-    cmake_parse_arguments(arg "" "LABEL;TIMEOUT" "SOURCES" ${ARGN})
+    cmake_parse_arguments(arg "NOT_SANITIZED" "LABEL;TIMEOUT;SANITIZED_SUBSET" "SOURCES" ${ARGN})
+    if(TRIPLA_TESTS_PER_EXECUTABLE AND arg_NOT_SANITIZED)
+        return()
+    endif()
     add_executable(${name} ${arg_SOURCES})
     # stdc++ right after GoogleTest: Debian's libgtest.a refers to std::string members that
     # GCC 12 in C++20 mode also emits, weak, into every object of tripla_core; unless the
@@ -21,7 +31,13 @@ function(tripla_add_tests name)
     target_link_libraries(${name} PRIVATE tripla_core tripla_test_support tripla_warnings
                                           GTest::gtest GTest::gtest_main stdc++)
     if(TRIPLA_TESTS_PER_EXECUTABLE)
-        add_test(NAME ${name} COMMAND ${name})
+        if(arg_SANITIZED_SUBSET)
+            add_test(NAME ${name} COMMAND ${name} --gtest_filter=${arg_SANITIZED_SUBSET})
+            # A subset that selects nothing (a renamed TEST) exits 0: fail it instead.
+            set_tests_properties(${name} PROPERTIES FAIL_REGULAR_EXPRESSION "\\[==========\\] 0 tests from")
+        else()
+            add_test(NAME ${name} COMMAND ${name})
+        endif()
         set_tests_properties(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 1500)
         return()
     endif()

@@ -17,10 +17,18 @@ target_sources(tripla_regression_support PRIVATE scene_edit.cpp)
 
 # Each TEST is its own process under ctest, so every test renders what it needs; the
 # slowest (materials at 256 spp) takes a few seconds on 2 cores.
-tripla_add_tests(tripla_tests_regression LABEL regression TIMEOUT 300 SOURCES regression_test.cpp)
+# Sanitized (tests/CMakeLists.txt): every case once with the default record and with the
+# projection record; the other records, seeds and biased renders take the same paths.
+tripla_add_tests(tripla_tests_regression LABEL regression TIMEOUT 300
+    SANITIZED_SUBSET "Cases/ImageRegression.MatchesItsReference/*_planes:Cases/ImageRegression.MatchesItsReference/*_projection"
+    SOURCES regression_test.cpp)
 target_link_libraries(tripla_tests_regression PRIVATE tripla_regression_support)
 
-tripla_add_tests(tripla_tests_render_statistics LABEL slow TIMEOUT 300 SOURCES statistics_test.cpp)
+# Sanitized: every case moved 1e4 times its size away, with the default and the local-origin
+# record (the one made for far scenes); the rest is the same paths at more samples.
+tripla_add_tests(tripla_tests_render_statistics LABEL slow TIMEOUT 300
+    SANITIZED_SUBSET "Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes:Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes_local"
+    SOURCES statistics_test.cpp)
 target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_support)
 
 # Blender's exports against Cycles (blender_case.h; README.md, "Blender scenes"). The files
@@ -30,5 +38,9 @@ if(TRIPLA_TEST_SCOPE STREQUAL "all")
     add_executable(tripla_blender_match blender_match.cpp)
     target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
 endif()
-tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300 SOURCES blender_test.cpp)
+# Sanitized: every export loaded and rendered once, and the instancing check; the bias
+# checks render the same exports again with one thing changed.
+tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300
+    SANITIZED_SUBSET "Exports/BlenderScenes.MatchCycles/*:BlenderInstancing.*"
+    SOURCES blender_test.cpp)
 target_link_libraries(tripla_tests_blender PRIVATE tripla_regression_support)
