@@ -13,8 +13,8 @@ packages=(
     # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
     assimp-testmodels
     # clang 14 with libFuzzer and the sanitizer runtimes: the test command's second build
-    # (the sanitize-ci preset: the untrusted-input paths under ASan + UBSan, and the fuzz
-    # targets; tests/fuzz/README.md). About 40 MB of packages (apt-cache show).
+    # (the sanitize-ci preset: the test suite under ASan + UBSan, and the fuzz targets;
+    # tests/fuzz/README.md). About 40 MB of packages (apt-cache show).
     clang-14 libclang-rt-14-dev
 )
 # --fuzz: also clang-format-14 (the committed .clang-format); clang 14 itself is installed
