@@ -41,18 +41,22 @@ struct SpatialGrid {
     float inv_width[3] = {0, 0, 0};
     bool usable[3] = {false, false, false};
     int bins = 0;
+    /// plane(axis, k) for k in [0, bins], made once per node: binning reads each several times
+    /// per reference (the same values as computing them there).
+    float planes[3][max_bins + 1] = {};
 
     SpatialGrid(const Bounds3f& box, int bin_count) : bins(bin_count) {
         for (int a = 0; a < 3; ++a) {
             lo[a] = box.lo[a];
             width[a] = (box.hi[a] - box.lo[a]) / static_cast<float>(bin_count);
+            for (int k = 0; k <= bin_count; ++k) planes[a][k] = lo[a] + static_cast<float>(k) * width[a];
             // A flat axis (or one whose slabs round to nothing) has no spatial split.
             usable[a] = width[a] > 0.0f && std::isfinite(width[a]) &&
                         plane(a, 1) > box.lo[a] && plane(a, bin_count - 1) < box.hi[a];
             inv_width[a] = usable[a] ? 1.0f / width[a] : 0.0f;
         }
     }
-    float plane(int axis, int k) const noexcept { return lo[axis] + static_cast<float>(k) * width[axis]; }
+    float plane(int axis, int k) const noexcept { return planes[axis][k]; }
     /// The slab k with plane(k) <= x < plane(k + 1) (slab 0 and bins - 1 take what is
     /// beyond): an estimate, then corrected against plane() itself, so that binning and the
     /// planes agree exactly.
