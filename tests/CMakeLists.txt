@@ -31,14 +31,14 @@ function(tripla_add_tests name)
     target_link_libraries(${name} PRIVATE tripla_core tripla_test_support tripla_warnings
                                           GTest::gtest GTest::gtest_main stdc++)
     if(TRIPLA_TESTS_PER_EXECUTABLE)
+        set(subset "")
         if(arg_SANITIZED_SUBSET)
-            add_test(NAME ${name} COMMAND ${name} --gtest_filter=${arg_SANITIZED_SUBSET})
-            # A subset that selects nothing (a renamed TEST) exits 0: fail it instead.
-            set_tests_properties(${name} PROPERTIES FAIL_REGULAR_EXPRESSION "\\[==========\\] 0 tests from")
-        else()
-            add_test(NAME ${name} COMMAND ${name})
+            set(subset --gtest_filter=${arg_SANITIZED_SUBSET})
         endif()
-        set_tests_properties(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 1500)
+        add_test(NAME ${name} COMMAND ${name} ${subset})
+        # A subset that selects nothing (a renamed TEST) would exit 0: fail it instead.
+        set_tests_properties(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 1500
+                                                FAIL_REGULAR_EXPRESSION "\\[==========\\] 0 tests from")
         return()
     endif()
     gtest_discover_tests(${name}
