@@ -2,6 +2,17 @@
 # own ctest entry (gtest_discover_tests) with a label and a timeout.
 include(GoogleTest)
 
+# The test sources compile at -O2 in Release builds (the `ci` preset), not CMake's -O3: they
+# were 58 % of the `ci` build's compile time, and GCC 12 at -O3 took 58 s of CPU on
+# unit/bvh/wide_bvh_simd_test.cpp against 33 s at -O2. What they test keeps the shipped
+# level, because tripla_core, the app and the tools are compiled outside this directory at
+# -O3 (which the traversal needs: the release bench's primary rays ran 0.85 of Embree at -O2
+# against 1.06 at -O3, tools/bench_rays/README.md). Header templates a test instantiates
+# itself (a traversal over a record) are compiled at -O2 in that test; with -ffp-contract=off
+# and no fast-math the two levels give the same IEEE results, except where GCC 12's -O3 SLP
+# miscompile strikes (shared/numerics, fact 2), which -O2 avoids.
+add_compile_options($<$<CONFIG:Release>:-O2>)
+
 # TRIPLA_TESTS_PER_EXECUTABLE (the sanitize presets): one ctest entry per test executable,
 # which runs all its TESTs in one process, instead of one entry per TEST. Under ASan each
 # process starts slowly and builds its shared fixtures (exact references, meshes, BVHs) again;
