@@ -10,7 +10,8 @@ include(GoogleTest)
 # against 1.06 at -O3, tools/bench_rays/README.md). Header templates a test instantiates
 # itself (a traversal over a record) are compiled at -O2 in that test; with -ffp-contract=off
 # and no fast-math the two levels give the same IEEE results, except where GCC 12's -O3 SLP
-# miscompile strikes (shared/numerics, fact 2), which -O2 avoids.
+# miscompile strikes (shared/numerics, fact 2), which -O2 avoids. The test that guards
+# against that miscompile compiles at -O3, where it can fail (unit/math/CMakeLists.txt).
 add_compile_options($<$<CONFIG:Release>:-O2>)
 
 # TRIPLA_TESTS_PER_EXECUTABLE (the sanitize presets): one ctest entry per test executable,

@@ -9,11 +9,10 @@ endif()
 add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
                                 ${PROJECT_SOURCE_DIR}/tests/unit/scene/lsan_suppressions.cpp)
 add_executable(tripla_fuzz_exr_part fuzz_exr_part.cpp)
-# The app sources that parse_cli calls (cli.cpp; env_option.cpp: --env, issue 18).
-add_executable(tripla_fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/app/cli.cpp ${PROJECT_SOURCE_DIR}/app/env_option.cpp)
-target_include_directories(tripla_fuzz_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
-target_compile_definitions(tripla_fuzz_cli PRIVATE TRIPLA_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
-target_link_libraries(tripla_fuzz_cli PRIVATE CLI11::CLI11)
+# parse_cli and --env's reader: tripla's own objects (app/CMakeLists.txt, tripla_cli, which
+# carries libFuzzer's coverage in this build).
+add_executable(tripla_fuzz_cli fuzz_cli.cpp)
+target_link_libraries(tripla_fuzz_cli PRIVATE tripla_cli)
 foreach(target tripla_fuzz_gltf tripla_fuzz_exr_part tripla_fuzz_cli)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
