@@ -10,6 +10,11 @@
 
 namespace tripla {
 
+/// The frame's functions and make_shading_frame are inlined by force: the path integrator's
+/// `radiance` is so large that GCC stops inlining into it and called even to_local (three
+/// dot products) out of line, and every call spills the caller's live vector registers
+/// (all caller-saved). Forced, with emitted_radiance (render/surface.h), a 4-spp Cornell
+/// render ran 4.3 % fewer instructions, to the same image (issue 13; README, "Performance").
 struct Frame {
     Vec3f x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
 
@@ -17,7 +22,7 @@ struct Frame {
     /// branchless, and unlike Frisvad 2012 it stays accurate as n.z -> -1, because the sign
     /// is taken from n.z so the division 1 / (sign + n.z) never cancels —
     /// tests/unit/shading/frame_test.cpp, Frame.OrthonormalNearPoles.
-    static Frame from_z(Vec3f n) noexcept {
+    [[gnu::always_inline]] static Frame from_z(Vec3f n) noexcept {
         const float sign = std::copysign(1.0f, n.z);
         const float a = -1.0f / (sign + n.z);
         const float b = n.x * n.y * a;
@@ -28,8 +33,12 @@ struct Frame {
         return f;
     }
 
-    Vec3f to_local(Vec3f w) const noexcept { return {dot(w, x), dot(w, y), dot(w, z)}; }
-    Vec3f to_world(Vec3f w) const noexcept { return w.x * x + w.y * y + w.z * z; }
+    [[gnu::always_inline]] Vec3f to_local(Vec3f w) const noexcept {
+        return {dot(w, x), dot(w, y), dot(w, z)};
+    }
+    [[gnu::always_inline]] Vec3f to_world(Vec3f w) const noexcept {
+        return w.x * x + w.y * y + w.z * z;
+    }
 };
 
 /// n flipped, if needed, to the side of v (dot(result, v) >= 0).
@@ -49,7 +58,7 @@ struct ShadingFrame {
 
 /// Builds the ShadingFrame for outgoing direction wo (world space, pointing away from the
 /// surface; any length > 0). ng must be unit length; ns unit length or zero (no normal).
-inline ShadingFrame make_shading_frame(Vec3f ns, Vec3f ng, Vec3f wo) noexcept {
+[[gnu::always_inline]] inline ShadingFrame make_shading_frame(Vec3f ns, Vec3f ng, Vec3f wo) noexcept {
     ShadingFrame s;
     s.ng = face_forward(ng, wo);
     const bool usable = is_finite(ns) && dot(ns, ns) > 0.5f;  // unit or zero by contract

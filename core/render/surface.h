@@ -61,19 +61,20 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uin
 /// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
 /// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the
 /// winding's side) unless the material is double sided.
-/// Inline for the common case, a surface that emits nothing (every path vertex asks).
+/// Inline for the common case, a surface that emits nothing (every path vertex asks); by
+/// force, as Frame's functions (math/frame.h): GCC called it out of line from `radiance`.
 Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
                                      Vec3f wo) noexcept;
-inline Spectrum emitted_radiance(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
-                                 Vec3f wo) noexcept {
+[[gnu::always_inline]] inline Spectrum emitted_radiance(
+    const Scene& scene, const Material& m, TexCoord uv, Vec3f ng, Vec3f wo) noexcept {
     if (!m.is_emissive()) return {};
     return emitted_radiance_of_emitter(scene, m, uv, ng, wo);
 }
 /// The same with every uv set, so the emissive texture reads its own set and transform.
 Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng,
                                      Vec3f wo) noexcept;
-inline Spectrum emitted_radiance(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng,
-                                 Vec3f wo) noexcept {
+[[gnu::always_inline]] inline Spectrum emitted_radiance(
+    const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f ng, Vec3f wo) noexcept {
     if (!m.is_emissive()) return {};
     return emitted_radiance_of_emitter(scene, m, uvs, ng, wo);
 }
