@@ -6,9 +6,10 @@ include(GoogleTest)
 # were 58 % of the `ci` build's compile time, and GCC 12 at -O3 took 58 s of CPU on
 # unit/bvh/wide_bvh_simd_test.cpp against 33 s at -O2. What they test keeps the shipped
 # level, because tripla_core, the app and the tools are compiled outside this directory at
-# -O3 (which the traversal needs: the release bench's primary rays ran 0.85 of Embree at -O2
-# against 1.06 at -O3, tools/bench_rays/README.md). Header templates a test instantiates
-# itself (a traversal over a record) are compiled at -O2 in that test; with -ffp-contract=off
+# -O3 (which the traversal needs: the release bench's primary rays on the dragon ran 0.85 of
+# Embree at -O2 against 1.06 at -O3; tests/fuzz/README.md, "CI"). Header templates a test
+# instantiates itself (a traversal over a record) are compiled at -O2 in that test, and the
+# linker may keep that copy for the core's calls in the test binary too; with -ffp-contract=off
 # and no fast-math the two levels give the same IEEE results, except where GCC 12's -O3 SLP
 # miscompile strikes (shared/numerics, fact 2), which -O2 avoids. The test that guards
 # against that miscompile compiles at -O3, where it can fail (unit/math/CMakeLists.txt).
