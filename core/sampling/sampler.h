@@ -263,14 +263,18 @@ public:
         }
     }
 
-    float get_1d() noexcept { return draw()[0]; }
-    Vec2f get_2d() noexcept {
+    /// The draws are inlined by force: GCC called them out of line from the integrator's
+    /// large `radiance`, a call and its register spills around a body of a compare and two
+    /// or three loads (fill_block, the slow path, stays a call). A 4-spp Cornell render ran
+    /// 2.0 % fewer instructions, to the same image (issue 13; README, "Speed").
+    [[gnu::always_inline]] float get_1d() noexcept { return draw()[0]; }
+    [[gnu::always_inline]] Vec2f get_2d() noexcept {
         const float* v = draw();
         return {v[0], v[1]};
     }
     /// Components 0 and 1 are the (0,2)-stratified pair (put the 2D part of a 3D draw, such
     /// as a BSDF direction, there, and the 1D lobe choice in z).
-    Vec3f get_3d() noexcept {
+    [[gnu::always_inline]] Vec3f get_3d() noexcept {
         const float* v = draw();
         return {v[0], v[1], v[2]};
     }
