@@ -14,7 +14,7 @@ namespace tripla {
 /// `radiance` is so large that GCC stops inlining into it and called even to_local (three
 /// dot products) out of line, and every call spills the caller's live vector registers
 /// (all caller-saved). Forced, with emitted_radiance (render/surface.h), a 4-spp Cornell
-/// render ran 4.3 % fewer instructions, to the same image (issue 13; README, "Performance").
+/// render ran 4.3 % fewer instructions, to the same image (issue 13; README, "Speed").
 struct Frame {
     Vec3f x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
 
