@@ -11,4 +11,4 @@ if(TRIPLA_FUZZ)
 endif()
 
 add_executable(tripla main.cpp merge_command.cpp output.cpp progress.cpp signals.cpp)
-target_link_libraries(tripla PRIVATE tripla_cli tripla_core tripla_warnings CLI11::CLI11)
+target_link_libraries(tripla PRIVATE tripla_cli tripla_warnings)  # tripla_cli brings the core and CLI11
