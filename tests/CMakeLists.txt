@@ -14,6 +14,15 @@ include(GoogleTest)
 # miscompile strikes (shared/numerics, fact 2), which -O2 avoids. The test that guards
 # against that miscompile compiles at -O3, where it can fail (unit/math/CMakeLists.txt).
 add_compile_options($<$<CONFIG:Release>:-O2>)
+# Unity build: each test executable compiles as one translation unit (the float_bits test,
+# at its own -O3, alone), so GoogleTest, the core's headers and the templates the files share
+# are parsed and instantiated once per executable rather than once per file. Rebuilding the
+# `ci` build's test objects took 748 s of CPU before and 535 s after (GCC 12, -j2, AMD EPYC,
+# 2 cores; `find build/ci/tests -name '*.o' -delete && time cmake --build build/ci -j2`).
+# A test file therefore keeps its file-local names distinct from its neighbours' and shares
+# common helpers through a header (support/infinity.h, unit/bvh/bvh_checks.h).
+set(CMAKE_UNITY_BUILD ON)
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 
 # TRIPLA_TESTS_PER_EXECUTABLE (the sanitize presets): one ctest entry per test executable,
 # which runs all its TESTs in one process, instead of one entry per TEST. Under ASan each

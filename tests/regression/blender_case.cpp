@@ -16,7 +16,7 @@ namespace {
 // mean_ratio are here a systematic tripla-vs-Cycles distance (the material model), the
 // same for every seed (max within 3 % of the mean), so they get 1.25 x the largest value:
 // the regression cases' 2 x is for noise, which would only widen the gate here.
-constexpr BlenderCase kCases[] = {
+constexpr BlenderCase kBlenderCases[] = {
     {"product", "product.glb", "product", LightUnits::photometric, {2.7e-2, 7.0e-3, 1.01e-1}},
     {"textured", "textured.glb", "textured", LightUnits::photometric, {3.2e-2, 2.4e-2, 6.2e-2}},
     // The same scene exported in Blender's "Unitless" and "Raw" lighting modes: the same
@@ -48,10 +48,10 @@ constexpr BlenderCase kCases[] = {
 
 }  // namespace
 
-std::span<const BlenderCase> blender_cases() { return kCases; }
+std::span<const BlenderCase> blender_cases() { return kBlenderCases; }
 
 const BlenderCase& find_blender_case(std::string_view name) {
-    for (const BlenderCase& c : kCases)
+    for (const BlenderCase& c : kBlenderCases)
         if (c.name == name) return c;
     throw std::invalid_argument("no Blender case named " + std::string(name));
 }

@@ -13,19 +13,14 @@
 
 #include "bvh/bvh_stats.h"
 #include "geom/triangle_geometry.h"
+#include "bvh_checks.h"
 #include "test_meshes.h"
 
 namespace tripla {
 namespace {
 
-Bounds3f triangle_bounds(const Triangle& t) {
-    return bounds_union(Bounds3f{t.v0}, bounds_union(Bounds3f{t.v1}, Bounds3f{t.v2}));
-}
-
-bool inside(const Bounds3f& inner, const Bounds3f& outer) {
-    return inner.lo.x >= outer.lo.x && inner.lo.y >= outer.lo.y && inner.lo.z >= outer.lo.z &&
-           inner.hi.x <= outer.hi.x && inner.hi.y <= outer.hi.y && inner.hi.z <= outer.hi.z;
-}
+using test::inside;
+using test::triangle_bounds;
 
 /// Checks every structural invariant; returns the number of failures (each is reported).
 void expect_valid(const Bvh& bvh, const std::vector<Triangle>& tris,

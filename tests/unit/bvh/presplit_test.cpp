@@ -14,33 +14,22 @@
 #include "bvh/build_sah.h"
 #include "support/random_geometry.h"
 #include "same_tree.h"
+#include "bvh_checks.h"
 #include "test_meshes.h"
 
 namespace tripla {
 namespace {
 
+using test::holds;
+using test::inside;
+using test::triangle_bounds;
+
 using detail::sah::PrimRef;
-
-Bounds3f box_of(const Triangle& t) {
-    return bounds_union(Bounds3f{t.v0}, bounds_union(Bounds3f{t.v1}, Bounds3f{t.v2}));
-}
-
-bool holds(const Bounds3f& b, const Vec3d& p) {
-    for (int a = 0; a < 3; ++a)
-        if (p[a] < static_cast<double>(b.lo[a]) || p[a] > static_cast<double>(b.hi[a])) return false;
-    return true;
-}
-
-bool inside(const Bounds3f& inner, const Bounds3f& outer) {
-    for (int a = 0; a < 3; ++a)
-        if (inner.lo[a] < outer.lo[a] || inner.hi[a] > outer.hi[a]) return false;
-    return true;
-}
 
 /// Points of t (in double, barycentric grid plus the edges' crossings of the plane, computed
 /// exactly enough in long double) on each side of the plane must lie in that side's box.
 void expect_pieces_hold_triangle(const Triangle& t, int axis, float plane, const char* what) {
-    const Bounds3f box = box_of(t);
+    const Bounds3f box = triangle_bounds(t);
     Bounds3f left, right;
     detail::sah::split_piece(t, box, axis, plane, left, right);
     ASSERT_FALSE(is_empty(left)) << what;
@@ -89,7 +78,7 @@ TEST(Presplit, PiecesHoldTheirSideOfTheTriangle) {
                    test::to_float(offset + rng.uniform_in_cube(size))};
         if (i % 5 == 0) t.v2 = test::to_float(0.5 * (Vec3d(t.v0) + Vec3d(t.v1)) + rng.uniform_in_cube(1e-4 * size));  // sliver
         const int axis = i % 3;
-        const Bounds3f b = box_of(t);
+        const Bounds3f b = triangle_bounds(t);
         const float plane = static_cast<float>(rng.uniform(static_cast<double>(b.lo[axis]), static_cast<double>(b.hi[axis])));
         if (!(plane > b.lo[axis] && plane < b.hi[axis])) continue;
         expect_pieces_hold_triangle(t, axis, plane, "random");
@@ -105,7 +94,7 @@ TEST(Presplit, PlaneThroughAVertex) {
 std::vector<PrimRef> refs_of(const std::vector<Triangle>& tris) {
     std::vector<PrimRef> refs;
     for (std::uint32_t i = 0; i < tris.size(); ++i) {
-        const Bounds3f b = box_of(tris[i]);
+        const Bounds3f b = triangle_bounds(tris[i]);
         refs.push_back(PrimRef{b.lo, i, b.hi, 0});
     }
     return refs;
@@ -131,7 +120,7 @@ TEST(Presplit, WithinBudgetInsideTheTriangleBoxAndCoveringEveryTriangle) {
             ++seen[r.id];
             const Bounds3f b{r.lo, r.hi};
             EXPECT_FALSE(is_empty(b));
-            EXPECT_TRUE(inside(b, box_of(tris[r.id]))) << "triangle " << r.id;
+            EXPECT_TRUE(inside(b, triangle_bounds(tris[r.id]))) << "triangle " << r.id;
             area_after += static_cast<double>(surface_area(b));
         }
         for (std::size_t i = 0; i < tris.size(); ++i) EXPECT_GE(seen[i], 1) << "triangle " << i;

@@ -16,20 +16,17 @@
 #include "geom/triangle_geometry.h"
 #include "support/random_geometry.h"
 #include "same_tree.h"
+#include "bvh_checks.h"
 #include "test_meshes.h"
 
 namespace tripla {
 namespace {
 
+using test::holds;
+
 /// Long diagonal triangles across a soup of small ones (`slivers` of them).
 std::vector<Triangle> slivers_in_soup(std::size_t soup, int slivers, std::uint64_t seed) {
     return test::slivers_in_soup(soup, 0.05, slivers, 0.01, seed);
-}
-
-bool holds(const Bounds3f& b, const Vec3d& p) {
-    for (int a = 0; a < 3; ++a)
-        if (p[a] < static_cast<double>(b.lo[a]) || p[a] > static_cast<double>(b.hi[a])) return false;
-    return true;
 }
 
 /// Per triangle, the boxes of the leaves that hold it.

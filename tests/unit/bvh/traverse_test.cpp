@@ -15,11 +15,14 @@
 #include "bvh/leaf_records.h"
 #include "geom/records.h"
 #include "scene/gltf_load.h"
+#include "bvh_checks.h"
 #include "test_meshes.h"
 #include "support/record_types.h"
 
 namespace tripla {
 namespace {
+
+using test::Outcome;
 
 template <class R>
 class Traverse : public ::testing::Test {};
@@ -33,13 +36,6 @@ std::vector<R> direct_records(const std::vector<Triangle>& tris) {
     for (const auto& t : tris) records.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
     return records;
 }
-
-struct Outcome {
-    std::size_t rays = 0, hits = 0, ties = 0;
-    /// Rays whose brute-force hit a widening record accepts only through its bound, outside
-    /// the triangle's box, which the BVH culls (widened_hit_culled, bvh/brute_force.h).
-    std::size_t widened_culled = 0;
-};
 
 /// Closest: same hit/miss and bit-identical t; the same primID unless another triangle has
 /// exactly the same t (a shared edge or vertex), which brute force and the BVH may order

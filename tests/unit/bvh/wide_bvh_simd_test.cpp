@@ -15,6 +15,7 @@
 #include <limits>
 #include <vector>
 
+#include "bvh_checks.h"
 #include "test_meshes.h"
 #include "bvh/build_sah.h"
 #include "bvh/collapse_wide.h"
@@ -27,6 +28,8 @@
 
 namespace tripla {
 namespace {
+
+using test::Outcome;
 
 template <class C>
 class WideBvhSimd : public ::testing::Test {};
@@ -53,13 +56,6 @@ Built<R, W> build(const std::vector<Triangle>& tris, const SahBuildOptions& opti
     for (const auto& t : tris) b.direct.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
     return b;
 }
-
-struct Outcome {
-    std::size_t rays = 0, hits = 0, ties = 0;
-    /// Rays whose brute-force hit a widening record accepts only through its bound, outside
-    /// the triangle's box, which the BVH culls (widened_hit_culled, bvh/brute_force.h).
-    std::size_t widened_culled = 0;
-};
 
 template <class R, int W>
 void check_rays(const std::vector<Triangle>& tris, const std::vector<Ray>& rays, const char* what,

@@ -15,11 +15,14 @@
 #include "geom/tri_projection_simd.h"
 #include "math/float_bits.h"
 #include "simd_cases.h"
+#include "support/infinity.h"
 #include "support/random_geometry.h"
 #include "support/record_types.h"
 
 namespace tripla {
 namespace {
+
+using test::inf;
 
 using test::Case;
 
@@ -146,7 +149,6 @@ TYPED_TEST(PackSimd, DegenerateLanesNeverHitAndAreCounted) {
     // Dyadic coordinates, so a + 2 (b - a) is exact and the third triangle exactly collinear.
     const Vec3f a{0.25f, 0.5f, 0.75f}, b{1.0f, -0.5f, 0.25f};
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    const float inf = std::numeric_limits<float>::infinity();
     // Repeated vertex, exactly collinear, all equal, NaN vertex, infinite vertex.
     const Triangle degenerate_tris[] = {{a, a, b},
                                         {a, b, a + 2.0f * (b - a)},

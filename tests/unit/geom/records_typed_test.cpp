@@ -8,13 +8,14 @@
 #include "case_eval.h"
 #include "geom/records.h"
 #include "math/error_bounds.h"
+#include "support/infinity.h"
 #include "support/random_geometry.h"
 #include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
-constexpr float inf = std::numeric_limits<float>::infinity();
+using test::inf;
 
 template <class R>
 class RecordTest : public ::testing::Test {};

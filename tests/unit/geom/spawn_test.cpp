@@ -11,16 +11,19 @@
 #include <limits>
 
 #include "geom/records.h"
+#include "support/infinity.h"
 #include "support/random_geometry.h"
 #include "support/record_types.h"
 
 namespace tripla {
 namespace {
 
+using test::inf;
+
 template <class R>
 class SpawnTest : public ::testing::Test {};
-using Records = test::ScalarRecordTypes;
-TYPED_TEST_SUITE(SpawnTest, Records);
+using ScalarRecords = test::ScalarRecordTypes;
+TYPED_TEST_SUITE(SpawnTest, ScalarRecords);
 
 TYPED_TEST(SpawnTest, SpawnedRaysNeverReintersect) {
     using R = TypeParam;
@@ -124,7 +127,6 @@ TEST(OffsetRayOrigin, NormalizedFormGivesTheSameBits) {
 // on the values where the definition has a special case (both zeros, subnormals, the
 // largest floats, infinities, NaN) and on every sign of the direction, in every lane.
 TEST(StepAwayFromSurface, EqualsNextFloatUpAndDown) {
-    const float inf = std::numeric_limits<float>::infinity();
     const float values[] = {0.0f, -0.0f, 1.0f, -1.0f, 0x1p-149f, -0x1p-149f, 0x1p-126f, -0x1p-126f,
                             std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), inf, -inf,
                             std::numeric_limits<float>::quiet_NaN(), 3.5e-20f, -123456.7f, 8388608.0f};

@@ -6,12 +6,13 @@
 #include <limits>
 
 #include "math/float_bits.h"
+#include "support/infinity.h"
 #include "support/random_geometry.h"
 
 namespace tripla {
 namespace {
 
-constexpr float inf = std::numeric_limits<float>::infinity();
+using test::inf;
 const Triangle unit_right{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
 
 Ray down_at(float x, float y) { return Ray{{x, y, 1.0f}, 0.0f, {0, 0, -1}, inf}; }

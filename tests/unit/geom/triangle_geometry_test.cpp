@@ -5,9 +5,12 @@
 #include <limits>
 
 #include "math/float_bits.h"
+#include "support/infinity.h"
 
 namespace tripla {
 namespace {
+
+using test::inf;
 
 TEST(TriangleGeometry, ExactlyCollinearFloatVerticesAreDegenerate) {
     // Collinear in float, with products that do not cancel exactly in double.
@@ -44,7 +47,6 @@ TEST(TriangleGeometry, RepeatedVerticesAreCollinearInEveryPosition) {
 }
 
 TEST(TriangleGeometry, NonFiniteVerticesAreDegenerate) {
-    const float inf = std::numeric_limits<float>::infinity();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     EXPECT_FALSE(triangle_geometry({0, 0, 0}, {1, 0, 0}, {0, inf, 0}).has_value());
     EXPECT_FALSE(triangle_geometry({nan, 0, 0}, {1, 0, 0}, {0, 1, 0}).has_value());

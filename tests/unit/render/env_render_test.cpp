@@ -17,7 +17,7 @@
 namespace tripla {
 namespace {
 
-constexpr double kPiD = std::numbers::pi;
+using std::numbers::pi;
 
 /// A unit UV sphere of flat facets (each triangle has its own vertices, normals = facet
 /// normal), white Lambertian (metallic 0, specular 0: the LambertBsdf path), no camera (the
@@ -30,7 +30,7 @@ Scene white_sphere(int rings = 24, int segments = 48) {
     m.specular = 0;
     s.materials = {m};
     const auto point = [&](int i, int j) {
-        const double theta = kPiD * i / rings, phi = 2 * kPiD * j / segments;
+        const double theta = pi * i / rings, phi = 2 * pi * j / segments;
         return Vec3f{static_cast<float>(std::sin(theta) * std::cos(phi)),
                      static_cast<float>(std::cos(theta)),
                      static_cast<float>(std::sin(theta) * std::sin(phi))};
@@ -69,7 +69,8 @@ RenderOptions options(std::uint32_t spp) {
     return o;
 }
 
-std::shared_ptr<EnvironmentMap> map_of(std::uint32_t w, std::uint32_t h, Spectrum fill = {}) {
+std::shared_ptr<EnvironmentMap> writable_map_of(std::uint32_t w, std::uint32_t h,
+                                                Spectrum fill = {}) {
     auto m = std::make_shared<EnvironmentMap>();
     m->width = w;
     m->height = h;
@@ -105,7 +106,7 @@ TEST(EnvironmentRender, UniformMapIsBitIdenticalToTheConstant) {
     RenderOptions constant = options(8);
     constant.environment = c;
     RenderOptions mapped = options(8);
-    mapped.environment_map = map_of(32, 16, c);
+    mapped.environment_map = writable_map_of(32, 16, c);
     const RenderResult a = render(scene, constant), b = render(scene, mapped);
     EXPECT_TRUE(b.stats.environment.collapsed_uniform);
     ASSERT_EQ(a.rgb.size(), b.rgb.size());
@@ -129,9 +130,9 @@ TEST(EnvironmentRender, UniformMapIsBitIdenticalToTheConstant) {
 TEST(EnvironmentRender, FurnaceUnderALinearSkyMatchesTheAnalyticRadiance) {
     constexpr double a = 1.0, b = 0.8;
     constexpr std::uint32_t kW = 512, kH = 256;
-    auto map = map_of(kW, kH);
+    auto map = writable_map_of(kW, kH);
     for (std::uint32_t y = 0; y < kH; ++y) {
-        const double mean_z = 0.5 * (std::cos(kPiD * y / kH) + std::cos(kPiD * (y + 1) / kH));
+        const double mean_z = 0.5 * (std::cos(pi * y / kH) + std::cos(pi * (y + 1) / kH));
         const float v = static_cast<float>(a + b * mean_z);
         for (std::uint32_t x = 0; x < kW; ++x) map->texels[std::size_t{y} * kW + x] = {v, v, v};
     }
@@ -144,11 +145,11 @@ TEST(EnvironmentRender, FurnaceUnderALinearSkyMatchesTheAnalyticRadiance) {
         for (int i = 0; i < kQ; ++i)
             for (int j = 0; j < kQ; ++j) {
                 const Vec3f w =
-                    latlong_direction(2 * kPiD * (i + 0.5) / kQ, 1.0 - 2.0 * (j + 0.5) / kQ);
+                    latlong_direction(2 * pi * (i + 0.5) / kQ, 1.0 - 2.0 * (j + 0.5) / kQ);
                 const double cosine = dot(n, static_cast<Vec3d>(w));
                 if (cosine > 0) e += static_cast<double>(light.eval(w).r) * cosine;
             }
-        e *= (2 * kPiD / kQ) * (2.0 / kQ) / kPiD;
+        e *= (2 * pi / kQ) * (2.0 / kQ) / pi;
         EXPECT_NEAR(e, a + 2.0 / 3.0 * b * n.y, 1e-3)
             << "normal " << n.x << "," << n.y << "," << n.z;
     }
@@ -178,7 +179,7 @@ TEST(EnvironmentRender, FurnaceUnderALinearSkyMatchesTheAnalyticRadiance) {
 // -X (the camera looks along -Z, so both sides are in view;
 // EnvironmentLight.RotateTurnsTheMapAboutUp pins the rotation's handedness).
 TEST(EnvironmentRender, SingleBrightTexelLightsTheSideItFaces) {
-    auto map = map_of(64, 32);
+    auto map = writable_map_of(64, 32);
     map->texels[15 * 64 + 16] = {2000, 2000, 2000};
     for (const float rotate : {0.0f, 180.0f}) {
         RenderOptions o = options(16);
@@ -187,7 +188,7 @@ TEST(EnvironmentRender, SingleBrightTexelLightsTheSideItFaces) {
         const RenderResult r = render(white_sphere(), o);
         // The texel's centre direction, turned: (x, y, z) -> (-x, y, -z) for 180 degrees.
         const Vec3d c =
-            static_cast<Vec3d>(latlong_direction(2 * kPiD * 16.5 / 64, std::cos(kPiD * 15.5 / 32)));
+            static_cast<Vec3d>(latlong_direction(2 * pi * 16.5 / 64, std::cos(pi * 15.5 / 32)));
         const Vec3d l = rotate == 0.0f ? c : Vec3d{-c.x, c.y, -c.z};
         int lit = 0, dark = 0;
         for (const SpherePixel& p : sphere_pixels(r)) {

@@ -84,9 +84,9 @@ TEST(GltfLoad, DeepJsonIsRefusedBeforeParsing) {
 }
 
 TEST(GltfLoad, GlbVersionOneIsRefused) {
-    const std::string json = square().text();
+    const std::string square_json = square().text();
     const auto glb = [&](std::uint32_t version) {
-        std::string padded = json;
+        std::string padded = square_json;
         while (padded.size() % 4) padded.push_back(' ');
         std::vector<unsigned char> b(12 + 8 + padded.size());
         const std::uint32_t header[5] = {0x46546C67u, version, static_cast<std::uint32_t>(b.size()),

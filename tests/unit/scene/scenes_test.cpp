@@ -13,7 +13,7 @@
 namespace {
 
 const std::filesystem::path kSource(TRIPLA_SOURCE_DIR);
-const char* const kScenes[] = {"cornell-box.gltf", "furnace.gltf", "materials.gltf"};
+const char* const kGeneratedScenes[] = {"cornell-box.gltf", "furnace.gltf", "materials.gltf"};
 
 std::string slurp(const std::filesystem::path& p) {
     std::ifstream in(p, std::ios::binary);
@@ -44,7 +44,7 @@ void expect_generator_reproduces(const char* script, std::span<const char* const
 }
 
 TEST(GenScenes, RegeneratesTheCommittedScenes) {
-    expect_generator_reproduces("gen_scenes.py", kScenes);
+    expect_generator_reproduces("gen_scenes.py", kGeneratedScenes);
 }
 
 // scenes/normal-glass.gltf (issue 17 part B) and scenes/instanced.gltf (issue 18) have their
@@ -68,7 +68,7 @@ TEST(GenScenes, KhronosValidatorFindsNoErrors) {
                               "' && node -e \"require.resolve('gltf-validator')\" >/dev/null 2>&1";
     if (std::system(probe.c_str()) != 0)
         GTEST_SKIP() << "npm package gltf-validator not installed in tools/gen_scenes";
-    for (const char* name : kScenes) {
+    for (const char* name : kGeneratedScenes) {
         const std::string cmd =
             "node '" + script.string() + "' '" + (kSource / "scenes" / name).string() + "'";
         EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
