@@ -60,8 +60,10 @@ template <class T>
 T length(Vec3<T> a) noexcept {
     return std::sqrt(dot(a, a));
 }
+/// Inlined by force: GCC called it out of line from the integrator's `radiance` (once per path
+/// vertex, 26 instructions plus the call's register spills; README, "Speed").
 template <class T>
-Vec3<T> normalize(Vec3<T> a) noexcept {
+[[gnu::always_inline]] inline Vec3<T> normalize(Vec3<T> a) noexcept {
     return a / length(a);
 }
 template <class T>
