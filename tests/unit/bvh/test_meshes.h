@@ -76,6 +76,52 @@ inline std::vector<Triangle> flat_grid(int n) {
     return tris;
 }
 
+/// Rays at flat_grid(n) with zero direction components: straight down and straight up
+/// (d = (+-0, +-0, -+1)) from above and below every quarter step of [0, n]^2, whose origins
+/// mostly lie on the leaf boxes' integer x and y planes (0 * inf in the slab test), then rays
+/// along x and y in the plane z = +-0 itself, which graze every flat box.
+inline std::vector<Ray> grid_zero_direction_rays(int n) {
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<Ray> rays;
+    for (int i = 0; i <= 4 * n; ++i)
+        for (int j = 0; j <= 4 * n; ++j) {
+            const float x = 0.25f * static_cast<float>(i), y = 0.25f * static_cast<float>(j);
+            for (const float zero : {0.0f, -0.0f}) {
+                rays.push_back(Ray{{x, y, 5.0f}, 0.0f, {zero, zero, -1.0f}, inf});
+                rays.push_back(Ray{{x, y, -5.0f}, 0.0f, {zero, -zero, 1.0f}, inf});
+            }
+        }
+    for (int j = 0; j <= 2 * n; ++j) {
+        const float y = 0.5f * static_cast<float>(j);
+        for (const float z : {0.0f, -0.0f}) {
+            rays.push_back(Ray{{-1.0f, y, z}, 0.0f, {1.0f, 0.0f, z}, inf});
+            rays.push_back(Ray{{y, -1.0f, z}, 0.0f, {-0.0f, 1.0f, 0.0f}, inf});
+        }
+    }
+    return rays;
+}
+
+/// flat_grid(n) turned into the plane x = 0 (grid x -> y, grid y -> z), and rays crossing it
+/// along -x at every quarter step with y and z direction components +-0: the 0 * inf now
+/// arises on the z axis, the last one the slab test folds in, where nothing later can mask it.
+inline std::vector<Triangle> grid_as_wall(const std::vector<Triangle>& grid) {
+    std::vector<Triangle> wall;
+    for (const auto& t : grid)
+        wall.push_back({{0, t.v0.x, t.v0.y}, {0, t.v1.x, t.v1.y}, {0, t.v2.x, t.v2.y}});
+    return wall;
+}
+inline std::vector<Ray> wall_crossing_rays(int n) {
+    const float inf = std::numeric_limits<float>::infinity();
+    std::vector<Ray> across;
+    for (int i = 0; i <= 4 * n; ++i)
+        for (int j = 0; j <= 4 * n; ++j)
+            for (const float zero : {0.0f, -0.0f})
+                across.push_back(Ray{{5.0f, 0.25f * static_cast<float>(i),
+                                      0.25f * static_cast<float>(j)},
+                                     0.0f, {-1.0f, zero, zero}, inf});
+    return across;
+}
+
 /// Pinhole camera rays at `eye` looking at `target` (y up), w x h pixels, yfov in radians.
 inline std::vector<Ray> camera_rays(Vec3d eye, Vec3d target, double yfov, int w, int h) {
     const Vec3d back = normalize(eye - target);

@@ -183,46 +183,19 @@ TYPED_TEST(Traverse, ZeroDirectionComponentsOnBoxFaces) {
     // (d_z = +-0) graze every flat box.
     const int n = 16;
     const auto tris = test::flat_grid(n);
-    std::vector<Ray> rays;
-    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<Ray> rays = test::grid_zero_direction_rays(n);
+    // Four vertical rays per grid point; most points lie on slab planes (an integer x or y).
     std::size_t on_planes = 0;
-    for (int i = 0; i <= 4 * n; ++i)
-        for (int j = 0; j <= 4 * n; ++j) {
-            const float x = 0.25f * static_cast<float>(i);
-            const float y = 0.25f * static_cast<float>(j);
-            const bool on_plane = (i % 4 == 0) || (j % 4 == 0);
-            on_planes += on_plane;
-            for (const float zero : {0.0f, -0.0f}) {
-                rays.push_back(Ray{{x, y, 5.0f}, 0.0f, {zero, zero, -1.0f}, inf});
-                rays.push_back(Ray{{x, y, -5.0f}, 0.0f, {zero, -zero, 1.0f}, inf});
-            }
-        }
-    // In-plane rays along x and y at z = +-0: the ray lies in every box's z faces.
-    for (int j = 0; j <= 2 * n; ++j) {
-        const float y = 0.5f * static_cast<float>(j);
-        for (const float z : {0.0f, -0.0f}) {
-            rays.push_back(Ray{{-1.0f, y, z}, 0.0f, {1.0f, 0.0f, z}, inf});
-            rays.push_back(Ray{{y, -1.0f, z}, 0.0f, {-0.0f, 1.0f, 0.0f}, inf});
-        }
-    }
-    ASSERT_GT(on_planes, 4u * n * n / 2) << "most origins must lie on slab planes";
+    for (const Ray& r : rays)
+        on_planes += r.d.z != 0.0f && (std::floor(r.o.x) == r.o.x || std::floor(r.o.y) == r.o.y);
+    ASSERT_GT(on_planes / 4, 4u * n * n / 2) << "most origins must lie on slab planes";
     const Outcome o = expect_matches_brute_force<TypeParam>(tris, rays, "flat grid");
     // Every vertical ray over the grid must hit: x, y in [0, n] lie in the closed grid.
     EXPECT_GE(o.hits, 4u * (4 * n + 1) * (4 * n + 1));
 
-    // The same grid turned into the plane x = 0, crossed along -x: the 0 * inf now arises
-    // on the z axis, the last one the slab test folds in, where nothing later can mask it.
-    std::vector<Triangle> wall;
-    for (const auto& t : tris)
-        wall.push_back({{0, t.v0.x, t.v0.y}, {0, t.v1.x, t.v1.y}, {0, t.v2.x, t.v2.y}});
-    std::vector<Ray> across;
-    for (int i = 0; i <= 4 * n; ++i)
-        for (int j = 0; j <= 4 * n; ++j)
-            for (const float zero : {0.0f, -0.0f})
-                across.push_back(Ray{{5.0f, 0.25f * static_cast<float>(i),
-                                      0.25f * static_cast<float>(j)},
-                                     0.0f, {-1.0f, zero, zero}, inf});
-    const Outcome w = expect_matches_brute_force<TypeParam>(wall, across, "wall");
+    // The same grid as the wall x = 0, crossed along -x (test::grid_as_wall).
+    const Outcome w = expect_matches_brute_force<TypeParam>(test::grid_as_wall(tris),
+                                                            test::wall_crossing_rays(n), "wall");
     EXPECT_EQ(w.hits, w.rays) << "every ray crosses the closed wall";
 }
 

@@ -275,40 +275,12 @@ TYPED_TEST(WideBvhSimd, ZeroDirectionComponentsOnBoxFaces) {
     constexpr int W = TypeParam::width;
     const int n = 16;
     const auto tris = test::flat_grid(n);
-    const float inf = std::numeric_limits<float>::infinity();
-    std::vector<Ray> rays;
-    for (int i = 0; i <= 4 * n; ++i)
-        for (int j = 0; j <= 4 * n; ++j) {
-            const float x = 0.25f * static_cast<float>(i), y = 0.25f * static_cast<float>(j);
-            for (const float zero : {0.0f, -0.0f}) {
-                rays.push_back(Ray{{x, y, 5.0f}, 0.0f, {zero, zero, -1.0f}, inf});
-                rays.push_back(Ray{{x, y, -5.0f}, 0.0f, {zero, -zero, 1.0f}, inf});
-            }
-        }
-    for (int j = 0; j <= 2 * n; ++j) {
-        const float y = 0.5f * static_cast<float>(j);
-        for (const float z : {0.0f, -0.0f}) {
-            rays.push_back(Ray{{-1.0f, y, z}, 0.0f, {1.0f, 0.0f, z}, inf});
-            rays.push_back(Ray{{y, -1.0f, z}, 0.0f, {-0.0f, 1.0f, 0.0f}, inf});
-        }
-    }
     Outcome o;
-    check_rays<R, W>(tris, rays, "flat grid", o);
+    check_rays<R, W>(tris, test::grid_zero_direction_rays(n), "flat grid", o);
     EXPECT_GE(o.hits, 4u * (4 * n + 1) * (4 * n + 1)) << "every vertical ray over the grid hits";
-    // The grid turned into the plane x = 0 and crossed along -x: the 0 * inf now arises on
-    // the last axis the box test folds in.
-    std::vector<Triangle> wall;
-    for (const auto& t : tris)
-        wall.push_back({{0, t.v0.x, t.v0.y}, {0, t.v1.x, t.v1.y}, {0, t.v2.x, t.v2.y}});
-    std::vector<Ray> across;
-    for (int i = 0; i <= 4 * n; ++i)
-        for (int j = 0; j <= 4 * n; ++j)
-            for (const float zero : {0.0f, -0.0f})
-                across.push_back(Ray{{5.0f, 0.25f * static_cast<float>(i),
-                                      0.25f * static_cast<float>(j)},
-                                     0.0f, {-1.0f, zero, zero}, inf});
+    // The grid as the wall x = 0, crossed along -x (test::grid_as_wall).
     Outcome w;
-    check_rays<R, W>(wall, across, "wall", w);
+    check_rays<R, W>(test::grid_as_wall(tris), test::wall_crossing_rays(n), "wall", w);
     EXPECT_EQ(w.hits, w.rays) << "every ray crosses the closed wall";
 }
 
