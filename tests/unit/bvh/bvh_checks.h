@@ -22,10 +22,11 @@ inline bool holds(const Bounds3f& b, const Vec3d& p) {
     return true;
 }
 
-/// True iff inner lies in the closed box outer.
+/// True iff inner lies in the closed box outer; false when a bound is NaN (the compares are
+/// written so that a NaN fails them, so a NaN box never passes as inside).
 inline bool inside(const Bounds3f& inner, const Bounds3f& outer) {
     for (int a = 0; a < 3; ++a)
-        if (inner.lo[a] < outer.lo[a] || inner.hi[a] > outer.hi[a]) return false;
+        if (!(inner.lo[a] >= outer.lo[a] && inner.hi[a] <= outer.hi[a])) return false;
     return true;
 }
 
