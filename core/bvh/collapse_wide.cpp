@@ -96,9 +96,9 @@ void cost_subtree(CollapseState& st, const WideCollapseOptions& options, std::ui
     const double a = st.area[b];
     if (node.is_leaf()) {
         st.tris[b] = node.count;
-        st.cost[b] = options.pack_cost * a * packs_for<pack_lanes<W>>(node.count);
+        st.cost[b] = options.pack_cost * a * packs_for<W>(node.count);
         st.as_leaf[b] = 1;
-        st.packs[b] = packs_for<pack_lanes<W>>(node.count);
+        st.packs[b] = packs_for<W>(node.count);
         return;
     }
     const std::uint32_t left = node.first, right = node.first + 1;
@@ -114,15 +114,15 @@ void cost_subtree(CollapseState& st, const WideCollapseOptions& options, std::ui
     const ChildSet<W> set = open_children<W>(st, b);
     double node_cost = options.node_cost * a;
     for (int i = 0; i < set.size; ++i) node_cost += st.cost[set.node[i]];
-    const std::uint32_t max_leaf_tris = options.max_leaf_packs * static_cast<std::uint32_t>(pack_lanes<W>);
-    const double leaf_cost = tris <= max_leaf_tris ? options.pack_cost * a * packs_for<pack_lanes<W>>(tris)
+    const std::uint32_t max_leaf_tris = options.max_leaf_packs * static_cast<std::uint32_t>(W);
+    const double leaf_cost = tris <= max_leaf_tris ? options.pack_cost * a * packs_for<W>(tris)
                                                    : std::numeric_limits<double>::infinity();
     const bool leaf = leaf_cost <= node_cost;
     st.as_leaf[b] = leaf;
     st.cost[b] = leaf ? leaf_cost : node_cost;
     if (leaf) {
         st.wide_nodes[b] = 0;
-        st.packs[b] = packs_for<pack_lanes<W>>(tris);
+        st.packs[b] = packs_for<W>(tris);
         return;
     }
     std::uint32_t nodes = 1, packs = 0;
@@ -144,7 +144,7 @@ struct Layout {
     /// Lanes of the leaf made from binary node b, from pack `first_pack` on: its binary
     /// leaves' slots in depth-first order (left first), padded to whole packs.
     void emit_leaf(std::uint32_t b, std::uint32_t first_pack) const {
-        std::uint32_t* lane = wide.lane_slots.data() + std::size_t{first_pack} * pack_lanes<W>;
+        std::uint32_t* lane = wide.lane_slots.data() + std::size_t{first_pack} * W;
         std::uint32_t stack[2 * bvh_max_depth + 2];
         int top = 0;
         stack[top++] = b;
@@ -159,7 +159,7 @@ struct Layout {
             }
         }
         TRIPLA_ASSERT(lanes == st.tris[b]);
-        for (; lanes % pack_lanes<W> != 0; ++lanes) lane[lanes] = WideBvh<W>::no_slot;
+        for (; lanes % W != 0; ++lanes) lane[lanes] = WideBvh<W>::no_slot;
     }
 
     void set_child(std::uint32_t w, int i, const BvhNode& box, std::uint32_t child,
@@ -230,14 +230,14 @@ WideBvh<W> collapse_wide(const Bvh& bvh, const WideCollapseOptions& options) {
     const Layout<W> layout{st, wide};
     if (st.as_leaf[0]) {
         wide.nodes.resize(1);
-        wide.lane_slots.resize(std::size_t{st.packs[0]} * pack_lanes<W>);
+        wide.lane_slots.resize(std::size_t{st.packs[0]} * W);
         wide.nodes[0].clear();
         layout.emit_leaf(0, 0);
         layout.set_child(0, 0, bvh.nodes[0], 0, st.packs[0]);
         return wide;
     }
     wide.nodes.resize(st.wide_nodes[0]);
-    wide.lane_slots.resize(std::size_t{st.packs[0]} * pack_lanes<W>);
+    wide.lane_slots.resize(std::size_t{st.packs[0]} * W);
     layout.lay_out(0, 0, 1, 0, true);
     return wide;
 }

@@ -100,13 +100,6 @@ struct WideCollapseOptions {
     std::uint32_t max_leaf_packs = 1;
 };
 
-#ifndef TRIPLA_PACK4
-#define TRIPLA_PACK4 0
-#endif
-/// Lanes per leaf pack (experiment: 4-lane packs under 8-wide nodes).
-template <int W>
-inline constexpr int pack_lanes = (W == 8 && TRIPLA_PACK4) ? 4 : W;
-
 template <int W>
 struct WideBvh {
     static_assert(W == 4 || W == 8);
@@ -117,7 +110,7 @@ struct WideBvh {
     /// LeafRecords) held by lane i of pack p, or no_slot for a padding lane. The topology
     /// only: the traversal reads the leaves' lane_ids instead.
     std::vector<std::uint32_t> lane_slots;
-    std::size_t pack_count() const noexcept { return lane_slots.size() / pack_lanes<W>; }
+    std::size_t pack_count() const noexcept { return lane_slots.size() / W; }
     bool empty() const noexcept { return nodes.empty(); }
 
     static constexpr std::uint32_t no_slot = 0xFFFFFFFFu;
@@ -151,7 +144,7 @@ struct PackFrames {
 /// leaves, not of the record: a pack stores the 48-byte records of R relative to its frame.
 template <PackedRecord R, int W>
 struct WideLeaves {
-    using Pack = PackOf<R, pack_lanes<W>>;
+    using Pack = PackOf<R, W>;
     static constexpr bool per_pack_frames = R::frame == RecordFrame::per_pack;
 
     CacheAlignedVector<Pack> packs;
@@ -198,19 +191,18 @@ WideLeaves<R, W> make_wide_leaves(const WideBvh<W>& wide, std::span<const std::u
         for (std::size_t p = range.begin(); p < range.end(); ++p) {
             // Real lanes come first in every pack (collapse_wide fills packs from lane 0).
             std::size_t count = 0;
-            constexpr int P = pack_lanes<W>;
-            Triangle tris[P];
-            while (count < static_cast<std::size_t>(P) &&
-                   wide.lane_slots[p * P + count] != WideBvh<W>::no_slot) {
-                const std::uint32_t id = tri_ids[wide.lane_slots[p * P + count]];
-                out.lane_ids[p * P + count] = id;
+            Triangle tris[W];
+            while (count < static_cast<std::size_t>(W) &&
+                   wide.lane_slots[p * W + count] != WideBvh<W>::no_slot) {
+                const std::uint32_t id = tri_ids[wide.lane_slots[p * W + count]];
+                out.lane_ids[p * W + count] = id;
                 tris[count] = triangles[id];
                 ++count;
             }
             // The builder left degenerate triangles out; a record-specific failure (a
             // coefficient that overflows float) still gets the never-hit record.
             DegenerateCount degenerate;
-            Lane lanes[P];
+            Lane lanes[W];
             if constexpr (Leaves::per_pack_frames) {
                 const LocalFrame frame = LocalFrame::around(std::span<const Triangle>(tris, count));
                 for (std::size_t i = 0; i < count; ++i)
@@ -250,7 +242,7 @@ double wide_bytes_per_tri(const WideBvh<W>& wide, const WideLeaves<R, W>& leaves
                           std::size_t triangles) {
     if (triangles == 0) return 0.0;
     const double bytes = static_cast<double>(wide.nodes.size() * sizeof(WideNode<W>) +
-                                             leaves.packs.size() * sizeof(PackOf<R, pack_lanes<W>>) +
+                                             leaves.packs.size() * sizeof(PackOf<R, W>) +
                                              leaves.frames.size() * sizeof(LocalFrame) +
                                              leaves.lane_ids.size() * sizeof(std::uint32_t));
     return bytes / static_cast<double>(triangles);

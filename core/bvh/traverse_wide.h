@@ -119,8 +119,7 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
                 TraceHit& hit, [[maybe_unused]] TraversalCounters& counters) noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
-    constexpr int P = pack_lanes<W>;
-    using Pack = PackOf<R, P>;
+    using Pack = PackOf<R, W>;
     if (bvh.empty()) return false;
     if (!(is_finite(ray.o) && is_finite(ray.d))) return false;
     const detail::WideBoxRay<W> box_ray(detail::prepare_box_ray(ray));
@@ -156,14 +155,14 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     const auto leaf = [&](std::uint32_t first, std::uint32_t count) {
         if constexpr (S == Stats::On) ++counters.node_visits;
         for (std::uint32_t p = first; p < first + count; ++p) {
-            if constexpr (S == Stats::On) counters.tri_tests += P;
+            if constexpr (S == Stats::On) counters.tri_tests += W;
             TriHit h;
             const int lane = packs[p].intersect(frames.enter(prep, p), t_max, h);
             if (lane < 0) continue;
             hit.t = h.t;
             hit.beta = h.beta;
             hit.gamma = h.gamma;
-            hit_lane = static_cast<std::size_t>(p) * P + static_cast<std::size_t>(lane);
+            hit_lane = static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane);
             if constexpr (Q == Query::Any) return true;
             t_max = h.t;
             found = true;

@@ -156,7 +156,7 @@ private:
 
     static std::size_t level_bytes(const Level& l) noexcept {
         return l.wide.nodes.size() * sizeof(WideNode<width>) + l.leaves.lane_ids.size() * sizeof(std::uint32_t) +
-               l.leaves.packs.size() * sizeof(PackOf<R, pack_lanes<width>>) + l.leaves.frames.size() * sizeof(LocalFrame);
+               l.leaves.packs.size() * sizeof(PackOf<R, width>) + l.leaves.frames.size() * sizeof(LocalFrame);
     }
 
     /// The prototypes' BVHs and the top level over the instances' world boxes.

@@ -130,7 +130,7 @@ public:
         wide_.nodes.emplace_back();
         clear(0);
         if (static_cast<const BuildLeaf*>(tree)->leaf) {
-            set_child(0, 0, root_bounds, emit_leaf(static_cast<const BuildLeaf*>(tree)), leaf_packs(static_cast<const BuildLeaf*>(tree)));
+            set_child(0, 0, root_bounds, emit_leaf(static_cast<const BuildLeaf*>(tree)), 1);
             return;
         }
         node(static_cast<const BuildNode*>(tree), 0);
@@ -144,12 +144,9 @@ private:
         wide_.nodes[w].set_child(static_cast<int>(i), Vec3f{b.lower_x, b.lower_y, b.lower_z},
                                  Vec3f{b.upper_x, b.upper_y, b.upper_z}, child, packs);
     }
-    static std::uint32_t leaf_packs(const BuildLeaf* leaf) {
-        return (leaf->count + pack_lanes<8> - 1) / pack_lanes<8>;
-    }
     std::uint32_t emit_leaf(const BuildLeaf* leaf) {
-        const auto pack = static_cast<std::uint32_t>(wide_.lane_slots.size() / pack_lanes<8>);
-        for (unsigned i = 0; i < leaf_packs(leaf) * pack_lanes<8>; ++i)
+        const auto pack = static_cast<std::uint32_t>(wide_.lane_slots.size() / 8);
+        for (unsigned i = 0; i < 8; ++i)
             wide_.lane_slots.push_back(i < leaf->count ? leaf->slot[i] : WideBvh<8>::no_slot);
         references += leaf->count;
         return pack;
@@ -160,7 +157,7 @@ private:
         for (unsigned i = 0; i < n->count; ++i) {
             const auto* leaf = static_cast<const BuildLeaf*>(n->child[i]);
             if (leaf->leaf) {
-                set_child(w, i, n->bounds[i], emit_leaf(leaf), leaf_packs(leaf));
+                set_child(w, i, n->bounds[i], emit_leaf(leaf), 1);
             } else {
                 inner[inner_count++] = i;
                 const std::size_t c = wide_.nodes.size();

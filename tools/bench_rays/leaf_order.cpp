@@ -24,8 +24,8 @@ void shuffle_leaves(WideBvh<8>& wide, std::uint32_t seed) {
     for (const std::size_t k : order) {
         const auto [first, count] = leaves[k];
         moved_to[first] = next;
-        std::copy_n(wide.lane_slots.begin() + std::ptrdiff_t{first} * pack_lanes<8>, std::size_t{count} * pack_lanes<8>,
-                    slots.begin() + std::ptrdiff_t{next} * pack_lanes<8>);
+        std::copy_n(wide.lane_slots.begin() + std::ptrdiff_t{first} * 8, std::size_t{count} * 8,
+                    slots.begin() + std::ptrdiff_t{next} * 8);
         next += count;
     }
     wide.lane_slots = std::move(slots);
