@@ -21,7 +21,11 @@ add_compile_options($<$<CONFIG:Release>:-O2>)
 # 2 cores; `find build/ci/tests -name '*.o' -delete && time cmake --build build/ci -j2`).
 # A test file therefore keeps its file-local names distinct from its neighbours' and shares
 # common helpers through a header (support/infinity.h, unit/bvh/bvh_checks.h).
-set(CMAKE_UNITY_BUILD ON)
+# TRIPLA_TESTS_UNITY=OFF (the dev preset, the edit loop) compiles each test file alone: an
+# edit then recompiles one file, not its executable's whole unity unit, and a file that
+# lacks an include it needs fails there instead of compiling on its neighbour's.
+option(TRIPLA_TESTS_UNITY "Compile each test executable as one unity translation unit" ON)
+set(CMAKE_UNITY_BUILD ${TRIPLA_TESTS_UNITY})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 
 # TRIPLA_TESTS_PER_EXECUTABLE (the sanitize presets): one ctest entry per test executable,
