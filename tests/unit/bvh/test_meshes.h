@@ -4,12 +4,12 @@
 // box faces, flat boxes), and camera rays. Deterministic by seed.
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <numbers>
 #include <vector>
 
 #include "geom/ray.h"
 #include "geom/triangle.h"
+#include "support/infinity.h"
 #include "support/random_geometry.h"
 
 namespace tripla::test {
@@ -81,7 +81,6 @@ inline std::vector<Triangle> flat_grid(int n) {
 /// mostly lie on the leaf boxes' integer x and y planes (0 * inf in the slab test), then rays
 /// along x and y in the plane z = +-0 itself, which graze every flat box.
 inline std::vector<Ray> grid_zero_direction_rays(int n) {
-    const float inf = std::numeric_limits<float>::infinity();
     std::vector<Ray> rays;
     for (int i = 0; i <= 4 * n; ++i)
         for (int j = 0; j <= 4 * n; ++j) {
@@ -111,7 +110,6 @@ inline std::vector<Triangle> grid_as_wall(const std::vector<Triangle>& grid) {
     return wall;
 }
 inline std::vector<Ray> wall_crossing_rays(int n) {
-    const float inf = std::numeric_limits<float>::infinity();
     std::vector<Ray> across;
     for (int i = 0; i <= 4 * n; ++i)
         for (int j = 0; j <= 4 * n; ++j)
@@ -135,7 +133,7 @@ inline std::vector<Ray> camera_rays(Vec3d eye, Vec3d target, double yfov, int w,
             const double sy = (1.0 - 2.0 * (y + 0.5) / h) * tan_half;
             const Vec3d d = normalize(sx * right + sy * up - back);
             rays.push_back(Ray{to_float(eye), 0.0f, to_float(d),
-                               std::numeric_limits<float>::infinity()});
+                               inf});
         }
     return rays;
 }
@@ -146,7 +144,7 @@ inline std::vector<Ray> random_rays(std::size_t n, std::uint64_t seed) {
     std::vector<Ray> rays(n);
     for (auto& r : rays)
         r = Ray{to_float(rng.uniform_in_cube(2.0)), 0.0f, to_float(rng.unit_vector()),
-                std::numeric_limits<float>::infinity()};
+                inf};
     return rays;
 }
 
