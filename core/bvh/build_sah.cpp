@@ -185,9 +185,9 @@ public:
     /// Builds the exact-sweep subtree over refs [begin, end) (box known). The centroid keys
     /// are computed and the three axis orders sorted once, here; below, each split keeps
     /// them sorted by partitioning the two other orders stably by side (the presorted sweep
-    /// of Wald 2007, sec. 2), and the refs move once, when a leaf is written. This replaced
-    /// re-keying and re-sorting the three axes at every node of the subtree, which was 23 % of
-    /// the build on stanford-dragon. Same splits, leaves and leaf order as sweeping each node
+    /// of Wald 2007, sec. 2), and the refs move once, when a leaf is written. Re-keying and
+    /// re-sorting the three axes at every node of the subtree instead costs 23 % of the build
+    /// on stanford-dragon. Same splits, leaves and leaf order as sweeping each node
     /// on its own (a node's refs are in its parent's split-axis order, a leaf's in its own).
     std::uint32_t build_swept(std::uint32_t node, std::uint32_t desc_base, std::uint32_t begin,
                      std::uint32_t end, std::uint32_t depth, const PrimRef* src,

@@ -30,13 +30,13 @@
 namespace tripla {
 
 struct SahBuildOptions {
-    /// Bins per axis. 16: on 2CylinderEngine.glb (tools/bench_rays --bins, README "BVH
-    /// build") the SAH cost is 99.94 / 98.60 / 97.79 for 8 / 16 / 32 bins, so 32 gains
-    /// 0.8 % for ~1.2x the build time. Nodes with at most `bins` triangles are swept exactly.
+    /// Bins per axis. 16: on 2CylinderEngine.glb (tools/bench_rays --bins, docs/performance.md)
+    /// the SAH cost is 99.94 / 98.60 / 97.79 for 8 / 16 / 32 bins, so 32 gains 0.8 % for
+    /// ~1.2x the build time. Nodes with at most `bins` triangles are swept exactly.
     int bins = 16;
     /// SAH cost of visiting an inner node (two box tests) and of one triangle test, in the
-    /// same unit. 1:1 is the textbook default, not yet tuned against measured Mrays/s
-    /// (issue #4 follow-up: sweep --sah-traversal-cost with the ray benchmark).
+    /// same unit. 1:1 is the textbook default, not tuned against measured Mrays/s (tuning
+    /// it means sweeping --sah-traversal-cost with the ray benchmark).
     float traversal_cost = 1.0f;
     float triangle_cost = 1.0f;
     /// Leaves never hold more triangles than this (8 = one AVX2 SoA pack for the wide BVH).
@@ -47,10 +47,10 @@ struct SahBuildOptions {
     /// (and compact() copies them in parallel). It decides how the work is split, never the
     /// tree (BuildSah.DeterministicAcrossRunsAndThreadCounts). 4096 rather than the 2^14 of
     /// the parallel bin and bound passes: SAH splits are uneven, and 2 threads need the finer
-    /// tasks to balance. With the parallel compact(), 2-thread wall time on 2CylinderEngine /
-    /// elephant / armadillo 30.7 / 19.4 / 10.2 ms -> 26.6 / 15.4 / 9.9 ms (medians of 5
+    /// tasks to balance. The parallel compact() takes 2-thread wall time on 2CylinderEngine /
+    /// elephant / armadillo from 30.7 / 19.4 / 10.2 ms to 26.6 / 15.4 / 9.9 ms (medians of 5
     /// alternated runs of `tripla_bench_rays --bvh binary --runs 9 --no-embree --task-min`,
-    /// tools/bench_rays/README.md, "Binary build on 2 threads").
+    /// docs/performance.md).
     std::uint32_t task_min = 4096;
     /// Extra references from triangle pre-splitting, as a fraction of the triangles (0 = off;
     /// bvh/presplit.h, Karras & Aila 2013 sec. 4, whose budget this is). With it a triangle
@@ -64,9 +64,9 @@ struct SahBuildOptions {
     float spatial_splits = 0.0f;
     /// A node tries spatial splits only when its best object split's children overlap by
     /// more than this fraction of the root's surface area (the paper's alpha, sec. 4.5).
-    /// 1e-3, not the paper's 1e-5: on 2CylinderEngine and stanford-dragon 1e-5 took 1.8x and
+    /// 1e-3, not the paper's 1e-5: on 2CylinderEngine and stanford-dragon 1e-5 takes 1.8x and
     /// 2.6x the build time for a binary SAH cost 0.1 % and 0.7 % lower (83.65 against 83.72,
-    /// 47.71 against 48.07; tools/bench_rays/README.md, "Spatial splits").
+    /// 47.71 against 48.07; docs/performance.md).
     float spatial_alpha = 1e-3f;
 };
 

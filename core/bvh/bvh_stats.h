@@ -28,8 +28,8 @@ struct BvhSummary {
 /// The SAH cost alone (BvhSummary::sah_cost), for the renderer's report: a parallel sum over
 /// the node array (every node but the padding slot is reachable, bvh.h), in fixed chunks
 /// whose partial sums are added in chunk order, so it is the same for any thread count.
-/// summarize() walked the tree on one thread: 2.7 % of a 2-thread stanford-dragon render's
-/// start-up (`perf record`, tripla d5fe723).
+/// summarize() walks the tree on one thread, which costs 2.7 % of a 2-thread
+/// stanford-dragon render's start-up (`perf record`; docs/performance.md).
 inline double sah_cost(const Bvh& bvh, double traversal_cost, double triangle_cost) {
     if (bvh.empty()) return 0.0;
     const auto node_cost = [&](std::size_t i) {

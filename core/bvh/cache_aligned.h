@@ -19,10 +19,10 @@ inline constexpr std::size_t cache_line_bytes = 64;
 /// Blocks of at least this size start on a 2 MiB boundary, are rounded up to whole 2 MiB and
 /// are advised to the kernel as transparent huge pages (Linux, THP in "madvise" mode as on
 /// Debian): the memory is fresh for every BVH (glibc maps and unmaps such blocks), and faulting
-/// it in as 4 KiB pages cost the builder ~50 ms of system time per stanford-dragon build (23k
-/// faults, /usr/bin/time); traversal of a large tree on 4 KiB pages missed the TLB on most
-/// node and pack loads (tools/bench_rays/README.md: stanford-dragon's diffuse rays 0.75 ->
-/// 0.78-0.82 of Embree's speed on huge pages).
+/// it in as 4 KiB pages costs the builder ~50 ms of system time per stanford-dragon build (23k
+/// faults, /usr/bin/time); traversal of a large tree on 4 KiB pages misses the TLB on most
+/// node and pack loads (docs/performance.md: stanford-dragon's diffuse rays run at 0.75 of
+/// Embree's speed on 4 KiB pages, 0.78-0.82 on huge pages).
 inline constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
 
 namespace detail {

@@ -155,9 +155,9 @@ struct WideLeaves {
     /// lane_ids[p * W + i]: the triangle index (the primID, Bvh::tri_ids of the lane's
     /// slot) of lane i of pack p, or TraceHit::no_id for a padding lane: what trace_wide
     /// reports as TraceHit::id, so that a hit names its triangle with one lookup, not two
-    /// (lane -> slot -> triangle; on the 5.4 M scene the bench's primary rays went 0.87-0.89
-    /// -> 0.98-1.00 of Embree when this and its own primID table read went,
-    /// tools/bench_rays/README.md, "One lookup per hit").
+    /// (lane -> slot -> triangle; on the 5.4 M scene the bench's primary rays run at
+    /// 0.98-1.00 of Embree's speed with one lookup, and at 0.87-0.89 with the two lookups
+    /// and a primID table read of the bench's own; docs/performance.md).
     std::vector<std::uint32_t> lane_ids;
 
     /// What the traversal asks to shift the pack ray into pack p's frame (a no-op for global

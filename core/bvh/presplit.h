@@ -22,7 +22,7 @@
 /// - A widening record (R::widens_edges) may accept a crossing just outside its triangle;
 ///   the pieces bound the triangle only, so such a crossing can be culled where a piece
 ///   ends, as one outside the triangle's box is without pre-splitting.
-/// Measured (tools/bench_rays/README.md, "Pre-splitting"): on the fetched meshes it lowers
+/// Measured (docs/performance.md): on the fetched meshes it lowers
 /// neither the SAH cost nor the trace time, so it is off by default.
 /// Deterministic (per-triangle work into offsets from a prefix sum); thread safe.
 #include <cstddef>

@@ -11,8 +11,8 @@ namespace tripla::detail::sah {
 /// Uninitialised storage for `n` objects of an implicit-lifetime type, from allocate_aligned
 /// (64-byte aligned; huge pages from 2 MiB up, cache_aligned.h). std::vector
 /// value-initialises: for stanford-dragon the refs, the spare refs and the node slots are
-/// 140 MB, and clearing them (with the page faults it triggers for slots never used) was ~5 %
-/// of the build.
+/// 140 MB, and clearing them (with the page faults it triggers for slots never used) costs
+/// ~5 % of the build.
 template <class T>
 class RawArray {
 public:

@@ -103,9 +103,9 @@ struct Binner {
 /// (candidate first) MINPS returns the same operand as MAXPS does for equal values (+0 and
 /// -0 included), so every box is bit for bit grow()'s. Lanes 3 and 7 hold whatever follows
 /// the coordinates and are never read. Raw arrays (no default member initialisers) and only
-/// the first `used` bins per axis initialised: a std::array of Box4 constructed all 3 x 64
-/// boxes, twice per node with a join, which was ~10 % of fill_bins on stanford-dragon (most
-/// binned nodes have few primitives).
+/// the first `used` bins per axis initialised: a std::array of Box4 constructs all 3 x 64
+/// boxes, twice per node with a join, ~10 % of fill_bins on stanford-dragon (most binned
+/// nodes have few primitives).
 struct BinSet {
     __m256 box_lo_neg_hi[3 * max_bins];
     std::uint32_t count[3 * max_bins];
@@ -176,7 +176,7 @@ inline void bin_range(const PrimRef* refs, std::uint32_t b, std::uint32_t e, con
 }
 
 /// Fills `out` (initialised for binner.bins). An output parameter: returning the 13 KB set
-/// by value was a copy per binned node (2.5 % of the build's instructions on elephant).
+/// by value costs a copy per binned node (2.5 % of the build's instructions on elephant).
 inline void fill_bins(const PrimRef* refs, std::uint32_t begin, std::uint32_t end,
                const Binner& binner, BinSet& out) {
     if (end - begin < parallel_threshold) return bin_range(refs, begin, end, binner, out);
@@ -238,7 +238,7 @@ inline Split best_binned_split(const BinSet& set, const Binner& binner) {
     // box unchanged, so its suffix area is the previous one, and the split after it is the
     // split before it (same sides, same cost, which strict < never takes): both skip the
     // area, the same costs and the same choice with fewer areas (~8 % of the instructions
-    // of best_binned_split on elephant were areas of unchanged boxes).
+    // of best_binned_split on elephant would be areas of unchanged boxes).
     for (int a = 0; a < 3; ++a) {
         if (!binner.usable[a]) continue;
         Box4 acc;

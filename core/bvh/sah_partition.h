@@ -87,7 +87,7 @@ inline float first_of_bin(const Binner& binner, int axis, int position, float lo
 /// see first_of_bin) and the right side at `right`, both in input order, and returns each
 /// side's centroid bounds. Out of place and branch-free: the side picks the destination
 /// pointer and the centroid bounds through a blend, so a hard-to-predict side costs no
-/// mispredicted branch. The Hoare partition it replaced was ~20 % of the stanford-dragon
+/// mispredicted branch. A Hoare partition in place costs ~20 % of the stanford-dragon
 /// build, mostly in its two side branches. Each side's refs are a set function of the input,
 /// so the tree does not depend on this order (sweeps sort, bins are order-free, nth_element
 /// uses a total order).

@@ -149,7 +149,7 @@ inline void spatial_bin_range(std::span<const Triangle> triangles, const PrimRef
                 continue;
             }
             // Chopped binning with float cross-sections (split_piece's exact clip at every
-            // slab was 65 % of the build on 2CylinderEngine): each slab gets the box of the
+            // slab costs 65 % of the build on 2CylinderEngine): each slab gets the box of the
             // triangle's part between its planes, within the reference's box.
             Vec3f v[3] = {t.v0, t.v1, t.v2};
             if (v[1][a] < v[0][a]) std::swap(v[0], v[1]);

@@ -36,9 +36,9 @@ inline SurfacePoint surface_point(Vec3f v0, Vec3f v1, Vec3f v2, float b1, float 
 /// next_float_up(p_i) where away_i > 0, next_float_down(p_i) where away_i < 0, p_i where
 /// away_i is 0 (or NaN): the last step of offset_ray_origin_normalized, on four SSE lanes
 /// without a branch. The scalar form (a branch per component, and a result assembled on the
-/// stack that the caller read back as one 8-byte load, a store-forwarding stall) was 6 % of
-/// a Cornell render's cycles (issue 13). The same bits as next_float_up/down for every input,
-/// NaN, infinities and both zeros included (tests/unit/geom/spawn_test.cpp,
+/// stack that the caller reads back as one 8-byte load, a store-forwarding stall) costs 6 %
+/// of a Cornell render's cycles (docs/performance.md). The same bits as next_float_up/down
+/// for every input, NaN, infinities and both zeros included (tests/unit/geom/spawn_test.cpp,
 /// StepAwayFromSurface.EqualsNextFloatUpAndDown).
 [[gnu::always_inline]] inline Vec3f step_away_from_surface(Vec3f p, Vec3f away) noexcept {
     const __m128 v = _mm_setr_ps(p.x, p.y, p.z, 0.0f);

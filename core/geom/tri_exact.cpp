@@ -54,8 +54,8 @@ double rounded_ratio(const mpz_class& num, const mpz_class& den) {
 
 bool exactly_collinear(Vec3f v0, Vec3f v1, Vec3f v2) {
     // A repeated vertex makes the product exactly zero without it: the most common degenerate
-    // triangle of real meshes (most of 2CylinderEngine.glb's 11,160), whose GMP product took
-    // about a fifth of that scene's load (issue 13). (== compares reals: -0 == +0.)
+    // triangle of real meshes (most of 2CylinderEngine.glb's 11,160), whose GMP product would
+    // take about a fifth of that scene's load. (== compares reals: -0 == +0.)
     const auto same = [](Vec3f a, Vec3f b) { return a.x == b.x && a.y == b.y && a.z == b.z; };
     if (same(v0, v1) || same(v1, v2) || same(v0, v2)) return true;
     const ZVec a = scaled(v0);

@@ -51,8 +51,8 @@
 /// (1 + gamma_1) E_det |D|_inf, each times -bound_slack) are made once per ray
 /// (PlanesRobustRay), and each floor -slack den bound is evaluated as x0 + |t| x1 with
 /// x0, x1 from det alone (computed while t's division runs, so that one product and one sum
-/// wait for t): no division (the previous form's 1 / den cost a second division per pack)
-/// and a decision that is ready almost as soon as the plain test's (tools/bench_rays/README.md).
+/// wait for t): no division (a 1 / den form costs a second division per pack) and a
+/// decision that is ready almost as soon as the plain test's (docs/performance.md).
 /// alpha's own term gamma_2 (1 + |beta| + |gamma|) is taken as 5 gamma_2: a crossing inside
 /// the triangle has beta*, gamma* <= 1, so with bounds <= robust_bound_cap = 1 the computed
 /// |beta|, |gamma| <= 2; where they are larger, beta's or gamma's own test already decides

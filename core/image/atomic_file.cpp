@@ -23,7 +23,7 @@ namespace {
 }
 
 // errno as text, read at once: any later call (even a successful one) may change errno,
-// which is how "cannot rename ...: Success" happened (issue 15 item 7).
+// and a message read later can say "cannot rename ...: Success".
 std::string errno_text(int error) { return std::strerror(error); }
 
 fs::path directory_of(const fs::path& path) {

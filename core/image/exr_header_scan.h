@@ -4,8 +4,8 @@
 ///
 /// Why: OpenEXR 3.1 (Debian 12) allocates an attribute's value from its declared size
 /// before reading it (a string attribute: std::string::resize, zero-filled), so a 1.5 KB part
-/// whose header claims a 2 GB attribute made `tripla merge` allocate and clear 2 GB before
-/// failing on the short file, past --max-memory (found by tripla_fuzz_exr_part, issue 15;
+/// whose header claims a 2 GB attribute would make `tripla merge` allocate and clear 2 GB
+/// before failing on the short file, past --max-memory (a tripla_fuzz_exr_part finding;
 /// tests/unit/image/exr_header_scan_test.cpp). A valid file's values always fit in it, so
 /// the check refuses no valid file.
 ///

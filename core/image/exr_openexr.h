@@ -1,7 +1,7 @@
 #pragma once
 /// OpenEXR files written and read through the OpenEXR library itself (no OpenImageIO), so a
 /// render that only writes EXR loads 9 shared libraries instead of OpenImageIO's ~260
-/// (issue 13: `tripla --help` paid 0.4 s of dynamic linking).
+/// (which cost 0.4 s of dynamic linking in every process, even `tripla --help`).
 ///
 /// Contract: scanline files, one part, ZIP compression, INCREASING_Y; float32 or half
 /// channels (half rounds to nearest, values beyond 65504 become +inf, as Imath::half does).

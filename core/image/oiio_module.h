@@ -1,6 +1,6 @@
 #pragma once
 /// The boundary to OpenImageIO. OpenImageIO pulls in ~260 shared libraries (0.4 s of dynamic
-/// linking per process, issue 13), so tripla does not link it: the OpenImageIO code lives in
+/// linking per process), so tripla does not link it: the OpenImageIO code lives in
 /// a separate module, libtripla_oiio.so (core/image/oiio_plugin.cpp), which is dlopen'ed on
 /// first use: when a scene has textures, when a PNG preview is written, or when a file that
 /// is not OpenEXR is read. Writing and reading OpenEXR goes through OpenEXR directly

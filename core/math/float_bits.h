@@ -19,8 +19,9 @@ inline float round_to_float(double x) noexcept {
 }
 
 // next_float_up/down work inline on the bits (pbrt-v4's NextFloatUp/Down) rather than
-// calling std::nextafter, an out-of-line libm call that took 1.6 % of a Cornell render's
-// cycles (issue 13); the same values for every input — tests/unit/math/float_bits_test.cpp.
+// calling std::nextafter, an out-of-line libm call that costs 1.6 % of a Cornell render's
+// cycles (docs/performance.md); the same values for every input —
+// tests/unit/math/float_bits_test.cpp.
 
 /// Smallest float greater than v (+inf stays +inf, NaN stays NaN, -0 and +0 give the
 /// smallest positive subnormal).

@@ -11,10 +11,10 @@
 namespace tripla {
 
 /// The frame's functions and make_shading_frame are inlined by force: the path integrator's
-/// `radiance` is so large that GCC stops inlining into it and called even to_local (three
-/// dot products) out of line, and every call spills the caller's live vector registers
-/// (all caller-saved). Forced, with emitted_radiance (render/surface.h), a 4-spp Cornell
-/// render ran 4.3 % fewer instructions, to the same image (issue 13; README, "Speed").
+/// `radiance` is so large that GCC stops inlining into it and calls even to_local (three
+/// dot products) out of line otherwise, and every call spills the caller's live vector
+/// registers (all caller-saved). emitted_radiance (render/surface.h) is forced for the same
+/// reason; the image is the same either way (measured in docs/performance.md).
 struct Frame {
     Vec3f x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
 

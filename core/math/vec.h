@@ -60,8 +60,8 @@ template <class T>
 T length(Vec3<T> a) noexcept {
     return std::sqrt(dot(a, a));
 }
-/// Inlined by force: GCC called it out of line from the integrator's `radiance` (once per path
-/// vertex, 26 instructions plus the call's register spills; README, "Speed").
+/// Inlined by force: GCC calls it out of line from the integrator's `radiance` otherwise (once
+/// per path vertex, 26 instructions plus the call's register spills; docs/performance.md).
 template <class T>
 [[gnu::always_inline]] inline Vec3<T> normalize(Vec3<T> a) noexcept {
     return a / length(a);

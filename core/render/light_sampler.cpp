@@ -101,8 +101,8 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
         } else {
             out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
         }
-        // (pmf / area) * d2 / |cos|, the same operations in the same order as before the
-        // quotient was stored per emitter.
+        // (pmf / area) * d2 / |cos|, in this order, so storing the quotient per emitter
+        // changes no bit of the pdf.
         out.pdf = tri.pmf_over_area * d2 / abs_cos;
         out.delta = false;
         return std::isfinite(out.pdf) && out.pdf > 0.0f;

@@ -8,10 +8,10 @@
 /// in as a thread-local tag, which the integrator and the render loop set around each traced
 /// ray, sampler draw and film write (PhaseTimer); a profiling timer (ITIMER_PROF, one signal
 /// per kPhaseTickUs of the process's CPU time, delivered to the thread that is running)
-/// counts the tag it finds. Counting every interval with the time-stamp counter instead did
+/// counts the tag it finds. Counting every interval with the time-stamp counter instead does
 /// not work: the intervals are a few dozen cycles, the counter read in program order costs
-/// 60-80 and moved in steps of 20 on this project's virtual machine, and the shares changed
-/// by 3x from run to run (issue 13).
+/// 60-80 and moves in steps of 20 on this project's virtual machine, and the shares change
+/// by 3x from run to run.
 /// Off, the integrator and render loop get NoPhaseTimer: they are templates on the timer, so
 /// the untimed code is the code without any of this.
 /// One render per process profiles at a time (the counts are process-wide); another one

@@ -82,7 +82,7 @@ struct RenderOptions {
 };
 
 /// The spatial-split budget of a BVH quality (SahBuildOptions::spatial_splits): high allows
-/// 30 % more references, the value measured in tools/bench_rays/README.md ("Spatial splits").
+/// 30 % more references, the value measured in docs/performance.md.
 constexpr float spatial_split_budget(BvhQuality quality) noexcept {
     return quality == BvhQuality::high ? 0.3f : 0.0f;
 }

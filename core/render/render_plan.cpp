@@ -10,7 +10,7 @@ namespace {
 
 // Render-time memory per triangle beyond the scene's own arrays: the leaf records (48 B,
 // geom/record_concept.h), tri_id, BVH nodes and the SAH builder's temporaries. Measured
-// (README, "Reliability", memory estimate): peak RSS minus the scene's arrays minus the
+// (docs/reliability.md, memory estimate): peak RSS minus the scene's arrays minus the
 // 130 MiB baseline of the process is 233 B per triangle at 2M triangles and 279 B at 500k;
 // 300 B covers both.
 constexpr std::uint64_t kRenderBytesPerTriangle = 300;

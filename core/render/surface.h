@@ -31,7 +31,7 @@ struct SurfaceHit {
 
 /// A triangle's unit geometric normal (SurfaceHit::ng) and its normalize once more
 /// (SurfaceHit::spawn_normal), as make_surface_hit makes them: two dependent square roots
-/// and divisions, the longest chain of a hit (issue 13), so the integrator makes them once
+/// and divisions, the longest chain of a hit, so the integrator makes them once
 /// per triangle and render (hit_normals) and passes them in.
 struct TriangleNormals {
     Vec3f ng;

@@ -38,8 +38,8 @@ double weights_to_cdf(float* w, std::uint32_t n) {
         w[n - 1] = 1.0f;
         return 0.0;
     }
-    // The reciprocal once: a division per cell was most of the build (measured: README,
-    // "Environment lighting").
+    // The reciprocal once: a division per cell would be most of the build (measured:
+    // docs/rendering.md, environment lighting).
     const double inverse = 1.0 / sum;
     double prefix = 0.0;
     for (std::uint32_t i = 0; i < n; ++i) {

@@ -263,10 +263,10 @@ public:
         }
     }
 
-    /// The draws are inlined by force: GCC called them out of line from the integrator's
-    /// large `radiance`, a call and its register spills around a body of a compare and two
-    /// or three loads (fill_block, the slow path, stays a call). A 4-spp Cornell render ran
-    /// 2.0 % fewer instructions, to the same image (issue 13; README, "Speed").
+    /// The draws are inlined by force: GCC calls them out of line from the integrator's
+    /// large `radiance` otherwise, a call and its register spills around a body of a compare
+    /// and two or three loads (fill_block, the slow path, stays a call). The image is the
+    /// same either way (measured in docs/performance.md).
     [[gnu::always_inline]] float get_1d() noexcept { return draw()[0]; }
     [[gnu::always_inline]] Vec2f get_2d() noexcept {
         const float* v = draw();
@@ -312,8 +312,8 @@ private:
 
     /// The components of the next pattern. Patterns are made two at a time
     /// (sampling/sobol_block.h); a draw's values depend only on its pattern number, so making
-    /// one ahead changes none of them. (Four at a time, two passes side by side, measured no
-    /// faster: cpu 0.99x on Cornell, 1.01x on engine-lit, issue 13.)
+    /// one ahead changes none of them. (Four at a time, two passes side by side, is no
+    /// faster on Cornell or engine-lit; docs/performance.md.)
     [[gnu::always_inline]] const float* draw() noexcept {
         const std::uint32_t k = pattern_++;
         if (k - block_first_ >= 2u) fill_block(k);  // unsigned: also k < block_first_

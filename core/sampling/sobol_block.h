@@ -10,8 +10,8 @@
 /// Why: a draw of the scalar form is one dependent chain (index shuffle, four table reads,
 /// component scramble, bit reversal), about 55 cycles of latency for 2-3 components, and a
 /// path vertex makes four of them; this pass makes two patterns' components in one chain of
-/// the same length and a sixth of the instructions (issue 13: the sampler was 15-17 % of a
-/// Cornell render's cycles). Thread safe (pure).
+/// the same length and a sixth of the instructions (the scalar sampler costs 15-17 % of a
+/// Cornell render's cycles; docs/performance.md). Thread safe (pure).
 #include <immintrin.h>
 
 #include <cstdint>

@@ -14,9 +14,9 @@ namespace tripla::detail {
 
 /// Deepest nesting of JSON arrays and objects accepted. tinygltf 2.7 converts the document
 /// into its own value tree recursively, one stack frame chain per level: 20,000 levels
-/// overflowed the 8 MiB main stack (SIGSEGV, issue 15 item 1), 10,000 passed. glTF's own
+/// overflow the 8 MiB main stack (SIGSEGV), 10,000 pass. glTF's own
 /// schema nests at most 8 levels; 512 leaves room for any `extras` and stays 20x below
-/// the depth that crashed. tests/unit/scene/hostile_input_test.cpp, DeepJsonIsRefused.
+/// the depth that crashes. tests/unit/scene/hostile_input_test.cpp, DeepJsonIsRefused.
 inline constexpr int kMaxJsonDepth = 512;
 
 /// `bytes` is the JSON text of a .gltf, or a whole .glb (its JSON chunk is checked; a

@@ -376,7 +376,7 @@ void add_primitive(detail::GltfContext& cx, const Mat4d& world_from_object, int 
     // The scene's arrays grow by doubling and are shrunk only at the end, so up to twice
     // their final size is held during the load: counted twice. Measured: a 2M-triangle
     // scene holds 92 B per triangle after the load and peaks at 169 B per triangle above
-    // the process's baseline (README, "Reliability", memory estimate).
+    // the process's baseline (docs/reliability.md, memory estimate).
     const std::uint64_t kept_vertices = has_normals ? vertices : 3 * triangles_est;
     const std::uint64_t kept =
         2 * (triangles_est * (sizeof(Triangle) + 2 * sizeof(std::uint32_t) + sizeof(TriangleVertices)) +

@@ -1,4 +1,4 @@
-// The material fields of glTF issue 17 part B: normalTexture (glTF 2.0 sec. 3.9.3) and
+// The material fields for normal maps and glass: normalTexture (glTF 2.0 sec. 3.9.3) and
 // KHR_materials_transmission, KHR_materials_ior, KHR_materials_volume. Types were checked
 // by gltf_json_check.cpp; here out-of-range values are clamped with a warning and values
 // that do not fit a float are errors, like the other material fields (gltf_materials.cpp).

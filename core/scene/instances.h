@@ -8,8 +8,8 @@
 ///
 /// The rule (LoadOptions::instancing = automatic, scene/gltf_load.cpp): a mesh becomes a
 /// prototype when two or more of the walked nodes reference it and none of its primitives
-/// has an emissive material. Everything else is flattened into world-space triangles as
-/// before, so a scene with one node per mesh loads exactly as with Instancing::flatten
+/// has an emissive material. Everything else is flattened into world-space triangles, so a
+/// scene with one node per mesh loads exactly as with Instancing::flatten
 /// (same arrays, same BVH, same image bit for bit). Emissive meshes stay flattened so that
 /// each emitting world triangle keeps its own entry in the area-light sampler
 /// (render/light_sampler.h): instanced geometry never emits.
@@ -41,7 +41,7 @@ struct MeshPrototype {
     std::uint32_t mesh = 0;  ///< the glTF mesh index, for messages and --info
 };
 
-/// One node drawing a prototype: 100 bytes (the issue 18 budget per instance).
+/// One node drawing a prototype: 100 bytes, the scene-data budget per instance.
 struct MeshInstance {
     Affine3f world_from_object;
     Affine3f object_from_world;

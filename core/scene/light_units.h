@@ -19,7 +19,7 @@
 ///   is value / 4π W/sr; directional as W/m². Blender's "Raw (Deprecated)" mode.
 /// Blender 3.4's exporter is the inverse of its importer in each mode (SPEC writes
 /// P / 4π · 683 cd and a sun's W/m² · 683 lx), so a Blender scene exported with defaults
-/// and read with `photometric` has Cycles' light values (README, "From Blender").
+/// and read with `photometric` has Cycles' light values (docs/blender.md).
 /// Values only; thread safe.
 #include <optional>
 #include <string>

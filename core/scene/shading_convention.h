@@ -19,7 +19,7 @@
 ///   absorption), since the importer makes it a Principled BSDF with Transmission, which
 ///   Cycles refracts on entering and leaving the mesh.
 ///
-/// Measured against Cycles on the Blender scenes (README, "From Blender"): the image means
+/// Measured against Cycles on the Blender scenes (docs/blender.md): the image means
 /// differ by 5-10 % under `gltf` and by under 1 % under `cycles`. Everything else (the
 /// specular lobes, metals, the glass BSDF itself, light units) is the same under both. The load stores the
 /// choice in each Material and PunctualLight, so shading reads no global state.
