@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs each case of the README's "Reliability" table once and prints "case | rc | first
+# Runs each case of docs/reliability.md's table once and prints "case | rc | first
 # stderr line" (paths shortened): the source of the table's rc and message columns.
 # Usage: tools/hostile_table.sh build/ci/app/tripla
 root=$(cd "$(dirname "$0")/.." && pwd); T=$(realpath "$1"); S=$root/scenes; G="python3 $root/tests/app/hostile_gen.py"; W=$(mktemp -d); cd $W

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Makes an instancing benchmark scene (issue 18): one mesh drawn by N nodes on a square grid,
+"""Makes an instancing benchmark scene: one mesh drawn by N nodes on a square grid,
 each turned about y and scaled by a seeded random amount, plus a camera looking down on the
 grid. The mesh is a procedural UV sphere of exactly --triangles triangles (rounded to
 2 x segments x (rings - 1), see below) or a fetched mesh (--mesh, flattened and scaled to a

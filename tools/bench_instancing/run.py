@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Instancing benchmark (issue 18): scene data, peak RSS, BVH build time and Mrays/s of
+"""Instancing benchmark: scene data, peak RSS, BVH build time and Mrays/s of
 tripla with `--instancing off` (one flattened BVH) and `--instancing auto` (two levels) on
 scenes made by make_instances.py. Peak RSS is /usr/bin/time -v's "Maximum resident set
 size"; scene data is `tripla --info`'s; build ms and Mrays/s come from the render's
@@ -29,7 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = [  # name, instances, triangles of the mesh
     ('1 x 3,936', 1, 3936),
     ('500 x 3,936', 500, 3936),
-    ('5,000 x 100k (issue 15)', 5000, 100_000),
+    ('5,000 x 100k', 5000, 100_000),
     ('10,000 x 100k', 10_000, 100_000),
 ]
 

@@ -40,7 +40,7 @@ struct Options {
     std::string camera;
     SahBuildOptions build;
     std::size_t validate = 4096;
-    /// 99.99 %: issue 4's target on closed meshes (2CylinderEngine.glb, which is not closed,
+    /// 99.99 %: the target agreement on closed meshes (2CylinderEngine.glb, which is not closed,
     /// reaches 99.98 % on diffuse rays: run it with --min-agreement 0.999).
     double min_agreement = 0.9999;
     double t_tolerance = 1e-4;

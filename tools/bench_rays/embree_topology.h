@@ -1,5 +1,5 @@
 #pragma once
-// A diagnostic for issue 14: the 8-wide topology built by Embree's own SAH builder
+// A diagnostic of the gap to Embree: the 8-wide topology built by Embree's own SAH builder
 // (rtcBuildBVH, the builder behind its scenes, with a branching factor of 8), laid out as
 // tripla's WideBvh<8>, so that tripla's traversal and leaf packs run on Embree's tree
 // (`--wide8-tree embree`). Timed beside Embree on the same rays, it splits the gap to

@@ -4,7 +4,7 @@
 // >= 5 timed runs after one untimed warm-up) single- and multi-threaded, the ratio to
 // Embree, build and collapse times, SAH costs, bytes per triangle, node visits and triangle
 // tests per ray, as a markdown table and JSON. With --instances, the scene's shared meshes
-// are instanced instead (issue 18) and the render's two-level BVH is timed against Embree's
+// are instanced instead and the render's two-level BVH is timed against Embree's
 // instances on the same rays (two_level_bench.h, run_instances). See tools/bench_rays/README.md.
 #include <CLI/CLI.hpp>
 #include <tbb/task_arena.h>

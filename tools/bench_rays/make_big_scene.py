@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Makes a large benchmark scene (issue 14: at least 5 M triangles) from fetched meshes: each
+"""Makes a large benchmark scene (at least 5 M triangles by default) from fetched meshes: each
 mesh flattened once and scaled to a unit box, then placed side by side on a square grid of
 nodes, cycling through the meshes, until the triangle count reaches --min-triangles. The
 nodes share the meshes, so the .glb stays small (a few MB); tripla's loader flattens every

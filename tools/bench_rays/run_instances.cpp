@@ -1,4 +1,4 @@
-// tripla_bench_rays --instances (issue 18): the scene's shared meshes instanced, the
+// tripla_bench_rays --instances: the scene's shared meshes instanced, the
 // render's two-level BVH (two_level_bench.h) timed against Embree's instances.
 #include <cstdio>
 #include <memory>

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Merges tripla_bench_rays --json reports of repeated runs on one scene into the markdown
-tables of tools/bench_rays/README.md: each number is the median over the runs (each run's
+tables of docs/performance.md: each number is the median over the runs (each run's
 number already being the median of its --runs interleaved rounds); agreement is the lowest
 over the runs. Standard library only.
 

@@ -1,5 +1,5 @@
 #pragma once
-// tripla's two-level path (`--instances`, issue 18) as the benchmark times it: the render's
+// tripla's two-level path (`--instances`) as the benchmark times it: the render's
 // own Accel<R> (render/accel.h: one 8-wide BVH per prototype and over the flattened
 // triangles, a binary top level over the instances, the ray transformed once per instance
 // entered), built from a scene loaded with Instancing::automatic. Hits report the Scene's

@@ -9,7 +9,7 @@ settings except "Include: Cameras" and "Include: Punctual Lights" (both off by d
 a scene needs them), then re-imported into an empty file with the importer's defaults and
 rendered by Cycles to NAME.exr (half float, linear, no view transform). The reference is
 the re-import, not the original scene: it is what the glTF file means to Blender, which is
-the comparison of issue 17. README.md ("From Blender") lists the settings and the match.
+the comparison tripla's Blender tests make. docs/blender.md lists the settings and the match.
 
 Cycles settings chosen to render what a glTF file specifies: punctual lights with radius 0
 (the importer's lights default to 0.25 m spheres; KHR_lights_punctual lights are points),

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes scenes/instanced.gltf: meshes drawn by several nodes (issue 18 part 1), reproducibly.
+"""Writes scenes/instanced.gltf: meshes drawn by several nodes, reproducibly.
 
 Usage: gen_instanced.py [--out DIR]   (default: the repository's scenes/ folder)
 

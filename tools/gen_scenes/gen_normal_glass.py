@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes scenes/normal-glass.gltf: normal maps and glass (issue 17 part B), reproducibly.
+"""Writes scenes/normal-glass.gltf: normal maps and glass, reproducibly.
 
 Usage: gen_normal_glass.py [--out DIR]   (default: the repository's scenes/ folder)
 

@@ -6,7 +6,7 @@ gltf_to_mitsuba.py's subset, so both renderers get the same scene. Not part of t
 
 usage: compose_scene.py MESH.glb|.gltf OUT.gltf|OUT.glb [--aspect 1.3333] [--no-area-light]
 (OUT.glb: binary glTF, the buffer as its BIN chunk, as Mitsuba gets binary PLY; OUT.gltf: the
-buffer as a base64 data URI, which tinygltf decodes a character at a time, issue 13)
+buffer as a base64 data URI, which tinygltf decodes a character at a time: slow to load)
 (--no-area-light: the mesh and ground only, for scenes lit by an environment map; env_peer.py)
 """
 import argparse

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Which direction Mitsuba 3's `envmap` emitter shows each part of a latitude-longitude map
 in: a 64 x 32 map with one bright 3 x 3 block, evaluated toward +-X, +-Z, -Y and near +Y. Run with the
-venv's python (setup_venv.sh). README, "Environment lighting": tripla uses the same
+venv's python (setup_venv.sh). docs/rendering.md, environment lighting: tripla uses the same
 convention (render/env_map_light.h), and --env-rotate A is Mitsuba's rotate about +Y by A.
 
 usage: build/peer_race/venv/bin/python tools/peer_race/env_orientation.py

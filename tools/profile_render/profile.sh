@@ -1,9 +1,9 @@
 #!/bin/sh
 # Where a render's cycles go: perf record of one tripla command, grouped into trace / sample /
 # light sampling / shade / film / BVH build / start-up (categories.py). A benchmark, never a
-# test; issue 13's targets are trace >= 60 %, sampler < 5 %.
+# test; the targets are trace >= 60 %, sampler < 5 %.
 #   tools/profile_render/profile.sh [TRIPLA] [-- tripla arguments]
-# Default: the issue's command, build/release/app/tripla scenes/cornell-box.gltf --spp 64
+# Default: the profiled command, build/release/app/tripla scenes/cornell-box.gltf --spp 64
 # --width 256 --height 256 --threads 1 --max-depth 64. Needs perf (Debian package linux-perf).
 set -eu
 here=$(dirname "$0")

@@ -1,5 +1,5 @@
 #pragma once
-// The speed-vs-error study of the ray-triangle intersectors (issue 2, section 4): shared
+// The speed-vs-error study of the ray-triangle intersectors (docs/intersectors.md): shared
 // declarations of the study's parts.
 #include <nlohmann/json.hpp>
 

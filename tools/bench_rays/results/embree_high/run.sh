@@ -1,6 +1,6 @@
 #!/bin/bash
 # wide8 planes against Embree at its high build quality (spatial splits), release binary,
-# 1 thread, interleaved rounds (issue 14). Rays from the bench's own generator.
+# 1 thread, interleaved rounds. Rays from the bench's own generator.
 set -e
 cd "$(dirname "$0")/../../../.."
 B=build/release/tools/bench_rays/tripla_bench_rays

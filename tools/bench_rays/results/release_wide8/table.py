@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Issue 14's table from run.sh's reports: per mesh, wide8 planes / Embree on primary,
-diffuse and shadow rays (1 thread, median of the per-round ratios), for Embree's default and
-high build quality, with the binary build rate, bytes per triangle and the lowest agreement.
+"""The release table (docs/performance.md) from run.sh's reports: per mesh, wide8 planes /
+Embree on primary, diffuse and shadow rays (1 thread, median of the per-round ratios), for
+Embree's default and high build quality, with the binary build rate, bytes per triangle and
+the lowest agreement.
 Standard library only.
 
 Usage: table.py MESH_medium.json ...   (the MESH_high.json beside each is read too)
