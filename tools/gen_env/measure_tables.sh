@@ -1,7 +1,7 @@
 #!/bin/sh
-# The environment map's load and sampling-table build times (docs/rendering.md,
-# environment lighting): for maps of 512 x 256, 2048 x 1024 and 4096 x 2048 texels from
-# tripla_gen_env, the median of 5 renders' timing reports (--spp 1 on a 16-pixel Cornell box, so the map
+# The environment map's load and sampling-table build times (docs/rendering.md, environment
+# lighting): for maps of 512 x 256, 2048 x 1024 and 4096 x 2048 texels from tripla_gen_env,
+# the median of 5 renders' timing reports (--spp 1 on a 16-pixel Cornell box, so the map
 # dominates), on one CPU and on two (taskset; TBB follows the affinity mask).
 # usage: tools/gen_env/measure_tables.sh BUILD_DIR [WORK_DIR]
 set -eu

@@ -1,9 +1,9 @@
 #!/bin/bash
-# The release table (docs/performance.md): wide8 planes against Embree's default (medium)
-# and high build quality, release binary (the one users install), 1 thread, interleaved
-# rounds, on the fetched meshes and on a 5.4 M-triangle scene made of them (make_big_scene.py). Rays from the bench's own
-# generator. Brute-force validation on 256 rays per set (4096 takes hours on 5 M triangles);
-# every ray is still checked against the binary BVH and against Embree.
+# The release table (docs/performance.md): wide8 planes against Embree's default (medium) and
+# high build quality, release binary (the one users install), 1 thread, interleaved rounds, on
+# the fetched meshes and on a 5.4 M-triangle scene made of them (make_big_scene.py). Rays from
+# the bench's own generator. Brute-force validation on 256 rays per set (4096 takes hours on
+# 5 M triangles); every ray is still checked against the binary BVH and against Embree.
 set -e
 cd "$(dirname "$0")/../../../.."
 B=build/release/tools/bench_rays/tripla_bench_rays
