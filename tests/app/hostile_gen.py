@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generators of the hostile inputs of issue 15 (tests/app/hostile_input_test.sh), each a
+"""Generators of the hostile inputs of tests/app/hostile_input_test.sh, each a
 few lines from scenes/cornell-box.gltf, so no large file is committed.
 
 Usage: hostile_gen.py CASE CORNELL_BOX_GLTF OUT_DIR
@@ -233,7 +233,7 @@ def main():
                                        "values": {"bufferView": 0}}
         print(write_json(d, out, "sparse.gltf"))
     elif case.startswith("env_"):
-        # Environment maps for --env FILE (issue 18): 8 x 4, a sky of 1 with one texel spoiled.
+        # Environment maps for --env FILE: 8 x 4, a sky of 1 with one texel spoiled.
         kind = case[len("env_"):]
         sky = lambda x, y: (1.0, 1.0, 1.0)
         spoiled = {"nan": float("nan"), "negative": -0.5, "inf": float("inf")}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The fifteen failures of issue 15 on hostile input and bad environment maps (16, issue 18), one ctest entry per item
-# (tripla_hostile_NN_<name>, tests/app/CMakeLists.txt). Inputs come from hostile_gen.py.
+# Fifteen kinds of hostile input (items 01-15) and bad environment maps (16), one ctest entry
+# per item (tripla_hostile_NN_<name>, tests/app/CMakeLists.txt). Inputs come from hostile_gen.py.
 # Every case asserts the exit code, the message, and that no output or temporary is left.
 # Usage: hostile_input_test.sh ITEM TRIPLA SCENES_DIR
 set -u
@@ -57,8 +57,8 @@ case $item in
     f=$(gen huge_count)
     expect 1 "over the memory limit of 1.00 GiB (--max-memory)" --info "$f" --max-memory 1G
     f=$(gen instanced)
-    # 100k triangles drawn by 5,000 nodes: copied, 5.2 GB before issue 18, refused by the
-    # estimate; instanced (the default since issue 18), the mesh is stored once and renders.
+    # 100k triangles drawn by 5,000 nodes: copied (--instancing off), 5.2 GB, refused by the
+    # estimate; instanced (the default), the mesh is stored once and renders.
     # 512M: the copies are refused after ~0.5 GiB of them (2G took 64 s under ASan).
     expect 1 "over the memory limit of 512 MiB (--max-memory)" "$f" -o "$out/i.exr" --max-memory 512M --instancing off
     expect 0 "5000 instances of 1 meshes" "$f" -o "$out/i.exr" --max-memory 512M "${fast[@]}"
@@ -206,7 +206,7 @@ case $item in
     expect 1 "GLB version 1: glTF 2.0 requires GLB version 2" --info "$(gen glb_v1)"
     expect 0 "triangles" --info "$(gen glb_v2)"
     ;;
-16)  # --env FILE (issue 18): a bad map is one line naming the file and the reason, exit 1,
+16)  # --env FILE: a bad map is one line naming the file and the reason, exit 1,
     # nothing written; sizes are refused from the header; R,G,B keeps its checks.
     env() { expect "$1" "$2" "$cornell" -o "$out/x.exr" "${fast[@]}" --env "${@:3}"; }
     env 1 "nan.exr: texel (5, 2) G is nan: an environment map holds radiance" "$(gen env_nan)"

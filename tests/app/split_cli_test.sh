@@ -51,7 +51,7 @@ expect 1 "has no samples [2, 6) of [0, 6)" merge "$d/s0.exr" -o "$d/bad.exr"
 expect 1 "overlap" merge "$d/top.exr" "$d/bottom.exr" "$d/s0.exr" -o "$d/bad.exr"
 expect 0 "wrote" "$scene" -o "$d/seed4.exr" --spp 6 --width 40 --height 30 --seed 4 --aov albedo,depth --crop 0,13,40,30
 expect 1 "seed4.exr: seed 4 differs from $d/top.exr's 3" merge "$d/top.exr" "$d/seed4.exr" -o "$d/bad.exr"
-# --exposure and --light-units are part of what a render is (issue 17).
+# --exposure and --light-units are part of what a render is.
 expect 0 "wrote" "$scene" -o "$d/ev1.exr" "${common[@]}" --aov albedo,depth --crop 0,13,40,30 --exposure 1
 expect 1 "ev1.exr: exposure 0x1p+0 differs from $d/top.exr's 0x0p+0" merge "$d/top.exr" "$d/ev1.exr" -o "$d/bad.exr"
 expect 0 "wrote" "$scene" -o "$d/radio.exr" "${common[@]}" --aov albedo,depth --crop 0,13,40,30 --light-units radiometric

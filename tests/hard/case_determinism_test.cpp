@@ -1,10 +1,10 @@
 // The hard-case generators give the same floats with every compiler. C++ leaves the order in
 // which the arguments of one call (or the operands of one +) are evaluated unspecified: GCC
-// evaluated emit(..., rng.uniform_in_cube(1), rng.unit_vector(), rng.uniform(2, 8), ...)
-// right to left, clang 14 left to right, so the two builds tested different rays, and clang's
-// grazing angle=1e-02 set held a ray that planes-local-robust accepts 0.014 outside an edge,
-// within its widening (issue 15). Each draw is now its own statement, in the order GCC used,
-// so that the cases (and every number measured on them) stayed as they were.
+// evaluates emit(..., rng.uniform_in_cube(1), rng.unit_vector(), rng.uniform(2, 8), ...)
+// right to left, clang 14 left to right, so the two builds would test different rays (clang's
+// grazing angle=1e-02 set would hold a ray that planes-local-robust accepts 0.014 outside an
+// edge, within its widening). Each draw is its own statement, in GCC's order, so that the
+// cases (and every number measured on them) are GCC's with both compilers.
 //
 // The constants are FNV-1a hashes of the generated bits, the same from GCC 12 (-O3, ci
 // preset) and clang 14 (-O2, sanitize preset). A deliberate change of a generator changes

@@ -91,7 +91,7 @@ TYPED_TEST(PairCaseTest, TRangeEndsAreDecidedWithinAFewUlps) {
 }
 
 // Far from the origin: the records precomputed in world space store offsets d = -n.A whose
-// rounding error grows with |A| / size (issue 7), while the vertex-based tests subtract
+// rounding error grows with |A| / size, while the vertex-based tests subtract
 // O - A first, and the per-pack records store their offsets relative to a frame near the
 // triangle (here a frame per triangle, OwnFrame).
 TYPED_TEST(PairCaseTest, FarFromOriginErrorGrowsOnlyForPrecomputedRecords) {

@@ -50,9 +50,9 @@ TEST(WatertightTri, SharedEdgeAndVertexHaveNoHoles) {
     }
 }
 
-// The weakness issue 7 removes: precomputed records decide each triangle independently, so
-// rays through a shared edge leak. Asserting that holes occur also proves that the rays
-// really land within rounding distance of the edges (the regime is reached).
+// The weakness the hole-free records avoid: precomputed records decide each triangle
+// independently, so rays through a shared edge leak. Asserting that holes occur also proves
+// that the rays really land within rounding distance of the edges (the regime is reached).
 template <class R>
 void expect_holes() {
     const std::string_view name = R::name();

@@ -35,7 +35,7 @@ constexpr BlenderCase kBlenderCases[] = {
     {"textured-cycles", "textured.glb", "textured", LightUnits::photometric, {9.0e-4, 4.0e-5, 4.6e-3}, ShadingConvention::cycles},
     {"vertex-colours-cycles", "vertex-colours.glb", "vertex-colours", LightUnits::photometric, {5.3e-4, 9.8e-5, 4.8e-3}, ShadingConvention::cycles},
     // 500 linked duplicates (one glTF mesh, 500 nodes, every seventh mirrored): traced as
-    // instances of one prototype (issue 18), against Cycles' own copies.
+    // instances of one prototype, against Cycles' own copies.
     {"duplicates-cycles", "duplicates.glb", "duplicates", LightUnits::photometric, {2.8e-3, 6.4e-5, 7.5e-3}, ShadingConvention::cycles},
     {"glass-cycles", "glass.glb", "glass", LightUnits::photometric, {1.0e-2, 2.3e-4, 2.4e-3}, ShadingConvention::cycles},
     // Except the normal map: a systematic 2.5 % in the blue (most specular) channel, the same

@@ -1,6 +1,6 @@
 // Blender 3.4's glTF exports (scenes/blender) rendered by tripla against Cycles rendering
-// the same files (refs/blender), and the proof that the comparison catches what issue 17
-// fixed: the 683x unit error, a texture without its KHR_texture_transform or on the wrong
+// the same files (refs/blender), and the proof that the comparison catches the errors it
+// guards against: the 683x unit error, a texture without its KHR_texture_transform or on the wrong
 // uv set, lost vertex colours, an ignored normal map and thin-walled Blender glass. Numbers and commands: README.md here, "Blender scenes".
 #include <gtest/gtest.h>
 
@@ -64,7 +64,7 @@ bool edit_materials(Scene& s, Edit edit) {
 }
 
 TEST(BlenderBias, LightsReadAsRadiometricFail) {
-    // tripla before issue 17: candela used as W/sr, 683 x too bright.
+    // The error this guards against: candela used as W/sr, 683 x too bright.
     const BlenderCase& c = find_blender_case("product");
     Scene s = blender_scene(c);
     for (PunctualLight& l : s.lights) l.intensity = static_cast<float>(l.file_intensity);
@@ -128,7 +128,7 @@ TEST(BlenderInstancing, LinkedDuplicatesAreInstancedNotCopied) {
 }
 
 TEST(BlenderBias, IgnoredNormalMapFails) {
-    // tripla before issue 17: the normal texture dropped, geometric shading normals.
+    // The error this guards against: the normal texture dropped, geometric shading normals.
     const BlenderCase& c = find_blender_case("normal-map-cycles");
     Scene s = blender_scene(c);
     ASSERT_TRUE(edit_materials(s, [](Material& m) { return std::exchange(m.normal_texture, -1) >= 0; }))

@@ -188,9 +188,8 @@ TEST_P(FarFromOrigin, ImageUnchanged) {
     if (record_trait(p.isect, []<class R>() { return R::widens_edges && R::frame == RecordFrame::global; }))
         GTEST_SKIP() << isect_name(p.isect) << " far from the origin darkens the image (mean 19.5 % "
                         "off on cornell-box at 1e3 x its size, 5.5 % at 1e4, 0.65 % on furnace at "
-                        "1e3; found when issue 16 put every record under this test, not yet "
-                        "explained): its bound grows with |O| and |A| in world space; the "
-                        "per-pack form (planes-local-robust) passes";
+                        "1e3; not yet explained): its bound grows with |O| and |A| in world space; "
+                        "the per-pack form (planes-local-robust) passes";
     const Image near =
         render_case(c, snapped_like_translated(scene, offset), p.isect, c.test_spp, kTestSeed);
     const Image far = render_case(c, translated(scene, offset), p.isect, c.test_spp, kTestSeed);

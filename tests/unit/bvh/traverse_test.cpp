@@ -208,7 +208,7 @@ TYPED_TEST(Traverse, MatchesBruteForceOnRealMesh) {
     if (!std::filesystem::exists(file))
         file = std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes/fetched/2CylinderEngine.glb";
     if (!std::filesystem::exists(file))
-        GTEST_SKIP() << file << " is missing: run tools/install_deps.sh or tools/fetch_scenes.sh (issue #4)";
+        GTEST_SKIP() << file << " is missing: run tools/install_deps.sh or tools/fetch_scenes.sh";
     LoadOptions lo;
     lo.load_textures = false;
     const Scene scene = load_gltf(file, lo);

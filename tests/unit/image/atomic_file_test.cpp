@@ -1,6 +1,6 @@
 // image/atomic_file.h: nothing exists under any name until a commit, several files commit
 // together or not at all, --force replaces only regular files, and write errors name the
-// reason (issue 15 items 5, 7, 8, 9).
+// reason.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/stat.h>

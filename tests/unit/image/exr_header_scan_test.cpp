@@ -1,5 +1,5 @@
 // exr_header_scan: a header attribute that claims more bytes than the file holds is refused
-// before OpenEXR allocates them (tripla_fuzz_exr_part's finding, issue 15); valid files pass.
+// before OpenEXR allocates them (tripla_fuzz_exr_part's finding); valid files pass.
 #include "image/exr_header_scan.h"
 
 #include <gtest/gtest.h>

@@ -201,8 +201,8 @@ TEST(InstancedAccel, FindsTheFlattenedHitsWithTheSameShading) {
 }
 
 // The loader's budget and plan_render's estimate count each prototype once plus a small
-// record per instance (issue 15: 100k triangles x 5,000 nodes were estimated, and held, as
-// 5.2 GB of copies).
+// record per instance (copied, 100k triangles x 5,000 nodes would be estimated, and held, as
+// 5.2 GB).
 TEST(InstancedMemory, EstimatesCountUniqueTrianglesAndInstances) {
     test::TestGltf g;
     std::vector<float> xyz;
@@ -232,7 +232,7 @@ TEST(InstancedMemory, EstimatesCountUniqueTrianglesAndInstances) {
     }();
     EXPECT_LT(inst.estimated_bytes, 2 * one.estimated_bytes + 200 * 400);
     EXPECT_LT(inst.estimated_bytes * 50, flat.estimated_bytes);
-    // Scene data: within 2x one copy's plus 100 bytes per instance (issue 18's target).
+    // Scene data: within 2x one copy's plus 100 bytes per instance (the instancing target).
     EXPECT_LE(scene_bytes(inst), 2 * scene_bytes(one) + 200 * 100);
     RenderOptions o;
     o.width = 32;

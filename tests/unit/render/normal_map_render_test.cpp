@@ -109,8 +109,8 @@ TEST(NormalMapRender, FurnaceDoesNotGainEnergyNorTurnsBlack) {
     // White Lambertian and white rough metal: every BSDF-sampled weight is <= 1 about the
     // shading normal, and directions below the geometric surface end the path (Veach's
     // rule, normal_mapping.h), so the white furnace's expectation is <= 1 everywhere. The
-    // constant environment is also sampled by next-event estimation (render/env_map_light.h,
-    // issue 18), and a single MIS-weighted estimate may exceed 1 though its mean cannot, so
+    // constant environment is also sampled by next-event estimation (render/env_map_light.h),
+    // and a single MIS-weighted estimate may exceed 1 though its mean cannot, so
     // a pixel's bound is statistical: measured max 1.03 at 32 spp; an energy-gaining normal
     // map shifts whole regions above 1, which the 1.1 bound and the mean catch.
     for (const Material& base : {white(0.0f, 1.0f), white(1.0f, 0.5f)}) {

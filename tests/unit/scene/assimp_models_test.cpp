@@ -38,7 +38,7 @@ const Expectation kModels[] = {
     {"cameras/Cameras.gltf", 2, ""},
     {"glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf", 12, "morph targets"},
     {"simple_skin/simple_skin.gltf", 8, "skins are not supported"},
-    {"textureTransform/TextureTransformTest.gltf", 24, ""},  // implemented (issue 17)
+    {"textureTransform/TextureTransformTest.gltf", 24, ""},  // KHR_texture_transform is supported
     {"issue_3269/texcoord_crash.gltf", 10, ""},
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf", -1, "no triangles"},
     {"glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_04.gltf", 2, ""},
@@ -70,7 +70,7 @@ const Expectation kModels[] = {
 TEST(AssimpModels, LoadWithTheRightCountsOrFailCleanly) {
     const std::filesystem::path dir = models_dir();
     if (!std::filesystem::exists(dir / "2CylinderEngine-glTF-Binary"))
-        GTEST_SKIP() << dir << " is missing: install Debian's assimp-testmodels (issue 3)";
+        GTEST_SKIP() << dir << " is missing: install Debian's assimp-testmodels";
     for (const Expectation& e : kModels) {
         const std::filesystem::path file = dir / e.file;
         SCOPED_TRACE(e.file);
@@ -98,7 +98,7 @@ TEST(AssimpModels, LoadWithTheRightCountsOrFailCleanly) {
 TEST(AssimpModels, EveryFileLoadsOrThrowsSceneError) {
     const std::filesystem::path dir = models_dir();
     if (!std::filesystem::exists(dir))
-        GTEST_SKIP() << dir << " is missing: install Debian's assimp-testmodels (issue 3)";
+        GTEST_SKIP() << dir << " is missing: install Debian's assimp-testmodels";
     int files = 0;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
         const std::string ext = entry.path().extension().string();

@@ -1,4 +1,4 @@
-// The loader's defences against hostile input (issue 15): nesting depth, file types and
+// The loader's defences against hostile input: nesting depth, file types and
 // sizes, the memory budget, one decode per image, GLB version, float overflow, degenerate
 // camera transforms, and one-line messages. The command-line side of the same cases is
 // tests/app/hostile_input_test.sh.
@@ -67,7 +67,7 @@ Scene load_text(const std::string& t, const LoadOptions& options = {}) {
 
 TEST(GltfLoad, DeepJsonIsRefusedBeforeParsing) {
     const TestGltf g = square();
-    // 20,000 levels crashed tinygltf (issue 15 item 1); the check must catch them, and any
+    // 20,000 levels crash tinygltf (a stack overflow); the check must catch them, and any
     // depth above the limit, but let the limit itself through.
     for (const int depth : {detail::kMaxJsonDepth + 1, 20000, 200000}) {
         try {

@@ -47,8 +47,8 @@ TEST(GenScenes, RegeneratesTheCommittedScenes) {
     expect_generator_reproduces("gen_scenes.py", kGeneratedScenes);
 }
 
-// scenes/normal-glass.gltf (issue 17 part B) and scenes/instanced.gltf (issue 18) have their
-// own generators, checked the same way.
+// scenes/normal-glass.gltf and scenes/instanced.gltf have their own generators, checked the
+// same way.
 TEST(GenScenes, RegeneratesTheNormalGlassScene) {
     const char* const names[] = {"normal-glass.gltf"};
     expect_generator_reproduces("gen_normal_glass.py", names);
