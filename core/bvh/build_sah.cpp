@@ -239,13 +239,13 @@ public:
             constexpr std::uint32_t rank_sort_max = 32;
             if (n <= rank_sort_max) {
                 // Rank sort: each key's rank is the number of smaller keys, so o[rank] = i
-                // places it. Branch-free and vectorised, where the insertion sort it replaced
-                // mispredicted the exit of every inner loop: whole build 1.03-1.06x faster on
-                // the four fetched meshes (1 thread, 15 alternated build pairs in one process,
-                // median time ratio). Equal keys (a repeated id from the boxes overload at
-                // one centroid) would share a rank and leave a hole: then the stable sort
-                // below gives the insertion sort's order. 32 is the insertion sort's old
-                // bound, chosen, not tuned (swept subtrees have <= bins = 16 primitives).
+                // places it. Branch-free and vectorised, where an insertion sort mispredicts
+                // the exit of every inner loop; the rank sort makes the whole build 1.03-1.06x
+                // faster on the four fetched meshes (1 thread, 15 alternated build pairs in
+                // one process, median time ratio). Equal keys (a repeated id from the boxes
+                // overload at one centroid) would share a rank and leave a hole: then the
+                // stable sort below gives an insertion sort's order. 32 is chosen, not tuned
+                // (swept subtrees have <= bins = 16 primitives).
                 constexpr std::uint32_t hole = ~0u;
                 for (std::uint32_t i = 0; i < n; ++i) o[i] = hole;
                 for (std::uint32_t i = 0; i < n; ++i) {
