@@ -1,5 +1,6 @@
 // The loader's texture extensions and vertex attributes: KHR_texture_transform, textures on
-// any TEXCOORD_n, COLOR_0, and their bad-input rules (one SceneError naming the field, or a warning).
+// any TEXCOORD_n, COLOR_0, and their bad-input rules (one SceneError naming the field, or a
+// warning).
 #include <gtest/gtest.h>
 
 #include <cmath>
