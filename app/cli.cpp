@@ -12,7 +12,7 @@
 
 #include "env_option.h"
 #include "render/render_plan.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 
 namespace tripla::app {
 

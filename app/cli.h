@@ -18,7 +18,7 @@ struct MergeOptions {
     std::string output;
     std::string report;  ///< merged timing report JSON, or empty
     bool force = false;
-    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)
+    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (io/memory_budget.h's default)
 };
 
 struct CliOptions {
@@ -29,7 +29,7 @@ struct CliOptions {
     std::string env_file;  ///< `--env FILE`: an HDR environment map (app/env_option.h), or empty
     bool info = false;
     bool force = false;   ///< replace existing output files
-    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (scene/memory_budget.h's default)
+    std::uint64_t max_memory = 0;  ///< --max-memory in bytes (io/memory_budget.h's default)
     RenderOptions render;
     /// --light-units: how KHR_lights_punctual intensities are read (scene/light_units.h).
     LightUnits light_units = LightUnits::photometric;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "scene/environment_map.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 
 namespace tripla::app {
 namespace {

@@ -20,7 +20,7 @@
 #include "scene/scene_hash.h"
 #include "render/timing_report.h"
 #include "scene/gltf_load.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 #include "scene/scene_summary.h"
 
 namespace {

@@ -10,7 +10,7 @@
 #include "output.h"
 #include "split/merge_parts.h"
 #include "split/merged_report.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 
 namespace tripla::app {
 

@@ -11,7 +11,7 @@
 #include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 
 namespace tripla {
 

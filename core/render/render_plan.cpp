@@ -1,7 +1,7 @@
 #include "render/render_plan.h"
 
 #include "render/camera_rays.h"
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 #include "scene/scene_summary.h"
 
 namespace tripla {

@@ -11,9 +11,6 @@ target_sources(tripla_core PRIVATE
     gltf_tangents.cpp
     gltf_vertex_extras.cpp
     light_units.cpp
-    memory_budget.cpp
-    message_text.cpp
-    regular_file.cpp
     scene_hash.cpp
     shading_convention.cpp
     tangents.cpp

@@ -5,7 +5,7 @@
 #include <limits>
 #include <string>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 

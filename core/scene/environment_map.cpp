@@ -8,9 +8,9 @@
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
 #include "sampling/distribution_2d.h"
-#include "scene/memory_budget.h"
-#include "scene/regular_file.h"
-#include "scene/scene_error.h"
+#include "io/memory_budget.h"
+#include "io/regular_file.h"
+#include "io/scene_error.h"
 #include "scene/scene_hash.h"
 
 namespace tripla {

@@ -55,7 +55,7 @@ class GltfContext {
     const tinygltf::Model& model;
     const LoadOptions& options;
     Scene& scene;
-    MemoryBudget* budget = nullptr;  // the load's (scene/memory_budget.h); set before use
+    MemoryBudget* budget = nullptr;  // the load's (io/memory_budget.h); set before use
     std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
     std::size_t draw = 0;            // 1-based walk index of the node whose mesh is being added
 

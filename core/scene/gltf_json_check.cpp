@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla::detail {
 

@@ -26,8 +26,8 @@
 #include "scene/gltf_context.h"
 #include "scene/gltf_json_check.h"
 #include "scene/gltf_vertex_extras.h"
-#include "scene/message_text.h"
-#include "scene/regular_file.h"
+#include "io/message_text.h"
+#include "io/regular_file.h"
 
 namespace tripla {
 

@@ -26,9 +26,9 @@
 
 #include "scene/light_units.h"
 #include "scene/shading_convention.h"
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 #include "scene/scene.h"
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 
@@ -41,11 +41,11 @@ struct LoadOptions {
     /// a hostile count could otherwise ask for terabytes. 2 GiB of doubles is 89 M VEC3
     /// vertices, over ten times the largest mesh tripla benchmarks (tools/fetch_scenes.sh).
     std::size_t max_accessor_bytes = std::size_t{2} << 30;
-    /// The memory budget of the load (`--max-memory`, scene/memory_budget.h): file bytes,
+    /// The memory budget of the load (`--max-memory`, io/memory_budget.h): file bytes,
     /// accessor values, triangles after instancing and decoded texels are estimated before
     /// they are allocated; past the limit the load fails with MemoryBudgetError.
     std::uint64_t max_memory_bytes = default_memory_limit();
-    /// Largest scene, buffer or image file read (scene/regular_file.h). tinygltf takes sizes
+    /// Largest scene, buffer or image file read (io/regular_file.h). tinygltf takes sizes
     /// as 32-bit unsigned, so 4 GiB - 1 is also the most it could accept.
     std::uint64_t max_file_bytes = 0xFFFFFFFFu;
     /// How KHR_lights_punctual intensities convert to W/sr and W/m² (`--light-units`).

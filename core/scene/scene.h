@@ -85,7 +85,7 @@ struct Scene {
     /// (its URI relative to the scene, NUL, its bytes) in the order tinygltf read them.
     /// scene/scene_hash.h records it in every render's provenance.
     std::uint64_t content_hash = 0;
-    /// The peak of the loader's memory estimate (scene/memory_budget.h), in bytes.
+    /// The peak of the loader's memory estimate (io/memory_budget.h), in bytes.
     std::uint64_t estimated_bytes = 0;
 };
 

@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "image/oiio_module.h"
-#include "scene/memory_budget.h"
-#include "scene/scene_error.h"
+#include "io/memory_budget.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 namespace {

@@ -16,9 +16,9 @@
 #include "gltf_test_util.h"
 #include "image/exr_io.h"
 #include "scene/gltf_json_check.h"
-#include "scene/memory_budget.h"
-#include "scene/message_text.h"
-#include "scene/regular_file.h"
+#include "io/memory_budget.h"
+#include "io/message_text.h"
+#include "io/regular_file.h"
 
 namespace tripla {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 namespace {

@@ -1,4 +1,4 @@
-#include "scene/message_text.h"
+#include "io/message_text.h"
 
 #include <cctype>
 #include <cstdio>

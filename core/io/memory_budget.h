@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <string>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 

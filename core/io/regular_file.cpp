@@ -1,4 +1,4 @@
-#include "scene/regular_file.h"
+#include "io/regular_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-#include "scene/scene_error.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 

@@ -1,4 +1,4 @@
-#include "scene/memory_budget.h"
+#include "io/memory_budget.h"
 
 #include <unistd.h>
 
