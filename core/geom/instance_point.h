@@ -1,7 +1,7 @@
 #pragma once
-/// A hit point found on an instance (scene/instances.h), taken from object space to world
-/// space with an error bound that keeps spawned rays off their own surface after the ray
-/// transform of the next query (render/accel.h) takes them back into the instance.
+/// A hit point found on an instance, taken from object space to world space with an error
+/// bound that keeps spawned rays off their own surface after the ray transform of the next
+/// query (render/accel.h) takes them back into the instance.
 ///
 /// The world bound covers, mapped through |world_from_object| (pbrt-v4 sec. 6.8.3, eq.
 /// (6.25), math/affine3f.h), three object-space errors:
@@ -20,18 +20,21 @@
 #include "geom/spawn.h"
 #include "math/affine3f.h"
 #include "math/error_bounds.h"
-#include "scene/instances.h"
 
 namespace tripla {
 
+/// Takes the instance's two transforms, not the instance (scene/instances.h), so geometry
+/// does not depend on the scene: object_from_world must be the one the next query applies
+/// to the ray, since its rounding is what back_in bounds.
 inline SurfacePoint instance_point_to_world(const SurfacePoint& object,
-                                            const MeshInstance& inst) noexcept {
-    const Vec3f p = transform_point(inst.world_from_object, object.p);
+                                            const Affine3f& world_from_object,
+                                            const Affine3f& object_from_world) noexcept {
+    const Vec3f p = transform_point(world_from_object, object.p);
     const float floor_object =
         16.0f * float_unit_roundoff * max_component(abs(object.p)) + 0x1p-100f;
-    const Vec3f back_in = (2.0f * higham_gamma(3)) * transform_magnitude(inst.object_from_world, p);
+    const Vec3f back_in = (2.0f * higham_gamma(3)) * transform_magnitude(object_from_world, p);
     const Vec3f e = object.error + Vec3f{floor_object, floor_object, floor_object} + back_in;
-    return {p, transform_point_error(inst.world_from_object, object.p, e)};
+    return {p, transform_point_error(world_from_object, object.p, e)};
 }
 
 }  // namespace tripla

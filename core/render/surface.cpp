@@ -44,7 +44,7 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uin
     if (instance == kNoInstance) return h;
     const MeshInstance& inst = scene.instances[instance];
     h.instance = &inst;
-    h.point = instance_point_to_world(h.point, inst);
+    h.point = instance_point_to_world(h.point, inst.world_from_object, inst.object_from_world);
     // cross(M a, M b) = det(M) M^-T cross(a, b): the world winding's normal.
     const Vec3f ng = normalize(transform_normal(inst.object_from_world, h.ng));
     h.ng = determinant3(inst.world_from_object) < 0 ? -ng : ng;
