@@ -7,7 +7,7 @@ target_link_libraries(tripla_core
     PUBLIC tripla_fp
     PRIVATE tripla_warnings)
 
-foreach(area io math geom bvh scene sampling shading render split image)
+foreach(area io math color geom bvh scene sampling shading render split image)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
         add_subdirectory(${area})
     endif()

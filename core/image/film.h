@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "color/spectrum.h"
 #include "math/vec.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

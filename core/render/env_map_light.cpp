@@ -100,7 +100,7 @@ void EnvironmentLight::build(float rotate_deg) {
                 const double omega = dphi * (cos_top_[y] - cos_top_[y + 1]);
                 for (std::uint32_t x = 0; x < width_; ++x) {
                     const Spectrum& t = texel(x, y);
-                    // Rec.709 luminance (shading/spectrum.h), in double: texels up to 3.4e38.
+                    // Rec.709 luminance (color/spectrum.h), in double: texels up to 3.4e38.
                     const double lum = 0.2126 * static_cast<double>(t.r) +
                                        0.7152 * static_cast<double>(t.g) +
                                        0.0722 * static_cast<double>(t.b);

@@ -35,12 +35,12 @@
 #include <memory>
 #include <vector>
 
+#include "color/spectrum.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 #include "render/render_options.h"
 #include "sampling/distribution_2d.h"
 #include "scene/environment_map.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

@@ -18,12 +18,12 @@
 #include <cstdint>
 #include <vector>
 
+#include "color/spectrum.h"
 #include "math/vec2.h"
 #include "render/env_map_light.h"
 #include "render/surface.h"
 #include "sampling/alias_table.h"
 #include "scene/scene.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

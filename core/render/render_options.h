@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "color/spectrum.h"
 #include "image/film.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

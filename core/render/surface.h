@@ -5,10 +5,10 @@
 /// Thread safety: pure functions of an immutable scene.
 #include <cstdint>
 
+#include "color/spectrum.h"
 #include "geom/spawn.h"
 #include "scene/scene.h"
 #include "scene/texture_mapping.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "shading/spectrum.h"
+#include "color/spectrum.h"
 
 namespace tripla {
 

@@ -40,6 +40,7 @@
 #include <span>
 #include <vector>
 
+#include "color/spectrum.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 #include "sampling/warp.h"
@@ -49,7 +50,6 @@
 #include "scene/texture_mapping.h"
 #include "shading/fresnel.h"
 #include "shading/ggx.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

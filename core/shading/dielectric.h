@@ -42,12 +42,12 @@
 /// conserve energy exactly (weights F / F and (1 - F) / (1 - F)). Values only: thread safe.
 #include <cmath>
 
+#include "color/spectrum.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 #include "shading/bsdf_gltf.h"
 #include "shading/fresnel_dielectric.h"
 #include "shading/ggx.h"
-#include "shading/spectrum.h"
 
 namespace tripla {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "shading/spectrum.h"
+#include "color/spectrum.h"
 
 namespace tripla {
 
