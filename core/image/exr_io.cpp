@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "color/srgb.h"
 #include "image/atomic_file.h"
 #include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
@@ -135,11 +136,6 @@ bool has_image_writer(const fs::path& path) {
     } catch (const std::exception&) {
         return false;
     }
-}
-
-float linear_to_srgb(float c) noexcept {
-    // IEC 61966-2-1, the inverse of scene/texture.h's srgb_to_linear.
-    return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
 }
 
 std::vector<unsigned char> encode_png_preview(const fs::path& path, const Image& image) {

@@ -79,7 +79,4 @@ std::vector<unsigned char> encode_png_preview(const std::filesystem::path& path,
 /// OpenImageIO module's (checked before rendering).
 bool has_image_writer(const std::filesystem::path& path);
 
-/// The sRGB opto-electronic transfer function for linear c in [0, 1].
-float linear_to_srgb(float c) noexcept;
-
 }  // namespace tripla

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "scene/texture.h"
+#include "color/srgb.h"
 
 namespace tripla {
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "color/srgb.h"
 #include "image/oiio_module.h"
 #include "io/memory_budget.h"
 #include "io/scene_error.h"
@@ -55,12 +56,6 @@ Rgba lerp(const Rgba& a, const Rgba& b, float s) noexcept {
 }
 
 }  // namespace
-
-float srgb_to_linear(float c) noexcept {
-    // IEC 61966-2-1: linear segment below 0.04045, then a 2.4 power with offset 0.055.
-    if (c <= 0.04045f) return c / 12.92f;
-    return std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
 
 Rgba sample_texture(const Texture& t, float u, float v) noexcept {
     if (t.width <= 0 || t.height <= 0) return {};

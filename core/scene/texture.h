@@ -33,9 +33,6 @@ struct Texture {
 /// The texel value at (u, v) with the texture's wrap modes and filter.
 Rgba sample_texture(const Texture& t, float u, float v) noexcept;
 
-/// The sRGB electro-optical transfer function (IEC 61966-2-1), for one channel in [0, 1].
-float srgb_to_linear(float c) noexcept;
-
 /// Decodes a PNG or JPEG image held in memory into RGBA texels (grey expands to RGB, a
 /// missing alpha is 1); with `srgb`, RGB (not alpha) is converted to linear. Throws
 /// SceneError naming `what` when the bytes are not a decodable image. With a `budget`, the

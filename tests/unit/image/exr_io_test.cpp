@@ -10,6 +10,8 @@
 
 #include <unistd.h>
 
+#include "color/srgb.h"
+
 namespace tripla {
 namespace {
 

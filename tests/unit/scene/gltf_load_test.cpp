@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 
+#include "color/srgb.h"
 #include "gltf_test_util.h"
 
 namespace tripla {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "color/srgb.h"
 #include "io/scene_error.h"
 
 namespace tripla {
