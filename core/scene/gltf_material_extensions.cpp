@@ -6,7 +6,7 @@
 #include <string>
 
 #include "scene/gltf_context.h"
-#include "shading/fresnel_dielectric.h"
+#include "scene/material.h"
 
 namespace tripla::detail {
 

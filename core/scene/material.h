@@ -42,8 +42,8 @@ struct Material {
     float transmission = 0;
     std::int32_t transmission_texture = -1;
     float ior = 1.5f;  ///< KHR_materials_ior (1.5 without it)
-    /// ((ior - 1) / (ior + 1))^2, set with ior by the loader (shading/fresnel_dielectric.h
-    /// dielectric_f0_from_ior), so shading does not recompute it per hit.
+    /// ((ior - 1) / (ior + 1))^2, set with ior by the loader (dielectric_f0_from_ior below),
+    /// so shading does not recompute it per hit.
     float dielectric_f0 = 0.04f;
     /// KHR_materials_volume: thickness 0 (or no extension) means thin-walled; > 0 means
     /// the mesh bounds a homogeneous medium absorbing with sigma_a = -ln(color) / distance.
@@ -70,5 +70,14 @@ struct Material {
         return emissive.x > 0 || emissive.y > 0 || emissive.z > 0;
     }
 };
+
+/// f0 = ((ior - 1) / (ior + 1))^2, the normal-incidence reflectance against air (glTF 2.0
+/// Appendix B.3.4, KHR_materials_ior), in double and rounded once: 1.5 gives 0.04f exactly,
+/// the constant the core spec uses. It lives beside the field it sets because the loader
+/// computes it, and the scene layer sits below shading.
+inline float dielectric_f0_from_ior(float ior) noexcept {
+    const double r = (static_cast<double>(ior) - 1.0) / (static_cast<double>(ior) + 1.0);
+    return static_cast<float>(r * r);
+}
 
 }  // namespace tripla

@@ -43,12 +43,4 @@ inline bool refract(Vec3f w, Vec3f n, float eta, Vec3f& wt) noexcept {
     return true;
 }
 
-/// f0 = ((ior - 1) / (ior + 1))^2, the normal-incidence reflectance against air (glTF 2.0
-/// Appendix B.3.4, KHR_materials_ior), in double and rounded once: 1.5 gives 0.04f exactly,
-/// the constant the core spec uses.
-inline float dielectric_f0_from_ior(float ior) noexcept {
-    const double r = (static_cast<double>(ior) - 1.0) / (static_cast<double>(ior) + 1.0);
-    return static_cast<float>(r * r);
-}
-
 }  // namespace tripla

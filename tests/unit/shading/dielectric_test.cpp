@@ -1,9 +1,11 @@
 // The dielectric interface (shading/dielectric.h, fresnel_dielectric.h): Fresnel against
-// textbook values, Snell's law, sampling against the pdf (chi-square over the sphere, with a
-// power check), generalised reciprocity, energy (white furnace with the radiance scaling
-// undone) and the smooth delta limit.
+// textbook values, the f0 the loader derives from ior (scene/material.h), Snell's law,
+// sampling against the pdf (chi-square over the sphere, with a power check), generalised
+// reciprocity, energy (white furnace with the radiance scaling undone) and the smooth delta
+// limit.
 #include "shading/dielectric.h"
 
+#include "scene/material.h"
 #include "shading/bsdf_transmission.h"
 
 #include <gtest/gtest.h>
