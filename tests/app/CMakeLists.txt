@@ -42,3 +42,13 @@ foreach(_item IN LISTS _hostile_items)
         set_tests_properties(tripla_hostile_${_item} PROPERTIES LABELS "quick;regression" TIMEOUT 120)
     endif()
 endforeach()
+# Layers only point down: no area of core/ includes a header of a higher area or of another
+# area of its rank (tools/check_layers.py holds the ranks). The second entry runs the check on
+# tiny trees with one bad include each, so a check that always passed would fail here.
+add_test(NAME tripla_layers
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/check_layers.py ${PROJECT_SOURCE_DIR}/core)
+set_tests_properties(tripla_layers PROPERTIES LABELS quick TIMEOUT 30)
+add_test(NAME tripla_layers_check_fails
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh
+                 ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
+set_tests_properties(tripla_layers_check_fails PROPERTIES LABELS quick TIMEOUT 30)
