@@ -20,14 +20,11 @@
 #include "scene/scene_hash.h"
 #include "render/timing_report.h"
 #include "scene/gltf_load.h"
+#include "io/elapsed.h"
 #include "io/memory_budget.h"
 #include "scene/scene_summary.h"
 
 namespace {
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
 
 tripla::LoadOptions load_options(const tripla::app::CliOptions& o) {
     tripla::LoadOptions options;
@@ -44,7 +41,7 @@ int print_info(const tripla::app::CliOptions& o) {
     try {
         const auto start = std::chrono::steady_clock::now();
         const tripla::Scene scene = tripla::load_gltf(o.scene, load_options(o));
-        std::fputs(tripla::scene_summary(scene, ms_since(start)).c_str(), stdout);
+        std::fputs(tripla::scene_summary(scene, tripla::ms_since(start)).c_str(), stdout);
         if (!o.render.camera.empty())
             std::printf("camera:     [%zu] selected\n", tripla::select_camera(scene.cameras, o.render.camera));
         return 0;
@@ -76,7 +73,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     try {
         const auto start = std::chrono::steady_clock::now();
         scene = tripla::load_gltf(o.scene, load_options(o));
-        context.load_ms = ms_since(start);
+        context.load_ms = tripla::ms_since(start);
         context.triangles = scene.triangles.size();
     } catch (const tripla::SceneError& e) {
         std::fprintf(stderr, "tripla: %s\n", e.what());
@@ -143,7 +140,7 @@ int render_scene(const tripla::app::CliOptions& o) {
         // output appears or none does.
         tripla::apply_exposure(result.rgb, o.exposure_ev);
         std::vector<tripla::app::EncodedOutput> outputs = tripla::app::encode_images(o, result, provenance);
-        context.write_ms = ms_since(start);
+        context.write_ms = tripla::ms_since(start);
         if (!o.report.empty()) {
             const std::string json = tripla::timing_report_json(result.stats, context);
             outputs.push_back({o.report, std::vector<unsigned char>(json.begin(), json.end())});

@@ -32,6 +32,7 @@
 #include "bvh/sah_spatial.h"
 #include "bvh/sah_sweep.h"
 #include "geom/triangle_geometry.h"
+#include "io/elapsed.h"
 #include "math/assert.h"
 
 namespace tripla {
@@ -549,11 +550,6 @@ void remove_repeats_in_leaves(Bvh& bvh) {
         node.count = static_cast<std::uint32_t>(ids.size() - first);
     }
     bvh.tri_ids = std::move(ids);
-}
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-        .count();
 }
 
 }  // namespace

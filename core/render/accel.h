@@ -23,6 +23,7 @@
 #include "bvh/traverse_instances.h"
 #include "bvh/traverse_wide.h"
 #include "geom/triangle.h"
+#include "io/elapsed.h"
 #include "scene/scene.h"
 
 namespace tripla {
@@ -123,10 +124,6 @@ private:
         WideLeaves<R, width> leaves;
         std::uint32_t first_triangle = 0;
     };
-
-    static double ms_since(std::chrono::steady_clock::time_point start) {
-        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    }
 
     /// The ray in the instance's object space: transformed once per instance entered, the
     /// parameter range kept (t is the same in both spaces). The transform's rounding moves

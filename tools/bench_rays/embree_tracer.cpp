@@ -11,6 +11,8 @@
 #include <span>
 #include <stdexcept>
 
+#include "io/elapsed.h"
+
 namespace tripla::bench {
 
 struct EmbreeTracer::Impl {
@@ -63,10 +65,6 @@ RTCDevice new_device(std::atomic<std::int64_t>& bytes) {
     if (!device) throw std::runtime_error("embree: rtcNewDevice failed");
     rtcSetDeviceMemoryMonitorFunction(device, count_bytes, &bytes);
     return device;
-}
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace

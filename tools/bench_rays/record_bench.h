@@ -32,6 +32,7 @@
 #include "bvh/traverse.h"
 #include "bvh/traverse_wide.h"
 #include "geom/records.h"
+#include "io/elapsed.h"
 #include "ray_io.h"
 
 namespace tripla::bench {
@@ -81,10 +82,6 @@ struct WideTopology {
     WideBvh<4> wide4;
     WideBvh<8> wide8;
 };
-
-inline double ms_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
 
 /// CPU time of the calling thread (ms). On the shared 2-core machine the benchmark runs on,
 /// wall time also counts the time other processes held the core; a single-threaded run
