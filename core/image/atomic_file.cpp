@@ -11,16 +11,13 @@
 #include <system_error>
 
 #include "image/exr_io.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-[[noreturn]] void fail(const fs::path& path, const std::string& what) {
-    throw ImageIoError(path.string() + ": " + what);
-}
 
 // errno as text, read at once: any later call (even a successful one) may change errno,
 // and a message read later can say "cannot rename ...: Success".
@@ -84,12 +81,12 @@ int link_descriptor(int fd, const fs::path& name) {
 void check_replaceable(const fs::path& path, bool overwrite) {
     struct stat st {};
     if (::lstat(path.c_str(), &st) != 0) return;  // absent (or unreachable: the open says why)
-    if (S_ISDIR(st.st_mode)) fail(path, "is a directory");
+    if (S_ISDIR(st.st_mode)) fail_file<ImageIoError>(path, "is a directory");
     if (!S_ISREG(st.st_mode))
-        fail(path, "exists and is not a regular file (" +
-                       std::string(S_ISLNK(st.st_mode) ? "a symbolic link" : "a special file") +
-                       "); never replaced, also not with --force");
-    if (!overwrite) fail(path, "exists; not overwritten");
+        fail_file<ImageIoError>(path, "exists and is not a regular file (" +
+                                          std::string(S_ISLNK(st.st_mode) ? "a symbolic link" : "a special file") +
+                                          "); never replaced, also not with --force");
+    if (!overwrite) fail_file<ImageIoError>(path, "exists; not overwritten");
 }
 
 fs::path atomic_temp_path(const fs::path& path) {
@@ -113,7 +110,7 @@ void commit_atomically(const fs::path& tmp, const fs::path& path, bool overwrite
         ::close(fd);
         if (!synced) {
             discard_temporary(tmp);
-            fail(path, "cannot flush the file to disk: " + errno_text(error));
+            fail_file<ImageIoError>(path, "cannot flush the file to disk: " + errno_text(error));
         }
     }
     try {
@@ -126,15 +123,15 @@ void commit_atomically(const fs::path& tmp, const fs::path& path, bool overwrite
         if (::rename(tmp.c_str(), path.c_str()) != 0) {
             const int error = errno;
             discard_temporary(tmp);
-            fail(path, "cannot rename the temporary file into place: " + errno_text(error));
+            fail_file<ImageIoError>(path, "cannot rename the temporary file into place: " + errno_text(error));
         }
         unregister_temporary(tmp.string());
     } else {
         if (::link(tmp.c_str(), path.c_str()) != 0) {
             const int error = errno;
             discard_temporary(tmp);
-            fail(path, error == EEXIST ? std::string("exists; not overwritten")
-                                       : "cannot create: " + errno_text(error));
+            fail_file<ImageIoError>(path, error == EEXIST ? std::string("exists; not overwritten")
+                                                          : "cannot create: " + errno_text(error));
         }
         discard_temporary(tmp);
     }
@@ -154,13 +151,14 @@ PendingFile::PendingFile(fs::path destination, bool overwrite)
             const int error = errno;
             remove_named(named_temp_);
             named_temp_.clear();
-            fail(destination_, "cannot create a file in " + dir.string() + ": " + errno_text(error));
+            fail_file<ImageIoError>(destination_,
+                                    "cannot create a file in " + dir.string() + ": " + errno_text(error));
         }
     } else if (fd_ < 0) {
         const int error = errno;
-        fail(destination_, (error == ENOENT ? "the directory " + dir.string() + " does not exist"
-                                            : "cannot create a file in " + dir.string() + ": " +
-                                                  errno_text(error)));
+        fail_file<ImageIoError>(destination_, (error == ENOENT ? "the directory " + dir.string() + " does not exist"
+                                                               : "cannot create a file in " + dir.string() + ": " +
+                                                                     errno_text(error)));
     }
 }
 
@@ -183,8 +181,8 @@ void PendingFile::write(std::span<const unsigned char> bytes) {
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) {
             const int error = n < 0 ? errno : EIO;
-            fail(destination_, "write failed after " + std::to_string(done) + " of " +
-                                   std::to_string(bytes.size()) + " bytes: " + errno_text(error));
+            fail_file<ImageIoError>(destination_, "write failed after " + std::to_string(done) + " of " +
+                                                      std::to_string(bytes.size()) + " bytes: " + errno_text(error));
         }
         done += static_cast<std::size_t>(n);
     }
@@ -193,7 +191,7 @@ void PendingFile::write(std::span<const unsigned char> bytes) {
 void PendingFile::commit() {
     if (::fsync(fd_) != 0) {
         const int error = errno;
-        fail(destination_, "cannot flush the file to disk: " + errno_text(error));
+        fail_file<ImageIoError>(destination_, "cannot flush the file to disk: " + errno_text(error));
     }
     check_replaceable(destination_, overwrite_);
     struct stat before {};
@@ -207,22 +205,22 @@ void PendingFile::commit() {
     } else if (!overwrite_) {
         const int error = link_descriptor(fd_, destination_);
         if (error != 0)
-            fail(destination_, error == EEXIST ? std::string("exists; not overwritten")
-                                               : "cannot create: " + errno_text(error));
+            fail_file<ImageIoError>(destination_, error == EEXIST ? std::string("exists; not overwritten")
+                                                                  : "cannot create: " + errno_text(error));
         fsync_directory(destination_);
     } else {
         const fs::path tmp = atomic_temp_path(destination_);
         const int error = link_descriptor(fd_, tmp);
         if (error != 0) {
             remove_named(tmp.string());
-            fail(destination_, "cannot create a temporary name in " +
-                                   directory_of(destination_).string() + ": " + errno_text(error));
+            fail_file<ImageIoError>(destination_, "cannot create a temporary name in " +
+                                                      directory_of(destination_).string() + ": " + errno_text(error));
         }
         if (::rename(tmp.c_str(), destination_.c_str()) != 0) {
             const int rename_error = errno;
             remove_named(tmp.string());
-            fail(destination_, "cannot rename the temporary file into place: " +
-                                   errno_text(rename_error));
+            fail_file<ImageIoError>(destination_, "cannot rename the temporary file into place: " +
+                                                      errno_text(rename_error));
         }
         unregister_temporary(tmp.string());
         fsync_directory(destination_);

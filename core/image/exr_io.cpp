@@ -13,67 +13,64 @@
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
 #include "io/memory_budget.h"
+#include "io/scene_error.h"
 
 namespace tripla {
 
-namespace {
-
 namespace fs = std::filesystem;
-
-[[noreturn]] void fail(const fs::path& path, const std::string& what) {
-    throw ImageIoError(path.string() + ": " + what);
-}
-
-}  // namespace
 
 namespace detail {
 
 void check_image_shape(const fs::path& path, const Image& image) {
     if (image.width <= 0 || image.height <= 0 || image.channels.empty())
-        fail(path, "refusing to write an empty image");
+        fail_file<ImageIoError>(path, "refusing to write an empty image");
     if (image.pixels.size() != static_cast<std::size_t>(image.width) *
                                    static_cast<std::size_t>(image.height) *
                                    image.channels.size())
-        fail(path, "pixel buffer size does not match width x height x channels");
+        fail_file<ImageIoError>(path, "pixel buffer size does not match width x height x channels");
 }
 
 void check_regular_file(const fs::path& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) {
         const int error = errno;
-        fail(path, error == ENOENT ? std::string("no such file") : std::strerror(error));
+        fail_file<ImageIoError>(path,
+                                error == ENOENT ? std::string("no such file") : std::strerror(error));
     }
     // A FIFO or device would block or stream forever inside the decoder.
-    if (!S_ISREG(st.st_mode)) fail(path, S_ISDIR(st.st_mode) ? "is a directory" : "is not a regular file");
+    if (!S_ISREG(st.st_mode))
+        fail_file<ImageIoError>(path, S_ISDIR(st.st_mode) ? "is a directory" : "is not a regular file");
 }
 
 OpenExrFile read_openexr_within(const fs::path& path, std::uint64_t max_pixel_bytes) {
     // Before OpenEXR allocates what the header's attributes claim (image/exr_header_scan.h).
     if (const auto overclaim = exr_header_overclaim(path))
-        fail(path, "cannot read as OpenEXR: " + *overclaim);
+        fail_file<ImageIoError>(path, "cannot read as OpenEXR: " + *overclaim);
     OpenExrHeader h;
     try {
         h = read_openexr_header(path);
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+        fail_file<ImageIoError>(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
     // The header's claim is checked before the pixels are allocated (a 240 KB file can
     // claim 30000 x 30000 x 4 channels: 13 GiB).
-    if (h.width <= 0 || h.height <= 0 || h.channels <= 0) fail(path, "the header gives an empty image");
+    if (h.width <= 0 || h.height <= 0 || h.channels <= 0)
+        fail_file<ImageIoError>(path, "the header gives an empty image");
     const std::uint64_t pixel_bytes = static_cast<std::uint64_t>(h.width) *
                                       static_cast<std::uint64_t>(h.height) *
                                       static_cast<std::uint64_t>(h.channels) * sizeof(float);
     if (pixel_bytes > max_pixel_bytes)
-        fail(path, "the header claims " + std::to_string(h.width) + " x " + std::to_string(h.height) +
-                       " x " + std::to_string(h.channels) + " channels, an estimated " +
-                       format_bytes(pixel_bytes) + " of pixels, over the memory limit of " +
-                       format_bytes(max_pixel_bytes) + " (--max-memory)");
+        fail_file<ImageIoError>(path, "the header claims " + std::to_string(h.width) + " x " +
+                                          std::to_string(h.height) + " x " + std::to_string(h.channels) +
+                                          " channels, an estimated " + format_bytes(pixel_bytes) +
+                                          " of pixels, over the memory limit of " +
+                                          format_bytes(max_pixel_bytes) + " (--max-memory)");
     try {
         return read_openexr(path);
     } catch (const std::bad_alloc&) {
-        fail(path, "out of memory for " + format_bytes(pixel_bytes) + " of pixels");
+        fail_file<ImageIoError>(path, "out of memory for " + format_bytes(pixel_bytes) + " of pixels");
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+        fail_file<ImageIoError>(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
 }
 
@@ -86,7 +83,7 @@ std::vector<unsigned char> encode_exr(const fs::path& path, const Image& image,
     try {
         return detail::encode_openexr(image, metadata, pixel_type, {0, 0, image.width, image.height});
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot encode the image: ") + e.what());
+        fail_file<ImageIoError>(path, std::string("cannot encode the image: ") + e.what());
     }
 }
 
@@ -114,11 +111,11 @@ ImageFile read_exr(const fs::path& path, std::uint64_t max_pixel_bytes) {
     } catch (const std::exception& e) {
         error = e.what();
     }
-    if (!error.empty()) fail(path, error);
+    if (!error.empty()) fail_file<ImageIoError>(path, error);
     if (d.pixels.size() * sizeof(float) > max_pixel_bytes)
-        fail(path, "an estimated " + format_bytes(d.pixels.size() * sizeof(float)) +
-                       " of pixels, over the memory limit of " + format_bytes(max_pixel_bytes) +
-                       " (--max-memory)");
+        fail_file<ImageIoError>(path, "an estimated " + format_bytes(d.pixels.size() * sizeof(float)) +
+                                          " of pixels, over the memory limit of " +
+                                          format_bytes(max_pixel_bytes) + " (--max-memory)");
     ImageFile f;
     f.image = Image(d.width, d.height * d.depth, std::move(d.channels));
     f.image.pixels = std::move(d.pixels);
@@ -163,7 +160,7 @@ std::vector<unsigned char> encode_png_preview(const fs::path& path, const Image&
     } catch (const std::exception& e) {
         error = e.what();
     }
-    if (!error.empty()) fail(path, "cannot encode the image: " + error);
+    if (!error.empty()) fail_file<ImageIoError>(path, "cannot encode the image: " + error);
     return bytes;
 }
 

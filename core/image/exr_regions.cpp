@@ -4,17 +4,10 @@
 
 #include "image/atomic_file.h"
 #include "image/exr_openexr.h"
+#include "io/scene_error.h"
 
 namespace tripla {
-namespace {
-
 namespace fs = std::filesystem;
-
-[[noreturn]] void fail(const fs::path& path, const std::string& what) {
-    throw ImageIoError(path.string() + ": " + what);
-}
-
-}  // namespace
 
 std::vector<unsigned char> encode_exr_window(const fs::path& path, const Image& image,
                                              const ExrWindow& window,
@@ -22,15 +15,17 @@ std::vector<unsigned char> encode_exr_window(const fs::path& path, const Image& 
     detail::check_image_shape(path, image);
     if (window.x < 0 || window.y < 0 || window.x + image.width > window.full_width ||
         window.y + image.height > window.full_height)
-        fail(path, "the " + std::to_string(image.width) + " x " + std::to_string(image.height) +
-                       " region at (" + std::to_string(window.x) + ", " + std::to_string(window.y) +
-                       ") does not lie inside the " + std::to_string(window.full_width) + " x " +
-                       std::to_string(window.full_height) + " image");
+        fail_file<ImageIoError>(path, "the " + std::to_string(image.width) + " x " +
+                                          std::to_string(image.height) + " region at (" +
+                                          std::to_string(window.x) + ", " + std::to_string(window.y) +
+                                          ") does not lie inside the " +
+                                          std::to_string(window.full_width) + " x " +
+                                          std::to_string(window.full_height) + " image");
     try {
         return detail::encode_openexr(image, metadata, ExrPixelType::float32,
                                       {window.x, window.y, window.full_width, window.full_height});
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot encode the image: ") + e.what());
+        fail_file<ImageIoError>(path, std::string("cannot encode the image: ") + e.what());
     }
 }
 
@@ -42,12 +37,12 @@ void write_exr_window(const fs::path& path, const Image& image, const ExrWindow&
 
 ExrHeader read_exr_header(const fs::path& path) {
     detail::check_regular_file(path);
-    if (!detail::has_exr_magic(path)) fail(path, "not an OpenEXR file");
+    if (!detail::has_exr_magic(path)) fail_file<ImageIoError>(path, "not an OpenEXR file");
     detail::OpenExrHeader exr;
     try {
         exr = detail::read_openexr_header(path);
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+        fail_file<ImageIoError>(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
     ExrHeader h;
     h.width = static_cast<int>(exr.width);
@@ -59,17 +54,17 @@ ExrHeader read_exr_header(const fs::path& path) {
 
 WindowedImageFile read_exr_window(const fs::path& path, std::uint64_t max_pixel_bytes) {
     detail::check_regular_file(path);
-    if (!detail::has_exr_magic(path)) fail(path, "not an OpenEXR file");
+    if (!detail::has_exr_magic(path)) fail_file<ImageIoError>(path, "not an OpenEXR file");
     detail::OpenExrFile exr = detail::read_openexr_within(path, max_pixel_bytes);
     if (exr.display_x != 0 || exr.display_y != 0)
-        fail(path, "the display window does not start at (0, 0)");
+        fail_file<ImageIoError>(path, "the display window does not start at (0, 0)");
     WindowedImageFile f;
     f.file = std::move(exr.file);
     f.window = {exr.placement.x, exr.placement.y, exr.placement.full_width,
                 exr.placement.full_height};
     if (f.window.x < 0 || f.window.y < 0 || f.window.x + f.file.image.width > f.window.full_width ||
         f.window.y + f.file.image.height > f.window.full_height)
-        fail(path, "the data window does not lie inside the display window");
+        fail_file<ImageIoError>(path, "the data window does not lie inside the display window");
     return f;
 }
 

@@ -85,8 +85,7 @@ std::vector<unsigned char> read_regular_file(const std::filesystem::path& path,
                                              std::uint64_t max_bytes) {
     std::vector<unsigned char> bytes;
     std::string why;
-    if (!try_read_regular_file(path, max_bytes, bytes, why))
-        throw SceneError(path.string() + ": " + why);
+    if (!try_read_regular_file(path, max_bytes, bytes, why)) fail_file(path, why);
     return bytes;
 }
 

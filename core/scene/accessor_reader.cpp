@@ -11,6 +11,8 @@ namespace tripla {
 
 namespace {
 
+// Not io/scene_error.h's fail_file: the reader knows the accessor, not the file, and names
+// the accessor; load_gltf prefixes the file name.
 [[noreturn]] void fail(const AccessorLayout& a, const std::string& what) {
     throw SceneError("accessor " + std::to_string(a.index) + ": " + what);
 }

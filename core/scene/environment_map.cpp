@@ -21,10 +21,6 @@ namespace fs = std::filesystem;
 /// 2^15 per side, OpenEXR's reader's cap (image/exr_openexr.cpp) for both formats.
 constexpr long long kMaxSide = 1 << 15;
 
-[[noreturn]] void fail(const fs::path& path, const std::string& why) {
-    throw SceneError(path.string() + ": " + why);
-}
-
 bool is_openexr(const std::vector<unsigned char>& b) {
     return b.size() >= 4 && b[0] == 0x76 && b[1] == 0x2f && b[2] == 0x31 && b[3] == 0x01;
 }
@@ -43,9 +39,9 @@ std::uint64_t decoded_bytes(long long width, long long height, long long channel
 
 void check_size(const fs::path& path, long long width, long long height, long long channels) {
     if (width <= 0 || height <= 0 || channels <= 0 || width > kMaxSide || height > kMaxSide)
-        fail(path, "unsupported image size " + std::to_string(width) + " x " +
-                       std::to_string(height) + " with " + std::to_string(channels) +
-                       " channels (at most " + std::to_string(kMaxSide) + " per side)");
+        fail_file(path, "unsupported image size " + std::to_string(width) + " x " +
+                            std::to_string(height) + " with " + std::to_string(channels) +
+                            " channels (at most " + std::to_string(kMaxSide) + " per side)");
 }
 
 std::string texels_label(const fs::path& path, long long width, long long height) {
@@ -59,7 +55,7 @@ Image read_exr_map(const fs::path& path, MemoryBudget& budget, std::uint64_t& te
     try {
         h = detail::read_openexr_header(path);
     } catch (const std::exception& e) {
-        fail(path, std::string("cannot read as OpenEXR: ") + e.what());
+        fail_file(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
     check_size(path, h.width, h.height, h.channels);
     temporary = decoded_bytes(h.width, h.height, h.channels);
@@ -86,9 +82,9 @@ Image read_radiance_map(const fs::path& path, const std::vector<unsigned char>& 
     } catch (const std::exception& e) {
         error = e.what();
     }
-    if (!error.empty()) fail(path, "cannot read as Radiance HDR: " + error);
+    if (!error.empty()) fail_file(path, "cannot read as Radiance HDR: " + error);
     const long long channels = static_cast<long long>(d.channels.size());
-    if (d.depth != 1) fail(path, "a volume image (depth " + std::to_string(d.depth) + ")");
+    if (d.depth != 1) fail_file(path, "a volume image (depth " + std::to_string(d.depth) + ")");
     check_size(path, d.width, d.height, channels);
     temporary = decoded_bytes(d.width, d.height, channels);
     budget.reserve(temporary + environment_render_bytes(static_cast<std::uint64_t>(d.width),
@@ -97,12 +93,12 @@ Image read_radiance_map(const fs::path& path, const std::vector<unsigned char>& 
     const int width = d.width, height = d.height;
     error = codecs->decode_memory(bytes.data(), bytes.size(), "environment.hdr",
                                   static_cast<int>(kMaxSide), d);
-    if (!error.empty()) fail(path, "cannot read as Radiance HDR: " + error);
+    if (!error.empty()) fail_file(path, "cannot read as Radiance HDR: " + error);
     if (d.width != width || d.height != height ||
         static_cast<long long>(d.channels.size()) != channels ||
         d.pixels.size() !=
             static_cast<std::size_t>(decoded_bytes(width, height, channels) / sizeof(float)))
-        fail(path, "the decoded image differs from its header");
+        fail_file(path, "the decoded image differs from its header");
     Image image(width, height, std::move(d.channels));
     image.pixels = std::move(d.pixels);
     return image;
@@ -121,7 +117,7 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
     const std::uint64_t room = budget.limit() > budget.used() ? budget.limit() - budget.used() : 0;
     std::vector<unsigned char> bytes;
     std::string why;
-    if (!try_read_regular_file(path, room, bytes, why)) fail(path, why);
+    if (!try_read_regular_file(path, room, bytes, why)) fail_file(path, why);
     // The file's bytes are held while reading (the RGBE decoder reads them from memory).
     const std::uint64_t file_bytes = bytes.size();
     budget.reserve(file_bytes, path.string() + " (the file)");
@@ -140,8 +136,8 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
         bytes = {};
         budget.release(file_bytes);
     } else {
-        fail(path,
-             "not an environment map: neither OpenEXR nor Radiance HDR (RGBE) by its first bytes");
+        fail_file(path,
+                  "not an environment map: neither OpenEXR nor Radiance HDR (RGBE) by its first bytes");
     }
 
     int channel[3] = {image.channel_index("R"), image.channel_index("G"), image.channel_index("B")};
@@ -152,7 +148,7 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
         if (grey < 0) {
             std::string names;
             for (const std::string& c : image.channels) names += (names.empty() ? "" : ", ") + c;
-            fail(path, "no R, G, B (or Y) channels; the file has " + names);
+            fail_file(path, "no R, G, B (or Y) channels; the file has " + names);
         }
         channel[0] = channel[1] = channel[2] = grey;
     }
@@ -171,9 +167,9 @@ EnvironmentMap load_environment_map(const fs::path& path, MemoryBudget& budget) 
                 if (!std::isfinite(v[c]) || v[c] < 0.0f) {
                     char value[32];
                     std::snprintf(value, sizeof value, "%g", static_cast<double>(v[c]));
-                    fail(path, "texel (" + std::to_string(x) + ", " + std::to_string(y) + ") " +
-                                   names[c] + " is " + value +
-                                   ": an environment map holds radiance, finite and >= 0");
+                    fail_file(path, "texel (" + std::to_string(x) + ", " + std::to_string(y) + ") " +
+                                        names[c] + " is " + value +
+                                        ": an environment map holds radiance, finite and >= 0");
                 }
             }
             map.texels[static_cast<std::size_t>(y) * map.width + static_cast<std::size_t>(x)] = {

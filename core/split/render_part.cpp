@@ -16,6 +16,8 @@ std::string environment_text(Spectrum e) {
     return buf;
 }
 
+// Not io/scene_error.h's fail_file: a part's name may be any label rather than a path, and
+// PartError is what merge reports for parts that do not belong together.
 [[noreturn]] void fail(const RenderPart& part, const std::string& what) {
     throw PartError(part.name + ": " + what);
 }
