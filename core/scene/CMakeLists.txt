@@ -3,11 +3,16 @@ target_sources(tripla_core PRIVATE
     camera.cpp
     environment_map.cpp
     scene_summary.cpp
+    gltf_accessors.cpp
+    gltf_extension_check.cpp
+    gltf_files.cpp
+    gltf_instancing.cpp
     gltf_json_check.cpp
     gltf_load.cpp
     gltf_materials.cpp
     gltf_material_extensions.cpp
     gltf_nodes.cpp
+    gltf_primitives.cpp
     gltf_tangents.cpp
     gltf_vertex_extras.cpp
     light_units.cpp

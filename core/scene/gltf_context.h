@@ -1,6 +1,7 @@
 #pragma once
-/// Internal to the glTF loader (gltf_load.cpp, gltf_materials.cpp): the state of one load
-/// and the checked accessors into tinygltf's model. Not a public header.
+/// Internal to the glTF loader (gltf_load.cpp and the gltf_*.cpp files it calls): the state
+/// of one load, the checked accessors into tinygltf's model, and the steps of the load that
+/// live in their own files. Not a public header.
 #include <tiny_gltf.h>
 
 #include <cmath>
@@ -14,12 +15,17 @@
 #include <utility>
 #include <vector>
 
+#include "io/memory_budget.h"
+#include "io/scene_error.h"
 #include "scene/accessor_reader.h"
-#include "scene/gltf_load.h"
+#include "scene/load_options.h"
+#include "scene/scene.h"
 #include "scene/tangents.h"
 
 namespace tripla::detail {
 
+// Not io/scene_error.h's fail_file: messages below the loader name no file, because
+// load_gltf prefixes the file name to every SceneError once (gltf_load.cpp).
 [[noreturn]] inline void fail(const std::string& msg) { throw SceneError(msg); }
 
 /// obj[key] as a finite number, `fallback` when obj is not an object or lacks the key.
@@ -150,5 +156,30 @@ struct PrimitiveTangentInput {
 /// The world-space tangent of each corner: TANGENT when given with NORMAL, else
 /// MikkTSpace. Throws SceneError for a bad TANGENT accessor.
 std::vector<VertexTangent> primitive_tangents(GltfContext& cx, const PrimitiveTangentInput& in);
+
+/// extensionsRequired must name only supported_extensions() (gltf_load.h); an unsupported
+/// entry of extensionsUsed is a warning (gltf_extension_check.cpp).
+void check_extensions(GltfContext& cx);
+
+/// A node's mesh to draw, with the node's world matrix.
+struct MeshDraw {
+    int mesh;
+    Mat4d world_from_object;
+};
+
+/// The nodes of scene `scene_index` in depth-first pre-order (shared/RAYS.md, "primID
+/// order"): adds their cameras and lights and appends their meshes to `draws`
+/// (gltf_nodes.cpp).
+void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws);
+
+/// Adds the walked nodes' meshes in walk order, flattened or instanced by
+/// LoadOptions::instancing (gltf_instancing.cpp).
+void add_mesh_draws(GltfContext& cx, const std::vector<MeshDraw>& draws);
+
+/// Appends the triangles of one primitive of one mesh instance, or (prototype = true) of a
+/// mesh stored once in object space for instancing (scene/instances.h): no RAYS.md primIDs,
+/// no world bounds, no area lights (gltf_primitives.cpp).
+void add_primitive(GltfContext& cx, const Mat4d& world_from_object, int mesh_index, int prim_index,
+                   bool prototype = false);
 
 }  // namespace tripla::detail

@@ -1,10 +1,13 @@
-// What glTF nodes carry besides meshes: cameras (glTF 2.0 spec 3.10) and KHR_lights_punctual
-// lights, placed with the node's world matrix.
+// glTF nodes: the walk of one scene's node graph, which gives each node its world matrix
+// and lists the meshes to draw, and what nodes carry besides meshes: cameras (glTF 2.0 spec
+// 3.10) and KHR_lights_punctual lights, placed with the node's world matrix.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "scene/gltf_context.h"
 
@@ -32,6 +35,43 @@ void check_camera_transform(const Mat4d& m, const std::string& node) {
     const double det = determinant3(m);
     if (!(std::abs(det) > 0) || !std::isfinite(det))
         camera_fail("its 3x3 part has determinant " + number_text(det));
+}
+
+// Local transform of a node: `matrix` when present, else T·R·S.
+Mat4d local_transform(const tinygltf::Node& n, int index) {
+    const auto finite = [](const std::vector<double>& v) {
+        return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+    };
+    const std::string what = "node " + std::to_string(index) + ": ";
+    if (!n.matrix.empty()) {
+        if (n.matrix.size() != 16 || !finite(n.matrix))
+            fail(what + "matrix must be 16 finite numbers");
+        std::array<double, 16> m{};
+        std::copy(n.matrix.begin(), n.matrix.end(), m.begin());
+        return Mat4d::from_column_major(m);
+    }
+    Mat4d t, r, s;
+    if (!n.translation.empty()) {
+        if (n.translation.size() != 3 || !finite(n.translation))
+            fail(what + "translation must be 3 finite numbers");
+        t = translation({n.translation[0], n.translation[1], n.translation[2]});
+    }
+    if (!n.rotation.empty()) {
+        if (n.rotation.size() != 4 || !finite(n.rotation))
+            fail(what + "rotation must be 4 finite numbers");
+        // rotation() treats a zero quaternion as no rotation; glTF requires a unit one, and
+        // [0, 0, 0, 0] is what a broken exporter writes, so it is an error, not identity.
+        if (n.rotation[0] == 0 && n.rotation[1] == 0 && n.rotation[2] == 0 && n.rotation[3] == 0)
+            fail(what + "rotation [0, 0, 0, 0] is not a unit quaternion; the node's "
+                        "transform is degenerate");
+        r = rotation(n.rotation[0], n.rotation[1], n.rotation[2], n.rotation[3]);
+    }
+    if (!n.scale.empty()) {
+        if (n.scale.size() != 3 || !finite(n.scale))
+            fail(what + "scale must be 3 finite numbers");
+        s = scaling({n.scale[0], n.scale[1], n.scale[2]});
+    }
+    return compose(t, compose(r, s));
 }
 
 }  // namespace
@@ -140,6 +180,60 @@ void GltfContext::add_light(const tinygltf::Value& node_extension, const Mat4d& 
         fail(what + ": the light's node transform is singular");
     l.direction = d / len;
     scene.lights.push_back(std::move(l));
+}
+
+// Depth-first, pre-order walk of one scene (shared/RAYS.md, "primID order"), with an
+// explicit stack so that a deep or cyclic hierarchy in a hostile file cannot overflow the
+// call stack.
+void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws) {
+    const tinygltf::Model& m = cx.model;
+    const std::size_t node_count = m.nodes.size();
+    std::vector<bool> visited(node_count, false);
+    std::vector<bool> mesh_used(m.meshes.size(), false);
+    struct Item {
+        int node;
+        Mat4d world_from_parent;
+    };
+    std::vector<Item> stack;
+    const auto push_children = [&](const std::vector<int>& children, const Mat4d& world,
+                                   const std::string& owner) {
+        for (auto it = children.rbegin(); it != children.rend(); ++it) {
+            if (*it < 0 || static_cast<std::size_t>(*it) >= node_count)
+                fail(owner + " refers to node " + std::to_string(*it) + ", but the file has " +
+                     std::to_string(node_count) + " nodes");
+            stack.push_back({*it, world});
+        }
+    };
+    push_children(m.scenes[static_cast<std::size_t>(scene_index)].nodes, Mat4d::identity(),
+                  "scene " + std::to_string(scene_index));
+    while (!stack.empty()) {
+        const Item item = stack.back();
+        stack.pop_back();
+        const auto ni = static_cast<std::size_t>(item.node);
+        if (visited[ni])
+            fail("node " + std::to_string(item.node) +
+                 " is reached twice (a cycle, or a node with two parents)");
+        visited[ni] = true;
+        const tinygltf::Node& n = m.nodes[ni];
+        const Mat4d world = compose(item.world_from_parent, local_transform(n, item.node));
+        const std::string what = "node " + std::to_string(item.node);
+
+        if (n.camera >= 0 || n.camera < -1) cx.add_camera(n.camera, world, what);
+        if (const auto ext = n.extensions.find("KHR_lights_punctual"); ext != n.extensions.end())
+            cx.add_light(ext->second, world, what);
+        if (n.skin >= 0) cx.warn("skins are not supported; meshes are drawn in bind pose");
+        if (n.mesh >= 0 || n.mesh < -1) {
+            if (n.mesh < 0 || static_cast<std::size_t>(n.mesh) >= m.meshes.size())
+                fail(what + " refers to mesh " + std::to_string(n.mesh) + ", but the file has " +
+                     std::to_string(m.meshes.size()) + " meshes");
+            const auto mi = static_cast<std::size_t>(n.mesh);
+            if (!mesh_used[mi]) ++cx.scene.mesh_count;
+            mesh_used[mi] = true;
+            ++cx.scene.instance_count;
+            draws.push_back({n.mesh, world});
+        }
+        push_children(n.children, world, what);
+    }
 }
 
 }  // namespace tripla::detail
