@@ -9,6 +9,7 @@ target_sources(tripla_core PRIVATE
     render_plan.cpp
     phase_timer.cpp
     timing_report.cpp
+    report_header.cpp
     machine_info.cpp)
 target_link_libraries(tripla_core PRIVATE nlohmann_json::nlohmann_json TBB::tbb)
 

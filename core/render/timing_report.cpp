@@ -2,6 +2,7 @@
 
 #include "render/machine_info.h"
 #include "render/phase_timer.h"
+#include "render/report_header.h"
 
 #include <nlohmann/json.hpp>
 
@@ -20,21 +21,21 @@ double rays_per_second(const RenderStats& s) {
 
 std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     nlohmann::ordered_json j;
-    j["scene"] = c.scene_path;
-    j["output"] = c.output_path;
-    j["isect"] = s.isect;
-    j["bsdf"] = s.bsdf;
-    j["camera"] = s.camera;
-    j["width"] = s.width;
-    j["height"] = s.height;
-    j["spp_requested"] = s.spp_requested;
-    j["spp"] = s.spp_done;
-    // A part of a split render says which pixels and samples it holds (the whole image and
-    // [0, spp) otherwise); tripla merge sums the parts' reports (split/merged_report.h).
-    j["region"] = {s.region.x0, s.region.y0, s.region.x1, s.region.y1};
-    j["samples"] = {{"first", s.sample_first}, {"count", s.spp_done}};
-    j["seed"] = c.seed;
-    j["max_depth"] = c.max_depth;
+    ReportHeader h;
+    h.scene = c.scene_path;
+    h.output = c.output_path;
+    h.isect = s.isect;
+    h.bsdf = s.bsdf;
+    h.camera = s.camera;
+    h.width = s.width;
+    h.height = s.height;
+    h.spp_requested = s.spp_requested;
+    h.spp = s.spp_done;
+    h.region = s.region;
+    h.sample_first = s.sample_first;
+    h.seed = c.seed;
+    h.max_depth = c.max_depth;
+    write_report_header(j, h);
     j["threads"] = s.threads;
     j["triangles"] = c.triangles;
     j["lights"] = s.lights;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "render/report_header.h"
+
 namespace tripla {
 namespace {
 
@@ -21,15 +23,17 @@ const PartInfo& slowest(const MergedRender& m) {
 std::string merged_report_json(const MergedRender& m, double merge_ms) {
     const PartInfo& w = m.info;
     nlohmann::ordered_json j;
-    j["scene"] = w.scene;
-    j["scene_hash"] = w.scene_hash;
-    j["isect"] = w.isect;
-    j["camera"] = w.camera;
-    j["width"] = w.width;
-    j["height"] = w.height;
-    j["spp"] = w.spp_total;
-    j["seed"] = w.seed;
-    j["max_depth"] = w.max_depth;
+    ReportHeader h;
+    h.scene = w.scene;
+    h.scene_hash = w.scene_hash;
+    h.isect = w.isect;
+    h.camera = w.camera;
+    h.width = w.width;
+    h.height = w.height;
+    h.spp = w.spp_total;
+    h.seed = w.seed;
+    h.max_depth = w.max_depth;
+    write_report_header(j, h);
     j["parts"] = nlohmann::ordered_json::array();
     double core_ms = 0;
     for (const PartInfo& p : m.parts) {
