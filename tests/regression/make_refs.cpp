@@ -3,8 +3,10 @@
 // to run it (README.md in this directory).
 //
 //   tripla_regression_refs make [--case NAME] [--out-dir DIR] [--force]
-//   tripla_regression_refs noise [--case NAME] [--isect planes|projection] [--pairs K] [--spp N]
+//   tripla_regression_refs noise [--case NAME] [--isect RECORD] [--pairs K] [--spp N]
 //
+// RECORD is any shipped triangle record (geom/records.h's ShippedRecords, `tripla --help`
+// lists them); the default is the registry's first, the record the references are made with.
 // `make` renders each case at ref_spp with the reference seed and writes half-float EXRs
 // (refuses to replace an existing file without --force). `noise` prints, per case, the
 // metrics of regression_case.h between two seeds at test_spp (K pairs), of K test renders
@@ -155,7 +157,8 @@ int main(int argc, char** argv) {
     make_cmd->add_flag("-f,--force", force, "replace existing references");
     CLI::App* noise_cmd = app.add_subcommand("noise", "measure the metrics' seed-to-seed noise");
     noise_cmd->add_option("--case", name, "only this case (default: all)");
-    noise_cmd->add_option("--isect", isect_value, "planes or projection")->capture_default_str();
+    noise_cmd->add_option("--isect", isect_value, "ray-triangle test: " + tripla::isect_help())
+        ->capture_default_str();
     noise_cmd->add_option("--pairs", pairs, "seed pairs")->check(CLI::Range(1, 1000))->capture_default_str();
     noise_cmd->add_option("--spp", spp, "samples per pixel (default: the case's test_spp)")
         ->check(CLI::Range(1u, 1u << 20));
