@@ -6,7 +6,7 @@
 /// object_from_world (pbrt-v4 and Embree's two-level scheme), and shading takes the hit out
 /// through world_from_object (render/surface.cpp).
 ///
-/// The rule (LoadOptions::instancing = automatic, scene/gltf_load.cpp): a mesh becomes a
+/// The rule (LoadOptions::instancing = automatic, scene/gltf_instancing.cpp): a mesh becomes a
 /// prototype when two or more of the walked nodes reference it and none of its primitives
 /// has an emissive material. Everything else is flattened into world-space triangles, so a
 /// scene with one node per mesh loads exactly as with Instancing::flatten
