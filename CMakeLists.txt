@@ -44,17 +44,31 @@ endif()
 # carries libFuzzer's coverage instrumentation (core/CMakeLists.txt); the fuzz targets
 # themselves link -fsanitize=fuzzer.
 option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-# TRIPLA_TEST_SCOPE: `all` builds every tool and test. `tests` (the sanitize-ci preset, which CI
-# runs) builds what the test suite runs and nothing else, so that the suite's second,
-# sanitized build fits in CI's time (tests/fuzz/README.md, "CI"): tripla, tripla_image_diff,
-# every test executable and the fuzz targets. Left out: the study and benchmark tools
-# (tools/study_isect, tools/bench_rays, tools/gen_env) and the regression's reference writer
-# and Blender comparison (tripla_regression_refs, tripla_blender_match), which no test runs;
-# the GCC `ci` build compiles them with warnings as errors.
+# TRIPLA_TEST_SCOPE: `all` builds every tool and test. `tests` (the ci and sanitize-ci presets,
+# which CI runs) builds what the test suite runs at the build's own optimisation: tripla,
+# tripla_image_diff, every test executable and the fuzz targets. The study and benchmark tools
+# (tools/study_isect, tools/bench_rays, tools/gen_env) and the regression's
+# reference writer and Blender comparison (tripla_regression_refs, tripla_blender_match) are
+# run by no test, and compiling them at -O3 was a third of the `ci` build's time
+# (docs/performance.md, "Build and test time").
+# TRIPLA_TOOLS_CHECK (the ci preset) still compiles those tools in the `tests` scope, at -O0:
+# a check that they compile without warnings against today's core, at a fraction of the cost;
+# nobody runs that build's copies.
 set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or tests (what the test suite runs)")
 set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all tests)
 if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|tests)$")
     message(FATAL_ERROR "TRIPLA_TEST_SCOPE is '${TRIPLA_TEST_SCOPE}'; expected all or tests")
+endif()
+option(TRIPLA_TOOLS_CHECK "In the tests scope, compile the tools no test runs at -O0 as a check" OFF)
+# TRIPLA_BUILD_TOOLS: whether the tools no test runs are configured at all;
+# TRIPLA_TOOLS_COMPILE_OPTIONS: what they add to the build's flags.
+set(TRIPLA_BUILD_TOOLS OFF)
+set(TRIPLA_TOOLS_COMPILE_OPTIONS "")
+if(TRIPLA_TEST_SCOPE STREQUAL "all")
+    set(TRIPLA_BUILD_TOOLS ON)
+elseif(TRIPLA_TOOLS_CHECK)
+    set(TRIPLA_BUILD_TOOLS ON)
+    set(TRIPLA_TOOLS_COMPILE_OPTIONS -O0)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -1,10 +1,9 @@
-# TRIPLA_TEST_SCOPE=tests (root CMakeLists.txt): only image_diff, which a shell test runs.
-set(_tools study_isect bench_rays gen_scenes image_diff gen_env)
-if(TRIPLA_TEST_SCOPE STREQUAL "tests")
-    set(_tools image_diff)
-endif()
-foreach(tool IN LISTS _tools)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+# image_diff is run by a shell test, so it is always built at the build's optimisation; the
+# rest only when TRIPLA_BUILD_TOOLS (root CMakeLists.txt), with TRIPLA_TOOLS_COMPILE_OPTIONS.
+add_subdirectory(image_diff)
+if(TRIPLA_BUILD_TOOLS)
+    add_compile_options(${TRIPLA_TOOLS_COMPILE_OPTIONS})
+    foreach(tool study_isect bench_rays gen_env)
         add_subdirectory(${tool})
-    endif()
-endforeach()
+    endforeach()
+endif()

@@ -1,10 +1,15 @@
 # libFuzzer targets (tests/fuzz/README.md): the glTF loader (tests/unit/scene/fuzz_gltf.cpp),
 # merge's EXR part reader and the command-line parser. Built only with clang and
-# -DTRIPLA_FUZZ=ON; each gets a 60-second ctest run under the label `fuzz`, seeded from
-# tests/fuzz/corpus/<target>.
+# -DTRIPLA_FUZZ=ON; each gets a ctest run of TRIPLA_FUZZ_SECONDS under the label `fuzz`,
+# seeded from tests/fuzz/corpus/<target>.
 if(NOT TRIPLA_FUZZ)
     return()
 endif()
+# 30 s: a run of the test suite's search, not a fuzzing round (those last 20 minutes and more,
+# README.md here). From the same seeds, the 60 s runs CI made before reached 5730 (gltf),
+# 896 (exr_part) and 3195 (cli) edges; 30 s reaches about 98-99 % of each
+# (tests/fuzz/README.md, "CI"), for half the suite's largest single cost.
+set(TRIPLA_FUZZ_SECONDS 30 CACHE STRING "Length of each fuzz target's ctest run, in seconds")
 
 add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
                                 ${PROJECT_SOURCE_DIR}/tests/unit/scene/lsan_suppressions.cpp)
@@ -33,11 +38,11 @@ set(_seeds_cli ${CMAKE_CURRENT_SOURCE_DIR}/corpus/cli)
 # not turn a slow input into a "timeout" crash; a real hang still is one.
 foreach(name gltf exr_part cli)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name})
-    add_test(NAME tripla_fuzz_${name}_60s
-             COMMAND tripla_fuzz_${name} -max_total_time=60 -seed=1 -timeout=60 -rss_limit_mb=4096 -close_fd_mask=3
+    add_test(NAME tripla_fuzz_${name}
+             COMMAND tripla_fuzz_${name} -max_total_time=${TRIPLA_FUZZ_SECONDS} -seed=1 -timeout=60 -rss_limit_mb=4096 -close_fd_mask=3
                      -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}-
                      ${CMAKE_CURRENT_BINARY_DIR}/corpus-${name} ${_seeds_${name}})
-    # COST: ctest -j2 starts these first. They last 60 s of wall time whatever else runs, so
-    # started last they would leave one core idle for the third one's minute.
-    set_tests_properties(tripla_fuzz_${name}_60s PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000)
+    # COST: ctest -j2 starts these first. They last their time whatever else runs, so started
+    # last they would leave one core idle for the third one's run.
+    set_tests_properties(tripla_fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000)
 endforeach()

@@ -6,10 +6,11 @@ target_include_directories(tripla_regression_support PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(tripla_regression_support PUBLIC tripla_core PRIVATE tripla_warnings)
 target_compile_definitions(tripla_regression_support PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The two tools here (reference writer, Blender comparison) are not run by the tests, so the
-# `tests` scope (root CMakeLists.txt) leaves them out.
-if(TRIPLA_TEST_SCOPE STREQUAL "all")
+# The two tools here (reference writer, Blender comparison) are not run by the tests, so they
+# follow TRIPLA_BUILD_TOOLS (root CMakeLists.txt).
+if(TRIPLA_BUILD_TOOLS)
     add_executable(tripla_regression_refs make_refs.cpp)
+    target_compile_options(tripla_regression_refs PRIVATE ${TRIPLA_TOOLS_COMPILE_OPTIONS})
     target_link_libraries(tripla_regression_refs PRIVATE tripla_regression_support tripla_warnings
                                                          CLI11::CLI11)
 endif()
@@ -34,8 +35,9 @@ target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_s
 # Blender's exports against Cycles (blender_case.h; README.md, "Blender scenes"). The files
 # are committed: no Blender is needed to build or run these.
 target_sources(tripla_regression_support PRIVATE blender_case.cpp)
-if(TRIPLA_TEST_SCOPE STREQUAL "all")
+if(TRIPLA_BUILD_TOOLS)
     add_executable(tripla_blender_match blender_match.cpp)
+    target_compile_options(tripla_blender_match PRIVATE ${TRIPLA_TOOLS_COMPILE_OPTIONS})
     target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
 endif()
 # Sanitized: every export loaded and rendered once, and the instancing check; the bias

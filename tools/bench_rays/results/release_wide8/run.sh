@@ -6,6 +6,7 @@
 # 5 M triangles); every ray is still checked against the binary BVH and against Embree.
 set -e
 cd "$(dirname "$0")/../../../.."
+cmake --preset release >/dev/null && cmake --build build/release --target tripla_bench_rays
 B=build/release/tools/bench_rays/tripla_bench_rays
 out=tools/bench_rays/results/release_wide8
 big=/tmp/tripla_big5m.glb

@@ -6,6 +6,7 @@
 # bench's own generator (/tmp/tripla_rays/<mesh>, made as in ../release_wide8/run.sh).
 set -e
 cd "$(dirname "$0")/../../../.."
+cmake --preset release >/dev/null && cmake --build build/release --target tripla_bench_rays
 B=build/release/tools/bench_rays/tripla_bench_rays
 out=tools/bench_rays/results/spatial_splits
 big=/tmp/tripla_big5m.glb
