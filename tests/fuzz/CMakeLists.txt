@@ -6,9 +6,9 @@ if(NOT TRIPLA_FUZZ)
     return()
 endif()
 # 30 s: a run of the test suite's search, not a fuzzing round (those last 20 minutes and more,
-# README.md here). From the same seeds, the 60 s runs CI made before reached 5730 (gltf),
-# 896 (exr_part) and 3195 (cli) edges; 30 s reaches about 98-99 % of each
-# (tests/fuzz/README.md, "CI"), for half the suite's largest single cost.
+# README.md here). From the committed seeds alone, 30 s reach 98-99 % of the edges that 60 s
+# reach (gltf 5633 of 5736, exr_part 884 of 896, cli 3795 of 3824; tests/fuzz/README.md,
+# "CI"), for half of what was the sanitized suite's largest cost.
 set(TRIPLA_FUZZ_SECONDS 30 CACHE STRING "Length of each fuzz target's ctest run, in seconds")
 
 add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
