@@ -320,6 +320,7 @@ class VertexWriter {
         const auto copy = static_cast<std::uint32_t>(s_.vertex_normal.size());
         s_.vertex_normal.push_back(s_.vertex_normal[scene_v]);
         s_.vertex_uv.push_back(s_.vertex_uv[scene_v]);
+        copy_vertex_extras(cx_, scene_v);
         s_.vertex_tangent.push_back(tangent);
         copies_.emplace(v, copy);
         return copy;

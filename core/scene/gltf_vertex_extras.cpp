@@ -102,4 +102,17 @@ void push_vertex_extras(GltfContext& cx, const VertexExtras& extras, std::size_t
                               n == 4 ? static_cast<float>(c[3]) : 1.0f});
 }
 
+void copy_vertex_extras(GltfContext& cx, std::size_t scene_vertex) {
+    Scene& s = cx.scene;
+    for (std::uint32_t k = 1; k < kMaxUvSets; ++k) {
+        if (!(cx.scene_uv_sets & (1u << k))) continue;
+        std::vector<TexCoord>& set = s.extra_uv_sets[k - 1];
+        const TexCoord uv = set[scene_vertex];
+        set.push_back(uv);
+    }
+    if (!cx.vertex_colors) return;
+    const Rgba color = s.vertex_color[scene_vertex];
+    s.vertex_color.push_back(color);
+}
+
 }  // namespace tripla::detail

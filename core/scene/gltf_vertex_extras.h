@@ -39,4 +39,9 @@ void begin_vertex_extras(GltfContext& cx, const VertexExtras& extras);
 /// primitive lacks them), for every set the scene stores.
 void push_vertex_extras(GltfContext& cx, const VertexExtras& extras, std::size_t src);
 
+/// Appends a copy of scene vertex `scene_vertex`'s extra attributes, for a vertex the loader
+/// stores twice (a shared vertex split at a tangent seam), so that every per-vertex array
+/// stays as long as Scene::vertex_normal.
+void copy_vertex_extras(GltfContext& cx, std::size_t scene_vertex);
+
 }  // namespace tripla::detail

@@ -79,9 +79,11 @@ TEST(LoadGltfNormalMap, TangentAttributeIsUsedAndMirroredWithTheNode) {
     for (const VertexTangent& v : mirrored.vertex_tangent) EXPECT_EQ(v, (VertexTangent{{0, 1, 0}, 1}));
 }
 
-TEST(LoadGltfNormalMap, MirrorSeamSplitsSharedVertices) {
-    // Two squares sharing the edge x = 0 with the same uvs on it; the left one mirrors u,
-    // so the two shared vertices get two tangents each and are stored twice.
+// Two squares sharing the edge x = 0 with the same uvs on it; the left one mirrors u, so the
+// two shared vertices get two tangents each and are stored twice. `extra_attributes` are
+// added to the primitive and `material_extra` to its material.
+const std::vector<std::uint16_t> kMirrorSeamIndices = {0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2};
+TestGltf mirror_seam_squares(json extra_attributes = json::object(), json material_extra = json::object()) {
     TestGltf g;
     const std::vector<float> p = {-1, 0, 0, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1, 0, 0, 1, 1, 0};
     const std::vector<float> n(18, 0);
@@ -91,21 +93,58 @@ TEST(LoadGltfNormalMap, MirrorSeamSplitsSharedVertices) {
     const int pos = g.positions(p);
     const int nrm = g.accessor(g.view(nz.data(), nz.size() * 4), 5126, 6, "VEC3");
     const int tex = g.accessor(g.view(uv.data(), uv.size() * 4), 5126, 6, "VEC2");
-    const int idx = g.indices({0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2});
+    const int idx = g.indices(kMirrorSeamIndices);
     const std::vector<unsigned char> png = flat_normal_png();
     g.doc["images"] = {{{"bufferView", g.view(png.data(), png.size())}, {"mimeType", "image/png"}}};
     g.doc["textures"] = {{{"source", 0}}};
-    g.doc["materials"] = {{{"normalTexture", {{"index", 0}}}}};
-    g.root({{"mesh", g.mesh(json{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", tex}}},
-                                 {"indices", idx},
-                                 {"material", 0}})}});
-    const Scene s = g.load();
+    json material = {{"normalTexture", {{"index", 0}}}};
+    for (const auto& [k, v] : material_extra.items()) material[k] = v;
+    g.doc["materials"] = json::array({material});
+    json attributes = {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", tex}};
+    for (const auto& [k, v] : extra_attributes.items()) attributes[k] = v;
+    g.root({{"mesh", g.mesh(json{{"attributes", attributes}, {"indices", idx}, {"material", 0}})}});
+    return g;
+}
+
+TEST(LoadGltfNormalMap, MirrorSeamSplitsSharedVertices) {
+    const Scene s = mirror_seam_squares().load();
     EXPECT_EQ(s.vertex_normal.size(), 8u);
     ASSERT_EQ(s.vertex_tangent.size(), 8u);
     for (std::size_t t = 0; t < 4; ++t) {
         const float w = t < 2 ? -1.0f : 1.0f;
         for (const std::uint32_t v : s.triangle_vertices[t]) EXPECT_EQ(s.vertex_tangent[v].w, w) << t;
     }
+}
+
+TEST(LoadGltfNormalMap, MirrorSeamCopiesCarryTheVertexColourAndExtraUvs) {
+    // The split vertices must keep COLOR_0 and TEXCOORD_1 (read because the base colour
+    // texture uses set 1) in step with the normals: every corner's colour and second uv are
+    // those of the file vertex it came from.
+    TestGltf g = mirror_seam_squares();
+    std::vector<float> color, uv1;
+    for (int i = 0; i < 6; ++i) {
+        color.insert(color.end(), {0.1f * static_cast<float>(i), 0.5f, 1.0f - 0.1f * static_cast<float>(i), 1.0f});
+        uv1.insert(uv1.end(), {0.125f * static_cast<float>(i), 0.25f});
+    }
+    const int col = g.accessor(g.view(color.data(), color.size() * 4), 5126, 6, "VEC4");
+    const int tex1 = g.accessor(g.view(uv1.data(), uv1.size() * 4), 5126, 6, "VEC2");
+    json& prim = g.doc["meshes"][0]["primitives"][0];
+    prim["attributes"]["COLOR_0"] = col;
+    prim["attributes"]["TEXCOORD_1"] = tex1;
+    g.doc["materials"][0]["pbrMetallicRoughness"] = {{"baseColorTexture", {{"index", 0}, {"texCoord", 1}}}};
+    const Scene s = g.load();
+    ASSERT_EQ(s.vertex_normal.size(), 8u);  // the seam still splits two vertices
+    ASSERT_EQ(s.vertex_color.size(), s.vertex_normal.size());
+    ASSERT_GE(s.extra_uv_sets.size(), 1u);
+    ASSERT_EQ(s.extra_uv_sets[0].size(), s.vertex_normal.size());
+    for (std::size_t t = 0; t < 4; ++t)
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint32_t v = s.triangle_vertices[t][k];
+            const std::size_t src = kMirrorSeamIndices[3 * t + k];
+            EXPECT_EQ(s.vertex_color[v].r, color[4 * src]) << t << " " << k;
+            EXPECT_EQ(s.vertex_color[v].b, color[4 * src + 2]) << t << " " << k;
+            EXPECT_EQ(s.extra_uv_sets[0][v].u, uv1[2 * src]) << t << " " << k;
+        }
 }
 
 TEST(LoadGltfNormalMap, TangentsFollowTheTexturesTransform) {
