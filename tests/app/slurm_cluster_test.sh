@@ -52,9 +52,12 @@ cleanup() {
     # Jobs first, then the daemons, each by the pid it wrote; then anything still up.
     [ -e "$work/slurmctld.pid" ] && scancel --quiet --user=root >/dev/null 2>&1
     [ -e "$work/slurmctld.pid" ] && timeout 20 scontrol shutdown >/dev/null 2>&1
+    # `scontrol shutdown` stops the two Slurm daemons; munged has no such command, so it gets
+    # SIGTERM at once instead of after a 10 s wait.
     for pidfile in slurmd.pid slurmctld.pid munge/munged.pid; do
         [ -s "$work/$pidfile" ] || continue
         pid=$(cat "$work/$pidfile")
+        [ "$pidfile" = munge/munged.pid ] && kill "$pid" 2>/dev/null
         for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
         kill -0 "$pid" 2>/dev/null && kill "$pid" 2>/dev/null
     done
@@ -107,6 +110,9 @@ AccountingStorageType=accounting_storage/none
 JobCompType=jobcomp/none
 MpiDefault=none
 SchedulerType=sched/builtin
+# A scheduling pass every second (the default is 60 s), so that a dependency that can never
+# be satisfied and a finished array are seen at once.
+SchedulerParameters=sched_interval=1
 SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
