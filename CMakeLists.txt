@@ -25,7 +25,7 @@ target_compile_options(tripla_warnings INTERFACE
     -Wno-restrict)
 
 # -ffp-contract=off: GCC fuses a*b+c into FMA whenever -march allows it, so results would
-# depend on the CPU flag (shared/numerics/README.md, fact 1). std::fma is written where an
+# depend on the CPU flag (docs/numerics.md, fact 1). std::fma is written where an
 # algorithm wants it. Never -ffast-math: the intersectors rely on NaN semantics.
 add_library(tripla_fp INTERFACE)
 target_compile_options(tripla_fp INTERFACE -ffp-contract=off -march=${TRIPLA_ARCH})
@@ -51,9 +51,10 @@ option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # reference writer and Blender comparison (tripla_regression_refs, tripla_blender_match) are
 # run by no test, and compiling them at -O3 was a third of the `ci` build's time
 # (docs/performance.md, "Build and test time").
-# TRIPLA_TOOLS_CHECK (the ci preset) still compiles those tools in the `tests` scope, at -O0:
-# a check that they compile without warnings against today's core, at a fraction of the cost;
-# nobody runs that build's copies.
+# TRIPLA_TOOLS_CHECK (the ci preset) still compiles those tools in the `tests` scope: the
+# benchmarks, the study and gen_env at -O0, a check that they compile without warnings against
+# today's core at a fraction of the cost (measure with the release or bench build); the two
+# regression tools at the tests' optimisation (tests/regression/CMakeLists.txt).
 set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or tests (what the test suite runs)")
 set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all tests)
 if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|tests)$")

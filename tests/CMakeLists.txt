@@ -11,7 +11,7 @@ include(GoogleTest)
 # instantiates itself (a traversal over a record) are compiled at -O2 in that test, and the
 # linker may keep that copy for the core's calls in the test binary too; with -ffp-contract=off
 # and no fast-math the two levels give the same IEEE results, except where GCC 12's -O3 SLP
-# miscompile strikes (shared/numerics, fact 2), which -O2 avoids. The test that guards
+# miscompile strikes (docs/numerics.md, fact 2), which -O2 avoids. The test that guards
 # against that miscompile compiles at -O3, where it can fail (unit/math/CMakeLists.txt).
 add_compile_options($<$<CONFIG:Release>:-O2>)
 # Unity build: each test executable compiles as one translation unit (the float_bits test,

@@ -59,7 +59,7 @@ double half_area(const Bounds3f& b) noexcept {
 }
 
 /// The largest float <= x and the smallest float >= x. round_to_float: GCC 12 at -O3 may
-/// compare the unrounded double otherwise (shared/numerics, fact 2), which would skip the step.
+/// compare the unrounded double otherwise (docs/numerics.md, fact 2), which would skip the step.
 float round_down(double x) noexcept {
     const float f = round_to_float(x);
     return static_cast<double>(f) > x ? next_float_down(f) : f;

@@ -12,7 +12,7 @@
 /// Hits closer than the error bound of t are rejected (pbrt-v4 sec. 6.8.4), so t_min <= 0 does
 /// not let a ray re-hit the surface it starts on.
 /// NaN rejects: the t-range test is ordered so a NaN fails. Requires -ffp-contract=off
-/// (shared/numerics/README.md, fact 1) — tests/hard/shared_edge_test.cpp.
+/// (docs/numerics.md, fact 1) — tests/hard/shared_edge_test.cpp.
 #include <algorithm>
 #include <cmath>
 #include <limits>

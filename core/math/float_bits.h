@@ -9,7 +9,7 @@ namespace tripla {
 
 /// Rounds a double to float and returns it as a value the optimiser must treat as opaque.
 /// GCC 12.2 at -O3 may reuse the unrounded double after `f = (float)x; y = (double)f;`
-/// (shared/numerics/README.md, fact 2), so every deliberate float rounding whose result is
+/// (docs/numerics.md, fact 2), so every deliberate float rounding whose result is
 /// used again in double arithmetic goes through this barrier —
 /// tests/unit/math/float_bits_test.cpp, RoundToFloat.SurvivesReuseAsDouble.
 inline float round_to_float(double x) noexcept {

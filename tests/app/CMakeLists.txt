@@ -16,14 +16,14 @@ set_tests_properties(tripla_slurm_cluster PROPERTIES LABELS slow TIMEOUT 1500 SK
 add_test(NAME tripla_image_diff_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_diff_test.sh $<TARGET_FILE:tripla>
                                             $<TARGET_FILE:tripla_image_diff> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_image_diff_cli PROPERTIES LABELS quick TIMEOUT 120)
-# Issue 13: tripla must not link OpenImageIO (its ~260 libraries cost 0.4 s of start-up); it
+# tripla must not link OpenImageIO (its ~260 libraries cost 0.4 s of start-up); it
 # is dlopen'ed from libtripla_oiio.so on first use. readelf must list tripla's other needs
 # (libtbb), so a broken readelf cannot pass the test.
 add_test(NAME tripla_does_not_link_openimageio
          COMMAND sh -c "readelf -d \"$1\" | grep NEEDED | grep -q libtbb && ! readelf -d \"$1\" | grep NEEDED | grep -i openimageio"
                  check $<TARGET_FILE:tripla>)
 set_tests_properties(tripla_does_not_link_openimageio PROPERTIES LABELS quick TIMEOUT 30)
-# Issue 15's hostile inputs, one entry per item (tests/app/hostile_input_test.sh; inputs from
+# The hostile inputs, one entry per item (tests/app/hostile_input_test.sh; inputs from
 # hostile_gen.py). Item 5 kills renders at several moments and item 4 loads a 2048² texture,
 # so those two are slow; the rest take a second or two.
 set(_hostile_items

@@ -7,10 +7,11 @@ target_link_libraries(tripla_regression_support PUBLIC tripla_core PRIVATE tripl
 target_compile_definitions(tripla_regression_support PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The two tools here (reference writer, Blender comparison) are not run by the tests, so they
-# follow TRIPLA_BUILD_TOOLS (root CMakeLists.txt).
+# follow TRIPLA_BUILD_TOOLS (root CMakeLists.txt). Unlike the benchmarks they keep the tests'
+# optimisation in a tools check: they are cheap to compile, and the regression and Blender
+# documents measure noise with the `ci` build's copies.
 if(TRIPLA_BUILD_TOOLS)
     add_executable(tripla_regression_refs make_refs.cpp)
-    target_compile_options(tripla_regression_refs PRIVATE ${TRIPLA_TOOLS_COMPILE_OPTIONS})
     target_link_libraries(tripla_regression_refs PRIVATE tripla_regression_support tripla_warnings
                                                          CLI11::CLI11)
 endif()
@@ -37,7 +38,6 @@ target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_s
 target_sources(tripla_regression_support PRIVATE blender_case.cpp)
 if(TRIPLA_BUILD_TOOLS)
     add_executable(tripla_blender_match blender_match.cpp)
-    target_compile_options(tripla_blender_match PRIVATE ${TRIPLA_TOOLS_COMPILE_OPTIONS})
     target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
 endif()
 # Sanitized: every export loaded and rendered once, and the instancing check; the bias

@@ -50,8 +50,8 @@ TEST(UlpDistance, CountsRepresentableFloats) {
               std::numeric_limits<std::uint32_t>::max());
 }
 
-// The pattern of shared/numerics/gcc12_slp_repro.cpp: a deliberate rounding to float reused
-// in double arithmetic, three lanes at a time. GCC 12.2 -O3 without the barrier in
+// The pattern GCC 12 miscompiles (docs/numerics.md, fact 2): a deliberate rounding to float
+// reused in double arithmetic, three lanes at a time. GCC 12.2 -O3 without the barrier in
 // round_to_float uses the unrounded doubles for some lanes.
 struct alignas(32) RoundedRay {
     float o[3];
