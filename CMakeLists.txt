@@ -49,8 +49,8 @@ option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # tripla_image_diff, every test executable and the fuzz targets. The study and benchmark tools
 # (tools/study_isect, tools/bench_rays, tools/gen_env) and the regression's
 # reference writer and Blender comparison (tripla_regression_refs, tripla_blender_match) are
-# run by no test, and compiling them at -O3 was a third of the `ci` build's time
-# (docs/performance.md, "Build and test time").
+# run by no test, and compiling them at -O3 took 141 of the `ci` build's 481 s of job time
+# (.ninja_log, 8e633f2; docs/performance.md, "Build and test time").
 # TRIPLA_TOOLS_CHECK (the ci preset) still compiles those tools in the `tests` scope: the
 # benchmarks, the study and gen_env at -O0, a check that they compile without warnings against
 # today's core at a fraction of the cost (measure with the release or bench build); the two
