@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "env_option.h"
+#include "image/preview.h"
 #include "render/render_plan.h"
 #include "io/memory_budget.h"
 
@@ -27,21 +28,35 @@ const CLI::Validator kWholeNumber(
     },
     "WHOLE");
 
-// A value that becomes a float: finite as a float (1e39 overflows to inf; NaN compares
-// false with every bound, so Range and NonNegativeNumber let it through).
-CLI::Validator finite_number(bool positive) {
+// Every option that becomes a float or a double goes through this one check: a number,
+// finite as a float (1e39 overflows to inf), and within its bounds. CLI11's Range and
+// NonNegativeNumber are not enough: NaN compares false with every bound, so they let it
+// through.
+struct FloatBounds {
+    double low = 0;
+    bool low_inclusive = true;
+    double high = static_cast<double>(std::numeric_limits<float>::max());
+    const char* noun = "number";  ///< "'x' is not a finite <noun>..."
+};
+
+CLI::Validator finite_float(FloatBounds b) {
     return CLI::Validator(
-        [positive](std::string& s) {
+        [b](std::string& s) {
             char* end = nullptr;
             const double v = std::strtod(s.c_str(), &end);
-            if (s.empty() || end != s.c_str() + s.size()) return "'" + s + "' is not a number";
+            if (s.empty() || end != s.c_str() + s.size()) return "'" + s + "' is not a " + b.noun;
             if (!std::isfinite(v) || std::abs(v) > static_cast<double>(std::numeric_limits<float>::max()))
-                return "'" + s + "' is not a finite number that fits a float (max 3.4e38)";
-            if (positive ? !(v > 0) : !(v >= 0))
-                return "'" + s + "' must be " + (positive ? "> 0" : ">= 0");
+                return "'" + s + "' is not a finite " + b.noun + " that fits a float (max 3.4e38)";
+            char bounds[96];
+            if (b.high < static_cast<double>(std::numeric_limits<float>::max()))
+                std::snprintf(bounds, sizeof bounds, "in [%g, %g]", b.low, b.high);
+            else
+                std::snprintf(bounds, sizeof bounds, "%s %g", b.low_inclusive ? ">=" : ">", b.low);
+            if (!(b.low_inclusive ? v >= b.low : v > b.low) || !(v <= b.high))
+                return "'" + s + "' must be " + bounds;
             return std::string();
         },
-        positive ? "POSITIVE" : "NONNEGATIVE");
+        "");
 }
 
 }  // namespace
@@ -95,11 +110,13 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     app.add_option("--aov", aovs, "extra EXR channels: albedo,normal,depth")
         ->delimiter(',')
         ->check(CLI::IsMember({"albedo", "normal", "depth"}));
-    app.add_option("--preview", o.preview, "also write an sRGB PNG preview (clamped, no tone mapping)");
+    app.add_option("--preview", o.preview,
+                   "also write an 8-bit sRGB preview (clamped, no tone mapping), as PNG, JPEG or TIFF by "
+                   "the name's extension");
     app.add_option("--time-limit", r.time_limit_s, "stop after the sample pass running at this many seconds")
-        ->check(finite_number(true));
+        ->check(finite_float({.low = 0, .low_inclusive = false}));
     std::string env;
-    const CLI::Validator env_component = finite_number(false);
+    const CLI::Validator env_component = finite_float({});
     app.add_option("--env", env,
                    "environment: a constant radiance R,G,B (default 0,0,0), or an HDR latitude-longitude map "
                    "(.exr or .hdr; OpenEXR's convention: +Y up, the image centre toward +Z)")
@@ -110,17 +127,9 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     app.add_option("--env-rotate", r.environment_rotate_deg,
                    "turn the environment map about +Y by this many degrees (right-handed)")
         ->type_name("DEG")
-        ->check(CLI::Validator(
-            [](std::string& s) {
-                char* end = nullptr;
-                const double v = std::strtod(s.c_str(), &end);
-                if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(v) || std::abs(v) > 1e6)
-                    return "'" + s + "' is not a finite angle in degrees (at most 1e6 in magnitude)";
-                return std::string();
-            },
-            ""));
+        ->check(finite_float({.low = -1e6, .high = 1e6, .noun = "angle in degrees"}));
     app.add_option("--env-scale", r.environment_scale, "multiply the environment's radiance by this factor")
-        ->check(finite_number(false))
+        ->check(finite_float({}))
         ->capture_default_str();
     std::string light_units(light_units_name(o.light_units));
     app.add_option("--light-units", light_units, light_units_help())
@@ -138,7 +147,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                    "display exposure in stops: the written image (EXR radiance and PNG preview, not the "
                    "AOVs) is multiplied by 2^EV; +1 doubles, -1 halves")
         ->type_name("EV")
-        ->check(CLI::Range(-64.0, 64.0))
+        ->check(finite_float({.low = -64, .high = 64}))
         ->capture_default_str();
     std::string instancing = "auto";
     app.add_option("--instancing", instancing,
@@ -241,6 +250,16 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     // plan_render (render/render_plan.h) checks the crop and the range once the scene is loaded:
     // the image size may come from its camera.
     if (!env.empty()) apply_env_value(env, r, o.env_file);
+    // Each value fits a float, their product may not: an infinite radiance would be dropped
+    // by the film as a non-finite sample, leaving no environment at all. A map's texels are
+    // checked against the scale where it is loaded (app/env_option.h).
+    if (o.env_file.empty() && !is_finite(r.environment * r.environment_scale)) {
+        std::fprintf(stderr,
+                     "tripla: --env %s --env-scale %g: the scaled radiance overflows a float (max 3.4e38)\n",
+                     env.c_str(), static_cast<double>(r.environment_scale));
+        exit_code = 2;
+        return std::nullopt;
+    }
     for (const std::string& a : aovs) {
         r.aovs.albedo = r.aovs.albedo || a == "albedo";
         r.aovs.normal = r.aovs.normal || a == "normal";
@@ -250,6 +269,18 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     if (o.output.empty()) o.output = std::filesystem::path(o.scene).stem().string() + ".exr";
     if (std::filesystem::path(o.output).extension() != ".exr") {
         std::fprintf(stderr, "tripla: --output %s: the image is written as OpenEXR, name it .exr\n", o.output.c_str());
+        exit_code = 2;
+        return std::nullopt;
+    }
+    if (!o.preview.empty() && !is_preview_format(o.preview)) {
+        std::string names;
+        const auto extensions = preview_extensions();
+        for (std::size_t k = 0; k < extensions.size(); ++k)
+            names += (k == 0 ? "" : k + 1 == extensions.size() ? " or " : ", ") + std::string(extensions[k]);
+        std::fprintf(stderr,
+                     "tripla: --preview %s: the preview is an 8-bit sRGB image: name it %s (the linear image "
+                     "is --output)\n",
+                     o.preview.c_str(), names.c_str());
         exit_code = 2;
         return std::nullopt;
     }

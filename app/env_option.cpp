@@ -1,6 +1,9 @@
 #include "env_option.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -26,6 +29,19 @@ std::vector<std::string> split_commas(const std::string& text) {
             parts.back() += c;
     }
     return parts;
+}
+
+// The render multiplies each texel by --env-scale in float (render/env_map_light.h): a
+// product past float's range is an infinite radiance, which the film drops as a non-finite
+// sample, so the brightest texel decides whether the map survives the scale.
+std::string scaled_overflow(const EnvironmentMap& map, float scale) {
+    float brightest = 0;
+    for (const Spectrum& t : map.texels) brightest = std::max({brightest, t.r, t.g, t.b});
+    if (std::isfinite(brightest * scale)) return {};
+    char why[160];
+    std::snprintf(why, sizeof why, "its brightest texel %g times --env-scale %g overflows a float (max 3.4e38)",
+                  static_cast<double>(brightest), static_cast<double>(scale));
+    return map.source + ": " + why;
 }
 
 }  // namespace
@@ -63,6 +79,10 @@ std::string load_env_map(const std::string& env_file, std::uint64_t max_memory,
             std::make_shared<const EnvironmentMap>(load_environment_map(env_file, budget));
     } catch (const SceneError& e) {
         return e.what();
+    }
+    if (std::string why = scaled_overflow(*options.environment_map, options.environment_scale); !why.empty()) {
+        options.environment_map.reset();
+        return why;
     }
     load_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -21,8 +21,9 @@ void apply_env_value(const std::string& text, RenderOptions& options, std::strin
 
 /// Loads `env_file` into options.environment_map, within --max-memory: `max_memory` minus
 /// `other_bytes` (the render's other estimates) is what the map and its tables may take.
-/// Returns the one-line error ("sky.exr: texel (3, 7) R is nan: ...") or empty; `load_ms`
-/// gets the time taken.
+/// Returns the one-line error ("sky.exr: texel (3, 7) R is nan: ...", or "sky.exr: its
+/// brightest texel 3e+38 times --env-scale 10 overflows a float" when options'
+/// environment_scale would make a texel infinite) or empty; `load_ms` gets the time taken.
 std::string load_env_map(const std::string& env_file, std::uint64_t max_memory,
                          std::uint64_t other_bytes, RenderOptions& options, double& load_ms);
 

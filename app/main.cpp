@@ -10,11 +10,11 @@
 
 #include "cli.h"
 #include "env_option.h"
+#include "exposure_check.h"
 #include "merge_command.h"
 #include "output.h"
 #include "progress.h"
 #include "signals.h"
-#include "image/exposure.h"
 #include "render/render.h"
 #include "split/render_part.h"
 #include "scene/scene_hash.h"
@@ -123,6 +123,8 @@ int render_scene(const tripla::app::CliOptions& o) {
     provenance.light_units = tripla::light_units_name(o.light_units);
     provenance.shading = tripla::shading_convention_name(o.shading);
     provenance.exposure_ev = o.exposure_ev;
+    provenance.instancing = o.instancing == tripla::Instancing::flatten ? "off" : "auto";
+    provenance.bvh_quality = o.render.bvh_quality == tripla::BvhQuality::high ? "high" : "fast";
 
     tripla::app::ProgressBar bar(plan.samples());
     tripla::RenderResult result;
@@ -138,7 +140,10 @@ int render_scene(const tripla::app::CliOptions& o) {
         const auto start = std::chrono::steady_clock::now();
         // Encoded and written as unnamed temporaries, then committed together: either every
         // output appears or none does.
-        tripla::apply_exposure(result.rgb, o.exposure_ev);
+        if (const std::string why = tripla::app::apply_checked_exposure(result.rgb, o.exposure_ev); !why.empty()) {
+            std::fprintf(stderr, "tripla: %s\n", why.c_str());
+            return 1;
+        }
         std::vector<tripla::app::EncodedOutput> outputs = tripla::app::encode_images(o, result, provenance);
         context.write_ms = tripla::ms_since(start);
         if (!o.report.empty()) {

@@ -124,7 +124,7 @@ std::vector<EncodedOutput> encode_images(const CliOptions& o, const RenderResult
     const RenderPart part = render_part(r, provenance);
     std::vector<EncodedOutput> out;
     out.push_back({o.output, encode_render_part(o.output, part)});
-    if (!o.preview.empty()) out.push_back({o.preview, encode_png_preview(o.preview, part.image)});
+    if (!o.preview.empty()) out.push_back({o.preview, encode_preview(o.preview, part.image)});
     return out;
 }
 

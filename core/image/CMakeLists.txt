@@ -1,5 +1,7 @@
 target_sources(tripla_core PRIVATE film.cpp atomic_file.cpp exr_io.cpp exr_regions.cpp image_metrics.cpp
     box_downsample.cpp exr_header_scan.cpp exr_openexr.cpp oiio_module.cpp)
+# The --preview encoder (PNG, JPEG, TIFF through the module), in a file of its own.
+target_sources(tripla_core PRIVATE preview.cpp)
 # OpenEXR directly for EXR (9 shared libraries); PRIVATE: no public image header includes it.
 find_package(OpenEXR CONFIG REQUIRED)
 target_link_libraries(tripla_core PRIVATE OpenEXR::OpenEXR)

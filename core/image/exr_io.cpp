@@ -12,6 +12,7 @@
 #include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
+#include "image/preview.h"
 #include "io/memory_budget.h"
 #include "io/scene_error.h"
 
@@ -136,32 +137,7 @@ bool has_image_writer(const fs::path& path) {
 }
 
 std::vector<unsigned char> encode_png_preview(const fs::path& path, const Image& image) {
-    detail::check_image_shape(path, image);
-    int src[3] = {image.channel_index("R"), image.channel_index("G"), image.channel_index("B")};
-    if (src[0] < 0 || src[1] < 0 || src[2] < 0) {
-        for (int c = 0; c < 3; ++c) src[c] = std::min(c, image.channel_count() - 1);
-    }
-    std::vector<unsigned char> rgb(static_cast<std::size_t>(image.width) *
-                                   static_cast<std::size_t>(image.height) * 3);
-    std::size_t k = 0;
-    for (int y = 0; y < image.height; ++y)
-        for (int x = 0; x < image.width; ++x)
-            for (int c = 0; c < 3; ++c) {
-                float v = image.at(x, y, src[c]);
-                v = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
-                // Round to nearest: 255 * v + 0.5 truncated.
-                rgb[k++] = static_cast<unsigned char>(255.0f * linear_to_srgb(v) + 0.5f);
-            }
-    std::vector<unsigned char> bytes;
-    std::string error;
-    try {
-        error = detail::oiio_codecs().encode_uint8("image.png", image.width, image.height, 3, rgb.data(),
-                                                   bytes);
-    } catch (const std::exception& e) {
-        error = e.what();
-    }
-    if (!error.empty()) fail_file<ImageIoError>(path, "cannot encode the image: " + error);
-    return bytes;
+    return detail::encode_srgb8(path, image, ".png");
 }
 
 void write_png_preview(const fs::path& path, const Image& image, bool overwrite) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "image/image.h"
+#include "image/preview.h"  // the preview in the format its name asks for
 
 namespace tripla {
 

@@ -53,6 +53,8 @@ void check_same_render(const PartInfo& a, const PartInfo& b) {
     differ("light units", a.light_units, b.light_units);
     differ("shading", a.shading, b.shading);
     differ("exposure", a.exposure, b.exposure);
+    differ("instancing", a.instancing, b.instancing);
+    differ("bvh quality", a.bvh_quality, b.bvh_quality);
 }
 
 bool overlap(std::uint64_t a0, std::uint64_t a1, std::uint64_t b0, std::uint64_t b1) { return a0 < b1 && b0 < a1; }

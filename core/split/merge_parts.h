@@ -3,7 +3,8 @@
 /// image, after checking that they belong together.
 ///
 /// Parts belong together when they agree on scene hash, seed, intersector, camera, depth,
-/// environment, resolution, spp and channels; when no two of them hold the same sample of
+/// environment, resolution, spp, light units, shading, exposure, instancing, BVH quality
+/// and channels (every option that can change the image's values); when no two of them hold the same sample of
 /// the same pixel; and when together they hold every sample [0, spp) of every pixel.
 /// Otherwise PartError, naming the files (and the first pixel without all its samples).
 ///

@@ -111,6 +111,8 @@ RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     info.environment = prov.environment_map.empty() ? environment_text(prov.environment) : prov.environment_map;
     info.light_units = prov.light_units;
     info.shading = prov.shading;
+    info.instancing = prov.instancing;
+    info.bvh_quality = prov.bvh_quality;
     char ev[64];
     std::snprintf(ev, sizeof ev, "%a", prov.exposure_ev);
     info.exposure = ev;
@@ -158,7 +160,9 @@ std::vector<ImageAttribute> part_metadata(const PartInfo& i) {
             {"tripla:rays", rays},
             {"tripla:light_units", i.light_units},
             {"tripla:shading", i.shading},
-            {"tripla:exposure", i.exposure}};
+            {"tripla:exposure", i.exposure},
+            {"tripla:instancing", i.instancing},
+            {"tripla:bvh_quality", i.bvh_quality}};
 }
 
 void write_render_part(const std::filesystem::path& path, const RenderPart& part, bool overwrite) {
@@ -185,6 +189,8 @@ PartInfo part_info(const RenderPart& part) {
     i.light_units = get_optional_string(part, "tripla:light_units");
     i.shading = get_optional_string(part, "tripla:shading");
     i.exposure = get_optional_string(part, "tripla:exposure");
+    i.instancing = get_optional_string(part, "tripla:instancing");
+    i.bvh_quality = get_optional_string(part, "tripla:bvh_quality");
     const std::string resolution = get_string(part, "tripla:resolution");
     if (std::sscanf(resolution.c_str(), "%u x %u", &i.width, &i.height) != 2)
         fail(part, "tripla:resolution \"" + resolution + "\" is not \"W x H\"");

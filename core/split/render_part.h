@@ -18,8 +18,12 @@
 ///   tripla:max_depth, tripla:threads, tripla:load_ms, tripla:build_ms, tripla:render_ms
 ///   (floats), tripla:rays (string "camera,bounce,shadow", 64-bit counts), tripla:parts
 ///   (the number of renders merged into this image; 1 for a render), tripla:light_units,
-///   tripla:shading and tripla:exposure (strings: the --light-units mode, the --shading
-///   convention, the --exposure EV as a hex float). In a merged image the
+///   tripla:shading, tripla:exposure, tripla:instancing and tripla:bvh_quality (strings: the
+///   --light-units mode, the --shading convention, the --exposure EV as a hex float, the
+///   --instancing mode: instances trace through transformed rays, copies through world-space
+///   triangles, so the two round differently and their images differ; the --bvh-quality:
+///   another tree visits triangles in another order, and of two triangles at exactly the
+///   same distance the one visited last is hit). In a merged image the
 ///   times and rays are sums over its parts (their work) and threads the most any part had.
 /// Values only; thread safe.
 #include <cstdint>
@@ -48,6 +52,8 @@ struct RenderProvenance {
     std::string light_units = "photometric";  ///< --light-units (scene/light_units.h)
     std::string shading = "gltf";             ///< --shading (scene/shading_convention.h)
     double exposure_ev = 0;                   ///< --exposure (image/exposure.h)
+    std::string instancing = "auto";          ///< --instancing auto|off (scene/instances.h)
+    std::string bvh_quality = "fast";         ///< --bvh-quality fast|high (render_options.h)
 };
 
 struct EnvironmentMap;
@@ -65,6 +71,9 @@ struct PartInfo {
     std::string light_units, exposure;
     /// tripla:shading: glTF's or Cycles' BRDF and spot falloff; empty in older parts.
     std::string shading;
+    /// tripla:instancing: "auto" or "off" (--instancing), tripla:bvh_quality: "fast" or
+    /// "high" (--bvh-quality); empty in older parts.
+    std::string instancing, bvh_quality;
     std::uint32_t seed = 0, max_depth = 0;
     std::uint32_t width = 0, height = 0;  ///< the full image
     PixelRegion region;

@@ -33,6 +33,9 @@
 # Prints "render job <id>" (when parts are missing) and "merge job <id>".
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# The naming rules (frame_stem, part_path) the tasks use: the duplicate check below must
+# name frames exactly as they will be written.
+source "$here/part_name.sh"
 
 usage() { sed -n '2,/^set -euo/p' "${BASH_SOURCE[0]}" | sed -e '/^set -euo/d' -e 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "submit_render: $*" >&2; exit 2; }
@@ -40,6 +43,13 @@ die() { echo "submit_render: $*" >&2; exit 2; }
 dir="" parts=4 split=rows tripla=tripla cpus=1 max_running="" sbatch_extra=""
 scenes=()
 while [ $# -gt 0 ]; do
+    # --option=value is the same as --option value.
+    case $1 in
+        --dir=*|--parts=*|--split=*|--tripla=*|--cpus=*|--max-running=*|--sbatch=*)
+            set -- "${1%%=*}" "${1#*=}" "${@:2}" ;;
+        --dir|--parts|--split|--tripla|--cpus|--max-running|--sbatch)
+            [ $# -ge 2 ] || die "$1 needs a value" ;;
+    esac
     case $1 in
         --dir) dir=$2; shift 2 ;;
         --parts) parts=$2; shift 2 ;;
@@ -63,19 +73,30 @@ opts=("$@")
 [ -z "$max_running" ] || [[ $max_running =~ ^[1-9][0-9]*$ ]] || die "--max-running $max_running: want a positive integer"
 command -v sbatch >/dev/null || die "sbatch not found: is this a Slurm submit host?"
 
-# The split needs the image size or the sample count; take them from the tripla options.
+# The split needs the image size or the sample count; take them from the tripla options,
+# in each form tripla's parser (CLI11) takes: --name VALUE and --name=VALUE, and for the
+# short options -o FILE, -oFILE and -f alone or in a cluster (-fo FILE).
 width="" height="" spp=16
 for ((i = 0; i < ${#opts[@]}; i++)); do
-    case ${opts[i]} in
-        --width) width=${opts[i + 1]:-} ;;
-        --height) height=${opts[i + 1]:-} ;;
-        --spp) spp=${opts[i + 1]:-} ;;
-        --width=*) width=${opts[i]#*=} ;;
-        --height=*) height=${opts[i]#*=} ;;
-        --spp=*) spp=${opts[i]#*=} ;;
-        -o|--output|--crop|--sample-range|--threads|--report|--preview|--time-limit|-f|--force)
-            die "${opts[i]}: set by the script for each part" ;;
+    word=${opts[i]} value=""
+    case $word in
+        --*=*) name=${word%%=*} value=${word#*=} ;;
+        --info|--force|--help|--version) name=$word ;;  # tripla's flags: no value follows
+        --*) name=$word value=${opts[i + 1]:-}; i=$((i + 1)) ;;  # the next word is the value
+        *) name=$word ;;
     esac
+    case $name in
+        --width) width=$value ;;
+        --height) height=$value ;;
+        --spp) spp=$value ;;
+        --output|--crop|--sample-range|--threads|--report|--preview|--time-limit|--force)
+            die "$word: set by the script for each part" ;;
+        --*) ;;
+        -*[of]*) die "$word: -o and -f are set by the script for each part" ;;
+    esac
+done
+for v in width height spp; do
+    [ -z "${!v}" ] || [[ ${!v} =~ ^[1-9][0-9]*$ ]] || die "--$v ${!v}: want a positive integer"
 done
 if [ "$split" = rows ]; then
     [ -n "$height" ] && [ -n "$width" ] || die "--split rows needs --width and --height among the tripla options"
@@ -93,7 +114,8 @@ stems=()
 for s in "${scenes[@]}"; do
     [ -f "$s" ] || die "$s: no such scene file"
     abs_scenes+=("$(realpath "$s")")
-    stem=$(basename "${s%.*}")
+    stem=$(frame_stem "$s")
+    [ -n "$stem" ] || die "$s: a frame is named after its file without the extension, and this one has none left"
     for other in "${stems[@]}"; do [ "$other" != "$stem" ] || die "two frames are named $stem: the frames' outputs would collide"; done
     stems+=("$stem")
 done
