@@ -25,7 +25,7 @@ struct CliOptions {
     std::string scene;    ///< empty: the default scene (scenes/cornell-box.gltf)
     std::string output;   ///< EXR path; empty: <scene name>.exr in the working directory
     std::string report;   ///< timing report JSON path, or empty
-    std::string preview;  ///< sRGB PNG path, or empty
+    std::string preview;  ///< 8-bit sRGB preview (.png, .jpg, .tif: image/preview.h), or empty
     std::string env_file;  ///< `--env FILE`: an HDR environment map (app/env_option.h), or empty
     bool info = false;
     bool force = false;   ///< replace existing output files

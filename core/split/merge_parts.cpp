@@ -57,6 +57,22 @@ void check_same_render(const PartInfo& a, const PartInfo& b) {
     differ("bvh quality", a.bvh_quality, b.bvh_quality);
 }
 
+/// Pixels whose R, G or B is not finite. tripla writes none (app/exposure_check.h), so such
+/// a part was damaged or written by an older tripla, whose --exposure could overflow; merged,
+/// its pixels would pass into the whole image.
+std::size_t nonfinite_radiance_pixels(const Image& image) {
+    const int rgb[3] = {image.channel_index("R"), image.channel_index("G"), image.channel_index("B")};
+    std::size_t n = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            bool finite = true;
+            for (const int c : rgb)
+                if (c >= 0) finite = finite && std::isfinite(image.at(x, y, c));
+            n += !finite;
+        }
+    return n;
+}
+
 bool overlap(std::uint64_t a0, std::uint64_t a1, std::uint64_t b0, std::uint64_t b1) { return a0 < b1 && b0 < a1; }
 
 /// For the message about a pixel without all its samples: the ranges no part holds there.
@@ -91,6 +107,11 @@ MergedRender merge_parts(std::span<const RenderPart> parts) {
             throw PartError(parts[k].name + ": channels " + join(names) + " differ from " + parts.front().name +
                             "'s " + join(channels));
     }
+    for (const RenderPart& part : parts)
+        if (const std::size_t bad = nonfinite_radiance_pixels(part.image); bad > 0)
+            throw PartError(part.name + ": " + std::to_string(bad) +
+                            " pixels hold an R, G or B value that is not finite (NaN or inf); tripla "
+                            "writes none, so the part is damaged or from an older tripla");
     for (std::size_t a = 0; a < m.parts.size(); ++a)
         for (std::size_t b = a + 1; b < m.parts.size(); ++b) {
             const PartInfo& pa = m.parts[a];

@@ -5,7 +5,9 @@
 /// Parts belong together when they agree on scene hash, seed, intersector, camera, depth,
 /// environment, resolution, spp, light units, shading, exposure, instancing, BVH quality
 /// and channels (every option that can change the image's values); when no two of them hold the same sample of
-/// the same pixel; and when together they hold every sample [0, spp) of every pixel.
+/// the same pixel; when together they hold every sample [0, spp) of every pixel; and when
+/// every R, G and B value is finite (tripla writes no other, so a part holding NaN or inf
+/// is damaged).
 /// Otherwise PartError, naming the files (and the first pixel without all its samples).
 ///
 /// A pixel that one part holds with all its samples is copied, so merging crops gives the

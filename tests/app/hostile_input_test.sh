@@ -108,8 +108,11 @@ case $item in
     ;;
 06)  # Two outputs on one path, or an output on an input: refused before any work.
     slow=(--spp 1000000 --width 64)  # would take minutes if it started rendering
-    expect 1 "--preview $out/x.exr: the same file as --output $out/x.exr" \
-        "$cornell" -o "$out/x.exr" --preview "$out/x.exr" --force "${slow[@]}"
+    # The preview must be named .png, .jpg or .tif: a symlink of that name makes it the EXR.
+    touch "$work/x.exr"
+    ln -s "$work/x.exr" "$work/x.png"
+    expect 1 "--preview $work/x.png: the same file as --output $work/x.exr" \
+        "$cornell" -o "$work/x.exr" --preview "$work/x.png" --force "${slow[@]}"
     expect 1 "--report $out/x.exr: the same file as --output" "$cornell" -o "$out/x.exr" --report "$out/x.exr" "${slow[@]}"
     expect 1 "the same file as --output" "$cornell" -o "$out/x.exr" --report "$out/./x.exr" "${slow[@]}"
     expect 0 "wrote" "$cornell" -o "$work/p1.exr" --crop 0,0,16,6 --width 16 --height 12 --spp 1
@@ -121,7 +124,8 @@ case $item in
     ;;
 07)  # Every output checked before rendering; all written, then committed together.
     slow=(--spp 1000000 --width 64)
-    expect 1 "--preview $out/p.txt: no image writer for the extension '.txt'" \
+    # A preview format is a matter of the command line: refused as it is parsed (exit 2).
+    expect 2 "--preview $out/p.txt: the preview is an 8-bit sRGB image: name it .png" \
         "$cornell" -o "$out/x.exr" --preview "$out/p.txt" "${slow[@]}"
     expect 1 "--report /proc/x.json: cannot create a file in /proc" "$cornell" -o "$out/x.exr" --report /proc/x.json "${slow[@]}"
     mkdir "$work/d.exr" "$work/r.json"

@@ -81,6 +81,17 @@ case $item in
     check "no infinite pixel at --exposure $fits: $(grep -E 'InfCount|NanCount' "$work/stats")" \
         grep -q "InfCount: 0 0 0" "$work/stats"
     check "no NaN pixel at --exposure $fits" grep -q "NanCount: 0 0 0" "$work/stats"
+    # merge writes no such pixel either: a part holding inf (an older tripla's overflowed
+    # exposure, made here by oiiotool, which keeps the metadata and the data window) is refused.
+    part=("$cornell" --width 16 --height 12 --spp 1)
+    expect 0 "wrote" "${part[@]}" -o "$work/top.exr" --crop 0,0,16,6
+    expect 0 "wrote" "${part[@]}" -o "$work/bottom.exr" --crop 0,6,16,12
+    oiiotool "$work/top.exr" --mulc 1e39 -d float -o "$work/inf.exr"
+    expect 1 "inf.exr: 96 pixels hold an R, G or B value that is not finite (NaN or inf)" \
+        merge "$work/inf.exr" "$work/bottom.exr" -o "$out/m.exr" --report "$out/m.json"
+    one_line
+    no_outputs
+    expect 0 "2 parts" merge "$work/top.exr" "$work/bottom.exr" -o "$work/m.exr"
     ;;
 11)  # The preview is written in the format its name asks for (PNG, JPEG, TIFF), as 8-bit
     # sRGB; linear or unknown formats are refused at once (exit 2), nothing written.
