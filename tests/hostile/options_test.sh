@@ -168,6 +168,8 @@ case $item in
             "$work/a.v1/frame" "$work/b.v1/frame" -- "${rows[@]}"
         one_line
         submit 2 "two frames are named other" "$work/a.v1/other.gltf" "$work/c/other.glb" -- "${rows[@]}"
+        cp "$cornell" "$work/c/.gltf"
+        submit 2 "$work/c/.gltf: a frame is named after its file without the extension" "$work/c/.gltf" -- "${rows[@]}"
         check "nothing submitted after a refusal" test ! -e "$work/sbatch.log"
         # Distinct names submit, and the parts go where the tasks will write them.
         submit 0 "merge job 42" "$work/a.v1/frame" "$work/a.v1/other.gltf" -- "${rows[@]}"
