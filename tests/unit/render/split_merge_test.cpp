@@ -291,6 +291,38 @@ TEST(MergeParts, RefusesPartsThatDoNotBelongTogether) {
     expect_refused({}, {"no parts"});
 }
 
+/// The options the provenance records as strings (--instancing, --bvh-quality), set on a
+/// copy of a part: render_part writes what RenderProvenance says, part_info reads it back.
+namespace {
+RenderPart with_attribute(RenderPart part, const std::string& key, const std::string& value,
+                          const std::string& label) {
+    for (ImageAttribute& a : part.metadata)
+        if (a.name == key) a.value = value;
+    part.name = label;
+    return part;
+}
+}  // namespace
+
+TEST(MergeParts, RefusesOtherInstancingOrBvhQualityAndNonFiniteRadiance) {
+    const char* name = "cornell-box.gltf";
+    RenderOptions o = whole(2);
+    o.aovs = {};
+    const RenderPart top = crop(name, o, {0, 0, 45, 17}, "top.exr");
+    const RenderPart bottom = crop(name, o, {0, 17, 45, 34}, "bottom.exr");
+    EXPECT_EQ(part_info(top).instancing, "auto");
+    EXPECT_EQ(part_info(top).bvh_quality, "fast");
+    expect_refused({top, with_attribute(bottom, "tripla:instancing", "off", "off.exr")},
+                   {"off.exr", "instancing off differs from top.exr's auto"});
+    expect_refused({top, with_attribute(bottom, "tripla:bvh_quality", "high", "high.exr")},
+                   {"high.exr", "bvh quality high differs from top.exr's fast"});
+    RenderPart inf = bottom;
+    inf.name = "inf.exr";
+    inf.image.at(3, 2, inf.image.channel_index("G")) = INFINITY;
+    inf.image.at(4, 2, inf.image.channel_index("B")) = NAN;
+    expect_refused({top, inf}, {"inf.exr", "2 pixels hold an R, G or B value that is not finite"});
+    ASSERT_NO_THROW(merge_parts(std::vector<RenderPart>{top, bottom}));
+}
+
 TEST(MergeParts, ReportSumsTheWorkAndTakesTheSlowestPart) {
     const char* name = "cornell-box.gltf";
     const RenderOptions o = whole(2);
