@@ -12,5 +12,5 @@ endif()
 
 add_executable(tripla main.cpp merge_command.cpp output.cpp progress.cpp signals.cpp)
 target_link_libraries(tripla PRIVATE tripla_cli tripla_warnings)  # tripla_cli brings the core and CLI11
-# The checks of --exposure and --preview on the finished image, in files of their own.
+# The --exposure check of the finished image (app/exposure_check.h), in a file of its own.
 target_sources(tripla PRIVATE exposure_check.cpp)

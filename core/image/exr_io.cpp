@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "color/srgb.h"
 #include "image/atomic_file.h"
 #include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
