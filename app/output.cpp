@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 
@@ -45,10 +46,11 @@ bool same_file(const FileIdentity& a, const FileIdentity& b) {
     return a.path == b.path || (a.exists && b.exists && a.device == b.device && a.inode == b.inode);
 }
 
-// Can a file be created in `dir`? Tried for real with an unnamed O_TMPFILE, which leaves
-// nothing behind (root passes access(2) checks on read-only or /proc directories that
-// then refuse the file).
-std::string directory_problem(const fs::path& dir) {
+// Can a file be created beside `output`? Tried for real with an unnamed O_TMPFILE, which
+// leaves nothing behind (root passes access(2) checks on read-only or /proc directories
+// that then refuse the file).
+std::string directory_problem(const fs::path& output) {
+    const fs::path dir = output.has_parent_path() ? output.parent_path() : fs::path(".");
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) return "the directory " + dir.string() + " does not exist";
     const int fd = ::open(dir.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0600);
@@ -60,8 +62,9 @@ std::string directory_problem(const fs::path& dir) {
     if (error != EOPNOTSUPP && error != EISDIR && error != EINVAL)
         return "cannot create a file in " + dir.string() + ": " + std::strerror(error);
     // No O_TMPFILE here (or a pseudo file system such as /proc): a named probe, removed at
-    // once (and by the signal handler, atomic_temp_path registers it).
-    const fs::path probe = atomic_temp_path(dir / "probe");
+    // once (and by the signal handler, atomic_temp_path registers it; after kill -9, by the
+    // next run on this output).
+    const fs::path probe = atomic_temp_path(output);
     const int named = ::open(probe.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0600);
     const int named_error = errno;
     if (named >= 0) ::close(named);
@@ -74,6 +77,14 @@ std::string directory_problem(const fs::path& dir) {
 
 std::string check_outputs(const std::vector<OutputPath>& outputs,
                           const std::vector<std::string>& inputs, bool force) {
+    // What a killed run left beside these files is settled first, so that the checks below
+    // see the outputs as they now are.
+    std::vector<fs::path> settle;
+    for (const OutputPath& o : outputs)
+        if (!o.path.empty()) settle.emplace_back(o.path);
+    settle.insert(settle.end(), inputs.begin(), inputs.end());
+    for (const std::string& note : recover_interrupted_outputs(settle))
+        std::fprintf(stderr, "tripla: note: %s\n", note.c_str());
     std::vector<FileIdentity> ids;
     for (const OutputPath& o : outputs) {
         if (o.path.empty()) {
@@ -94,9 +105,8 @@ std::string check_outputs(const std::vector<OutputPath>& outputs,
             return name + ": no image writer for the extension '" + fs::path(o.path).extension().string() +
                    "' (use .png)";
         const fs::path p(o.path);
-        if (const std::string why = directory_problem(p.has_parent_path() ? p.parent_path() : fs::path("."));
-            !why.empty())
-            return name + ": " + why;
+        if (const std::string why = output_name_problem(p); !why.empty()) return name + ": " + why;
+        if (const std::string why = directory_problem(p); !why.empty()) return name + ": " + why;
         try {
             check_replaceable(p, force);
         } catch (const std::exception& e) {

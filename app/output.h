@@ -26,7 +26,9 @@ struct OutputPath {
 /// the reason: two outputs (or an output and an input) are the same file, a directory is
 /// missing or refuses new files, no writer for the extension, the target exists (without
 /// `force`) or is not a regular file (a directory, device, FIFO or symlink, even with
-/// `force`). Creates nothing.
+/// `force`), or its name (or the hidden names derived from it) is too long for the file
+/// system. Creates nothing of its own; first it finishes or removes, with a note on stderr,
+/// what a killed run left beside these outputs and inputs (recover_interrupted_outputs).
 std::string check_outputs(const std::vector<OutputPath>& outputs,
                           const std::vector<std::string>& inputs, bool force);
 

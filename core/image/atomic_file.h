@@ -1,20 +1,30 @@
 #pragma once
 /// Atomic file output. A file is written as an unnamed inode (open(2) with O_TMPFILE in the
-/// destination's directory), flushed, and only then given its name with linkat(2): until
-/// that moment nothing exists under any name, so a crash, SIGKILL or a full disk leaves
-/// nothing behind, and a reader never sees a partial file. Without `overwrite` the name is
-/// given by linkat itself, which fails if the name exists (also when another process made
-/// it meanwhile, e.g. two Slurm tasks rendering the same part). With `overwrite` the inode
-/// is linked under a temporary name and renamed over the destination, which must be a
-/// regular file (never a device, FIFO, directory or symlink); only that last step has a
-/// named temporary, and the signal handler of app/ removes it
-/// (remove_temporaries_on_signal). File systems without O_TMPFILE get a named temporary
-/// from the start, removed the same way.
+/// destination's directory), flushed, and only then given a name with linkat(2), so a
+/// reader never sees a partial file. File systems without O_TMPFILE (NFS) get a hidden named
+/// temporary from the start. Without `overwrite` a destination is never replaced, also not a
+/// file that appears meanwhile; with `overwrite` only a regular file is replaced (never a
+/// device, FIFO, directory or symlink).
 ///
-/// Several outputs of one run are written first, then committed together
-/// (commit_together), so an error in any write commits none. Every error throws
-/// ImageIoError naming the destination and the system's reason. Thread safe for distinct
-/// destinations.
+/// Every name tripla gives beside an output is hidden and says whose it is:
+///     .NAME.tripla-HOST-PID-START-N.KIND
+/// NAME the output's file name, HOST this machine's name (letters, digits and _), PID and
+/// START the process id and its start time (/proc/PID/stat), N a counter, and KIND `new` (a
+/// new output, or a temporary being written), `old` (a hard link to the output it replaces,
+/// kept until the new set is in place) or `commit` (the journal of a commit of several
+/// files). The signal handler of app/ removes the `new` and `old` names of the files being
+/// written (remove_temporaries_on_signal); after kill -9 the next run on the same outputs
+/// finishes or removes them (recover_interrupted_outputs).
+///
+/// Several outputs of one run are committed together (commit_together): all are written,
+/// flushed and named `new`, each replaced output gets an `old` link, a journal listing them
+/// is written in every output's directory, and only then are the outputs renamed into place
+/// one by one. If one of those steps fails, the outputs already replaced are put back from
+/// their `old` links and the error is rethrown: the old set stays. After kill -9 at any
+/// moment the visible outputs are the old set, the new set, or a mix with the journal beside
+/// it, which the next run finishes (every new file still there) or undoes (otherwise).
+/// Every error throws ImageIoError naming the destination and the system's reason. Thread
+/// safe for distinct destinations.
 #include <cstdint>
 #include <filesystem>
 #include <span>
@@ -43,23 +53,36 @@ class PendingFile {
     void write(std::span<const unsigned char> bytes);
     /// fsync, then gives the file its name (see the header comment). Throws ImageIoError.
     void commit();
-    /// Undoes a commit made without overwrite (removes the name it created); for
-    /// commit_together when a later file fails. No effect otherwise.
-    void uncommit() noexcept;
 
   private:
+    friend void commit_together(std::span<PendingFile> files);
+    /// fsync, then gives the file its hidden `new` name (a no-op for a named temporary).
+    void stage();
+
     std::filesystem::path destination_;
     bool overwrite_;
     int fd_ = -1;
-    std::string named_temp_;  // the fallback without O_TMPFILE; empty otherwise
+    std::string hidden_;  // the hidden `new` name: from the start without O_TMPFILE, else once staged
     bool committed_ = false;
-    bool created_ = false;  // the commit made a new name (no file was replaced)
 };
 
-/// Commits `files` in order. If one fails, the files this call created are removed again
-/// (replaced files cannot be restored: with --force the earlier ones stay replaced), and
-/// the error is rethrown.
+/// Commits `files` together (see the header comment): either every one is in place, or the
+/// old files are back and ImageIoError is thrown. If even putting an old file back fails,
+/// the message says so and the journal stays for the next run to finish the undoing.
 void commit_together(std::span<PendingFile> files);
+
+/// Finishes or removes what a killed tripla left beside `paths` (each an output or input of
+/// this run): for each journal of a dead run, the commit is finished when every new file is
+/// still there and undone otherwise; then the dead runs' other `new` and `old` names are
+/// removed. Only names of the pattern above for these paths' file names, left by a process
+/// of this host that no longer runs, are touched. Returns one line per thing done or left
+/// alone (a leftover of another host, whose process cannot be checked from here).
+std::vector<std::string> recover_interrupted_outputs(const std::vector<std::filesystem::path>& paths);
+
+/// Empty when the hidden names tripla derives from `destination` fit the file system's
+/// limits (NAME_MAX of its directory, PATH_MAX also for the absolute form); else the reason,
+/// with the longest name that would fit.
+std::string output_name_problem(const std::filesystem::path& destination);
 
 /// Writes `bytes` to `path` atomically.
 void write_file_atomically(const std::filesystem::path& path, std::span<const unsigned char> bytes,
@@ -73,14 +96,10 @@ void write_text_atomically(const std::filesystem::path& path, const std::string&
 /// without following a symlink), or exists and `overwrite` is off.
 void check_replaceable(const std::filesystem::path& path, bool overwrite);
 
-/// For a writer that can only write to a file name (a library without a memory or stream
-/// interface): a temporary name next to `path` with the same extension, registered for
-/// remove_temporaries_on_signal until commit_atomically or discard_temporary.
+/// A hidden `new` name next to `path` (the pattern above), registered for
+/// remove_temporaries_on_signal until discard_temporary.
 std::filesystem::path atomic_temp_path(const std::filesystem::path& path);
-/// Moves the finished temporary `tmp` to `path` (fsync first). Removes `tmp` on failure.
-void commit_atomically(const std::filesystem::path& tmp, const std::filesystem::path& path,
-                       bool overwrite);
-/// Removes a temporary from atomic_temp_path that will not be committed.
+/// Removes a temporary from atomic_temp_path.
 void discard_temporary(const std::filesystem::path& tmp) noexcept;
 
 /// Unlinks every named temporary currently in flight. Async-signal-safe (only unlink(2) on

@@ -34,4 +34,11 @@ struct ReportHeader {
 /// Appends the header's fields to `report`, which should hold nothing yet.
 void write_report_header(nlohmann::ordered_json& report, const ReportHeader& header);
 
+/// `report` as text (indented by 2, with a final newline). File names are bytes, not
+/// necessarily UTF-8, and JSON holds only UTF-8: a member whose string is not valid UTF-8 is
+/// written with each invalid byte as U+FFFD, followed by a member of the same key with
+/// "_hex" appended that holds the string's exact bytes in hex, so nothing is lost. An
+/// invalid string in an array is written with U+FFFD only.
+std::string report_text(const nlohmann::ordered_json& report);
+
 }  // namespace tripla

@@ -77,7 +77,7 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
     const Provenance p = provenance();
     j["machine"] = {{"cpu", p.cpu}, {"hardware_threads", p.hardware_threads}, {"compiler", p.compiler},
                     {"flags", p.flags}, {"git", p.git()}};
-    return j.dump(2) + "\n";
+    return report_text(j);
 }
 
 std::string timing_summary(const RenderStats& s, const ReportContext& c) {

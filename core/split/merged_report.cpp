@@ -59,7 +59,7 @@ std::string merged_report_json(const MergedRender& m, double merge_ms) {
     const double rays = static_cast<double>(w.camera_rays + w.bounce_rays + w.shadow_rays);
     j["rays"] = {{"camera", w.camera_rays}, {"bounce", w.bounce_rays}, {"shadow", w.shadow_rays},
                  {"mrays_per_s_of_render_work", w.render_ms > 0 ? rays / (w.render_ms * 1e-3) * 1e-6 : 0.0}};
-    return j.dump(2) + "\n";
+    return report_text(j);
 }
 
 std::string merged_summary(const MergedRender& m, double merge_ms) {
