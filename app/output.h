@@ -2,7 +2,8 @@
 // Writing what a run produced: the EXR (with AOV channels and provenance metadata), the
 // PNG preview and the timing report. Every output is checked before any work (check_outputs)
 // and written through image/atomic_file.h: all files are encoded and written as unnamed
-// temporaries first, then committed together, so a failure in any leaves none behind.
+// temporaries first, then committed together, so a failure in any leaves the files from
+// before (none, or the old ones with --force).
 // Nothing is replaced unless --force, and --force replaces only regular files.
 #include <string>
 #include <vector>

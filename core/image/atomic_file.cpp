@@ -335,7 +335,7 @@ std::string settle_journal(const Journal& j, const std::string& owner) {
     bool forward = true;
     for (const JournalEntry& e : j.entries)
         if (!(identity(e.destination) == e.new_file) && !(identity(e.staged) == e.new_file)) forward = false;
-    std::string problem;
+    std::string problem, lost;  // a failed step (retried by the next run); outputs whose old file is gone
     const auto note_error = [&](const std::string& what, const fs::path& p) {
         if (problem.empty()) problem = "cannot " + what + " " + p.string() + ": " + errno_text(errno);
     };
@@ -355,7 +355,7 @@ std::string settle_journal(const Journal& j, const std::string& owner) {
             } else if (!e.old_file.exists) {
                 if (::unlink(e.destination.c_str()) != 0) note_error("remove", e.destination);
             } else {
-                problem = "cannot put back " + e.destination.string() + ": its old file is gone";
+                lost += (lost.empty() ? "" : ", ") + e.destination.string();
             }
         }
     }
@@ -370,7 +370,8 @@ std::string settle_journal(const Journal& j, const std::string& owner) {
     for (const fs::path& c : j.copies) ::unlink(c.c_str());
     for (const fs::path& c : j.copies) fsync_directory(c);
     return (forward ? "finished the interrupted commit of " : "undid the interrupted commit of ") + owner + ": " +
-           names + (forward ? " are the new files" : " are the files from before it");
+           names + (forward ? " are the new files" : " are the files from before it") +
+           (lost.empty() ? "" : ", but for " + lost + ", whose old file was not kept (no hard links there)");
 }
 
 std::string owner_text(const Leftover& l) {
@@ -577,8 +578,12 @@ void commit_together(std::span<PendingFile> files) {
             if (::link(f.destination_.c_str(), backup.c_str()) != 0) {
                 const int error = errno;
                 unregister_temporary(backup.string());
-                fail_file<ImageIoError>(f.destination_, "cannot keep the old file under a hidden name while replacing it: " +
-                                                            errno_text(error));
+                if (error != EPERM && error != EOPNOTSUPP && error != EMLINK && error != ENOSYS)
+                    fail_file<ImageIoError>(f.destination_, "cannot keep the old file under a hidden name while "
+                                                            "replacing it: " + errno_text(error));
+                // A file system without hard links: this file is replaced without a way
+                // back, so it goes last, after every file that can still be put back.
+                continue;
             }
             backups.push_back(backup);
             std::error_code ec;
@@ -598,7 +603,12 @@ void commit_together(std::span<PendingFile> files) {
         throw;
     }
 
-    for (std::size_t i = 0; i < files.size(); ++i) {
+    std::vector<std::size_t> order;
+    for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t i = 0; i < files.size(); ++i)
+            if ((entries[i].old_file.exists && entries[i].backup.empty()) == (pass == 1)) order.push_back(i);
+    for (std::size_t step = 0; step < order.size(); ++step) {
+        const std::size_t i = order[step];
         PendingFile& f = files[i];
         const bool placed = f.overwrite_ ? ::rename(f.hidden_.c_str(), f.destination_.c_str()) == 0
                                          : ::link(f.hidden_.c_str(), f.destination_.c_str()) == 0;
@@ -608,17 +618,28 @@ void commit_together(std::span<PendingFile> files) {
                                   : error == EEXIST ? std::string("exists; not overwritten")
                                                     : "cannot create: " + errno_text(error);
         // Put back what was replaced already, newest first.
-        std::string undo_problem;
-        for (std::size_t k = i; k-- > 0;) {
+        std::string undo_problem, not_undone;
+        bool undo_failed = false;  // then the journal stays, for the next run to finish the undoing
+        for (std::size_t done = step; done-- > 0;) {
+            const std::size_t k = order[done];
             const JournalEntry& e = entries[k];
             const char* back = files[k].destination_.c_str();
+            if (e.old_file.exists && e.backup.empty()) {
+                not_undone += (not_undone.empty() ? "" : ", ") + files[k].destination_.string();
+                continue;
+            }
             const bool undone = !e.backup.empty() ? ::rename(e.backup.c_str(), back) == 0 : ::unlink(back) == 0;
-            if (!undone && undo_problem.empty())
+            if (!undone && !undo_failed) {
+                undo_failed = true;
                 undo_problem = "; putting back " + files[k].destination_.string() + " failed too (" +
                                errno_text(errno) + "): its journal " + journals.front().string() +
                                " is kept, and the next tripla run on these outputs finishes putting the old files back";
+            }
         }
-        if (undo_problem.empty()) {
+        if (!not_undone.empty())
+            undo_problem += "; already replaced and not put back, since their file system made no second name "
+                            "for the old file: " + not_undone;
+        if (!undo_failed) {
             for (PendingFile& p : files) {
                 ::unlink(p.hidden_.c_str());
                 p.hidden_.clear();
@@ -629,7 +650,7 @@ void commit_together(std::span<PendingFile> files) {
         } else {
             for (PendingFile& p : files) p.committed_ = true;  // the destructors leave the names to the journal
         }
-        fail_file<ImageIoError>(f.destination_, reason + (undo_problem.empty() && i > 0
+        fail_file<ImageIoError>(f.destination_, reason + (undo_problem.empty() && step > 0
                                                               ? "; the outputs already replaced were put back"
                                                               : undo_problem));
     }

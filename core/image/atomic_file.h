@@ -18,9 +18,11 @@
 ///
 /// Several outputs of one run are committed together (commit_together): all are written,
 /// flushed and named `new`, each replaced output gets an `old` link, a journal listing them
-/// is written in every output's directory, and only then are the outputs renamed into place
+/// is written beside every output, and only then are the outputs renamed into place
 /// one by one. If one of those steps fails, the outputs already replaced are put back from
-/// their `old` links and the error is rethrown: the old set stays. After kill -9 at any
+/// their `old` links and the error is rethrown: the old set stays (on a file system without
+/// hard links, the files without an `old` link are renamed last, and one replaced before the
+/// failure stays replaced; the message names it). After kill -9 at any
 /// moment the visible outputs are the old set, the new set, or a mix with the journal beside
 /// it, which the next run finishes (every new file still there) or undoes (otherwise).
 /// Every error throws ImageIoError naming the destination and the system's reason. Thread

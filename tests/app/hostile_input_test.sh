@@ -16,7 +16,7 @@ expect() {
     local want=$1 text=$2; shift 2
     expect_run "$want" "$text" timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" "$tripla" "$@"
 }
-# Nothing but the inputs in the scratch folder: no output, no temporary (.tmp-*).
+# Nothing but the inputs in the scratch folder: no output, no hidden temporary (.NAME.tripla-*).
 out=$work/out.d
 mkdir "$out"
 no_outputs() { check "files left in $out: $(ls -A "$out")" test -z "$(ls -A "$out")"; }
@@ -93,8 +93,15 @@ case $item in
         sleep $delay
         kill -KILL $pid 2>/dev/null
         wait $pid 2>/dev/null
-        # Either everything was committed before the kill, or nothing exists.
+        # Either everything was committed before the kill, or nothing exists, or (killed
+        # inside the commit) hidden .NAME.tripla-* names that the next run on the same
+        # outputs settles: then all three exist.
         left=$(ls -A "$out" | tr '\n' ' ')
+        if grep -q '\.tripla-' <<<"$left"; then
+            "$tripla" "$cornell" -o "$out/k.exr" --preview "$out/k.png" --report "$out/k.json" --spp 1 --width 16 \
+                >/dev/null 2>&1
+            left=$(ls -A "$out" | tr '\n' ' ')
+        fi
         check "SIGKILL after ${delay}s left: $left" test -z "$left" -o "$left" = "k.exr k.json k.png "
         rm -f "$out"/*
     done

@@ -3,6 +3,8 @@
  *   TRIPLA_SHIM_NO_TMPFILE=1  open(2) with O_TMPFILE fails with EOPNOTSUPP, as on NFS.
  *   TRIPLA_SHIM_FAIL_PLACE=N  the Nth rename/link whose new name is visible (its last
  *                             component does not start with '.') fails with EIO.
+ *   TRIPLA_SHIM_NO_HARDLINK=1 link(2) of a visible name to a hidden one fails with EPERM, as
+ *                             on a file system without hard links.
  *   TRIPLA_SHIM_KILL_AT=N     SIGKILL just before the Nth rename, link or unlink (any
  *                             variant): the moments between the steps of a commit.
  *   TRIPLA_SHIM_KILL_WRITE=N  SIGKILL just before the Nth write(2) to a file (fd > 2).
@@ -79,6 +81,7 @@ int renameat2(int da, const char* a, int db, const char* b, unsigned flags) {
 int link(const char* a, const char* b) {
     step();
     if (fail_place(b)) return errno = EIO, -1;
+    if (getenv("TRIPLA_SHIM_NO_HARDLINK") && visible(a) && !visible(b)) return errno = EPERM, -1;
     return REAL("link", int (*)(const char*, const char*))(a, b);
 }
 

@@ -107,6 +107,16 @@ case $item in
         check "rename $n fails: outputs $(set_state $outs), want old" test "$(set_state $outs)" = old
         check "rename $n fails: left $(hidden "$out")" test -z "$(hidden "$out")"
     done
+    # Without hard links the old files cannot be kept: a file replaced before the failure
+    # stays replaced, and the message names it.
+    make_old $outs
+    faulty TRIPLA_SHIM_NO_HARDLINK=1 TRIPLA_SHIM_FAIL_PLACE=2 "$tripla" "$cornell" -o "$out/x.exr" --preview "$out/x.png" \
+        --report "$out/x.json" --force "${fast[@]}" >"$work/log" 2>&1
+    check "no hard links: exit $?: $(cat "$work/log")" \
+        grep -q "x.png: cannot rename the temporary file into place: Input/output error; already replaced and not put back, since their file system made no second name for the old file: $out/x.exr" "$work/log"
+    check "no hard links: the others stay old" is_old "$out/x.png"
+    check "no hard links: the others stay old" is_old "$out/x.json"
+    check "no hard links: left $(hidden "$out")" test -z "$(hidden "$out")"
     # Without old files and without --force: the link of the second fails, none remains.
     rm -f "$out"/*
     faulty TRIPLA_SHIM_FAIL_PLACE=2 "$tripla" "$cornell" -o "$out/x.exr" --report "$out/x.json" "${fast[@]}" >"$work/log" 2>&1
