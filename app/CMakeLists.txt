@@ -10,7 +10,7 @@ if(TRIPLA_FUZZ)
     target_compile_options(tripla_cli PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
-add_executable(tripla main.cpp merge_command.cpp output.cpp progress.cpp signals.cpp)
+add_executable(tripla main.cpp input_files.cpp merge_command.cpp output.cpp progress.cpp signals.cpp)
 target_link_libraries(tripla PRIVATE tripla_cli tripla_warnings)  # tripla_cli brings the core and CLI11
 # The --exposure check of the finished image (app/exposure_check.h), in a file of its own.
 target_sources(tripla PRIVATE exposure_check.cpp)

@@ -11,6 +11,7 @@
 #include "cli.h"
 #include "env_option.h"
 #include "exposure_check.h"
+#include "input_files.h"
 #include "merge_command.h"
 #include "output.h"
 #include "progress.h"
@@ -77,6 +78,12 @@ int render_scene(const tripla::app::CliOptions& o) {
         context.triangles = scene.triangles.size();
     } catch (const tripla::SceneError& e) {
         std::fprintf(stderr, "tripla: %s\n", e.what());
+        return 1;
+    }
+    if (const std::string why = tripla::app::output_overwriting_input(
+            {{"--output", o.output}, {"--preview", o.preview}, {"--report", o.report}}, scene.input_files);
+        !why.empty()) {
+        std::fprintf(stderr, "tripla: %s\n", why.c_str());
         return 1;
     }
     for (const std::string& w : scene.warnings) std::fprintf(stderr, "tripla: warning: %s: %s\n", o.scene.c_str(), w.c_str());

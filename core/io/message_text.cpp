@@ -36,4 +36,8 @@ std::string one_line(std::string_view text, std::size_t max_chars, std::size_t m
     return out;
 }
 
+std::string printable(std::string_view name, std::size_t max_chars) {
+    return one_line(name, max_chars, std::string_view::npos);
+}
+
 }  // namespace tripla

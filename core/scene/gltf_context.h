@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/memory_budget.h"
+#include "io/message_text.h"
 #include "io/scene_error.h"
 #include "scene/accessor_reader.h"
 #include "scene/load_options.h"
@@ -65,9 +66,11 @@ class GltfContext {
     std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
     std::size_t draw = 0;            // 1-based walk index of the node whose mesh is being added
 
-    /// Records a warning once (repeats of the same text are dropped).
+    /// Records a warning once (repeats of the same text are dropped), as one printable line
+    /// whatever names from the file it quotes (io/message_text.h).
     void warn(const std::string& w) {
-        if (warned_.insert(w).second) scene.warnings.push_back(w);
+        std::string line = one_line(w, 400, 200);
+        if (warned_.insert(line).second) scene.warnings.push_back(std::move(line));
     }
 
     /// Converts every material of the file (gltf_materials.cpp).

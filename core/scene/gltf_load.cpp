@@ -7,6 +7,9 @@
 
 #include <tiny_gltf.h>
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -29,6 +32,32 @@ std::vector<std::string> split_lines(const std::string& s) {
     for (std::string line; std::getline(in, line);)
         if (!line.empty()) out.push_back(line);
     return out;
+}
+
+// tinygltf quotes image names and URIs into its messages as they are and ends each message
+// with '\n', so a name holding a newline would split its message in two; each such name is
+// escaped in place first (the lines are escaped whole afterwards).
+void escape_names(std::string& text, const tinygltf::Model& model) {
+    std::vector<std::string> names;
+    const auto add = [&](const std::string& n) {
+        if (n.find_first_of("\r\n") != std::string::npos) names.push_back(n);
+    };
+    for (const tinygltf::Image& i : model.images) {
+        add(i.name);
+        add(i.uri);
+        add(detail::decoded_uri(i.uri));
+    }
+    for (const tinygltf::Buffer& b : model.buffers) {
+        add(b.name);
+        add(b.uri);
+        add(detail::decoded_uri(b.uri));
+    }
+    std::sort(names.begin(), names.end(), [](const std::string& a, const std::string& b) { return a.size() > b.size(); });
+    for (const std::string& n : names) {
+        const std::string escaped = printable(n, n.size() * 4 + 1);
+        for (std::size_t at = text.find(n); at != std::string::npos; at = text.find(n, at + escaped.size()))
+            text.replace(at, n.size(), escaped);
+    }
 }
 
 /// --shading (scene/shading_convention.h), stored where shading reads it: each material's
@@ -90,6 +119,10 @@ tinygltf::Model parse_gltf(std::span<const unsigned char> bytes, const std::stri
             : loader.LoadASCIIFromString(&model, &err, &warn,
                                          reinterpret_cast<const char*>(bytes.data()), size, base);
     if (!reads.budget_error.empty()) throw MemoryBudgetError(reads.budget_error);
+    if (!reads.refused.empty()) detail::fail(reads.refused);
+    escape_names(err, model);
+    escape_names(warn, model);
+    detail::assign_roles(reads, model);
     const std::vector<std::string> errors = split_lines(err);
     if (!ok || !errors.empty()) {
         std::string msg;
@@ -112,6 +145,7 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
         reads.hash = fnv1a64(bytes);
         const std::string base = base_dir.string();
         reads.prefix = base.empty() || base.back() == '/' ? base : base + "/";
+        reads.root = detail::resolved_folder(base);
         std::string warn;
         const tinygltf::Model model = parse_gltf(bytes, base, reads, warn);
         Scene scene = build_scene(model, options, budget);
@@ -121,10 +155,11 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
                               parse_warnings.end());
         scene.source = name;
         scene.content_hash = reads.hash;
+        scene.input_files = std::move(reads.files);
         scene.estimated_bytes = budget.peak();
         return scene;
     } catch (const MemoryBudgetError& e) {
-        throw MemoryBudgetError(name + ": " + e.what());
+        throw MemoryBudgetError(name + ": " + one_line(e.what(), 400));
     } catch (const SceneError& e) {
         // The detail may quote the file (a parser's "last read: '...'"): one short line.
         throw SceneError(name + ": " + one_line(e.what(), 400));
@@ -151,7 +186,12 @@ Scene load_gltf(const std::filesystem::path& file, const LoadOptions& options) {
     if (!try_read_regular_file(file, limit, bytes, why)) fail_file(file, why);
     MemoryBudget budget(options.max_memory_bytes);
     budget.reserve(bytes.size(), file.string());
-    return load_with_budget(bytes, file.string(), file.parent_path(), options, budget);
+    Scene scene = load_with_budget(bytes, file.string(), file.parent_path(), options, budget);
+    if (struct stat st {}; ::stat(file.c_str(), &st) == 0)
+        scene.input_files.insert(scene.input_files.begin(),
+                                 {SceneInputFile::Role::scene, file.string(), static_cast<std::uint64_t>(st.st_dev),
+                                  static_cast<std::uint64_t>(st.st_ino)});
+    return scene;
 }
 
 }  // namespace tripla

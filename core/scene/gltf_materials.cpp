@@ -96,7 +96,7 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
     const std::string iname = "image " + std::to_string(tex.source) +
                               (img.uri.empty() || img.uri.rfind("data:", 0) == 0
                                    ? std::string()
-                                   : " ('" + img.uri + "')");
+                                   : " ('" + printable(img.uri) + "')");
     std::span<const unsigned char> bytes = img.image;
     if (img.bufferView != -1) bytes = view_bytes(*this, img.bufferView, iname, nullptr);
     if (bytes.empty()) {

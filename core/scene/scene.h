@@ -36,6 +36,17 @@ namespace tripla {
 /// raysmd_prim_id of a triangle that has no RAYS.md primID (it came from a strip or fan).
 inline constexpr std::uint32_t kNoRaysPrimId = 0xFFFFFFFFu;
 
+/// A file the load read or tried to read: the scene file itself, an external buffer or an
+/// image (data URIs and GLB chunks are not files). Kept so that no output of the run can be
+/// one of them (app/input_files.h): the device and inode name the file however it is reached.
+struct SceneInputFile {
+    enum class Role { scene, buffer, image, other };
+    Role role = Role::other;
+    std::string name;  ///< the scene's path, or the URI (decoded) relative to the scene's folder
+    std::uint64_t device = 0;
+    std::uint64_t inode = 0;
+};
+
 struct Scene {
     std::vector<Triangle> triangles;
     std::vector<std::uint32_t> triangle_material;
@@ -81,6 +92,8 @@ struct Scene {
     std::size_t skipped_primitives = 0;    // points and lines
     std::vector<std::string> warnings;     // one line each, without the file name
     std::filesystem::path source;
+    /// Every file the load opened (scene/gltf_load.h), the scene file first.
+    std::vector<SceneInputFile> input_files;
     /// 64-bit FNV-1a of the bytes the load read: the scene file, then each external file
     /// (its URI relative to the scene, NUL, its bytes) in the order tinygltf read them.
     /// scene/scene_hash.h records it in every render's provenance.

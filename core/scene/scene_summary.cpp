@@ -4,6 +4,8 @@
 
 #include <cstdio>
 
+#include "io/message_text.h"
+
 namespace tripla {
 
 namespace {
@@ -68,7 +70,7 @@ std::size_t peak_rss_bytes() noexcept {
 
 std::string scene_summary(const Scene& s, double load_ms) {
     std::string out;
-    out += "scene:      " + s.source.string() + "\n";
+    out += "scene:      " + printable(s.source.string(), 4096) + "\n";
     out += format("triangles:  %zu (%zu degenerate, %zu from strips/fans)\n", s.triangles.size(),
                   s.degenerate_triangles, s.strip_fan_triangles);
     out += format("meshes:     %zu in %zu instances (%zu point/line primitives skipped)\n",
@@ -101,7 +103,7 @@ std::string scene_summary(const Scene& s, double load_ms) {
     for (const PunctualLight& l : s.lights) {
         const bool sun = l.type == PunctualLight::Type::directional;
         out += format("  %-11s %s at (%g, %g, %g), intensity %g %s = %g %s\n", light_type(l.type),
-                      l.name.c_str(), l.position.x, l.position.y, l.position.z, l.file_intensity,
+                      printable(l.name).c_str(), l.position.x, l.position.y, l.position.z, l.file_intensity,
                       std::string(file_intensity_unit(s.light_units, l.type)).c_str(),
                       static_cast<double>(l.intensity), sun ? "W/m2" : "W/sr");
     }
@@ -111,10 +113,10 @@ std::string scene_summary(const Scene& s, double load_ms) {
         const Vec3d eye = camera_eye(c);
         if (c.type == Camera::Type::perspective)
             out += format("  [%zu] perspective '%s' eye (%g, %g, %g) yfov %g rad\n", i,
-                          c.name.c_str(), eye.x, eye.y, eye.z, c.yfov);
+                          printable(c.name).c_str(), eye.x, eye.y, eye.z, c.yfov);
         else
             out += format("  [%zu] orthographic '%s' eye (%g, %g, %g) xmag %g ymag %g\n", i,
-                          c.name.c_str(), eye.x, eye.y, eye.z, c.xmag, c.ymag);
+                          printable(c.name).c_str(), eye.x, eye.y, eye.z, c.xmag, c.ymag);
     }
     const Vec3f lo = s.bounds.lo, hi = s.bounds.hi;
     out += format("bounds:     (%g, %g, %g) .. (%g, %g, %g)\n", static_cast<double>(lo.x),
@@ -124,7 +126,7 @@ std::string scene_summary(const Scene& s, double load_ms) {
     out += format("memory:     %.2f MiB scene data, %.1f MiB peak RSS\n",
                   static_cast<double>(scene_bytes(s)) / (1 << 20),
                   static_cast<double>(peak_rss_bytes()) / (1 << 20));
-    for (const std::string& w : s.warnings) out += "warning:    " + w + "\n";
+    for (const std::string& w : s.warnings) out += "warning:    " + one_line(w, 400, 200) + "\n";
     return out;
 }
 

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "io/message_text.h"
+
 namespace tripla {
 namespace {
 
@@ -30,7 +32,7 @@ std::vector<std::string> merged_channels(const Image& image) {
 
 std::string join(const std::vector<std::string>& names) {
     std::string s;
-    for (const std::string& n : names) s += (s.empty() ? "" : ",") + n;
+    for (const std::string& n : names) s += (s.empty() ? "" : ",") + printable(n, 40);
     return s;
 }
 
@@ -38,7 +40,7 @@ std::string join(const std::vector<std::string>& names) {
 void check_same_render(const PartInfo& a, const PartInfo& b) {
     const auto differ = [&](const char* what, const std::string& va, const std::string& vb) {
         if (va != vb)
-            throw PartError(b.name + ": " + what + " " + vb + " differs from " + a.name + "'s " + va +
+            throw PartError(b.name + ": " + what + " " + printable(vb) + " differs from " + a.name + "'s " + printable(va) +
                             ": parts of different renders cannot be merged");
     };
     differ("scene hash", a.scene_hash, b.scene_hash);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "io/message_text.h"
 #include "render/report_header.h"
 
 namespace tripla {
@@ -68,7 +69,7 @@ std::string merged_summary(const MergedRender& m, double merge_ms) {
     std::snprintf(buf, sizeof buf,
                   "%zu parts, %ux%u, %u spp, %s: work %.0f ms (load %.0f, build %.0f, render %.0f), "
                   "slowest part %.0f ms (%s), merge %.0f ms",
-                  m.parts.size(), w.width, w.height, w.spp_total, w.isect.c_str(),
+                  m.parts.size(), w.width, w.height, w.spp_total, printable(w.isect, 40).c_str(),
                   w.load_ms + w.build_ms + w.render_ms, w.load_ms, w.build_ms, w.render_ms,
                   part_wall_ms(slowest(m)), slowest(m).name.c_str(), merge_ms);
     return buf;

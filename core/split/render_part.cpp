@@ -1,5 +1,6 @@
 #include "split/render_part.h"
 
+#include "io/message_text.h"
 #include "scene/environment_map.h"
 
 #include <cinttypes>
@@ -19,7 +20,7 @@ std::string environment_text(Spectrum e) {
 // Not io/scene_error.h's fail_file: a part's name may be any label rather than a path, and
 // PartError is what merge reports for parts that do not belong together.
 [[noreturn]] void fail(const RenderPart& part, const std::string& what) {
-    throw PartError(part.name + ": " + what);
+    throw PartError(part.name + ": " + printable(what, 400));  // `what` may quote the file's metadata
 }
 
 const ImageAttribute& find(const RenderPart& part, const char* key) {

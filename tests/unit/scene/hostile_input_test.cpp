@@ -163,6 +163,83 @@ TEST(GltfLoad, ExternalFilesMustBeRegularAndRelative) {
               std::string::npos);
 }
 
+// A scene in dir/scene/ whose buffer has the given uri; bin.bin holds its bytes wherever the
+// test puts it. Returns the load's message, or "" when it loads.
+struct FolderScene {
+    ScratchDir dir;
+    TestGltf g = square();
+    std::filesystem::path scene_dir = dir.path / "scene";
+    FolderScene() { std::filesystem::create_directories(scene_dir); }
+    void put_bin(const std::filesystem::path& path) const {
+        std::filesystem::create_directories(path.parent_path());
+        std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(g.bin.data()),
+                                                    static_cast<std::streamsize>(g.bin.size()));
+    }
+    std::string load_with_uri(const std::string& uri, Scene* out = nullptr) const {
+        nlohmann::json d = nlohmann::json::parse(g.text());
+        d["buffers"][0]["uri"] = uri;
+        std::ofstream(scene_dir / "s.gltf") << d.dump();
+        try {
+            Scene s = load_gltf(scene_dir / "s.gltf");
+            if (out) *out = std::move(s);
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "";
+    }
+};
+
+TEST(GltfLoad, ExternalFilesStayInsideTheScenesFolder) {
+    FolderScene f;
+    f.put_bin(f.dir.path / "outside.bin");
+    f.put_bin(f.scene_dir / "sub" / "in side.bin");
+    const auto refused = [&](const std::string& uri, const std::string& shown) {
+        const std::string m = f.load_with_uri(uri);
+        EXPECT_NE(m.find("uri '" + shown + "' leads outside the scene's folder; refused"), std::string::npos)
+            << uri << ": " << m;
+    };
+    refused("../outside.bin", "../outside.bin");
+    refused("sub/../../outside.bin", "sub/../../outside.bin");
+    refused("..%2Foutside.bin", "../outside.bin");  // decoded by tinygltf before any check
+    refused("%2E%2E/outside.bin", "../outside.bin");
+    refused("%2Fetc%2Fpasswd", "/etc/passwd");
+    refused("../missing.bin", "../missing.bin");  // refused whether or not it exists
+    EXPECT_NE(f.load_with_uri("sub%2Fin side.bin%00.png").find("holds a NUL byte; refused"), std::string::npos);
+    // Percent-encoded names inside the folder load (glTF 2.0: URIs per RFC 3986).
+    EXPECT_EQ(f.load_with_uri("sub/in%20side.bin"), "");
+    EXPECT_EQ(f.load_with_uri("sub/../sub/in%20side.bin"), "");
+    // A symlink inside the folder is followed only if it resolves inside it.
+    std::filesystem::create_symlink(f.dir.path / "outside.bin", f.scene_dir / "out_link.bin");
+    std::filesystem::create_symlink("sub/in side.bin", f.scene_dir / "in_link.bin");
+    const std::string m = f.load_with_uri("out_link.bin");
+    EXPECT_NE(m.find("uri 'out_link.bin' resolves to " +
+                     std::filesystem::canonical(f.dir.path / "outside.bin").string() + ", outside the scene's folder"),
+              std::string::npos)
+        << m;
+    EXPECT_EQ(f.load_with_uri("in_link.bin"), "");
+}
+
+TEST(GltfLoad, RecordsEveryFileItReads) {
+    FolderScene f;
+    f.put_bin(f.scene_dir / "real.bin");
+    std::filesystem::create_symlink("real.bin", f.scene_dir / "link.bin");
+    Scene s;
+    ASSERT_EQ(f.load_with_uri("link.bin", &s), "");
+    ASSERT_EQ(s.input_files.size(), 2u);
+    struct stat scene_st {}, bin_st {};
+    ASSERT_EQ(::stat((f.scene_dir / "s.gltf").c_str(), &scene_st), 0);
+    ASSERT_EQ(::stat((f.scene_dir / "real.bin").c_str(), &bin_st), 0);
+    EXPECT_EQ(s.input_files[0].role, SceneInputFile::Role::scene);
+    EXPECT_EQ(s.input_files[0].inode, static_cast<std::uint64_t>(scene_st.st_ino));
+    EXPECT_EQ(s.input_files[1].role, SceneInputFile::Role::buffer);
+    EXPECT_EQ(s.input_files[1].name, "link.bin");
+    // The symlink's target, not the link: an output onto real.bin is an output onto the input.
+    EXPECT_EQ(s.input_files[1].device, static_cast<std::uint64_t>(bin_st.st_dev));
+    EXPECT_EQ(s.input_files[1].inode, static_cast<std::uint64_t>(bin_st.st_ino));
+    // Data URIs are no files.
+    EXPECT_EQ(square().load().input_files.size(), 0u);
+}
+
 TEST(MemoryBudget, ParsesSizesWithBinarySuffixes) {
     std::uint64_t b = 0;
     EXPECT_TRUE(parse_byte_size("100", b));
@@ -339,6 +416,13 @@ TEST(OneLine, EscapesBinaryAndCutsLongText) {
     EXPECT_EQ(one_line("read: '" + std::string(1000, 'b'), 100, 4), "read: 'bbbb...");
     const std::string apostrophe = "node 8: the camera's world transform is degenerate: " + std::string(80, 'c');
     EXPECT_EQ(one_line(apostrophe, 200, 4), apostrophe);
+}
+
+TEST(OneLine, PrintableEscapesControlBytesOfNames) {
+    EXPECT_EQ(printable("cam\n\x1b[31mred"), "cam\\x0a\\x1b[31mred");
+    EXPECT_EQ(printable("it's 'quoted' " + std::string(100, 'q') + "'"), "it's 'quoted' " + std::string(100, 'q') + "'");
+    EXPECT_EQ(printable(std::string(200, 'n'), 10), "nnnnnnnnnn... (190 more bytes)");
+    EXPECT_EQ(printable("K\xc3\xa4se"), "K\\xc3\\xa4se");
 }
 
 TEST(GltfLoad, ParserMessagesStayShortAndPrintable) {
