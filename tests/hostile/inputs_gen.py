@@ -18,7 +18,8 @@ Writes the case's files under OUT_DIR and prints the scene's path.
   corrupt_png    OUT/scene/scene.gltf whose base colour texture is a PNG cut after 20 bytes
   env_hdr        OUT/env/sky.hdr, a 4 x 2 grey Radiance HDR environment map
   control_names  OUT/names.gltf: a camera, a light, a material, a mesh and a node whose names
-                 hold a newline and an ESC sequence, and an image uri with both (missing)
+                 hold a newline and an ESC sequence, a second camera with an ESC sequence,
+                 and an image uri with both (missing)
 """
 import base64
 import json
@@ -112,6 +113,11 @@ def main():
         print(path)
     elif case == "control_names":
         d["cameras"][0]["name"] = HOSTILE
+        # A second camera, so that parts rendered through each differ in tripla:camera.
+        d["cameras"].append(dict(d["cameras"][0], name="second\x1b[2J"))
+        camera_node = next(n for n in d["nodes"] if "camera" in n)
+        d["nodes"].append(dict(camera_node, camera=1))
+        d["scenes"][0]["nodes"].append(len(d["nodes"]) - 1)
         d["materials"][0]["name"] = HOSTILE
         d["meshes"][0]["name"] = HOSTILE
         d["nodes"][0]["name"] = HOSTILE

@@ -139,6 +139,13 @@ case $item in
     expect 0 "image 0 ('missing\\x0a\\x1b[2J.png') is missing or empty" "$scene" -o "$work/x.exr" "${fast[@]}"
     printable_output
     tripla_lines_only
+    # merge's messages quote the parts' metadata: parts through either camera differ in it.
+    crop=(--width 16 --height 12 --spp 1)
+    expect 0 "wrote" "$scene" -o "$work/p0.exr" --crop 0,0,16,6 "${crop[@]}" --camera 0
+    expect 0 "wrote" "$scene" -o "$work/p1.exr" --crop 0,6,16,12 "${crop[@]}" --camera 1
+    expect 1 "$work/p1.exr: camera second\x1b[2J differs from $work/p0.exr's evil\x0aname\x1b[31mRED\x1b[2J" \
+        merge "$work/p0.exr" "$work/p1.exr" -o "$work/m.exr"
+    printable_output
     # Errors: a URI with control bytes that leads outside the folder.
     sed -i 's/"uri": "missing[^"]*"/"uri": "..\/\\u001b[2J\\n.png"/' "$scene"
     expect 1 "uri '../\\x1b[2J\\x0a.png' leads outside the scene's folder; refused" --info "$scene"
