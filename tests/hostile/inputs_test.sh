@@ -67,11 +67,11 @@ case $item in
     # --env: a hard link to the map, the map through a symlinked directory, the map given
     # through a symlink.
     env=$(gen env_hdr)
-    ln "$env" "$work/sky_hard.hdr"
+    ln "$env" "$work/sky_hard.png"  # a preview name: other extensions are refused as the command line is parsed
     ln -s "$(dirname "$env")" "$work/envdir"
     ln -s "$env" "$work/sky_link.hdr"
-    expect 1 "--preview $work/sky_hard.hdr: the same file as the input $env" \
-        "$cornell" -o "$work/a.exr" --env "$env" --preview "$work/sky_hard.hdr" --force "${slow[@]}"
+    expect 1 "--preview $work/sky_hard.png: the same file as the input $env" \
+        "$cornell" -o "$work/a.exr" --env "$env" --preview "$work/sky_hard.png" --force "${slow[@]}"
     expect 1 "--report $work/envdir/sky.hdr: the same file as the input $env" \
         "$cornell" -o "$work/a.exr" --env "$env" --report "$work/envdir/sky.hdr" --force "${slow[@]}"
     expect 1 "--report $env: the same file as the input $work/sky_link.hdr" \
