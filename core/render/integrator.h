@@ -80,7 +80,8 @@ public:
         for (std::size_t i = 0; i < scene.materials.size(); ++i) {
             const Material& m = scene.materials[i];
             if (scene.vertex_color.empty() && m.base_color_texture < 0 && m.metallic_roughness_texture < 0 &&
-                m.transmission_texture < 0)
+                m.transmission_texture < 0 && m.clearcoat_texture < 0 && m.clearcoat_roughness_texture < 0 &&
+                m.sheen_color_texture < 0 && m.sheen_roughness_texture < 0)
                 constant_params_[i] = resolve_material(m, scene.textures, SurfaceUvs{});
         }
         // 24 bytes per triangle for the render (render_plan.cpp's per-triangle allowance
@@ -122,8 +123,9 @@ public:
                 constant_params_[static_cast<std::size_t>(sh.material - scene_.materials.data())];
             GltfMaterialParams params =
                 constant ? *constant : resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
-            if (has_normal_maps_ && material.normal_texture >= 0)
-                apply_normal_map(scene_, sh, th.beta, th.gamma);
+            const Vec3f ns_unmapped = sh.ns;
+            const bool base_mapped = has_normal_maps_ && material.normal_texture >= 0;
+            if (base_mapped) apply_normal_map(scene_, sh, th.beta, th.gamma);
             if (masked_out(material, params.alpha) || blended_out(material, params.alpha, ray.o, ray.d)) {
                 if (++pass_through > max_pass_through) break;
                 ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
@@ -140,6 +142,9 @@ public:
                 if (params.from_inside) throughput *= volume_transmittance(material, th.t * length(ray.d));
             }
             const ShadingFrame sf = make_shading_frame(sh.ns, sh.ng, wo);
+            if (params.clearcoat > 0.0f)
+                params.clearcoat_normal =
+                    clearcoat_normal_in_frame(scene_, sh, th.beta, th.gamma, ns_unmapped, sf, base_mapped);
             if (first && depth == 0) {
                 first->albedo = params.base_color;
                 first->normal = sf.frame.z;

@@ -111,6 +111,8 @@ class GltfContext {
     /// (gltf_material_extensions.cpp).
     void load_transmission_extensions(const tinygltf::Material& gm, Material& m,
                                       const std::string& what);
+    /// KHR_materials_clearcoat and KHR_materials_sheen (gltf_material_extensions.cpp).
+    void load_layer_extensions(const tinygltf::Material& gm, Material& m, const std::string& what);
     std::int32_t texture_index(const tinygltf::TextureInfo& info, bool srgb,
                                const std::string& what);
 

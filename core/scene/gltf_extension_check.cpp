@@ -12,10 +12,10 @@ namespace tripla {
 
 namespace {
 
-constexpr std::array<std::string_view, 7> kSupportedExtensions = {
+constexpr std::array<std::string_view, 9> kSupportedExtensions = {
     "KHR_lights_punctual",        "KHR_materials_emissive_strength", "KHR_materials_specular",
     "KHR_materials_transmission", "KHR_materials_ior",               "KHR_materials_volume",
-    "KHR_texture_transform"};
+    "KHR_texture_transform",      "KHR_materials_clearcoat",         "KHR_materials_sheen"};
 
 }  // namespace
 
@@ -33,15 +33,7 @@ void check_extensions(GltfContext& cx) {
             fail("extensionsRequired names '" + e + "', which tripla does not support");
     for (const std::string& e : cx.model.extensionsUsed) {
         if (supported(e)) continue;
-        // The layers Blender's Principled BSDF exports: say what the image loses.
-        if (e == "KHR_materials_clearcoat")
-            cx.warn("KHR_materials_clearcoat is not implemented: clearcoat layers are left out (each material "
-                    "renders as its base layer)");
-        else if (e == "KHR_materials_sheen")
-            cx.warn("KHR_materials_sheen is not implemented: sheen layers are left out (each material renders "
-                    "as its base layer)");
-        else
-            cx.warn("extension '" + e + "' is used but not supported; ignored");
+        cx.warn("extension '" + e + "' is used but not supported; ignored");
     }
 }
 

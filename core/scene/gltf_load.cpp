@@ -67,6 +67,7 @@ void apply_shading_convention(Scene& scene, ShadingConvention c) {
     const bool cycles = c == ShadingConvention::cycles;
     for (Material& m : scene.materials) {
         m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
+        m.layer_model = cycles ? LayerModel::cycles : LayerModel::gltf;
         // Cycles refracts a transmitting mesh as a solid: the thickness only marks "not
         // thin-walled" (material.h), and without KHR_materials_volume nothing absorbs.
         if (cycles && m.has_transmission() && m.thin_walled()) m.thickness = 1.0f;

@@ -1,5 +1,6 @@
-// The material fields for normal maps and glass: normalTexture (glTF 2.0 sec. 3.9.3) and
-// KHR_materials_transmission, KHR_materials_ior, KHR_materials_volume. Types were checked
+// The material fields for normal maps, glass and layers: normalTexture (glTF 2.0 sec. 3.9.3),
+// KHR_materials_transmission, KHR_materials_ior, KHR_materials_volume, KHR_materials_clearcoat
+// and KHR_materials_sheen. Types were checked
 // by gltf_json_check.cpp; here out-of-range values are clamped with a warning and values
 // that do not fit a float are errors, like the other material fields (gltf_materials.cpp).
 #include <algorithm>
@@ -95,6 +96,67 @@ void GltfContext::load_transmission_extensions(const tinygltf::Material& gm, Mat
             }
             m.attenuation_color = {rgb[0], rgb[1], rgb[2]};
         }
+    }
+}
+
+void GltfContext::load_layer_extensions(const tinygltf::Material& gm, Material& m, const std::string& what) {
+    const auto unit = [&](double x, const std::string& field) {
+        if (x < 0 || x > 1) warn(field + " " + number_text(x) + " is outside [0, 1]; clamped");
+        return static_cast<float>(std::clamp(x, 0.0, 1.0));
+    };
+    // A texture of a layer: read only when its factor can make it count (a factor of 0
+    // disables the layer, and the texture only multiplies the factor), but its uv set and
+    // transform are checked either way.
+    const auto layer_texture = [&](const tinygltf::Value& ext, const char* key, bool srgb, const std::string& ewhat,
+                                   TextureMapping& mapping, bool used) -> std::int32_t {
+        if (!ext.IsObject() || !ext.Has(key)) return -1;
+        const int t = mapped_texture_index(texture_info_of(ext.Get(key)), srgb, ewhat + " " + key, mapping);
+        return used ? t : -1;
+    };
+    if (const auto it = gm.extensions.find("KHR_materials_clearcoat"); it != gm.extensions.end()) {
+        const tinygltf::Value& ext = it->second;
+        const std::string ewhat = what + " KHR_materials_clearcoat";
+        m.clearcoat = unit(number_or(ext, "clearcoatFactor", 0, ewhat), ewhat + " clearcoatFactor");
+        m.clearcoat_roughness =
+            unit(number_or(ext, "clearcoatRoughnessFactor", 0, ewhat), ewhat + " clearcoatRoughnessFactor");
+        const bool on = m.clearcoat > 0;
+        // All three are linear (the extension: "All clearcoat textures contain RGB components
+        // in linear space").
+        m.clearcoat_texture = layer_texture(ext, "clearcoatTexture", false, ewhat, m.clearcoat_mapping, on);
+        m.clearcoat_roughness_texture = layer_texture(ext, "clearcoatRoughnessTexture", false, ewhat,
+                                                      m.clearcoat_roughness_mapping, on && m.clearcoat_roughness > 0);
+        if (ext.IsObject() && ext.Has("clearcoatNormalTexture")) {
+            const tinygltf::Value& n = ext.Get("clearcoatNormalTexture");
+            const std::string nwhat = ewhat + " clearcoatNormalTexture";
+            if (n.IsObject() && n.Has("scale")) {
+                if (!n.Get("scale").IsNumber()) fail(nwhat + ": scale must be a number");
+                m.clearcoat_normal_scale = finite_float(n.Get("scale").GetNumberAsDouble(), nwhat + ".scale");
+            }
+            const int t = mapped_texture_index(texture_info_of(n), false, nwhat, m.clearcoat_normal_mapping);
+            if (on) m.clearcoat_normal_texture = t;
+            if (m.clearcoat_normal_texture >= 0) scene_needs_tangents = true;
+        }
+    }
+    if (const auto it = gm.extensions.find("KHR_materials_sheen"); it != gm.extensions.end()) {
+        const tinygltf::Value& ext = it->second;
+        const std::string ewhat = what + " KHR_materials_sheen";
+        if (ext.IsObject() && ext.Has("sheenColorFactor")) {
+            const tinygltf::Value& c = ext.Get("sheenColorFactor");
+            if (!c.IsArray() || c.ArrayLen() != 3) fail(ewhat + ": sheenColorFactor must be 3 numbers");
+            float rgb[3];
+            for (int k = 0; k < 3; ++k) {
+                if (!c.Get(k).IsNumber() || !std::isfinite(c.Get(k).GetNumberAsDouble()))
+                    fail(ewhat + ": sheenColorFactor must be 3 finite numbers");
+                rgb[k] = unit(c.Get(k).GetNumberAsDouble(), ewhat + " sheenColorFactor");
+            }
+            m.sheen_color = {rgb[0], rgb[1], rgb[2]};
+        }
+        m.sheen_roughness = unit(number_or(ext, "sheenRoughnessFactor", 0, ewhat), ewhat + " sheenRoughnessFactor");
+        const bool on = m.has_sheen();
+        // The colour is sRGB-encoded, the roughness (alpha channel) linear.
+        m.sheen_color_texture = layer_texture(ext, "sheenColorTexture", true, ewhat, m.sheen_color_mapping, on);
+        m.sheen_roughness_texture =
+            layer_texture(ext, "sheenRoughnessTexture", false, ewhat, m.sheen_roughness_mapping, on && m.sheen_roughness > 0);
     }
 }
 

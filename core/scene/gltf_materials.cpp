@@ -1,5 +1,5 @@
 // Materials and textures of the glTF loader: glTF 2.0 spec section 3.9 plus
-// KHR_materials_emissive_strength and KHR_materials_specular (factors); normalTexture and
+// KHR_materials_emissive_strength and KHR_materials_specular (factors); normalTexture, the layers and
 // the transmission extensions are in gltf_material_extensions.cpp. Factors outside
 // their ranges are clamped with a warning; non-finite ones are errors.
 #include <algorithm>
@@ -46,6 +46,11 @@ std::uint32_t uv_sets_of(const Material& m) {
     add(m.emissive_texture, m.emissive_mapping);
     add(m.normal_texture, m.normal_mapping);
     add(m.transmission_texture, m.transmission_mapping);
+    add(m.clearcoat_texture, m.clearcoat_mapping);
+    add(m.clearcoat_roughness_texture, m.clearcoat_roughness_mapping);
+    add(m.clearcoat_normal_texture, m.clearcoat_normal_mapping);
+    add(m.sheen_color_texture, m.sheen_color_mapping);
+    add(m.sheen_roughness_texture, m.sheen_roughness_mapping);
     return sets;
 }
 
@@ -252,6 +257,7 @@ void GltfContext::load_materials() {
             mapped_texture_index(gm.emissiveTexture, true, what + " emissiveTexture", m.emissive_mapping);
         load_normal_texture(gm, m, what);
         load_transmission_extensions(gm, m, what);
+        load_layer_extensions(gm, m, what);
         scene_uv_sets |= uv_sets_of(m);
         scene.materials.push_back(std::move(m));
     }
@@ -293,7 +299,8 @@ std::uint32_t GltfContext::material_uv_sets(std::uint32_t material) const {
 }
 
 bool GltfContext::material_needs_tangents(std::uint32_t material) const {
-    return material < scene.materials.size() && scene.materials[material].normal_texture >= 0;
+    return material < scene.materials.size() &&
+           (scene.materials[material].normal_texture >= 0 || scene.materials[material].clearcoat_normal_texture >= 0);
 }
 
 void GltfContext::finish() {

@@ -264,7 +264,7 @@ std::vector<VertexTangent> corner_tangents(GltfContext& cx, const PrimitivePlan&
                                            const PrimitiveValues& v, const Mat4d& world_from_object,
                                            bool mirrored) {
     if (!plan.needs_tangents) return {};
-    const TextureMapping& nm = cx.scene.materials[plan.material].normal_mapping;
+    const TextureMapping& nm = cx.scene.materials[plan.material].tangent_mapping();
     return primitive_tangents(cx, {v.positions, v.normals, nm.uv_set == 0 ? v.uvs : v.extras.uv[nm.uv_set], nm,
                                    v.corners, attribute_accessor(plan.p, "TANGENT"), world_from_object, mirrored,
                                    plan.what});

@@ -1,1 +1,1 @@
-target_sources(tripla_core PRIVATE bsdf_gltf.cpp bsdf_transmission.cpp dielectric.cpp)
+target_sources(tripla_core PRIVATE bsdf_gltf.cpp bsdf_transmission.cpp dielectric.cpp sheen.cpp)

@@ -30,6 +30,24 @@
 /// and specular in [0, 1] (the constructor clamps the three scalars). Values only: thread
 /// safe.
 ///
+/// Layers (KHR_materials_sheen, then KHR_materials_clearcoat on top, as the extensions order
+/// them), with `base` the BRDF above:
+///   sheen:     f = sheenColor sheen_brdf + base min(1 - max3(sheenColor) E(n.wo),
+///                                                   1 - max3(sheenColor) E(n.wi))
+///              (shading/sheen.h: the Charlie lobe and its directional albedo E; the scaling
+///              is clamped at 0 where E > 1, at grazing views of sheen roughness < 0.2)
+///   clearcoat: f = mix(f, clearcoat_brdf, clearcoat Fc),  Fc = 0.04 + 0.96 (1 - |wo.nc|)^5,
+///              clearcoat_brdf = V_GGX D_GGX(alpha = clearcoatRoughness^2) about the coat
+///              normal nc (GltfMaterialParams::clearcoat_normal),
+/// each lobe times the cosine against its own normal. Under --shading cycles the layers are
+/// those of shading/cycles_layers.h instead, added to the base. A factor of 0 (no sheen
+/// colour, no clearcoat) leaves the base's code path exactly as without the extensions.
+/// Sampling picks the coat (VNDF about nc, or GTR1), the sheen (cosine) or the base by
+/// estimates of their albedos at wo, each at least kMinLobeProbability, and weights with the
+/// mixture pdf. With transmission (bsdf_transmission.h) the layers cover the opaque part.
+/// Not done: the coat does not dim the emission beneath it (the extension's
+/// coated_emission), as light sampling would have to do the same.
+///
 /// "A scene whose materials are all Lambertian never runs specular code": LambertBsdf has
 /// the same interface and no specular code; the integrator picks it once per render when
 /// `all_lambertian(scene.materials)` holds (template parameter satisfying `Bsdf`).
@@ -41,6 +59,7 @@
 #include <vector>
 
 #include "color/spectrum.h"
+#include "math/frame.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 #include "sampling/warp.h"
@@ -80,6 +99,16 @@ struct GltfMaterialParams {
     /// Material::diffuse_model == burley (--shading cycles): the dielectric diffuse lobe is
     /// Burley's, not weighted by 1 - F (shading/burley_diffuse.h), instead of Appendix B's.
     bool burley_diffuse = false;
+    /// KHR_materials_clearcoat: the coat's weight (0: no coat) and roughness, and its normal
+    /// in the shading frame, set by the integrator (z: the coat follows the shading normal).
+    float clearcoat = 0;
+    float clearcoat_roughness = 0;
+    Vec3f clearcoat_normal{0, 0, 1};
+    /// KHR_materials_sheen: the sheen colour (black: no sheen) and roughness.
+    Spectrum sheen_color{0, 0, 0};
+    float sheen_roughness = 0;
+    /// Material::layer_model == cycles: the layers of shading/cycles_layers.h.
+    bool cycles_layers = false;
     /// Set by the integrator for transmitting BSDFs: wo arrives from inside the volume
     /// (the back of the winding), so the frame's +z side is the medium, not the outside.
     bool from_inside = false;
@@ -153,12 +182,30 @@ public:
     BsdfSample sample(Vec3f wo, Vec2f u2, float u1) const noexcept;
 
     bool has_specular() const noexcept { return has_specular_; }
+    bool has_layers() const noexcept { return has_clearcoat_ || has_sheen_; }
     bool has_diffuse() const noexcept { return has_diffuse_; }
     float alpha() const noexcept { return alpha_; }
     /// Probability that sample() picks the specular lobe for this wo (wo.z > 0).
     float specular_probability(Vec3f wo) const noexcept;
 
+    /// Probabilities of sampling the coat, the sheen and the base for this wo (wo.z > 0);
+    /// they sum to 1, and a lobe the material lacks gets 0.
+    struct LobeProbabilities {
+        float coat = 0, sheen = 0, base = 1;
+    };
+    LobeProbabilities layer_probabilities(Vec3f wo) const noexcept;
+
 private:
+    // The metallic-roughness BRDF without layers (the class's whole BSDF when it has none).
+    Spectrum base_eval(Vec3f wo, Vec3f wi) const noexcept;
+    float base_pdf(Vec3f wo, Vec3f wi) const noexcept;
+    BsdfSample base_sample(Vec3f wo, Vec2f u2, float u1) const noexcept;
+    Vec3f to_coat(Vec3f w) const noexcept { return coat_is_shading_frame_ ? w : coat_frame_.to_local(w); }
+    Vec3f from_coat(Vec3f w) const noexcept { return coat_is_shading_frame_ ? w : coat_frame_.to_world(w); }
+    float coat_weight(Vec3f wo_coat) const noexcept;
+    float coat_eval_cos(Vec3f wo_coat, Vec3f wi_coat) const noexcept;
+    float coat_pdf(Vec3f wo_coat, Vec3f wi_coat) const noexcept;
+
     Spectrum base_color_;
     float metallic_;
     float specular_;
@@ -168,6 +215,17 @@ private:
     bool has_specular_;
     bool has_diffuse_;
     bool burley_;
+    bool has_clearcoat_ = false;
+    bool has_sheen_ = false;
+    bool cycles_layers_ = false;
+    bool coat_is_shading_frame_ = true;
+    float clearcoat_ = 0;
+    float coat_alpha_ = 1;  // GGX alpha, or GTR1's alpha^2 under cycles_layers_
+    Frame coat_frame_;
+    Spectrum sheen_color_{};
+    float sheen_max_ = 0;
+    float sheen_alpha_ = 1;      // Charlie's a
+    float sheen_roughness_ = 0;  // the table's (perceptual) roughness, or Velvet's sigma
 };
 
 static_assert(Bsdf<LambertBsdf>);

@@ -2,6 +2,7 @@ tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SOURCES
     frame_test.cpp
     ggx_test.cpp
     bsdf_gltf_test.cpp
+    bsdf_layers_test.cpp
     dielectric_test.cpp
     normal_mapping_test.cpp)
 # Not sanitized (tests/CMakeLists.txt): a sweep of the BSDF code that tripla_tests_shading runs
