@@ -110,8 +110,10 @@ void GltfContext::load_layer_extensions(const tinygltf::Material& gm, Material& 
     const auto layer_texture = [&](const tinygltf::Value& ext, const char* key, bool srgb, const std::string& ewhat,
                                    TextureMapping& mapping, bool used) -> std::int32_t {
         if (!ext.IsObject() || !ext.Has(key)) return -1;
-        const int t = mapped_texture_index(texture_info_of(ext.Get(key)), srgb, ewhat + " " + key, mapping);
-        return used ? t : -1;
+        const tinygltf::TextureInfo info = texture_info_of(ext.Get(key));
+        if (used) return mapped_texture_index(info, srgb, ewhat + " " + key, mapping);
+        mapping = texture_mapping(info.texCoord, info.extensions, ewhat + " " + key);
+        return -1;
     };
     if (const auto it = gm.extensions.find("KHR_materials_clearcoat"); it != gm.extensions.end()) {
         const tinygltf::Value& ext = it->second;
@@ -132,8 +134,12 @@ void GltfContext::load_layer_extensions(const tinygltf::Material& gm, Material& 
                 if (!n.Get("scale").IsNumber()) fail(nwhat + ": scale must be a number");
                 m.clearcoat_normal_scale = finite_float(n.Get("scale").GetNumberAsDouble(), nwhat + ".scale");
             }
-            const int t = mapped_texture_index(texture_info_of(n), false, nwhat, m.clearcoat_normal_mapping);
-            if (on) m.clearcoat_normal_texture = t;
+            const tinygltf::TextureInfo info = texture_info_of(n);
+            if (on) {
+                m.clearcoat_normal_texture = mapped_texture_index(info, false, nwhat, m.clearcoat_normal_mapping);
+            } else {
+                m.clearcoat_normal_mapping = texture_mapping(info.texCoord, info.extensions, nwhat);
+            }
             if (m.clearcoat_normal_texture >= 0) scene_needs_tangents = true;
         }
     }

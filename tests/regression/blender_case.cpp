@@ -44,6 +44,16 @@ constexpr BlenderCase kBlenderCases[] = {
     // normal, tripla by counting only directions above the geometric surface
     // (shading/normal_mapping.h), which differ at the grazing light.
     {"normal-map-cycles", "normal-map.glb", "normal-map", LightUnits::photometric, {3.6e-2, 3.9e-3, 3.3e-2}, ShadingConvention::cycles},
+    // KHR_materials_clearcoat (a glossy coat, a striped clearcoatTexture) and
+    // KHR_materials_sheen (Blender writes its Velvet BSDF as sheen). Under --shading gltf the
+    // extensions' layers are not Cycles' (a coat 4 x stronger that dims the base, Charlie
+    // sheen for Velvet): a model difference with heavy-tailed caustics from the coat (the
+    // block metric's max is 2 x its mean), so block_rel_mse gets the noise rule's 2 x, the
+    // rest the systematic rule. A dropped layer is regression_case.cpp's "layers" job.
+    {"layers", "layers.glb", "layers", LightUnits::photometric, {1.65e-1, 3.2e-1, 1.2e-1}},
+    // --shading cycles: the same for every seed (max within 15 % of the mean; the striped
+    // cube's coat is 2 x Cycles', not isolated), so the systematic rule.
+    {"layers-cycles", "layers.glb", "layers", LightUnits::photometric, {2.7e-3, 6.7e-4, 7.7e-3}, ShadingConvention::cycles},
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
 // Blender 3.4's glTF exports (scenes/blender) rendered by tripla against Cycles rendering
 // the same files (refs/blender), and the proof that the comparison catches the errors it
 // guards against: the 683x unit error, a texture without its KHR_texture_transform or on the wrong
-// uv set, lost vertex colours, an ignored normal map and thin-walled Blender glass. Numbers and commands: README.md here, "Blender scenes".
+// uv set, lost vertex colours, an ignored normal map, thin-walled Blender glass and a dropped
+// clearcoat or sheen layer. Numbers and commands: README.md here, "Blender scenes".
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -111,7 +112,7 @@ TEST(BlenderBias, LostVertexColoursFail) {
 // the glTF cases' gates must admit the 5-10 % model difference.
 TEST(BlenderBias, CyclesCasesCatchThreePercentBrighterLights) {
     for (const char* name : {"product-cycles", "textured-cycles", "vertex-colours-cycles", "glass-cycles",
-                             "duplicates-cycles"}) {
+                             "duplicates-cycles", "layers-cycles"}) {
         const BlenderCase& c = find_blender_case(name);
         Scene s = blender_scene(c);
         for (PunctualLight& l : s.lights) l.intensity *= 1.03f;
@@ -147,6 +148,37 @@ TEST(BlenderBias, ThinWalledGlassFails) {
         return true;
     })) << "the glass scene has no transmitting material";
     expect_fails(c, s, "glass thin-walled");
+}
+
+// The layers scene without one of its layers under --shading cycles, whose gates are
+// Cycles-sized (the glTF-shaded layers are regression_test.cpp's LayerBias).
+TEST(BlenderBias, DroppedClearcoatFails) {
+    for (const char* name : {"layers-cycles"}) {
+        const BlenderCase& c = find_blender_case(name);
+        Scene s = blender_scene(c);
+        ASSERT_TRUE(edit_materials(s, [](Material& m) { return std::exchange(m.clearcoat, 0.0f) > 0; }))
+            << "the layers scene has no clearcoat";
+        expect_fails(c, s, (std::string(name) + " without clearcoat").c_str());
+    }
+}
+
+TEST(BlenderBias, DroppedSheenFails) {
+    for (const char* name : {"layers-cycles"}) {
+        const BlenderCase& c = find_blender_case(name);
+        Scene s = blender_scene(c);
+        ASSERT_TRUE(edit_materials(s, [](Material& m) { return std::exchange(m.sheen_color, Vec3f{0, 0, 0}).x > 0; }))
+            << "the layers scene has no sheen";
+        expect_fails(c, s, (std::string(name) + " without sheen").c_str());
+    }
+}
+
+TEST(BlenderBias, LayersCyclesCatchesGltfLayers) {
+    // The spec's layering (the coat dims the base and reflects 4 x more; Charlie sheen with
+    // albedo scaling) where Cycles adds its Principled v1 coat and a Velvet BSDF.
+    const BlenderCase& c = find_blender_case("layers-cycles");
+    Scene s = blender_scene(c);
+    for (Material& m : s.materials) m.layer_model = LayerModel::gltf;
+    expect_fails(c, s, "layers-cycles with the glTF layers");
 }
 
 TEST(BlenderBias, CyclesCasesCatchGltfShading) {

@@ -30,6 +30,12 @@ constexpr std::array kCases = {
     // rendered with direct light"). Indirect light is the Cornell box's and furnace's job.
     Case{"materials", "materials.gltf", "", 1, 96, 72, 256, 16384, {1.2e-3, 1.3e-2, 4.7e-2}},
     Case{"materials-top", "materials.gltf", "top", 1, 96, 72, 256, 16384, {1.4e-3, 5.2e-3, 2.5e-2}},
+    // KHR_materials_clearcoat and KHR_materials_sheen as the extensions layer them (the
+    // default --shading gltf), in Blender's export of the layers scene: the Blender case
+    // against Cycles cannot see a dropped layer behind the 10 % model difference, this
+    // one can (regression_test.cpp, LayerBias). Direct light only, as for materials: the
+    // smooth coat's caustics (floor -> coat -> point light) are fireflies at any depth > 1.
+    Case{"layers", "blender/layers.glb", "", 1, 96, 72, 64, 4096, {8.4e-4, 5.9e-3, 2.2e-2}},
 };
 
 }  // namespace

@@ -1,13 +1,14 @@
 // Image regression: every case of regression_case.cpp rendered at its test_spp with both
 // records and compared with its stored reference (refs/*.exr), and the proof that the
 // comparison can fail: a 5 % brighter image, 5 % brighter lights and a missing light must
-// each exceed a threshold. Numbers and commands: README.md.
+// each exceed a threshold, as must the layers case without its clearcoat or its sheen.
+// Numbers and commands: README.md.
 #include <gtest/gtest.h>
 
 #include <cstdio>
-
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "image/exr_io.h"
@@ -138,6 +139,29 @@ TEST_P(BiasDetection, MissingLightFails) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, BiasDetection, ::testing::ValuesIn(every_case()), test_name);
+
+// The layers case with one layer dropped from every material (KHR_materials_clearcoat's
+// factor or KHR_materials_sheen's colour set to 0, which disables it) must fail.
+template <class Edit>
+void expect_layer_edit_fails(Edit edit, const char* what) {
+    const Case& c = find_case("layers");
+    Scene s = cached_scene(c.scene);
+    bool edited = false;
+    for (Material& m : s.materials) edited = edit(m) || edited;
+    ASSERT_TRUE(edited) << "the layers scene has no material to edit for: " << what;
+    const Metrics m = compare(render_case(c, s, IsectKind{}, c.test_spp, kTestSeed), reference(c));
+    std::printf("layers %s: %s\n", what, to_string(m).c_str());  // README.md here
+    EXPECT_NE(failures(m, c.thresholds), "") << what << " passed: " << to_string(m);
+}
+
+TEST(LayerBias, DroppedClearcoatFails) {
+    expect_layer_edit_fails([](Material& m) { return std::exchange(m.clearcoat, 0.0f) > 0; }, "without clearcoat");
+}
+
+TEST(LayerBias, DroppedSheenFails) {
+    expect_layer_edit_fails([](Material& m) { return std::exchange(m.sheen_color, Vec3f{0, 0, 0}).x > 0; },
+                            "without sheen");
+}
 
 }  // namespace
 }  // namespace tripla::regression

@@ -282,8 +282,68 @@ def duplicates():
     add_camera((0.0, -6.5, 3.6), (0, 1.0, 0))
 
 
+def stripes_image(name, side=64, stripes=4):
+    """Non-colour vertical stripes of 1 and 0: a clearcoat texture that turns the coat on
+    and off (the exporter writes it as clearcoatTexture, R channel)."""
+    img = bpy.data.images.new(name, side, side, alpha=False)
+    img.colorspace_settings.name = 'Non-Color'
+    pixels = []
+    for y in range(side):
+        for x in range(side):
+            v = 1.0 if (x * stripes // side) % 2 == 0 else 0.0
+            pixels += [v, v, v, 1.0]
+    img.pixels = pixels
+    img.pack()
+    return img
+
+
+def layers():
+    """Clearcoat and sheen: a glossy coat (roughness 0.12: a smoother one makes the point
+    light's highlight a sub-pixel spot, fireflies at 64 spp) over rough, nearly black paint
+    (sphere), a coat switched on and off by a striped clearcoat texture over blue plastic
+    (cube), and a rough blue
+    sphere with a Velvet BSDF added to its Principled BSDF (the exporter writes the Velvet
+    as KHR_materials_sheen, sheenColor = Color, sheenRoughness = Sigma; the importer makes
+    it back), on a floor; a point light and a low sun behind the objects for the sheen's
+    grazing response."""
+    empty_file()
+    paint, pbsdf = principled("coated_paint", base=(0.04, 0.01, 0.01, 1), roughness=0.7)
+    pbsdf.inputs["Clearcoat"].default_value = 1.0
+    pbsdf.inputs["Clearcoat Roughness"].default_value = 0.12
+    striped, sbsdf = principled("striped_coat", base=(0.08, 0.2, 0.5, 1), roughness=0.5)
+    sbsdf.inputs["Clearcoat Roughness"].default_value = 0.15
+    nodes, links = striped.node_tree.nodes, striped.node_tree.links
+    tex = nodes.new("ShaderNodeTexImage")
+    tex.image = stripes_image("stripes")
+    tex.interpolation = 'Closest'
+    links.new(tex.outputs["Color"], sbsdf.inputs["Clearcoat"])
+    cloth, cbsdf = principled("velvet_cloth", base=(0.1, 0.15, 0.45, 1), roughness=0.9)
+    nodes, links = cloth.node_tree.nodes, cloth.node_tree.links
+    velvet = nodes.new("ShaderNodeBsdfVelvet")
+    velvet.inputs["Color"].default_value = (0.9, 0.75, 0.6, 1.0)
+    velvet.inputs["Sigma"].default_value = 0.4
+    add = nodes.new("ShaderNodeAddShader")
+    output = nodes["Material Output"]
+    links.new(cbsdf.outputs["BSDF"], add.inputs[0])
+    links.new(velvet.outputs["BSDF"], add.inputs[1])
+    links.new(add.outputs["Shader"], output.inputs["Surface"])
+    grey, _ = principled("floor", base=(0.6, 0.6, 0.6, 1), roughness=0.8)
+    floor(grey)
+    add_object(bpy.ops.mesh.primitive_uv_sphere_add, paint, radius=0.7, location=(-1.3, 0, 0.7),
+               segments=48, ring_count=24)
+    bpy.ops.object.shade_smooth()
+    add_object(bpy.ops.mesh.primitive_cube_add, striped, size=1.1, location=(0.1, 0.9, 0.55),
+               rotation=(0, 0, math.radians(25)))
+    add_object(bpy.ops.mesh.primitive_uv_sphere_add, cloth, radius=0.7, location=(1.4, -0.1, 0.7),
+               segments=48, ring_count=24)
+    bpy.ops.object.shade_smooth()
+    add_light('POINT', "key", 1000.0, (-1.5, -4.0, 3.5))
+    add_light('SUN', "rim", 3.0, (0, 0, 5), rotation=(75, 0, 170))
+    add_camera((0.2, -5.5, 2.2), (0.05, 0.2, 0.6))
+
+
 SCENES = {"product": product_shot, "textured": textured_cube, "vertex-colours": vertex_colours,
-          "normal-map": normal_map, "glass": glass, "duplicates": duplicates}
+          "normal-map": normal_map, "glass": glass, "duplicates": duplicates, "layers": layers}
 
 
 def export(path, lighting_mode='SPEC'):

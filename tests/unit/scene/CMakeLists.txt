@@ -10,6 +10,7 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     scenes_test.cpp
     tangents_test.cpp
     gltf_normal_transmission_test.cpp
+    gltf_layers_test.cpp
     texture_test.cpp
     transform_test.cpp)
 target_link_libraries(tripla_tests_scene PRIVATE nlohmann_json::nlohmann_json)
