@@ -17,7 +17,10 @@
 ///   (render/spot_falloff.h). A transmitting material without KHR_materials_volume,
 ///   thin-walled by that extension's rule, is a solid (a volume boundary with no
 ///   absorption), since the importer makes it a Principled BSDF with Transmission, which
-///   Cycles refracts on entering and leaving the mesh.
+///   Cycles refracts on entering and leaving the mesh. KHR_materials_clearcoat is Principled
+///   v1's clearcoat (GTR1, a quarter of the Fresnel, added to the base without dimming it)
+///   and KHR_materials_sheen the Velvet BSDF the importer adds to the Principled BSDF
+///   (shading/cycles_layers.h), where `gltf` layers them as the extensions write it.
 ///
 /// Measured against Cycles on the Blender scenes (docs/blender.md): the image means
 /// differ by 5-10 % under `gltf` and by under 1 % under `cycles`. Everything else (the
