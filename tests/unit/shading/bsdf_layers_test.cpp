@@ -200,32 +200,33 @@ double own_pdf_p_value(const GltfBsdf& b, Vec3f wo, unsigned seed) {
     return sample_p_value(b, [&](Vec3f wi) { return b.pdf(wo, wi); }, wo, seed);
 }
 
-TEST(GltfLayers, SamplesFollowPdf) {
-    // Coat, sheen and both, over a coloured dielectric and a metal, with the coat on the
-    // shading normal and on a tilted normal (a clearcoat normal map), under both models.
-    unsigned seed = 300;
+// Coat, sheen and both, over a coloured dielectric and a metal, with the coat on the
+// shading normal and on a tilted normal (a clearcoat normal map); one view per
+// configuration, near normal and oblique in turn.
+void expect_samples_follow_pdf(bool cycles, unsigned seed) {
     GltfMaterialParams base = white(0.0f, 0.6f);
     base.base_color = {0.8f, 0.5f, 0.3f};
-    for (bool cycles : {false, true}) {
-        for (const GltfMaterialParams& b0 : {base, white(1.0f, 0.4f)}) {
-            for (int layers = 0; layers < 3; ++layers) {
-                for (bool tilted : {false, true}) {
-                    GltfMaterialParams p = b0;
-                    if (layers != 1) p = coated(p, 0.3f);
-                    if (layers != 0) p = sheened(p, 0.5f, {0.9f, 0.6f, 0.4f});
-                    if (tilted) p.clearcoat_normal = normalize(Vec3f{0.3f, -0.2f, 1.0f});
-                    p.cycles_layers = cycles;
-                    const GltfBsdf b(p);
-                    // One view per configuration, near normal and oblique in turn.
-                    const float c = seed % 2 == 0 ? 0.9f : 0.35f;
-                    EXPECT_GT(own_pdf_p_value(b, direction_at(c, 1.0f), seed++), test::kChiSquareSignificance)
-                            << "cycles " << cycles << " metallic " << b0.metallic << " layers " << layers
-                            << " tilted " << tilted << " cos " << c;
-                }
+    for (const GltfMaterialParams& b0 : {base, white(1.0f, 0.4f)}) {
+        for (int layers = 0; layers < 3; ++layers) {
+            for (bool tilted : {false, true}) {
+                GltfMaterialParams p = b0;
+                if (layers != 1) p = coated(p, 0.3f);
+                if (layers != 0) p = sheened(p, 0.5f, {0.9f, 0.6f, 0.4f});
+                if (tilted) p.clearcoat_normal = normalize(Vec3f{0.3f, -0.2f, 1.0f});
+                p.cycles_layers = cycles;
+                const GltfBsdf b(p);
+                const float c = seed % 2 == 0 ? 0.9f : 0.35f;
+                EXPECT_GT(own_pdf_p_value(b, direction_at(c, 1.0f), seed++), test::kChiSquareSignificance)
+                    << "cycles " << cycles << " metallic " << b0.metallic << " layers " << layers << " tilted "
+                    << tilted << " cos " << c;
             }
         }
     }
 }
+
+TEST(GltfLayers, SamplesFollowPdf) { expect_samples_follow_pdf(false, 300); }
+
+TEST(GltfLayers, CyclesLayersSamplesFollowPdf) { expect_samples_follow_pdf(true, 400); }
 
 TEST(GltfLayers, SampleChiSquareDetectsAWrongPdf) {
     // Power checks: the same samples against a pdf that is slightly wrong must fail.
