@@ -3,7 +3,7 @@
 add_subdirectory(image_diff)
 if(TRIPLA_BUILD_TOOLS)
     add_compile_options(${TRIPLA_TOOLS_COMPILE_OPTIONS})
-    foreach(tool study_isect bench_rays gen_env)
+    foreach(tool study_isect bench_rays gen_env sheen_albedo)
         add_subdirectory(${tool})
     endforeach()
 endif()

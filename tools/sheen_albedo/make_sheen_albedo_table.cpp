@@ -3,9 +3,10 @@
 // albedo scaling subtracts from the base layer. Deterministic: a fixed midpoint rule in
 // double over the hemisphere of wi (cos(theta_i) x phi, N_COS x N_PHI cells; phi over [0, pi]
 // doubled, the lobe being symmetric about the plane of wo and n), evaluating the same
-// templated D and V the renderer uses. Run from the repository root:
+// templated D and V the renderer uses. Built with the tools (TRIPLA_BUILD_TOOLS) as
+// tripla_make_sheen_albedo_table, or alone; from the repository root:
 //   g++ -std=c++20 -O2 -I core tools/sheen_albedo/make_sheen_albedo_table.cpp -o /tmp/sheen_table
-//   /tmp/sheen_table > core/shading/sheen_albedo_table.h
+//   /tmp/sheen_table > core/shading/sheen_albedo_table.h     (3.4 min on 2 shared cores)
 // `--check` prints the largest change against a grid of twice the cells per axis instead
 // (the quadrature error, stated in the header it writes).
 #include <cmath>
