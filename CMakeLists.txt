@@ -79,6 +79,10 @@ find_package(TinyGLTF CONFIG REQUIRED)
 find_package(OpenImageIO CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# The glTF loader's mesh decoders: EXT_meshopt_compression (libmeshoptimizer-dev) and
+# KHR_draco_mesh_compression (libdraco-dev); both ship CMake package files.
+find_package(meshoptimizer CONFIG REQUIRED)
+find_package(draco CONFIG REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx gmp)
 pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 find_package(embree 3 CONFIG QUIET)

@@ -8,6 +8,9 @@ packages=(
     libtinygltf-dev libopenimageio-dev openimageio-tools libopenexr-dev
     libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
     libgmp-dev libmpfr-dev libembree-dev
+    # The glTF loader's decoders of EXT_meshopt_compression (meshoptimizer 0.18) and
+    # KHR_draco_mesh_compression (Draco 1.5.5).
+    libmeshoptimizer-dev libdraco-dev
     python3 python3-matplotlib
     # glTF 2.0 fixtures (Khronos samples, malformed files) for the loader tests, and
     # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
@@ -22,11 +25,14 @@ packages=(
 # --blender: Debian's Blender 3.4 (about 400 MB installed), which only tools/blender_scenes
 # needs to regenerate scenes/blender and its Cycles references. The tests use the committed
 # files, so CI does without it.
+# --gltfpack: meshoptimizer's gltfpack, which only tools/gen_scenes/packed.sh needs to
+# regenerate scenes/packed (its Draco files also need npx); the tests use the committed files.
 for option in "$@"; do
     case "$option" in
         --fuzz) packages+=(clang-format-14) ;;
         --blender) packages+=(blender) ;;
-        *) echo "install_deps: unknown option '$option' (expected --fuzz or --blender)" >&2; exit 1 ;;
+        --gltfpack) packages+=(gltfpack) ;;
+        *) echo "install_deps: unknown option '$option' (expected --fuzz, --blender or --gltfpack)" >&2; exit 1 ;;
     esac
 done
 

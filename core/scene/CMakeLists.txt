@@ -10,6 +10,7 @@ target_sources(tripla_core PRIVATE
     gltf_json_check.cpp
     gltf_load.cpp
     gltf_materials.cpp
+    gltf_mesh_compression.cpp
     gltf_material_extensions.cpp
     gltf_nodes.cpp
     gltf_primitives.cpp
@@ -37,4 +38,5 @@ set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
 
 # PRIVATE: no public scene header includes tinygltf. Textures decode through the
 # OpenImageIO module (core/image/CMakeLists.txt), so OpenImageIO is not linked here.
-target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+target_link_libraries(tripla_core PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+    meshoptimizer::meshoptimizer draco::draco)

@@ -3,6 +3,7 @@
 // values themselves are read by scene/accessor_reader.cpp.
 #include <algorithm>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/accessor_reader.h"
@@ -95,6 +96,23 @@ AccessorLayout layout_of(const GltfContext& cx, int index) {
     return a;
 }
 
+namespace {
+
+// KHR_mesh_quantization's table of the accessor types each attribute may have beyond the
+// core's: positions and texture coordinates any 8- or 16-bit integer, normalized or not (the
+// node transform or KHR_texture_transform carries the scale back); normals and tangents
+// only normalized signed bytes and shorts (unit vectors, whose sign matters).
+bool quantized_type_allowed(const char* semantic, ComponentType t, bool normalized) {
+    const std::string_view s(semantic);
+    const bool small_int = t == ComponentType::i8 || t == ComponentType::u8 || t == ComponentType::i16 ||
+                           t == ComponentType::u16;
+    if (s == "POSITION" || s.starts_with("TEXCOORD_")) return small_int;
+    if (s == "NORMAL" || s == "TANGENT") return normalized && (t == ComponentType::i8 || t == ComponentType::i16);
+    return false;
+}
+
+}  // namespace
+
 std::vector<double> read_attribute(const GltfContext& cx, int index, int components,
                                    const char* semantic, AllowNormalized allow) {
     const AccessorLayout a = layout_of(cx, index);
@@ -104,10 +122,17 @@ std::vector<double> read_attribute(const GltfContext& cx, int index, int compone
     const auto t = static_cast<ComponentType>(a.component_type);
     const bool normalized_ok = allow == AllowNormalized::yes && a.normalized &&
                                (t == ComponentType::u8 || t == ComponentType::u16);
-    if (t != ComponentType::f32 && !normalized_ok)
-        fail(what + (allow == AllowNormalized::yes
-                         ? ": must be FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT"
-                         : ": must be FLOAT"));
+    const bool quantized_ok = cx.mesh_quantization && quantized_type_allowed(semantic, t, a.normalized);
+    if (t != ComponentType::f32 && !normalized_ok && !quantized_ok) {
+        // Without the extension the core's rule stands; say which extension the type needs.
+        const bool needs_extension = !cx.mesh_quantization && quantized_type_allowed(semantic, t, a.normalized);
+        fail(what +
+             (allow == AllowNormalized::yes ? ": must be FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT"
+                                            : ": must be FLOAT") +
+             (needs_extension ? " (integer types need KHR_mesh_quantization, which the file does not use)"
+              : cx.mesh_quantization ? " or one of KHR_mesh_quantization's types for " + std::string(semantic)
+                                     : std::string()));
+    }
     return read_accessor(a);
 }
 

@@ -65,6 +65,9 @@ class GltfContext {
     MemoryBudget* budget = nullptr;  // the load's (io/memory_budget.h); set before use
     std::uint32_t rays_prim_id = 0;  // running RAYS.md primID over mode-4 triangles
     std::size_t draw = 0;            // 1-based walk index of the node whose mesh is being added
+    /// The file uses KHR_mesh_quantization: attributes may have its integer types
+    /// (read_attribute); set by check_extensions.
+    bool mesh_quantization = false;
 
     /// Records a warning once (repeats of the same text are dropped), as one printable line
     /// whatever names from the file it quotes (io/message_text.h).
@@ -137,7 +140,8 @@ std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
 AccessorLayout layout_of(const GltfContext& cx, int index);
 
 /// Reads an attribute accessor that must be a VEC<components> of float, or (with
-/// AllowNormalized::yes) normalized u8/u16.
+/// AllowNormalized::yes) normalized u8/u16, or, when the file uses KHR_mesh_quantization,
+/// one of the integer types that extension allows for `semantic`.
 std::vector<double> read_attribute(const GltfContext& cx, int index, int components,
                                    const char* semantic, AllowNormalized allow);
 

@@ -1,8 +1,9 @@
 // glTF 2.0 -> Scene. tinygltf parses the JSON and resolves buffers; everything it leaves
 // unchecked (indices into arrays, byte ranges, value ranges, the node graph) is checked
 // before use, so a malformed file becomes one SceneError. The steps live in their own
-// files: the file callbacks (gltf_files.cpp), the extension check, the materials, the node
-// walk, instancing and the primitives (gltf_*.cpp, declared in gltf_context.h).
+// files: the file callbacks (gltf_files.cpp), the compressed meshes' decoding
+// (gltf_mesh_compression.cpp), the extension check, the materials, the node walk,
+// instancing and the primitives (gltf_*.cpp, declared in gltf_context.h).
 #include "scene/gltf_load.h"
 
 #include <tiny_gltf.h>
@@ -19,6 +20,7 @@
 #include "scene/gltf_context.h"
 #include "scene/gltf_files.h"
 #include "scene/gltf_json_check.h"
+#include "scene/gltf_mesh_compression.h"
 #include "scene/scene_hash.h"
 
 namespace tripla {
@@ -148,7 +150,14 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
         reads.prefix = base.empty() || base.back() == '/' ? base : base + "/";
         reads.root = detail::resolved_folder(base);
         std::string warn;
-        const tinygltf::Model model = parse_gltf(bytes, base, reads, warn);
+        tinygltf::Model model;
+        {
+            std::vector<unsigned char> prepared = detail::prepare_compressed_meshes(bytes, budget);
+            model = parse_gltf(prepared.empty() ? bytes : std::span<const unsigned char>(prepared), base, reads,
+                               warn);
+            budget.release(prepared.size());
+        }
+        detail::decode_compressed_meshes(model, budget);
         Scene scene = build_scene(model, options, budget);
         std::vector<std::string> parse_warnings = split_lines(warn);
         for (std::string& w : parse_warnings) w = one_line(w, 300);

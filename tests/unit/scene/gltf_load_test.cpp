@@ -356,9 +356,9 @@ TEST(LoadGltfErrors, EmptyScenes) {
 TEST(LoadGltfErrors, UnsupportedRequiredExtension) {
     TestGltf g;
     g.root({{"mesh", g.mesh_of(kSquare, {0, 1, 2})}});
-    g.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-    g.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-    expect_error(g, "extensionsRequired names 'KHR_draco_mesh_compression'");
+    g.doc["extensionsUsed"] = {"EXT_lights_image_based"};
+    g.doc["extensionsRequired"] = {"EXT_lights_image_based"};
+    expect_error(g, "extensionsRequired names 'EXT_lights_image_based'");
 }
 
 TEST(LoadGltfErrors, BadReferencesAndGraphs) {

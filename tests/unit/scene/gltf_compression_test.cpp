@@ -1,0 +1,429 @@
+// KHR_mesh_quantization, EXT_meshopt_compression and KHR_draco_mesh_compression: the
+// committed optimiser outputs in scenes/packed (tools/gen_scenes/packed.sh) load as their
+// uncompressed originals, within the quantisation's error, with the same stored form; corrupt
+// streams and disagreeing counts are refused in one line naming the bufferView or primitive.
+// The Khronos validator's results for these files are in scenes/README.md: it runs on npm,
+// which CI does not have, so it is not run here.
+#include <gtest/gtest.h>
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "gltf_test_util.h"
+#include "io/memory_budget.h"
+#include "scene/gltf_load.h"
+#include "scene/scene_summary.h"
+
+namespace tripla {
+namespace {
+
+const std::filesystem::path kScenes = std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes";
+const std::filesystem::path kPacked = kScenes / "packed";
+
+std::vector<unsigned char> read_bytes(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A GLB split into its JSON and its BIN chunk, and joined again.
+struct Glb {
+    nlohmann::json doc;
+    std::vector<unsigned char> bin;
+
+    explicit Glb(const std::filesystem::path& p) {
+        const std::vector<unsigned char> b = read_bytes(p);
+        std::uint32_t json_length = 0, bin_length = 0;
+        std::memcpy(&json_length, b.data() + 12, 4);
+        doc = nlohmann::json::parse(b.begin() + 20, b.begin() + 20 + json_length);
+        const std::size_t bin_at = 20 + json_length;
+        if (bin_at + 8 <= b.size()) {
+            std::memcpy(&bin_length, b.data() + bin_at, 4);
+            bin.assign(b.begin() + static_cast<std::ptrdiff_t>(bin_at + 8),
+                       b.begin() + static_cast<std::ptrdiff_t>(bin_at + 8 + bin_length));
+        }
+    }
+
+    std::vector<unsigned char> bytes() const {
+        std::string text = doc.dump();
+        text.resize((text.size() + 3) / 4 * 4, ' ');
+        std::vector<unsigned char> out(12);
+        const auto put = [&](std::uint32_t v) {
+            const auto* p = reinterpret_cast<const unsigned char*>(&v);
+            out.insert(out.end(), p, p + 4);
+        };
+        std::memcpy(out.data(), "glTF", 4);
+        const std::uint32_t version = 2;
+        std::memcpy(out.data() + 4, &version, 4);
+        put(static_cast<std::uint32_t>(text.size()));
+        put(0x4E4F534Au);  // "JSON"
+        out.insert(out.end(), text.begin(), text.end());
+        if (!bin.empty()) {
+            std::vector<unsigned char> padded = bin;
+            padded.resize((padded.size() + 3) / 4 * 4, 0);
+            put(static_cast<std::uint32_t>(padded.size()));
+            put(0x004E4942u);  // "BIN\0"
+            out.insert(out.end(), padded.begin(), padded.end());
+        }
+        const auto total = static_cast<std::uint32_t>(out.size());
+        std::memcpy(out.data() + 8, &total, 4);
+        return out;
+    }
+
+    Scene load(const LoadOptions& options = {}) const {
+        const std::vector<unsigned char> b = bytes();
+        return load_gltf_from_memory(b, "edited.glb", kPacked, options);
+    }
+
+    // The loader's message, or "" when the file loads.
+    std::string error(const LoadOptions& options = {}) const {
+        try {
+            load(options);
+        } catch (const SceneError& e) {
+            return e.what();
+        }
+        return "";
+    }
+};
+
+double distance(Vec3f a, Vec3f b) {
+    const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
+std::vector<Vec3f> corners(const Scene& s) {
+    std::vector<Vec3f> out;
+    for (const Triangle& t : s.triangles) out.insert(out.end(), {t.v0, t.v1, t.v2});
+    return out;
+}
+
+// The largest distance from a corner of one scene to the nearest corner of the other, both
+// ways (the Hausdorff distance of the corner sets).
+double corner_distance(const Scene& a, const Scene& b) {
+    const std::vector<Vec3f> ca = corners(a), cb = corners(b);
+    const auto one_way = [](const std::vector<Vec3f>& from, const std::vector<Vec3f>& to) {
+        double worst = 0;
+        for (const Vec3f p : from) {
+            double best = std::numeric_limits<double>::infinity();
+            for (const Vec3f q : to) best = std::min(best, distance(p, q));
+            worst = std::max(worst, best);
+        }
+        return worst;
+    };
+    return std::max(one_way(ca, cb), one_way(cb, ca));
+}
+
+struct Variant {
+    const char* original;  // in scenes/
+    const char* file;      // in scenes/packed/
+    // The largest position error the encoding allows, in object-space (here world) metres:
+    // 14-bit positions over the scene's largest extent E (gltfpack quantises the whole scene on
+    // one grid carried by the node transform; glTF-Transform's Draco quantises each mesh's box,
+    // never larger) round each coordinate by at most E / (2^14 - 1) / 2, so a corner moves by
+    // at most sqrt(3)/2 of the step E / 16383. Cornell box: E = 0.5592 m, step 0.034 mm;
+    // normal-map: E = 6 m, step 0.37 mm.
+    double max_error;
+};
+
+void PrintTo(const Variant& v, std::ostream* os) { *os << v.file; }
+
+constexpr double kCornellStep = 0.5592 / 16383;
+constexpr double kNormalMapStep = 6.0 / 16383;
+const double kHalfDiagonal = std::sqrt(3.0) / 2;
+
+class PackedScenes : public testing::TestWithParam<Variant> {};
+
+TEST_P(PackedScenes, LoadAsTheirOriginalWithinTheQuantisationError) {
+    const Variant& v = GetParam();
+    const Scene original = load_gltf(kScenes / v.original);
+    const Scene packed = load_gltf(kPacked / v.file);
+    EXPECT_TRUE(packed.warnings.empty()) << packed.warnings.front();
+    ASSERT_EQ(packed.triangles.size(), original.triangles.size());
+    const double error = corner_distance(packed, original);
+    std::printf("%s: largest corner error %.3g m (bound %.3g m)\n", v.file, error, v.max_error);
+    EXPECT_LE(error, v.max_error);
+    for (int axis = 0; axis < 3; ++axis) {
+        EXPECT_NEAR(packed.bounds.lo[axis], original.bounds.lo[axis], v.max_error) << axis;
+        EXPECT_NEAR(packed.bounds.hi[axis], original.bounds.hi[axis], v.max_error) << axis;
+    }
+    // After decoding, the stored form is the uncompressed scene's: the same arrays, the same
+    // bytes per triangle as --info reports them.
+    EXPECT_EQ(packed.vertex_normal.size(), original.vertex_normal.size());
+    EXPECT_EQ(packed.vertex_uv.size(), original.vertex_uv.size());
+    EXPECT_EQ(packed.vertex_tangent.size(), original.vertex_tangent.size());
+    EXPECT_EQ(packed.emissive_triangles.size(), original.emissive_triangles.size());
+    EXPECT_DOUBLE_EQ(mesh_bytes_per_triangle(packed).total(), mesh_bytes_per_triangle(original).total());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Gltfpack, PackedScenes,
+    testing::Values(Variant{"cornell-box.gltf", "cornell-box.glb", kHalfDiagonal * kCornellStep},
+                    Variant{"cornell-box.gltf", "cornell-box-c.glb", kHalfDiagonal * kCornellStep},
+                    Variant{"cornell-box.gltf", "cornell-box-cc.glb", kHalfDiagonal * kCornellStep},
+                    Variant{"cornell-box.gltf", "cornell-box-cf.glb", kHalfDiagonal * kCornellStep},
+                    Variant{"cornell-box.gltf", "cornell-box-draco.glb", kHalfDiagonal * kCornellStep},
+                    Variant{"blender/normal-map.glb", "normal-map.glb", kHalfDiagonal * kNormalMapStep},
+                    Variant{"blender/normal-map.glb", "normal-map-c.glb", kHalfDiagonal * kNormalMapStep},
+                    Variant{"blender/normal-map.glb", "normal-map-cc.glb", kHalfDiagonal * kNormalMapStep},
+                    Variant{"blender/normal-map.glb", "normal-map-cf.glb", kHalfDiagonal * kNormalMapStep},
+                    Variant{"blender/normal-map.glb", "normal-map-draco.glb", kHalfDiagonal * kNormalMapStep}),
+    [](const testing::TestParamInfo<Variant>& param) {
+        std::string name = param.param.file;
+        name = name.substr(0, name.find('.'));
+        std::replace(name.begin(), name.end(), '-', '_');
+        return name;
+    });
+
+bool one_line(const std::string& s) { return s.find('\n') == std::string::npos && !s.empty(); }
+
+// ---- KHR_mesh_quantization ---------------------------------------------------------------
+
+TEST(MeshQuantization, IntegerPositionsWithoutTheExtensionAreRefused) {
+    Glb glb(kPacked / "cornell-box.glb");
+    glb.doc.erase("extensionsRequired");
+    glb.doc["extensionsUsed"].erase(std::find(glb.doc["extensionsUsed"].begin(), glb.doc["extensionsUsed"].end(),
+                                              "KHR_mesh_quantization"));
+    const std::string e = glb.error();
+    EXPECT_NE(e.find("(POSITION): must be FLOAT (integer types need KHR_mesh_quantization, which the file does "
+                     "not use)"),
+              std::string::npos)
+        << e;
+    EXPECT_TRUE(one_line(e)) << e;
+}
+
+TEST(MeshQuantization, NormalsMustBeNormalizedSignedTypes) {
+    Glb glb(kPacked / "cornell-box.glb");
+    // Accessor 1 is the first primitive's NORMAL, normalized BYTE: unsigned is not in the table.
+    ASSERT_EQ(glb.doc["accessors"][1]["componentType"], 5120);
+    glb.doc["accessors"][1]["componentType"] = 5121;
+    const std::string e = glb.error();
+    EXPECT_NE(e.find("accessor 1 (NORMAL): must be FLOAT or one of KHR_mesh_quantization's types for NORMAL"),
+              std::string::npos)
+        << e;
+}
+
+// ---- EXT_meshopt_compression -------------------------------------------------------------
+
+TEST(MeshoptCompression, CorruptStreamNamesTheBufferView) {
+    Glb glb(kPacked / "cornell-box-c.glb");
+    const std::size_t at = glb.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"].value("byteOffset", 0u);
+    glb.bin[at] = 0x00;  // the vertex stream's header byte (0xa0, version 0)
+    std::string e = glb.error();
+    EXPECT_NE(e.find("edited.glb: bufferView 0 (EXT_meshopt_compression): cannot decode: its header names an "
+                     "encoding version meshoptimizer 0.18 does not decode"),
+              std::string::npos)
+        << e;
+    EXPECT_TRUE(one_line(e)) << e;
+
+    Glb truncated(kPacked / "cornell-box-c.glb");
+    truncated.doc["bufferViews"][2]["extensions"]["EXT_meshopt_compression"]["byteLength"] = 8;
+    e = truncated.error();
+    EXPECT_NE(e.find("bufferView 2 (EXT_meshopt_compression): cannot decode: the stream is truncated or malformed"),
+              std::string::npos)
+        << e;
+    EXPECT_TRUE(one_line(e)) << e;
+}
+
+TEST(MeshoptCompression, InvalidModesAndStridesAreRefusedBeforeDecoding) {
+    const auto error_with = [](int view, const char* key, const nlohmann::json& value) {
+        Glb glb(kPacked / "cornell-box-c.glb");
+        glb.doc["bufferViews"][view]["extensions"]["EXT_meshopt_compression"][key] = value;
+        return glb.error();
+    };
+    EXPECT_NE(error_with(0, "mode", "POINTS").find("bufferView 0 (EXT_meshopt_compression): mode 'POINTS' is not"),
+              std::string::npos);
+    EXPECT_NE(error_with(0, "byteStride", 6).find("byteStride 6 must be a multiple of 4 from 4 to 256"),
+              std::string::npos);
+    EXPECT_NE(error_with(2, "byteStride", 1).find("bufferView 2 (EXT_meshopt_compression): byteStride 1 must be 2 "
+                                                  "or 4 for TRIANGLES"),
+              std::string::npos);
+    EXPECT_NE(error_with(2, "count", 4).find("count 4 is not a multiple of 3 for TRIANGLES"), std::string::npos);
+    EXPECT_NE(error_with(2, "filter", "OCTAHEDRAL").find("filter OCTAHEDRAL is only allowed with mode ATTRIBUTES"),
+              std::string::npos);
+    EXPECT_NE(error_with(1, "filter", "QUATERNION").find("byteStride 4 must be 8 for QUATERNION"), std::string::npos);
+    EXPECT_NE(error_with(0, "filter", "LOG").find("filter 'LOG' is not NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL"),
+              std::string::npos);
+    EXPECT_NE(error_with(0, "count", 5000000000.0).find("more than the 2^31 - 1 tripla reads"), std::string::npos);
+    EXPECT_NE(error_with(0, "buffer", 1).find("an EXT_meshopt_compression fallback buffer, which has no bytes"),
+              std::string::npos);
+    EXPECT_NE(error_with(0, "buffer", 7).find("refers to buffer 7, but the file has"), std::string::npos);
+}
+
+TEST(MeshoptCompression, DecodedSizeIsReservedBeforeDecoding) {
+    Glb glb(kPacked / "cornell-box-c.glb");
+    auto& ext = glb.doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"];
+    ext["count"] = 2000000000;
+    ext["byteStride"] = 252;
+    glb.doc["bufferViews"][0]["byteStride"] = 252;
+    LoadOptions options;
+    options.max_memory_bytes = 64ull << 20;
+    try {
+        glb.load(options);
+        FAIL() << "loaded";
+    } catch (const MemoryBudgetError& e) {
+        EXPECT_NE(std::string(e.what()).find("bufferView 0 (EXT_meshopt_compression) decoded (2000000000 elements"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(MeshoptCompression, PlainViewIntoAFallbackBufferIsRefused) {
+    Glb glb(kPacked / "cornell-box-c.glb");
+    glb.doc["bufferViews"][1].erase("extensions");
+    const std::string e = glb.error();
+    EXPECT_NE(e.find("bufferView 1 refers to buffer 1, an EXT_meshopt_compression fallback buffer without bytes "
+                     "in the file, but is not compressed itself"),
+              std::string::npos)
+        << e;
+}
+
+// A square whose positions are meshopt-encoded through the EXPONENTIAL filter and whose
+// indices are an INDICES sequence, in a .gltf whose fallback buffer has no uri (gltfpack
+// writes these for float data and for index lists that are not triangle lists).
+TEST(MeshoptCompression, ExponentialFilterAndIndexSequenceDecode) {
+    const std::vector<float> xyz = {0.f, 0.f, 0.f, 1.5f, 0.f, 0.f, 1.5f, 0.25f, 0.f, 0.f, 0.25f, -3.f};
+    std::vector<std::uint32_t> filtered(12);
+    meshopt_encodeFilterExp(filtered.data(), 4, 12, 15, xyz.data());
+    std::vector<unsigned char> vertex_stream(meshopt_encodeVertexBufferBound(4, 12));
+    vertex_stream.resize(meshopt_encodeVertexBuffer(vertex_stream.data(), vertex_stream.size(), filtered.data(), 4, 12));
+    const std::vector<std::uint32_t> idx = {0, 1, 2, 0, 2, 3};
+    std::vector<unsigned char> index_stream(meshopt_encodeIndexSequenceBound(6, 4));
+    index_stream.resize(meshopt_encodeIndexSequence(index_stream.data(), index_stream.size(), idx.data(), 6));
+    std::vector<unsigned char> bin = vertex_stream;
+    while (bin.size() % 4) bin.push_back(0);
+    const std::size_t index_at = bin.size();
+    bin.insert(bin.end(), index_stream.begin(), index_stream.end());
+
+    nlohmann::json doc = {
+        {"asset", {{"version", "2.0"}}},
+        {"extensionsUsed", {"EXT_meshopt_compression"}},
+        {"extensionsRequired", {"EXT_meshopt_compression"}},
+        {"buffers",
+         {{{"byteLength", bin.size()}, {"uri", "data:application/octet-stream;base64," + test::base64(bin)}},
+          {{"byteLength", 72}, {"extensions", {{"EXT_meshopt_compression", {{"fallback", true}}}}}}}},
+        {"bufferViews",
+         {{{"buffer", 1},
+           {"byteLength", 48},
+           {"byteStride", 12},
+           {"extensions",
+            {{"EXT_meshopt_compression",
+              {{"buffer", 0},
+               {"byteLength", vertex_stream.size()},
+               {"byteStride", 12},
+               {"count", 4},
+               {"mode", "ATTRIBUTES"},
+               {"filter", "EXPONENTIAL"}}}}}},
+          {{"buffer", 1},
+           {"byteOffset", 48},
+           {"byteLength", 24},
+           {"extensions",
+            {{"EXT_meshopt_compression",
+              {{"buffer", 0},
+               {"byteOffset", index_at},
+               {"byteLength", index_stream.size()},
+               {"byteStride", 4},
+               {"count", 6},
+               {"mode", "INDICES"}}}}}}}},
+        {"accessors",
+         {{{"bufferView", 0}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+          {{"bufferView", 1}, {"componentType", 5125}, {"count", 6}, {"type", "SCALAR"}}}},
+        {"meshes", {{{"primitives", {{{"attributes", {{"POSITION", 0}}}, {"indices", 1}}}}}}},
+        {"nodes", {{{"mesh", 0}}}},
+        {"scenes", {{{"nodes", {0}}}}},
+        {"scene", 0}};
+    const std::string text = doc.dump();
+    const Scene s =
+        load_gltf_from_memory({reinterpret_cast<const unsigned char*>(text.data()), text.size()}, "exp.gltf", ".");
+    ASSERT_EQ(s.triangles.size(), 2u);
+    // 15-bit mantissas: these values are exact.
+    EXPECT_EQ(s.triangles[0].v1.x, 1.5f);
+    EXPECT_EQ(s.triangles[0].v2.y, 0.25f);
+    EXPECT_EQ(s.triangles[1].v2.z, -3.f);
+    EXPECT_EQ(s.bounds.hi.x, 1.5f);
+}
+
+// ---- KHR_draco_mesh_compression ----------------------------------------------------------
+
+TEST(DracoCompression, CorruptStreamNamesThePrimitive) {
+    Glb glb(kPacked / "cornell-box-draco.glb");
+    const nlohmann::json& ext = glb.doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"];
+    const nlohmann::json& view = glb.doc["bufferViews"][ext["bufferView"].get<int>()];
+    const std::size_t at = view.value("byteOffset", 0u);
+    std::memcpy(glb.bin.data() + at, "OCARD", 5);  // the stream's magic is "DRACO"
+    std::string e = glb.error();
+    EXPECT_NE(e.find("mesh 0 primitive 0 (KHR_draco_mesh_compression): cannot decode the Draco stream in bufferView "),
+              std::string::npos)
+        << e;
+    EXPECT_TRUE(one_line(e)) << e;
+
+    Glb truncated(kPacked / "cornell-box-draco.glb");
+    const int v = ext["bufferView"].get<int>();
+    truncated.doc["bufferViews"][v]["byteLength"] = truncated.doc["bufferViews"][v]["byteLength"].get<int>() / 2;
+    e = truncated.error();
+    EXPECT_NE(e.find("mesh 0 primitive 0 (KHR_draco_mesh_compression): cannot decode the Draco stream in bufferView "),
+              std::string::npos)
+        << e;
+    EXPECT_TRUE(one_line(e)) << e;
+}
+
+TEST(DracoCompression, CountsAndComponentsMustAgreeWithTheAccessors) {
+    Glb glb(kPacked / "cornell-box-draco.glb");
+    nlohmann::json& prim = glb.doc["meshes"][0]["primitives"][0];
+    for (const auto& [name, accessor] : prim["attributes"].items()) {
+        nlohmann::json& a = glb.doc["accessors"][accessor.get<int>()];
+        a["count"] = a["count"].get<int>() + 1;
+    }
+    std::string e = glb.error();
+    EXPECT_NE(e.find("mesh 0 primitive 0 (KHR_draco_mesh_compression): the Draco stream has "), std::string::npos)
+        << e;
+    EXPECT_NE(e.find(" points, accessor "), std::string::npos) << e;
+
+    Glb indices(kPacked / "cornell-box-draco.glb");
+    nlohmann::json& i = indices.doc["accessors"][indices.doc["meshes"][0]["primitives"][0]["indices"].get<int>()];
+    i["count"] = i["count"].get<int>() + 3;
+    e = indices.error();
+    EXPECT_NE(e.find(" triangles, indices accessor "), std::string::npos) << e;
+
+    Glb components(kPacked / "cornell-box-draco.glb");
+    nlohmann::json& normal =
+        components.doc["accessors"][components.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"].get<int>()];
+    normal["type"] = "VEC4";
+    e = components.error();
+    EXPECT_NE(e.find("(NORMAL) has 3 components, accessor "), std::string::npos) << e;
+
+    Glb missing(kPacked / "cornell-box-draco.glb");
+    missing.doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 9;
+    e = missing.error();
+    EXPECT_NE(e.find("NORMAL names Draco attribute 9, which the stream does not have"), std::string::npos) << e;
+}
+
+TEST(DracoCompression, DecodedSizeIsReservedBeforeDecoding) {
+    Glb glb(kPacked / "cornell-box-draco.glb");
+    nlohmann::json& prim = glb.doc["meshes"][0]["primitives"][0];
+    for (const auto& [name, accessor] : prim["attributes"].items())
+        glb.doc["accessors"][accessor.get<int>()]["count"] = 400000000;
+    LoadOptions options;
+    options.max_memory_bytes = 64ull << 20;
+    try {
+        glb.load(options);
+        FAIL() << "loaded";
+    } catch (const MemoryBudgetError& e) {
+        EXPECT_NE(std::string(e.what()).find("mesh 0 primitive 0 (KHR_draco_mesh_compression) decoded (400000000 "
+                                             "vertices"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace tripla
