@@ -233,7 +233,8 @@ void decode_meshopt_view(tinygltf::Model& model, std::size_t index, MemoryBudget
     if (filter != "NONE") {
         if (mode != "ATTRIBUTES") refuse(what + ": filter " + filter + " is only allowed with mode ATTRIBUTES");
         if (filter == "OCTAHEDRAL") {
-            if (stride != 4 && stride != 8) refuse(what + ": byteStride " + num(stride) + " must be 4 or 8 for OCTAHEDRAL");
+            if (stride != 4 && stride != 8)
+                refuse(what + ": byteStride " + num(stride) + " must be 4 or 8 for OCTAHEDRAL");
         } else if (filter == "QUATERNION") {
             if (stride != 8) refuse(what + ": byteStride " + num(stride) + " must be 8 for QUATERNION");
         } else if (filter != "EXPONENTIAL") {
@@ -321,7 +322,8 @@ int add_plain_accessor(tinygltf::Model& model, const tinygltf::Accessor& like, i
 
 void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std::size_t prim_index,
                             MemoryBudget& budget) {
-    const std::string what = "mesh " + num(mesh_index) + " primitive " + num(prim_index) + " (KHR_draco_mesh_compression)";
+    const std::string what =
+        "mesh " + num(mesh_index) + " primitive " + num(prim_index) + " (KHR_draco_mesh_compression)";
     const tinygltf::Value& e = model.meshes[mesh_index].primitives[prim_index].extensions.at(std::string(kDraco));
     if (!e.IsObject()) refuse(what + ": the extension must be an object");
     std::vector<DracoAttribute> attributes;
@@ -347,7 +349,8 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
             a.components = components_of_type(acc.type);
             a.count = acc.count;
             if (a.components == 0)
-                refuse(what + ": accessor " + std::to_string(accessor) + " (" + name + ") must be SCALAR or VEC2..VEC4");
+                refuse(what + ": accessor " + std::to_string(accessor) + " (" + name +
+                       ") must be SCALAR or VEC2..VEC4");
             if (!attributes.empty() && a.count != vertex_count)
                 refuse(what + ": accessor " + std::to_string(accessor) + " (" + name + ") has count " + num(a.count) +
                      ", accessor " + std::to_string(attributes.front().accessor) + " (" + attributes.front().name +
@@ -356,7 +359,8 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
             attributes.push_back(a);
         }
         if (attributes.empty()) refuse(what + ": none of the primitive's attributes is in the extension's attributes");
-        indices_accessor = e.Has(kDracoIndicesKey) ? static_cast<int>(size_of(e, kDracoIndicesKey, 0, what)) : prim.indices;
+        indices_accessor =
+            e.Has(kDracoIndicesKey) ? static_cast<int>(size_of(e, kDracoIndicesKey, 0, what)) : prim.indices;
         if (indices_accessor < 0) refuse(what + ": has no indices accessor (the extension requires one)");
         index_count = accessor_at(model, indices_accessor, what + " indices").count;
         view_index = size_of(e, "bufferView", 0, what);

@@ -97,8 +97,8 @@ struct Glb {
 };
 
 double distance(Vec3f a, Vec3f b) {
-    const double dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
+    const Vec3d d = static_cast<Vec3d>(a) - static_cast<Vec3d>(b);
+    return std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
 }
 
 std::vector<Vec3f> corners(const Scene& s) {
@@ -153,8 +153,9 @@ TEST_P(PackedScenes, LoadAsTheirOriginalWithinTheQuantisationError) {
     std::printf("%s: largest corner error %.3g m (bound %.3g m)\n", v.file, error, v.max_error);
     EXPECT_LE(error, v.max_error);
     for (int axis = 0; axis < 3; ++axis) {
-        EXPECT_NEAR(packed.bounds.lo[axis], original.bounds.lo[axis], v.max_error) << axis;
-        EXPECT_NEAR(packed.bounds.hi[axis], original.bounds.hi[axis], v.max_error) << axis;
+        const Bounds3d a = static_cast<Bounds3d>(packed.bounds), b = static_cast<Bounds3d>(original.bounds);
+        EXPECT_NEAR(a.lo[axis], b.lo[axis], v.max_error) << axis;
+        EXPECT_NEAR(a.hi[axis], b.hi[axis], v.max_error) << axis;
     }
     // After decoding, the stored form is the uncompressed scene's: the same arrays, the same
     // bytes per triangle as --info reports them.
@@ -295,7 +296,8 @@ TEST(MeshoptCompression, ExponentialFilterAndIndexSequenceDecode) {
     std::vector<std::uint32_t> filtered(12);
     meshopt_encodeFilterExp(filtered.data(), 4, 12, 15, xyz.data());
     std::vector<unsigned char> vertex_stream(meshopt_encodeVertexBufferBound(4, 12));
-    vertex_stream.resize(meshopt_encodeVertexBuffer(vertex_stream.data(), vertex_stream.size(), filtered.data(), 4, 12));
+    vertex_stream.resize(
+        meshopt_encodeVertexBuffer(vertex_stream.data(), vertex_stream.size(), filtered.data(), 4, 12));
     const std::vector<std::uint32_t> idx = {0, 1, 2, 0, 2, 3};
     std::vector<unsigned char> index_stream(meshopt_encodeIndexSequenceBound(6, 4));
     index_stream.resize(meshopt_encodeIndexSequence(index_stream.data(), index_stream.size(), idx.data(), 6));
