@@ -352,9 +352,9 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
                 refuse(what + ": accessor " + std::to_string(accessor) + " (" + name +
                        ") must be SCALAR or VEC2..VEC4");
             if (!attributes.empty() && a.count != vertex_count)
-                refuse(what + ": accessor " + std::to_string(accessor) + " (" + name + ") has count " + num(a.count) +
-                     ", accessor " + std::to_string(attributes.front().accessor) + " (" + attributes.front().name +
-                     ") " + num(vertex_count));
+                refuse(what + ": accessor " + std::to_string(accessor) + " (" + name + ") has count " +
+                       num(a.count) + ", but accessor " + std::to_string(attributes.front().accessor) + " (" +
+                       attributes.front().name + ") has " + num(vertex_count));
             vertex_count = a.count;
             attributes.push_back(a);
         }
@@ -391,13 +391,13 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
         const std::unique_ptr<draco::Mesh> mesh = std::move(result).value();
         if (mesh == nullptr) refuse(what + ": the Draco stream holds no mesh");
         if (mesh->num_points() != vertex_count)
-            refuse(what + ": the Draco stream has " + num(mesh->num_points()) + " points, accessor " +
-                 std::to_string(attributes.front().accessor) + " (" + attributes.front().name + ") count " +
-                 num(vertex_count));
+            refuse(what + ": the Draco stream has " + num(mesh->num_points()) + " points, but accessor " +
+                   std::to_string(attributes.front().accessor) + " (" + attributes.front().name + ") has count " +
+                   num(vertex_count));
         if (static_cast<std::size_t>(mesh->num_faces()) * 3 != index_count)
-            refuse(what + ": the Draco stream has " + num(mesh->num_faces()) + " triangles, indices accessor " +
-                 std::to_string(indices_accessor) + " count " + num(index_count) + " (" + num(index_count / 3) +
-                 " triangles)");
+            refuse(what + ": the Draco stream has " + num(mesh->num_faces()) + " triangles, but indices accessor " +
+                   std::to_string(indices_accessor) + " has count " + num(index_count) + " (" +
+                   num(index_count / 3) + " triangles)");
         decoded.data.resize(static_cast<std::size_t>(kept));
         float* out = reinterpret_cast<float*>(decoded.data.data());
         for (const DracoAttribute& a : attributes) {
@@ -407,8 +407,8 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
                      ", which the stream does not have");
             if (att->num_components() != a.components)
                 refuse(what + ": Draco attribute " + std::to_string(a.id) + " (" + a.name + ") has " +
-                     std::to_string(att->num_components()) + " components, accessor " + std::to_string(a.accessor) +
-                     " " + std::to_string(a.components));
+                       std::to_string(att->num_components()) + " components, but accessor " +
+                       std::to_string(a.accessor) + " has " + std::to_string(a.components));
             for (std::size_t i = 0; i < vertex_count; ++i, out += a.components)
                 if (!att->ConvertValue<float>(att->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(i))),
                                               static_cast<std::int8_t>(a.components), out))

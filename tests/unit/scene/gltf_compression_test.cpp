@@ -388,20 +388,20 @@ TEST(DracoCompression, CountsAndComponentsMustAgreeWithTheAccessors) {
     std::string e = glb.error();
     EXPECT_NE(e.find("mesh 0 primitive 0 (KHR_draco_mesh_compression): the Draco stream has "), std::string::npos)
         << e;
-    EXPECT_NE(e.find(" points, accessor "), std::string::npos) << e;
+    EXPECT_NE(e.find(" points, but accessor "), std::string::npos) << e;
 
     Glb indices(kPacked / "cornell-box-draco.glb");
     nlohmann::json& i = indices.doc["accessors"][indices.doc["meshes"][0]["primitives"][0]["indices"].get<int>()];
     i["count"] = i["count"].get<int>() + 3;
     e = indices.error();
-    EXPECT_NE(e.find(" triangles, indices accessor "), std::string::npos) << e;
+    EXPECT_NE(e.find(" triangles, but indices accessor "), std::string::npos) << e;
 
     Glb components(kPacked / "cornell-box-draco.glb");
     nlohmann::json& normal =
         components.doc["accessors"][components.doc["meshes"][0]["primitives"][0]["attributes"]["NORMAL"].get<int>()];
     normal["type"] = "VEC4";
     e = components.error();
-    EXPECT_NE(e.find("(NORMAL) has 3 components, accessor "), std::string::npos) << e;
+    EXPECT_NE(e.find("(NORMAL) has 3 components, but accessor "), std::string::npos) << e;
 
     Glb missing(kPacked / "cornell-box-draco.glb");
     missing.doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 9;
