@@ -290,8 +290,59 @@ struct DracoAttribute {
     std::uint32_t id = 0;
     int accessor = -1;
     int components = 0;
+    int component_type = 0;  // the accessor's, which the decoded values are written in
     std::size_t count = 0;
+    std::size_t bytes = 0;  // decoded, padded to 4
 };
+
+std::size_t component_bytes(int component_type) {
+    switch (component_type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
+    }
+}
+
+// Writes `count` values of `att` as T (Draco converts from its own type, scaling between
+// normalized integers and floats where its attribute is normalized); false when Draco
+// cannot (a value out of T's range).
+template <class T>
+bool write_values(const draco::PointAttribute& att, std::size_t count, int components, unsigned char* out) {
+    T value[4];
+    const std::size_t element = sizeof(T) * static_cast<std::size_t>(components);
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!att.ConvertValue<T>(att.mapped_index(draco::PointIndex(static_cast<std::uint32_t>(i))),
+                                 static_cast<std::int8_t>(components), value))
+            return false;
+        std::memcpy(out + i * element, value, element);
+    }
+    return true;
+}
+
+bool write_attribute(const draco::PointAttribute& att, const DracoAttribute& a, unsigned char* out) {
+    switch (a.component_type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+            return write_values<std::int8_t>(att, a.count, a.components, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return write_values<std::uint8_t>(att, a.count, a.components, out);
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+            return write_values<std::int16_t>(att, a.count, a.components, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return write_values<std::uint16_t>(att, a.count, a.components, out);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            return write_values<std::uint32_t>(att, a.count, a.components, out);
+        default:
+            return write_values<float>(att, a.count, a.components, out);
+    }
+}
 
 const tinygltf::Accessor& accessor_at(const tinygltf::Model& model, int index, const std::string& what) {
     if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
@@ -301,9 +352,10 @@ const tinygltf::Accessor& accessor_at(const tinygltf::Model& model, int index, c
 }
 
 // A new tightly packed bufferView of `length` bytes at `offset` of buffer `buffer`, and an
-// accessor over it like `like` but of `component_type`: the index of the accessor.
+// accessor over it like `like` (its type, count, componentType and normalized) without a
+// sparse part: the index of the accessor.
 int add_plain_accessor(tinygltf::Model& model, const tinygltf::Accessor& like, int buffer, std::size_t offset,
-                       std::size_t length, int component_type) {
+                       std::size_t length) {
     tinygltf::BufferView v;
     v.buffer = buffer;
     v.byteOffset = offset;
@@ -312,8 +364,6 @@ int add_plain_accessor(tinygltf::Model& model, const tinygltf::Accessor& like, i
     tinygltf::Accessor a = like;
     a.bufferView = static_cast<int>(model.bufferViews.size() - 1);
     a.byteOffset = 0;
-    a.componentType = component_type;
-    a.normalized = false;
     a.sparse = {};
     a.extensions.clear();
     model.accessors.push_back(a);
@@ -347,7 +397,13 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
             a.accessor = accessor;
             const tinygltf::Accessor& acc = accessor_at(model, accessor, what + " " + name);
             a.components = components_of_type(acc.type);
+            a.component_type = acc.componentType;
             a.count = acc.count;
+            const std::size_t size = component_bytes(acc.componentType);
+            if (size == 0)
+                refuse(what + ": accessor " + std::to_string(accessor) + " (" + name + "): componentType " +
+                       std::to_string(acc.componentType) + " is not a glTF type");
+            a.bytes = (a.count * static_cast<std::size_t>(std::max(a.components, 1)) * size + 3) / 4 * 4;
             if (a.components == 0)
                 refuse(what + ": accessor " + std::to_string(accessor) + " (" + name +
                        ") must be SCALAR or VEC2..VEC4");
@@ -371,12 +427,12 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
         stream = source_bytes(model, static_cast<std::size_t>(std::max(v.buffer, 0)), v.byteOffset, v.byteLength,
                               what + " bufferView " + num(view_index));
     }
-    // The estimate from the glTF's counts, before Draco allocates anything: the floats and
-    // indices kept, and Draco's own mesh while it lives (its attribute values, a point-to-value
-    // map per attribute and its faces), which is about the same again.
-    std::size_t float_count = 0;
-    for (const DracoAttribute& a : attributes) float_count += a.count * static_cast<std::size_t>(a.components);
-    const std::uint64_t kept = 4 * (static_cast<std::uint64_t>(float_count) + index_count);
+    // The estimate from the glTF's counts, before Draco allocates anything: the values (in
+    // the accessors' types) and uint32 indices kept, and Draco's own mesh while it lives (its
+    // attribute values, a point-to-value map per attribute and its faces), about as much again.
+    // The counts are below 2^31 (checked before the parse): no overflow in 64 bits.
+    std::uint64_t kept = 4 * static_cast<std::uint64_t>(index_count);
+    for (const DracoAttribute& a : attributes) kept += a.bytes;
     const std::uint64_t transient = kept + 4 * static_cast<std::uint64_t>(vertex_count) * attributes.size();
     budget.reserve(kept + transient, what + " decoded (" + num(vertex_count) + " vertices, " + num(index_count / 3) +
                                          " triangles)");
@@ -399,7 +455,7 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
                    std::to_string(indices_accessor) + " has count " + num(index_count) + " (" +
                    num(index_count / 3) + " triangles)");
         decoded.data.resize(static_cast<std::size_t>(kept));
-        float* out = reinterpret_cast<float*>(decoded.data.data());
+        unsigned char* out = decoded.data.data();
         for (const DracoAttribute& a : attributes) {
             const draco::PointAttribute* att = mesh->GetAttributeByUniqueId(a.id);
             if (att == nullptr)
@@ -409,16 +465,15 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
                 refuse(what + ": Draco attribute " + std::to_string(a.id) + " (" + a.name + ") has " +
                        std::to_string(att->num_components()) + " components, but accessor " +
                        std::to_string(a.accessor) + " has " + std::to_string(a.components));
-            for (std::size_t i = 0; i < vertex_count; ++i, out += a.components)
-                if (!att->ConvertValue<float>(att->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(i))),
-                                              static_cast<std::int8_t>(a.components), out))
-                    refuse(what + ": Draco attribute " + std::to_string(a.id) + " (" + a.name +
-                         ") cannot be converted to float");
+            if (!write_attribute(*att, a, out))
+                refuse(what + ": Draco attribute " + std::to_string(a.id) + " (" + a.name +
+                       ") has values outside accessor " + std::to_string(a.accessor) + "'s componentType");
+            out += a.bytes;
         }
-        auto* index_out = reinterpret_cast<std::uint32_t*>(out);
-        for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f) {
+        for (draco::FaceIndex f(0); f < mesh->num_faces(); ++f, out += 12) {
             const draco::Mesh::Face& face = mesh->face(f);
-            for (int k = 0; k < 3; ++k) *index_out++ = face[static_cast<std::size_t>(k)].value();
+            const std::uint32_t corners[3] = {face[0].value(), face[1].value(), face[2].value()};
+            std::memcpy(out, corners, 12);
         }
     }
     budget.release(transient);
@@ -426,15 +481,16 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
     const int buffer = static_cast<int>(model.buffers.size() - 1);
     std::size_t offset = 0;
     for (const DracoAttribute& a : attributes) {
-        const std::size_t length = 4 * a.count * static_cast<std::size_t>(a.components);
         const tinygltf::Accessor like = model.accessors[static_cast<std::size_t>(a.accessor)];
-        const int acc = add_plain_accessor(model, like, buffer, offset, length, TINYGLTF_COMPONENT_TYPE_FLOAT);
+        const int acc = add_plain_accessor(model, like, buffer, offset, a.bytes);
         model.meshes[mesh_index].primitives[prim_index].attributes[a.name] = acc;
-        offset += length;
+        offset += a.bytes;
     }
-    const tinygltf::Accessor like = model.accessors[static_cast<std::size_t>(indices_accessor)];
+    tinygltf::Accessor indices = model.accessors[static_cast<std::size_t>(indices_accessor)];
+    indices.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    indices.normalized = false;
     model.meshes[mesh_index].primitives[prim_index].indices =
-        add_plain_accessor(model, like, buffer, offset, 4 * index_count, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+        add_plain_accessor(model, indices, buffer, offset, 4 * index_count);
 }
 
 }  // namespace

@@ -6,10 +6,11 @@
 /// - EXT_meshopt_compression (libmeshoptimizer): each compressed bufferView is decoded
 ///   (modes ATTRIBUTES, TRIANGLES, INDICES; filters NONE, OCTAHEDRAL, QUATERNION,
 ///   EXPONENTIAL) into a new buffer, and the view is pointed at it.
-/// - KHR_draco_mesh_compression (libdraco): each compressed primitive is decoded into float
-///   attributes and uint32 indices in a new buffer, with new accessors the primitive is
-///   pointed at; the Draco point and face counts and components must agree with the
-///   primitive's accessors.
+/// - KHR_draco_mesh_compression (libdraco): each compressed primitive is decoded into a new
+///   buffer, its attributes in the componentType and normalization their accessors declare
+///   (so KHR_mesh_quantization's rules apply to them as to any accessor) and its indices as
+///   uint32, with new accessors the primitive is pointed at; the Draco point and face counts
+///   and components must agree with the primitive's accessors.
 /// Every decoded buffer is reserved from the load's memory budget, from the counts in the
 /// extension's JSON, before it is allocated. Not a public header.
 #include <tiny_gltf.h>

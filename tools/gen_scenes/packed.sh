@@ -10,6 +10,8 @@
 #     <name>-cf.glb     gltfpack -cf: meshopt not required, with <name>-cf.fallback.bin
 #     <name>-draco.glb  glTF-Transform's `draco` (KHR_draco_mesh_compression, required;
 #                       gltfpack cannot write Draco and Debian's draco tools write no glTF)
+#   and normal-map-q-draco.glb: glTF-Transform's `draco` of gltfpack's normal-map.glb, Draco
+#   over KHR_mesh_quantization's integer and normalized accessors (both required).
 # Needs Debian's gltfpack 0.18 (tools/install_deps.sh --gltfpack) and npx (npm) for glTF-Transform
 # 4.5.1; the tests use the committed files, so CI needs neither. Run from anywhere:
 #   tools/gen_scenes/packed.sh
@@ -28,3 +30,4 @@ for source in cornell-box.gltf blender/normal-map.glb; do
     done
     npx -y @gltf-transform/cli@4.5.1 draco "$root/scenes/$source" "$name-draco.glb"
 done
+npx -y @gltf-transform/cli@4.5.1 draco normal-map.glb normal-map-q-draco.glb

@@ -96,37 +96,77 @@ struct Glb {
     }
 };
 
-double distance(Vec3f a, Vec3f b) {
-    const Vec3d d = static_cast<Vec3d>(a) - static_cast<Vec3d>(b);
-    return std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
-}
+// A triangle corner as stored: world position, normal and TEXCOORD_0 (zero when none).
+struct Corner {
+    Vec3d p, n;
+    double u = 0, v = 0;
+};
 
-std::vector<Vec3f> corners(const Scene& s) {
-    std::vector<Vec3f> out;
-    for (const Triangle& t : s.triangles) out.insert(out.end(), {t.v0, t.v1, t.v2});
+std::vector<Corner> corners(const Scene& s) {
+    std::vector<Corner> out;
+    for (std::size_t t = 0; t < s.triangles.size(); ++t) {
+        const Triangle& tri = s.triangles[t];
+        const Vec3f p[3] = {tri.v0, tri.v1, tri.v2};
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t i = s.triangle_vertices[t][static_cast<std::size_t>(k)];
+            Corner c{static_cast<Vec3d>(p[k]), static_cast<Vec3d>(s.vertex_normal[i])};
+            // The uv as the material's textures read it: gltfpack's dequantisation of uvs is
+            // the material's KHR_texture_transform.
+            if (!s.vertex_uv.empty()) {
+                const Material& m = s.materials[s.triangle_material[t]];
+                const TextureMapping& mapping =
+                    m.base_color_texture >= 0 ? m.base_color_mapping : m.normal_mapping;
+                const TexCoord uv = mapping.apply(s.vertex_uv[i]);
+                c.u = static_cast<double>(uv.u);
+                c.v = static_cast<double>(uv.v);
+            }
+            out.push_back(c);
+        }
+    }
     return out;
 }
 
-// The largest distance from a corner of one scene to the nearest corner of the other, both
-// ways (the Hausdorff distance of the corner sets).
-double corner_distance(const Scene& a, const Scene& b) {
-    const std::vector<Vec3f> ca = corners(a), cb = corners(b);
-    const auto one_way = [](const std::vector<Vec3f>& from, const std::vector<Vec3f>& to) {
-        double worst = 0;
-        for (const Vec3f p : from) {
+double distance(Vec3d a, Vec3d b) { return length(a - b); }
+
+struct CornerErrors {
+    double position = 0, normal = 0, uv = 0;
+};
+
+// For every corner of `a`, the corner of `b` nearest to it (position, normal and uv each
+// measured against its own tolerance), both ways: the largest position, normal and uv
+// differences of the matched pairs. Corners at one position with different normals or uvs
+// (a cube's edges, uv seams) find their own partners this way.
+CornerErrors corner_errors(const Scene& a, const Scene& b, const CornerErrors& tolerance) {
+    const std::vector<Corner> ca = corners(a), cb = corners(b);
+    CornerErrors worst;
+    const auto one_way = [&](const std::vector<Corner>& from, const std::vector<Corner>& to) {
+        for (const Corner& p : from) {
             double best = std::numeric_limits<double>::infinity();
-            for (const Vec3f q : to) best = std::min(best, distance(p, q));
-            worst = std::max(worst, best);
+            CornerErrors at;
+            for (const Corner& q : to) {
+                const CornerErrors e{distance(p.p, q.p), distance(p.n, q.n), std::hypot(p.u - q.u, p.v - q.v)};
+                const double score = std::max({e.position / tolerance.position, e.normal / tolerance.normal,
+                                               e.uv / tolerance.uv});
+                if (score < best) {
+                    best = score;
+                    at = e;
+                }
+            }
+            worst.position = std::max(worst.position, at.position);
+            worst.normal = std::max(worst.normal, at.normal);
+            worst.uv = std::max(worst.uv, at.uv);
         }
-        return worst;
     };
-    return std::max(one_way(ca, cb), one_way(cb, ca));
+    one_way(ca, cb);
+    one_way(cb, ca);
+    return worst;
 }
 
 struct Variant {
     const char* original;  // in scenes/
     const char* file;      // in scenes/packed/
-    // The largest position error the encoding allows, in object-space (here world) metres:
+    // The largest position error the encoding allows, in object-space (here world) metres
+    // (normals and uvs: kNormalError, kUvError):
     // 14-bit positions over the scene's largest extent E (gltfpack quantises the whole scene on
     // one grid carried by the node transform; glTF-Transform's Draco quantises each mesh's box,
     // never larger) round each coordinate by at most E / (2^14 - 1) / 2, so a corner moves by
@@ -140,6 +180,15 @@ void PrintTo(const Variant& v, std::ostream* os) { *os << v.file; }
 constexpr double kCornellStep = 0.5592 / 16383;
 constexpr double kNormalMapStep = 6.0 / 16383;
 const double kHalfDiagonal = std::sqrt(3.0) / 2;
+// Normals: gltfpack stores 8-bit normalized bytes (-cc octahedral 8-bit), glTF-Transform's
+// Draco 10-bit octahedral normals; half a step of 1/127 per component moves a unit normal by
+// at most sqrt(3) x 0.0039 = 0.0068 before renormalisation, octahedral a little more: 0.01.
+// Measured up to 0.0071 (-cc).
+constexpr double kNormalError = 0.01;
+// Uvs as the textures read them (after KHR_texture_transform, which carries gltfpack's uv
+// scale): 12 bits over normal-map's 16-unit uv range is a step of 16 / 4095 = 0.0039; measured
+// up to 0.00017.
+constexpr double kUvError = 16.0 / 4095;
 
 class PackedScenes : public testing::TestWithParam<Variant> {};
 
@@ -149,9 +198,13 @@ TEST_P(PackedScenes, LoadAsTheirOriginalWithinTheQuantisationError) {
     const Scene packed = load_gltf(kPacked / v.file);
     EXPECT_TRUE(packed.warnings.empty()) << packed.warnings.front();
     ASSERT_EQ(packed.triangles.size(), original.triangles.size());
-    const double error = corner_distance(packed, original);
-    std::printf("%s: largest corner error %.3g m (bound %.3g m)\n", v.file, error, v.max_error);
-    EXPECT_LE(error, v.max_error);
+    const CornerErrors tolerance{v.max_error, kNormalError, kUvError};
+    const CornerErrors error = corner_errors(packed, original, tolerance);
+    std::printf("%s: largest corner error: position %.3g m (bound %.3g m), normal %.3g, uv %.3g\n", v.file,
+                error.position, v.max_error, error.normal, error.uv);
+    EXPECT_LE(error.position, v.max_error);
+    EXPECT_LE(error.normal, kNormalError);
+    EXPECT_LE(error.uv, kUvError);
     for (int axis = 0; axis < 3; ++axis) {
         const Bounds3d a = static_cast<Bounds3d>(packed.bounds), b = static_cast<Bounds3d>(original.bounds);
         EXPECT_NEAR(a.lo[axis], b.lo[axis], v.max_error) << axis;
@@ -177,7 +230,8 @@ INSTANTIATE_TEST_SUITE_P(
                     Variant{"blender/normal-map.glb", "normal-map-c.glb", kHalfDiagonal * kNormalMapStep},
                     Variant{"blender/normal-map.glb", "normal-map-cc.glb", kHalfDiagonal * kNormalMapStep},
                     Variant{"blender/normal-map.glb", "normal-map-cf.glb", kHalfDiagonal * kNormalMapStep},
-                    Variant{"blender/normal-map.glb", "normal-map-draco.glb", kHalfDiagonal * kNormalMapStep}),
+                    Variant{"blender/normal-map.glb", "normal-map-draco.glb", kHalfDiagonal * kNormalMapStep},
+                    Variant{"blender/normal-map.glb", "normal-map-q-draco.glb", kHalfDiagonal * kNormalMapStep}),
     [](const testing::TestParamInfo<Variant>& param) {
         std::string name = param.param.file;
         name = name.substr(0, name.find('.'));

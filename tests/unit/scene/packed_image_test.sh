@@ -8,6 +8,7 @@
 # them), and each channel's mean by less than 0.5 % (the Cornell box's seed-to-seed noise is
 # 0.7 %). Measured (64 px wide, 32 spp): variants 4e-5 .. 9e-4 against noise 8.7e-3 (Cornell
 # box) and 6e-5 .. 1.7e-4 against 8e-2 (normal-map).
+# normal-map-q-draco.glb is Draco over KHR_mesh_quantization's normalized accessors.
 # Usage: packed_image_test.sh TRIPLA IMAGE_DIFF SCENES_DIR
 set -u
 tripla=$1
@@ -30,7 +31,9 @@ for original in cornell-box.gltf blender/normal-map.glb; do
     "$diff" "$work/$name-2.exr" "$work/$name-1.exr" --block 8 >"$work/noise.txt"
     max_rel=$(awk -v x="$(metric rel_mse "$work/noise.txt")" 'BEGIN { print x / 4 }')
     max_block=$(awk -v x="$(metric block_rel_mse "$work/noise.txt")" 'BEGIN { print x / 4 }')
-    for variant in "" -c -cc -cf -draco; do
+    variants=("" -c -cc -cf -draco)
+    [ "$name" = normal-map ] && variants+=(-q-draco)
+    for variant in "${variants[@]}"; do
         file=$scenes/packed/$name$variant.glb
         render "$file" "$work/$name$variant-packed.exr" 1 || continue
         checks=$((checks + 1))
