@@ -6,6 +6,7 @@
 #include <meshoptimizer.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -51,9 +52,11 @@ void check_integer(const json& o, const char* key, bool required, const std::str
         if (required) refuse("wrong type: " + path + "." + key + " is missing");
         return;
     }
+    // An integral float (1.0) is accepted, as the JSON check accepts it for glTF's own
+    // integers; std::floor, not a cast, decides, since casting 1e300 to an integer is undefined.
     const bool integral = it->is_number_unsigned() || (it->is_number_integer() && it->get<std::int64_t>() >= 0) ||
                           (it->is_number_float() && it->get<double>() >= 0 &&
-                           it->get<double>() == static_cast<double>(static_cast<std::int64_t>(it->get<double>())));
+                           std::floor(it->get<double>()) == it->get<double>());
     if (!integral) refuse("wrong type: " + path + "." + key + " must be a non-negative integer");
     if (it->get<double>() > std::numeric_limits<int>::max())
         refuse(path + "." + key + " is " + it->dump() + ", more than the 2^31 - 1 tripla reads");
@@ -187,16 +190,16 @@ std::span<const unsigned char> source_bytes(const tinygltf::Model& model, std::s
                                             std::size_t length, const std::string& what) {
     if (buffer >= model.buffers.size())
         refuse(what + " refers to buffer " + num(buffer) + ", but the file has " + num(model.buffers.size()) +
-             " buffers");
+               " buffers");
     const tinygltf::Buffer& b = model.buffers[buffer];
     if (is_stub(b))
         refuse(what + " reads buffer " + num(buffer) +
-             ", an EXT_meshopt_compression fallback buffer, which has no bytes in the file");
+               ", an EXT_meshopt_compression fallback buffer, which has no bytes in the file");
     std::size_t end = 0;
     if (length == 0) refuse(what + ": byteLength is 0");
     if (__builtin_add_overflow(offset, length, &end) || end > b.data.size())
         refuse(what + ": bytes [" + num(offset) + ", " + num(offset) + " + " + num(length) + ") are outside buffer " +
-             num(buffer) + " of " + num(b.data.size()) + " bytes");
+               num(buffer) + " of " + num(b.data.size()) + " bytes");
     return {b.data.data() + offset, length};
 }
 
@@ -347,7 +350,7 @@ bool write_attribute(const draco::PointAttribute& att, const DracoAttribute& a, 
 const tinygltf::Accessor& accessor_at(const tinygltf::Model& model, int index, const std::string& what) {
     if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
         refuse(what + " refers to accessor " + std::to_string(index) + ", but the file has " +
-             num(model.accessors.size()) + " accessors");
+               num(model.accessors.size()) + " accessors");
     return model.accessors[static_cast<std::size_t>(index)];
 }
 
@@ -422,7 +425,7 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
         view_index = size_of(e, "bufferView", 0, what);
         if (view_index >= model.bufferViews.size())
             refuse(what + " refers to bufferView " + num(view_index) + ", but the file has " +
-                 num(model.bufferViews.size()) + " buffer views");
+                   num(model.bufferViews.size()) + " buffer views");
         const tinygltf::BufferView& v = model.bufferViews[view_index];
         stream = source_bytes(model, static_cast<std::size_t>(std::max(v.buffer, 0)), v.byteOffset, v.byteLength,
                               what + " bufferView " + num(view_index));
@@ -442,7 +445,8 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
         in.Init(reinterpret_cast<const char*>(stream.data()), stream.size());
         draco::Decoder decoder;
         draco::StatusOr<std::unique_ptr<draco::Mesh>> result = decoder.DecodeMeshFromBuffer(&in);
-        if (!result.ok()) refuse(what + ": cannot decode the Draco stream in bufferView " + num(view_index) + ": " +
+        if (!result.ok())
+            refuse(what + ": cannot decode the Draco stream in bufferView " + num(view_index) + ": " +
                    result.status().error_msg_string());
         const std::unique_ptr<draco::Mesh> mesh = std::move(result).value();
         if (mesh == nullptr) refuse(what + ": the Draco stream holds no mesh");
@@ -460,7 +464,7 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
             const draco::PointAttribute* att = mesh->GetAttributeByUniqueId(a.id);
             if (att == nullptr)
                 refuse(what + ": " + a.name + " names Draco attribute " + std::to_string(a.id) +
-                     ", which the stream does not have");
+                       ", which the stream does not have");
             if (att->num_components() != a.components)
                 refuse(what + ": Draco attribute " + std::to_string(a.id) + " (" + a.name + ") has " +
                        std::to_string(att->num_components()) + " components, but accessor " +
@@ -554,8 +558,8 @@ void decode_compressed_meshes(tinygltf::Model& model, MemoryBudget& budget) {
         if (v.buffer >= 0 && static_cast<std::size_t>(v.buffer) < model.buffers.size() &&
             is_stub(model.buffers[static_cast<std::size_t>(v.buffer)]))
             refuse("bufferView " + num(i) + " refers to buffer " + std::to_string(v.buffer) +
-                 ", an EXT_meshopt_compression fallback buffer without bytes in the file, but is not compressed "
-                 "itself");
+                   ", an EXT_meshopt_compression fallback buffer without bytes in the file, but is not compressed "
+                   "itself");
     }
     for (std::size_t m = 0; m < model.meshes.size(); ++m)
         for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p)

@@ -309,6 +309,10 @@ TEST(MeshoptCompression, InvalidModesAndStridesAreRefusedBeforeDecoding) {
     EXPECT_NE(error_with(0, "filter", "LOG").find("filter 'LOG' is not NONE, OCTAHEDRAL, QUATERNION or EXPONENTIAL"),
               std::string::npos);
     EXPECT_NE(error_with(0, "count", 5000000000.0).find("more than the 2^31 - 1 tripla reads"), std::string::npos);
+    EXPECT_NE(error_with(0, "count", 1e300).find("more than the 2^31 - 1 tripla reads"), std::string::npos);
+    EXPECT_NE(error_with(0, "count", -1).find("wrong type: bufferViews[0].extensions.EXT_meshopt_compression.count "
+                                              "must be a non-negative integer"),
+              std::string::npos);
     EXPECT_NE(error_with(0, "buffer", 1).find("an EXT_meshopt_compression fallback buffer, which has no bytes"),
               std::string::npos);
     EXPECT_NE(error_with(0, "buffer", 7).find("refers to buffer 7, but the file has"), std::string::npos);
