@@ -37,7 +37,8 @@ int run_merge(const MergeOptions& o) {
         std::uint64_t whole = 0;
         std::string whole_what;
         for (const std::string& path : o.parts) {
-            const ExrHeader h = read_exr_header(path);
+            // What OpenEXR allocates for the header itself must fit in what is left.
+            const ExrHeader h = read_exr_header(path, budget.limit() - budget.used());
             const std::uint64_t channels = static_cast<std::uint64_t>(std::max(h.channels, 0));
             budget.reserve(static_cast<std::uint64_t>(std::max(h.width, 0)) *
                                static_cast<std::uint64_t>(std::max(h.height, 0)) * channels * sizeof(float),

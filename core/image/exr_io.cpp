@@ -8,7 +8,6 @@
 #include <cstring>
 
 #include "image/atomic_file.h"
-#include "image/exr_header_scan.h"
 #include "image/exr_openexr.h"
 #include "image/oiio_module.h"
 #include "image/preview.h"
@@ -42,13 +41,11 @@ void check_regular_file(const fs::path& path) {
         fail_file<ImageIoError>(path, S_ISDIR(st.st_mode) ? "is a directory" : "is not a regular file");
 }
 
-OpenExrFile read_openexr_within(const fs::path& path, std::uint64_t max_pixel_bytes) {
-    // Before OpenEXR allocates what the header's attributes claim (image/exr_header_scan.h).
-    if (const auto overclaim = exr_header_overclaim(path))
-        fail_file<ImageIoError>(path, "cannot read as OpenEXR: " + *overclaim);
+OpenExrFile read_openexr_within(const fs::path& path, std::uint64_t max_pixel_bytes,
+                                std::uint64_t max_header_bytes) {
     OpenExrHeader h;
     try {
-        h = read_openexr_header(path);
+        h = read_openexr_header(path, max_header_bytes);
     } catch (const std::exception& e) {
         fail_file<ImageIoError>(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
@@ -100,8 +97,13 @@ const ImageAttribute* ImageFile::find(const std::string& name) const noexcept {
 }
 
 ImageFile read_exr(const fs::path& path, std::uint64_t max_pixel_bytes) {
+    return read_exr(path, max_pixel_bytes, max_pixel_bytes);
+}
+
+ImageFile read_exr(const fs::path& path, std::uint64_t max_pixel_bytes, std::uint64_t max_header_bytes) {
     detail::check_regular_file(path);
-    if (detail::has_exr_magic(path)) return detail::read_openexr_within(path, max_pixel_bytes).file;
+    if (detail::has_exr_magic(path))
+        return detail::read_openexr_within(path, max_pixel_bytes, max_header_bytes).file;
     // Not OpenEXR: any other format goes through the OpenImageIO module, whose decoder
     // allocates before the size is known; the size is checked on the result.
     detail::DecodedImage d;

@@ -63,9 +63,13 @@ struct ImageFile {
 /// Reads the first subimage of an EXR (or any format OpenImageIO reads) as float. EXR
 /// channels come in exr_openexr.h's order (R, G, B, A first in each layer). Throws ImageIoError naming the file on any failure:
 /// not a regular file, or a header whose pixels (width x height x channels floats) exceed
-/// `max_pixel_bytes` (checked before they are allocated).
+/// `max_pixel_bytes` (checked before they are allocated), or an EXR header whose claims
+/// (attribute values, offset tables, chunk buffers: image/exr_header_scan.h) exceed the file
+/// or `max_header_bytes` (checked before OpenEXR reads the header; by default the pixel limit).
 ImageFile read_exr(const std::filesystem::path& path,
                    std::uint64_t max_pixel_bytes = ~std::uint64_t{0});
+ImageFile read_exr(const std::filesystem::path& path, std::uint64_t max_pixel_bytes,
+                   std::uint64_t max_header_bytes);
 
 /// Writes an 8-bit PNG for people to look at: the R, G, B channels (or the first three;
 /// a one-channel image is shown as grey), clamped to [0, 1] (NaN as 0) and encoded with

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "image/exr_header_scan.h"
+
 namespace tripla::detail {
 namespace {
 
@@ -140,7 +142,9 @@ std::vector<unsigned char> encode_openexr(const Image& image, std::span<const Im
     return bytes;
 }
 
-OpenExrHeader read_openexr_header(const fs::path& path) {
+OpenExrHeader read_openexr_header(const fs::path& path, std::uint64_t max_header_bytes) {
+    // Before OpenEXR allocates what the header claims.
+    if (const auto overclaim = exr_header_overclaim(path, max_header_bytes)) throw std::runtime_error(*overclaim);
     Imf::InputFile in(path.c_str());
     const Imf::Header& header = in.header();
     const Imath::Box2i data = header.dataWindow();

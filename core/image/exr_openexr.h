@@ -37,14 +37,16 @@ std::vector<unsigned char> encode_openexr(const Image& image, std::span<const Im
                                           ExrPixelType pixel_type, const ExrPlacement& placement);
 
 /// What a file's header claims, read before any pixel is allocated (a 240 KB file can claim
-/// 30000 x 30000 x 4 channels).
+/// 30000 x 30000 x 4 channels). Before OpenEXR reads the header, what it would allocate for
+/// it is checked against the file and `max_header_bytes` (image/exr_header_scan.h); the
+/// reason is thrown like OpenEXR's own errors.
 struct OpenExrHeader {
     long long width = 0, height = 0;
     int channels = 0;
     ExrPlacement placement;
     int display_x = 0, display_y = 0;
 };
-OpenExrHeader read_openexr_header(const std::filesystem::path& path);
+OpenExrHeader read_openexr_header(const std::filesystem::path& path, std::uint64_t max_header_bytes);
 
 
 struct OpenExrFile {
@@ -60,7 +62,9 @@ OpenExrFile read_openexr(const std::filesystem::path& path);
 void check_image_shape(const std::filesystem::path& path, const Image& image);
 /// Not a regular file (a FIFO, device or directory would block or stream forever).
 void check_regular_file(const std::filesystem::path& path);
-/// read_openexr, after the header's pixel bytes were checked against `max_pixel_bytes`.
-OpenExrFile read_openexr_within(const std::filesystem::path& path, std::uint64_t max_pixel_bytes);
+/// read_openexr, after the header's claims were checked against `max_header_bytes` and its
+/// pixel bytes against `max_pixel_bytes`.
+OpenExrFile read_openexr_within(const std::filesystem::path& path, std::uint64_t max_pixel_bytes,
+                                std::uint64_t max_header_bytes);
 
 }  // namespace tripla::detail

@@ -35,12 +35,12 @@ void write_exr_window(const fs::path& path, const Image& image, const ExrWindow&
     write_file_atomically(path, encode_exr_window(path, image, window, metadata), overwrite);
 }
 
-ExrHeader read_exr_header(const fs::path& path) {
+ExrHeader read_exr_header(const fs::path& path, std::uint64_t max_header_bytes) {
     detail::check_regular_file(path);
     if (!detail::has_exr_magic(path)) fail_file<ImageIoError>(path, "not an OpenEXR file");
     detail::OpenExrHeader exr;
     try {
-        exr = detail::read_openexr_header(path);
+        exr = detail::read_openexr_header(path, max_header_bytes);
     } catch (const std::exception& e) {
         fail_file<ImageIoError>(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
@@ -55,7 +55,7 @@ ExrHeader read_exr_header(const fs::path& path) {
 WindowedImageFile read_exr_window(const fs::path& path, std::uint64_t max_pixel_bytes) {
     detail::check_regular_file(path);
     if (!detail::has_exr_magic(path)) fail_file<ImageIoError>(path, "not an OpenEXR file");
-    detail::OpenExrFile exr = detail::read_openexr_within(path, max_pixel_bytes);
+    detail::OpenExrFile exr = detail::read_openexr_within(path, max_pixel_bytes, max_pixel_bytes);
     if (exr.display_x != 0 || exr.display_y != 0)
         fail_file<ImageIoError>(path, "the display window does not start at (0, 0)");
     WindowedImageFile f;

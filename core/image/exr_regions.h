@@ -48,8 +48,10 @@ struct ExrHeader {
     ExrWindow window;
 };
 
-/// Throws ImageIoError naming the file when it is not a regular file or not an image.
-ExrHeader read_exr_header(const std::filesystem::path& path);
+/// Throws ImageIoError naming the file when it is not a regular file or not an image, or
+/// when what OpenEXR would allocate for its header exceeds the file or `max_header_bytes`
+/// (image/exr_header_scan.h).
+ExrHeader read_exr_header(const std::filesystem::path& path, std::uint64_t max_header_bytes);
 
 /// Reads the first subimage with its window. Throws ImageIoError naming the file (also when
 /// its pixels would exceed `max_pixel_bytes`, see read_exr).

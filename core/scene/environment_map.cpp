@@ -49,11 +49,16 @@ std::string texels_label(const fs::path& path, long long width, long long height
            " texels)";
 }
 
-/// OpenEXR through OpenEXR itself: the header first, for the budget.
+std::uint64_t budget_room(const MemoryBudget& budget) {
+    return budget.limit() > budget.used() ? budget.limit() - budget.used() : 0;
+}
+
+/// OpenEXR through OpenEXR itself: the header first, for the budget. What OpenEXR allocates
+/// for the header (image/exr_header_scan.h) must fit in what is left of the budget.
 Image read_exr_map(const fs::path& path, MemoryBudget& budget, std::uint64_t& temporary) {
     detail::OpenExrHeader h;
     try {
-        h = detail::read_openexr_header(path);
+        h = detail::read_openexr_header(path, budget_room(budget));
     } catch (const std::exception& e) {
         fail_file(path, std::string("cannot read as OpenEXR: ") + e.what());
     }
@@ -63,7 +68,7 @@ Image read_exr_map(const fs::path& path, MemoryBudget& budget, std::uint64_t& te
                                                         static_cast<std::uint64_t>(h.height)),
                    texels_label(path, h.width, h.height));
     try {
-        return read_exr(path, temporary).image;
+        return read_exr(path, temporary, budget_room(budget)).image;
     } catch (const ImageIoError& e) {
         throw SceneError(e.what());  // already "<path>: <reason>"
     }

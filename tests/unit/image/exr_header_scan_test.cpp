@@ -17,6 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr std::uint64_t kNoLimit = ~std::uint64_t{0};
+
 class ExrHeaderScan : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -58,15 +60,15 @@ protected:
 };
 
 TEST_F(ExrHeaderScan, ValidFilesPass) {
-    EXPECT_EQ(exr_header_overclaim(write_valid("a render")), std::nullopt);
-    EXPECT_EQ(exr_header_overclaim(write_valid(std::string(100000, 'x'))), std::nullopt);
+    EXPECT_EQ(exr_header_overclaim(write_valid("a render"), kNoLimit), std::nullopt);
+    EXPECT_EQ(exr_header_overclaim(write_valid(std::string(100000, 'x')), kNoLimit), std::nullopt);
 }
 
 TEST_F(ExrHeaderScan, AnAttributeClaimingMoreThanTheFileIsNamed) {
     const std::string valid = bytes_of(write_valid("a render"));
     // 2 GB claimed by a file of a few hundred bytes: OpenEXR 3.1 would resize a string to it.
     const fs::path p = write_bytes("claims.exr", with_size(valid, "note", "string", 0x7ff00000));
-    const auto reason = exr_header_overclaim(p);
+    const auto reason = exr_header_overclaim(p, kNoLimit);
     ASSERT_TRUE(reason.has_value());
     EXPECT_NE(reason->find("'note' (string) claims 2146435072 bytes"), std::string::npos) << *reason;
     // The reader refuses it with the file's name, before reading any value.
@@ -83,20 +85,20 @@ TEST_F(ExrHeaderScan, AnAttributeClaimingMoreThanTheFileIsNamed) {
 
 TEST_F(ExrHeaderScan, NegativeAndOneByteTooLargeSizesAreRefused) {
     const std::string valid = bytes_of(write_valid("abcd"));
-    EXPECT_TRUE(exr_header_overclaim(write_bytes("neg.exr", with_size(valid, "note", "string", -1))));
+    EXPECT_TRUE(exr_header_overclaim(write_bytes("neg.exr", with_size(valid, "note", "string", -1)), kNoLimit));
     // Exactly the bytes left after the size field passes; one more does not.
     const std::string key = std::string("note") + '\0' + "string" + '\0';
     const auto left = static_cast<std::int32_t>(valid.size() - (valid.find(key) + key.size() + 4));
-    EXPECT_EQ(exr_header_overclaim(write_bytes("fits.exr", with_size(valid, "note", "string", left))),
+    EXPECT_EQ(exr_header_overclaim(write_bytes("fits.exr", with_size(valid, "note", "string", left)), kNoLimit),
               std::nullopt);
-    EXPECT_TRUE(exr_header_overclaim(write_bytes("over.exr", with_size(valid, "note", "string", left + 1))));
+    EXPECT_TRUE(exr_header_overclaim(write_bytes("over.exr", with_size(valid, "note", "string", left + 1)), kNoLimit));
 }
 
 TEST_F(ExrHeaderScan, NonExrAndTruncatedInputIsLeftToOpenExr) {
-    EXPECT_EQ(exr_header_overclaim(write_bytes("text.exr", "not an image")), std::nullopt);
+    EXPECT_EQ(exr_header_overclaim(write_bytes("text.exr", "not an image"), kNoLimit), std::nullopt);
     const std::string valid = bytes_of(write_valid("a render"));
-    EXPECT_EQ(exr_header_overclaim(write_bytes("cut.exr", valid.substr(0, 20))), std::nullopt);
-    EXPECT_EQ(exr_header_overclaim(dir_ / "missing.exr"), std::nullopt);
+    EXPECT_EQ(exr_header_overclaim(write_bytes("cut.exr", valid.substr(0, 20)), kNoLimit), std::nullopt);
+    EXPECT_EQ(exr_header_overclaim(dir_ / "missing.exr", kNoLimit), std::nullopt);
 }
 
 }  // namespace
