@@ -16,6 +16,9 @@ packages=(
     # (the sanitize-ci preset: the test suite under ASan + UBSan, and the fuzz targets;
     # tests/fuzz/README.md). About 40 MB of packages (apt-cache show).
     clang-14 libclang-rt-14-dev
+    # GNU time: /usr/bin/time -v measures the peak RSS of the memory tests
+    # (tests/hostile/memory_test.sh).
+    time
 )
 # --fuzz: also clang-format-14 (the committed .clang-format); clang 14 itself is installed
 # always now. Not needed to build or test, so CI does without it.

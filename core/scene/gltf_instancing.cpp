@@ -133,6 +133,15 @@ void add_mesh_draws(GltfContext& cx, const std::vector<MeshDraw>& draws) {
     constexpr std::uint32_t no_prototype = 0xFFFFFFFFu;
     std::vector<std::uint32_t> prototype_of(m.meshes.size(), no_prototype);
     std::vector<Mat4d> instance_world;  // the double transforms, for the world bounds
+    // Every instance before any is built: its record (counted twice, a margin) and, until
+    // the bounds are taken, its double matrix; the vectors are reserved at once, so that
+    // they do not grow by doubling.
+    std::uint64_t instanced_draws = 0;
+    for (const MeshDraw& d : draws) instanced_draws += instanced[static_cast<std::size_t>(d.mesh)];
+    cx.budget->reserve(instanced_draws * (2 * sizeof(MeshInstance) + sizeof(Mat4d)),
+                       std::to_string(instanced_draws) + " node instances");
+    s.instances.reserve(instanced_draws);
+    instance_world.reserve(instanced_draws);
     for (const MeshDraw& d : draws) {
         ++cx.draw;
         const auto mi = static_cast<std::size_t>(d.mesh);
@@ -146,9 +155,6 @@ void add_mesh_draws(GltfContext& cx, const std::vector<MeshDraw>& draws) {
             prototype_of[mi] = static_cast<std::uint32_t>(s.prototypes.size());
             s.prototypes.push_back({0, 0, static_cast<std::uint32_t>(mi)});
         }
-        cx.budget->reserve(2 * sizeof(MeshInstance) + sizeof(Mat4d),
-                           "node instance " + std::to_string(s.instances.size()) + " of mesh " +
-                               std::to_string(mi));
         s.instances.push_back(*inst);
         s.instances.back().prototype = prototype_of[mi];
         instance_world.push_back(d.world_from_object);
@@ -156,7 +162,7 @@ void add_mesh_draws(GltfContext& cx, const std::vector<MeshDraw>& draws) {
     }
     s.drawn_triangle_count = s.triangles.size();
     add_instance_bounds(s, add_prototypes(cx), instance_world);
-    cx.budget->release(s.instances.size() * sizeof(Mat4d));
+    cx.budget->release(instanced_draws * sizeof(Mat4d));
 }
 
 }  // namespace tripla::detail

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tiny_gltf.h>
 
 #include "io/scene_error.h"
 
@@ -13,6 +14,29 @@ namespace tripla::detail {
 namespace {
 
 using nlohmann::json;
+
+// Peak bytes per parsed value while tinygltf loads the document, measured with tripla --info
+// on the Cornell box with N values of one kind in an array in the root's `extras` (peak RSS
+// from /usr/bin/time -v, minus that of the Cornell box alone and the file's size, divided by
+// N; g++ 12, glibc 2.36, nlohmann-json 3.11.2, tinygltf 2.7 on Debian 12, 2-core AMD EPYC
+// guest). N = 10^6: a number 215-217 B (0 or 0.5), the string "a" 261 B and a 32-character
+// one 388 B (4.1 B per character; 3.0 for 10^3 strings of 10^4), a member "k123456": 0 in one
+// object 373 B. N = 5 x 10^5: [0] 434 B, [0,1] 610 B, [[[[0]]]] 1105 B, {"a":0} 593 B,
+// {"a":0,"b":1} 913 B, {"name":"node"} 642 B: a non-empty array about 180-220 B, an object
+// about 270 B, a member in a small object about 105-160 B. That is nlohmann::json's node and
+// its container's slot (16 B each, vectors grown by doubling), tinygltf's tinygltf::Value of
+// it (152 B) and their heap blocks: the two trees are alive together while tinygltf converts
+// `extras`. Rounded up, with 5 B per character of strings and keys. Mixed documents peaked at
+// 0.80-0.85 of the estimated load (file included; {"a":[0,"x"],"bb":{"c":true}} x 3 x 10^5,
+// [[0.25,1],[2,3]] x 3 x 10^5, 3 x 10^5 members with 22-character keys and 34-character values).
+constexpr std::uint64_t kScalarBytes = 224;
+constexpr std::uint64_t kStringBytes = 264;
+constexpr std::uint64_t kMemberBytes = 160;
+constexpr std::uint64_t kContainerBytes = 288;
+constexpr std::uint64_t kBytesPerCharacter = 5;
+// tinygltf appends each array's structs to its model's vectors (emplace_back): at most twice
+// the final size is resident, when a vector moves into its doubled block.
+constexpr std::uint64_t kVectorGrowth = 2;
 
 enum class Kind { integer, number, string, boolean, object, array };
 
@@ -182,26 +206,58 @@ void check_material(const json& m, const std::string& p) {
 
 // Throws when arrays and objects nest deeper than kMaxJsonDepth. Brackets inside strings
 // do not count; the scan ignores everything else, so invalid JSON is left to the parser.
-void check_depth(std::span<const unsigned char> text) {
+// Counts what the parsed document will hold (JsonCounts), for its memory estimate.
+JsonCounts scan_json(std::span<const unsigned char> text) {
+    JsonCounts n;
     int depth = 0;
     bool in_string = false, escaped = false;
+    // A string just closed: a key when a ':' follows, else a value.
+    bool string_closed = false;
+    std::uint64_t string_bytes = 0;
     for (std::size_t i = 0; i < text.size(); ++i) {
         const unsigned char c = text[i];
         if (in_string) {
             if (escaped) escaped = false;
             else if (c == '\\') escaped = true;
-            else if (c == '"') in_string = false;
-        } else if (c == '"') {
+            else if (c == '"') in_string = false, string_closed = true;
+            else ++string_bytes;
+            continue;
+        }
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r') continue;
+        if (string_closed) {
+            string_closed = false;
+            if (c == ':') {
+                ++n.members;
+                n.key_bytes += string_bytes;
+            } else {
+                ++n.strings;
+                n.string_bytes += string_bytes;
+            }
+        }
+        if (c == '"') {
             in_string = true;
+            string_bytes = 0;
         } else if (c == '[' || c == '{') {
+            ++n.containers;
             if (++depth > kMaxJsonDepth)
                 throw SceneError("JSON nests arrays/objects deeper than " +
                                  std::to_string(kMaxJsonDepth) + " levels (at byte " +
                                  std::to_string(i) + "); refused before parsing");
         } else if (c == ']' || c == '}') {
             --depth;
+        } else if (c != ',' && c != ':') {
+            // The first character of a number, true, false or null.
+            const unsigned char before = i > 0 ? text[i - 1] : ',';
+            if (!(before == '-' || before == '+' || before == '.' || (before >= '0' && before <= '9') ||
+                  (before >= 'a' && before <= 'z') || (before >= 'A' && before <= 'Z')))
+                ++n.scalars;
         }
     }
+    if (string_closed) {
+        ++n.strings;
+        n.string_bytes += string_bytes;
+    }
+    return n;
 }
 
 // An external URI must be relative to the .gltf (tinygltf would join an absolute one onto
@@ -343,9 +399,65 @@ void check_document(const json& d) {
         });
 }
 
+// tinygltf's structs for the document's arrays, without what their members hold (counted in
+// the document's bytes); fails naming the array that crosses the budget.
+void reserve_model(const json& doc, MemoryBudget& budget) {
+    const auto count = [&](const char* key) -> std::uint64_t {
+        const json* v = member(doc, key);
+        return v && v->is_array() ? v->size() : 0;
+    };
+    std::uint64_t primitives = 0;
+    if (const json* meshes = member(doc, "meshes"); meshes && meshes->is_array())
+        for (const json& m : *meshes)
+            if (const json* p = m.is_object() ? member(m, "primitives") : nullptr; p && p->is_array())
+                primitives += p->size();
+    struct Array {
+        const char* name;
+        std::uint64_t count;
+        std::size_t struct_bytes;
+    };
+    const Array arrays[] = {
+        {"nodes", count("nodes"), sizeof(tinygltf::Node)},
+        {"meshes", count("meshes"), sizeof(tinygltf::Mesh)},
+        {"mesh primitives", primitives, sizeof(tinygltf::Primitive)},
+        {"accessors", count("accessors"), sizeof(tinygltf::Accessor)},
+        {"bufferViews", count("bufferViews"), sizeof(tinygltf::BufferView)},
+        {"buffers", count("buffers"), sizeof(tinygltf::Buffer)},
+        {"materials", count("materials"), sizeof(tinygltf::Material)},
+        {"textures", count("textures"), sizeof(tinygltf::Texture)},
+        {"images", count("images"), sizeof(tinygltf::Image)},
+        {"samplers", count("samplers"), sizeof(tinygltf::Sampler)},
+        {"cameras", count("cameras"), sizeof(tinygltf::Camera)},
+        {"scenes", count("scenes"), sizeof(tinygltf::Scene)},
+        {"skins", count("skins"), sizeof(tinygltf::Skin)},
+        {"animations", count("animations"), sizeof(tinygltf::Animation)},
+    };
+    for (const Array& a : arrays)
+        if (a.count > 0)
+            budget.reserve(a.count * a.struct_bytes * kVectorGrowth,
+                           "tinygltf's " + std::to_string(a.count) + " " + a.name + " (" +
+                               std::to_string(a.struct_bytes) + " B each)");
+}
+
 }  // namespace
 
-void check_gltf_json(std::span<const unsigned char> bytes) {
+std::uint64_t json_document_bytes(const JsonCounts& n) noexcept {
+    const auto add = [](std::uint64_t a, std::uint64_t b) {
+        std::uint64_t r = 0;
+        return __builtin_add_overflow(a, b, &r) ? ~std::uint64_t{0} : r;
+    };
+    const auto mul = [](std::uint64_t a, std::uint64_t b) {
+        std::uint64_t r = 0;
+        return __builtin_mul_overflow(a, b, &r) ? ~std::uint64_t{0} : r;
+    };
+    std::uint64_t b = mul(n.scalars, kScalarBytes);
+    b = add(b, mul(n.strings, kStringBytes));
+    b = add(b, mul(n.members, kMemberBytes));
+    b = add(b, mul(n.containers, kContainerBytes));
+    return add(b, mul(add(n.string_bytes, n.key_bytes), kBytesPerCharacter));
+}
+
+void check_gltf_json(std::span<const unsigned char> bytes, MemoryBudget& budget) {
     std::span<const unsigned char> text = bytes;
     if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
         if (bytes.size() >= 8) {
@@ -365,7 +477,10 @@ void check_gltf_json(std::span<const unsigned char> bytes) {
         if (type != 0x4E4F534Au || length > bytes.size() - 20) return;
         text = bytes.subspan(20, length);
     }
-    check_depth(text);
+    const JsonCounts counts = scan_json(text);
+    budget.reserve(json_document_bytes(counts),
+                   "the parsed JSON (" + std::to_string(counts.scalars + counts.strings + counts.containers) +
+                       " values, " + std::to_string(counts.members) + " object members)");
     json doc;
     try {
         doc = json::parse(text.begin(), text.end());
@@ -373,6 +488,7 @@ void check_gltf_json(std::span<const unsigned char> bytes) {
         throw SceneError(std::string("invalid JSON: ") + e.what());
     }
     check_document(doc);
+    reserve_model(doc, budget);
 }
 
 }  // namespace tripla::detail

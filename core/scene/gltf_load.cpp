@@ -139,7 +139,7 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
     try {
         if (bytes.size() > std::numeric_limits<unsigned int>::max())
             detail::fail("larger than 4 GiB, which tinygltf cannot read");
-        detail::check_gltf_json(bytes);
+        detail::check_gltf_json(bytes, budget);
         detail::FileReads reads;
         reads.options = &options;
         reads.budget = &budget;

@@ -194,7 +194,18 @@ void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws) 
         int node;
         Mat4d world_from_parent;
     };
+    // Before the walk (tinygltf's nodes are counted with the document, gltf_json_check.h):
+    // its stack and the draws hold up to one entry per node of a valid graph, reserved at
+    // once so that they do not grow by doubling. A node listed twice fails when popped.
+    std::uint64_t mesh_nodes = 0;
+    for (const tinygltf::Node& n : m.nodes) mesh_nodes += n.mesh != -1;
+    const std::uint64_t stack_bytes = node_count * sizeof(Item);
+    cx.budget->reserve(stack_bytes + mesh_nodes * sizeof(MeshDraw) + node_count / 8,
+                       "the walk of " + std::to_string(node_count) + " nodes (" +
+                           std::to_string(mesh_nodes) + " drawing a mesh)");
     std::vector<Item> stack;
+    stack.reserve(node_count);
+    draws.reserve(mesh_nodes);
     const auto push_children = [&](const std::vector<int>& children, const Mat4d& world,
                                    const std::string& owner) {
         for (auto it = children.rbegin(); it != children.rend(); ++it) {
@@ -234,6 +245,7 @@ void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws) 
         }
         push_children(n.children, world, what);
     }
+    cx.budget->release(stack_bytes);
 }
 
 }  // namespace tripla::detail

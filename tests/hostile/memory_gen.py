@@ -57,17 +57,18 @@ def main():
             f.write(head[:cut])
             f.seek(size, os.SEEK_CUR)
             f.write(head[cut:])
-    elif case == "json_ten_million_zeros":
-        # 20 MB of JSON: 10 million zeros in the root's extras.
-        path = os.path.join(out, "zeros.gltf")
+    elif case.startswith("json_zeros_"):
+        # json_zeros_N: N zeros in the root's extras (10^7: 20 MB of JSON).
+        n = int(case[len("json_zeros_"):])
+        path = os.path.join(out, "zeros_%d.gltf" % n)
         text = json.dumps(doc)
         assert text.endswith("}")
         with open(path, "w") as f:
-            f.write(text[:-1] + ', "extras": [' + "0," * (10**7 - 1) + "0]}")
-    elif case == "million_nodes":
-        # One million nodes drawing the (not emitting) floor mesh.
-        path = os.path.join(out, "nodes.gltf")
-        n = 10**6
+            f.write(text[:-1] + ', "extras": [' + "0," * (n - 1) + "0]}")
+    elif case.startswith("nodes_"):
+        # nodes_N: N nodes drawing the (not emitting) floor mesh, all in the scene's list.
+        n = int(case[len("nodes_"):])
+        path = os.path.join(out, "nodes_%d.gltf" % n)
         doc["nodes"] = []
         doc.pop("cameras", None)
         doc["scenes"] = [{"nodes": []}]

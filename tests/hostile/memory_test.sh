@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Memory past --max-memory (items 05-07) and legitimate scenes under the default budget (rule),
+# one ctest entry per item (tripla_hostile3_memory_NN_<name>, tests/hostile/memory.cmake).
+# Inputs come from memory_gen.py. Every hostile case runs under /usr/bin/time -v and asserts
+# the exit code, one line on stderr naming the file and the reason, and a peak RSS within
+# --max-memory plus the allowance (ALLOWANCE_MIB, tests/hostile/memory.cmake).
+# Usage: memory_test.sh ITEM TRIPLA SCENES_DIR ALLOWANCE_MIB
+set -u
+item=$1
+tripla=$2
+scenes=$3
+allowance_mib=$4
+. "$(dirname "$0")/../app/check_lib.sh"
+gen() { python3 "$(dirname "$0")/memory_gen.py" "$1" "$scenes/cornell-box.gltf" "$work"; }
+cornell=$scenes/cornell-box.gltf
+out=$work/out.d
+mkdir "$out"
+fast=(--spp 1 --width 16)
+
+# bounded WANT_EXIT TEXT BUDGET_MIB ARGS...: runs tripla with --max-memory BUDGET_MIB under
+# /usr/bin/time -v; checks the exit code, that TEXT is on stderr, that a refusal (exit 1) is
+# one line, and the peak RSS. `timeout` turns a hang into exit 124.
+bounded() {
+    local want=$1 text=$2 budget=$3
+    shift 3
+    checks=$((checks + 1))
+    timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" /usr/bin/time -v -o "$work/time" \
+        "$tripla" "$@" --max-memory "${budget}M" >"$work/out" 2>"$work/err"
+    local got=$?
+    if [ "$got" -ne "$want" ] || ! grep -qF -- "$text" "$work/err" "$work/out"; then
+        fail "$* --max-memory ${budget}M -> exit $got (want $want, text '$text'), output:"
+        cat "$work/err" "$work/out"
+        return
+    fi
+    if [ "$want" -eq 1 ] && [ "$(wc -l <"$work/err")" -ne 1 ]; then
+        fail "$*: the refusal is not one line:"
+        cat "$work/err"
+    fi
+    local rss_kib limit_kib
+    rss_kib=$(sed -n 's/^\s*Maximum resident set size (kbytes): //p' "$work/time")
+    limit_kib=$(((budget + allowance_mib) * 1024))
+    if [ -z "$rss_kib" ] || [ "$rss_kib" -gt "$limit_kib" ]; then
+        fail "$* --max-memory ${budget}M: peak RSS ${rss_kib:-?} KiB, over ${budget} MiB + the ${allowance_mib} MiB allowance"
+    fi
+}
+no_outputs() { check "files left in $out: $(ls -A "$out")" test -z "$(ls -A "$out")"; }
+
+case $item in
+05)  # An EXR header that claims gigabytes: refused before OpenEXR allocates them.
+    f=$(gen exr_string_claims_2g)
+    claim="claims_2g.exr: cannot read as OpenEXR: header attribute 'comment' (string) claims 2147483647 bytes, but only"
+    bounded 1 "$claim" 100 merge "$f" -o "$out/m.exr"
+    bounded 1 "$claim" 100 "$cornell" --env "$f" -o "$out/e.exr" "${fast[@]}"
+    no_outputs
+    # 150 MiB that the file does hold, over a 100 MiB budget (a sparse file).
+    f=$(gen exr_string_holds_150m)
+    bounded 1 "holds_150m.exr: cannot read as OpenEXR: header attribute 'comment' (string) claims 150 MiB, bringing what the header makes OpenEXR allocate to 150 MiB, over the memory limit of 100 MiB (--max-memory)" \
+        100 merge "$f" -o "$out/m.exr"
+    bounded 1 "holds_150m.exr: is 157287" 100 "$cornell" --env "$f" -o "$out/e.exr" "${fast[@]}"
+    no_outputs
+    # The same header check passes a valid part and a valid map at that budget.
+    bounded 0 "wrote" 100 "$cornell" -o "$out/part.exr" "${fast[@]}"
+    bounded 0 "wrote" 100 merge "$out/part.exr" -o "$out/m.exr"
+    bounded 0 "environment 16x16" 100 "$cornell" --env "$out/m.exr" -o "$out/e.exr" "${fast[@]}"
+    ;;
+06)  # 10 million zeros in `extras` (20 MB of JSON): the parse is estimated before it is built.
+    f=$(gen json_zeros_10000000)
+    bounded 1 "zeros_10000000.gltf: the parsed JSON (10000508 values, 342 object members) needs an estimated 2.09 GiB" \
+        100 --info "$f"
+    bounded 1 "zeros_10000000.gltf: the parsed JSON" 100 "$f" -o "$out/z.exr" "${fast[@]}"
+    no_outputs
+    # A tenth of it loads with room for its estimate (about 215 MB of RSS for 219 MiB).
+    f=$(gen json_zeros_1000000)
+    bounded 1 "zeros_1000000.gltf: the parsed JSON (1000508 values, 342 object members) needs an estimated 214 MiB" \
+        200 --info "$f"
+    bounded 0 "triangles" 240 --info "$f"
+    ;;
+07)  # One million nodes drawing one mesh: estimated before tinygltf and the walk build them.
+    f=$(gen nodes_1000000)
+    bounded 1 "nodes_1000000.gltf: the parsed JSON (3000454 values, 1000314 object members) needs an estimated" \
+        200 --info "$f"
+    bounded 1 "nodes_1000000.gltf: " 200 "$f" -o "$out/n.exr" "${fast[@]}"
+    no_outputs
+    # A tenth of them loads and renders instanced with room for the estimate (221 MiB; about
+    # 98 MB of RSS).
+    f=$(gen nodes_100000)
+    bounded 1 "nodes_100000.gltf: tinygltf's 100000 nodes (456 B each) needs an estimated 87 MiB" 150 --info "$f"
+    bounded 0 "100000 instances of 1 meshes" 240 "$f" -o "$out/n.exr" "${fast[@]}"
+    ;;
+rule)  # Legitimate scenes load under the default budget, and render at a tight one.
+    for s in "$scenes"/*.gltf "$scenes"/blender/*.glb; do
+        expect_run 0 "triangles" timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" "$tripla" --info "$s"
+    done
+    bounded 0 "wrote" 64 "$cornell" -o "$out/c.exr" "${fast[@]}"
+    bounded 0 "wrote" 64 "$scenes/instanced.gltf" -o "$out/i.exr" "${fast[@]}"
+    ;;
+*)
+    echo "unknown item $item"
+    exit 2
+    ;;
+esac
+finish
