@@ -17,9 +17,9 @@ constexpr std::uint32_t multi_part_flag = 0x1000;
 // Attribute and type names hold at most 255 characters with the long-names flag (31
 // without): a longer run without NUL is malformed, for OpenEXR to report.
 constexpr int max_name_length = 255;
-// The values read to size the offset tables and buffers are small (a box2i is 16 bytes); a
-// channel list longer than this is left uncounted (OpenEXR reads it into fixed-size names).
-constexpr std::int32_t max_parsed_value = 1 << 20;
+// The values read to size the offset tables and buffers are small (a box2i is 16 bytes): a
+// longer `type` string is no part type OpenEXR knows.
+constexpr std::int64_t max_parsed_value = 1 << 10;
 // OpenEXR 3.1 keeps one line or tile buffer per decoding thread (one without a pool) and its
 // decompressor about two more of the same size (ImfScanLineInputFile.cpp, ImfZip.cpp).
 constexpr std::uint64_t chunk_buffers = 3;
@@ -130,15 +130,19 @@ void chunk_claims(const PartLayout& p, std::uint64_t& chunks, std::uint64_t& chu
     }
 }
 
-/// The parts of a value that OpenEXR sizes from the value itself; `value` holds its bytes.
+/// A stringvector's elements, which OpenEXR sizes from their own lengths; `value` holds its
+/// bytes (the preview, the other such type, is read from the stream).
 std::optional<std::string> check_value(const std::string& name, const std::string& type,
-                                       const std::vector<unsigned char>& value,
-                                       std::uint64_t& claimed) {
+                                       const std::vector<unsigned char>& value) {
     const std::string what = "header attribute '" + name + "' (" + type + ")";
     if (type == "stringvector") {
         // Elements of (int32 length, bytes); OpenEXR resizes each string to its length.
         std::size_t at = 0;
-        while (at + 4 <= value.size()) {
+        while (at < value.size()) {
+            // OpenEXR reads a length while any byte of the value is left, past its end too.
+            if (value.size() - at < 4)
+                return what + " ends in a partial element length (" + std::to_string(value.size() - at) +
+                       " bytes)";
             const std::int32_t length = i32_at(value.data() + at);
             at += 4;
             if (length < 0 || static_cast<std::uint64_t>(length) > value.size() - at)
@@ -146,17 +150,27 @@ std::optional<std::string> check_value(const std::string& name, const std::strin
                        std::to_string(value.size() - at) + " follow in the attribute";
             at += static_cast<std::size_t>(length);
         }
-    } else if (type == "preview" && value.size() >= 8) {
-        // Width and height, then 4 bytes per pixel; OpenEXR allocates the pixels first.
-        const std::uint64_t pixels = sat_mul(u32_at(value.data()), u32_at(value.data() + 4));
-        const std::uint64_t bytes = sat_mul(pixels, 4);
-        if (bytes > value.size() - 8)
-            return what + " claims " + std::to_string(u32_at(value.data())) + " x " +
-                   std::to_string(u32_at(value.data() + 4)) + " pixels (" + std::to_string(bytes) +
-                   " bytes), but the attribute holds " + std::to_string(value.size() - 8);
-        claimed = sat_add(claimed, bytes);
     }
     return std::nullopt;
+}
+
+/// The bytes OpenEXR 3.1 reads for a value of a fixed-size type, or 0 for any other type.
+/// Its readers (ImfHeader.cpp, Imf*Attribute.cpp) read what the type holds whatever the
+/// declared size says, so the next attribute starts where the value's reader stopped.
+std::int64_t fixed_value_bytes(const std::string& type) {
+    struct Fixed {
+        const char* type;
+        std::int64_t bytes;
+    };
+    static constexpr Fixed fixed[] = {
+        {"box2i", 16}, {"box2f", 16}, {"chromaticities", 32}, {"compression", 1}, {"deepImageState", 1},
+        {"double", 8}, {"envmap", 1}, {"float", 4}, {"int", 4}, {"keycode", 28}, {"lineOrder", 1},
+        {"m33f", 36}, {"m33d", 72}, {"m44f", 64}, {"m44d", 128}, {"rational", 8}, {"tiledesc", 9},
+        {"timecode", 8}, {"v2i", 8}, {"v2f", 8}, {"v2d", 16}, {"v3i", 12}, {"v3f", 12}, {"v3d", 24},
+    };
+    for (const Fixed& f : fixed)
+        if (type == f.type) return f.bytes;
+    return 0;
 }
 
 /// Records what `part` needs from the attributes that size its chunks.
@@ -177,22 +191,26 @@ void note_layout(const std::string& name, const std::string& type, const std::ve
     } else if (name == "type" && type == "string") {
         const std::string t(v.begin(), v.end());
         part.tiled = t == "tiledimage" || t == "deeptile";
-    } else if (name == "channels" && type == "chlist") {
-        // name NUL, int32 pixel type (0 uint, 1 half, 2 float), 12 more bytes; a final NUL.
-        std::size_t at = 0;
-        while (at < v.size() && v[at] != 0) {
-            while (at < v.size() && v[at] != 0) ++at;
-            at += 1;
-            if (at + 16 > v.size()) break;
-            part.bytes_per_pixel += i32_at(v.data() + at) == 1 ? 2 : 4;
-            at += 16;
-        }
     }
 }
 
 bool parsed(const std::string& name, const std::string& type) {
-    return type == "stringvector" || type == "preview" || name == "dataWindow" || name == "compression" ||
-           name == "tiles" || name == "type" || name == "channels";
+    return type == "stringvector" || name == "dataWindow" || name == "compression" || name == "tiles" ||
+           name == "type";
+}
+
+/// Reads a channel list as OpenEXR does, up to its empty name whatever the declared size;
+/// adds each channel's bytes per pixel to `part`. False where OpenEXR would fail.
+bool read_channels(std::istream& in, PartLayout& part) {
+    std::string channel;
+    unsigned char rest[16];
+    for (;;) {
+        if (!read_name(in, channel)) return false;
+        if (channel.empty()) return true;
+        // int32 pixel type (0 uint, 1 half, 2 float), pLinear, 3 reserved, x and y sampling.
+        if (!in.read(reinterpret_cast<char*>(rest), 16)) return false;
+        part.bytes_per_pixel += i32_at(rest) == 1 ? 2 : 4;
+    }
 }
 
 }  // namespace
@@ -236,17 +254,45 @@ std::optional<std::string> exr_header_overclaim(const std::filesystem::path& pat
             if (size < 0 || size > left)
                 return what + " claims " + std::to_string(size) + " bytes, but only " + std::to_string(left) +
                        " follow in the file";
-            claimed = sat_add(claimed, static_cast<std::uint64_t>(size));
+            const std::int64_t start = in.tellg();
+            if (type == "chlist") {
+                if (!read_channels(in, part)) return std::nullopt;
+                claimed = sat_add(claimed, static_cast<std::uint64_t>(static_cast<std::int64_t>(in.tellg()) - start));
+                if (claimed > max_bytes) return over_budget(claimed, what + " holds channels");
+                continue;
+            }
+            if (type == "preview") {
+                // Width and height, then 4 bytes per pixel: OpenEXR allocates the pixels from
+                // the first two before it reads them.
+                unsigned char wh[8];
+                if (!in.read(reinterpret_cast<char*>(wh), 8)) return std::nullopt;
+                const std::uint64_t bytes = sat_mul(sat_mul(u32_at(wh), u32_at(wh + 4)), 4);
+                if (bytes > static_cast<std::uint64_t>(std::max<std::int64_t>(left - 8, 0)))
+                    return what + " claims " + std::to_string(u32_at(wh)) + " x " + std::to_string(u32_at(wh + 4)) +
+                           " pixels (" + std::to_string(bytes) + " bytes), but only " +
+                           std::to_string(std::max<std::int64_t>(left - 8, 0)) + " follow in the file";
+                claimed = sat_add(claimed, sat_add(bytes, 8));
+                if (claimed > max_bytes) return over_budget(claimed, what + " claims " + format_bytes(bytes));
+                in.seekg(static_cast<std::streamoff>(bytes), std::ios::cur);
+                continue;
+            }
+            const std::int64_t fixed = fixed_value_bytes(type);
+            // floatvector reads whole floats; the other variable types read the declared size.
+            const std::int64_t consumed = fixed > 0 ? fixed : type == "floatvector" ? size - size % 4 : size;
+            if (consumed > left)
+                return what + " needs " + std::to_string(consumed) + " bytes, but only " + std::to_string(left) +
+                       " follow in the file";
+            claimed = sat_add(claimed, static_cast<std::uint64_t>(consumed));
             if (claimed > max_bytes)
-                return over_budget(claimed, what + " claims " + format_bytes(static_cast<std::uint64_t>(size)));
-            if (parsed(name, type) && size <= max_parsed_value) {
-                value.resize(static_cast<std::size_t>(size));
-                if (!in.read(reinterpret_cast<char*>(value.data()), size)) return std::nullopt;
-                if (auto why = check_value(name, type, value, claimed)) return why;
-                if (claimed > max_bytes) return over_budget(claimed, what + "'s pixels");
+                return over_budget(claimed, what + " claims " + format_bytes(static_cast<std::uint64_t>(consumed)));
+            // Every stringvector, whatever its size (it fits in the budget: checked above).
+            if (parsed(name, type) && (type == "stringvector" || consumed <= max_parsed_value)) {
+                value.resize(static_cast<std::size_t>(consumed));
+                if (!in.read(reinterpret_cast<char*>(value.data()), consumed)) return std::nullopt;
+                if (auto why = check_value(name, type, value)) return why;
                 note_layout(name, type, value, part);
             } else {
-                in.seekg(size, std::ios::cur);
+                in.seekg(consumed, std::ios::cur);
             }
         }
         if (!empty_header) {

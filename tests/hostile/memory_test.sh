@@ -62,6 +62,11 @@ case $item in
     bounded 0 "wrote" 100 "$cornell" -o "$out/part.exr" "${fast[@]}"
     bounded 0 "wrote" 100 merge "$out/part.exr" -o "$out/m.exr"
     bounded 0 "environment 16x16" 100 "$cornell" --env "$out/m.exr" -o "$out/e.exr" "${fast[@]}"
+    # Tiled, mipmapped, PIZ and multi-part files (OpenImageIO's, the fuzz target's seeds).
+    for m in tiled mip piz multi; do
+        bounded 0 "; environment " 100 "$cornell" --env "$scenes/../tests/fuzz/corpus/exr/$m.exr" -o "$out/e.exr" \
+            "${fast[@]}" --force
+    done
     ;;
 06)  # 10 million zeros in `extras` (20 MB of JSON): the parse is estimated before it is built.
     f=$(gen json_zeros_10000000)

@@ -101,5 +101,60 @@ TEST_F(ExrHeaderScan, NonExrAndTruncatedInputIsLeftToOpenExr) {
     EXPECT_EQ(exr_header_overclaim(dir_ / "missing.exr", kNoLimit), std::nullopt);
 }
 
+TEST_F(ExrHeaderScan, AttributesOverTheBudgetAreRefusedNamingIt) {
+    const fs::path p = write_valid(std::string(100000, 'x'));
+    EXPECT_EQ(exr_header_overclaim(p, 1 << 20), std::nullopt);
+    const auto reason = exr_header_overclaim(p, 50000);
+    ASSERT_TRUE(reason.has_value());
+    EXPECT_NE(reason->find("header attribute 'note' (string) claims 98 KiB, bringing what the header "
+                           "makes OpenEXR allocate to"),
+              std::string::npos)
+        << *reason;
+    EXPECT_NE(reason->find("over the memory limit of 49 KiB (--max-memory)"), std::string::npos) << *reason;
+}
+
+TEST_F(ExrHeaderScan, OffsetTablesLargerThanTheFileAreRefused) {
+    std::string bytes = bytes_of(write_valid("a render"));
+    // dataWindow (0, 0) - (1, 2^30 + 1): 2^26 + 1 chunks of 16 ZIP lines, a 512 MiB offset table.
+    const std::string key = std::string("dataWindow") + '\0' + "box2i" + '\0';
+    const std::size_t at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t y_max = at + key.size() + 4 + 12;
+    bytes[y_max + 3] = 0x40;
+    const auto reason = exr_header_overclaim(write_bytes("tall.exr", bytes), kNoLimit);
+    ASSERT_TRUE(reason.has_value());
+    EXPECT_NE(reason->find("header attribute 'dataWindow' gives offset tables of 67108865 chunks (536870920 "
+                           "bytes), but only"),
+              std::string::npos)
+        << *reason;
+}
+
+TEST_F(ExrHeaderScan, ClaimsInsideStringVectorsAndPreviewsAreRefused) {
+    const std::string valid = bytes_of(write_valid("a render"));
+    const auto with_attribute = [&](const std::string& name, const std::string& type, const std::string& value) {
+        const auto size = static_cast<std::uint32_t>(value.size());
+        std::string attribute = name + '\0' + type + '\0';
+        for (int i = 0; i < 4; ++i) attribute.push_back(static_cast<char>((size >> (8 * i)) & 0xffu));
+        return valid.substr(0, 8) + attribute + value + valid.substr(8);
+    };
+    // One element of 3 bytes passes; one claiming 2^31 - 1 bytes in a 12-byte value does not.
+    EXPECT_EQ(exr_header_overclaim(write_bytes("sv.exr", with_attribute("names", "stringvector",
+                                                                        std::string("\3\0\0\0abc", 7))),
+                                   kNoLimit),
+              std::nullopt);
+    const auto sv = exr_header_overclaim(
+        write_bytes("sv-claims.exr",
+                    with_attribute("names", "stringvector", std::string("\xff\xff\xff\x7f" "abcdefgh", 12))),
+        kNoLimit);
+    ASSERT_TRUE(sv.has_value());
+    EXPECT_NE(sv->find("'names' (stringvector) has an element claiming 2147483647 bytes"), std::string::npos) << *sv;
+    // A 65535 x 65535 preview (16 GiB of RGBA8) in 8 bytes.
+    const auto preview = exr_header_overclaim(
+        write_bytes("preview.exr", with_attribute("preview", "preview", std::string("\xff\xff\0\0\xff\xff\0\0", 8))),
+        kNoLimit);
+    ASSERT_TRUE(preview.has_value());
+    EXPECT_NE(preview->find("'preview' (preview) claims 65535 x 65535 pixels"), std::string::npos) << *preview;
+}
+
 }  // namespace
 }  // namespace tripla

@@ -289,8 +289,10 @@ TEST(GltfLoad, InstancesAreCountedInTheEstimate) {
     for (int i = 0; i < 100; ++i) g.root({{"mesh", mesh}, {"translation", {0, 0, i}}});
     const Scene one_budget = g.load();
     LoadOptions o;
-    // Room for fewer than 100 instances of two triangles: the walk must stop with the count.
-    o.max_memory_bytes = one_budget.estimated_bytes / 2;
+    // Room for fewer than 100 instances of two triangles (the parsed JSON, tinygltf's model
+    // and the walk take most of the estimate, reserved first): the copies must stop with the
+    // count.
+    o.max_memory_bytes = one_budget.estimated_bytes - 1;
     const std::string m = message_of(g, o);
     EXPECT_NE(m.find("(2 triangles, instance "), std::string::npos) << m;
     EXPECT_NE(m.find("over the memory limit"), std::string::npos) << m;
