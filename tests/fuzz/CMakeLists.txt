@@ -59,3 +59,9 @@ foreach(name gltf exr_part exr cli)
     # last they would leave one core idle for the third one's run.
     set_tests_properties(tripla_fuzz_${name} PROPERTIES LABELS fuzz TIMEOUT 300 COST 1000)
 endforeach()
+# ASan's quarantine holds up to 256 MiB of freed blocks by default, resident: over many
+# inputs it alone would exceed tripla_fuzz_exr's RSS limit (a 90 s run reached 471 MB, of
+# which 249 MB quarantined and 117 MB live). 32 MiB keeps use-after-free detection for
+# recent frees and the limit about the budget and the allowance (120 s: peak 316 MB).
+set_tests_properties(tripla_fuzz_exr PROPERTIES
+    ENVIRONMENT "ASAN_OPTIONS=intercept_tls_get_addr=0:quarantine_size_mb=32")

@@ -156,5 +156,28 @@ TEST_F(ExrHeaderScan, ClaimsInsideStringVectorsAndPreviewsAreRefused) {
     EXPECT_NE(preview->find("'preview' (preview) claims 65535 x 65535 pixels"), std::string::npos) << *preview;
 }
 
+TEST_F(ExrHeaderScan, ValuesEndWhereOpenExrStopsReadingThemNotAtTheirDeclaredSize) {
+    // OpenEXR reads a channel list up to its empty name: an attribute after it is read even
+    // when the list's declared size reaches past it (tripla_fuzz_exr's finding, input
+    // tests/fuzz/corpus/exr/opaque_claims_808mb_after_chlist.exr).
+    std::string bytes = bytes_of(write_valid("a render"));
+    const std::string key = std::string("channels") + '\0' + "chlist" + '\0';
+    const std::size_t at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t size_at = at + key.size();
+    std::uint32_t list = 0;
+    for (int i = 0; i < 4; ++i)
+        list |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[size_at + static_cast<std::size_t>(i)]))
+                << (8 * i);
+    std::string hidden = std::string("x") + '\0' + "opaquetype" + '\0';
+    for (const std::uint32_t v : {808583168u})
+        for (int i = 0; i < 4; ++i) hidden.push_back(static_cast<char>((v >> (8 * i)) & 0xffu));
+    bytes.insert(size_at + 4 + list, hidden);
+    const std::string grown = with_size(bytes, "channels", "chlist", static_cast<std::int32_t>(list + hidden.size()));
+    const auto reason = exr_header_overclaim(write_bytes("hidden.exr", grown), kNoLimit);
+    ASSERT_TRUE(reason.has_value());
+    EXPECT_NE(reason->find("header attribute 'x' (opaquetype) claims 808583168 bytes"), std::string::npos) << *reason;
+}
+
 }  // namespace
 }  // namespace tripla
