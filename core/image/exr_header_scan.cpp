@@ -60,11 +60,12 @@ std::uint64_t sat_mul(std::uint64_t a, std::uint64_t b) {
 }
 std::uint64_t ceil_div(std::uint64_t a, std::uint64_t b) { return a / b + (a % b != 0); }
 
-/// What one part's header says about its chunks.
+/// What one part's header says about its chunks. An attribute the header lacks keeps the
+/// value of OpenEXR's default Imf::Header, which the file's attributes overwrite: a 64 x 64
+/// data window and ZIP compression.
 struct PartLayout {
-    bool has_window = false;
-    std::int64_t width = 0, height = 0;
-    int compression = 0;
+    std::int64_t width = 64, height = 64;
+    int compression = 3;
     std::uint64_t bytes_per_pixel = 0;
     bool tiled = false;
     bool has_tiles = false;
@@ -103,7 +104,9 @@ std::uint64_t level_size(std::uint64_t size, int level, int rounding) {
 void chunk_claims(const PartLayout& p, std::uint64_t& chunks, std::uint64_t& chunk_bytes) {
     chunks = 0;
     chunk_bytes = 0;
-    if (!p.has_window || p.width <= 0 || p.height <= 0) return;  // OpenEXR refuses it
+    // A tile's buffers are sized by the tile, whatever the data window.
+    if (p.tiled && p.has_tiles) chunk_bytes = sat_mul(sat_mul(p.tile_x, p.tile_y), p.bytes_per_pixel);
+    if (p.width <= 0 || p.height <= 0) return;  // OpenEXR refuses it
     const auto w = static_cast<std::uint64_t>(p.width), h = static_cast<std::uint64_t>(p.height);
     if (!p.tiled) {
         const std::uint64_t lines = lines_per_chunk(p.compression);
@@ -112,7 +115,6 @@ void chunk_claims(const PartLayout& p, std::uint64_t& chunks, std::uint64_t& chu
         return;
     }
     if (!p.has_tiles || p.tile_x == 0 || p.tile_y == 0) return;  // OpenEXR refuses it
-    chunk_bytes = sat_mul(sat_mul(p.tile_x, p.tile_y), p.bytes_per_pixel);
     const auto tiles = [&](std::uint64_t lw, std::uint64_t lh) {
         return sat_mul(ceil_div(lw, p.tile_x), ceil_div(lh, p.tile_y));
     };
@@ -177,7 +179,6 @@ std::int64_t fixed_value_bytes(const std::string& type) {
 void note_layout(const std::string& name, const std::string& type, const std::vector<unsigned char>& v,
                  PartLayout& part) {
     if (name == "dataWindow" && type == "box2i" && v.size() == 16) {
-        part.has_window = true;
         part.width = std::int64_t{i32_at(v.data() + 8)} - i32_at(v.data()) + 1;
         part.height = std::int64_t{i32_at(v.data() + 12)} - i32_at(v.data() + 4) + 1;
     } else if (name == "compression" && type == "compression" && v.size() == 1) {
@@ -301,7 +302,8 @@ std::optional<std::string> exr_header_overclaim(const std::filesystem::path& pat
             chunks = sat_add(chunks, part_chunks);
             if (chunk_bytes >= largest_chunk) {
                 largest_chunk = chunk_bytes;
-                largest_chunk_part = multi_part ? " of part " + std::to_string(part_index) : "";
+                largest_chunk_part = std::string(part.tiled ? "'tiles'" : "'dataWindow'") + " and 'channels'" +
+                                     (multi_part ? " of part " + std::to_string(part_index) : "");
             }
         }
         // A single-part file has one header; a multi-part file ends with an empty one.
@@ -321,7 +323,7 @@ std::optional<std::string> exr_header_overclaim(const std::filesystem::path& pat
                                         format_bytes(table_bytes));
     claimed = sat_add(claimed, sat_mul(largest_chunk, chunk_buffers));
     if (claimed > max_bytes)
-        return over_budget(claimed, "header attributes 'dataWindow' and 'channels'" + largest_chunk_part +
+        return over_budget(claimed, "header attributes " + largest_chunk_part +
                                         " give chunks of " + format_bytes(largest_chunk) +
                                         " to decode");
     return std::nullopt;

@@ -179,5 +179,25 @@ TEST_F(ExrHeaderScan, ValuesEndWhereOpenExrStopsReadingThemNotAtTheirDeclaredSiz
     EXPECT_NE(reason->find("header attribute 'x' (opaquetype) claims 808583168 bytes"), std::string::npos) << *reason;
 }
 
+TEST_F(ExrHeaderScan, TileBuffersAreCountedWithoutADataWindow) {
+    // A tiled file without dataWindow (OpenEXR's default header gives 64 x 64) whose tiles are
+    // 16121864 x 8 half RGB pixels: OpenEXR allocates one tile's buffer, 774 MB, on opening
+    // it (tripla_fuzz_exr's finding, input tests/fuzz/corpus/exr/tile_buffer_774mb.exr).
+    std::string bytes = bytes_of(write_valid("a render"));
+    const std::size_t window = bytes.find(std::string("dataWindow") + '\0');
+    ASSERT_NE(window, std::string::npos);
+    bytes[window + 9] = 'X';
+    bytes[5] = static_cast<char>(bytes[5] | 0x02);  // the single-part tiled flag, 0x200
+    std::string tiles = std::string("tiles") + '\0' + "tiledesc" + '\0' + std::string("\x09\0\0\0", 4);
+    tiles += std::string("\x08\0\xf6\0\x08\0\0\0\0", 9);
+    bytes.insert(8, tiles);
+    bytes += std::string(64, '\0');  // room for the default window's 8 tile offsets
+    const fs::path p = write_bytes("tiles.exr", bytes);
+    const auto reason = exr_header_overclaim(p, std::uint64_t{64} << 20);
+    ASSERT_TRUE(reason.has_value());
+    EXPECT_NE(reason->find("header attributes 'tiles' and 'channels' give chunks of"), std::string::npos) << *reason;
+    EXPECT_EQ(exr_header_overclaim(p, kNoLimit), std::nullopt);
+}
+
 }  // namespace
 }  // namespace tripla
