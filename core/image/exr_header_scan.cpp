@@ -111,7 +111,8 @@ void chunk_claims(const PartLayout& p, std::uint64_t& chunks, std::uint64_t& chu
     if (!p.tiled) {
         const std::uint64_t lines = lines_per_chunk(p.compression);
         chunks = ceil_div(h, lines);
-        chunk_bytes = sat_mul(sat_mul(w, p.bytes_per_pixel), std::min(lines, h));
+        // OpenEXR sizes its buffers by the lines of a chunk, even past a shorter image.
+        chunk_bytes = sat_mul(sat_mul(w, p.bytes_per_pixel), lines);
         return;
     }
     if (!p.has_tiles || p.tile_x == 0 || p.tile_y == 0) return;  // OpenEXR refuses it

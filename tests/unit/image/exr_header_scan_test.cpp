@@ -199,5 +199,24 @@ TEST_F(ExrHeaderScan, TileBuffersAreCountedWithoutADataWindow) {
     EXPECT_EQ(exr_header_overclaim(p, kNoLimit), std::nullopt);
 }
 
+TEST_F(ExrHeaderScan, LineBuffersHoldAWholeChunkEvenInAShorterImage) {
+    // A data window 2^20 + 1 wide and 1 high, ZIP (16 lines per chunk): OpenEXR's buffers
+    // hold 16 lines of it, 192 MiB for RGB floats, though the image has one (tripla_fuzz_exr's
+    // finding, input tests/fuzz/corpus/exr/line_buffers_482mb.exr: PIZ, 327692 x 1).
+    std::string bytes = bytes_of(write_valid("a render"));
+    const std::string key = std::string("dataWindow") + '\0' + "box2i" + '\0';
+    const std::size_t at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t box = at + key.size() + 4;
+    const std::string wide("\0\0\0\0\0\0\0\0\0\0\x10\0\0\0\0\0", 16);  // (0, 0) - (2^20, 0)
+    bytes.replace(box, 16, wide);
+    const fs::path p = write_bytes("wide.exr", bytes);
+    const auto reason = exr_header_overclaim(p, std::uint64_t{64} << 20);
+    ASSERT_TRUE(reason.has_value());
+    EXPECT_NE(reason->find("header attributes 'dataWindow' and 'channels' give chunks of 192 MiB to decode"),
+              std::string::npos)
+        << *reason;
+}
+
 }  // namespace
 }  // namespace tripla
