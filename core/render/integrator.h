@@ -105,7 +105,7 @@ public:
         Spectrum L{}, throughput{1, 1, 1};
         float prev_bsdf_pdf = 0.0f;
         bool prev_delta = true;  // the camera vertex: emission seen directly counts in full
-        Vec3f prev_p{};
+        Vec3f prev_p{}, prev_n{};
         ++counters.camera_rays;
         // Mask cut-outs a ray may pass before it counts as stuck (each one is a surface).
         constexpr int max_pass_through = 64;
@@ -155,7 +155,7 @@ public:
                 if (prev_delta) {
                     L += throughput * emitted;
                 } else {
-                    const float light_pdf = lights_.pdf_area(tri, prev_p, sh.point.p, sh.ng);
+                    const float light_pdf = lights_.pdf_triangle(tri, prev_p, prev_n, sh.point.p, sh.ng);
                     L += throughput * emitted * power_heuristic(prev_bsdf_pdf, light_pdf);
                 }
             }
@@ -178,6 +178,7 @@ public:
             prev_bsdf_pdf = bs.pdf;
             prev_delta = bs.is_delta;
             prev_p = sh.point.p;
+            prev_n = sf.frame.z;  // what sample_lights passed the light sampler at this vertex
             if (depth >= 3) {
                 const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
                 if (timer.sample([&] { return sampler.get_1d(); }) >= survive) break;
@@ -219,7 +220,7 @@ private:
         const Vec2f u_select = timer.sample([&] { return sampler.get_2d(); });
         const Vec2f u_point = timer.sample([&] { return sampler.get_2d(); });
         LightSample ls;
-        if (lights_.empty() || !lights_.sample(sh.point.p, u_select, u_point, ls)) return;
+        if (lights_.empty() || !lights_.sample(sh.point.p, sf.frame.z, u_select, u_point, ls)) return;
         const Vec3f wi_local = sf.frame.to_local(ls.wi);
         if constexpr (bsdf_transmits<B>) {
             if (!geometry_agrees_with_shading(sf, ls.wi, wi_local.z)) return;

@@ -5,6 +5,7 @@
 
 #include "render/spot_falloff.h"
 #include "render/surface_attributes.h"
+#include "sampling/spherical_triangle.h"
 #include "sampling/warp.h"
 
 namespace tripla {
@@ -35,7 +36,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
         const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, &m});
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, 0.0f, &m});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -68,15 +69,107 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
     if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
     if (environment_entry) environment_pmf_ = table_.pmf(static_cast<std::uint32_t>(entries_.size() - 1));
     for (std::uint32_t i = 0; i < entries_.size(); ++i)
-        if (entries_[i].kind == Entry::Kind::triangle) emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
+        if (entries_[i].kind == Entry::Kind::triangle) {
+            emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
+            emitters_[i].pmf = table_.pmf(i);
+        }
 }
 
-bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
+// Out of line (and called by both sample() and pdf_triangle()), so the solid angle that
+// decides the strategy is the same bits in both: no caller's inlining can round it apart.
+[[gnu::noinline]] LightSampler::SphericalView LightSampler::spherical_view(const EmitterTriangle& tri,
+                                                                         Vec3f p) noexcept {
+    SphericalView v;
+    v.a = normalize(tri.v0 - p);
+    v.b = normalize(tri.v1 - p);
+    v.c = normalize(tri.v2 - p);
+    // spherical_triangle_solid_angle's two terms: tan(omega / 2) = triple / den. A triangle
+    // clearly below the threshold (den > 0, tangent under tan(min / 2)) needs no atan2: the
+    // area strategy never reads the angle. Either way the choice depends on tri and p only.
+    const SolidAngleTerms<float> t = spherical_triangle_solid_angle_terms(v.a, v.b, v.c);
+    const float tan_half_min = std::tan(0.5f * kMinSphericalSolidAngle);
+    if (t.den > 0.0f && !(t.triple >= tan_half_min * t.den)) return v;
+    v.solid_angle = 2.0f * std::atan2(t.triple, t.den);
+    v.spherical = v.solid_angle >= kMinSphericalSolidAngle && v.solid_angle <= kMaxSphericalSolidAngle;
+    return v;
+}
+
+namespace {
+
+/// The bilinear warp's corner weights: the cosine at the receiver toward the directions the
+/// unit square's corners map to (b, b, a, c; sampling/spherical_triangle.h), floored at
+/// 0.01 so that no direction the light covers gets pdf 0.
+BilinearWeights<float> cosine_weights(Vec3f a, Vec3f b, Vec3f c, Vec3f n) noexcept {
+    const float wa = std::max(0.01f, std::abs(dot(n, a)));
+    const float wb = std::max(0.01f, std::abs(dot(n, b)));
+    const float wc = std::max(0.01f, std::abs(dot(n, c)));
+    return {wb, wb, wa, wc};
+}
+
+bool has_normal(Vec3f n) noexcept { return n.x != 0.0f || n.y != 0.0f || n.z != 0.0f; }
+
+}  // namespace
+
+[[gnu::noinline]] float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept {
+    const float uniform = 1.0f / view.solid_angle;
+    if (!has_normal(n)) return uniform;
+    const SphericalUv<float> u = invert_spherical_triangle_sample(view.a, view.b, view.c, view.solid_angle, wi);
+    return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) * uniform;
+}
+
+bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n,
+                                    Vec2f u_point, LightSample& out) const noexcept {
+    const EmitterTriangle& tri = emitters_[entry];
+    SphericalUv<float> u{u_point.x, u_point.y};
+    if (has_normal(n)) u = sample_bilinear(cosine_weights(view.a, view.b, view.c, n), u);
+    const Vec3f dir = sample_spherical_triangle(view.a, view.b, view.c, view.solid_angle, u);
+    // The point where p + t dir meets the triangle (Moeller and Trumbore 1997), its
+    // barycentrics clamped into the triangle against rounding at the edges; the direction
+    // and pdf are then those of the point itself, as pdf_triangle() will see it.
+    const Vec3f e1 = tri.v1 - tri.v0, e2 = tri.v2 - tri.v0, s = p - tri.v0;
+    const Vec3f pv = cross(dir, e2);
+    const float det = dot(e1, pv);
+    if (!(det != 0.0f)) return false;
+    const Vec3f qv = cross(s, e1);
+    float b1 = std::max(0.0f, dot(s, pv) / det);
+    float b2 = std::max(0.0f, dot(dir, qv) / det);
+    if (!(b1 + b2 <= 1.0f)) {
+        const float sum = b1 + b2;
+        if (!(sum > 0.0f) || !std::isfinite(sum)) return false;
+        b1 /= sum;
+        b2 = 1.0f - b1;
+    }
+    out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b1, b2);
+    out.point = out.light_point.p;
+    out.point_normal = tri.normal;
+    out.point_spawn_normal = tri.spawn_normal;
+    const Vec3f to = out.point - p;
+    const float d2 = dot(to, to);
+    if (!(d2 > 0.0f)) return false;
+    out.distance = std::sqrt(d2);
+    out.wi = to / out.distance;
+    const Material& m = *tri.material;
+    const float cos_light = dot(out.point_normal, -out.wi);
+    if (!m.double_sided && !(cos_light > 0.0f)) return false;
+    if (m.emissive_texture >= 0) {
+        const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[entries_[entry].index], b1, b2);
+        out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
+    } else {
+        out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
+    }
+    out.pdf = tri.pmf * spherical_pdf(view, n, out.wi);
+    out.delta = false;
+    return std::isfinite(out.pdf) && out.pdf > 0.0f;
+}
+
+bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
     if (table_.empty()) return false;
     const AliasTable::Sample pick = table_.sample(u_select);
     const Entry& e = entries_[pick.index];
     if (e.kind == Entry::Kind::triangle) {
         const EmitterTriangle& tri = emitters_[pick.index];
+        const SphericalView view = spherical_view(tri, p);
+        if (view.spherical) return sample_spherical(pick.index, view, p, n, u_point, out);
         const Vec2f b = sample_uniform_triangle(u_point);
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
@@ -147,12 +240,21 @@ bool LightSampler::sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& o
     return falloff > 0.0f;
 }
 
-float LightSampler::pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_normal) const noexcept {
+float LightSampler::pdf_triangle(std::uint32_t triangle, Vec3f p, Vec3f n, Vec3f q,
+                                 Vec3f q_normal) const noexcept {
     const std::uint32_t e = entry_of_triangle_[triangle];
     if (e == ~0u) return 0.0f;
+    const SphericalView view = spherical_view(emitters_[e], p);
     const Vec3f to = q - p;
+    if (view.spherical) {
+        const float d2 = dot(to, to);
+        return emitters_[e].pmf * spherical_pdf(view, n, to / std::sqrt(d2));
+    }
+    // As sample() computes it, operation for operation, so that a sampled point gets the
+    // same bits back.
     const float d2 = dot(to, to);
-    const float abs_cos = std::abs(dot(q_normal, to)) / std::sqrt(d2);
+    const Vec3f wi = to / std::sqrt(d2);
+    const float abs_cos = std::abs(dot(q_normal, -wi));
     return emitters_[e].pmf_over_area * d2 / abs_cos;
 }
 

@@ -1,12 +1,21 @@
 #pragma once
 /// Chooses a light for next-event estimation and samples a point or direction on it.
-/// Lights: emissive triangles (area lights, uniform in area) and KHR_lights_punctual point,
+/// Lights: emissive triangles (area lights) and KHR_lights_punctual point,
 /// spot and directional lights. One alias table over all of them, proportional to an
 /// estimate of emitted power: luminance(emissive factor) x area x pi (x 2 double sided)
 /// for triangles, 4 pi I luminance(color) for point and spot lights, and
 /// pi r^2 E luminance(color) for directional lights, r = radius of the scene's bounds.
 /// Any positive weights are unbiased; power-proportional ones put samples where the light
 /// is (pbrt-v4 sec. 12.6.2).
+///
+/// A picked triangle is sampled by solid angle (sampling/spherical_triangle.h: Arvo's map,
+/// warped bilinearly toward the cosine at the receiver's normal) when it subtends at least
+/// kMinSphericalSolidAngle from the reference point, and uniformly in area below that, where
+/// the float form of the spherical map loses its precision and area sampling is as good
+/// (a small triangle's d^2 / cos barely varies across it). Above kMaxSphericalSolidAngle
+/// (a point almost on the triangle's plane, inside it) it samples by area too. The choice
+/// is a function of the triangle and the reference point only, so pdf_triangle() makes it
+/// again and returns the pdf of the strategy sample() used.
 ///
 /// Units: PunctualLight::intensity is radiant intensity (W/sr, point and spot) or
 /// irradiance (W/m², directional) in the renderer's RGB units, converted from the file's
@@ -47,13 +56,21 @@ public:
 
     bool empty() const noexcept { return table_.empty(); }
 
-    /// Picks a light with u_select and samples it as seen from p; false when the sample
-    /// carries no light (back side of a one-sided emitter, outside a spot cone, ...).
-    bool sample(Vec3f p, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept;
+    /// Solid angles (sr) between which an emissive triangle is sampled by solid angle rather
+    /// than by area; measured, docs/rendering.md ("Area lights").
+    static constexpr float kMinSphericalSolidAngle = 3e-4f;
+    static constexpr float kMaxSphericalSolidAngle = 6.22f;
 
-    /// Solid angle pdf with which sample() would produce the point `q` on emissive triangle
-    /// `triangle` from reference point p: pmf x (1 / area) x d^2 / |cos at q|.
-    float pdf_area(std::uint32_t triangle, Vec3f p, Vec3f q, Vec3f q_normal) const noexcept;
+    /// Picks a light with u_select and samples it as seen from p, whose unit normal n (or
+    /// zero: no cosine warp) shapes a triangle's samples; false when the sample carries no
+    /// light (back side of a one-sided emitter, outside a spot cone, ...).
+    bool sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept;
+
+    /// Solid angle pdf with which sample(p, n, ...) would produce the point `q` on emissive
+    /// triangle `triangle`: pmf x the pdf of the strategy sample() picks for this triangle
+    /// and p, by area (1 / area x d^2 / |cos at q|) or by solid angle (bilinear pdf of the
+    /// inverted sample / solid angle).
+    float pdf_triangle(std::uint32_t triangle, Vec3f p, Vec3f n, Vec3f q, Vec3f q_normal) const noexcept;
 
     /// The environment escaping rays see, or null when there is none that carries light.
     const EnvironmentLight* environment() const noexcept { return environment_; }
@@ -77,8 +94,22 @@ private:
         Vec3f spawn_normal;  ///< normalize(normal)
         /// pmf(entry) / area: the first two factors of the area pdf, in sample()'s order.
         float pmf_over_area = 0;
+        float pmf = 0;  ///< pmf(entry), for the solid angle pdf
         const Material* material = nullptr;
     };
+    /// The triangle as seen from a reference point: unit directions to its vertices, its
+    /// solid angle, and whether sample() samples it by solid angle there.
+    struct SphericalView {
+        Vec3f a, b, c;
+        float solid_angle = 0;
+        bool spherical = false;
+    };
+    static SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) noexcept;
+    /// Solid angle pdf (without the pmf) of direction wi under the spherical strategy.
+    static float spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept;
+    bool sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n, Vec2f u_point,
+                          LightSample& out) const noexcept;
+
     const Scene& scene_;
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)

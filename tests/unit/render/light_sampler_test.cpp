@@ -1,4 +1,4 @@
-// The light sampler's pdfs: area samples integrate to the light's solid angle, pdf_area
+// The light sampler's pdfs: area samples integrate to the light's solid angle, pdf_triangle
 // reproduces the pdf of sample(), and punctual lights follow the inverse square law.
 #include "render/light_sampler.h"
 
@@ -42,8 +42,8 @@ TEST(LightSampler, AreaSamplesIntegrateToTheSolidAngle) {
     for (int i = 0; i < n; ++i) {
         SobolSampler sampler(0, static_cast<std::uint32_t>(i), 1);
         LightSample ls;
-        ASSERT_TRUE(lights.sample({0, 0, 0}, sampler.get_2d(), sampler.get_2d(), ls));
-        EXPECT_NEAR(lights.pdf_area(0, {0, 0, 0}, ls.point, ls.point_normal), ls.pdf, 1e-4f * ls.pdf);
+        ASSERT_TRUE(lights.sample({0, 0, 0}, {0, 0, 0}, sampler.get_2d(), sampler.get_2d(), ls));
+        EXPECT_NEAR(lights.pdf_triangle(0, {0, 0, 0}, {0, 0, 0}, ls.point, ls.point_normal), ls.pdf, 1e-4f * ls.pdf);
         EXPECT_FLOAT_EQ(ls.radiance.r, 2.0f);
         sum += 1.0 / static_cast<double>(ls.pdf);
     }
@@ -57,8 +57,8 @@ TEST(LightSampler, OneSidedEmitterIsDarkFromBehind) {
     SobolSampler sampler(0, 0, 1);
     LightSample ls;
     // The triangle faces +z; the origin is behind it.
-    EXPECT_FALSE(lights.sample({0, 0, 0}, sampler.get_2d(), sampler.get_2d(), ls));
-    EXPECT_TRUE(lights.sample({0.2f, 0.2f, 5}, sampler.get_2d(), sampler.get_2d(), ls));
+    EXPECT_FALSE(lights.sample({0, 0, 0}, {0, 0, 0}, sampler.get_2d(), sampler.get_2d(), ls));
+    EXPECT_TRUE(lights.sample({0.2f, 0.2f, 5}, {0, 0, 0}, sampler.get_2d(), sampler.get_2d(), ls));
 }
 
 TEST(LightSampler, PointLightFollowsTheInverseSquareLaw) {
@@ -70,7 +70,7 @@ TEST(LightSampler, PointLightFollowsTheInverseSquareLaw) {
     s.lights = {l};
     const LightSampler lights(s);
     LightSample ls;
-    ASSERT_TRUE(lights.sample({0, 0, 0}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));
+    ASSERT_TRUE(lights.sample({0, 0, 0}, {0, 0, 0}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));
     EXPECT_TRUE(ls.delta);
     EXPECT_FLOAT_EQ(ls.radiance.g, 1.0f);  // 9 cd at 3 m
     EXPECT_FLOAT_EQ(ls.pdf, 1.0f);
@@ -88,9 +88,9 @@ TEST(LightSampler, SpotConeCutsOff) {
     s.lights = {l};
     const LightSampler lights(s);
     LightSample ls;
-    EXPECT_TRUE(lights.sample({0, 0, -1}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));   // on the axis
+    EXPECT_TRUE(lights.sample({0, 0, -1}, {0, 0, 0}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));   // on the axis
     EXPECT_FLOAT_EQ(ls.radiance.r, 1.0f);
-    EXPECT_FALSE(lights.sample({1, 0, -1}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));  // 45°: outside
+    EXPECT_FALSE(lights.sample({1, 0, -1}, {0, 0, 0}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));  // 45°: outside
 }
 
 // The two spot models of render/spot_falloff.h, inner 0.1 and outer 0.2 rad.
@@ -137,7 +137,7 @@ TEST(SpotFalloff, LightSamplerUsesTheLightsModel) {
         s.lights = {l};
         const LightSampler lights(s);
         LightSample ls;
-        ASSERT_TRUE(lights.sample({std::sin(0.05f), 0, -std::cos(0.05f)}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));
+        ASSERT_TRUE(lights.sample({std::sin(0.05f), 0, -std::cos(0.05f)}, {0, 0, 0}, {0.5f, 0.5f}, {0.5f, 0.5f}, ls));
         EXPECT_NEAR(ls.radiance.r, model == SpotFalloff::gltf ? 1.0f : std::cos(0.05f), 1e-5f);
     }
 }
