@@ -78,7 +78,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
 // Out of line (and called by both sample() and pdf_triangle()), so the solid angle that
 // decides the strategy is the same bits in both: no caller's inlining can round it apart.
 [[gnu::noinline]] LightSampler::SphericalView LightSampler::spherical_view(const EmitterTriangle& tri,
-                                                                         Vec3f p) noexcept {
+                                                                         Vec3f p) const noexcept {
     SphericalView v;
     v.a = normalize(tri.v0 - p);
     v.b = normalize(tri.v1 - p);
@@ -87,8 +87,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
     // clearly below the threshold (den > 0, tangent under tan(min / 2)) needs no atan2: the
     // area strategy never reads the angle. Either way the choice depends on tri and p only.
     const SolidAngleTerms<float> t = spherical_triangle_solid_angle_terms(v.a, v.b, v.c);
-    const float tan_half_min = std::tan(0.5f * kMinSphericalSolidAngle);
-    if (t.den > 0.0f && !(t.triple >= tan_half_min * t.den)) return v;
+    if (t.den > 0.0f && !(t.triple >= kTanHalfMinSolidAngle * t.den)) return v;
     v.solid_angle = 2.0f * std::atan2(t.triple, t.den);
     v.spherical = v.solid_angle >= kMinSphericalSolidAngle && v.solid_angle <= kMaxSphericalSolidAngle;
     return v;
@@ -110,22 +109,29 @@ bool has_normal(Vec3f n) noexcept { return n.x != 0.0f || n.y != 0.0f || n.z != 
 
 }  // namespace
 
-[[gnu::noinline]] float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept {
-    const float uniform = 1.0f / view.solid_angle;
-    if (!has_normal(n)) return uniform;
+float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept {
+    if (!has_normal(n)) return 1.0f / view.solid_angle;
     const SphericalUv<float> u = invert_spherical_triangle_sample(view.a, view.b, view.c, view.solid_angle, wi);
-    return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) * uniform;
+    return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) / view.solid_angle;
 }
 
 bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n,
                                     Vec2f u_point, LightSample& out) const noexcept {
     const EmitterTriangle& tri = emitters_[entry];
     SphericalUv<float> u{u_point.x, u_point.y};
-    if (has_normal(n)) u = sample_bilinear(cosine_weights(view.a, view.b, view.c, n), u);
+    // The pdf of this u: the bilinear density of the warp that made it (1 without one)
+    // over the solid angle. pdf_triangle() gets the same value back by inverting the map at
+    // the point (to rounding: tests/unit/render/spherical_light_test.cpp).
+    float u_pdf = 1.0f;
+    if (has_normal(n)) {
+        const BilinearWeights<float> weights = cosine_weights(view.a, view.b, view.c, n);
+        u = sample_bilinear(weights, u);
+        u_pdf = bilinear_pdf(weights, u);
+    }
     const Vec3f dir = sample_spherical_triangle(view.a, view.b, view.c, view.solid_angle, u);
     // The point where p + t dir meets the triangle (Moeller and Trumbore 1997), its
     // barycentrics clamped into the triangle against rounding at the edges; the direction
-    // and pdf are then those of the point itself, as pdf_triangle() will see it.
+    // is then that of the point itself, as the shadow ray and pdf_triangle() see it.
     const Vec3f e1 = tri.v1 - tri.v0, e2 = tri.v2 - tri.v0, s = p - tri.v0;
     const Vec3f pv = cross(dir, e2);
     const float det = dot(e1, pv);
@@ -157,7 +163,7 @@ bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& vi
     } else {
         out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
     }
-    out.pdf = tri.pmf * spherical_pdf(view, n, out.wi);
+    out.pdf = tri.pmf * (u_pdf / view.solid_angle);
     out.delta = false;
     return std::isfinite(out.pdf) && out.pdf > 0.0f;
 }

@@ -57,9 +57,15 @@ public:
     bool empty() const noexcept { return table_.empty(); }
 
     /// Solid angles (sr) between which an emissive triangle is sampled by solid angle rather
-    /// than by area; measured, docs/rendering.md ("Area lights").
-    static constexpr float kMinSphericalSolidAngle = 3e-4f;
+    /// than by area; measured, docs/rendering.md ("Area lights"). Below the minimum the area
+    /// strategy's own variance is under 1 % (relative, per sample) and the images' noise
+    /// did not change; above the maximum (pbrt-v4's bound, 2 pi - 0.06) the reference point
+    /// is almost on the triangle's plane, inside it, where the map loses digits (its worst
+    /// float error between 1 sr and 2 pi is 100 times that between 0.1 and 1 sr).
+    static constexpr float kMinSphericalSolidAngle = 3e-3f;
     static constexpr float kMaxSphericalSolidAngle = 6.22f;
+    /// tan(kMinSphericalSolidAngle / 2), for spherical_view's test without an atan2.
+    static constexpr float kTanHalfMinSolidAngle = 1.5000011e-3f;
 
     /// Picks a light with u_select and samples it as seen from p, whose unit normal n (or
     /// zero: no cosine warp) shapes a triangle's samples; false when the sample carries no
@@ -104,7 +110,7 @@ private:
         float solid_angle = 0;
         bool spherical = false;
     };
-    static SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) noexcept;
+    SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
     /// Solid angle pdf (without the pmf) of direction wi under the spherical strategy.
     static float spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept;
     bool sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n, Vec2f u_point,

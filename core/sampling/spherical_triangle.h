@@ -77,17 +77,19 @@ inline T spherical_triangle_solid_angle(Vec3<T> a, Vec3<T> b, Vec3<T> c) noexcep
 }
 
 /// Arvo's map from u in [0,1]^2 to a direction in the triangle (a, b, c); `area` is its
-/// solid angle (spherical_triangle_solid_angle). Uniform u gives pdf 1 / area.
+/// solid angle (spherical_triangle_solid_angle). Uniform u gives pdf 1 / area. The direction
+/// is unit to a few ulps (not renormalised: the light sampler intersects it with the plane).
 template <class T>
 inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area, SphericalUv<T> u) noexcept {
     using namespace spherical_detail;
     // The angle alpha at vertex a, between the arcs ab and ac: (a x b).(a x c) = b.c -
     // (a.b)(a.c) and |(a x b) x (a x c)| = |a.(b x c)|; a x b is taken as a x (b - a).
     const Vec3<T> n_ab = cross(a, b - a), n_ac = cross(a, c - a);
-    const T norms = length(n_ab) * length(n_ac);
-    if (!(norms > T(0))) return b;
-    const T cos_alpha = std::clamp(dot(n_ab, n_ac) / norms, T(-1), T(1));
-    const T sin_alpha = std::abs(dot(a, cross(b - a, c - a))) / norms;
+    const T norms2 = dot(n_ab, n_ab) * dot(n_ac, n_ac);
+    if (!(norms2 > T(0))) return b;
+    const T inv_norms = T(1) / std::sqrt(norms2);
+    const T cos_alpha = std::clamp(dot(n_ab, n_ac) * inv_norms, T(-1), T(1));
+    const T sin_alpha = std::abs(dot(a, cross(b - a, c - a))) * inv_norms;
     const T one_minus_cos_c = one_minus_dot(a, b);  // c: the side ab, opposite vertex c
 
     // Arvo's Fig. 2: with A' = u.x area, s = sin(A' - alpha), t = cos(A' - alpha),
@@ -97,17 +99,19 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     // sin alpha (1 - cos c) (sum-to-product), and the numerator of 1 - q simplifies
     // (s sin alpha - t cos alpha = -cos A') to v (1 - cos A') + u_ sin A', with
     // 1 - cos A' = 2 sin^2(A'/2): so 1 - q, the quantity that matters for a short arc,
-    // carries no difference of nearly equal terms.
-    const T area_part = u.x * area;
-    const T half = T(0.5) * area_part;
-    const T sin_half = std::sin(half);
-    const T alpha = std::atan2(sin_alpha, cos_alpha);
-    const T s = std::sin(area_part - alpha);
-    const T t = std::cos(area_part - alpha);
-    const T u_ = T(2) * sin_half * std::sin(alpha - half);
-    const T v = T(2) * sin_half * std::cos(half - alpha) - sin_alpha * one_minus_cos_c;
+    // carries no difference of nearly equal terms. Every angle is expanded from h = A'/2
+    // and alpha's sine and cosine (alpha > A'/2 in any spherical triangle), so one sincos
+    // is the only transcendental call.
+    const T half = T(0.5) * u.x * area;
+    const T sin_half = std::sin(half), cos_half = std::cos(half);
+    const T sin_ah = sin_alpha * cos_half - cos_alpha * sin_half;  // sin(alpha - h)
+    const T cos_ah = cos_alpha * cos_half + sin_alpha * sin_half;  // cos(alpha - h)
+    const T s = sin_half * cos_ah - cos_half * sin_ah;             // sin(A' - alpha)
+    const T t = cos_half * cos_ah + sin_half * sin_ah;             // cos(A' - alpha)
+    const T u_ = T(2) * sin_half * sin_ah;
+    const T v = T(2) * sin_half * cos_ah - sin_alpha * one_minus_cos_c;
     const T den = (v * s + u_ * t) * sin_alpha;
-    const T one_minus_q_num = v * T(2) * sin_half * sin_half + u_ * std::sin(area_part);
+    const T one_minus_q_num = v * T(2) * sin_half * sin_half + u_ * (T(2) * sin_half * cos_half);
     const T one_minus_q = den != T(0) ? std::clamp(one_minus_q_num / den, T(0), T(2)) : T(0);
     const T q = T(1) - one_minus_q;
     const T sin_b = safe_sqrt_t(one_minus_q * (T(2) - one_minus_q));
@@ -118,7 +122,8 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     const T one_minus_z = u.y * one_minus_dot(c_prime, b);
     const T z = T(1) - one_minus_z;
     const T sin_z = safe_sqrt_t(one_minus_z * (T(2) - one_minus_z));
-    return normalize(z * b + sin_z * orthogonal_direction(c_prime, b));
+    // Unit to rounding: the sum of orthogonal unit vectors weighted by a cosine and a sine.
+    return z * b + sin_z * orthogonal_direction(c_prime, b);
 }
 
 /// The inverse of sample_spherical_triangle: the u that maps to unit direction w inside

@@ -3,7 +3,8 @@
 // the triangle, whose expected counts integrate the pdf over each cell's exact solid angle),
 // for triangles large and near, small and far, grazing, very thin and almost around the
 // reference point; a pdf 5 % wrong in shape fails the same test; pdf_triangle() returns the
-// pdf sample() reported for every point, across the switch between the two strategies; and
+// pdf sample() reported for every point (to rounding), across the switch between the two
+// strategies; and
 // the float map agrees with a double one at the smallest solid angle it is used for.
 #include <gtest/gtest.h>
 
@@ -145,7 +146,7 @@ const Case kLargeNear{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, {0, 0, 1}};
 const Case kLargeNearTilted{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, normalize(Vec3f{0.8f, 0.1f, 0.3f})};
 const Case kLargeNearNoNormal{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, {0, 0, 0}};
 const Case kSmallFar{{0, 0, 20}, {0.2f, 0, 20}, {0, 0.2f, 20}, {0, 0, 0}, {0, 0, 1}};  // below the threshold
-const Case kSmallMid{{0, 0, 5}, {0.3f, 0, 5}, {0, 0.3f, 5}, {0, 0, 0}, {0, 0, 1}};     // just above it
+const Case kSmallMid{{0, 0, 2.5f}, {0.3f, 0, 2.5f}, {0, 0.3f, 2.5f}, {0, 0, 0}, {0, 0, 1}};  // just above it
 const Case kGrazing{{1, -0.5f, 0}, {3, 0, 0}, {1, 0.5f, 0}, {0, 0, 0.05f}, {1, 0, 0}};
 const Case kVeryThin{{-1, 0, 1}, {1, 0, 1}, {0, 0.01f, 1}, {0, 0, 0}, {0, 0, 1}};
 const Case kAroundThePoint{{-2, -1, 0}, {2, -1, 0}, {0, 2, 0}, {0.1f, 0.2f, 1e-3f}, {0, 0, 1}};  // ~2 pi sr
@@ -165,10 +166,11 @@ void expect_follows_pdf(const Case& c, unsigned seed) {
 }
 
 TEST(SphericalLight, SolidAnglesOfTheCasesSpanBothStrategies) {
+    EXPECT_NEAR(static_cast<double>(LightSampler::kTanHalfMinSolidAngle), std::tan(0.5 * kMinOmega), 1e-7 * kMinOmega);
     EXPECT_GT(solid_angle_of(kLargeNear), 1.0);
     EXPECT_LT(solid_angle_of(kSmallFar), kMinOmega);
     EXPECT_GT(solid_angle_of(kSmallMid), kMinOmega);
-    EXPECT_LT(solid_angle_of(kSmallMid), 10 * kMinOmega);
+    EXPECT_LT(solid_angle_of(kSmallMid), 3 * kMinOmega);
     EXPECT_GT(solid_angle_of(kAroundThePoint), kMaxOmega);
 }
 
@@ -218,7 +220,7 @@ TEST(SphericalLight, ChiSquareDetectsAPdfFivePercentWrong) {
 TEST(SphericalLight, PdfTriangleReturnsThePdfOfEverySample) {
     // Reference points from far (area sampling) to near (solid angle) to on top of the
     // triangle (area again), random normals: pdf_triangle() at the sampled point is the
-    // pdf sample() reported, bit for bit.
+    // pdf sample() reported.
     const Vec3f v0{-1, -0.5f, 0}, v1{1.5f, -0.7f, 0.2f}, v2{0.1f, 1.2f, -0.1f};
     const Scene s = triangle_light(v0, v1, v2);
     const LightSampler lights(s);
@@ -231,12 +233,21 @@ TEST(SphericalLight, PdfTriangleReturnsThePdfOfEverySample) {
         const Vec3f n = i % 4 == 0 ? Vec3f{0, 0, 0} : normalize(Vec3f{sym(rng), sym(rng), sym(rng)});
         LightSample ls;
         if (!lights.sample(p, n, {u(rng), u(rng)}, {u(rng), u(rng)}, ls)) continue;
-        ASSERT_EQ(lights.pdf_triangle(0, p, n, ls.point, ls.point_normal), ls.pdf) << i;
         const Vec3f a = normalize(v0 - p), b = normalize(v1 - p), c = normalize(v2 - p);
         const float omega = spherical_triangle_solid_angle(a, b, c);
-        (omega >= LightSampler::kMinSphericalSolidAngle && omega <= LightSampler::kMaxSphericalSolidAngle
-             ? spherical
-             : by_area)++;
+        const bool by_solid_angle =
+            omega >= LightSampler::kMinSphericalSolidAngle && omega <= LightSampler::kMaxSphericalSolidAngle;
+        const float pdf = lights.pdf_triangle(0, p, n, ls.point, ls.point_normal);
+        if (by_solid_angle) {
+            // sample() reports the warp's density at the u it drew; pdf_triangle() inverts
+            // the map at the point: the same to float rounding (a strategy mismatch, area
+            // against solid angle, differs by percents to factors).
+            ASSERT_NEAR(pdf, ls.pdf, 2e-4f * ls.pdf) << i << " solid angle " << omega;
+            ++spherical;
+        } else {
+            ASSERT_EQ(pdf, ls.pdf) << i;  // the same operations on the same bits
+            ++by_area;
+        }
     }
     EXPECT_GT(spherical, 1000);
     EXPECT_GT(by_area, 1000);
