@@ -9,13 +9,12 @@
 /// is (pbrt-v4 sec. 12.6.2).
 ///
 /// A picked triangle is sampled by solid angle (sampling/spherical_triangle.h: Arvo's map,
-/// warped bilinearly toward the cosine at the receiver's normal) when it subtends at least
-/// kMinSphericalSolidAngle from the reference point, and uniformly in area below that, where
-/// the float form of the spherical map loses its precision and area sampling is as good
-/// (a small triangle's d^2 / cos barely varies across it). Above kMaxSphericalSolidAngle
-/// (a point almost on the triangle's plane, inside it) it samples by area too. The choice
-/// is a function of the triangle and the reference point only, so pdf_triangle() makes it
-/// again and returns the pdf of the strategy sample() used.
+/// warped bilinearly toward the cosine at the receiver's normal) when it subtends between
+/// kMinSphericalSolidAngle and kMaxSphericalSolidAngle from the reference point, and
+/// uniformly in area otherwise: a small triangle's d^2 / cos barely varies across it, so
+/// area sampling is as good there and cheaper. The choice is a function of the triangle
+/// and the reference point only, so pdf_triangle() makes it again and returns the pdf of
+/// the strategy sample() used.
 ///
 /// Units: PunctualLight::intensity is radiant intensity (W/sr, point and spot) or
 /// irradiance (W/m², directional) in the renderer's RGB units, converted from the file's

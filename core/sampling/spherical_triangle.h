@@ -14,8 +14,10 @@
 /// Precision: the paper's formulas take 1 - cos of small angles, which loses all digits in
 /// float once the triangle is a few milliradians across; here every such difference is
 /// computed from half-angle sines or from |x - y|^2 / 2 = 1 - x.y for unit x, y (the
-/// comments below give the identity). What is left limits the float form to solid angles
-/// the light sampler measures (render/light_sampler.cpp), below which it samples by area.
+/// comments below give the identity). What is left is mostly the rounding of the input
+/// directions: against the same map in double, float directions stay within 2e-4 of the
+/// triangle's angular size (sqrt of its solid angle) down to 1e-6 sr, where the formulas
+/// as printed are off by up to 57 % of it (docs/rendering.md, "Area lights").
 ///
 /// Templated on the scalar so the tests can run the same formulas in double as a
 /// reference. Pure functions, thread safe.
