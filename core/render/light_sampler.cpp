@@ -36,7 +36,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
         const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, 0.0f, &m});
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, 0.0f, &m, {}, 0.0f, false});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -70,8 +70,24 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
     if (environment_entry) environment_pmf_ = table_.pmf(static_cast<std::uint32_t>(entries_.size() - 1));
     for (std::uint32_t i = 0; i < entries_.size(); ++i)
         if (entries_[i].kind == Entry::Kind::triangle) {
-            emitters_[i].pmf_over_area = table_.pmf(i) / area_[i];
-            emitters_[i].pmf = table_.pmf(i);
+            EmitterTriangle& t = emitters_[i];
+            t.pmf_over_area = table_.pmf(i) / area_[i];
+            t.pmf = table_.pmf(i);
+            // omega <= area / dmin^2 with dmin >= |p - centroid| - R (R: the farthest vertex
+            // from the centroid); 1 % wider so that rounding cannot cull a triangle whose
+            // computed solid angle reaches the minimum.
+            t.centroid = (t.v0 + t.v1 + t.v2) / 3.0f;
+            const float r = std::sqrt(std::max({dot(t.v0 - t.centroid, t.v0 - t.centroid),
+                                                dot(t.v1 - t.centroid, t.v1 - t.centroid),
+                                                dot(t.v2 - t.centroid, t.v2 - t.centroid)}));
+            float d = 1.01f * (r + std::sqrt(area_[i] / kMinSphericalSolidAngle));
+            // Every vertex and the centroid lie between |p - centroid| - R and + R from p,
+            // so beyond R (k + 1) / (k - 1), k^2 = kMinSphericalDistanceRatio2, the farthest is within
+            // k times the nearest: spherical_view's distance test would pick the area strategy.
+            const float k = std::sqrt(kMinSphericalDistanceRatio2);
+            d = std::min(d, 1.01f * r * (k + 1.0f) / (k - 1.0f));
+            t.cull_distance2 = std::isfinite(d * d) ? d * d : INFINITY;
+            t.one_sided = !t.material->double_sided;
         }
 }
 
@@ -80,9 +96,15 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
 [[gnu::noinline]] LightSampler::SphericalView LightSampler::spherical_view(const EmitterTriangle& tri,
                                                                          Vec3f p) const noexcept {
     SphericalView v;
-    v.a = normalize(tri.v0 - p);
-    v.b = normalize(tri.v1 - p);
-    v.c = normalize(tri.v2 - p);
+    const Vec3f from_centroid = p - tri.centroid;
+    const Vec3f to_a = tri.v0 - p, to_b = tri.v1 - p, to_c = tri.v2 - p;
+    const float a2 = dot(to_a, to_a), b2 = dot(to_b, to_b), c2 = dot(to_c, to_c);
+    const float far2 = std::max({a2, b2, c2});
+    const float near2 = std::min({a2, b2, c2, dot(from_centroid, from_centroid)});
+    if (!(far2 > kMinSphericalDistanceRatio2 * near2)) return v;
+    v.a = to_a * (1.0f / std::sqrt(a2));
+    v.b = to_b * (1.0f / std::sqrt(b2));
+    v.c = to_c * (1.0f / std::sqrt(c2));
     // spherical_triangle_solid_angle's two terms: tan(omega / 2) = triple / den. A triangle
     // clearly below the threshold (den > 0, tangent under tan(min / 2)) needs no atan2: the
     // area strategy never reads the angle. Either way the choice depends on tri and p only.
@@ -136,9 +158,10 @@ bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& vi
     const Vec3f pv = cross(dir, e2);
     const float det = dot(e1, pv);
     if (!(det != 0.0f)) return false;
+    const float inv_det = 1.0f / det;
     const Vec3f qv = cross(s, e1);
-    float b1 = std::max(0.0f, dot(s, pv) / det);
-    float b2 = std::max(0.0f, dot(dir, qv) / det);
+    float b1 = std::max(0.0f, dot(s, pv) * inv_det);
+    float b2 = std::max(0.0f, dot(dir, qv) * inv_det);
     if (!(b1 + b2 <= 1.0f)) {
         const float sum = b1 + b2;
         if (!(sum > 0.0f) || !std::isfinite(sum)) return false;
@@ -153,7 +176,7 @@ bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& vi
     const float d2 = dot(to, to);
     if (!(d2 > 0.0f)) return false;
     out.distance = std::sqrt(d2);
-    out.wi = to / out.distance;
+    out.wi = to * (1.0f / out.distance);
     const Material& m = *tri.material;
     const float cos_light = dot(out.point_normal, -out.wi);
     if (!m.double_sided && !(cos_light > 0.0f)) return false;
@@ -174,8 +197,10 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
     const Entry& e = entries_[pick.index];
     if (e.kind == Entry::Kind::triangle) {
         const EmitterTriangle& tri = emitters_[pick.index];
-        const SphericalView view = spherical_view(tri, p);
-        if (view.spherical) return sample_spherical(pick.index, view, p, n, u_point, out);
+        if (may_sample_by_solid_angle(tri, p)) {
+            const SphericalView view = spherical_view(tri, p);
+            if (view.spherical) return sample_spherical(pick.index, view, p, n, u_point, out);
+        }
         const Vec2f b = sample_uniform_triangle(u_point);
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
@@ -246,15 +271,19 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
     return falloff > 0.0f;
 }
 
+bool LightSampler::samples_by_solid_angle(std::uint32_t triangle, Vec3f p) const noexcept {
+    const std::uint32_t e = entry_of_triangle_[triangle];
+    return e != ~0u && may_sample_by_solid_angle(emitters_[e], p) && spherical_view(emitters_[e], p).spherical;
+}
+
 float LightSampler::pdf_triangle(std::uint32_t triangle, Vec3f p, Vec3f n, Vec3f q,
                                  Vec3f q_normal) const noexcept {
     const std::uint32_t e = entry_of_triangle_[triangle];
     if (e == ~0u) return 0.0f;
-    const SphericalView view = spherical_view(emitters_[e], p);
     const Vec3f to = q - p;
-    if (view.spherical) {
-        const float d2 = dot(to, to);
-        return emitters_[e].pmf * spherical_pdf(view, n, to / std::sqrt(d2));
+    if (may_sample_by_solid_angle(emitters_[e], p)) {
+        const SphericalView view = spherical_view(emitters_[e], p);
+        if (view.spherical) return emitters_[e].pmf * spherical_pdf(view, n, unit_direction(to));
     }
     // As sample() computes it, operation for operation, so that a sampled point gets the
     // same bits back.

@@ -10,9 +10,11 @@
 ///
 /// A picked triangle is sampled by solid angle (sampling/spherical_triangle.h: Arvo's map,
 /// warped bilinearly toward the cosine at the receiver's normal) when it subtends between
-/// kMinSphericalSolidAngle and kMaxSphericalSolidAngle from the reference point, and
-/// uniformly in area otherwise: a small triangle's d^2 / cos barely varies across it, so
-/// area sampling is as good there and cheaper. The choice is a function of the triangle
+/// kMinSphericalSolidAngle and kMaxSphericalSolidAngle from the reference point and its
+/// farthest vertex is more than sqrt(kMinSphericalDistanceRatio2) times as far as the
+/// nearest of its vertices and centroid, and uniformly in area otherwise: where the
+/// distances are nearly equal, the area pdf's d^3 / h barely varies across the triangle, so
+/// area sampling has almost the same noise at a fraction of the cost. The choice is a function of the triangle
 /// and the reference point only, so pdf_triangle() makes it again and returns the pdf of
 /// the strategy sample() used.
 ///
@@ -65,6 +67,16 @@ public:
     static constexpr float kMaxSphericalSolidAngle = 6.22f;
     /// tan(kMinSphericalSolidAngle / 2), for spherical_view's test without an atan2.
     static constexpr float kTanHalfMinSolidAngle = 1.5000011e-3f;
+    /// The squared ratio of farthest to nearest distance above which the solid angle
+    /// strategy is used: chosen by noise x instructions on the Cornell box and a large light
+    /// near the receiver (docs/rendering.md, "Area lights"). Below it the solid angle
+    /// strategy's lower noise did not pay for its cost (a spherical sample executes ~5x the
+    /// area sample's instructions).
+    static constexpr float kMinSphericalDistanceRatio2 = 3.0f;
+
+    /// Whether sample() and pdf_triangle() use the solid angle strategy for this scene
+    /// triangle seen from p (false for a triangle that is not a light).
+    bool samples_by_solid_angle(std::uint32_t triangle, Vec3f p) const noexcept;
 
     /// Picks a light with u_select and samples it as seen from p, whose unit normal n (or
     /// zero: no cosine warp) shapes a triangle's samples; false when the sample carries no
@@ -101,6 +113,11 @@ private:
         float pmf_over_area = 0;
         float pmf = 0;  ///< pmf(entry), for the solid angle pdf
         const Material* material = nullptr;
+        /// Beyond this squared distance from the centroid the triangle subtends less than
+        /// the minimum solid angle for certain (spherical_view's test without a square root).
+        Vec3f centroid;
+        float cull_distance2 = 0;
+        bool one_sided = false;
     };
     /// The triangle as seen from a reference point: unit directions to its vertices, its
     /// solid angle, and whether sample() samples it by solid angle there.
@@ -109,6 +126,15 @@ private:
         float solid_angle = 0;
         bool spherical = false;
     };
+    /// False when spherical_view would surely pick the area strategy: far away (the bound in
+    /// the constructor) or behind a one-sided emitter, which then carries no light. One dot
+    /// product each, no square root; the same bits in sample() and pdf_triangle() (the
+    /// build contracts no a * b + c).
+    static bool may_sample_by_solid_angle(const EmitterTriangle& tri, Vec3f p) noexcept {
+        const Vec3f from_centroid = p - tri.centroid;
+        if (!(dot(from_centroid, from_centroid) <= tri.cull_distance2)) return false;
+        return !tri.one_sided || dot(tri.normal, p - tri.v0) > 0.0f;
+    }
     SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
     /// Solid angle pdf (without the pmf) of direction wi under the spherical strategy.
     static float spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept;

@@ -33,6 +33,12 @@ struct SphericalUv {
     T x{}, y{};
 };
 
+/// x / |x| as one division and three products (normalize divides three times).
+template <class T>
+inline Vec3<T> unit_direction(Vec3<T> x) noexcept {
+    return x * (T(1) / std::sqrt(dot(x, x)));
+}
+
 namespace spherical_detail {
 
 template <class T>
@@ -49,7 +55,7 @@ inline T one_minus_dot(Vec3<T> x, Vec3<T> y) noexcept {
 /// (x - y) + (1 - x.y) y, so a short arc keeps its digits.
 template <class T>
 inline Vec3<T> orthogonal_direction(Vec3<T> x, Vec3<T> y) noexcept {
-    return normalize((x - y) + one_minus_dot(x, y) * y);
+    return unit_direction((x - y) + one_minus_dot(x, y) * y);
 }
 
 }  // namespace spherical_detail

@@ -1,8 +1,9 @@
 // Emissive triangles sampled by solid angle or by area (render/light_sampler.h): the points
 // sample() makes follow pdf_triangle() (chi-square over cells of equal parameter area on
 // the triangle, whose expected counts integrate the pdf over each cell's exact solid angle),
-// for triangles large and near, small and far, grazing, very thin and almost around the
-// reference point; a pdf 5 % wrong in shape fails the same test; pdf_triangle() returns the
+// for triangles large and near, small and far, small and nearly equidistant, just uneven
+// enough for the solid angle strategy, grazing, very thin and almost around the reference
+// point; the strategy is the documented function of solid angle and distance ratio; a pdf 5 % wrong in shape fails the same test; pdf_triangle() returns the
 // pdf sample() reported for every point (to rounding), across the switch between the two
 // strategies; and
 // the float map agrees with a double one at the smallest solid angle it is used for.
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "render/light_sampler.h"
@@ -146,7 +148,10 @@ const Case kLargeNear{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, {0, 0, 1}};
 const Case kLargeNearTilted{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, normalize(Vec3f{0.8f, 0.1f, 0.3f})};
 const Case kLargeNearNoNormal{{-2, -1, 1}, {2, -1, 1}, {0, 2, 1}, {0, 0, 0}, {0, 0, 0}};
 const Case kSmallFar{{0, 0, 20}, {0.2f, 0, 20}, {0, 0.2f, 20}, {0, 0, 0}, {0, 0, 1}};  // below the threshold
-const Case kSmallMid{{0, 0, 2.5f}, {0.3f, 0, 2.5f}, {0, 0.3f, 2.5f}, {0, 0, 0}, {0, 0, 1}};  // just above it
+// Above the minimum solid angle but its vertices nearly equidistant: by area.
+const Case kSmallEquidistant{{0, 0, 2.5f}, {0.3f, 0, 2.5f}, {0, 0.3f, 2.5f}, {0, 0, 0}, {0, 0, 1}};
+// Its farthest vertex just over kMinSphericalDistanceRatio times the nearest: by solid angle.
+const Case kJustUneven{{0, 0, 1}, {0.1f, 0, 1}, {0, 1.45f, 1}, {0, 0, 0}, {0, 0, 1}};
 const Case kGrazing{{1, -0.5f, 0}, {3, 0, 0}, {1, 0.5f, 0}, {0, 0, 0.05f}, {1, 0, 0}};
 const Case kVeryThin{{-1, 0, 1}, {1, 0, 1}, {0, 0.01f, 1}, {0, 0, 0}, {0, 0, 1}};
 const Case kAroundThePoint{{-2, -1, 0}, {2, -1, 0}, {0, 2, 0}, {0.1f, 0.2f, 1e-3f}, {0, 0, 1}};  // ~2 pi sr
@@ -154,6 +159,18 @@ const Case kAroundThePoint{{-2, -1, 0}, {2, -1, 0}, {0, 2, 0}, {0.1f, 0.2f, 1e-3
 double solid_angle_of(const Case& c) {
     return spherical_triangle_solid_angle(normalize(to_d(c.v0) - to_d(c.p)), normalize(to_d(c.v1) - to_d(c.p)),
                                           normalize(to_d(c.v2) - to_d(c.p)));
+}
+
+// The farthest vertex's squared distance over the nearest of the vertices' and the centroid's.
+double distance_ratio2_of(const Case& c) {
+    const Vec3d p = to_d(c.p), v[3] = {to_d(c.v0), to_d(c.v1), to_d(c.v2)};
+    const Vec3d centroid = (v[0] + v[1] + v[2]) / 3.0;
+    double far2 = 0, near2 = dot(centroid - p, centroid - p);
+    for (const Vec3d& x : v) {
+        far2 = std::max(far2, dot(x - p, x - p));
+        near2 = std::min(near2, dot(x - p, x - p));
+    }
+    return far2 / near2;
 }
 
 void expect_follows_pdf(const Case& c, unsigned seed) {
@@ -169,16 +186,56 @@ TEST(SphericalLight, SolidAnglesOfTheCasesSpanBothStrategies) {
     EXPECT_NEAR(static_cast<double>(LightSampler::kTanHalfMinSolidAngle), std::tan(0.5 * kMinOmega), 1e-7 * kMinOmega);
     EXPECT_GT(solid_angle_of(kLargeNear), 1.0);
     EXPECT_LT(solid_angle_of(kSmallFar), kMinOmega);
-    EXPECT_GT(solid_angle_of(kSmallMid), kMinOmega);
-    EXPECT_LT(solid_angle_of(kSmallMid), 3 * kMinOmega);
+    EXPECT_GT(solid_angle_of(kSmallEquidistant), kMinOmega);
+    EXPECT_LT(solid_angle_of(kSmallEquidistant), 3 * kMinOmega);
     EXPECT_GT(solid_angle_of(kAroundThePoint), kMaxOmega);
+    const double ratio2 = static_cast<double>(LightSampler::kMinSphericalDistanceRatio2);
+    EXPECT_GT(distance_ratio2_of(kJustUneven), ratio2);
+    EXPECT_LT(distance_ratio2_of(kJustUneven), 1.1 * ratio2);
+    const std::pair<const Case*, bool> strategies[] = {{&kLargeNear, true},         {&kSmallFar, false},
+                                                       {&kSmallEquidistant, false}, {&kJustUneven, true},
+                                                       {&kGrazing, true},           {&kVeryThin, false},
+                                                       {&kAroundThePoint, false}};
+    for (const auto& [c, by_solid_angle] : strategies) {
+        const Scene s = triangle_light(c->v0, c->v1, c->v2);
+        EXPECT_EQ(LightSampler(s).samples_by_solid_angle(0, c->p), by_solid_angle)
+            << "solid angle " << solid_angle_of(*c) << " distance ratio^2 " << distance_ratio2_of(*c);
+    }
+}
+
+TEST(SphericalLight, StrategyFollowsTheSolidAngleAndTheDistanceRatio) {
+    // By solid angle exactly where the triangle subtends between the two bounds and its
+    // farthest vertex is more than kMinSphericalDistanceRatio times as far as the nearest
+    // point among vertices and centroid (checked in double, away from the boundaries).
+    const Vec3f v0{-1, -0.5f, 0}, v1{1.5f, -0.7f, 0.2f}, v2{0.1f, 1.2f, -0.1f};
+    const Scene s = triangle_light(v0, v1, v2);
+    const LightSampler lights(s);
+    std::mt19937 rng(32);
+    std::uniform_real_distribution<float> sym(-1.0f, 1.0f);
+    const double ratio2 = static_cast<double>(LightSampler::kMinSphericalDistanceRatio2);
+    int spherical = 0, by_area = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const float distance = std::pow(10.0f, sym(rng) * 2.0f);
+        const Vec3f p = distance * normalize(Vec3f{sym(rng), sym(rng), sym(rng)});
+        const Case c{v0, v1, v2, p, {0, 0, 1}};
+        const double omega = solid_angle_of(c), r2 = distance_ratio2_of(c);
+        const bool near_boundary = std::abs(omega / kMinOmega - 1) < 0.01 || std::abs(omega / kMaxOmega - 1) < 0.01 ||
+                                   std::abs(r2 / ratio2 - 1) < 0.01;
+        if (near_boundary) continue;
+        const bool expected = omega >= kMinOmega && omega <= kMaxOmega && r2 > ratio2;
+        ASSERT_EQ(lights.samples_by_solid_angle(0, p), expected) << i << " omega " << omega << " ratio^2 " << r2;
+        ++(expected ? spherical : by_area);
+    }
+    EXPECT_GT(spherical, 1000);
+    EXPECT_GT(by_area, 1000);
 }
 
 TEST(SphericalLight, LargeNearSamplesFollowThePdf) { expect_follows_pdf(kLargeNear, 1); }
 TEST(SphericalLight, LargeNearTiltedReceiverSamplesFollowThePdf) { expect_follows_pdf(kLargeNearTilted, 2); }
 TEST(SphericalLight, WithoutAReceiverNormalSamplesFollowThePdf) { expect_follows_pdf(kLargeNearNoNormal, 3); }
 TEST(SphericalLight, SmallFarSamplesFollowThePdf) { expect_follows_pdf(kSmallFar, 4); }
-TEST(SphericalLight, JustAboveTheThresholdSamplesFollowThePdf) { expect_follows_pdf(kSmallMid, 5); }
+TEST(SphericalLight, SmallEquidistantSamplesFollowThePdf) { expect_follows_pdf(kSmallEquidistant, 5); }
+TEST(SphericalLight, JustUnevenSamplesFollowThePdf) { expect_follows_pdf(kJustUneven, 9); }
 TEST(SphericalLight, GrazingSamplesFollowThePdf) { expect_follows_pdf(kGrazing, 6); }
 TEST(SphericalLight, VeryThinSamplesFollowThePdf) { expect_follows_pdf(kVeryThin, 7); }
 TEST(SphericalLight, AroundThePointSamplesFollowThePdf) { expect_follows_pdf(kAroundThePoint, 8); }
@@ -208,7 +265,8 @@ TEST(SphericalLight, LargeNearLightIsSampledBySolidAngle) {
 }
 
 TEST(SphericalLight, ChiSquareDetectsAPdfFivePercentWrong) {
-    const Case cases[] = {kLargeNear, kLargeNearTilted, kSmallFar, kSmallMid, kGrazing, kVeryThin, kAroundThePoint};
+    const Case cases[] = {kLargeNear, kLargeNearTilted, kSmallFar, kSmallEquidistant, kJustUneven,
+                          kGrazing,   kVeryThin,        kAroundThePoint};
     unsigned seed = 20;
     for (const Case& c : cases) {
         const test::ChiSquareResult r = triangle_chi_square(c, seed++, wrong_shape);
@@ -235,8 +293,7 @@ TEST(SphericalLight, PdfTriangleReturnsThePdfOfEverySample) {
         if (!lights.sample(p, n, {u(rng), u(rng)}, {u(rng), u(rng)}, ls)) continue;
         const Vec3f a = normalize(v0 - p), b = normalize(v1 - p), c = normalize(v2 - p);
         const float omega = spherical_triangle_solid_angle(a, b, c);
-        const bool by_solid_angle =
-            omega >= LightSampler::kMinSphericalSolidAngle && omega <= LightSampler::kMaxSphericalSolidAngle;
+        const bool by_solid_angle = lights.samples_by_solid_angle(0, p);
         const float pdf = lights.pdf_triangle(0, p, n, ls.point, ls.point_normal);
         if (by_solid_angle) {
             // sample() reports the warp's density at the u it drew; pdf_triangle() inverts
