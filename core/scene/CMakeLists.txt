@@ -6,6 +6,7 @@ target_sources(tripla_core PRIVATE
     gltf_accessors.cpp
     gltf_extension_check.cpp
     gltf_files.cpp
+    gltf_gpu_instancing.cpp
     gltf_instancing.cpp
     gltf_json_check.cpp
     gltf_load.cpp

@@ -181,6 +181,17 @@ struct MeshDraw {
 /// (gltf_nodes.cpp).
 void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws);
 
+/// A node's EXT_mesh_gpu_instancing: the number of instances its attributes give (0 without
+/// the extension, 1 when it names none of TRANSLATION, ROTATION and SCALE), checked to
+/// agree across the attributes (gltf_gpu_instancing.cpp).
+std::uint64_t gpu_instance_count(const GltfContext& cx, const tinygltf::Node& n, int node);
+
+/// Appends one draw of the node's mesh per EXT_mesh_gpu_instancing instance, with
+/// `world_from_node` x T x R x S, reserving the draws and the attributes' values in the budget
+/// before they are read (gltf_gpu_instancing.cpp).
+void add_gpu_instances(GltfContext& cx, const tinygltf::Node& n, int node, const Mat4d& world_from_node,
+                       std::vector<MeshDraw>& draws);
+
 /// Adds the walked nodes' meshes in walk order, flattened or instanced by
 /// LoadOptions::instancing (gltf_instancing.cpp).
 void add_mesh_draws(GltfContext& cx, const std::vector<MeshDraw>& draws);

@@ -1,9 +1,11 @@
 // Materials and textures of the glTF loader: glTF 2.0 spec section 3.9 plus
-// KHR_materials_emissive_strength and KHR_materials_specular (factors); normalTexture, the layers and
+// KHR_materials_emissive_strength and KHR_materials_specular (factors), and the image a texture's
+// EXT_texture_webp or KHR_texture_basisu leaves to decode; normalTexture, the layers and
 // the transmission extensions are in gltf_material_extensions.cpp. Factors outside
 // their ranges are clamped with a warning; non-finite ones are errors.
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "scene/gltf_context.h"
 
@@ -54,6 +56,34 @@ std::uint32_t uv_sets_of(const Material& m) {
     return sets;
 }
 
+bool lists(const std::vector<std::string>& names, const char* name) {
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// The image a texture decodes and the image types it may be: EXT_texture_webp's source
+// when OpenImageIO reads WebP (else the texture's own source, the fallback, with a
+// warning); for KHR_texture_basisu, which nothing here decodes, the texture's own source
+// (check_extensions has said so once).
+struct TextureSource {
+    int image = -1;
+    TextureImageTypes types = TextureImageTypes::png_jpeg;
+};
+TextureSource texture_source(GltfContext& cx, const tinygltf::Texture& tex, const std::string& tname) {
+    const auto webp = tex.extensions.find("EXT_texture_webp");
+    if (webp == tex.extensions.end()) return {tex.source, TextureImageTypes::png_jpeg};
+    const tinygltf::Value& ext = webp->second;
+    if (!ext.IsObject() || !ext.Has("source") || !ext.Get("source").IsInt())
+        fail(tname + " EXT_texture_webp: 'source' must be an image index");
+    const int source = ext.Get("source").GetNumberAsInt();
+    const std::string& unreadable = webp_unreadable_reason();
+    if (unreadable.empty()) return {source, TextureImageTypes::png_jpeg_webp};
+    // A file that requires the extension was refused by check_extensions.
+    cx.warn(tname + " EXT_texture_webp: OpenImageIO cannot decode WebP here (" + unreadable + "); " +
+            (tex.source == -1 ? "the texture has no fallback source, so the factor is used alone"
+                              : "its fallback image " + std::to_string(tex.source) + " is used"));
+    return {tex.source, TextureImageTypes::png_jpeg};
+}
+
 }  // namespace
 
 std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool srgb,
@@ -70,12 +100,15 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
 
     const tinygltf::Texture& tex = model.textures[static_cast<std::size_t>(info.index)];
     const std::string tname = "texture " + std::to_string(info.index);
-    if (tex.source == -1) {
-        warn(tname + " has no PNG/JPEG source; the factor is used alone");
+    const TextureSource source = texture_source(*this, tex, tname);
+    if (source.image == -1) {
+        // A KTX2 texture without a fallback: the extension's one warning says so.
+        if (tex.extensions.count("KHR_texture_basisu") == 0 || !lists(model.extensionsUsed, "KHR_texture_basisu"))
+            warn(tname + " has no PNG/JPEG source; the factor is used alone");
         return -1;
     }
-    if (tex.source < 0 || static_cast<std::size_t>(tex.source) >= model.images.size())
-        fail(tname + " refers to image " + std::to_string(tex.source) + ", but the file has " +
+    if (source.image < 0 || static_cast<std::size_t>(source.image) >= model.images.size())
+        fail(tname + " refers to image " + std::to_string(source.image) + ", but the file has " +
              std::to_string(model.images.size()) + " images");
     Wrap wrap_s = Wrap::repeat, wrap_t = Wrap::repeat;
     Filter filter = Filter::linear;
@@ -93,12 +126,12 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
             fail(sname + ": magFilter " + std::to_string(smp.magFilter) +
                  " is not NEAREST or LINEAR");
     }
-    const auto decoded_key = std::make_tuple(tex.source, srgb, static_cast<int>(wrap_s),
+    const auto decoded_key = std::make_tuple(source.image, srgb, static_cast<int>(wrap_s),
                                              static_cast<int>(wrap_t), static_cast<int>(filter));
     if (const auto it = decoded_.find(decoded_key); it != decoded_.end()) return slot = it->second;
     decoded_[decoded_key] = -1;  // a failed decode is not retried
-    const tinygltf::Image& img = model.images[static_cast<std::size_t>(tex.source)];
-    const std::string iname = "image " + std::to_string(tex.source) +
+    const tinygltf::Image& img = model.images[static_cast<std::size_t>(source.image)];
+    const std::string iname = "image " + std::to_string(source.image) +
                               (img.uri.empty() || img.uri.rfind("data:", 0) == 0
                                    ? std::string()
                                    : " ('" + printable(img.uri) + "')");
@@ -110,7 +143,7 @@ std::int32_t GltfContext::texture_index(const tinygltf::TextureInfo& info, bool 
     }
     Texture t;
     try {
-        t = decode_texture(bytes, srgb, iname, budget);
+        t = decode_texture(bytes, srgb, iname, budget, source.types);
     } catch (const MemoryBudgetError&) {
         throw;  // not a bad image: the whole load is over its limit
     } catch (const SceneError& e) {

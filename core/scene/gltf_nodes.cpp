@@ -240,8 +240,16 @@ void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws) 
             const auto mi = static_cast<std::size_t>(n.mesh);
             if (!mesh_used[mi]) ++cx.scene.mesh_count;
             mesh_used[mi] = true;
-            ++cx.scene.instance_count;
-            draws.push_back({n.mesh, world});
+            if (n.extensions.count("EXT_mesh_gpu_instancing") != 0) {
+                const std::size_t before = draws.size();
+                add_gpu_instances(cx, n, item.node, world, draws);
+                cx.scene.instance_count += draws.size() - before;
+            } else {
+                ++cx.scene.instance_count;
+                draws.push_back({n.mesh, world});
+            }
+        } else if (n.extensions.count("EXT_mesh_gpu_instancing") != 0) {
+            cx.warn(what + " has EXT_mesh_gpu_instancing but no mesh; the extension is ignored");
         }
         push_children(n.children, world, what);
     }

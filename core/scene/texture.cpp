@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "color/srgb.h"
@@ -72,17 +73,40 @@ Rgba sample_texture(const Texture& t, float u, float v) noexcept {
     return lerp(top, bottom, fy);
 }
 
+const std::string& webp_unreadable_reason() {
+    static const std::string reason = [] {
+        // A lossless 1 x 1 red WebP (RIFF, VP8L), written by OpenImageIO's oiiotool.
+        static constexpr unsigned char kWebp[] = {0x52, 0x49, 0x46, 0x46, 0x16, 0x00, 0x00, 0x00, 0x57, 0x45,
+                                                  0x42, 0x50, 0x56, 0x50, 0x38, 0x4c, 0x0a, 0x00, 0x00, 0x00,
+                                                  0x2f, 0x00, 0x00, 0x00, 0x00, 0xc8, 0xfe, 0x47, 0xff, 0x03};
+        try {
+            detail::DecodedImage image;
+            std::string error = detail::oiio_codecs().decode_memory(kWebp, sizeof kWebp, "image.webp", 0, image);
+            if (error.empty() && (image.width != 1 || image.height != 1)) error = "a 1 x 1 WebP decodes wrongly";
+            return error;
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+    }();
+    return reason;
+}
+
 Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
-                       MemoryBudget* budget) {
+                       MemoryBudget* budget, TextureImageTypes types) {
     // OpenImageIO picks the reader from the file name's extension, so the in-memory bytes
-    // get a name from their magic number. Only PNG and JPEG are glTF 2.0 core image types.
+    // get a name from their magic number. Only PNG and JPEG are glTF 2.0 core image types;
+    // WebP is EXT_texture_webp's.
     const char* name = nullptr;
+    const bool webp_allowed = types == TextureImageTypes::png_jpeg_webp;
     if (bytes.size() >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' &&
         bytes[3] == 'G')
         name = "image.png";
     else if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF)
         name = "image.jpg";
-    if (name == nullptr) throw SceneError(what + ": not a PNG or JPEG image");
+    else if (webp_allowed && bytes.size() >= 12 && std::memcmp(bytes.data(), "RIFF", 4) == 0 &&
+             std::memcmp(bytes.data() + 8, "WEBP", 4) == 0)
+        name = "image.webp";
+    if (name == nullptr) throw SceneError(what + (webp_allowed ? ": not a PNG, JPEG or WebP image" : ": not a PNG or JPEG image"));
 
     // 8192 per side: the largest textures glTF assets ship (8K); it also bounds what a
     // hostile header can make us allocate, 8192² texels × 16 bytes = 1 GiB.

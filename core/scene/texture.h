@@ -33,12 +33,23 @@ struct Texture {
 /// The texel value at (u, v) with the texture's wrap modes and filter.
 Rgba sample_texture(const Texture& t, float u, float v) noexcept;
 
-/// Decodes a PNG or JPEG image held in memory into RGBA texels (grey expands to RGB, a
-/// missing alpha is 1); with `srgb`, RGB (not alpha) is converted to linear. Throws
-/// SceneError naming `what` when the bytes are not a decodable image. With a `budget`, the
-/// decoded size (from the header, before any pixel is decoded) is reserved in it, and
-/// MemoryBudgetError is thrown when it does not fit.
+/// The image types a texture may hold: glTF 2.0's core PNG and JPEG, and WebP for the
+/// image an EXT_texture_webp names.
+enum class TextureImageTypes { png_jpeg, png_jpeg_webp };
+
+/// Decodes a PNG or JPEG image (or, with TextureImageTypes::png_jpeg_webp, a WebP image)
+/// held in memory into RGBA texels (grey expands to RGB, a missing alpha is 1); with
+/// `srgb`, RGB (not alpha) is converted to linear. Throws SceneError naming `what` when the
+/// bytes are not a decodable image. With a `budget`, the decoded size (from the header,
+/// before any pixel is decoded) is reserved in it, and MemoryBudgetError is thrown when it
+/// does not fit.
 Texture decode_texture(std::span<const unsigned char> bytes, bool srgb, const std::string& what,
-                       MemoryBudget* budget = nullptr);
+                       MemoryBudget* budget = nullptr,
+                       TextureImageTypes types = TextureImageTypes::png_jpeg);
+
+/// Empty when OpenImageIO (image/oiio_module.h) decodes WebP, else why not: the module does
+/// not load, or its OpenImageIO was built without WebP. Found once per process, by decoding
+/// a 1 x 1 WebP image.
+const std::string& webp_unreadable_reason();
 
 }  // namespace tripla

@@ -3,6 +3,7 @@ tripla_add_tests(tripla_tests_scene LABEL quick TIMEOUT 60 SOURCES
     assimp_models_test.cpp
     bounds_test.cpp
     gltf_extensions_test.cpp
+    gltf_gpu_instancing_test.cpp
     gltf_load_test.cpp
     hostile_input_test.cpp
     light_units_test.cpp
