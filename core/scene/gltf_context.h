@@ -187,8 +187,8 @@ void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws);
 std::uint64_t gpu_instance_count(const GltfContext& cx, const tinygltf::Node& n, int node);
 
 /// Appends one draw of the node's mesh per EXT_mesh_gpu_instancing instance, with
-/// `world_from_node` x T x R x S, reserving the draws and the attributes' values in the budget
-/// before they are read (gltf_gpu_instancing.cpp).
+/// `world_from_node` x T x R x S, reserving the attributes' values in the budget before they
+/// are read; walk_scene has reserved the draws (gltf_gpu_instancing.cpp).
 void add_gpu_instances(GltfContext& cx, const tinygltf::Node& n, int node, const Mat4d& world_from_node,
                        std::vector<MeshDraw>& draws);
 

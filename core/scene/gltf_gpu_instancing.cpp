@@ -89,16 +89,16 @@ void add_gpu_instances(GltfContext& cx, const tinygltf::Node& n, int node, const
     for (const std::string& key : attributes.Keys())
         if (key != "TRANSLATION" && key != "ROTATION" && key != "SCALE")
             cx.warn(what + ": instance attribute '" + key + "' is not used (tripla reads TRANSLATION, ROTATION and SCALE)");
-    // Before anything is read: the attributes' values in double (freed below) and the draws.
+    // Before anything is read: the attributes' values in double, freed below (the draws were
+    // reserved by walk_scene).
     std::uint64_t read_bytes = 0;
     for (const InstanceAttribute* a : {&t, &r, &s})
         if (a->accessor >= 0) read_bytes += count * static_cast<std::uint64_t>(a->components) * sizeof(double);
-    cx.budget->reserve(read_bytes + count * sizeof(MeshDraw),
-                       what + " (" + std::to_string(count) + " instances of mesh " + std::to_string(n.mesh) + ")");
+    cx.budget->reserve(read_bytes, what + " (the values of " + std::to_string(count) + " instances of mesh " +
+                                       std::to_string(n.mesh) + ")");
     const std::vector<double> translations = t.accessor >= 0 ? read_instance_attribute(cx, t, what) : std::vector<double>{};
     const std::vector<double> rotations = r.accessor >= 0 ? read_instance_attribute(cx, r, what) : std::vector<double>{};
     const std::vector<double> scales = s.accessor >= 0 ? read_instance_attribute(cx, s, what) : std::vector<double>{};
-    draws.reserve(draws.size() + count);
     for (std::uint64_t i = 0; i < count; ++i) {
         Mat4d tm, rm, sm;
         if (!translations.empty())

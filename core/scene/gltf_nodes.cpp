@@ -196,16 +196,27 @@ void walk_scene(GltfContext& cx, int scene_index, std::vector<MeshDraw>& draws) 
     };
     // Before the walk (tinygltf's nodes are counted with the document, gltf_json_check.h):
     // its stack and the draws hold up to one entry per node of a valid graph, reserved at
-    // once so that they do not grow by doubling. A node listed twice fails when popped.
-    std::uint64_t mesh_nodes = 0;
-    for (const tinygltf::Node& n : m.nodes) mesh_nodes += n.mesh != -1;
+    // once so that they do not grow by doubling. A node listed twice fails when popped. A
+    // node with EXT_mesh_gpu_instancing draws once per instance, and its few bytes of JSON
+    // can name a million: those draws are counted too, over every node with a mesh (an
+    // upper bound on the walked ones).
+    std::uint64_t mesh_nodes = 0, gpu_draws = 0;
+    for (std::size_t i = 0; i < node_count; ++i)
+        if (m.nodes[i].mesh != -1) {
+            ++mesh_nodes;
+            gpu_draws += gpu_instance_count(cx, m.nodes[i], static_cast<int>(i));
+        }
     const std::uint64_t stack_bytes = node_count * sizeof(Item);
     cx.budget->reserve(stack_bytes + mesh_nodes * sizeof(MeshDraw) + node_count / 8,
                        "the walk of " + std::to_string(node_count) + " nodes (" +
                            std::to_string(mesh_nodes) + " drawing a mesh)");
+    if (gpu_draws > 0)
+        cx.budget->reserve(gpu_draws * sizeof(MeshDraw),
+                           std::to_string(gpu_draws) + " EXT_mesh_gpu_instancing instances (" +
+                               std::to_string(sizeof(MeshDraw)) + " B each)");
     std::vector<Item> stack;
     stack.reserve(node_count);
-    draws.reserve(mesh_nodes);
+    draws.reserve(mesh_nodes + gpu_draws);
     const auto push_children = [&](const std::vector<int>& children, const Mat4d& world,
                                    const std::string& owner) {
         for (auto it = children.rbegin(); it != children.rend(); ++it) {

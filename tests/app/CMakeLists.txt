@@ -52,3 +52,20 @@ add_test(NAME tripla_layers_check_fails
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh
                  ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
 set_tests_properties(tripla_layers_check_fails PROPERTIES LABELS quick TIMEOUT 30)
+# EXT_mesh_gpu_instancing and EXT_texture_webp on the command line (gpu_instancing_test.sh;
+# scenes from gpu_instancing_gen.py). The allowance is the peak RSS beyond --max-memory that
+# no estimate counts, tripla's code and libraries: 7-10 MB without OpenImageIO, 139 MB with
+# it (ASan + UBSan: 25 and 218 MB), measured with /usr/bin/time -v on the 2-core AMD EPYC guest.
+if(TRIPLA_SANITIZE)
+    set(_gpu_instancing_allowance 320)
+else()
+    set(_gpu_instancing_allowance 160)
+endif()
+foreach(_item million equivalent webp)
+    add_test(NAME tripla_gpu_instancing_${_item}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpu_instancing_test.sh ${_item} $<TARGET_FILE:tripla>
+                     ${PROJECT_SOURCE_DIR}/scenes ${_gpu_instancing_allowance})
+endforeach()
+set_tests_properties(tripla_gpu_instancing_million PROPERTIES LABELS "slow;regression" TIMEOUT 300)
+set_tests_properties(tripla_gpu_instancing_equivalent tripla_gpu_instancing_webp PROPERTIES
+                     LABELS "quick;regression" TIMEOUT 120)

@@ -210,7 +210,7 @@ TEST(GpuInstancing, BadAttributesAreOneErrorNamingTheNodeAndAttribute) {
 }
 
 TEST(GpuInstancing, AMillionInstancesAreEstimatedBeforeTheyAreBuilt) {
-    // One accessor of a million translations without a bufferView (zeros): 12 bytes of
+    // One accessor of a million translations without a bufferView (zeros): a few bytes of
     // JSON, 136 MB of draws and 24 MB of values, refused at 64 MiB before either exists.
     TestGltf g = attributes_node({});
     g.doc["accessors"].push_back({{"componentType", 5126}, {"count", 1000000}, {"type", "VEC3"}});
@@ -224,7 +224,7 @@ TEST(GpuInstancing, AMillionInstancesAreEstimatedBeforeTheyAreBuilt) {
         ADD_FAILURE() << "loaded";
     } catch (const MemoryBudgetError& e) {
         EXPECT_NE(std::string(e.what()).find(
-                      "test.gltf: node 0 EXT_mesh_gpu_instancing (1000000 instances of mesh 0) needs an estimated"),
+                      "test.gltf: 1000000 EXT_mesh_gpu_instancing instances (136 B each) needs an estimated 130 MiB"),
                   std::string::npos)
             << e.what();
     }
