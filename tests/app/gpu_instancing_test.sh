@@ -19,6 +19,9 @@ gen() { python3 "$(dirname "$0")/gpu_instancing_gen.py" "$1" "$work"; }
 out=$work/out.d
 mkdir "$out"
 hang=${TRIPLA_TEST_HANG_SECONDS:-60}
+# Under ASan, freed blocks wait in a quarantine (256 MiB by default) that no estimate counts;
+# the load frees its transient arrays of a million instances, so the quarantine is kept small.
+export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=32"
 
 # bounded WANT_EXIT TEXT BUDGET_MIB ARGS...: tripla under /usr/bin/time -v with --max-memory;
 # the exit code, TEXT in the output, a refusal on one line, and the peak RSS.
@@ -49,7 +52,7 @@ same() { check "$1 and $2 differ: $(idiff -fail 0 -warn 0 "$1" "$2" 2>&1 | tail 
 case $item in
 million)
     f=$(gen gpu_1000000)
-    bounded 0 "1000000 instances of 1 meshes: 12 unique triangles drawn as 12000000" 1024 \
+    bounded 0 "1000000 instances of 1 meshes: 12 unique triangles drawn as 12000000" 512 \
         "$f" -o "$out/m.exr" --spp 1 --width 16
     bounded 1 "gpu_1000000.gltf: " 200 "$f" -o "$out/r.exr" --spp 1 --width 16
     check "a refused render left $(ls -A "$out")" test ! -e "$out/r.exr"
