@@ -41,7 +41,7 @@ Scene triangle_light(Vec3f v0, Vec3f v1, Vec3f v2) {
 const double kMinOmega = static_cast<double>(LightSampler::kMinSphericalSolidAngle);
 const double kMaxOmega = static_cast<double>(LightSampler::kMaxSphericalSolidAngle);
 
-Vec3d to_d(Vec3f v) { return {v.x, v.y, v.z}; }
+Vec3d to_d(Vec3f v) { return {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)}; }
 Vec3f to_f(Vec3d v) { return {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)}; }
 
 struct Case {
@@ -119,7 +119,8 @@ test::ChiSquareResult triangle_chi_square(const Case& c, unsigned seed,
                     const double omega = spherical_triangle_solid_angle(direction(point(bary[0][0], bary[0][1])),
                                                                         direction(point(bary[1][0], bary[1][1])),
                                                                         direction(point(bary[2][0], bary[2][1])));
-                    const double pdf = lights.pdf_triangle(0, c.p, c.n, to_f(point(m1, m2)), normalize(cross(c.v1 - c.v0, c.v2 - c.v0)));
+                    const double pdf = static_cast<double>(
+                        lights.pdf_triangle(0, c.p, c.n, to_f(point(m1, m2)), normalize(cross(c.v1 - c.v0, c.v2 - c.v0))));
                     expected[cell] += pdf * shape(m1, m2) * omega;
                     total_true += pdf * omega;
                 }
@@ -335,7 +336,7 @@ TEST(SphericalLight, FloatMapAgreesWithDoubleAtTheThreshold) {
         for (int k = 0; k < 8; ++k) {
             const float ux = static_cast<float>(u(rng)), uy = static_cast<float>(u(rng));
             const Vec3f wf = sample_spherical_triangle(af, bf, cf, omega_f, SphericalUv<float>{ux, uy});
-            const Vec3d wd = sample_spherical_triangle(ad, bd, cd, omega, SphericalUv<double>{ux, uy});
+            const Vec3d wd = sample_spherical_triangle(ad, bd, cd, omega, SphericalUv<double>{static_cast<double>(ux), static_cast<double>(uy)});
             worst = std::max(worst, length(to_d(wf) - wd) / std::sqrt(omega));
         }
     }

@@ -84,10 +84,12 @@ TEST(SphericalTriangle, FloatSolidAngleAgreesWithDouble) {
                 return Vec3f{static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
             };
             const Vec3f a = vertex(), b = vertex(), c = vertex();
-            const auto d = [](Vec3f v) { return normalize(Vec3d{v.x, v.y, v.z}); };
+            const auto d = [](Vec3f v) {
+                return normalize(Vec3d{static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)});
+            };
             const double ref = spherical_triangle_solid_angle(d(a), d(b), d(c));
             if (ref < 1e-6) continue;
-            const double got = spherical_triangle_solid_angle(a, b, c);
+            const double got = static_cast<double>(spherical_triangle_solid_angle(a, b, c));
             ASSERT_NEAR(got, ref, 1e-4 * ref) << size << " " << i;
         }
     }
