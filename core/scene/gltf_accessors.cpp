@@ -34,8 +34,6 @@ std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
     return {data.data() + v.byteOffset, v.byteLength};
 }
 
-namespace {
-
 int components_of(int type) noexcept {
     switch (type) {
         case TINYGLTF_TYPE_SCALAR:
@@ -50,8 +48,6 @@ int components_of(int type) noexcept {
             return 0;  // matrices and invalid codes: the reader rejects them
     }
 }
-
-}  // namespace
 
 AccessorLayout layout_of(const GltfContext& cx, int index) {
     const tinygltf::Model& m = cx.model;

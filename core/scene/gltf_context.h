@@ -135,6 +135,10 @@ enum class AllowNormalized { no, yes };
 std::span<const unsigned char> view_bytes(const GltfContext& cx, int index,
                                           const std::string& user, std::size_t* stride);
 
+/// Components of a glTF accessor type code: 1 to 4 for SCALAR to VEC4, 0 for matrices and
+/// invalid codes (which the readers reject).
+int components_of(int type) noexcept;
+
 /// Checked AccessorLayout of accessor `index` (array indices, buffer view inside its
 /// buffer, the size guard of LoadOptions); the reader checks the rest.
 AccessorLayout layout_of(const GltfContext& cx, int index);

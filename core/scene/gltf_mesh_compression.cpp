@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "io/scene_error.h"
+#include "scene/gltf_context.h"
 
 namespace tripla::detail::mesh_compression {
 
@@ -272,21 +273,6 @@ void decode_meshopt_view(tinygltf::Model& model, std::size_t index, MemoryBudget
     if (mode == "ATTRIBUTES") view.byteStride = stride;
 }
 
-int components_of_type(int type) {
-    switch (type) {
-        case TINYGLTF_TYPE_SCALAR:
-            return 1;
-        case TINYGLTF_TYPE_VEC2:
-            return 2;
-        case TINYGLTF_TYPE_VEC3:
-            return 3;
-        case TINYGLTF_TYPE_VEC4:
-            return 4;
-        default:
-            return 0;
-    }
-}
-
 // One attribute of a Draco primitive: its name, Draco unique id and glTF accessor.
 struct DracoAttribute {
     std::string name;
@@ -399,7 +385,7 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
             a.id = static_cast<std::uint32_t>(size_of(ids, name.c_str(), 0, what + ": attributes"));
             a.accessor = accessor;
             const tinygltf::Accessor& acc = accessor_at(model, accessor, what + " " + name);
-            a.components = components_of_type(acc.type);
+            a.components = components_of(acc.type);
             a.component_type = acc.componentType;
             a.count = acc.count;
             const std::size_t size = component_bytes(acc.componentType);
