@@ -8,3 +8,6 @@ foreach(_item 01_outputs_are_not_inputs 15_uri_inside_folder 18_png_decoder_quie
                      ${PROJECT_SOURCE_DIR}/scenes)
     set_tests_properties(tripla_hostile3_inputs_${_item} PROPERTIES LABELS "quick;regression" TIMEOUT 120)
 endforeach()
+# Under LeakSanitizer: OpenImageIO's own leak on a corrupt PNG (lsan_openimageio.supp).
+set_tests_properties(tripla_hostile3_inputs_18_png_decoder_quiet PROPERTIES
+                     ENVIRONMENT "LSAN_OPTIONS=print_suppressions=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openimageio.supp")

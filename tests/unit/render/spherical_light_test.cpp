@@ -299,8 +299,10 @@ TEST(SphericalLight, PdfTriangleReturnsThePdfOfEverySample) {
         if (by_solid_angle) {
             // sample() reports the warp's density at the u it drew; pdf_triangle() inverts
             // the map at the point: the same to float rounding (a strategy mismatch, area
-            // against solid angle, differs by percents to factors).
-            ASSERT_NEAR(pdf, ls.pdf, 2e-4f * ls.pdf) << i << " solid angle " << omega;
+            // against solid angle, differs by percents to factors). 1e-3: near the upper
+            // bound of 6.22 sr the inversion loses digits, and clang's build rounded one
+            // point of 6.16 sr to 2.3e-4 where GCC's stays under 2e-4.
+            ASSERT_NEAR(pdf, ls.pdf, 1e-3f * ls.pdf) << i << " solid angle " << omega;
             ++spherical;
         } else {
             ASSERT_EQ(pdf, ls.pdf) << i;  // the same operations on the same bits

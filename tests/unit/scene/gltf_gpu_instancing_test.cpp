@@ -259,7 +259,7 @@ TestGltf textured(const nlohmann::json& texture, const std::vector<std::string>&
     g.doc["images"] = {{{"bufferView", g.view(png.data(), png.size())}, {"mimeType", "image/png"}},
                        {{"bufferView", g.view(kBlueWebp, sizeof kBlueWebp)}, {"mimeType", "image/webp"}},
                        {{"bufferView", g.view(kKtx2Start, sizeof kKtx2Start)}, {"mimeType", "image/ktx2"}}};
-    g.doc["textures"] = {texture};
+    g.doc["textures"] = nlohmann::json::array({texture});
     g.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}}};
     g.mesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", t0}}}, {"indices", idx}, {"material", 0}});
     g.root({{"mesh", 0}});

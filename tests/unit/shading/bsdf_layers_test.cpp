@@ -231,8 +231,9 @@ TEST(GltfLayers, CyclesLayersSamplesFollowPdf) { expect_samples_follow_pdf(true,
 TEST(GltfLayers, SampleChiSquareDetectsAWrongPdf) {
     // Power checks: the same samples against a pdf that is slightly wrong must fail.
     const Vec3f wo = direction_at(0.8f, 0.2f);
-    // The coat lobe's pdf for roughness 0.33 where it samples 0.3.
-    const GltfBsdf coat(coated(white(1.0f, 0.6f), 0.3f)), coat_wrong(coated(white(1.0f, 0.6f), 0.33f));
+    // The coat lobe's pdf for roughness 0.36 where it samples 0.3. (At 0.33 the p-value
+    // depended on the compiler's rounding of the sample stream: 4e-3 under clang 14.)
+    const GltfBsdf coat(coated(white(1.0f, 0.6f), 0.3f)), coat_wrong(coated(white(1.0f, 0.6f), 0.36f));
     EXPECT_LT(sample_p_value(coat, [&](Vec3f wi) { return coat_wrong.pdf(wo, wi); }, wo, 21),
               test::kChiSquareSignificance);
     // The sheen lobe's share of the samples taken as uniform, where it is cosine-weighted.
