@@ -137,6 +137,17 @@ float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) 
     return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) / view.solid_angle;
 }
 
+// The uvs matter only to an emissive texture (emitted_radiance_of_emitter). Without one, the
+// emission is the factor itself: the caller has checked the side (cos_light), and no 64-byte
+// SurfaceUvs is zeroed nor a call made per light sample.
+Spectrum LightSampler::triangle_radiance(std::uint32_t entry, const Material& m, float b1, float b2,
+                                         Vec3f normal, Vec3f wo) const noexcept {
+    if (m.emissive_texture < 0)
+        return m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
+    const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[entries_[entry].index], b1, b2);
+    return emitted_radiance(scene_, m, uvs, normal, wo);
+}
+
 bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n,
                                     Vec2f u_point, LightSample& out) const noexcept {
     const EmitterTriangle& tri = emitters_[entry];
@@ -180,12 +191,7 @@ bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& vi
     const Material& m = *tri.material;
     const float cos_light = dot(out.point_normal, -out.wi);
     if (!m.double_sided && !(cos_light > 0.0f)) return false;
-    if (m.emissive_texture >= 0) {
-        const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[entries_[entry].index], b1, b2);
-        out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
-    } else {
-        out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
-    }
+    out.radiance = triangle_radiance(entry, m, b1, b2, out.point_normal, -out.wi);
     out.pdf = tri.pmf * (u_pdf / view.solid_angle);
     out.delta = false;
     return std::isfinite(out.pdf) && out.pdf > 0.0f;
@@ -216,15 +222,7 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
-        // The uvs matter only to an emissive texture (emitted_radiance_of_emitter). Without
-        // one, the emission is the factor itself: the side was checked above (cos_light), and
-        // no 64-byte SurfaceUvs is zeroed nor a call made per light sample.
-        if (m.emissive_texture >= 0) {
-            const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[e.index], b.x, b.y);
-            out.radiance = emitted_radiance(scene_, m, uvs, out.point_normal, -out.wi);
-        } else {
-            out.radiance = m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
-        }
+        out.radiance = triangle_radiance(pick.index, m, b.x, b.y, out.point_normal, -out.wi);
         // (pmf / area) * d2 / |cos|, in this order, so storing the quotient per emitter
         // changes no bit of the pdf.
         out.pdf = tri.pmf_over_area * d2 / abs_cos;

@@ -138,6 +138,9 @@ private:
     SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
     /// Solid angle pdf (without the pmf) of direction wi under the spherical strategy.
     static float spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept;
+    /// Emitted radiance of emitter `entry` (material m) at barycentrics (b1, b2) toward wo.
+    Spectrum triangle_radiance(std::uint32_t entry, const Material& m, float b1, float b2, Vec3f normal,
+                               Vec3f wo) const noexcept;
     bool sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n, Vec2f u_point,
                           LightSample& out) const noexcept;
 
