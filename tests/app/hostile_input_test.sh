@@ -84,9 +84,11 @@ case $item in
         check "SIG$sig message: $(cat "$work/err")" grep -q "(SIG$sig); unfinished outputs discarded" "$work/err"
         no_outputs
     done
-    # SIGKILL at several moments of a render whose outputs take a while to encode and write
-    # (on the 2-core build machine about 3 s of rendering, then 2 s of encoding and writing).
-    for delay in 1 2 3 3.5 4 4.5 5 6; do
+    # SIGKILL at three moments of a render whose outputs take a while to encode and write
+    # (on the 2-core build machine about 3 s of rendering, then 2 s of encoding and writing):
+    # rendering, encoding, writing. A kill at each step of the commit itself is
+    # tests/hostile/outputs_test.sh 03, which stops the process there deterministically.
+    for delay in 1 3.5 5; do
         "$tripla" "$cornell" -o "$out/k.exr" --spp 1 --width 1024 --height 1024 \
             --aov albedo,normal,depth --preview "$out/k.png" --report "$out/k.json" 2>/dev/null &
         pid=$!
