@@ -1,6 +1,7 @@
 target_sources(tripla_core PRIVATE
     accessor_reader.cpp
     camera.cpp
+    draco_stream_claims.cpp
     environment_map.cpp
     scene_summary.cpp
     gltf_accessors.cpp

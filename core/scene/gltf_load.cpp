@@ -157,9 +157,11 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
                                warn);
             budget.release(prepared.size());
         }
-        detail::decode_compressed_meshes(model, budget);
+        std::vector<std::string> decode_warnings;
+        detail::decode_compressed_meshes(model, budget, decode_warnings);
         Scene scene = build_scene(model, options, budget);
         std::vector<std::string> parse_warnings = split_lines(warn);
+        for (std::string& w : decode_warnings) parse_warnings.push_back(std::move(w));
         for (std::string& w : parse_warnings) w = one_line(w, 300);
         scene.warnings.insert(scene.warnings.begin(), parse_warnings.begin(),
                               parse_warnings.end());

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "io/scene_error.h"
+#include "scene/draco_stream_claims.h"
 #include "scene/gltf_context.h"
 
 namespace tripla::detail::mesh_compression {
@@ -259,7 +260,11 @@ void decode_meshopt_view(tinygltf::Model& model, std::size_t index, MemoryBudget
         rc = meshopt_decodeIndexBuffer(decoded.data.data(), count, stride, source.data(), source.size());
     else
         rc = meshopt_decodeIndexSequence(decoded.data.data(), count, stride, source.data(), source.size());
-    if (rc != 0) refuse(what + ": cannot decode: " + meshopt_reason(rc));
+    if (rc != 0) {
+        // Released first: the caller may read the view from its fallback instead.
+        budget.release(size);
+        refuse(what + ": cannot decode: " + meshopt_reason(rc));
+    }
     if (filter == "OCTAHEDRAL")
         meshopt_decodeFilterOct(decoded.data.data(), count, stride);
     else if (filter == "QUATERNION")
@@ -271,6 +276,23 @@ void decode_meshopt_view(tinygltf::Model& model, std::size_t index, MemoryBudget
     view.byteOffset = 0;
     view.byteLength = size;
     if (mode == "ATTRIBUTES") view.byteStride = stride;
+}
+
+// The buffer a compressed bufferView's own buffer/byteOffset/byteLength read when the file
+// lets a loader skip the extension: not in extensionsRequired, and the view's own bytes are in
+// the file (gltfpack -cf writes them to a .fallback.bin; gltfpack -c writes a fallback buffer
+// without a uri, which the stub marks). -1 when the file has no such fallback.
+int readable_fallback(const tinygltf::Model& model, const tinygltf::BufferView& view) {
+    if (std::find(model.extensionsRequired.begin(), model.extensionsRequired.end(), kMeshopt) !=
+        model.extensionsRequired.end())
+        return -1;
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size()) return -1;
+    const tinygltf::Buffer& b = model.buffers[static_cast<std::size_t>(view.buffer)];
+    std::size_t end = 0;
+    if (is_stub(b) || view.byteLength == 0 || __builtin_add_overflow(view.byteOffset, view.byteLength, &end) ||
+        end > b.data.size())
+        return -1;
+    return view.buffer;
 }
 
 // One attribute of a Draco primitive: its name, Draco unique id and glTF accessor.
@@ -416,13 +438,32 @@ void decode_draco_primitive(tinygltf::Model& model, std::size_t mesh_index, std:
         stream = source_bytes(model, static_cast<std::size_t>(std::max(v.buffer, 0)), v.byteOffset, v.byteLength,
                               what + " bufferView " + num(view_index));
     }
+    // The stream's own counts, which libdraco allocates from before it reads what they
+    // count (draco_stream_claims.h), must be the accessors': then the estimate below bounds
+    // what it allocates.
+    DracoStreamClaims claims;
+    const std::string stream_what = "the Draco stream in bufferView " + num(view_index);
+    if (const std::string why = read_draco_stream_claims(stream, claims); !why.empty())
+        refuse(what + ": cannot decode " + stream_what + ": it " + why);
+    if (static_cast<std::uint64_t>(claims.faces) * 3 != index_count)
+        refuse(what + ": " + stream_what + " claims " + num(claims.faces) + " triangles, but indices accessor " +
+               std::to_string(indices_accessor) + " has count " + num(index_count) + " (" + num(index_count / 3) +
+               " triangles)");
+    if (claims.edgebreaker ? claims.vertices > vertex_count : claims.vertices != vertex_count)
+        refuse(what + ": " + stream_what + " claims " + num(claims.vertices) +
+               (claims.edgebreaker ? " encoded vertices, more than" : " points, but") + " accessor " +
+               std::to_string(attributes.front().accessor) + " (" + attributes.front().name + ") has count " +
+               num(vertex_count));
     // The estimate from the glTF's counts, before Draco allocates anything: the values (in
     // the accessors' types) and uint32 indices kept, and Draco's own mesh while it lives (its
-    // attribute values, a point-to-value map per attribute and its faces), about as much again.
+    // attribute values, a point-to-value map per attribute and its faces), about as much
+    // again, plus an edgebreaker stream's corner table (a vertex and an opposite corner for
+    // each of 3 corners a face: 24 bytes, CornerTable::Reset).
     // The counts are below 2^31 (checked before the parse): no overflow in 64 bits.
     std::uint64_t kept = 4 * static_cast<std::uint64_t>(index_count);
     for (const DracoAttribute& a : attributes) kept += a.bytes;
-    const std::uint64_t transient = kept + 4 * static_cast<std::uint64_t>(vertex_count) * attributes.size();
+    const std::uint64_t transient = kept + 4 * static_cast<std::uint64_t>(vertex_count) * attributes.size() +
+                                    (claims.edgebreaker ? 8 * static_cast<std::uint64_t>(index_count) : 0);
     budget.reserve(kept + transient, what + " decoded (" + num(vertex_count) + " vertices, " + num(index_count / 3) +
                                          " triangles)");
     tinygltf::Buffer decoded;
@@ -532,13 +573,30 @@ std::vector<unsigned char> prepare_compressed_meshes(std::span<const unsigned ch
     return out;
 }
 
-void decode_compressed_meshes(tinygltf::Model& model, MemoryBudget& budget) {
+void decode_compressed_meshes(tinygltf::Model& model, MemoryBudget& budget, std::vector<std::string>& warnings) {
     using namespace mesh_compression;
     const std::string meshopt(kMeshopt), draco(kDraco);
     // model.bufferViews grows while Draco primitives are decoded: its size is taken first.
     const std::size_t file_views = model.bufferViews.size();
-    for (std::size_t i = 0; i < file_views; ++i)
-        if (model.bufferViews[i].extensions.count(meshopt) != 0) decode_meshopt_view(model, i, budget);
+    for (std::size_t i = 0; i < file_views; ++i) {
+        if (model.bufferViews[i].extensions.count(meshopt) == 0) continue;
+        const int fallback = readable_fallback(model, model.bufferViews[i]);
+        if (fallback < 0) {
+            decode_meshopt_view(model, i, budget);
+            continue;
+        }
+        // The extension says a loader may read the fallback when it does not decode the
+        // stream; a stream it cannot decode is read so too, with a warning, since the file
+        // still renders as its author meant. Over-budget stays an error: it is not the stream's fault.
+        try {
+            decode_meshopt_view(model, i, budget);
+        } catch (const MemoryBudgetError&) {
+            throw;
+        } catch (const SceneError& e) {
+            warnings.push_back(std::string(e.what()) + "; read from its fallback in buffer " +
+                               std::to_string(fallback) + " instead");
+        }
+    }
     for (std::size_t i = 0; i < file_views; ++i) {
         const tinygltf::BufferView& v = model.bufferViews[i];
         if (v.buffer >= 0 && static_cast<std::size_t>(v.buffer) < model.buffers.size() &&

@@ -16,6 +16,7 @@
 #include <tiny_gltf.h>
 
 #include <span>
+#include <string>
 #include <vector>
 
 #include "io/memory_budget.h"
@@ -33,7 +34,10 @@ namespace tripla::detail {
 std::vector<unsigned char> prepare_compressed_meshes(std::span<const unsigned char> bytes, MemoryBudget& budget);
 
 /// Decodes every meshopt bufferView and Draco primitive of `model` in place (see above).
-/// Throws SceneError naming the bufferView or primitive and the reason.
-void decode_compressed_meshes(tinygltf::Model& model, MemoryBudget& budget);
+/// Throws SceneError naming the bufferView or primitive and the reason, except for a meshopt
+/// stream that cannot be decoded in a file that does not require the extension and holds
+/// the view's fallback bytes (gltfpack -cf): that view is read from its fallback, and the
+/// reason is one line added to `warnings`.
+void decode_compressed_meshes(tinygltf::Model& model, MemoryBudget& budget, std::vector<std::string>& warnings);
 
 }  // namespace tripla::detail

@@ -20,7 +20,8 @@ else()
 endif()
 # One entry per item, and `rule`: the project's scenes under the default budget and two
 # renders at 64 MiB (its glTF files with textures load the OpenImageIO module: about 25 s).
-foreach(_item 05_exr_header_claims 06_json_values 07_many_nodes rule_legitimate_scenes)
+foreach(_item 05_exr_header_claims 06_json_values 07_many_nodes 08_draco_header_claims
+              rule_legitimate_scenes)
     string(REGEX REPLACE "_.*" "" _key ${_item})
     add_test(NAME tripla_hostile3_memory_${_item}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_test.sh ${_key} $<TARGET_FILE:tripla>

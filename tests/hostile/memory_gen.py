@@ -5,6 +5,7 @@ files that claim, or make a loader build, far more memory than --max-memory allo
 Usage: memory_gen.py CASE CORNELL_BOX_GLTF OUT_DIR
 Writes OUT_DIR/<CASE>.<ext> and prints its path.
 """
+import base64
 import json
 import os
 import struct
@@ -15,6 +16,17 @@ def attr(name, kind, data, claim=None):
     """One OpenEXR header attribute; `claim` puts another size before the value."""
     size = len(data) if claim is None else claim
     return name.encode() + b"\0" + kind.encode() + b"\0" + struct.pack("<i", size) + data
+
+
+def varint(n):
+    """Draco's varUI32: 7 bits a byte, least significant first, the top bit for 'more'."""
+    out = b""
+    while True:
+        b = n & 0x7F
+        n >>= 7
+        out += bytes([b | (0x80 if n else 0)])
+        if not n:
+            return out
 
 
 def exr_image(width, height, extra=b"", tripla_part=False):
@@ -80,6 +92,39 @@ def main():
         text = text.replace('"nodes": []', '"nodes": [' + nodes + "]", 1)
         with open(path, "w") as f:
             f.write(text)
+    elif case.startswith("draco_faces_"):
+        # draco_faces_F[_agreeing]: a one-triangle Draco primitive (KHR_draco_mesh_compression)
+        # whose 26-byte edgebreaker stream claims F faces (Draco bitstream 2.2: header, then the
+        # traversal type, varUI32 encoded vertices and faces, the attribute-data count, varUI32
+        # symbols and split symbols; nothing after). libdraco 1.5.5 assigns its corner table,
+        # 24 bytes a face, before it finds the stream's end. With _agreeing the accessors claim
+        # the same counts (3 F indices), so the glTF's own estimate is what refuses it.
+        rest = case[len("draco_faces_"):]
+        agreeing = rest.endswith("_agreeing")
+        faces = int(rest.split("_")[0])
+        stream = b"DRACO" + bytes([2, 2, 1, 1, 0, 0]) + bytes([0]) + varint(3) + varint(faces) + bytes([0])
+        stream += varint(faces) + varint(0)
+        indices = 3 * faces if agreeing else 3
+        gltf = {
+            "asset": {"version": "2.0"},
+            "extensionsUsed": ["KHR_draco_mesh_compression"],
+            "extensionsRequired": ["KHR_draco_mesh_compression"],
+            "buffers": [{"byteLength": len(stream),
+                         "uri": "data:application/octet-stream;base64," + base64.b64encode(stream).decode()}],
+            "bufferViews": [{"buffer": 0, "byteLength": len(stream)}],
+            "accessors": [{"componentType": 5126, "count": 3, "type": "VEC3",
+                           "min": [0, 0, 0], "max": [1, 1, 0]},
+                          {"componentType": 5125, "count": indices, "type": "SCALAR"}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1,
+                                        "extensions": {"KHR_draco_mesh_compression": {
+                                            "bufferView": 0, "attributes": {"POSITION": 0}}}}]}],
+            "nodes": [{"mesh": 0}],
+            "scenes": [{"nodes": [0]}],
+            "scene": 0,
+        }
+        path = os.path.join(out, case + ".gltf")
+        with open(path, "w") as f:
+            json.dump(gltf, f)
     else:
         sys.exit("unknown case " + case)
     print(path)

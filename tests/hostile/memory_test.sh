@@ -92,6 +92,19 @@ case $item in
     bounded 1 "nodes_100000.gltf: tinygltf's 100000 nodes (456 B each) needs an estimated 87 MiB" 150 --info "$f"
     bounded 0 "100000 instances of 1 meshes" 240 "$f" -o "$out/n.exr" "${fast[@]}"
     ;;
+08)  # A Draco stream whose connectivity header claims 40 million faces in 26 bytes, in a
+    # one-triangle primitive: refused from the header before libdraco assigns its corner table
+    # (24 bytes a face, 960 MB).
+    f=$(gen draco_faces_40000000)
+    bounded 1 "draco_faces_40000000.gltf: mesh 0 primitive 0 (KHR_draco_mesh_compression): the Draco stream in bufferView 0 claims 40000000 triangles, but indices accessor 1 has count 3 (1 triangles)" \
+        64 --info "$f"
+    bounded 1 "draco_faces_40000000.gltf: " 64 "$f" -o "$out/d.exr" "${fast[@]}"
+    no_outputs
+    # The accessors agreeing with the claim: the estimate from their counts refuses it.
+    f=$(gen draco_faces_40000000_agreeing)
+    bounded 1 "draco_faces_40000000_agreeing.gltf: mesh 0 primitive 0 (KHR_draco_mesh_compression) decoded (3 vertices, 40000000 triangles)" \
+        64 --info "$f"
+    ;;
 rule)  # Legitimate scenes load under the default budget, and render at a tight one.
     for s in "$scenes"/*.gltf "$scenes"/blender/*.glb; do
         expect_run 0 "triangles" timeout "${TRIPLA_TEST_HANG_SECONDS:-60}" "$tripla" --info "$s"

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -18,10 +19,12 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "gltf_test_util.h"
 #include "io/memory_budget.h"
+#include "scene/draco_stream_claims.h"
 #include "scene/gltf_load.h"
 #include "scene/scene_summary.h"
 
@@ -289,6 +292,44 @@ TEST(MeshoptCompression, CorruptStreamNamesTheBufferView) {
     EXPECT_TRUE(one_line(e)) << e;
 }
 
+// gltfpack -cf: the extension is used, not required, and every compressed view's own bytes
+// are in cornell-box-cf.fallback.bin. A stream that cannot be decoded is read from there with
+// one warning; the scene is the uncorrupted file's, value for value (the fallback holds what
+// the stream decodes to). Required, the same corruption stays an error.
+TEST(MeshoptCompression, CorruptStreamWithARealFallbackReadsTheFallbackAndWarns) {
+    const Glb original(kPacked / "cornell-box-cf.glb");
+    const Scene expected = original.load();
+    for (const int view : {0, 2}) {
+        Glb glb(kPacked / "cornell-box-cf.glb");
+        const std::size_t at =
+            glb.doc["bufferViews"][view]["extensions"]["EXT_meshopt_compression"].value("byteOffset", 0u);
+        glb.bin[at] = 0x00;  // the stream's header byte (0xa0 vertex, 0xe1 index, version 0 / 1)
+        const Scene s = glb.load();
+        const std::string warning = "bufferView " + std::to_string(view) +
+                                    " (EXT_meshopt_compression): cannot decode: its header names an encoding "
+                                    "version meshoptimizer 0.18 does not decode; read from its fallback in buffer 1 "
+                                    "instead";
+        EXPECT_EQ(std::count(s.warnings.begin(), s.warnings.end(), warning), 1) << testing::PrintToString(s.warnings);
+        ASSERT_EQ(s.triangles.size(), expected.triangles.size());
+        const std::vector<Corner> a = corners(s), b = corners(expected);
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            EXPECT_EQ(a[i].p, b[i].p) << i;
+            EXPECT_EQ(a[i].n, b[i].n) << i;
+        }
+        EXPECT_EQ(s.triangle_material, expected.triangle_material);
+
+        glb.doc["extensionsRequired"].push_back("EXT_meshopt_compression");
+        const std::string e = glb.error();
+        EXPECT_NE(e.find("bufferView " + std::to_string(view) + " (EXT_meshopt_compression): cannot decode: its header"),
+                  std::string::npos)
+            << e;
+        EXPECT_TRUE(one_line(e)) << e;
+    }
+    // Nothing of it warns on the file as written.
+    for (const std::string& w : expected.warnings) EXPECT_EQ(w.find("EXT_meshopt_compression"), std::string::npos) << w;
+}
+
 TEST(MeshoptCompression, InvalidModesAndStridesAreRefusedBeforeDecoding) {
     const auto error_with = [](int view, const char* key, const nlohmann::json& value) {
         Glb glb(kPacked / "cornell-box-c.glb");
@@ -412,6 +453,49 @@ TEST(MeshoptCompression, ExponentialFilterAndIndexSequenceDecode) {
     EXPECT_EQ(s.bounds.hi.x, 1.5f);
 }
 
+// gltfpack -mi -cc writes EXT_mesh_gpu_instancing's ROTATION through the QUATERNION filter
+// (and TRANSLATION, SCALE through EXPONENTIAL): every instance's transform is the one
+// instanced-mi.glb (ROTATION as plain normalized shorts) gives, within the filter's
+// quantisation. QUATERNION keeps the three smallest components in K bits (gltfpack: 12),
+// each rounded by at most 1/sqrt(2) / (2^(K-1) - 1) / 2 = 1.7e-4, and rebuilds the fourth
+// from the unit norm; a rotation matrix entry, quadratic in the components, moves by at most
+// about 8 x that: 1.5e-3 a unit of scale. Translations, EXPONENTIAL with a shared exponent,
+// and the mesh's quantisation grid carried by the node transform are as exact. A decode
+// that skips the filter or reads its components in another order moves entries by > 0.1.
+TEST(MeshoptCompression, QuaternionFilteredInstanceRotationsDecode) {
+    const Glb cc(kPacked / "instanced-mi-cc.glb");
+    int quaternion_views = 0;
+    for (const auto& v : cc.doc["bufferViews"])
+        if (v.contains("extensions") && v["extensions"]["EXT_meshopt_compression"].value("filter", "") == "QUATERNION")
+            ++quaternion_views;
+    ASSERT_GE(quaternion_views, 1) << "instanced-mi-cc.glb has no QUATERNION-filtered view";
+    LoadOptions options;
+    options.instancing = Instancing::automatic;
+    const Scene a = cc.load(options);
+    const Scene b = Glb(kPacked / "instanced-mi.glb").load(options);
+    ASSERT_EQ(a.instances.size(), b.instances.size());
+    ASSERT_GT(a.instances.size(), 0u);
+    double worst = 0;
+    for (std::size_t i = 0; i < a.instances.size(); ++i)
+        for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 4; ++c) {
+                const double x = static_cast<double>(a.instances[i].world_from_object.m[r][c]);
+                const double y = static_cast<double>(b.instances[i].world_from_object.m[r][c]);
+                // Entries carry the node's scale (gltfpack's dequantisation): relative to the
+                // row's largest entry.
+                double row = 0;
+                for (int k = 0; k < 3; ++k)
+                    row = std::max(row, std::abs(static_cast<double>(b.instances[i].world_from_object.m[r][k])));
+                worst = std::max(worst, std::abs(x - y) / std::max(row, 1e-30) * (c < 3 ? 1.0 : 0.0));
+                if (c == 3) {
+                    EXPECT_NEAR(x, y, 1e-3 * (1 + std::abs(y))) << "instance " << i << " translation " << r;
+                }
+            }
+    EXPECT_LT(worst, 1.5e-3);
+    EXPECT_EQ(a.triangles.size(), b.triangles.size());
+    std::printf("QUATERNION: largest rotation-scale entry difference %.3g of its row\n", worst);
+}
+
 // ---- KHR_draco_mesh_compression ----------------------------------------------------------
 
 TEST(DracoCompression, CorruptStreamNamesThePrimitive) {
@@ -465,6 +549,71 @@ TEST(DracoCompression, CountsAndComponentsMustAgreeWithTheAccessors) {
     missing.doc["meshes"][0]["primitives"][0]["extensions"]["KHR_draco_mesh_compression"]["attributes"]["NORMAL"] = 9;
     e = missing.error();
     EXPECT_NE(e.find("NORMAL names Draco attribute 9, which the stream does not have"), std::string::npos) << e;
+}
+
+// The claims read by hand from a Draco stream's header (scene/draco_stream_claims.h), in each
+// layout libdraco 1.5.5 reads: sequential and edgebreaker, uint32 counts before 2.0 / 2.2 and
+// varUI32 after, edgebreaker's num_new_vertices before 2.2, metadata skipped.
+TEST(DracoCompression, StreamClaimsAreReadInEveryBitstreamLayout) {
+    using Bytes = std::vector<unsigned char>;
+    const auto header = [](unsigned major, unsigned minor, unsigned method, unsigned flags = 0) {
+        return Bytes{'D', 'R', 'A', 'C', 'O', static_cast<unsigned char>(major), static_cast<unsigned char>(minor), 1,
+                     static_cast<unsigned char>(method), static_cast<unsigned char>(flags & 0xff),
+                     static_cast<unsigned char>(flags >> 8)};
+    };
+    const auto cat = [](Bytes a, const Bytes& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+    };
+    const Bytes u32_300{0x2c, 0x01, 0, 0}, u32_1000{0xe8, 0x03, 0, 0};
+    const Bytes var_300{0xac, 0x02}, var_1000{0xe8, 0x07};
+    const auto read = [](const Bytes& b) {
+        detail::DracoStreamClaims c;
+        const std::string why = detail::read_draco_stream_claims(b, c);
+        return std::make_pair(why, c);
+    };
+    const auto expect = [&](const Bytes& b, bool edgebreaker, const char* what) {
+        const auto [why, c] = read(b);
+        EXPECT_EQ(why, "") << what;
+        EXPECT_EQ(c.edgebreaker, edgebreaker) << what;
+        EXPECT_EQ(c.faces, 1000u) << what;
+        EXPECT_EQ(c.vertices, 300u) << what;
+    };
+    expect(cat(cat(header(2, 2, 0), var_1000), var_300), false, "sequential 2.2");
+    expect(cat(cat(header(2, 1, 0), u32_1000), u32_300), false, "sequential 2.1");
+    expect(cat(cat(cat(header(2, 2, 1), {0}), var_300), var_1000), true, "edgebreaker 2.2");
+    expect(cat(cat(cat(cat(header(2, 1, 1), {0}), {5}), var_300), var_1000), true, "edgebreaker 2.1");
+    expect(cat(cat(cat(cat(header(1, 3, 1), {2}), u32_300), u32_300), u32_1000), true, "edgebreaker 1.3");
+    // Metadata: one attribute's element (an entry "a" of 2 bytes, one sub-element "b"), then
+    // the file's element (empty).
+    const Bytes metadata{1, 0, 1, 1, 'a', 2, 7, 7, 1, 1, 'b', 0, 0, 0, 0};
+    expect(cat(cat(cat(cat(header(2, 2, 1, 0x8000), metadata), {0}), var_300), var_1000), true, "with metadata");
+
+    EXPECT_EQ(read(Bytes{'D', 'R', 'A', 'K', 'O', 2, 2, 1, 1, 0, 0}).first,
+              "is not a Draco stream (its first bytes are not DRACO)");
+    Bytes cloud = header(2, 2, 0);
+    cloud[7] = 0;
+    EXPECT_EQ(read(cloud).first, "holds a point cloud, not a triangle mesh");
+    EXPECT_NE(read(header(3, 0, 1)).first.find("bitstream version 3.0, which libdraco 1.5.5 does not decode"),
+              std::string::npos);
+    EXPECT_EQ(read(header(2, 2, 1)).first, "is truncated in its connectivity header");
+    EXPECT_EQ(read(cat(header(2, 2, 0), {0x80, 0x80, 0x80, 0x80, 0x80, 0x01, 0})).first,
+              "is truncated in its connectivity header");  // a 6-byte varUI32, as libdraco refuses it
+    EXPECT_EQ(read(cat(header(2, 2, 1, 0x8000), {1, 0, 1, 1, 'a', 0})).first,
+              "is truncated or malformed in its metadata");  // an entry of 0 bytes
+
+    // In a file: the committed stream's claims are its accessors'; the loader names a
+    // disagreeing claim before decoding (indices claim 3 more, the stream 1 fewer triangle).
+    Glb glb(kPacked / "cornell-box-draco.glb");
+    nlohmann::json& i = glb.doc["accessors"][glb.doc["meshes"][0]["primitives"][0]["indices"].get<int>()];
+    const int count = i["count"].get<int>();
+    i["count"] = count + 3;
+    const std::string e = glb.error();
+    EXPECT_NE(e.find("mesh 0 primitive 0 (KHR_draco_mesh_compression): the Draco stream in bufferView "),
+              std::string::npos)
+        << e;
+    EXPECT_NE(e.find(" claims " + std::to_string(count / 3) + " triangles, but indices accessor "), std::string::npos)
+        << e;
 }
 
 TEST(DracoCompression, DecodedSizeIsReservedBeforeDecoding) {

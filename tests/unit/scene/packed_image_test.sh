@@ -44,4 +44,27 @@ for original in cornell-box.gltf blender/normal-map.glb; do
         fi
     done
 done
+
+# A -cf file (meshopt used, not required; the views' own bytes in its .fallback.bin) with its
+# first meshopt stream corrupted: read from the fallback, with one warning naming the
+# bufferView, and the image is the uncorrupted file's bit for bit (the fallback holds exactly
+# what the stream decodes to).
+cp "$scenes/packed/cornell-box-cf.fallback.bin" "$work/"
+python3 - "$scenes/packed/cornell-box-cf.glb" "$work/cornell-box-cf.glb" <<'PY'
+import json, struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+n = struct.unpack_from("<I", b, 12)[0]
+doc = json.loads(b[20:20 + n])
+at = 20 + n + 8 + doc["bufferViews"][0]["extensions"]["EXT_meshopt_compression"].get("byteOffset", 0)
+b[at] = 0  # the vertex stream's header byte (0xa0)
+open(sys.argv[2], "wb").write(b)
+PY
+if render "$scenes/packed/cornell-box-cf.glb" "$work/cf.exr" 1 && render "$work/cornell-box-cf.glb" "$work/cf-corrupt.exr" 1; then
+    checks=$((checks + 1))
+    grep -qF "bufferView 0 (EXT_meshopt_compression): cannot decode: its header names an encoding version meshoptimizer 0.18 does not decode; read from its fallback in buffer 1 instead" "$work/render.log" ||
+        { fail "the corrupt -cf file rendered without the fallback's warning:"; cat "$work/render.log"; }
+    checks=$((checks + 1))
+    "$diff" "$work/cf-corrupt.exr" "$work/cf.exr" --block 8 --max-rel-mse 0 --max-block-rel-mse 0 --max-mean-ratio 0 \
+        >"$work/diff.txt" 2>&1 || { fail "the corrupt -cf file's image differs from the file's:"; cat "$work/diff.txt"; }
+fi
 finish
