@@ -137,13 +137,16 @@ float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) 
     return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) / view.solid_angle;
 }
 
-// The uvs matter only to an emissive texture (emitted_radiance_of_emitter). Without one, the
-// emission is the factor itself: the caller has checked the side (cos_light), and no 64-byte
-// SurfaceUvs is zeroed nor a call made per light sample.
+// The uvs matter only to an emissive or clearcoat texture (emitted_radiance_of_emitter).
+// Without them, the emission is the factor itself (times the coat's share): the caller has
+// checked the side (cos_light), and no 64-byte SurfaceUvs is zeroed per light sample.
 Spectrum LightSampler::triangle_radiance(std::uint32_t entry, const Material& m, float b1, float b2,
                                          Vec3f normal, Vec3f wo) const noexcept {
-    if (m.emissive_texture < 0)
-        return m.is_emissive() ? Spectrum{m.emissive.x, m.emissive.y, m.emissive.z} : Spectrum{};
+    if (m.emissive_texture < 0 && (!m.has_clearcoat() || m.clearcoat_texture < 0)) {
+        if (!m.is_emissive()) return {};
+        const Spectrum e{m.emissive.x, m.emissive.y, m.emissive.z};
+        return m.has_clearcoat() ? e * coat_emission_share(scene_, m, SurfaceUvs{}, normal, wo) : e;
+    }
     const SurfaceUvs uvs = interpolate_uvs(scene_, scene_.triangle_vertices[entries_[entry].index], b1, b2);
     return emitted_radiance(scene_, m, uvs, normal, wo);
 }

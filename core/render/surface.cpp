@@ -3,7 +3,9 @@
 #include "render/surface_attributes.h"
 
 #include "geom/instance_point.h"
+#include "shading/fresnel.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tripla {
@@ -73,7 +75,20 @@ Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, cons
         const Rgba c = sample_texture(scene.textures[static_cast<std::size_t>(m.emissive_texture)], uv.u, uv.v);
         e *= Spectrum{c.r, c.g, c.b};
     }
-    return e;
+    return m.has_clearcoat() ? e * coat_emission_share(scene, m, uvs, ng, wo) : e;
+}
+
+float coat_emission_share(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f n,
+                          Vec3f wo) noexcept {
+    if (!m.has_clearcoat() || m.layer_model == LayerModel::cycles) return 1.0f;
+    float clearcoat = m.clearcoat;
+    if (m.clearcoat_texture >= 0) {
+        const TexCoord uv = uvs.at(m.clearcoat_mapping);
+        clearcoat *= sample_texture(scene.textures[static_cast<std::size_t>(m.clearcoat_texture)], uv.u, uv.v).r;
+    }
+    const float len2 = dot(n, n) * dot(wo, wo);
+    const float cos_theta = len2 > 0.0f ? dot(n, wo) / std::sqrt(len2) : 1.0f;
+    return 1.0f - std::min(clearcoat, 1.0f) * fresnel_schlick(0.04f, 1.0f, cos_theta);
 }
 
 }  // namespace tripla

@@ -58,9 +58,20 @@ SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uin
 SurfaceHit make_surface_hit(const Scene& scene, std::uint32_t triangle, std::uint32_t instance, float beta,
                             float gamma, const TriangleNormals& normals);
 
+/// The share of the emission of material m that its clearcoat lets out towards `wo` from a
+/// point with normal n: 1 - clearcoat x F_coat(|wo.n|) (KHR_materials_clearcoat, "Emission":
+/// the coat lies over the emission and dims it by its Fresnel, Schlick's with f0 0.04, as
+/// the coat's BSDF weight, shading/bsdf_gltf.cpp). 1 without a coat, and under
+/// LayerModel::cycles, whose Principled v1 adds its emission undimmed (Cycles 3.4,
+/// scene/shader_nodes.cpp, PrincipledBsdfNode::expand: an Emission node added to the BSDF). n is the geometric normal both callers give (the emitter's n of a BSDF
+/// hit, of a light sample), not the coat's normal map: one factor for both strategies, so MIS
+/// weighs estimates of the same radiance.
+float coat_emission_share(const Scene& scene, const Material& m, const SurfaceUvs& uvs, Vec3f n,
+                          Vec3f wo) noexcept;
+
 /// The emitted radiance of material m at uv towards `wo` from a point with geometric normal
 /// ng: emissiveFactor (x strength) times the emissive texture, from the front side only (the
-/// winding's side) unless the material is double sided.
+/// winding's side) unless the material is double sided, times coat_emission_share.
 /// Inline for the common case, a surface that emits nothing (every path vertex asks); by
 /// force, as Frame's functions (math/frame.h): GCC called it out of line from `radiance`.
 Spectrum emitted_radiance_of_emitter(const Scene& scene, const Material& m, TexCoord uv, Vec3f ng,
