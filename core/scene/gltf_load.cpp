@@ -70,6 +70,7 @@ void apply_shading_convention(Scene& scene, ShadingConvention c) {
     for (Material& m : scene.materials) {
         m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
         m.layer_model = cycles ? LayerModel::cycles : LayerModel::gltf;
+        m.specular_masking = cycles ? SpecularMasking::separable : SpecularMasking::height_correlated;
         // Cycles refracts a transmitting mesh as a solid: the thickness only marks "not
         // thin-walled" (material.h), and without KHR_materials_volume nothing absorbs.
         if (cycles && m.has_transmission() && m.thin_walled()) m.thickness = 1.0f;

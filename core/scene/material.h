@@ -22,6 +22,9 @@ enum class AlphaMode { opaque, mask, blend };
 /// The dielectric diffuse lobe (scene/shading_convention.h): glTF's Lambertian weighted by
 /// 1 - F (Appendix B), or Burley's, unweighted, as in Cycles' Principled BSDF.
 enum class DiffuseModel { gltf_lambert, burley };
+/// The specular lobes' Smith masking-shadowing (scene/shading_convention.h): glTF's
+/// height-correlated form (Appendix B.3.2), or the separable G1(o) G1(i) of Cycles 3.4.
+enum class SpecularMasking { height_correlated, separable };
 
 /// How the clearcoat and sheen layers combine with the base (scene/shading_convention.h):
 /// as the extensions write it, or as Blender 3.4 imports them and Cycles 3.4 renders them
@@ -74,6 +77,7 @@ struct Material {
     bool double_sided = false;
     LayerModel layer_model = LayerModel::gltf;
     DiffuseModel diffuse_model = DiffuseModel::gltf_lambert;
+    SpecularMasking specular_masking = SpecularMasking::height_correlated;
     AlphaMode alpha_mode = AlphaMode::opaque;
     float alpha_cutoff = 0.5f;  // used by AlphaMode::mask only
     std::string name;

@@ -23,8 +23,10 @@
 ///   (shading/cycles_layers.h), where `gltf` layers them as the extensions write it.
 ///
 /// Measured against Cycles on the Blender scenes (docs/blender.md): the image means
-/// differ by 5-10 % under `gltf` and by under 1 % under `cycles`. Everything else (the
-/// specular lobes, metals, the glass BSDF itself, light units) is the same under both. The load stores the
+/// differ by 5-10 % under `gltf` and by under 1 % under `cycles`. The base's GGX lobe masks
+/// with Cycles' separable Smith term G1(o) G1(i) under `cycles` (shading/ggx.h), glTF's
+/// height-correlated one under `gltf`. Everything else (the rest of the specular lobes,
+/// metals' Fresnel, the glass BSDF itself, light units) is the same under both. The load stores the
 /// choice in each Material and PunctualLight, so shading reads no global state.
 #include <optional>
 #include <string>

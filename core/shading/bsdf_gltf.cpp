@@ -51,6 +51,7 @@ GltfMaterialParams resolve_material(const Material& m, std::span<const Texture> 
     p.ior = m.ior;
     p.thin_walled = m.thin_walled();
     p.burley_diffuse = m.diffuse_model == DiffuseModel::burley;
+    p.separable_masking = m.specular_masking == SpecularMasking::separable;
     p.transmission = m.transmission;
     if (m.transmission_texture >= 0) {
         const TexCoord uv = uvs.at(m.transmission_mapping);
@@ -119,6 +120,7 @@ GltfBsdf::GltfBsdf(const GltfMaterialParams& p) noexcept
     has_clearcoat_ = p.clearcoat > 0.0f;
     has_sheen_ = max_component(p.sheen_color) > 0.0f;
     cycles_layers_ = p.cycles_layers;
+    separable_masking_ = p.separable_masking;
     if (has_clearcoat_) {
         clearcoat_ = std::min(p.clearcoat, 1.0f);
         coat_alpha_ = cycles_layers_ ? cycles_clearcoat_a2(p.clearcoat_roughness)
@@ -258,7 +260,9 @@ Spectrum GltfBsdf::base_eval(Vec3f wo, Vec3f wi) const noexcept {
 
     const Vec3f h = normalize(wo + wi);
     const float w = schlick_weight(dot(wo, h));
-    const float spec = ggx_visibility(wo, wi, alpha_) * ggx_d(h, alpha_);
+    const float spec = (separable_masking_ ? ggx_visibility_separable(wo, wi, alpha_)
+                                           : ggx_visibility(wo, wi, alpha_)) *
+                       ggx_d(h, alpha_);
     const Spectrum f_dielectric_fresnel =
         dielectric_f0_ + (Spectrum{specular_, specular_, specular_} - dielectric_f0_) * w;
     const Spectrum f_metal_fresnel = base_color_ + (Spectrum{1, 1, 1} - base_color_) * w;

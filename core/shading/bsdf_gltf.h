@@ -99,6 +99,10 @@ struct GltfMaterialParams {
     /// Material::diffuse_model == burley (--shading cycles): the dielectric diffuse lobe is
     /// Burley's, not weighted by 1 - F (shading/burley_diffuse.h), instead of Appendix B's.
     bool burley_diffuse = false;
+    /// Material::specular_masking == separable (--shading cycles): the base's GGX lobe
+    /// masks with G1(o) G1(i) (shading/ggx.h, ggx_visibility_separable) instead of glTF's
+    /// height-correlated term.
+    bool separable_masking = false;
     /// KHR_materials_clearcoat: the coat's weight (0: no coat) and roughness, and its normal
     /// in the shading frame, set by the integrator (z: the coat follows the shading normal).
     float clearcoat = 0;
@@ -215,6 +219,7 @@ private:
     bool has_specular_;
     bool has_diffuse_;
     bool burley_;
+    bool separable_masking_ = false;
     bool has_clearcoat_ = false;
     bool has_sheen_ = false;
     bool cycles_layers_ = false;

@@ -80,6 +80,16 @@ inline float ggx_visibility(Vec3f wo, Vec3f wi, float alpha) noexcept {
     return 0.5f / (lo + li);
 }
 
+/// The separable (uncorrelated) form, V = G1(o) G1(i) / (4 |n.l| |n.v|) (Walter et al. 2007,
+/// "Microfacet Models for Refraction through Rough Surfaces", eq. 23 with G1 of eq. 34), which
+/// Cycles 3.4's GGX reflection evaluates (bsdf_microfacet.h, bsdf_microfacet_ggx_eval_reflect:
+/// G = G1o * G1i). It is at most the height-correlated term, the most below it where both
+/// directions graze (4 % at cosines 0.26 and 0.17 for alpha 0.25).
+inline float ggx_visibility_separable(Vec3f wo, Vec3f wi, float alpha) noexcept {
+    if (!(wo.z > 0.0f) || !(wi.z > 0.0f)) return 0.0f;
+    return ggx_g1(wo, alpha) * ggx_g1(wi, alpha) / (4.0f * wo.z * wi.z);
+}
+
 /// Heitz 2018, "Sampling the GGX Distribution of Visible Normals" (JCGT 7(4)), listing 1:
 /// a microfacet normal m with density ggx_pdf_vndf(wo, m). wo must be above the horizon.
 /// One change: the uniform disk point (t1, t2) comes from the concentric map instead of

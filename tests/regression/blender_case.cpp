@@ -51,9 +51,12 @@ constexpr BlenderCase kBlenderCases[] = {
     // block metric's max is 2 x its mean), so block_rel_mse gets the noise rule's 2 x, the
     // rest the systematic rule. A dropped layer is regression_case.cpp's "layers" job.
     {"layers", "layers.glb", "layers", LightUnits::photometric, {1.65e-1, 3.2e-1, 1.2e-1}},
-    // --shading cycles: the same for every seed (max within 15 % of the mean; the striped
-    // cube's coat is 2 x Cycles', not isolated), so the systematic rule.
-    {"layers-cycles", "layers.glb", "layers", LightUnits::photometric, {2.7e-3, 6.7e-4, 7.7e-3}, ShadingConvention::cycles},
+    // --shading cycles, with the base's GGX masked as Cycles' (separable Smith): rel_mse and
+    // mean_ratio the same for every seed (max within 16 % of the mean), so the systematic
+    // rule; block_rel_mse's max is 48 % above its mean, so the noise rule (2 x). The glTF
+    // model's height-correlated masking (the low sun grazing the cube's top face, +5-8 %)
+    // is 4.7e-4 in block_rel_mse and fails it.
+    {"layers-cycles", "layers.glb", "layers", LightUnits::photometric, {2.1e-3, 3.3e-4, 5.5e-3}, ShadingConvention::cycles},
 };
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "unit/sampling/chi_square.h"
@@ -427,6 +428,58 @@ TEST(GltfBsdf, BurleyDiffuseIsReciprocalAndSampledConsistently) {
         const GltfBsdf b(p);
         EXPECT_GT(sample_p_value(b, b, direction_at(0.4f, 1.0f), seed++), test::kChiSquareSignificance) << spec;
     }
+}
+
+// --shading cycles: the base's GGX lobe masks as Cycles 3.4's GGX reflection does, with the
+// separable G1(o) G1(i) (Walter et al. 2007, eq. 23 and 34), not glTF's height-correlated
+// term: a metal's f is F D G1(o) G1(i) / (4 cos_o cos_i), computed here in double, and it stays
+// sampled consistently.
+TEST(GltfBsdf, CyclesMaskingIsSeparableSmith) {
+    const auto g1 = [](double cos_theta, double alpha) {
+        const double tan2 = (1.0 - cos_theta * cos_theta) / (cos_theta * cos_theta);
+        return 2.0 / (1.0 + std::sqrt(1.0 + alpha * alpha * tan2));
+    };
+    GltfMaterialParams p = white(1.0f, 0.5f);  // white metal: F = 1
+    p.separable_masking = true;
+    const GltfBsdf b(p);
+    GltfMaterialParams correlated = p;
+    correlated.separable_masking = false;
+    const double alpha = 0.25;  // roughness 0.5
+    // The layers scene's low sun on the cube's top face, seen from the camera: cosines 0.26
+    // and 0.17 on opposite sides; and a pair nearer the normal.
+    for (const auto& [ci, co] : {std::pair{0.26, 0.17}, std::pair{0.9, 0.8}}) {
+        const Vec3f wi{static_cast<float>(std::sqrt(1 - ci * ci)), 0.0f, static_cast<float>(ci)};
+        const Vec3f wo{static_cast<float>(-std::sqrt(1 - co * co)), 0.0f, static_cast<float>(co)};
+        const Vec3d h = normalize(static_cast<Vec3d>(wo) + static_cast<Vec3d>(wi));
+        const double c2 = h.z * h.z;
+        const double d = alpha * alpha / (M_PI * std::pow(c2 * (alpha * alpha - 1.0) + 1.0, 2.0));
+        const double expected = d * g1(co, alpha) * g1(ci, alpha) / (4.0 * co * ci) * ci;
+        EXPECT_NEAR(static_cast<double>(b.eval(wo, wi).r), expected, 2e-5 * expected) << ci << " " << co;
+        // Below glTF's height-correlated value, by 4 % at the grazing pair.
+        if (ci < 0.5) {
+            const double ratio = static_cast<double>(b.eval(wo, wi).r / GltfBsdf(correlated).eval(wo, wi).r);
+            EXPECT_NEAR(ratio, 0.958, 0.005);
+        }
+    }
+    std::mt19937 rng(47);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    for (int k = 0; k < 5000; ++k) {
+        GltfMaterialParams q = random_params(rng);
+        q.separable_masking = true;
+        const GltfBsdf r(q);
+        const Vec3f wo = random_upper(rng);
+        const BsdfSample s = r.sample(wo, {u(rng), u(rng)}, u(rng));
+        if (s.pdf == 0.0f) continue;
+        const Spectrum f = r.eval(wo, s.wi);
+        ASSERT_NEAR(s.weight.g, f.g / s.pdf, 1e-5f * std::max(1.0f, s.weight.g)) << k;
+    }
+}
+
+TEST(GltfBsdf, CyclesShadingSelectsSeparableMasking) {
+    Material m;
+    EXPECT_FALSE(resolve_material(m, {}, TexCoord{}).separable_masking);
+    m.specular_masking = SpecularMasking::separable;
+    EXPECT_TRUE(resolve_material(m, {}, TexCoord{}).separable_masking);
 }
 
 TEST(GltfBsdf, BurleyMaterialsAreNotLambertian) {
