@@ -456,7 +456,8 @@ TEST(MeshoptCompression, ExponentialFilterAndIndexSequenceDecode) {
 // gltfpack -mi -cc writes EXT_mesh_gpu_instancing's ROTATION through the QUATERNION filter
 // (and TRANSLATION, SCALE through EXPONENTIAL): every instance's transform is the one
 // instanced-mi.glb (ROTATION as plain normalized shorts) gives, within the filter's
-// quantisation. QUATERNION keeps the three smallest components in K bits (gltfpack: 12),
+// quantisation. QUATERNION keeps the three smallest components in K bits (gltfpack's rotation
+// bits, -ar, 12 by default; the measured 5.5e-4 fits 12),
 // each rounded by at most 1/sqrt(2) / (2^(K-1) - 1) / 2 = 1.7e-4, and rebuilds the fourth
 // from the unit norm; a rotation matrix entry, quadratic in the components, moves by at most
 // about 8 x that: 1.5e-3 a unit of scale. Translations, EXPONENTIAL with a shared exponent,
