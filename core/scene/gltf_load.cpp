@@ -70,6 +70,7 @@ void apply_shading_convention(Scene& scene, ShadingConvention c) {
     for (Material& m : scene.materials) {
         m.diffuse_model = cycles ? DiffuseModel::burley : DiffuseModel::gltf_lambert;
         m.layer_model = cycles ? LayerModel::cycles : LayerModel::gltf;
+        m.specular_masking = cycles ? SpecularMasking::separable : SpecularMasking::height_correlated;
         // Cycles refracts a transmitting mesh as a solid: the thickness only marks "not
         // thin-walled" (material.h), and without KHR_materials_volume nothing absorbs.
         if (cycles && m.has_transmission() && m.thin_walled()) m.thickness = 1.0f;
@@ -157,9 +158,11 @@ Scene load_with_budget(std::span<const unsigned char> bytes, const std::string& 
                                warn);
             budget.release(prepared.size());
         }
-        detail::decode_compressed_meshes(model, budget);
+        std::vector<std::string> decode_warnings;
+        detail::decode_compressed_meshes(model, budget, decode_warnings);
         Scene scene = build_scene(model, options, budget);
         std::vector<std::string> parse_warnings = split_lines(warn);
+        for (std::string& w : decode_warnings) parse_warnings.push_back(std::move(w));
         for (std::string& w : parse_warnings) w = one_line(w, 300);
         scene.warnings.insert(scene.warnings.begin(), parse_warnings.begin(),
                               parse_warnings.end());
