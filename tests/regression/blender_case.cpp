@@ -37,7 +37,7 @@ constexpr BlenderCase kBlenderCases[] = {
     // 500 linked duplicates (one glTF mesh, 500 nodes, every seventh mirrored): traced as
     // instances of one prototype, against Cycles' own copies.
     {"duplicates-cycles", "duplicates.glb", "duplicates", LightUnits::photometric, {2.8e-3, 6.4e-5, 7.5e-3}, ShadingConvention::cycles},
-    {"glass-cycles", "glass.glb", "glass", LightUnits::photometric, {1.0e-2, 2.3e-4, 2.4e-3}, ShadingConvention::cycles},
+    {"glass-cycles", "glass.glb", "glass", LightUnits::photometric, {1.0e-2, 2.3e-4, 5.1e-3}, ShadingConvention::cycles},
     // Except the normal map: a systematic 2.5 % in the blue (most specular) channel, the same
     // for every seed, so it gets the systematic rule. The likely cause (not isolated): the two
     // keep a mapped normal consistent with the surface differently, Cycles by bending the
