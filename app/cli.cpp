@@ -12,6 +12,7 @@
 
 #include "env_option.h"
 #include "image/preview.h"
+#include "render/integrator_choice.h"
 #include "render/render_plan.h"
 #include "io/memory_budget.h"
 
@@ -161,6 +162,15 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                    "and faster tracing on long, overlapping triangles, e.g. CAD models)")
         ->check(CLI::IsMember({std::string("fast"), std::string("high")}))
         ->capture_default_str();
+    std::string integrator(integrator_name(r.integrator));
+    app.add_option("--integrator", integrator,
+                   "path = one path at a time; batched = a stream of paths per thread, shaded 8 at a time "
+                   "(Lambertian scenes without alpha mask, blend or normal maps; others fall back to path); "
+                   "auto = batched where it was measured faster. The same image either way")
+        ->check(CLI::IsMember({std::string(integrator_name(IntegratorKind::automatic)),
+                               std::string(integrator_name(IntegratorKind::path)),
+                               std::string(integrator_name(IntegratorKind::batched))}))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -233,6 +243,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         r.threads = hw;
     }
     r.isect = *parse_isect(isect);
+    r.integrator = *parse_integrator(integrator);
     o.light_units = *parse_light_units(light_units);
     o.instancing = instancing == "off" ? Instancing::flatten : Instancing::automatic;
     r.bvh_quality = bvh_quality == "high" ? BvhQuality::high : BvhQuality::fast;

@@ -6,6 +6,7 @@ target_sources(tripla_core PRIVATE
     light_sampler.cpp
     env_map_light.cpp
     render.cpp
+    integrator_choice.cpp
     render_plan.cpp
     phase_timer.cpp
     timing_report.cpp

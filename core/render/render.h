@@ -62,6 +62,15 @@ struct RenderStats {
     std::string camera;         ///< name of the camera used, or "auto-framed"
     EnvironmentStats environment;
     PhaseShares phases;  ///< with RenderOptions::phase_times (render/phase_timer.h)
+    /// The integrator that rendered, "path" or "batched" (render/integrator_choice.h), the one
+    /// asked for, and why the per-path loop rendered when that was not what was asked.
+    std::string integrator = "path";
+    std::string integrator_requested = "auto";
+    std::string integrator_reason;
+    /// Batched renders (render/path_stream.h): active lanes / lanes of the SoA shading
+    /// stages, and paths in flight / the stream's size, averaged over the stream's bounces.
+    double lane_utilisation = 0;
+    double stream_occupancy = 0;
 };
 
 struct RenderResult {

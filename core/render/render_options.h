@@ -36,6 +36,11 @@ std::vector<IsectKind> isect_kinds();
 /// "name: summary; ..." for `--help`.
 std::string isect_help();
 
+/// The integrator (`--integrator`): the per-path loop (render/integrator.h), the batched
+/// stream (render/batched_integrator.h), or automatic: batched where it is supported and was
+/// measured faster (render/integrator_choice.h). Both give the same image, bit for bit.
+enum class IntegratorKind : std::uint8_t { automatic, path, batched };
+
 /// The AOVs to write (`--aov`): the film's selection (image/film.h).
 using AovSet = AovSelection;
 
@@ -79,6 +84,7 @@ struct RenderOptions {
     /// The BVH build (`--bvh-quality`): fast, or high with spatial splits (bvh/sah_spatial.h),
     /// which cost build time and memory and pay on scenes of long, overlapping triangles.
     BvhQuality bvh_quality = BvhQuality::fast;
+    IntegratorKind integrator = IntegratorKind::automatic;
 };
 
 /// The spatial-split budget of a BVH quality (SahBuildOptions::spatial_splits): high allows

@@ -10,13 +10,16 @@
 #include <atomic>
 #include <chrono>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 #include "image/film.h"
 #include "render/accel.h"
+#include "render/batched_integrator.h"
 #include "render/camera_rays.h"
 #include "render/env_map_light.h"
 #include "render/integrator.h"
+#include "render/integrator_choice.h"
 #include "render/phase_timer.h"
 #include "render/render.h"
 
@@ -51,7 +54,17 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     const Accel<R> accel(scene, build_options);
     const EnvironmentLight environment = make_environment_light(options);
     const LightSampler lights(scene, &environment);
-    const PathIntegrator<R, B> integrator(scene, accel, lights, options);
+    // One integrator per render (render/integrator_choice.h); the batched one exists for
+    // LambertBsdf only.
+    constexpr bool lambert = std::is_same_v<B, LambertBsdf>;
+    const IntegratorChoice choice = choose_integrator(scene, options.integrator, lambert);
+    std::optional<PathIntegrator<R, B>> integrator;
+    std::optional<BatchedIntegrator<R>> batched;
+    if (choice.batched)
+        batched.emplace(scene, accel, lights, options);
+    else
+        integrator.emplace(scene, accel, lights, options);
+    tbb::enumerable_thread_specific<PathStream> streams;
     const CameraRays camera_rays(plan.camera, width, height);
     // One pixel is written by the one task of its tile in each pass, passes in sample order
     // (Film's determinism contract).
@@ -80,7 +93,7 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
         const Vec2f jitter = timer.sample([&] { return sampler.get_2d(); });
         const Ray ray = camera_rays.generate(x, y, jitter.x, jitter.y);
         FirstHit first;
-        const Spectrum L = integrator.radiance(ray, sampler, c, aovs ? &first : nullptr, timer);
+        const Spectrum L = integrator->radiance(ray, sampler, c, aovs ? &first : nullptr, timer);
         const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
         timer.in(Phase::film, [&] {
             if (aovs)
@@ -100,6 +113,30 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
             sample_with(x, y, s, c, seeds, untimed);
         }
     };
+    // Samples [s, s + count) of every pixel of a tile by the batched integrator, each pixel's
+    // samples to the film in index order.
+    const auto batched_tile = [&](const tbb::blocked_range2d<std::uint32_t>& tile, std::uint32_t s,
+                                  std::uint32_t count, PathCounters& c) {
+        if constexpr (lambert) {
+            PathStream& stream = streams.local();
+            const auto commit = [&](std::uint32_t x, std::uint32_t y, Spectrum L, const FirstHit* first) {
+                const int fx = static_cast<int>(x - region.x0), fy = static_cast<int>(y - region.y0);
+                if (first)
+                    film.add_sample(fx, fy, L, AovSample{first->albedo, first->normal, first->depth});
+                else
+                    film.add_sample(fx, fy, L);
+            };
+            if (time_phases) {
+                PhaseTimer timer;
+                timer.in(Phase::shade, [&] {
+                    batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, timer, commit);
+                });
+            } else {
+                NoPhaseTimer untimed;
+                batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, untimed, commit);
+            }
+        }
+    };
     const tbb::blocked_range2d<std::uint32_t> tiles(region.y0, region.y1, tile_size, region.x0,
                                                      region.x1, tile_size);
     if (options.time_limit_s > 0) {
@@ -110,9 +147,12 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
                     tiles,
                     [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
                         PathCounters& c = counters.local();
-                        for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
-                            for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
-                                take_sample(x, y, s, c, nullptr);
+                        if (batched)
+                            batched_tile(tile, s, 1, c);
+                        else
+                            for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
+                                for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
+                                    take_sample(x, y, s, c, nullptr);
                         const std::uint64_t done = tiles_done.fetch_add(1, std::memory_order_relaxed) + 1;
                         if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));
                     },
@@ -130,12 +170,16 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
                 tiles,
                 [&](const tbb::blocked_range2d<std::uint32_t>& tile) {
                     PathCounters& c = counters.local();
-                    // The pixel's draw seeds, hashed by its first sample, reused by the rest.
-                    SobolSeedCache& seeds = seed_caches.local();
-                    for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
-                        for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
-                            for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s)
-                                take_sample(x, y, s, c, &seeds);
+                    if (batched) {
+                        batched_tile(tile, sample_first, sample_count, c);
+                    } else {
+                        // The pixel's draw seeds, hashed by its first sample, reused by the rest.
+                        SobolSeedCache& seeds = seed_caches.local();
+                        for (std::uint32_t y = tile.rows().begin(); y < tile.rows().end(); ++y)
+                            for (std::uint32_t x = tile.cols().begin(); x < tile.cols().end(); ++x)
+                                for (std::uint32_t s = sample_first; s < sample_first + sample_count; ++s)
+                                    take_sample(x, y, s, c, &seeds);
+                    }
                     const std::uint64_t done =
                         tiles_done.fetch_add(sample_count, std::memory_order_relaxed) + sample_count;
                     if (progress) progress(static_cast<double>(done) / static_cast<double>(total_tiles));
@@ -194,6 +238,17 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     st.bounce_rays = total.bounce_rays;
     st.shadow_rays = total.shadow_rays;
     st.nonfinite_samples = total.nonfinite_samples + film.nonfinite_samples();
+    st.integrator = choice.batched ? "batched" : "path";
+    st.integrator_requested = std::string(integrator_name(options.integrator));
+    st.integrator_reason = choice.reason;
+    StreamCounters stream_total;
+    for (const PathStream& p : streams) stream_total += p.counters;
+    if (stream_total.lanes_total > 0)
+        st.lane_utilisation =
+            static_cast<double>(stream_total.lanes_active) / static_cast<double>(stream_total.lanes_total);
+    if (stream_total.capacity > 0)
+        st.stream_occupancy =
+            static_cast<double>(stream_total.paths_in_flight) / static_cast<double>(stream_total.capacity);
     return result;
 }
 

@@ -50,6 +50,15 @@ std::string timing_report_json(const RenderStats& s, const ReportContext& c) {
         j["instancing"] = {{"instances", s.instances}, {"prototypes", s.prototypes},
                            {"unique_triangles", c.triangles}, {"drawn_triangles", s.drawn_triangles},
                            {"accel_bytes", s.accel_bytes}};
+    // Chosen once per render (render/integrator_choice.h); a batched render's lanes and
+    // stream (render/path_stream.h).
+    nlohmann::ordered_json integrator = {{"used", s.integrator}, {"requested", s.integrator_requested}};
+    if (!s.integrator_reason.empty()) integrator["reason"] = s.integrator_reason;
+    if (s.integrator == "batched") {
+        integrator["lane_utilisation"] = s.lane_utilisation;
+        integrator["stream_occupancy"] = s.stream_occupancy;
+    }
+    j["integrator"] = integrator;
     j["rays"] = {{"camera", s.camera_rays}, {"bounce", s.bounce_rays}, {"shadow", s.shadow_rays},
                  {"mrays_per_s", rays_per_second(s) * 1e-6}};
     if (!c.env_file.empty()) {
@@ -104,6 +113,13 @@ std::string timing_summary(const RenderStats& s, const ReportContext& c) {
         std::snprintf(buf, sizeof buf, "; render: trace %.0f %%, shade %.0f %%, sample %.0f %%, film %.0f %%, other %.0f %%",
                       100 * p.trace, 100 * p.shade, 100 * p.sample, 100 * p.film, 100 * p.other);
         summary += buf;
+    }
+    if (s.integrator == "batched") {
+        std::snprintf(buf, sizeof buf, "; batched: lanes %.0f %% used, stream %.0f %% full", 100 * s.lane_utilisation,
+                      100 * s.stream_occupancy);
+        summary += buf;
+    } else if (!s.integrator_reason.empty()) {
+        summary += "; per-path loop (" + s.integrator_reason + ")";
     }
     const PixelRegion& r = s.region;
     if (r.x0 != 0 || r.y0 != 0 || r.x1 != s.width || r.y1 != s.height || s.sample_first != 0 ||

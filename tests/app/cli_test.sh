@@ -32,6 +32,14 @@ expect 0 "triangles" --info "$scenes/cornell-box.gltf"
 expect 2 "--bvh-quality" "$scenes/cornell-box.gltf" --bvh-quality best
 expect 0 "wrote" "$scenes/materials.gltf" -o "$work/hq.exr" --spp 1 --width 16 --bvh-quality high --report "$work/hq.json"
 check "the report names the high BVH quality" grep -q '"quality": *"high"' "$work/hq.json"
+# --integrator (render/integrator_choice.h): the one that rendered is in the report, and a
+# scene batched does not support falls back to the per-path loop with the reason.
+expect 2 "--integrator" "$scenes/cornell-box.gltf" --integrator stream
+expect 0 "batched: lanes" "$scenes/cornell-box.gltf" -o "$work/batched.exr" --spp 1 --width 16 --integrator batched --report "$work/batched.json"
+check "the report names the batched integrator" grep -q '"used": *"batched"' "$work/batched.json"
+check "the report gives the lane utilisation" grep -q '"lane_utilisation"' "$work/batched.json"
+expect 0 "per-path loop (batched does not support" "$scenes/materials.gltf" -o "$work/fallback.exr" --spp 1 --width 16 --integrator batched --report "$work/fallback.json"
+check "the report names the fallback" grep -q '"used": *"path"' "$work/fallback.json"
 # --light-units and --exposure (scene/light_units.h, image/exposure.h).
 expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
 expect 2 "--shading" "$scenes/materials.gltf" --shading blender

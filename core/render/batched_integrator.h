@@ -1,0 +1,367 @@
+#pragma once
+/// The batched (stream) form of the path integrator (render/integrator.h) for scenes whose
+/// materials are all Lambertian (LambertBsdf), with no alpha mask or blend and no normal
+/// maps (batched_supported, render/integrator_choice.h). Each thread keeps a stream of
+/// paths from its tile and runs them a bounce at a time, stage by stage: refill the stream
+/// from the tile's next (pixel, sample)s and make their camera rays; trace every path's ray
+/// (trace_batch); end the paths that missed (environment); shade the hits in groups of 8
+/// lanes (surface data, emission, next-event estimation, BSDF sample, Russian roulette);
+/// trace the shadow rays of the group as one occlusion batch (occluded_batch) and add what
+/// they let through; hand finished paths to the film in the tile's (pixel, sample) order;
+/// compact.
+///
+/// The same image, bit for bit, as the per-path loop: each path owns its SobolSampler, so
+/// it makes the same draws in the same order whatever the other paths do; every value is
+/// computed by the same functions in the same order (the build contracts no a * b + c,
+/// CMakeLists.txt); a path's radiance is summed in the same order (its vertex's emission,
+/// then its light sample once the shadow ray is settled, then the next vertex); and the film
+/// gets each pixel's samples in index order, through a ring of results indexed by the
+/// path's place in the tile (tests/unit/render/batched_render_test.cpp).
+/// One instance per render; render_tile is reentrant (each call gets its thread's stream).
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/blocked_range2d.h>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "geom/spawn.h"
+#include "math/frame.h"
+#include "render/accel.h"
+#include "render/camera_rays.h"
+#include "render/integrator.h"
+#include "render/light_sampler.h"
+#include "render/path_stream.h"
+#include "render/render_options.h"
+#include "render/surface.h"
+#include "render/trace_batch.h"
+#include "shading/bsdf_gltf.h"
+
+namespace tripla {
+
+template <PackedRecord R>
+class BatchedIntegrator {
+public:
+    using B = LambertBsdf;
+    /// Paths in flight per thread. 256 keeps a stream's state (about 40 KiB) in L2 beside
+    /// the BVH's top levels; a shading group of 8 is one AVX register of floats.
+    static constexpr std::uint32_t stream_size = 256;
+    static constexpr int lanes = 8;
+    /// Finished paths wait here for the earlier ones of their tile; a path ahead of the
+    /// oldest unfinished one by this many waits for it before the stream refills further.
+    static constexpr std::uint32_t ring_size = 4096;
+    static_assert((ring_size & (ring_size - 1)) == 0 && ring_size >= stream_size);
+
+    BatchedIntegrator(const Scene& scene, const Accel<R>& accel, const LightSampler& lights,
+                      const RenderOptions& options)
+        : scene_(scene), accel_(accel), lights_(lights), options_(options) {
+        // The per-path integrator's tables, made the same way (render/integrator.h).
+        constant_params_.resize(scene.materials.size());
+        for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+            const Material& m = scene.materials[i];
+            if (scene.vertex_color.empty() && m.base_color_texture < 0 && m.metallic_roughness_texture < 0 &&
+                m.transmission_texture < 0 && m.clearcoat_texture < 0 && m.clearcoat_roughness_texture < 0 &&
+                m.sheen_color_texture < 0 && m.sheen_roughness_texture < 0)
+                constant_params_[i] = resolve_material(m, scene.textures, SurfaceUvs{});
+        }
+        normals_.resize(scene.triangles.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scene.triangles.size(), 4096),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i < r.end(); ++i)
+                                  normals_[i] = triangle_normals(scene.triangles[i]);
+                          });
+    }
+
+    /// Renders samples [sample_first, sample_first + sample_count) of every pixel of `tile`
+    /// (full-image coordinates), calling commit(x, y, L, first) once per (pixel, sample) in
+    /// the per-path loop's order: rows, then columns, then samples. `first` is null unless
+    /// `aovs`. `seeds` says whether the stream's per-pixel seed caches are used (the values
+    /// are the same either way).
+    template <class Timer, class Commit>
+    void render_tile(const tbb::blocked_range2d<std::uint32_t>& tile, std::uint32_t sample_first,
+                     std::uint32_t sample_count, std::uint32_t image_width, const CameraRays& camera,
+                     bool aovs, PathStream& stream, PathCounters& counters, Timer& timer,
+                     Commit&& commit) const {
+        const std::uint32_t x0 = tile.cols().begin(), y0 = tile.rows().begin();
+        const std::uint32_t tile_width = tile.cols().end() - x0;
+        const std::uint32_t pixel_count = tile_width * (tile.rows().end() - y0);
+        const std::uint32_t total = pixel_count * sample_count;
+        prepare(stream, pixel_count);
+        std::uint32_t next = 0;       // the next sequence to start
+        std::uint32_t committed = 0;  // every sequence below has gone to the film
+        const auto pixel_of = [&](std::uint32_t sequence, std::uint32_t& x, std::uint32_t& y, std::uint32_t& s) {
+            const std::uint32_t p = sequence / sample_count;
+            s = sample_first + sequence % sample_count;
+            x = x0 + p % tile_width;
+            y = y0 + p / tile_width;
+        };
+        for (;;) {
+            // Refill: the tile's next (pixel, sample)s, as far as the ring has room.
+            while (stream.paths.size() < stream_size && next < total && next - committed < ring_size) {
+                std::uint32_t x, y, s;
+                pixel_of(next, x, y, s);
+                PathState p;
+                p.sequence = next++;
+                p.sampler = SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
+                                         &stream.seed_caches[p.sequence / sample_count]);
+                const Vec2f jitter = timer.sample([&] { return p.sampler.get_2d(); });
+                stream.rays.push_back(camera.generate(x, y, jitter.x, jitter.y));
+                stream.paths.push_back(p);
+                ++counters.camera_rays;
+            }
+            const std::size_t n = stream.paths.size();
+            if (n == 0) break;
+            ++stream.counters.iterations;
+            stream.counters.paths_in_flight += n;
+            stream.counters.capacity += stream_size;
+            stream.hits.resize(n);
+            stream.ended.assign(n, 0);
+            timer.trace([&] { trace_batch(accel_, std::span<const Ray>(stream.rays), std::span<BatchHit>(stream.hits)); });
+
+            // Partition by shading kind: misses end here (environment), hits are shaded.
+            stream.shaded.clear();
+            for (std::uint32_t i = 0; i < n; ++i) {
+                if (stream.hits[i].found) {
+                    stream.shaded.push_back(i);
+                } else {
+                    PathState& p = stream.paths[i];
+                    add_environment(stream.rays[i].d, p.throughput, p.prev_delta, p.prev_bsdf_pdf, p.L);
+                    stream.ended[i] = 1;
+                }
+            }
+            stream.shadow_rays.clear();
+            stream.shadows.clear();
+            for (std::size_t g = 0; g < stream.shaded.size(); g += lanes) {
+                const int count = static_cast<int>(std::min<std::size_t>(lanes, stream.shaded.size() - g));
+                shade_group(stream, &stream.shaded[g], count, aovs, counters, timer);
+            }
+            // The shadow rays of every group as one occlusion batch; a path adds its light
+            // sample after its vertex's emission and before its next vertex, as the per-path
+            // loop does.
+            stream.blocked.resize(stream.shadow_rays.size());
+            timer.trace([&] {
+                occluded_batch(accel_, std::span<const Ray>(stream.shadow_rays), std::span<std::uint8_t>(stream.blocked));
+            });
+            for (std::size_t k = 0; k < stream.shadows.size(); ++k)
+                if (!stream.blocked[k]) stream.paths[stream.shadows[k].path].L += stream.shadows[k].contribution;
+
+            // Finished paths to the ring, then to the film in order; compact the rest.
+            std::size_t kept = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (stream.ended[i]) {
+                    finish(stream, stream.paths[i], counters);
+                    continue;
+                }
+                if (kept != i) {
+                    stream.paths[kept] = stream.paths[i];
+                    stream.rays[kept] = stream.rays[i];
+                }
+                ++kept;
+            }
+            stream.paths.resize(kept);
+            stream.rays.resize(kept);
+            timer.in(Phase::film, [&] {
+                for (;;) {
+                    PathStream::Result& r = stream.results[committed & (ring_size - 1)];
+                    if (committed == next || !r.done) break;
+                    std::uint32_t x, y, s;
+                    pixel_of(committed, x, y, s);
+                    commit(x, y, r.L, aovs ? &r.first : nullptr);
+                    r.done = false;
+                    ++committed;
+                }
+            });
+        }
+    }
+
+private:
+    void prepare(PathStream& stream, std::uint32_t pixel_count) const {
+        stream.paths.clear();
+        stream.rays.clear();
+        stream.paths.reserve(stream_size);
+        stream.rays.reserve(stream_size);
+        if (stream.results.size() != ring_size) stream.results.assign(ring_size, {});
+        if (stream.seed_caches.size() < pixel_count) stream.seed_caches.resize(pixel_count);
+    }
+
+    /// The end of a path: its radiance (dropped if not finite, as the per-path loop does)
+    /// into the ring.
+    static void finish(PathStream& stream, const PathState& p, PathCounters& counters) noexcept {
+        PathStream::Result& r = stream.results[p.sequence & (ring_size - 1)];
+        if (is_finite(p.L)) {
+            r.L = p.L;
+        } else {
+            ++counters.nonfinite_samples;
+            r.L = {};
+        }
+        r.first = p.first;
+        r.done = true;
+    }
+
+    /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
+    /// each stage runs over the lanes still active. The per-path loop's body from the hit on,
+    /// stage for stage (render/integrator.h).
+    template <class Timer>
+    void shade_group(PathStream& stream, const std::uint32_t* index, int count, bool aovs, PathCounters& counters,
+                     Timer& timer) const {
+        SurfaceHit sh[lanes];
+        ShadingFrame sf[lanes];
+        Vec3f wo_local[lanes];
+        Spectrum reflectance[lanes];
+        bool active[lanes];
+        StreamCounters& sc = stream.counters;
+
+        // Surface data, emission, the depth limit.
+        sc.lanes_total += lanes;
+        sc.lanes_active += static_cast<std::uint64_t>(count);
+        for (int l = 0; l < count; ++l) {
+            const std::uint32_t i = index[l];
+            PathState& p = stream.paths[i];
+            const BatchHit& h = stream.hits[i];
+            const Ray& ray = stream.rays[i];
+            sh[l] = make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]);
+            const Material& material = *sh[l].material;
+            const std::optional<GltfMaterialParams>& constant =
+                constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
+            reflectance[l] = constant ? constant->base_color
+                                      : resolve_material(material, scene_.textures, sh[l].uvs, sh[l].vertex_color)
+                                            .base_color;
+            const Vec3f wo = -normalize(ray.d);
+            sf[l] = make_shading_frame(sh[l].ns, sh[l].ng, wo);
+            if (aovs && p.depth == 0) {
+                p.first.albedo = reflectance[l];
+                p.first.normal = sf[l].frame.z;
+                p.first.depth = h.hit.t * length(ray.d);
+            }
+            const Spectrum emitted = emitted_radiance(scene_, material, sh[l].uvs, sh[l].ng, wo);
+            if (!is_black(emitted)) {
+                if (p.prev_delta) {
+                    p.L += p.throughput * emitted;
+                } else {
+                    const float light_pdf = lights_.pdf_triangle(h.triangle, p.prev_p, p.prev_n, sh[l].point.p, sh[l].ng);
+                    p.L += p.throughput * emitted * power_heuristic(p.prev_bsdf_pdf, light_pdf);
+                }
+            }
+            active[l] = ++p.depth <= options_.max_depth;
+            if (!active[l]) {
+                stream.ended[i] = 1;
+                continue;
+            }
+            wo_local[l] = sf[l].frame.to_local(wo);
+        }
+        int live = 0;
+        for (int l = 0; l < count; ++l) live += active[l];
+        if (live == 0) return;
+
+        // Next-event estimation: one light sample per lane, its shadow ray queued.
+        sc.lanes_total += lanes;
+        sc.lanes_active += static_cast<std::uint64_t>(live);
+        for (int l = 0; l < count; ++l) {
+            if (!active[l]) continue;
+            const std::uint32_t i = index[l];
+            PathState& p = stream.paths[i];
+            // Both draws are made whether or not there are lights (the sampler's dimensions).
+            const Vec2f u_select = timer.sample([&] { return p.sampler.get_2d(); });
+            const Vec2f u_point = timer.sample([&] { return p.sampler.get_2d(); });
+            LightSample ls;
+            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, u_select, u_point, ls)) continue;
+            const Vec3f wi_local = sf[l].frame.to_local(ls.wi);
+            if (!reflects_above_geometry(sf[l], ls.wi)) continue;
+            const B bsdf(reflectance[l]);
+            const Spectrum f = bsdf.eval(wo_local[l], wi_local);
+            if (is_black(f)) continue;
+            ++counters.shadow_rays;
+            PendingShadow pending;
+            pending.path = i;
+            if (ls.delta) {
+                pending.contribution = p.throughput * f * ls.radiance / ls.pdf;
+            } else {
+                const float w = power_heuristic(ls.pdf, bsdf.pdf(wo_local[l], wi_local));
+                pending.contribution = p.throughput * f * ls.radiance * (w / ls.pdf);
+            }
+            stream.shadow_rays.push_back(shadow_ray(sh[l], ls));
+            stream.shadows.push_back(pending);
+        }
+
+        // The BSDF sample, the throughput, Russian roulette and the next ray.
+        sc.lanes_total += lanes;
+        sc.lanes_active += static_cast<std::uint64_t>(live);
+        for (int l = 0; l < count; ++l) {
+            if (!active[l]) continue;
+            const std::uint32_t i = index[l];
+            PathState& p = stream.paths[i];
+            const Vec3f u = timer.sample([&] { return p.sampler.get_3d(); });
+            const B bsdf(reflectance[l]);
+            const BsdfSample bs = bsdf.sample(wo_local[l], {u.x, u.y}, u.z);
+            if (!(bs.pdf > 0.0f) || is_black(bs.weight)) {
+                stream.ended[i] = 1;
+                continue;
+            }
+            const Vec3f wi = sf[l].frame.to_world(bs.wi);
+            if (!reflects_above_geometry(sf[l], wi)) {
+                stream.ended[i] = 1;
+                continue;
+            }
+            p.throughput *= bs.weight;
+            p.prev_bsdf_pdf = bs.pdf;
+            p.prev_delta = bs.is_delta;
+            p.prev_p = sh[l].point.p;
+            p.prev_n = sf[l].frame.z;
+            if (p.depth >= 3) {
+                const float survive = std::min(1.0f, std::max(0.05f, max_component(p.throughput)));
+                if (timer.sample([&] { return p.sampler.get_1d(); }) >= survive) {
+                    stream.ended[i] = 1;
+                    continue;
+                }
+                p.throughput = p.throughput / survive;
+            }
+            stream.rays[i] = Ray{offset_ray_origin_normalized(sh[l].point, sh[l].spawn_normal, wi), 0.0f, wi, INFINITY};
+            ++counters.bounce_rays;
+        }
+    }
+
+    /// The per-path loop's shadow ray (PathIntegrator::visible): both ends offset off their
+    /// surfaces.
+    static Ray shadow_ray(const SurfaceHit& sh, const LightSample& ls) noexcept {
+        Ray shadow;
+        shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
+        shadow.t_min = 0.0f;
+        if (std::isinf(ls.distance)) {
+            shadow.d = ls.wi;
+            shadow.t_max = INFINITY;
+        } else {
+            const Vec3f target =
+                ls.delta ? ls.point : offset_ray_origin_normalized(ls.light_point, ls.point_spawn_normal, -ls.wi);
+            shadow.d = target - shadow.o;
+            shadow.t_max = 1.0f;
+        }
+        return shadow;
+    }
+
+    /// PathIntegrator::add_environment.
+    void add_environment(Vec3f d, Spectrum throughput, bool prev_delta, float prev_bsdf_pdf,
+                         Spectrum& L) const noexcept {
+        const EnvironmentLight* env = lights_.environment();
+        if (!env) return;
+        const Spectrum Le = env->eval(d);
+        if (is_black(Le)) return;
+        if (prev_delta) {
+            L += throughput * Le;
+        } else {
+            L += throughput * Le * power_heuristic(prev_bsdf_pdf, lights_.pdf_environment(d));
+        }
+    }
+
+    const Scene& scene_;
+    const Accel<R>& accel_;
+    const LightSampler& lights_;
+    const RenderOptions& options_;
+    std::vector<TriangleNormals> normals_;
+    std::vector<std::optional<GltfMaterialParams>> constant_params_;
+};
+
+}  // namespace tripla

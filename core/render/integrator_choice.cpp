@@ -1,0 +1,39 @@
+#include "render/integrator_choice.h"
+
+namespace tripla {
+
+std::string batched_unsupported(const Scene& scene, bool lambert) {
+    if (!lambert) return "materials that are not all Lambertian";
+    for (const Material& m : scene.materials) {
+        if (m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend) return "alpha mask or blend";
+        // The per-path loop applies a normal map where the scene stores tangents.
+        if (m.normal_texture >= 0 && !scene.vertex_tangent.empty()) return "normal maps";
+    }
+    return {};
+}
+
+IntegratorChoice choose_integrator(const Scene& scene, IntegratorKind kind, bool lambert) {
+    if (kind == IntegratorKind::path) return {false, {}};
+    const std::string unsupported = batched_unsupported(scene, lambert);
+    if (!unsupported.empty()) return {false, "batched does not support " + unsupported};
+    if (kind == IntegratorKind::batched) return {true, {}};
+    if (!kAutoPicksBatched) return {false, "auto: batched was measured slower than the per-path loop"};
+    return {true, {}};
+}
+
+std::string_view integrator_name(IntegratorKind kind) noexcept {
+    switch (kind) {
+        case IntegratorKind::path: return "path";
+        case IntegratorKind::batched: return "batched";
+        case IntegratorKind::automatic: break;
+    }
+    return "auto";
+}
+
+std::optional<IntegratorKind> parse_integrator(std::string_view name) noexcept {
+    for (const IntegratorKind k : {IntegratorKind::automatic, IntegratorKind::path, IntegratorKind::batched})
+        if (integrator_name(k) == name) return k;
+    return std::nullopt;
+}
+
+}  // namespace tripla

@@ -1,0 +1,79 @@
+#pragma once
+/// The paths a batched render has in flight on one thread (render/batched_integrator.h):
+/// each path's state, its ray and its last hit in three arrays of the same order, so that
+/// the trace stage reads the rays and writes the hits as two contiguous batches; and the
+/// counters behind the timing report's lane utilisation and stream occupancy.
+/// One per thread (reused across its tiles); not thread safe.
+#include <cstdint>
+#include <vector>
+
+#include "color/spectrum.h"
+#include "geom/ray.h"
+#include "render/integrator.h"
+#include "render/trace_batch.h"
+#include "sampling/sampler.h"
+
+namespace tripla {
+
+/// What the per-path loop (render/integrator.h, `radiance`) keeps in its locals between
+/// bounces, kept here instead between the stages of one bounce of many paths.
+struct PathState {
+    Spectrum L{}, throughput{1, 1, 1};
+    float prev_bsdf_pdf = 0.0f;
+    bool prev_delta = true;  ///< the camera vertex: emission seen directly counts in full
+    Vec3f prev_p{}, prev_n{};
+    std::uint32_t depth = 0;
+    /// The path's place in its tile's order of (pixel, sample): where its result goes.
+    std::uint32_t sequence = 0;
+    FirstHit first;
+    SobolSampler sampler{0, 0, 0};
+};
+
+/// A shadow ray made by next-event estimation: the path it belongs to and what it adds
+/// to the path's radiance when nothing blocks it.
+struct PendingShadow {
+    std::uint32_t path = 0;  ///< index into PathStream::paths
+    Spectrum contribution{};
+};
+
+/// Lane and stream counters, summed over a render's threads for the timing report.
+struct StreamCounters {
+    std::uint64_t lanes_active = 0;  ///< lanes that did work in the SoA shading stages
+    std::uint64_t lanes_total = 0;   ///< lanes of those stages (8 per group and stage)
+    std::uint64_t iterations = 0;    ///< bounces of the stream (trace + shade + shadow rounds)
+    std::uint64_t paths_in_flight = 0;  ///< summed over iterations
+    std::uint64_t capacity = 0;         ///< the stream's size, summed over iterations
+    StreamCounters& operator+=(const StreamCounters& o) noexcept {
+        lanes_active += o.lanes_active;
+        lanes_total += o.lanes_total;
+        iterations += o.iterations;
+        paths_in_flight += o.paths_in_flight;
+        capacity += o.capacity;
+        return *this;
+    }
+};
+
+struct PathStream {
+    std::vector<PathState> paths;
+    std::vector<Ray> rays;      ///< paths[i]'s next ray
+    std::vector<BatchHit> hits;  ///< rays[i]'s closest hit
+    std::vector<std::uint8_t> ended;  ///< paths[i] is done once its shadow ray is settled
+    std::vector<std::uint32_t> shaded;  ///< indices of the paths that hit a surface
+    std::vector<Ray> shadow_rays;
+    std::vector<PendingShadow> shadows;  ///< shadow_rays[k]'s path and contribution
+    std::vector<std::uint8_t> blocked;   ///< shadow_rays[k] is occluded
+    /// A finished path's radiance and first hit, by sequence modulo the ring's size, until
+    /// every earlier sequence of the tile is done and it can go to the film in order.
+    struct Result {
+        Spectrum L{};
+        FirstHit first;
+        bool done = false;
+    };
+    std::vector<Result> results;
+    /// One seed cache per pixel of a tile (sampling/sampler.h): a cache follows one pixel,
+    /// and the stream runs samples of several pixels at once.
+    std::vector<SobolSeedCache> seed_caches;
+    StreamCounters counters;
+};
+
+}  // namespace tripla

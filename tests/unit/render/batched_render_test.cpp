@@ -1,0 +1,170 @@
+// The batched integrator (render/batched_integrator.h) against the per-path loop
+// (render/integrator.h), its oracle: whole renders of small Lambertian scenes compared bit
+// for bit, over thread counts, path depths (1, 2, 8: Russian roulette from the fourth
+// vertex), with and without an environment, with AOVs, in passes (--time-limit) and in
+// parts (--crop, --sample-range); and the fallback for scenes it does not support.
+#include "render/render.h"
+#include "small_render.h"
+#include "test_sphere_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <map>
+#include <string>
+
+#include "render/integrator_choice.h"
+#include "scene/gltf_load.h"
+#include "shading/bsdf_gltf.h"
+
+namespace tripla {
+namespace {
+
+const Scene& batched_scene(const std::string& name) {
+    static std::map<std::string, Scene> cache;
+    auto it = cache.find(name);
+    if (it == cache.end()) it = cache.emplace(name, load_gltf(std::string(TRIPLA_SOURCE_DIR "/scenes/") + name)).first;
+    return it->second;
+}
+
+RenderResult render_by(const Scene& s, RenderOptions o, IntegratorKind kind) {
+    o.integrator = kind;
+    return render(s, o);
+}
+
+/// Counts the values of `a` and `b` (same size) whose bits differ.
+std::size_t bits_differ(const std::vector<float>& a, const std::vector<float>& b) {
+    EXPECT_EQ(a.size(), b.size());
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i)
+        n += std::bit_cast<std::uint32_t>(a[i]) != std::bit_cast<std::uint32_t>(b[i]);
+    return n;
+}
+
+/// Renders with both integrators and expects the same bits in every channel.
+void expect_same_image(const Scene& s, const RenderOptions& o, const std::string& what) {
+    const RenderResult path = render_by(s, o, IntegratorKind::path);
+    const RenderResult batched = render_by(s, o, IntegratorKind::batched);
+    ASSERT_EQ(path.stats.integrator, "path") << what;
+    ASSERT_EQ(batched.stats.integrator, "batched") << what << ": " << batched.stats.integrator_reason;
+    std::size_t lit = 0;
+    for (const float v : path.rgb) lit += v > 0.0f;
+    EXPECT_GT(lit, path.rgb.size() / 4) << what << ": too dark a picture to compare";
+    EXPECT_EQ(bits_differ(path.rgb, batched.rgb), 0u) << what;
+    EXPECT_EQ(bits_differ(path.albedo, batched.albedo), 0u) << what;
+    EXPECT_EQ(bits_differ(path.normal, batched.normal), 0u) << what;
+    EXPECT_EQ(bits_differ(path.depth, batched.depth), 0u) << what;
+    EXPECT_EQ(path.depth_hits, batched.depth_hits) << what;
+    EXPECT_EQ(path.stats.camera_rays, batched.stats.camera_rays) << what;
+    EXPECT_EQ(path.stats.bounce_rays, batched.stats.bounce_rays) << what;
+    EXPECT_EQ(path.stats.shadow_rays, batched.stats.shadow_rays) << what;
+}
+
+TEST(BatchedRender, SameBitsAsThePerPathLoopOverDepthsThreadsAndEnvironment) {
+    for (const char* name : {"cornell-box.gltf", "furnace.gltf"})
+        for (const std::uint32_t threads : {1u, 2u})
+            for (const std::uint32_t depth : {1u, 2u, 8u})
+                for (const bool environment : {false, true}) {
+                    RenderOptions o = test::small_render(16, 16, 4, threads, 3);
+                    o.max_depth = depth;
+                    if (environment) o.environment = {0.3f, 0.5f, 0.7f};
+                    expect_same_image(batched_scene(name), o,
+                                      std::string(name) + " threads " + std::to_string(threads) + " depth " +
+                                          std::to_string(depth) + (environment ? " env" : ""));
+                }
+}
+
+// Deep paths: the furnace's sphere sees only the emitter, so with --max-depth 8 most paths
+// reach the fourth vertex, where Russian roulette draws its dimension.
+TEST(BatchedRender, SameBitsWhereRussianRouletteEndsPaths) {
+    RenderOptions shallow = test::small_render(16, 16, 4, 2, 5);
+    shallow.max_depth = 3;  // roulette never runs: it starts at the fourth vertex
+    RenderOptions deep = shallow;
+    deep.max_depth = 8;
+    const RenderResult at3 = render_by(batched_scene("cornell-box.gltf"), shallow, IntegratorKind::batched);
+    const RenderResult at8 = render_by(batched_scene("cornell-box.gltf"), deep, IntegratorKind::batched);
+    // Roulette ended some paths before depth 8: fewer bounces than 8 per camera ray.
+    EXPECT_GT(at8.stats.bounce_rays, at3.stats.bounce_rays);
+    EXPECT_LT(at8.stats.bounce_rays, 7 * at8.stats.camera_rays);
+    expect_same_image(batched_scene("cornell-box.gltf"), deep, "cornell depth 8");
+    RenderOptions deeper = deep;
+    deeper.max_depth = 40;
+    deeper.environment = {1, 1, 1};
+    expect_same_image(batched_scene("furnace.gltf"), deeper, "furnace depth 40 in a white environment");
+}
+
+TEST(BatchedRender, SameBitsWithAovsPassesAndParts) {
+    RenderOptions o = test::small_render(20, 12, 3, 2, 9);  // tiles cut by the image's edges
+    o.aovs.albedo = o.aovs.normal = o.aovs.depth = true;
+    expect_same_image(batched_scene("cornell-box.gltf"), o, "aovs");
+    RenderOptions passes = o;
+    passes.time_limit_s = 1e6;  // one pass per sample index, never stopped early
+    expect_same_image(batched_scene("cornell-box.gltf"), passes, "passes");
+    RenderOptions part = o;
+    part.spp = 8;
+    part.crop = PixelRegion{3, 2, 17, 11};
+    part.sample_first = 2;
+    part.sample_count = 5;
+    expect_same_image(batched_scene("cornell-box.gltf"), part, "part");
+}
+
+/// Every material made Lambertian (metallic and specular 0), which the batched integrator
+/// supports.
+Scene lambertian(Scene s) {
+    for (Material& m : s.materials) m.metallic = m.specular = 0.0f;
+    EXPECT_EQ(batched_unsupported(s, all_lambertian(s.materials)), "");
+    return s;
+}
+
+TEST(BatchedRender, InstancedSceneSameBits) {
+    LoadOptions instanced;
+    instanced.instancing = Instancing::automatic;
+    const Scene s = lambertian(load_gltf(std::string(TRIPLA_SOURCE_DIR "/scenes/instanced.gltf"), instanced));
+    ASSERT_FALSE(s.instances.empty());
+    expect_same_image(s, test::small_render(16, 16, 2, 2, 1), "instanced");
+}
+
+// Base colour from a texture, resolved per hit (no constant parameters), in an environment.
+TEST(BatchedRender, TexturedSceneSameBits) {
+    Material m;
+    m.base_color_texture = 0;
+    Scene s = lambertian(test::sphere_scene(m, false, 8, 16));
+    Texture checker;
+    checker.width = checker.height = 4;
+    for (int i = 0; i < 16; ++i)
+        checker.texels.push_back(((i + i / 4) % 2) ? Rgba{0.9f, 0.2f, 0.1f, 1} : Rgba{0.1f, 0.6f, 0.8f, 1});
+    s.textures.push_back(checker);
+    RenderOptions o = test::small_render(16, 16, 4, 2, 2);
+    o.environment = {1.0f, 0.9f, 0.8f};
+    o.aovs.albedo = true;
+    expect_same_image(s, o, "textured sphere");
+}
+
+TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
+    Scene metal = batched_scene("cornell-box.gltf");
+    metal.materials[0].metallic = 1.0f;
+    const RenderOptions o = test::small_render(8, 8, 1, 1, 0);
+    const RenderResult r = render_by(metal, o, IntegratorKind::batched);
+    EXPECT_EQ(r.stats.integrator, "path");
+    EXPECT_NE(r.stats.integrator_reason.find("Lambertian"), std::string::npos) << r.stats.integrator_reason;
+    EXPECT_EQ(bits_differ(r.rgb, render_by(metal, o, IntegratorKind::path).rgb), 0u);
+}
+
+TEST(BatchedRender, ReportsFullLanesAndStream) {
+    const RenderResult r =
+        render_by(batched_scene("cornell-box.gltf"), test::small_render(32, 32, 16, 1, 0), IntegratorKind::batched);
+    ASSERT_EQ(r.stats.integrator, "batched");
+    EXPECT_GT(r.stats.lane_utilisation, 0.5);
+    EXPECT_LE(r.stats.lane_utilisation, 1.0);
+    EXPECT_GT(r.stats.stream_occupancy, 0.5);
+    EXPECT_LE(r.stats.stream_occupancy, 1.0);
+}
+
+TEST(IntegratorChoice, NamesRoundTrip) {
+    for (const IntegratorKind k : {IntegratorKind::automatic, IntegratorKind::path, IntegratorKind::batched})
+        EXPECT_EQ(parse_integrator(integrator_name(k)), k);
+    EXPECT_FALSE(parse_integrator("stream").has_value());
+}
+
+}  // namespace
+}  // namespace tripla
