@@ -101,19 +101,22 @@ public:
         };
         for (;;) {
             // Refill: the tile's next (pixel, sample)s, as far as the ring has room.
-            while (stream.paths.size() < stream_size && next < total && next - committed < ring_size) {
+            while (!stream.free_slots.empty() && next < total && next - committed < ring_size) {
                 std::uint32_t x, y, s;
                 pixel_of(next, x, y, s);
-                PathState p;
+                const std::uint32_t slot = stream.free_slots.back();
+                stream.free_slots.pop_back();
+                PathState& p = stream.slots[slot];
+                p = PathState{};
                 p.sequence = next++;
                 p.sampler = SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
-                                         &stream.seed_caches[p.sequence / sample_count]);
+                                         &stream.seed_caches[p.sequence / sample_count].cache);
                 const Vec2f jitter = timer.sample([&] { return p.sampler.get_2d(); });
                 stream.rays.push_back(camera.generate(x, y, jitter.x, jitter.y));
-                stream.paths.push_back(p);
+                stream.live.push_back(slot);
                 ++counters.camera_rays;
             }
-            const std::size_t n = stream.paths.size();
+            const std::size_t n = stream.live.size();
             if (n == 0) break;
             ++stream.counters.iterations;
             stream.counters.paths_in_flight += n;
@@ -124,17 +127,16 @@ public:
 
             // Partition by shading kind: misses end here (environment), hits are shaded.
             stream.shaded.clear();
-            for (std::uint32_t i = 0; i < n; ++i) {
-                if (stream.hits[i].found) {
-                    stream.shaded.push_back(i);
+            for (std::uint32_t k = 0; k < n; ++k) {
+                if (stream.hits[k].found) {
+                    stream.shaded.push_back(k);
                 } else {
-                    PathState& p = stream.paths[i];
-                    add_environment(stream.rays[i].d, p.throughput, p.prev_delta, p.prev_bsdf_pdf, p.L);
-                    stream.ended[i] = 1;
+                    PathState& p = stream.slots[stream.live[k]];
+                    add_environment(stream.rays[k].d, p.throughput, p.prev_delta, p.prev_bsdf_pdf, p.L);
+                    stream.ended[k] = 1;
                 }
             }
-            stream.shadow_rays.clear();
-            stream.shadows.clear();
+            stream.shadow_count = 0;
             for (std::size_t g = 0; g < stream.shaded.size(); g += lanes) {
                 const int count = static_cast<int>(std::min<std::size_t>(lanes, stream.shaded.size() - g));
                 shade_group(stream, &stream.shaded[g], count, aovs, counters, timer);
@@ -142,37 +144,35 @@ public:
             // The shadow rays of every group as one occlusion batch; a path adds its light
             // sample after its vertex's emission and before its next vertex, as the per-path
             // loop does.
-            stream.blocked.resize(stream.shadow_rays.size());
-            timer.trace([&] {
-                occluded_batch(accel_, std::span<const Ray>(stream.shadow_rays), std::span<std::uint8_t>(stream.blocked));
-            });
-            for (std::size_t k = 0; k < stream.shadows.size(); ++k)
-                if (!stream.blocked[k]) stream.paths[stream.shadows[k].path].L += stream.shadows[k].contribution;
+            const std::span<const Ray> shadow_rays(stream.shadow_rays.data(), stream.shadow_count);
+            const std::span<std::uint8_t> blocked(stream.blocked.data(), stream.shadow_count);
+            timer.trace([&] { occluded_batch(accel_, shadow_rays, blocked); });
+            for (std::uint32_t k = 0; k < stream.shadow_count; ++k)
+                if (!blocked[k]) stream.slots[stream.shadows[k].slot].L += stream.shadows[k].contribution;
 
-            // Finished paths to the ring, then to the film in order; compact the rest.
+            // Finished paths to the ring and their slots freed; then to the film in order.
             std::size_t kept = 0;
-            for (std::size_t i = 0; i < n; ++i) {
-                if (stream.ended[i]) {
-                    finish(stream, stream.paths[i], counters);
+            for (std::size_t k = 0; k < n; ++k) {
+                const std::uint32_t slot = stream.live[k];
+                if (stream.ended[k]) {
+                    finish(stream, stream.slots[slot], aovs, counters);
+                    stream.free_slots.push_back(slot);
                     continue;
                 }
-                if (kept != i) {
-                    stream.paths[kept] = stream.paths[i];
-                    stream.rays[kept] = stream.rays[i];
-                }
+                stream.live[kept] = slot;
+                stream.rays[kept] = stream.rays[k];
                 ++kept;
             }
-            stream.paths.resize(kept);
+            stream.live.resize(kept);
             stream.rays.resize(kept);
             timer.in(Phase::film, [&] {
-                for (;;) {
-                    PathStream::Result& r = stream.results[committed & (ring_size - 1)];
-                    if (committed == next || !r.done) break;
+                for (; committed != next; ++committed) {
+                    const std::uint32_t r = committed & (ring_size - 1);
+                    if (!stream.result_done[r]) break;
                     std::uint32_t x, y, s;
                     pixel_of(committed, x, y, s);
-                    commit(x, y, r.L, aovs ? &r.first : nullptr);
-                    r.done = false;
-                    ++committed;
+                    commit(x, y, stream.result_L[r], aovs ? &stream.result_first[r] : nullptr);
+                    stream.result_done[r] = 0;
                 }
             });
         }
@@ -180,26 +180,36 @@ public:
 
 private:
     void prepare(PathStream& stream, std::uint32_t pixel_count) const {
-        stream.paths.clear();
+        stream.slots.resize(stream_size);
+        stream.free_slots.clear();
+        for (std::uint32_t i = stream_size; i-- > 0;) stream.free_slots.push_back(i);
+        stream.live.clear();
         stream.rays.clear();
-        stream.paths.reserve(stream_size);
+        stream.live.reserve(stream_size);
         stream.rays.reserve(stream_size);
-        if (stream.results.size() != ring_size) stream.results.assign(ring_size, {});
+        stream.shadow_rays.resize(stream_size);
+        stream.shadows.resize(stream_size);
+        stream.blocked.resize(stream_size);
+        if (stream.result_done.size() != ring_size) {
+            stream.result_L.assign(ring_size, {});
+            stream.result_first.assign(ring_size, {});
+            stream.result_done.assign(ring_size, 0);
+        }
         if (stream.seed_caches.size() < pixel_count) stream.seed_caches.resize(pixel_count);
     }
 
     /// The end of a path: its radiance (dropped if not finite, as the per-path loop does)
     /// into the ring.
-    static void finish(PathStream& stream, const PathState& p, PathCounters& counters) noexcept {
-        PathStream::Result& r = stream.results[p.sequence & (ring_size - 1)];
+    static void finish(PathStream& stream, const PathState& p, bool aovs, PathCounters& counters) noexcept {
+        const std::uint32_t r = p.sequence & (ring_size - 1);
         if (is_finite(p.L)) {
-            r.L = p.L;
+            stream.result_L[r] = p.L;
         } else {
             ++counters.nonfinite_samples;
-            r.L = {};
+            stream.result_L[r] = {};
         }
-        r.first = p.first;
-        r.done = true;
+        if (aovs) stream.result_first[r] = p.first;
+        stream.result_done[r] = 1;
     }
 
     /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
@@ -220,7 +230,7 @@ private:
         sc.lanes_active += static_cast<std::uint64_t>(count);
         for (int l = 0; l < count; ++l) {
             const std::uint32_t i = index[l];
-            PathState& p = stream.paths[i];
+            PathState& p = stream.slots[stream.live[i]];
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
             sh[l] = make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]);
@@ -263,7 +273,7 @@ private:
         for (int l = 0; l < count; ++l) {
             if (!active[l]) continue;
             const std::uint32_t i = index[l];
-            PathState& p = stream.paths[i];
+            PathState& p = stream.slots[stream.live[i]];
             // Both draws are made whether or not there are lights (the sampler's dimensions).
             const Vec2f u_select = timer.sample([&] { return p.sampler.get_2d(); });
             const Vec2f u_point = timer.sample([&] { return p.sampler.get_2d(); });
@@ -275,16 +285,15 @@ private:
             const Spectrum f = bsdf.eval(wo_local[l], wi_local);
             if (is_black(f)) continue;
             ++counters.shadow_rays;
-            PendingShadow pending;
-            pending.path = i;
+            PendingShadow& pending = stream.shadows[stream.shadow_count];
+            pending.slot = stream.live[i];
             if (ls.delta) {
                 pending.contribution = p.throughput * f * ls.radiance / ls.pdf;
             } else {
                 const float w = power_heuristic(ls.pdf, bsdf.pdf(wo_local[l], wi_local));
                 pending.contribution = p.throughput * f * ls.radiance * (w / ls.pdf);
             }
-            stream.shadow_rays.push_back(shadow_ray(sh[l], ls));
-            stream.shadows.push_back(pending);
+            stream.shadow_rays[stream.shadow_count++] = shadow_ray(sh[l], ls);
         }
 
         // The BSDF sample, the throughput, Russian roulette and the next ray.
@@ -293,7 +302,7 @@ private:
         for (int l = 0; l < count; ++l) {
             if (!active[l]) continue;
             const std::uint32_t i = index[l];
-            PathState& p = stream.paths[i];
+            PathState& p = stream.slots[stream.live[i]];
             const Vec3f u = timer.sample([&] { return p.sampler.get_3d(); });
             const B bsdf(reflectance[l]);
             const BsdfSample bs = bsdf.sample(wo_local[l], {u.x, u.y}, u.z);

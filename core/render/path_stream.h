@@ -32,8 +32,15 @@ struct PathState {
 /// A shadow ray made by next-event estimation: the path it belongs to and what it adds
 /// to the path's radiance when nothing blocks it.
 struct PendingShadow {
-    std::uint32_t path = 0;  ///< index into PathStream::paths
+    std::uint32_t slot = 0;  ///< the path's slot in PathStream::slots
     Spectrum contribution{};
+};
+
+/// A seed cache padded so that consecutive caches do not start 4 KiB apart: the filled
+/// heads of the caches of a stream's few active pixels would all fall in the same L1 sets.
+struct alignas(64) PaddedSeedCache {
+    SobolSeedCache cache;
+    unsigned char pad[64];
 };
 
 /// Lane and stream counters, summed over a render's threads for the timing report.
@@ -54,25 +61,30 @@ struct StreamCounters {
 };
 
 struct PathStream {
-    std::vector<PathState> paths;
-    std::vector<Ray> rays;      ///< paths[i]'s next ray
-    std::vector<BatchHit> hits;  ///< rays[i]'s closest hit
-    std::vector<std::uint8_t> ended;  ///< paths[i] is done once its shadow ray is settled
-    std::vector<std::uint32_t> shaded;  ///< indices of the paths that hit a surface
+    /// The paths' states, each in its slot while it is in flight (a path never moves: the
+    /// stages pass slot numbers, and compaction moves only those and the rays).
+    std::vector<PathState> slots;
+    std::vector<std::uint32_t> free_slots;
+    /// The paths in flight, by slot, and in the same order their next rays, their rays'
+    /// closest hits and whether they are done once their shadow rays are settled.
+    std::vector<std::uint32_t> live;
+    std::vector<Ray> rays;
+    std::vector<BatchHit> hits;
+    std::vector<std::uint8_t> ended;
+    std::vector<std::uint32_t> shaded;  ///< positions in `live` of the paths that hit a surface
+    /// At most one shadow ray per path and bounce: sized to the stream, `shadow_count` used.
     std::vector<Ray> shadow_rays;
     std::vector<PendingShadow> shadows;  ///< shadow_rays[k]'s path and contribution
     std::vector<std::uint8_t> blocked;   ///< shadow_rays[k] is occluded
+    std::uint32_t shadow_count = 0;
     /// A finished path's radiance and first hit, by sequence modulo the ring's size, until
     /// every earlier sequence of the tile is done and it can go to the film in order.
-    struct Result {
-        Spectrum L{};
-        FirstHit first;
-        bool done = false;
-    };
-    std::vector<Result> results;
+    std::vector<Spectrum> result_L;
+    std::vector<FirstHit> result_first;
+    std::vector<std::uint8_t> result_done;
     /// One seed cache per pixel of a tile (sampling/sampler.h): a cache follows one pixel,
     /// and the stream runs samples of several pixels at once.
-    std::vector<SobolSeedCache> seed_caches;
+    std::vector<PaddedSeedCache> seed_caches;
     StreamCounters counters;
 };
 
