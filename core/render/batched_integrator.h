@@ -107,10 +107,9 @@ public:
                 const std::uint32_t slot = stream.free_slots.back();
                 stream.free_slots.pop_back();
                 PathState& p = stream.slots[slot];
-                p = PathState{};
-                p.sequence = next++;
-                p.sampler = SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
-                                         &stream.seed_caches[p.sequence / sample_count].cache);
+                p.restart(next, SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
+                                             &stream.seed_caches[next / sample_count].cache));
+                ++next;
                 const Vec2f jitter = timer.sample([&] { return p.sampler.get_2d(); });
                 stream.rays.push_back(camera.generate(x, y, jitter.x, jitter.y));
                 stream.live.push_back(slot);

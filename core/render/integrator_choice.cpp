@@ -17,7 +17,7 @@ IntegratorChoice choose_integrator(const Scene& scene, IntegratorKind kind, bool
     const std::string unsupported = batched_unsupported(scene, lambert);
     if (!unsupported.empty()) return {false, "batched does not support " + unsupported};
     if (kind == IntegratorKind::batched) return {true, {}};
-    if (!kAutoPicksBatched) return {false, "auto: batched was measured slower than the per-path loop"};
+    if (!kAutoPicksBatched) return {false, "auto: batched was not measured faster than the per-path loop"};
     return {true, {}};
 }
 

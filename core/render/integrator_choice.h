@@ -16,7 +16,10 @@
 namespace tripla {
 
 /// The measurement behind `auto` (docs/performance.md, "Batched integrator"): whether the
-/// batched integrator rendered the supported scenes faster than the per-path loop.
+/// batched integrator rendered the supported scenes faster than the per-path loop. It did
+/// not: at equal spp, CPU time 0.96-1.09 of the per-path loop's on the Cornell box, the
+/// furnace and the engine under an area light, 1 and 2 threads (tools/bench_integrator).
+/// The stream's traversal is the single-ray one so far; its shading stages are scalar.
 inline constexpr bool kAutoPicksBatched = false;
 
 struct IntegratorChoice {

@@ -27,6 +27,20 @@ struct PathState {
     std::uint32_t sequence = 0;
     FirstHit first;
     SobolSampler sampler{0, 0, 0};
+
+    /// A new camera path in this slot: every field as a fresh state has it (without making
+    /// a fresh state's sampler, two hashes, only to replace it).
+    void restart(std::uint32_t path_sequence, const SobolSampler& path_sampler) noexcept {
+        L = {};
+        throughput = {1, 1, 1};
+        prev_bsdf_pdf = 0.0f;
+        prev_delta = true;
+        prev_p = prev_n = {};
+        depth = 0;
+        sequence = path_sequence;
+        first = {};
+        sampler = path_sampler;
+    }
 };
 
 /// A shadow ray made by next-event estimation: the path it belongs to and what it adds
