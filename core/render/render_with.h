@@ -60,10 +60,10 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     const IntegratorChoice choice = choose_integrator(scene, options.integrator, lambert);
     std::optional<PathIntegrator<R, B>> integrator;
     std::optional<BatchedIntegrator<R>> batched;
-    if (choice.batched)
-        batched.emplace(scene, accel, lights, options);
-    else
-        integrator.emplace(scene, accel, lights, options);
+    if constexpr (lambert) {
+        if (choice.batched) batched.emplace(scene, accel, lights, options);
+    }
+    if (!batched) integrator.emplace(scene, accel, lights, options);
     tbb::enumerable_thread_specific<PathStream> streams;
     const CameraRays camera_rays(plan.camera, width, height);
     // One pixel is written by the one task of its tile in each pass, passes in sample order
@@ -135,6 +135,8 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
                 NoPhaseTimer untimed;
                 batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, untimed, commit);
             }
+        } else {
+            static_cast<void>(tile), static_cast<void>(s), static_cast<void>(count), static_cast<void>(c);
         }
     };
     const tbb::blocked_range2d<std::uint32_t> tiles(region.y0, region.y1, tile_size, region.x0,
