@@ -1,12 +1,12 @@
 #pragma once
 /// The batched (stream) form of the path integrator (render/integrator.h) for scenes whose
 /// materials are all Lambertian (LambertBsdf), with no alpha mask or blend and no normal
-/// maps (batched_supported, render/integrator_choice.h). Each thread keeps a stream of
+/// maps (batched_unsupported, render/integrator_choice.h). Each thread keeps a stream of
 /// paths from its tile and runs them a bounce at a time, stage by stage: refill the stream
 /// from the tile's next (pixel, sample)s and make their camera rays; trace every path's ray
 /// (trace_batch); end the paths that missed (environment); shade the hits in groups of 8
 /// lanes (surface data, emission, next-event estimation, BSDF sample, Russian roulette);
-/// trace the shadow rays of the group as one occlusion batch (occluded_batch) and add what
+/// trace the shadow rays of all groups as one occlusion batch (occluded_batch) and add what
 /// they let through; hand finished paths to the film in the tile's (pixel, sample) order;
 /// compact.
 ///
@@ -17,6 +17,9 @@
 /// then its light sample once the shadow ray is settled, then the next vertex); and the film
 /// gets each pixel's samples in index order, through a ring of results indexed by the
 /// path's place in the tile (tests/unit/render/batched_render_test.cpp).
+/// The lane stages are loops over 8 lanes that call the per-path loop's scalar functions
+/// (GCC does not vectorise them); the measured cost against the per-path loop is in
+/// render/integrator_choice.h (kAutoPicksBatched).
 /// One instance per render; render_tile is reentrant (each call gets its thread's stream).
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/blocked_range2d.h>
