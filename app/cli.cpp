@@ -161,6 +161,12 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
                    "and faster tracing on long, overlapping triangles, e.g. CAD models)")
         ->check(CLI::IsMember({std::string("fast"), std::string("high")}))
         ->capture_default_str();
+    std::string light_pick = "auto";
+    app.add_option("--light-pick", light_pick,
+                   "how next-event estimation picks a light: auto = a light BVH when the scene has many lights, "
+                   "alias = by power from one table, bvh = by power, orientation and distance from a light BVH")
+        ->check(CLI::IsMember({std::string("auto"), std::string("alias"), std::string("bvh")}))
+        ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
     app.add_flag("-f,--force", o.force, "replace existing output files (default: refuse)");
     std::vector<std::uint32_t> crop, sample_range;
@@ -236,6 +242,9 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     o.light_units = *parse_light_units(light_units);
     o.instancing = instancing == "off" ? Instancing::flatten : Instancing::automatic;
     r.bvh_quality = bvh_quality == "high" ? BvhQuality::high : BvhQuality::fast;
+    r.light_pick = light_pick == "alias" ? LightPick::alias_table
+                   : light_pick == "bvh" ? LightPick::light_bvh
+                                         : LightPick::automatic;
     o.shading = *parse_shading_convention(shading);
     if (crop.size() == 4) r.crop = PixelRegion{crop[0], crop[1], crop[2], crop[3]};
     if (sample_range.size() == 2) {

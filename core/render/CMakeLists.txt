@@ -4,6 +4,8 @@ target_sources(tripla_core PRIVATE
     surface.cpp
     surface_attributes.cpp
     light_sampler.cpp
+    light_bounds.cpp
+    light_bvh.cpp
     env_map_light.cpp
     render.cpp
     render_plan.cpp

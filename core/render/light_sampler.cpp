@@ -23,7 +23,8 @@ float range_window(float distance, float range) noexcept {
 
 }  // namespace
 
-LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environment) : scene_(scene) {
+LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environment, LightPick pick)
+    : scene_(scene) {
     std::vector<double> weights;
     entry_of_triangle_.assign(scene.triangles.size(), ~0u);
     for (std::uint32_t t : scene.emissive_triangles) {
@@ -36,7 +37,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
         const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), 0.0f, 0.0f, &m, {}, 0.0f, false});
+        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), area, &m, {}, 0.0f, false});
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -71,8 +72,6 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
     for (std::uint32_t i = 0; i < entries_.size(); ++i)
         if (entries_[i].kind == Entry::Kind::triangle) {
             EmitterTriangle& t = emitters_[i];
-            t.pmf_over_area = table_.pmf(i) / area_[i];
-            t.pmf = table_.pmf(i);
             // omega <= area / dmin^2 with dmin >= |p - centroid| - R (R: the farthest vertex
             // from the centroid); 1 % wider so that rounding cannot cull a triangle whose
             // computed solid angle reaches the minimum.
@@ -89,6 +88,100 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
             t.cull_distance2 = std::isfinite(d * d) ? d * d : INFINITY;
             t.one_sided = !t.material->double_sided;
         }
+    build_light_bvh(weights, pick);
+}
+
+void LightSampler::build_light_bvh(std::span<const double> weights, LightPick pick) {
+    std::vector<LightBounds> bounded;
+    double bounded_power = 0, infinite_power = 0;
+    bvh_light_of_entry_.assign(entries_.size(), ~0u);
+    for (std::uint32_t i = 0; i < entries_.size(); ++i) {
+        const Entry& e = entries_[i];
+        LightBounds b;
+        b.power = static_cast<float>(weights[i]);
+        if (e.kind == Entry::Kind::triangle) {
+            const EmitterTriangle& t = emitters_[i];
+            b.box = expand(expand(Bounds3f(t.v0), t.v1), t.v2);
+            b.axis = t.spawn_normal;
+            b.cos_theta_o = 1.0f;  // one normal
+            b.cos_theta_e = 0.0f;  // emits into the hemisphere around it
+            b.two_sided = !t.one_sided;
+        } else if (e.kind == Entry::Kind::punctual &&
+                   scene_.lights[e.index].type != PunctualLight::Type::directional) {
+            const PunctualLight& l = scene_.lights[e.index];
+            b.box = Bounds3f(static_cast<Vec3f>(l.position));
+            if (l.type == PunctualLight::Type::spot) {
+                // Light leaves within the outer cone of the axis; 1e-3 rad wider, so that
+                // rounding cannot cut off a direction spot_falloff() lights.
+                b.axis = normalize(static_cast<Vec3f>(l.direction));
+                b.cos_theta_o = 1.0f;
+                b.cos_theta_e = std::cos(std::min(l.outer_cone_angle + 1e-3f, kPi));
+            } else {
+                b.cos_theta_o = -1.0f;  // every direction
+                b.cos_theta_e = 0.0f;
+            }
+        } else {
+            infinite_entries_.push_back(i);
+            infinite_power += weights[i];
+            continue;
+        }
+        bvh_light_of_entry_[i] = static_cast<std::uint32_t>(bounded.size());
+        entry_of_bvh_light_.push_back(i);
+        bounded.push_back(b);
+        bounded_power += weights[i];
+    }
+    use_bvh_ = pick == LightPick::light_bvh ||
+               (pick == LightPick::automatic && bounded.size() > kLightBvhMinLights);
+    if (!use_bvh_ || bounded.empty()) {
+        use_bvh_ = false;
+        return;
+    }
+    bvh_ = LightBvh(bounded);
+    // The infinite lights keep the share of the power estimate the alias table gives them.
+    infinite_probability_ = infinite_power / (infinite_power + bounded_power);
+    bvh_probability_ = static_cast<float>(1.0 - infinite_probability_);
+    double cumulative = 0;
+    for (std::uint32_t e : infinite_entries_) {
+        cumulative += weights[e];
+        infinite_cdf_.push_back(cumulative / infinite_power);
+        infinite_pmf_.push_back(static_cast<float>(infinite_probability_ * weights[e] / infinite_power));
+        if (entries_[e].kind == Entry::Kind::environment) environment_pmf_ = infinite_pmf_.back();
+    }
+    if (!infinite_cdf_.empty()) infinite_cdf_.back() = 1.0;
+}
+
+bool LightSampler::pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexcept {
+    if (!use_bvh_) {
+        const AliasTable::Sample s = table_.sample(u_select);
+        out = {s.index, s.pmf};
+        return true;
+    }
+    // Both dimensions in one number (the sampler's floats are multiples of 2^-24), so that
+    // the walk down the tree, which rescales u at every level, has digits to the leaf.
+    double u = static_cast<double>(u_select.x) + static_cast<double>(u_select.y) * 0x1p-24;
+    if (u < infinite_probability_) {
+        u /= infinite_probability_;
+        std::size_t k = 0;
+        while (k + 1 < infinite_cdf_.size() && !(u < infinite_cdf_[k])) ++k;
+        out = {infinite_entries_[k], infinite_pmf_[k]};
+        return true;
+    }
+    u = std::min((u - infinite_probability_) / (1.0 - infinite_probability_), 0x1.fffffffffffffp-1);
+    const LightBvh::Pick b = bvh_.sample(p, n, u);
+    if (!(b.pmf > 0.0f)) return false;
+    out = {entry_of_bvh_light_[b.light], bvh_probability_ * b.pmf};
+    return true;
+}
+
+float LightSampler::pick_pmf(std::uint32_t e, Vec3f p, Vec3f n) const noexcept {
+    if (!use_bvh_) return table_.pmf(e);
+    const std::uint32_t light = bvh_light_of_entry_[e];
+    return light == ~0u ? 0.0f : bvh_probability_ * bvh_.pmf(p, n, light);
+}
+
+float LightSampler::triangle_pick_pmf(std::uint32_t triangle, Vec3f p, Vec3f n) const noexcept {
+    const std::uint32_t e = entry_of_triangle_[triangle];
+    return e == ~0u ? 0.0f : pick_pmf(e, p, n);
 }
 
 // Out of line (and called by both sample() and pdf_triangle()), so the solid angle that
@@ -151,7 +244,7 @@ Spectrum LightSampler::triangle_radiance(std::uint32_t entry, const Material& m,
     return emitted_radiance(scene_, m, uvs, normal, wo);
 }
 
-bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n,
+bool LightSampler::sample_spherical(std::uint32_t entry, float pmf, const SphericalView& view, Vec3f p, Vec3f n,
                                     Vec2f u_point, LightSample& out) const noexcept {
     const EmitterTriangle& tri = emitters_[entry];
     SphericalUv<float> u{u_point.x, u_point.y};
@@ -195,20 +288,21 @@ bool LightSampler::sample_spherical(std::uint32_t entry, const SphericalView& vi
     const float cos_light = dot(out.point_normal, -out.wi);
     if (!m.double_sided && !(cos_light > 0.0f)) return false;
     out.radiance = triangle_radiance(entry, m, b1, b2, out.point_normal, -out.wi);
-    out.pdf = tri.pmf * (u_pdf / view.solid_angle);
+    out.pdf = pmf * (u_pdf / view.solid_angle);
     out.delta = false;
     return std::isfinite(out.pdf) && out.pdf > 0.0f;
 }
 
 bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
     if (table_.empty()) return false;
-    const AliasTable::Sample pick = table_.sample(u_select);
-    const Entry& e = entries_[pick.index];
+    Pick picked;
+    if (!pick(p, n, u_select, picked)) return false;
+    const Entry& e = entries_[picked.entry];
     if (e.kind == Entry::Kind::triangle) {
-        const EmitterTriangle& tri = emitters_[pick.index];
+        const EmitterTriangle& tri = emitters_[picked.entry];
         if (may_sample_by_solid_angle(tri, p)) {
             const SphericalView view = spherical_view(tri, p);
-            if (view.spherical) return sample_spherical(pick.index, view, p, n, u_point, out);
+            if (view.spherical) return sample_spherical(picked.entry, picked.pmf, view, p, n, u_point, out);
         }
         const Vec2f b = sample_uniform_triangle(u_point);
         out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
@@ -225,10 +319,9 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
-        out.radiance = triangle_radiance(pick.index, m, b.x, b.y, out.point_normal, -out.wi);
-        // (pmf / area) * d2 / |cos|, in this order, so storing the quotient per emitter
-        // changes no bit of the pdf.
-        out.pdf = tri.pmf_over_area * d2 / abs_cos;
+        out.radiance = triangle_radiance(picked.entry, m, b.x, b.y, out.point_normal, -out.wi);
+        // (pmf / area) * d2 / |cos|, in this order: pdf_triangle() repeats it.
+        out.pdf = picked.pmf / tri.area * d2 / abs_cos;
         out.delta = false;
         return std::isfinite(out.pdf) && out.pdf > 0.0f;
     }
@@ -238,14 +331,14 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
         out.wi = es.wi;
         out.distance = INFINITY;
         out.radiance = es.radiance;
-        out.pdf = pick.pmf * es.pdf;
+        out.pdf = picked.pmf * es.pdf;
         out.delta = false;
         return out.pdf > 0.0f && std::isfinite(out.pdf);
     }
     const PunctualLight& l = scene_.lights[e.index];
     const Spectrum color = Spectrum{l.color.x, l.color.y, l.color.z} * l.intensity;
     out.delta = true;
-    out.pdf = pick.pmf;
+    out.pdf = picked.pmf;
     if (l.type == PunctualLight::Type::directional) {
         out.wi = -Vec3f{static_cast<float>(l.direction.x), static_cast<float>(l.direction.y),
                         static_cast<float>(l.direction.z)};
@@ -282,16 +375,18 @@ float LightSampler::pdf_triangle(std::uint32_t triangle, Vec3f p, Vec3f n, Vec3f
     const std::uint32_t e = entry_of_triangle_[triangle];
     if (e == ~0u) return 0.0f;
     const Vec3f to = q - p;
+    const float pmf = pick_pmf(e, p, n);
+    if (!(pmf > 0.0f)) return 0.0f;
     if (may_sample_by_solid_angle(emitters_[e], p)) {
         const SphericalView view = spherical_view(emitters_[e], p);
-        if (view.spherical) return emitters_[e].pmf * spherical_pdf(view, n, unit_direction(to));
+        if (view.spherical) return pmf * spherical_pdf(view, n, unit_direction(to));
     }
     // As sample() computes it, operation for operation, so that a sampled point gets the
     // same bits back.
     const float d2 = dot(to, to);
     const Vec3f wi = to / std::sqrt(d2);
     const float abs_cos = std::abs(dot(q_normal, -wi));
-    return emitters_[e].pmf_over_area * d2 / abs_cos;
+    return pmf / emitters_[e].area * d2 / abs_cos;
 }
 
 }  // namespace tripla

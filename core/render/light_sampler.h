@@ -8,6 +8,13 @@
 /// Any positive weights are unbiased; power-proportional ones put samples where the light
 /// is (pbrt-v4 sec. 12.6.2).
 ///
+/// With many lights a light BVH picks instead (render/light_bvh.h, LightPick::light_bvh):
+/// triangles and point and spot lights are its leaves, picked by an importance that bounds
+/// power x cosines / squared distance from the shading point, and directional lights and
+/// the environment ("infinite" lights, without bounds) keep the share of the total power
+/// estimate the alias table would give them. The pick's probability then depends on the
+/// point and its normal; pdf_triangle() walks the tree to the triangle again to get it.
+///
 /// A picked triangle is sampled by solid angle (sampling/spherical_triangle.h: Arvo's map,
 /// warped bilinearly toward the cosine at the receiver's normal) when it subtends between
 /// kMinSphericalSolidAngle and kMaxSphericalSolidAngle from the reference point and its
@@ -26,11 +33,14 @@
 /// weighted by its power estimate pi r^2 x the luminance integral over the sphere.
 /// Thread safety: immutable after construction.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "color/spectrum.h"
 #include "math/vec2.h"
 #include "render/env_map_light.h"
+#include "render/light_bvh.h"
+#include "render/light_pick.h"
 #include "render/surface.h"
 #include "sampling/alias_table.h"
 #include "scene/scene.h"
@@ -53,9 +63,21 @@ struct LightSample {
 class LightSampler {
 public:
     /// `environment`, if given and not black, is sampled too; it must outlive the sampler.
-    explicit LightSampler(const Scene& scene, const EnvironmentLight* environment = nullptr);
+    /// `pick` chooses between the alias table and the light BVH (render/light_pick.h).
+    explicit LightSampler(const Scene& scene, const EnvironmentLight* environment = nullptr,
+                          LightPick pick = LightPick::automatic);
 
     bool empty() const noexcept { return table_.empty(); }
+
+    /// LightPick::automatic uses the light BVH when the scene has more than this many lights
+    /// with bounds (emissive triangles, point and spot lights). Measured, docs/rendering.md
+    /// ("Many lights"): at 2 emitter triangles the BVH's pick costs more than it saves.
+    static constexpr std::uint32_t kLightBvhMinLights = 8;
+    /// Whether this sampler picks with the light BVH.
+    bool uses_light_bvh() const noexcept { return use_bvh_; }
+    /// The probability that sample(p, n, ...) picks emissive triangle `triangle` (0 for a
+    /// triangle that is not a light); the pmf factor of pdf_triangle().
+    float triangle_pick_pmf(std::uint32_t triangle, Vec3f p, Vec3f n) const noexcept;
 
     /// Solid angles (sr) between which an emissive triangle is sampled by solid angle rather
     /// than by area; measured, docs/rendering.md ("Area lights"). Below the minimum the area
@@ -109,9 +131,7 @@ private:
         Vec3f v0, v1, v2;
         Vec3f normal;
         Vec3f spawn_normal;  ///< normalize(normal)
-        /// pmf(entry) / area: the first two factors of the area pdf, in sample()'s order.
-        float pmf_over_area = 0;
-        float pmf = 0;  ///< pmf(entry), for the solid angle pdf
+        float area = 0;
         const Material* material = nullptr;
         /// Beyond this squared distance from the centroid the triangle subtends less than
         /// the minimum solid angle for certain (spherical_view's test without a square root).
@@ -141,8 +161,20 @@ private:
     /// Emitted radiance of emitter `entry` (material m) at barycentrics (b1, b2) toward wo.
     Spectrum triangle_radiance(std::uint32_t entry, const Material& m, float b1, float b2, Vec3f normal,
                                Vec3f wo) const noexcept;
-    bool sample_spherical(std::uint32_t entry, const SphericalView& view, Vec3f p, Vec3f n, Vec2f u_point,
-                          LightSample& out) const noexcept;
+    bool sample_spherical(std::uint32_t entry, float pmf, const SphericalView& view, Vec3f p, Vec3f n,
+                          Vec2f u_point, LightSample& out) const noexcept;
+    /// The entry sample() takes for u_select at (p, n), and its probability; false when no
+    /// light can reach p (only the light BVH knows that).
+    struct Pick {
+        std::uint32_t entry = 0;
+        float pmf = 0;
+    };
+    bool pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexcept;
+    /// Fills the light BVH and the infinite lights' table from the entries' power weights,
+    /// when `pick` asks for the BVH.
+    void build_light_bvh(std::span<const double> weights, LightPick pick);
+    /// pick()'s probability of entry `e` at (p, n).
+    float pick_pmf(std::uint32_t e, Vec3f p, Vec3f n) const noexcept;
 
     const Scene& scene_;
     std::vector<Entry> entries_;
@@ -150,6 +182,16 @@ private:
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     AliasTable table_;
+    // The light BVH and the infinite lights beside it (used when use_bvh_).
+    bool use_bvh_ = false;
+    LightBvh bvh_;
+    std::vector<std::uint32_t> entry_of_bvh_light_;  ///< BVH light -> entry
+    std::vector<std::uint32_t> bvh_light_of_entry_;  ///< entry -> BVH light, or ~0
+    double infinite_probability_ = 0;  ///< of picking an infinite light rather than the BVH
+    float bvh_probability_ = 1;        ///< 1 - infinite_probability_, rounded once
+    std::vector<std::uint32_t> infinite_entries_;
+    std::vector<double> infinite_cdf_;  ///< their cumulative share of infinite_probability_, ending at 1
+    std::vector<float> infinite_pmf_;   ///< infinite_probability_ x their share
     const EnvironmentLight* environment_ = nullptr;  ///< null when absent or black
     float environment_pmf_ = 0;  ///< its entry's pmf; 0 when it has none
 };

@@ -10,6 +10,7 @@
 
 #include "color/spectrum.h"
 #include "image/film.h"
+#include "render/light_pick.h"
 
 namespace tripla {
 
@@ -79,6 +80,9 @@ struct RenderOptions {
     /// The BVH build (`--bvh-quality`): fast, or high with spatial splits (bvh/sah_spatial.h),
     /// which cost build time and memory and pay on scenes of long, overlapping triangles.
     BvhQuality bvh_quality = BvhQuality::fast;
+    /// How next-event estimation picks a light (`--light-pick`, render/light_pick.h): the
+    /// images converge to the same values either way; the noise differs.
+    LightPick light_pick = LightPick::automatic;
 };
 
 /// The spatial-split budget of a BVH quality (SahBuildOptions::spatial_splits): high allows

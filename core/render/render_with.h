@@ -50,7 +50,7 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     build_options.spatial_splits = spatial_split_budget(options.bvh_quality);
     const Accel<R> accel(scene, build_options);
     const EnvironmentLight environment = make_environment_light(options);
-    const LightSampler lights(scene, &environment);
+    const LightSampler lights(scene, &environment, options.light_pick);
     const PathIntegrator<R, B> integrator(scene, accel, lights, options);
     const CameraRays camera_rays(plan.camera, width, height);
     // One pixel is written by the one task of its tile in each pass, passes in sample order
