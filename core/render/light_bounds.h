@@ -41,7 +41,7 @@ struct LightBoundsQuery {
 
     static LightBoundsQuery of(const LightBounds& b) noexcept {
         LightBoundsQuery q;
-        q.centre = (b.box.lo + b.box.hi) * 0.5f;
+        q.centre = b.box.lo * 0.5f + b.box.hi * 0.5f;  // lo + hi could overflow
         const Vec3f half = (b.box.hi - b.box.lo) * 0.5f;
         // 1 ulp wider, so that the sphere holds the box's corners after rounding.
         q.radius2 = std::nextafter(dot(half, half), INFINITY);

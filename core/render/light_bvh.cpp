@@ -10,7 +10,8 @@ namespace {
 
 constexpr int kBuckets = 12;
 
-Vec3f light_centre(const LightBounds& b) noexcept { return (b.box.lo + b.box.hi) * 0.5f; }
+/// Halves first: lo + hi overflows for boxes near the float range.
+Vec3f light_centre(const LightBounds& b) noexcept { return b.box.lo * 0.5f + b.box.hi * 0.5f; }
 
 std::uint32_t ceil_log2(std::uint32_t n) noexcept {
     std::uint32_t k = 0;
@@ -76,8 +77,8 @@ std::uint32_t LightBvh::build_binary(std::vector<BinaryNode>& nodes, std::vector
     }
     const Vec3f extent = diagonal(centres);
     const auto bucket_of = [&](std::uint32_t l, int axis) {
-        return std::min(kBuckets - 1, static_cast<int>(kBuckets * ((light_centre(bounds[l])[axis] - centres.lo[axis]) /
-                                                                   extent[axis])));
+        const float t = kBuckets * ((light_centre(bounds[l])[axis] - centres.lo[axis]) / extent[axis]);
+        return t > 0.0f ? std::min(kBuckets - 1, static_cast<int>(std::min(t, 1e6f))) : 0;  // NaN: bucket 0
     };
 
     // The cheapest bucket boundary over the three axes (Conty Estevez and Kulla sec. 4.4).

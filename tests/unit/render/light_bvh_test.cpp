@@ -202,15 +202,16 @@ TEST(LightBvh, LightsThatCannotReachThePointAreNeverPicked) {
 }
 
 TEST(LightBvh, DeepTreeStillFitsItsTrails) {
-    // Lights at x = 1.15^i, powers growing with it: the cost peels one light at a time off
-    // the far end, a chain as deep as the count, until the depth limit halves by count.
+    // Point lights at x = 1.7^i with power x^2: each split's cheapest boundary cuts off the
+    // few farthest, a chain 80 binary levels deep without the depth limit (42 wide levels,
+    // 84 trail bits), until the limit halves by count.
     std::vector<LightBounds> lights;
-    for (int i = 0; i < 400; ++i) {
+    for (int i = 0; i < 160; ++i) {
         LightBounds b;
-        const float x = std::pow(1.15f, static_cast<float>(i));
+        const float x = std::pow(1.7f, static_cast<float>(i));
         b.box = Bounds3f(Vec3f{x, 0, 0});
         b.cos_theta_o = -1.0f;
-        b.power = x;
+        b.power = std::min(x * x, 1e30f);
         lights.push_back(b);
     }
     const LightBvh bvh(lights);
@@ -218,8 +219,51 @@ TEST(LightBvh, DeepTreeStillFitsItsTrails) {
     for (const Vec3f p : {Vec3f{0, 1, 0}, Vec3f{50, 1, 0}, Vec3f{1e15f, 5, 0}}) {
         double sum = 0;
         for (std::uint32_t i = 0; i < lights.size(); ++i) sum += static_cast<double>(bvh.pmf(p, {0, 0, 0}, i));
-        EXPECT_NEAR(sum, 1.0, 1e-5);
+        EXPECT_NEAR(sum, 1.0, 1e-5) << p.x;
     }
+}
+
+// The bound is conservative: a one-sided triangle that p sees from the front (and, with a
+// receiver normal, not edge-on) gets a pick probability above 0, however near its plane p
+// lies. Without the spread of the box's directions (theta_b) the box centre, which is off
+// a tilted triangle's plane, would put p behind it.
+TEST(LightBvh, EveryLightThatCanReachThePointCanBePicked) {
+    std::mt19937 rng(21);
+    std::uniform_real_distribution<float> pos(-3.0f, 3.0f), size(0.05f, 0.8f);
+    struct Tri {
+        Vec3f v0, v1, v2, n;
+    };
+    std::vector<Tri> tris;
+    std::vector<LightBounds> lights;
+    for (int i = 0; i < 200; ++i) {
+        const Vec3f c{pos(rng), pos(rng), pos(rng)};
+        const Vec3f v1 = c + random_unit(rng) * size(rng), v2 = c + random_unit(rng) * size(rng);
+        const Vec3f n = normalize(cross(v1 - c, v2 - c));
+        tris.push_back({c, v1, v2, n});
+        LightBounds b;
+        b.box = expand(expand(Bounds3f(c), v1), v2);
+        b.axis = n;
+        b.power = 1.0f;
+        lights.push_back(b);
+    }
+    const LightBvh bvh(lights);
+    int checked = 0;
+    for (int k = 0; k < 400; ++k) {
+        // Points near the triangles' planes, where the bound is tight.
+        const Tri& t = tris[static_cast<std::size_t>(k) % tris.size()];
+        const float off = (k % 2 ? 1.0f : -1.0f) * 1e-3f * static_cast<float>(1 + k % 7);
+        const Vec3f p = (t.v0 + t.v1 + t.v2) / 3.0f + (t.v1 - t.v0) * 1.5f + t.n * off;
+        const Vec3f n = k % 3 == 0 ? Vec3f{0, 0, 0} : random_unit(rng);
+        for (std::uint32_t i = 0; i < tris.size(); ++i) {
+            const Tri& l = tris[i];
+            if (!(dot(l.n, p - l.v0) > 1e-6f)) continue;  // behind or in the plane
+            const Vec3f to = normalize((l.v0 + l.v1 + l.v2) / 3.0f - p);
+            if (n != Vec3f{0, 0, 0} && !(std::abs(dot(n, to)) > 1e-3f)) continue;  // edge-on
+            ++checked;
+            EXPECT_GT(bvh.pmf(p, n, i), 0.0f) << "light " << i << " from point " << k;
+        }
+    }
+    EXPECT_GT(checked, 10000);
 }
 
 // A scene of 48 small emissive triangles over a floor-sized area at heights 1-3, facing
