@@ -28,7 +28,8 @@ RenderOptions small(std::uint32_t spp, std::uint32_t threads) {
 }
 
 TEST(Render, SameImageForAnyThreadCount) {
-    for (const char* name : {"cornell-box.gltf", "materials.gltf", "normal-glass.gltf"}) {
+    // materials.gltf and many-lights.gltf pick their lights with the light BVH.
+    for (const char* name : {"cornell-box.gltf", "materials.gltf", "normal-glass.gltf", "many-lights.gltf"}) {
         const RenderResult one = render(scene(name), small(4, 1));
         const RenderResult two = render(scene(name), small(4, 2));
         ASSERT_EQ(one.rgb.size(), two.rgb.size());

@@ -59,6 +59,11 @@ TEST(GenScenes, RegeneratesTheInstancedScene) {
     expect_generator_reproduces("gen_instanced.py", names);
 }
 
+TEST(GenScenes, RegeneratesTheManyLightsScene) {
+    const char* const names[] = {"many-lights.gltf"};
+    expect_generator_reproduces("gen_many_lights.py", names);
+}
+
 // The Khronos validator (npm package gltf-validator) through node; skipped where node or
 // the package is missing (`npm install gltf-validator` in tools/gen_scenes makes it available).
 TEST(GenScenes, KhronosValidatorFindsNoErrors) {
