@@ -10,7 +10,7 @@ constexpr double kConeSlack = 1e-5;
 
 Vec3d to_double(Vec3f v) noexcept { return static_cast<Vec3d>(v); }
 
-double acos_clamped(double c) noexcept { return std::acos(std::clamp(c, -1.0, 1.0)); }
+double acos_clamped(float c) noexcept { return std::acos(std::clamp(static_cast<double>(c), -1.0, 1.0)); }
 
 /// The smallest cone around the cones (a, theta_a) and (b, theta_b): pbrt-v4 sec. 3.8.4's
 /// construction. Its half angle is the mean of the two and the angle between the axes, and

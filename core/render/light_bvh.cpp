@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 
 #include <immintrin.h>
 
@@ -83,7 +84,7 @@ std::uint32_t LightBvh::build_binary(std::vector<BinaryNode>& nodes, std::vector
 
     // The cheapest bucket boundary over the three axes (Conty Estevez and Kulla sec. 4.4).
     int best_axis = -1, best_split = 0;
-    double best_cost = INFINITY;
+    double best_cost = std::numeric_limits<double>::infinity();
     const bool near_the_depth_limit = depth + ceil_log2(end - begin) >= 63;
     const Vec3f node_extent = diagonal(all.box);
     for (int axis = 0; axis < 3 && !near_the_depth_limit; ++axis) {
