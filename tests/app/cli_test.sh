@@ -32,6 +32,12 @@ expect 0 "triangles" --info "$scenes/cornell-box.gltf"
 expect 2 "--bvh-quality" "$scenes/cornell-box.gltf" --bvh-quality best
 expect 0 "wrote" "$scenes/materials.gltf" -o "$work/hq.exr" --spp 1 --width 16 --bvh-quality high --report "$work/hq.json"
 check "the report names the high BVH quality" grep -q '"quality": *"high"' "$work/hq.json"
+# --light-pick (render/light_pick.h): a bad value is refused; alias and bvh are both wired
+# (on the many-light scene they pick differently, so the images differ).
+expect 2 "--light-pick" "$scenes/cornell-box.gltf" --light-pick best
+expect 0 "wrote" "$scenes/many-lights.gltf" -o "$work/lp_alias.exr" --spp 1 --width 16 --light-pick alias
+expect 0 "wrote" "$scenes/many-lights.gltf" -o "$work/lp_bvh.exr" --spp 1 --width 16 --light-pick bvh
+check "--light-pick alias and bvh render different noise" test "$(cksum <"$work/lp_alias.exr")" != "$(cksum <"$work/lp_bvh.exr")"
 # --light-units and --exposure (scene/light_units.h, image/exposure.h).
 expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
 expect 2 "--shading" "$scenes/materials.gltf" --shading blender
