@@ -379,6 +379,38 @@ TEST(LightSampler, BvhPickProbabilitiesAndMissesSumToOne) {
     }
 }
 
+// A directional light beside the BVH's triangles keeps the share of the power estimate the
+// alias table gives it: the triangles' pick probabilities sum to 1 minus it, and the share
+// of delta samples matches the alias table's.
+TEST(LightSampler, BvhKeepsTheInfiniteLightsPowerShare) {
+    Scene s = many_triangle_lights();
+    s.bounds = {{-3, 0, -3}, {3, 3, 3}};
+    PunctualLight sun;
+    sun.type = PunctualLight::Type::directional;
+    sun.direction = {0, -1, 0};
+    sun.intensity = 0.3f;
+    s.lights = {sun};
+    const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::alias_table);
+    ASSERT_TRUE(bvh.uses_light_bvh());
+    const Vec3f p{0.2f, 0.1f, -0.3f}, n{0, 1, 0};
+    const int m = 40000;
+    int delta_bvh = 0, delta_alias = 0;
+    for (int i = 0; i < m; ++i) {
+        SobolSampler sampler(0, static_cast<std::uint32_t>(i), 7);
+        const Vec2f us = sampler.get_2d(), up = sampler.get_2d();
+        LightSample lb, la;
+        delta_bvh += bvh.sample(p, n, us, up, lb) && lb.delta;
+        delta_alias += alias.sample(p, n, us, up, la) && la.delta;
+    }
+    const double share = delta_alias / static_cast<double>(m);
+    ASSERT_GT(share, 0.05);
+    ASSERT_LT(share, 0.95);
+    EXPECT_NEAR(delta_bvh / static_cast<double>(m), share, 4.0 * std::sqrt(share * (1 - share) / m) + 1e-3);
+    double sum = 0;
+    for (std::uint32_t t = 0; t < s.triangles.size(); ++t) sum += static_cast<double>(bvh.triangle_pick_pmf(t, p, n));
+    EXPECT_NEAR(sum, 1.0 - share, 4.0 * std::sqrt(share * (1 - share) / m) + 1e-3);
+}
+
 /// The estimate of irradiance at (p, n) from `count` light samples (no visibility: the
 /// sampler does not trace), and its standard error.
 std::pair<double, double> irradiance(const LightSampler& lights, Vec3f p, Vec3f n, int count) {
