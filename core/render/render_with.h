@@ -53,7 +53,7 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     build_options.spatial_splits = spatial_split_budget(options.bvh_quality);
     const Accel<R> accel(scene, build_options);
     const EnvironmentLight environment = make_environment_light(options);
-    const LightSampler lights(scene, &environment);
+    const LightSampler lights(scene, &environment, options.light_pick);
     // One integrator per render (render/integrator_choice.h); the batched one exists for
     // LambertBsdf only.
     constexpr bool lambert = std::is_same_v<B, LambertBsdf>;

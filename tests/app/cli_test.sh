@@ -40,6 +40,12 @@ check "the report names the batched integrator" grep -q '"used": *"batched"' "$w
 check "the report gives the lane utilisation" grep -q '"lane_utilisation"' "$work/batched.json"
 expect 0 "per-path loop (batched does not support" "$scenes/materials.gltf" -o "$work/fallback.exr" --spp 1 --width 16 --integrator batched --report "$work/fallback.json"
 check "the report names the fallback" grep -q '"used": *"path"' "$work/fallback.json"
+# --light-pick (render/light_pick.h): a bad value is refused; alias and bvh are both wired
+# (on the many-light scene they pick differently, so the images differ).
+expect 2 "--light-pick" "$scenes/cornell-box.gltf" --light-pick best
+expect 0 "wrote" "$scenes/many-lights.gltf" -o "$work/lp_alias.exr" --spp 1 --width 16 --light-pick alias
+expect 0 "wrote" "$scenes/many-lights.gltf" -o "$work/lp_bvh.exr" --spp 1 --width 16 --light-pick bvh
+check "--light-pick alias and bvh render different noise" test "$(cksum <"$work/lp_alias.exr")" != "$(cksum <"$work/lp_bvh.exr")"
 # --light-units and --exposure (scene/light_units.h, image/exposure.h).
 expect 2 "--light-units" "$scenes/materials.gltf" --light-units candela
 expect 2 "--shading" "$scenes/materials.gltf" --shading blender
