@@ -40,6 +40,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/ray_packet.h"
 #include "geom/record_concept.h"
 #include "geom/simd_lanes.h"
 #include "geom/tri_planes.h"
@@ -187,6 +188,13 @@ struct alignas(64) PlanesPack {
         PackHits<W> lanes;
         return intersect_lanes(ray, t_max, lanes);
     }
+    /// The transpose: the triangle of lane k against the eight rays of `rays`, its
+    /// coefficients broadcast (the three-plane record suits it: every step is a plane dot
+    /// product). An all-ones lane (ray) iff it hits with t in [t_min, t_max]; `out` holds t,
+    /// beta, gamma there. The same operations in the same order as intersect_lanes, so a
+    /// ray's t, beta, gamma are bit for bit those of the one-ray test.
+    [[gnu::always_inline]] __m256 packet_lanes(int k, const RayPacket8& rays, __m256 t_max,
+                                               PacketLaneHits& out) const noexcept;
 };
 
 using PlanesPack4 = PlanesPack<4>;
@@ -232,6 +240,36 @@ inline unsigned PlanesPack<W>::intersect_lanes(const PlanesPackRay<W>& ray, floa
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
     return m;
+}
+
+template <int W>
+inline __m256 PlanesPack<W>::packet_lanes(int k, const RayPacket8& rays, __m256 t_max,
+                                          PacketLaneHits& out) const noexcept {
+    using L = detail::Lanes<8>;
+    using F = L::F;
+    const F nx = L::broadcast(&n_x[k]), ny = L::broadcast(&n_y[k]), nz = L::broadcast(&n_z[k]);
+    const F det = L::add(L::add(L::mul(nx, rays.d[0]), L::mul(ny, rays.d[1])), L::mul(nz, rays.d[2]));
+    const F dist = L::add(L::add(L::add(L::mul(nx, rays.o[0]), L::mul(ny, rays.o[1])),
+                                 L::mul(nz, rays.o[2])),
+                          L::broadcast(&d[k]));
+    const F t = L::div(L::neg(dist), det);
+    const F in_range = L::both(L::ge(t, rays.t_min), L::le(t, t_max));
+    if (L::mask(in_range) == 0) return in_range;
+    const F px = L::add(rays.o[0], L::mul(t, rays.d[0]));
+    const F py = L::add(rays.o[1], L::mul(t, rays.d[1]));
+    const F pz = L::add(rays.o[2], L::mul(t, rays.d[2]));
+    const F beta = L::add(L::add(L::add(L::mul(L::broadcast(&nb_x[k]), px), L::mul(L::broadcast(&nb_y[k]), py)),
+                                 L::mul(L::broadcast(&nb_z[k]), pz)),
+                          L::broadcast(&d_beta[k]));
+    const F gamma = L::add(L::add(L::add(L::mul(L::broadcast(&ng_x[k]), px), L::mul(L::broadcast(&ng_y[k]), py)),
+                                  L::mul(L::broadcast(&ng_z[k]), pz)),
+                           L::broadcast(&d_gamma[k]));
+    const F zero = L::set1(0.0f);
+    const F one = L::set1(1.0f);
+    const F inside =
+        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
+    out = PacketLaneHits{t, beta, gamma};
+    return L::both(in_range, inside);
 }
 
 }  // namespace tripla

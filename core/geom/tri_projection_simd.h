@@ -31,6 +31,7 @@
 
 #include "geom/hit.h"
 #include "geom/ray.h"
+#include "geom/ray_packet.h"
 #include "geom/tri_planes_simd.h"
 #include "geom/tri_projection.h"
 #include "geom/triangle.h"
@@ -118,6 +119,14 @@ struct alignas(W == 8 ? 64 : 32) ProjectionPack {
         PackHits<W> lanes;
         return intersect_lanes(ray, t_max, lanes);
     }
+    /// The transpose: the triangle of lane k against the eight rays of `rays`, its
+    /// coefficients broadcast and its axes k, u, v picking the rays' component rows (an
+    /// index, no branch). An all-ones lane (ray) iff it hits with t in [t_min, t_max];
+    /// `out` holds t, beta, gamma there, bit for bit those of intersect_lanes (same
+    /// operations, same order). The rays must be finite (the traversal drops the others,
+    /// which is what checked_t_min does here).
+    [[gnu::always_inline]] __m256 packet_lanes(int k, const RayPacket8& rays, __m256 t_max,
+                                               PacketLaneHits& out) const noexcept;
 };
 
 using ProjectionPack4 = ProjectionPack<4>;
@@ -161,6 +170,37 @@ inline unsigned ProjectionPack<W>::intersect_lanes(const ProjectionPackRay& ray,
     L::store(out.beta, beta);
     L::store(out.gamma, gamma);
     return m;
+}
+
+template <int W>
+inline __m256 ProjectionPack<W>::packet_lanes(int lane, const RayPacket8& rays, __m256 t_max,
+                                              PacketLaneHits& out) const noexcept {
+    using L = detail::Lanes<8>;
+    using F = L::F;
+    // (k + 1) mod 3 and (k + 2) mod 3 without division, as ProjectionTri::intersect.
+    constexpr int next[5] = {0, 1, 2, 0, 1};
+    const int kk = k[lane];
+    const int u = next[kk + 1], v = next[kk + 2];
+    const F o_k = rays.o[kk], o_u = rays.o[u], o_v = rays.o[v];
+    const F d_k = rays.d[kk], d_u = rays.d[u], d_v = rays.d[v];
+    const F nu = L::broadcast(&n_u[lane]), nv = L::broadcast(&n_v[lane]);
+    const F det = L::add(L::add(d_k, L::mul(nu, d_u)), L::mul(nv, d_v));
+    const F t = L::div(
+        L::sub(L::sub(L::sub(L::broadcast(&n_d[lane]), o_k), L::mul(nu, o_u)), L::mul(nv, o_v)), det);
+    const F in_range = L::both(L::ge(t, rays.t_min), L::le(t, t_max));
+    if (L::mask(in_range) == 0) return in_range;
+    const F p_u = L::add(o_u, L::mul(t, d_u));
+    const F p_v = L::add(o_v, L::mul(t, d_v));
+    const F beta = L::add(L::add(L::mul(L::broadcast(&b_u[lane]), p_u), L::mul(L::broadcast(&b_v[lane]), p_v)),
+                          L::broadcast(&b_d[lane]));
+    const F gamma = L::add(L::add(L::mul(L::broadcast(&c_u[lane]), p_u), L::mul(L::broadcast(&c_v[lane]), p_v)),
+                           L::broadcast(&c_d[lane]));
+    const F zero = L::set1(0.0f);
+    const F one = L::set1(1.0f);
+    const F inside =
+        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
+    out = PacketLaneHits{t, beta, gamma};
+    return L::both(in_range, inside);
 }
 
 }  // namespace tripla

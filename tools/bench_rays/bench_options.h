@@ -47,6 +47,16 @@ struct Options {
     /// Load with Instancing::automatic and time tripla's two-level path against Embree's
     /// instances (two_level_bench.h) instead of the flattened BVHs.
     bool instances = false;
+    /// --stream N: also trace every set through the stream kernels (bvh/traverse_stream.h)
+    /// in chunks of N rays on the wide8 BVH, beside Embree's rtcIntersect1M (coherent and
+    /// incoherent, chunks of N) and rtcIntersect8; 0 = off.
+    std::size_t stream = 0;
+    /// The stream kernels timed ("KERNEL[-ORDER]", stream_kernel_names in record_bench.h).
+    std::vector<std::string> stream_kernels{"packet", "packet-bcast", "group8", "group32", "group64",
+                                            "group32-octant", "single-octant"};
+    /// The primary set's order: "rows" (as the file: row-major) or "tiles" (8 x 8 pixel tiles,
+    /// each as eight 4 x 2 blocks, so that 8 consecutive rays are a 4 x 2 block), for every tracer.
+    std::string primary_order = "rows";
 };
 
 }  // namespace tripla::bench

@@ -10,6 +10,7 @@
 #include <limits>
 #include <span>
 #include <stdexcept>
+#include <vector>
 
 #include "io/elapsed.h"
 
@@ -181,6 +182,141 @@ void EmbreeTracer::occluded(const std::vector<Ray>& rays, std::size_t begin, std
         // Embree marks an occluded ray by setting tfar to -inf.
         hits[i] = ray.tfar == -std::numeric_limits<float>::infinity() ? HitRecord::occluded()
                                                                        : HitRecord{};
+    }
+}
+
+namespace {
+
+void fill_ray(const Ray& r, RTCRay& ray) {
+    ray.org_x = r.o.x;
+    ray.org_y = r.o.y;
+    ray.org_z = r.o.z;
+    ray.tnear = r.t_min;
+    ray.dir_x = r.d.x;
+    ray.dir_y = r.d.y;
+    ray.dir_z = r.d.z;
+    ray.time = 0.0f;
+    ray.tfar = r.t_max;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+}
+
+RTCIntersectContext context_with(bool coherent) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    return context;
+}
+
+/// The 8-ray SoA form of rays [b, b + n), n <= 8; lanes past n are filled but not valid.
+template <class Packet>
+void fill_packet(const std::vector<Ray>& rays, std::size_t b, std::size_t n, Packet& p, int* valid) {
+    for (std::size_t j = 0; j < 8; ++j) {
+        const Ray& r = rays[b + std::min(j, n - 1)];
+        p.org_x[j] = r.o.x;
+        p.org_y[j] = r.o.y;
+        p.org_z[j] = r.o.z;
+        p.tnear[j] = r.t_min;
+        p.dir_x[j] = r.d.x;
+        p.dir_y[j] = r.d.y;
+        p.dir_z[j] = r.d.z;
+        p.time[j] = 0.0f;
+        p.tfar[j] = r.t_max;
+        p.mask[j] = 0xFFFFFFFFu;
+        p.id[j] = 0;
+        p.flags[j] = 0;
+        valid[j] = j < n ? -1 : 0;
+    }
+}
+
+}  // namespace
+
+bool EmbreeTracer::has_streams() const noexcept {
+    return rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_RAY_STREAM_SUPPORTED) != 0;
+}
+
+bool EmbreeTracer::has_packets8() const noexcept {
+    return rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED) != 0;
+}
+
+void EmbreeTracer::intersect_1m(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                                std::vector<HitRecord>& hits, bool coherent, std::size_t chunk) const {
+    RTCIntersectContext context = context_with(coherent);
+    std::vector<RTCRayHit> batch(chunk);
+    for (std::size_t b = begin; b < end; b += chunk) {
+        const std::size_t n = std::min(chunk, end - b);
+        for (std::size_t j = 0; j < n; ++j) {
+            RTCRayHit& rh = batch[j];
+            fill_ray(rays[b + j], rh.ray);
+            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect1M(impl_->scene, &context, batch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
+        for (std::size_t j = 0; j < n; ++j) {
+            const RTCRayHit& rh = batch[j];
+            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                hits[b + j] = HitRecord{};
+                continue;
+            }
+            const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+            hits[b + j] = HitRecord{rh.ray.tfar, impl_->first_triangle[top] + rh.hit.primID, rh.hit.u, rh.hit.v};
+        }
+    }
+}
+
+void EmbreeTracer::occluded_1m(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                               std::vector<HitRecord>& hits, bool coherent, std::size_t chunk) const {
+    RTCIntersectContext context = context_with(coherent);
+    std::vector<RTCRay> batch(chunk);
+    for (std::size_t b = begin; b < end; b += chunk) {
+        const std::size_t n = std::min(chunk, end - b);
+        for (std::size_t j = 0; j < n; ++j) fill_ray(rays[b + j], batch[j]);
+        rtcOccluded1M(impl_->scene, &context, batch.data(), static_cast<unsigned>(n), sizeof(RTCRay));
+        for (std::size_t j = 0; j < n; ++j)
+            hits[b + j] = batch[j].tfar == -std::numeric_limits<float>::infinity() ? HitRecord::occluded()
+                                                                                  : HitRecord{};
+    }
+}
+
+void EmbreeTracer::intersect_8(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                               std::vector<HitRecord>& hits) const {
+    RTCIntersectContext context = context_with(true);
+    alignas(32) RTCRayHit8 p;
+    alignas(32) int valid[8];
+    for (std::size_t b = begin; b < end; b += 8) {
+        const std::size_t n = std::min<std::size_t>(8, end - b);
+        fill_packet(rays, b, n, p.ray, valid);
+        for (int j = 0; j < 8; ++j) {
+            p.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+            p.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+            p.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+        }
+        rtcIntersect8(valid, impl_->scene, &context, &p);
+        for (std::size_t j = 0; j < n; ++j) {
+            if (p.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) {
+                hits[b + j] = HitRecord{};
+                continue;
+            }
+            const unsigned top =
+                p.hit.instID[0][j] != RTC_INVALID_GEOMETRY_ID ? p.hit.instID[0][j] : p.hit.geomID[j];
+            hits[b + j] = HitRecord{p.ray.tfar[j], impl_->first_triangle[top] + p.hit.primID[j], p.hit.u[j], p.hit.v[j]};
+        }
+    }
+}
+
+void EmbreeTracer::occluded_8(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                              std::vector<HitRecord>& hits) const {
+    RTCIntersectContext context = context_with(true);
+    alignas(32) RTCRay8 p;
+    alignas(32) int valid[8];
+    for (std::size_t b = begin; b < end; b += 8) {
+        const std::size_t n = std::min<std::size_t>(8, end - b);
+        fill_packet(rays, b, n, p, valid);
+        rtcOccluded8(valid, impl_->scene, &context, &p);
+        for (std::size_t j = 0; j < n; ++j)
+            hits[b + j] = p.tfar[j] == -std::numeric_limits<float>::infinity() ? HitRecord::occluded() : HitRecord{};
     }
 }
 

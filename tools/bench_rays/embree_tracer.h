@@ -7,6 +7,7 @@
 // beside them, a hit reporting the tripla Scene's triangle index. Default scene flags; the
 // build quality is Embree's default (medium: what an Embree user gets without tuning) unless
 // asked (high: spatial splits, Embree's best trees for triangles).
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -38,6 +39,21 @@ public:
                    std::vector<HitRecord>& hits) const;
     void occluded(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
                   std::vector<HitRecord>& hits) const;
+    /// rtcIntersect1M / rtcOccluded1M over chunks of `chunk` rays (an RTCRayHit / RTCRay array
+    /// filled per chunk), with RTC_INTERSECT_CONTEXT_FLAG_COHERENT or _INCOHERENT.
+    void intersect_1m(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                      std::vector<HitRecord>& hits, bool coherent, std::size_t chunk) const;
+    void occluded_1m(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                     std::vector<HitRecord>& hits, bool coherent, std::size_t chunk) const;
+    /// rtcIntersect8 / rtcOccluded8 on packets of 8 consecutive rays (the last one masked
+    /// by its valid lanes), with RTC_INTERSECT_CONTEXT_FLAG_COHERENT.
+    void intersect_8(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                     std::vector<HitRecord>& hits) const;
+    void occluded_8(const std::vector<Ray>& rays, std::size_t begin, std::size_t end,
+                    std::vector<HitRecord>& hits) const;
+    /// Whether this Embree build has ray streams and native 8-ray packets.
+    bool has_streams() const noexcept;
+    bool has_packets8() const noexcept;
     static const char* version();
 
 private:

@@ -28,6 +28,7 @@
 #include "bvh/leaf_records.h"
 #include "bvh/traverse.h"
 #include "hit_agreement.h"
+#include "ray_gen.h"
 #include "ray_io.h"
 #include "record_bench.h"
 #include "tracers.h"
@@ -49,6 +50,53 @@ std::uint64_t bvh_hash(const Bvh& bvh) {
     mix(bvh.nodes.data(), bvh.nodes.size() * sizeof(BvhNode));
     mix(bvh.tri_ids.data(), bvh.tri_ids.size() * sizeof(std::uint32_t));
     return h;
+}
+
+/// The primary set (image_width x image_height, row-major) in 8 x 8 pixel tiles, row-major
+/// over the tiles, each tile as eight 4 x 2 blocks (row-major), each block row-major: eight
+/// consecutive rays are then a 4 x 2 block, the packet the stream kernels and rtcIntersect8
+/// trace together. Ray k of the result is ray order[k] of the file.
+std::vector<Ray> primary_in_tiles(const std::vector<Ray>& rows) {
+    if (rows.size() != std::size_t{image_width} * image_height)
+        throw std::invalid_argument("--primary-order tiles: the primary set is not " +
+                                    std::to_string(image_width) + " x " + std::to_string(image_height));
+    std::vector<Ray> tiles;
+    tiles.reserve(rows.size());
+    for (int ty = 0; ty < image_height; ty += 8)
+        for (int tx = 0; tx < image_width; tx += 8)
+            for (int by = ty; by < ty + 8; by += 2)
+                for (int bx = tx; bx < tx + 8; bx += 4)
+                    for (int y = by; y < by + 2; ++y)
+                        for (int x = bx; x < bx + 4; ++x)
+                            tiles.push_back(rows[static_cast<std::size_t>(y) * image_width + static_cast<std::size_t>(x)]);
+    return tiles;
+}
+
+/// Rays where the stream hits differ from the one-ray wide8 hits (same record): closest hit
+/// needs the same hit/miss and bit-identical t, and the same primID with bit-identical u, v
+/// unless the primIDs differ at exactly the same t (a tie, counted in `ties`); any hit the
+/// same hit/miss. Prints the first five under `what`.
+std::size_t stream_mismatches(const std::vector<HitRecord>& stream, const std::vector<HitRecord>& single,
+                              bool closest, const std::string& what, std::size_t& ties) {
+    std::size_t bad = 0;
+    ties = 0;
+    for (std::size_t i = 0; i < stream.size(); ++i) {
+        const HitRecord& a = stream[i];
+        const HitRecord& b = single[i];
+        bool same = a.hit() == b.hit();
+        if (same && closest && a.hit()) {
+            same = std::memcmp(&a.t, &b.t, 4) == 0;
+            if (same && a.prim != b.prim) ++ties;
+            else if (same) same = std::memcmp(&a.u, &b.u, 4) == 0 && std::memcmp(&a.v, &b.v, 4) == 0;
+        }
+        if (same) continue;
+        if (++bad <= 5)
+            std::fprintf(stderr, "%s: ray %zu: stream t=%a prim %u u=%a v=%a, single t=%a prim %u u=%a v=%a\n",
+                         what.c_str(), i, static_cast<double>(a.t), a.prim, static_cast<double>(a.u),
+                         static_cast<double>(a.v), static_cast<double>(b.t), b.prim, static_cast<double>(b.u),
+                         static_cast<double>(b.v));
+    }
+    return bad;
 }
 
 Layout parse_layout(const std::string& name) {
@@ -216,6 +264,9 @@ int run(const Options& opt) {
         auto more = load_ray_sets(opt);
         for (auto& s : more) sets.push_back(std::move(s));
     }
+    if (opt.primary_order == "tiles")
+        for (RaySet& set : sets)
+            if (set.name == "primary") set.rays = primary_in_tiles(set.rays);
     if (sets.empty()) {
         std::printf("no rays (--rays or --gen-rays): build only\n");
         if (!opt.json.empty()) std::ofstream(opt.json) << report.dump(2) << "\n";
@@ -230,6 +281,7 @@ int run(const Options& opt) {
     if (opt.embree)
         add_embree(arena.execute([&] { return std::make_shared<const EmbreeTracer>(scene.triangles, embree_quality(opt)); }),
                    sets, threads, arena, tracers, report, opt);
+    if (opt.embree && opt.stream > 0) add_embree_modes(sets, arena, tracers, report, opt, ok);
 #endif
 
     bool wrote_hits = false;
@@ -240,6 +292,7 @@ int run(const Options& opt) {
                                                           want_wide ? &wide : nullptr, opt.runs);
             tracers.keep_alive.push_back(bench);
             std::vector<std::vector<HitRecord>*> binary_hits(sets.size(), nullptr);
+            std::vector<std::vector<HitRecord>*> wide8_hits(sets.size(), nullptr);
             for (const Layout l : layouts) {
                 const std::string bvh_name(layout_name(l));
                 if (!bench->supports(l)) {
@@ -256,6 +309,7 @@ int run(const Options& opt) {
                             sj["node_visits_per_ray"].get<double>(),
                             sj["tri_tests_per_ray"].get<double>(), "n/a", "n/a"};
                     agree_with_embree(tracers, s, set, hits, opt, row, sj, ok);
+                    if (l == Layout::Wide8) wide8_hits[s] = &hits;
                     if (l == Layout::Binary) {
                         binary_hits[s] = &hits;
                     } else if (binary_hits[s]) {
@@ -288,6 +342,46 @@ int run(const Options& opt) {
                     // hits stay what the comparisons above saw.
                     auto& timed_hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
                     tracers.per_set[s].push_back(Timed{bvh_name, isect, bench->timer(l, set, timed_hits), entry, row});
+                }
+            }
+            // The stream kernels on wide8, each validated ray by ray against the one-ray
+            // wide8 hits of the same record.
+            if (opt.stream > 0) {
+                for (const std::string& kernel : opt.stream_kernels) {
+                    if (!bench->supports_stream(kernel)) {
+                        std::printf("(%s: no stream kernel %s)\n", isect.c_str(), kernel.c_str());
+                        continue;
+                    }
+                    const std::string name = "stream-" + kernel;
+                    const std::size_t entry = report["tripla"].size();
+                    Json desc = bench->describe(Layout::Wide8);
+                    desc["bvh"] = name;
+                    desc["stream_kernel"] = kernel;
+                    desc["stream_chunk"] = opt.stream;
+                    report["tripla"].push_back(std::move(desc));
+                    for (std::size_t s = 0; s < sets.size(); ++s) {
+                        const RaySet& set = sets[s];
+                        auto& hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+                        auto fn = bench->stream_timer(kernel, set, hits, opt.stream);
+                        fn(nullptr);
+                        Json sj{{"set", set.name}, {"rays", set.rays.size()}};
+                        Row row{set.name, name, isect, set.rays.size(), 0, 0, 0, 0, 0, 0, "n/a", "n/a"};
+                        agree_with_embree(tracers, s, set, hits, opt, row, sj, ok);
+                        if (!wide8_hits[s]) throw std::invalid_argument("--stream needs --bvh wide8");
+                        std::size_t ties = 0;
+                        const std::size_t bad = stream_mismatches(hits, *wide8_hits[s], set.query == Query::Closest,
+                                                                  name + " " + isect + " " + set.name, ties);
+                        sj["single_ray_mismatches"] = bad;
+                        sj["single_ray_ties"] = ties;
+                        if (bad) {
+                            ok = false;
+                            row.agree += " (" + std::to_string(bad) + " differ from single-ray wide8)";
+                        }
+                        report["tripla"][entry]["sets"].push_back(std::move(sj));
+                        auto& timed_hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+                        tracers.per_set[s].push_back(
+                            Timed{name, isect, bench->stream_timer(kernel, set, timed_hits, opt.stream), entry, row});
+                    }
                 }
             }
             return Json{};
@@ -354,6 +448,24 @@ int main(int argc, char** argv) {
     app.add_option("--validate", opt.validate, "rays per set checked against brute force");
     app.add_option("--min-agreement", opt.min_agreement, "fail below this fraction of agreeing rays");
     app.add_option("--t-tolerance", opt.t_tolerance, "|dt| / max(t, |O|_inf) that still agrees");
+    app.add_option("--stream", opt.stream,
+                   "also trace each set through the stream kernels in chunks of N rays (wide8), beside "
+                   "Embree's rtcIntersect1M (coherent, incoherent) and rtcIntersect8 (0 = off)");
+    app.add_option("--stream-kernels", opt.stream_kernels,
+                   "stream kernels, KERNEL or KERNEL-ORDER: packet, packet-bcast, group8, group16, group32, "
+                   "group64, single; orders given (default), octant, morton")
+        ->delimiter(',')
+        ->check([](const std::string& name) {
+            try {
+                tripla::bench::parse_stream_kernel(name);
+                return std::string();
+            } catch (const std::invalid_argument& e) {
+                return std::string(e.what());
+            }
+        });
+    app.add_option("--primary-order", opt.primary_order,
+                   "primary rays as in the file (rows) or in 8x8 tiles of 4x2 blocks (tiles), for every tracer")
+        ->check(CLI::IsMember({"rows", "tiles"}));
     app.add_flag("--instances", opt.instances,
                  "load meshes drawn by several nodes as instances and time tripla's two-level BVH "
                  "against Embree's instances (no --hits, --compare, --dump-tris)");

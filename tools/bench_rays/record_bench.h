@@ -19,9 +19,12 @@
 #include <cstdio>
 #include <functional>
 #include <map>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -30,6 +33,7 @@
 #include "bvh/leaf_records.h"
 #include "bvh/brute_force.h"
 #include "bvh/traverse.h"
+#include "bvh/traverse_stream.h"
 #include "bvh/traverse_wide.h"
 #include "geom/records.h"
 #include "io/elapsed.h"
@@ -69,6 +73,46 @@ inline bool same_up_to_rounding(bool got, float t_got, bool want, float t_want,
     if (!got) return true;
     const float scale = std::max({t_got, t_want, max_component(abs(ray.o))});
     return std::abs(t_got - t_want) <= 1e-5f * scale;
+}
+
+/// The stream kernels and orders of --stream-kernels: "KERNEL" (the given order) or
+/// "KERNEL-ORDER".
+inline constexpr std::string_view stream_kernel_names[] = {"packet", "packet-bcast", "group8", "group16",
+                                                         "group32", "group64", "single"};
+inline constexpr StreamKernel stream_kernels[] = {StreamKernel::packet, StreamKernel::packet_broadcast,
+                                                  StreamKernel::group8, StreamKernel::group16,
+                                                  StreamKernel::group32, StreamKernel::group64,
+                                                  StreamKernel::single};
+inline constexpr std::string_view stream_order_names[] = {"given", "octant", "morton"};
+
+/// "KERNEL[-ORDER]" -> (kernel index, order index); throws std::invalid_argument.
+inline std::pair<std::size_t, std::size_t> parse_stream_kernel(const std::string& name) {
+    for (std::size_t k = 0; k < std::size(stream_kernel_names); ++k) {
+        const std::string_view kn = stream_kernel_names[k];
+        if (name == kn) return {k, 0};
+        for (std::size_t o = 1; o < std::size(stream_order_names); ++o)
+            if (name == std::string(kn) + "-" + std::string(stream_order_names[o])) return {k, o};
+    }
+    throw std::invalid_argument("--stream-kernels: unknown kernel " + name);
+}
+
+/// f.template operator()<K, O>() for the kernel and order indices (once per set).
+template <class F>
+void with_stream_kernel(std::size_t kernel, std::size_t order, F&& f) {
+    const auto with_order = [&]<StreamKernel K>() {
+        if (order == 0) f.template operator()<K, StreamOrder::given>();
+        else if (order == 1) f.template operator()<K, StreamOrder::octant>();
+        else f.template operator()<K, StreamOrder::morton>();
+    };
+    switch (stream_kernels[kernel]) {
+        case StreamKernel::packet: return with_order.template operator()<StreamKernel::packet>();
+        case StreamKernel::packet_broadcast: return with_order.template operator()<StreamKernel::packet_broadcast>();
+        case StreamKernel::group8: return with_order.template operator()<StreamKernel::group8>();
+        case StreamKernel::group16: return with_order.template operator()<StreamKernel::group16>();
+        case StreamKernel::group32: return with_order.template operator()<StreamKernel::group32>();
+        case StreamKernel::group64: return with_order.template operator()<StreamKernel::group64>();
+        case StreamKernel::single: return with_order.template operator()<StreamKernel::single>();
+    }
 }
 
 struct RaySet {
@@ -336,6 +380,38 @@ public:
         });
     }
 
+    /// Whether the stream kernel `name` ("KERNEL" or "KERNEL-ORDER", stream_kernel_names and
+    /// stream_order_names) runs with R on the wide8 BVH.
+    bool supports_stream(const std::string& name) const {
+        if constexpr (!has_wide_pack) {
+            return false;
+        } else {
+            if (!wide_) return false;
+            if (name.starts_with("packet-bcast")) return PacketTestable<PackOf<R, 8>>;
+            return true;
+        }
+    }
+
+    /// Traces every ray of the set through the stream kernel `name` in chunks of `chunk`
+    /// rays (each TBB block of the multi-threaded runs in its own chunks) into `hits`.
+    std::function<void(tbb::task_arena*)> stream_timer(const std::string& name, const RaySet& set,
+                                                       std::vector<HitRecord>& hits, std::size_t chunk) const {
+        std::function<void(tbb::task_arena*)> out;
+        if constexpr (has_wide_pack) {
+            const auto [kernel, order] = parse_stream_kernel(name);
+            with_stream_kernel(kernel, order, [&]<StreamKernel K, StreamOrder O>() {
+                if constexpr (K != StreamKernel::packet_broadcast || PacketTestable<PackOf<R, 8>>) {
+                    out = [this, &set, &hits, chunk](tbb::task_arena* a) {
+                        if (set.query == Query::Closest) stream_all<Query::Closest, K, O>(set.rays, hits, chunk, a);
+                        else stream_all<Query::Any, K, O>(set.rays, hits, chunk, a);
+                    };
+                }
+            });
+        }
+        if (!out) throw std::invalid_argument("--stream-kernels: no kernel " + name + " for " + std::string(R::name()));
+        return out;
+    }
+
     /// Closest hits of all rays on the binary BVH (multi-threaded), for the secondary rays.
     std::vector<HitRecord> closest(const std::vector<Ray>& rays, tbb::task_arena* arena) const {
         std::vector<HitRecord> hits(rays.size());
@@ -344,6 +420,30 @@ public:
     }
 
 private:
+    template <Query Q, StreamKernel K, StreamOrder O>
+    void stream_all(const std::vector<Ray>& rays, std::vector<HitRecord>& hits, std::size_t chunk,
+                    tbb::task_arena* arena) const {
+        if constexpr (has_wide_pack) {
+            for_blocks(arena, rays.size(), [&](std::size_t b, std::size_t e) {
+                std::vector<TraceHit> th(chunk);
+                std::vector<std::uint8_t> found(chunk);
+                const std::span<const Ray> all(rays);
+                for (std::size_t s = b; s < e; s += chunk) {
+                    const std::size_t n = std::min(chunk, e - s);
+                    if constexpr (Q == Query::Closest) {
+                        trace_stream<R, K, O>(wide_->wide8, w8_, all.subspan(s, n), std::span(th).first(n),
+                                              std::span(found).first(n));
+                        for (std::size_t i = 0; i < n; ++i)
+                            hits[s + i] = found[i] ? HitRecord{th[i].t, th[i].id, th[i].beta, th[i].gamma} : HitRecord{};
+                    } else {
+                        occluded_stream<R, K, O>(wide_->wide8, w8_, all.subspan(s, n), std::span(found).first(n));
+                        for (std::size_t i = 0; i < n; ++i) hits[s + i] = found[i] ? HitRecord::occluded() : HitRecord{};
+                    }
+                }
+            });
+        }
+    }
+
     /// Runtime layout and query -> the one specialised instantiation (picked once per set).
     template <class F>
     static auto dispatch(Layout l, Query q, F&& f) {

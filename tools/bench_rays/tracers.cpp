@@ -56,6 +56,45 @@ void add_embree(std::shared_ptr<const EmbreeTracer> tracer, const std::vector<Ra
         tracers.per_set[s].push_back(Timed{"embree", "", fn, 0, row});
     }
 }
+
+void add_embree_modes(const std::vector<RaySet>& sets, tbb::task_arena& arena, Tracers& tracers, Json& report,
+                      const Options& opt, bool& ok) {
+    const auto tracer = std::static_pointer_cast<const EmbreeTracer>(tracers.keep_alive.back());
+    const EmbreeTracer& embree = *tracer;
+    report["embree"]["ray_streams"] = embree.has_streams();
+    report["embree"]["native_ray8"] = embree.has_packets8();
+    const std::size_t chunk = opt.stream;
+    struct Mode {
+        const char* name;
+        int kind;  // 0: 1M coherent, 1: 1M incoherent, 2: 8
+    };
+    for (const Mode mode : {Mode{"embree-1m-coherent", 0}, Mode{"embree-1m-incoherent", 1}, Mode{"embree-8", 2}}) {
+        for (std::size_t s = 0; s < sets.size(); ++s) {
+            const RaySet& set = sets[s];
+            auto& hits = tracers.hit_store.emplace_back(set.rays.size(), HitRecord{});
+            const int kind = mode.kind;
+            auto fn = [&embree, &set, &hits, kind, chunk](tbb::task_arena* a) {
+                for_blocks(a, set.rays.size(), [&](std::size_t b, std::size_t e) {
+                    const bool closest = set.query == Query::Closest;
+                    if (kind == 2) {
+                        if (closest) embree.intersect_8(set.rays, b, e, hits);
+                        else embree.occluded_8(set.rays, b, e, hits);
+                    } else {
+                        if (closest) embree.intersect_1m(set.rays, b, e, hits, kind == 0, chunk);
+                        else embree.occluded_1m(set.rays, b, e, hits, kind == 0, chunk);
+                    }
+                });
+            };
+            fn(&arena);
+            Row row{set.name, mode.name, "", set.rays.size(), 0, 0, 0, 0, 0, 0, "", ""};
+            Json sj;
+            agree_with_embree(tracers, s, set, hits, opt, row, sj, ok);
+            report["embree"]["modes"][mode.name]["sets"][s] = sj;
+            report["embree"]["modes"][mode.name]["sets"][s]["set"] = set.name;
+            tracers.per_set[s].push_back(Timed{mode.name, "", fn, 0, row});
+        }
+    }
+}
 #endif
 
 /// Compares `hits` of set s with Embree's ray by ray into the row and the set's JSON.
@@ -103,9 +142,16 @@ int time_and_report(const Options& opt, const std::vector<RaySet>& sets, Tracers
                 }
                 (multi ? ts[k].row.mt : ts[k].row.st) = mrays;
                 (multi ? ts[k].row.mt_ratio : ts[k].row.st_ratio) = ratio;
+                if (!multi) report["rounds_st_cpu_ms"][sets[s].name][ts[k].bvh + (ts[k].isect.empty() ? "" : " " + ts[k].isect)] = ms[k];
                 if (ts[k].bvh == "embree") {
                     report["embree"]["sets"][s]["set"] = sets[s].name;
                     report["embree"]["sets"][s][multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                    continue;
+                }
+                if (ts[k].bvh.starts_with("embree-")) {
+                    Json& mj = report["embree"]["modes"][ts[k].bvh]["sets"][s];
+                    mj[multi ? "mt_mrays_per_s" : "st_mrays_per_s"] = mrays;
+                    mj[multi ? "mt_ratio_vs_embree" : "st_ratio_vs_embree"] = ratio;
                     continue;
                 }
                 Json& sj = report["tripla"][ts[k].entry]["sets"][s];
@@ -129,6 +175,12 @@ int time_and_report(const Options& opt, const std::vector<RaySet>& sets, Tracers
             if (t.bvh == "embree") {
                 std::printf("| %s | %zu | embree | | %.2f | %.2f | 1.00 | 1.00 | | | | |\n",
                             r.set.c_str(), r.rays, r.st, r.mt);
+                continue;
+            }
+            if (t.bvh.starts_with("embree-")) {
+                std::printf("| %s | %zu | %s | | %.2f | %.2f | %.2f | %.2f | | | %s | %s |\n", r.set.c_str(),
+                            r.rays, t.bvh.c_str(), r.st, r.mt, r.st_ratio, r.mt_ratio, r.agree.c_str(),
+                            r.same_prim.c_str());
                 continue;
             }
             char st_ratio[16] = "", mt_ratio[16] = "";

@@ -63,6 +63,13 @@ EmbreeQuality embree_quality(const Options& opt);
 /// once into the hits the others are compared with.
 void add_embree(std::shared_ptr<const EmbreeTracer> tracer, const std::vector<RaySet>& sets, int threads,
                 tbb::task_arena& arena, Tracers& tracers, Json& report, const Options& opt);
+
+/// With --stream N: Embree's rtcIntersect1M / rtcOccluded1M (chunks of N, coherent and
+/// incoherent context) and rtcIntersect8 / rtcOccluded8 (packets of 8 consecutive rays),
+/// after add_embree, each traced once and checked against rtcIntersect1's hits like the
+/// tripla tracers (--t-tolerance, --min-agreement; below it `ok` turns false).
+void add_embree_modes(const std::vector<RaySet>& sets, tbb::task_arena& arena, Tracers& tracers, Json& report,
+                      const Options& opt, bool& ok);
 #endif
 
 /// Compares `hits` of set s with Embree's ray by ray into the row and the set's JSON.

@@ -1,0 +1,219 @@
+// Stream traversal (bvh/traverse_stream.h: the packet, group and single kernels, given and
+// reordered) against the one-ray wide traversal (bvh/traverse_wide.h), ray by ray, on random,
+// camera (coherent), shadow (shortened t_max), zero-direction-component and non-finite
+// rays, in streams of N = 1, 7, 8, 9, 64 and 300 rays, for the planes and projection records.
+//
+// Closest hit: the same hit/miss and bit-identical t; the same triangle with bit-identical
+// beta, gamma, or, only where another triangle has exactly the same t (a tie, which the
+// visiting order decides), that triangle's own hit bit for bit. Any hit: the same hit/miss.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "test_meshes.h"
+#include "bvh/build_sah.h"
+#include "bvh/collapse_wide.h"
+#include "bvh/traverse_stream.h"
+#include "bvh/traverse_wide.h"
+#include "geom/records.h"
+#include "support/random_geometry.h"
+
+namespace tripla {
+namespace {
+// (A namespace of its own: the unity build puts this file beside the other BVH tests.)
+namespace stream_traversal {
+
+template <class R>
+class StreamTraversal : public ::testing::Test {};
+using Records = ::testing::Types<PlanesTri, ProjectionTri>;
+TYPED_TEST_SUITE(StreamTraversal, Records);
+
+template <class R>
+struct Built {
+    Bvh bvh;
+    WideBvh<8> wide;
+    WideLeaves<R, 8> leaves;
+    std::vector<R> direct;  ///< records by triangle index, for the tie check
+};
+
+template <class R>
+Built<R> build(const std::vector<Triangle>& tris) {
+    Built<R> b;
+    b.bvh = build_sah(tris);
+    b.wide = collapse_wide<8>(b.bvh);
+    b.leaves = make_wide_leaves<R, 8>(b.wide, b.bvh.tri_ids, tris);
+    DegenerateCount degenerate;
+    for (const auto& t : tris) b.direct.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
+    return b;
+}
+
+struct Tally {
+    std::size_t rays = 0, hits = 0, ties = 0;
+};
+
+/// The one-ray answers: closest hit (found, hit) and any hit.
+struct Reference {
+    std::vector<TraceHit> hits;
+    std::vector<std::uint8_t> found, occluded;
+};
+
+template <class R>
+Reference reference(const Built<R>& b, const std::vector<Ray>& rays) {
+    Reference ref;
+    for (const Ray& ray : rays) {
+        TraversalCounters counters;
+        TraceHit h, unused;
+        ref.found.push_back(trace_wide<R, 8, Query::Closest, Stats::Off>(b.wide, b.leaves, ray, h, counters));
+        ref.hits.push_back(h);
+        ref.occluded.push_back(trace_wide<R, 8, Query::Any, Stats::Off>(b.wide, b.leaves, ray, unused, counters));
+    }
+    return ref;
+}
+
+/// Every ray of `rays` through kernel K and order O in streams of n rays, against trace_wide.
+template <class R, StreamKernel K, StreamOrder O>
+void check_kernel(const Built<R>& b, const std::vector<Ray>& rays, const Reference& ref, std::size_t n,
+                  const char* what, Tally& tally) {
+    std::vector<TraceHit> hits(rays.size());
+    std::vector<std::uint8_t> found(rays.size()), occluded(rays.size());
+    const std::span<const Ray> all(rays);
+    for (std::size_t s = 0; s < rays.size(); s += n) {
+        const std::size_t m = std::min(n, rays.size() - s);
+        trace_stream<R, K, O>(b.wide, b.leaves, all.subspan(s, m), std::span(hits).subspan(s, m),
+                              std::span(found).subspan(s, m));
+        occluded_stream<R, K, O>(b.wide, b.leaves, all.subspan(s, m), std::span(occluded).subspan(s, m));
+    }
+    const int kernel = static_cast<int>(K), order = static_cast<int>(O);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        const Ray& ray = rays[i];
+        const TraceHit& want = ref.hits[i];
+        ++tally.rays;
+        ASSERT_EQ(found[i], ref.found[i]) << what << " kernel " << kernel << " order " << order << " N=" << n
+                                          << " ray " << i << ": " << test::hex(ray);
+        ASSERT_EQ(occluded[i], ref.occluded[i]) << what << " any hit, kernel " << kernel << " order " << order
+                                                << " N=" << n << " ray " << i << ": " << test::hex(ray);
+        if (!ref.found[i]) {
+            ASSERT_EQ(hits[i].id, TraceHit::no_id);
+            continue;
+        }
+        ++tally.hits;
+        ASSERT_EQ(hits[i].t, want.t) << what << " kernel " << kernel << " N=" << n << " ray " << i << ": "
+                                     << test::hex(ray);
+        if (hits[i].id == want.id) {
+            ASSERT_EQ(hits[i].beta, want.beta) << what << " kernel " << kernel << " ray " << i;
+            ASSERT_EQ(hits[i].gamma, want.gamma) << what << " kernel " << kernel << " ray " << i;
+            continue;
+        }
+        // A tie: the other triangle's own hit, bit for bit.
+        ++tally.ties;
+        ASSERT_LT(hits[i].id, b.direct.size()) << what << " ray " << i;
+        TriHit own;
+        ASSERT_TRUE(b.direct[hits[i].id].intersect(R::prepare(ray), ray.t_max, own)) << what << " ray " << i;
+        ASSERT_EQ(own.t, hits[i].t);
+        ASSERT_EQ(own.beta, hits[i].beta);
+        ASSERT_EQ(own.gamma, hits[i].gamma);
+    }
+}
+
+/// Every kernel, each in the given order and some reordered, every stream size.
+template <class R>
+Tally check_all(const std::vector<Triangle>& tris, const std::vector<Ray>& rays, const char* what) {
+    const Built<R> b = build<R>(tris);
+    const Reference ref = reference(b, rays);
+    Tally tally;
+    for (const std::size_t n : {1u, 7u, 8u, 9u, 64u, 300u}) {
+        check_kernel<R, StreamKernel::packet, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::packet_broadcast, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::packet_broadcast, StreamOrder::morton>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::group8, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::group16, StreamOrder::octant>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::group32, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::group64, StreamOrder::morton>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::single, StreamOrder::octant>(b, rays, ref, n, what, tally);
+    }
+    return tally;
+}
+
+TYPED_TEST(StreamTraversal, MatchesSingleRayOnRandomRays) {
+    const Tally t = check_all<TypeParam>(test::random_soup(2000, 0.2, 41), test::random_rays(600, 42), "random");
+    EXPECT_GT(t.hits, t.rays / 5);
+    EXPECT_LE(t.ties * 100, t.hits);
+}
+
+TYPED_TEST(StreamTraversal, MatchesSingleRayOnCoherentCameraRays) {
+    // A closed sphere seen by a camera: packets of neighbouring pixels, many shared edges.
+    const auto rays = test::camera_rays({0.3, 0.2, 3.0}, {0, 0, 0}, 0.9, 24, 20);
+    const Tally t = check_all<TypeParam>(test::uv_sphere(24, 32, 1.0), rays, "camera");
+    EXPECT_GT(t.hits, t.rays / 3);
+}
+
+TYPED_TEST(StreamTraversal, MatchesSingleRayOnShadowRaysWithShortTMax) {
+    auto rays = test::random_rays(600, 43);
+    test::Rng rng(44);
+    for (auto& r : rays) r.t_max = static_cast<float>(rng.uniform(0.0, 3.0));
+    // Shadow rays toward one point: coherent directions.
+    const Vec3f light{0.2f, 3.0f, 0.1f};
+    for (int i = 0; i < 300; ++i) {
+        const Vec3d o = rng.uniform_in_cube(1.0);
+        const Vec3d to = Vec3d(light) - o;
+        const double dist = length(to);
+        rays.push_back(Ray{test::to_float(o), 0.0f, test::to_float(to / dist), static_cast<float>(dist)});
+    }
+    const Tally t = check_all<TypeParam>(test::random_soup(2000, 0.15, 45), rays, "shadow");
+    EXPECT_GT(t.hits, t.rays / 10);
+    EXPECT_LT(t.hits, t.rays * 9 / 10);
+}
+
+TYPED_TEST(StreamTraversal, MatchesSingleRayWithZeroDirectionComponents) {
+    // Origins on slab planes with zero direction components (0 * inf in the slab test), and
+    // rays in the grid's own plane, mixed with random rays in the same packets.
+    const int n = 8;
+    auto rays = test::grid_zero_direction_rays(n);
+    const auto random = test::random_rays(200, 46);
+    rays.insert(rays.begin() + 100, random.begin(), random.end());
+    const Tally t = check_all<TypeParam>(test::flat_grid(n), rays, "flat grid");
+    EXPECT_GT(t.hits, t.rays / 4);
+    check_all<TypeParam>(test::grid_as_wall(test::flat_grid(n)), test::wall_crossing_rays(n), "wall");
+}
+
+TYPED_TEST(StreamTraversal, NonFiniteRaysMissAmongFiniteOnes) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    const std::vector<Ray> bad = {Ray{{nan, 0, 0}, 0, {1, 0, 0}, inf}, Ray{{0, 0, 0}, 0, {0, nan, 1}, inf},
+                                  Ray{{inf, 0, 0}, 0, {-1, 0, 0}, inf}, Ray{{0, 0, 0}, nan, {1, 0, 0}, inf},
+                                  Ray{{0, 0, 0}, 0, {1, 0, 0}, nan},   Ray{{-3, 0, 0}, 0, {inf, 0, 0}, inf},
+                                  Ray{{-3, 0, 0}, 0, {1, 0, 0}, -inf}, Ray{{-3, 0, 0}, inf, {1, 0, 0}, inf}};
+    // Each bad ray between finite ones, so that it shares packets with rays that hit.
+    std::vector<Ray> rays;
+    const auto good = test::random_rays(8 * bad.size() * 3, 47);
+    for (std::size_t i = 0; i < good.size(); ++i) {
+        rays.push_back(good[i]);
+        if (i % 3 == 1) rays.push_back(bad[(i / 3) % bad.size()]);
+    }
+    const Tally t = check_all<TypeParam>(test::random_soup(800, 0.3, 48), rays, "non-finite");
+    EXPECT_GT(t.hits, 0u);
+}
+
+TYPED_TEST(StreamTraversal, EmptyBvhAndEmptyStream) {
+    const Vec3f a{0, 0, 0};
+    const Built<TypeParam> none = build<TypeParam>({{a, a, a}});
+    ASSERT_TRUE(none.wide.empty());
+    const std::vector<Ray> rays = test::random_rays(10, 49);
+    std::vector<TraceHit> hits(rays.size());
+    std::vector<std::uint8_t> found(rays.size(), 7), occluded(rays.size(), 7);
+    trace_stream<TypeParam>(none.wide, none.leaves, rays, hits, found);
+    occluded_stream<TypeParam>(none.wide, none.leaves, rays, occluded);
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        EXPECT_EQ(found[i], 0);
+        EXPECT_EQ(occluded[i], 0);
+        EXPECT_EQ(hits[i].id, TraceHit::no_id);
+    }
+    trace_stream<TypeParam>(none.wide, none.leaves, std::span<const Ray>(), hits, found);
+}
+
+}  // namespace stream_traversal
+}  // namespace
+}  // namespace tripla
