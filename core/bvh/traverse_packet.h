@@ -30,11 +30,13 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <type_traits>
 
 #include "bvh/collapse_wide.h"
 #include "bvh/slab_test.h"
 #include "bvh/trace_query.h"
+#include "bvh/traverse_wide.h"
 #include "geom/ray.h"
 #include "geom/ray_packet.h"
 #include "geom/record_concept.h"
@@ -43,8 +45,13 @@
 
 namespace tripla {
 
-/// How a packet tests a leaf pack (module comment).
-enum class PacketLeaf { ray_by_ray, broadcast };
+/// How a packet tests a leaf pack (module comment). hybrid: broadcast, but a node or leaf
+/// that at most `Few` rays of the packet reach is tested ray by ray with the one-ray box and
+/// pack tests (8 boxes or 8 triangles per op), as Embree's hybrid traversal switches a
+/// packet with few active rays to single rays (Benthin, Wald, Woop, Ernst & Mark 2012,
+/// "Combining Single and Packet-Ray Tracing for Arbitrary Ray Distributions on the Intel
+/// MIC Architecture", IEEE TVCG 18(9), sec. 4).
+enum class PacketLeaf { ray_by_ray, broadcast, hybrid };
 
 /// A pack with the broadcast packet test.
 template <class Pack>
@@ -103,7 +110,7 @@ template <bool Uniform>
 /// Traces rays[0..count) (count <= 8) as one packet. Returns the mask of rays that hit (bit
 /// j for rays[j]); hits[j] is written for those (closest: t, beta, gamma, id; any hit: some
 /// accepted hit's t and id as trace_wide's Query::Any gives, beta and gamma unspecified).
-template <PackedRecord R, Query Q, Stats S, PacketLeaf Leaf = PacketLeaf::ray_by_ray>
+template <PackedRecord R, Query Q, Stats S, PacketLeaf Leaf = PacketLeaf::ray_by_ray, int Few = 2>
     requires(Leaf == PacketLeaf::ray_by_ray || PacketTestable<PackOf<R, 8>>)
 unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, const Ray* rays,
                       unsigned count, TraceHit* hits, [[maybe_unused]] TraversalCounters& counters) noexcept {
@@ -158,37 +165,67 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
     [[maybe_unused]] F beta_v = L::set1(0.0f), gamma_v = L::set1(0.0f);
     [[maybe_unused]] __m256i lane_v = _mm256_setzero_si256();
     [[maybe_unused]] const RayPacket8 packet{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, t_min};
-    // The one-ray pack rays, made once per packet (ray by ray only).
+    // The one-ray pack rays and (hybrid) box rays, made once per packet.
+    constexpr bool vector_state = Leaf != PacketLeaf::ray_by_ray;
+    constexpr bool hybrid = Leaf == PacketLeaf::hybrid;
     struct NoPreps {};
-    using Preps = std::conditional_t<Leaf == PacketLeaf::ray_by_ray, typename Pack::RayPrep[8], NoPreps>;
+    using Preps = std::conditional_t<Leaf != PacketLeaf::broadcast, typename Pack::RayPrep[8], NoPreps>;
     Preps preps;
-    if constexpr (Leaf == PacketLeaf::ray_by_ray)
+    if constexpr (Leaf != PacketLeaf::broadcast)
         for (unsigned m = live; m != 0; m &= m - 1) preps[std::countr_zero(m)] = Pack::prepare(rays[std::countr_zero(m)]);
+    // (Raw slots, constructed only for the live rays: WideBoxRay has no default.)
+    using BoxRay8 = detail::WideBoxRay<8>;
+    struct alignas(BoxRay8) BoxSlot {
+        unsigned char bytes[sizeof(BoxRay8)];
+    };
+    struct NoBoxes {};
+    std::conditional_t<hybrid, BoxSlot[8], NoBoxes> box_slots;
+    if constexpr (hybrid)
+        for (unsigned m = live; m != 0; m &= m - 1)
+            new (box_slots[std::countr_zero(m)].bytes) BoxRay8(detail::prepare_box_ray(rays[std::countr_zero(m)]));
+    // The vector hit state into the arrays and back, around one-ray tests.
+    const auto to_arrays = [&] {
+        L::store(tmax, t_max);
+        L::store(hit_beta, beta_v);
+        L::store(hit_gamma, gamma_v);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(hit_lane), lane_v);
+    };
+    const auto from_arrays = [&] {
+        t_max = L::load(tmax);
+        beta_v = L::load(hit_beta);
+        gamma_v = L::load(hit_gamma);
+        lane_v = _mm256_load_si256(reinterpret_cast<const __m256i*>(hit_lane));
+    };
 
     // Tests the packs of one leaf for the rays of `active`.
     const auto leaf = [&](std::uint32_t first, std::uint32_t pack_count, unsigned active) {
         if constexpr (S == Stats::On) ++counters.node_visits;
+        const bool one_ray = Leaf == PacketLeaf::ray_by_ray || (hybrid && std::popcount(active) <= Few);
+        if constexpr (vector_state) {
+            if (one_ray) to_arrays();
+        }
         for (std::uint32_t p = first; p < first + pack_count; ++p) {
             if constexpr (S == Stats::On) counters.tri_tests += 8u * static_cast<unsigned>(std::popcount(active));
-            if constexpr (Leaf == PacketLeaf::ray_by_ray) {
-                for (unsigned m = active; m != 0; m &= m - 1) {
-                    const int j = std::countr_zero(m);
-                    TriHit h;
-                    const int lane = packs[p].intersect(frames.enter(preps[j], p), tmax[j], h);
-                    if (lane < 0) continue;
-                    hits[j].t = h.t;
-                    hit_beta[j] = h.beta;
-                    hit_gamma[j] = h.gamma;
-                    hit_lane[j] = p * 8u + static_cast<std::uint32_t>(lane);
-                    found |= 1u << j;
-                    if constexpr (Q == Query::Any) {
-                        active &= ~(1u << j);
-                        live &= ~(1u << j);
-                    } else {
+            if (one_ray) {
+                if constexpr (Leaf != PacketLeaf::broadcast) {
+                    for (unsigned m = active; m != 0; m &= m - 1) {
+                        const int j = std::countr_zero(m);
+                        TriHit h;
+                        const int lane = packs[p].intersect(frames.enter(preps[j], p), tmax[j], h);
+                        if (lane < 0) continue;
+                        hits[j].t = h.t;
+                        hit_beta[j] = h.beta;
+                        hit_gamma[j] = h.gamma;
+                        hit_lane[j] = p * 8u + static_cast<std::uint32_t>(lane);
+                        found |= 1u << j;
                         tmax[j] = h.t;
+                        if constexpr (Q == Query::Any) {
+                            active &= ~(1u << j);
+                            live &= ~(1u << j);
+                        }
                     }
                 }
-            } else {
+            } else if constexpr (vector_state) {
                 const F active_v = detail::lanes_of_bits(active);
                 for (int k = 0; k < 8; ++k) {
                     // Real lanes come first in a pack (make_wide_leaves); padding ends it.
@@ -213,10 +250,12 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
                     }
                 }
             }
-            if (Q == Query::Any && active == 0) return;
+            if (Q == Query::Any && active == 0) break;
         }
         if constexpr (Leaf == PacketLeaf::ray_by_ray) {
             if constexpr (Q == Query::Closest) t_max = L::load(tmax);
+        } else {
+            if (one_ray) from_arrays();
         }
     };
 
@@ -263,8 +302,43 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
                 ++n;
             }
         };
-        if (uniform) test_children.template operator()<true>();
-        else test_children.template operator()<false>();
+        // Few rays: each ray's one-ray test of the eight boxes (as trace_wide), the masks
+        // and entries then transposed to the children.
+        const auto test_rays = [&] {
+            if constexpr (hybrid) {
+                alignas(32) float child_entry[8][8];
+                unsigned child_mask[8] = {};
+                L::store(tmax, t_max);
+                for (unsigned m = current_rays; m != 0; m &= m - 1) {
+                    const int j = std::countr_zero(m);
+                    alignas(32) float entry[8];
+                    const BoxRay8& box = *std::launder(reinterpret_cast<const BoxRay8*>(box_slots[j].bytes));
+                    const unsigned mask = detail::wide_box_mask<8>(node, box, L::set1(tmin[j]), tmax[j], entry);
+                    for (unsigned c = mask; c != 0; c &= c - 1) {
+                        const int i = std::countr_zero(c);
+                        if (child_mask[i] == 0) L::store(child_entry[i], L::set1(0.0f));
+                        child_mask[i] |= 1u << j;
+                        child_entry[i][j] = entry[i];
+                    }
+                }
+                for (int i = 0; i < 8; ++i) {
+                    if (child_mask[i] == 0) continue;
+                    hit[n].t_entry = L::load(child_entry[i]);
+                    hit[n].child = node.child[i];
+                    hit[n].packs = node.packs[i];
+                    hit[n].rays = child_mask[i];
+                    key[n] = child_entry[i][std::countr_zero(child_mask[i])];
+                    ++n;
+                }
+            }
+        };
+        if (hybrid && std::popcount(current_rays) <= Few) {
+            if constexpr (hybrid) test_rays();
+        } else if (uniform) {
+            test_children.template operator()<true>();
+        } else {
+            test_children.template operator()<false>();
+        }
         Entry next{};
         bool have_next = n != 0;
         if (n == 1) {
@@ -304,7 +378,7 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
         current_rays = next.rays;
     }
 done:
-    if constexpr (Leaf == PacketLeaf::broadcast) {
+    if constexpr (vector_state) {
         L::store(tmax, t_max);
         L::store(hit_beta, beta_v);
         L::store(hit_gamma, gamma_v);

@@ -6,6 +6,8 @@
 ///   rays per SIMD op against one child box), leaves ray by ray with the one-ray pack test;
 /// - packet_broadcast: the same packets, leaves triangle by triangle against the eight rays
 ///   (the pack's packet_lanes; records that have it);
+/// - packet_hybrid2, packet_hybrid4: broadcast packets that test a node or leaf reached by
+///   at most 2 (4) of their rays ray by ray with the one-ray tests (traverse_packet.h);
 /// - group8 ... group64: consecutive groups of G rays walking the tree as one filtered set of
 ///   ray ids (traverse_group.h: each ray's one-ray 8-box test, nodes and packs read once for
 ///   the group);
@@ -41,7 +43,7 @@
 
 namespace tripla {
 
-enum class StreamKernel { packet, packet_broadcast, group8, group16, group32, group64, single };
+enum class StreamKernel { packet, packet_broadcast, packet_hybrid2, packet_hybrid4, group8, group16, group32, group64, single };
 
 /// The group size of a group kernel.
 constexpr int group_size(StreamKernel k) {
@@ -102,7 +104,8 @@ void trace_run(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, const Ray*
             hits[i] = found ? h : TraceHit{};
             found_flags[i] = found;
         }
-    } else if constexpr (K != StreamKernel::packet && K != StreamKernel::packet_broadcast) {
+    } else if constexpr (K == StreamKernel::group8 || K == StreamKernel::group16 || K == StreamKernel::group32 ||
+                         K == StreamKernel::group64) {
         constexpr int G = group_size(K);
         for (std::size_t b = 0; b < n; b += G) {
             const unsigned count = static_cast<unsigned>(std::min<std::size_t>(G, n - b));
@@ -115,12 +118,15 @@ void trace_run(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, const Ray*
             }
         }
     } else {
-        constexpr PacketLeaf leaf = K == StreamKernel::packet ? PacketLeaf::ray_by_ray : PacketLeaf::broadcast;
+        constexpr PacketLeaf leaf = K == StreamKernel::packet             ? PacketLeaf::ray_by_ray
+                                    : K == StreamKernel::packet_broadcast ? PacketLeaf::broadcast
+                                                                          : PacketLeaf::hybrid;
+        constexpr int few = K == StreamKernel::packet_hybrid4 ? 4 : 2;
         for (std::size_t b = 0; b < n; b += 8) {
             const unsigned count = static_cast<unsigned>(std::min<std::size_t>(8, n - b));
             TraceHit packet_hits[8];
             const unsigned found =
-                trace_packet<R, Q, Stats::Off, leaf>(bvh, leaves, rays + b, count, packet_hits, counters);
+                trace_packet<R, Q, Stats::Off, leaf, few>(bvh, leaves, rays + b, count, packet_hits, counters);
             for (unsigned j = 0; j < count; ++j) {
                 const bool hit = (found >> j) & 1u;
                 hits[b + j] = hit ? packet_hits[j] : TraceHit{};

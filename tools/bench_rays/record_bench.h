@@ -77,9 +77,10 @@ inline bool same_up_to_rounding(bool got, float t_got, bool want, float t_want,
 
 /// The stream kernels and orders of --stream-kernels: "KERNEL" (the given order) or
 /// "KERNEL-ORDER".
-inline constexpr std::string_view stream_kernel_names[] = {"packet", "packet-bcast", "group8", "group16",
-                                                         "group32", "group64", "single"};
+inline constexpr std::string_view stream_kernel_names[] = {"packet",  "packet-bcast", "hybrid2", "hybrid4", "group8",
+                                                         "group16", "group32",      "group64", "single"};
 inline constexpr StreamKernel stream_kernels[] = {StreamKernel::packet, StreamKernel::packet_broadcast,
+                                                  StreamKernel::packet_hybrid2, StreamKernel::packet_hybrid4,
                                                   StreamKernel::group8, StreamKernel::group16,
                                                   StreamKernel::group32, StreamKernel::group64,
                                                   StreamKernel::single};
@@ -107,6 +108,8 @@ void with_stream_kernel(std::size_t kernel, std::size_t order, F&& f) {
     switch (stream_kernels[kernel]) {
         case StreamKernel::packet: return with_order.template operator()<StreamKernel::packet>();
         case StreamKernel::packet_broadcast: return with_order.template operator()<StreamKernel::packet_broadcast>();
+        case StreamKernel::packet_hybrid2: return with_order.template operator()<StreamKernel::packet_hybrid2>();
+        case StreamKernel::packet_hybrid4: return with_order.template operator()<StreamKernel::packet_hybrid4>();
         case StreamKernel::group8: return with_order.template operator()<StreamKernel::group8>();
         case StreamKernel::group16: return with_order.template operator()<StreamKernel::group16>();
         case StreamKernel::group32: return with_order.template operator()<StreamKernel::group32>();
@@ -387,7 +390,7 @@ public:
             return false;
         } else {
             if (!wide_) return false;
-            if (name.starts_with("packet-bcast")) return PacketTestable<PackOf<R, 8>>;
+            if (name.starts_with("packet-bcast") || name.starts_with("hybrid")) return PacketTestable<PackOf<R, 8>>;
             return true;
         }
     }
@@ -400,7 +403,9 @@ public:
         if constexpr (has_wide_pack) {
             const auto [kernel, order] = parse_stream_kernel(name);
             with_stream_kernel(kernel, order, [&]<StreamKernel K, StreamOrder O>() {
-                if constexpr (K != StreamKernel::packet_broadcast || PacketTestable<PackOf<R, 8>>) {
+                if constexpr ((K != StreamKernel::packet_broadcast && K != StreamKernel::packet_hybrid2 &&
+                               K != StreamKernel::packet_hybrid4) ||
+                              PacketTestable<PackOf<R, 8>>) {
                     out = [this, &set, &hits, chunk](tbb::task_arena* a) {
                         if (set.query == Query::Closest) stream_all<Query::Closest, K, O>(set.rays, hits, chunk, a);
                         else stream_all<Query::Any, K, O>(set.rays, hits, chunk, a);

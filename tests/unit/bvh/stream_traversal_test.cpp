@@ -128,6 +128,8 @@ Tally check_all(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
         check_kernel<R, StreamKernel::packet, StreamOrder::given>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::packet_broadcast, StreamOrder::given>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::packet_broadcast, StreamOrder::morton>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::packet_hybrid2, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::packet_hybrid4, StreamOrder::octant>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::group8, StreamOrder::given>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::group16, StreamOrder::octant>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::group32, StreamOrder::given>(b, rays, ref, n, what, tally);
