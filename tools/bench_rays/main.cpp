@@ -459,8 +459,8 @@ int main(int argc, char** argv) {
             try {
                 tripla::bench::parse_stream_kernel(name);
                 return std::string();
-            } catch (const std::invalid_argument& e) {
-                return std::string(e.what());
+            } catch (const std::invalid_argument&) {
+                return "unknown kernel " + name;
             }
         });
     app.add_option("--primary-order", opt.primary_order,
