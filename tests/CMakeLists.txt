@@ -2,18 +2,26 @@
 # own ctest entry (gtest_discover_tests) with a label and a timeout.
 include(GoogleTest)
 
-# The test sources compile at -O2 in Release builds (the `ci` preset), not CMake's -O3: they
-# were 58 % of the `ci` build's compile time, and GCC 12 at -O3 took 58 s of CPU on
-# unit/bvh/wide_bvh_simd_test.cpp against 33 s at -O2. What they test keeps the shipped
-# level, because tripla_core, the app and the tools are compiled outside this directory at
-# -O3 (which the traversal needs: the release bench's primary rays on the dragon ran 0.85 of
-# Embree at -O2 against 1.06 at -O3; tests/fuzz/README.md, "CI"). Header templates a test
-# instantiates itself (a traversal over a record) are compiled at -O2 in that test, and the
-# linker may keep that copy for the core's calls in the test binary too; with -ffp-contract=off
-# and no fast-math the two levels give the same IEEE results, except where GCC 12's -O3 SLP
-# miscompile strikes (docs/numerics.md, fact 2), which -O2 avoids. The test that guards
-# against that miscompile compiles at -O3, where it can fail (unit/math/CMakeLists.txt).
-add_compile_options($<$<CONFIG:Release>:-O2>)
+# The test sources compile at -O1 in Release builds (the `ci` preset) and in RelWithDebInfo
+# (the sanitized build), not at the build's -O3 / -O2: the builds were 60 % of CI's time and
+# the test objects about half of each (tools/time_commands.sh at 810dc0f, 2-core guest: the
+# `ci` build 690 s of CPU, the sanitized one 759 s, the `ci` tests 333 s; .ninja_log shares).
+# GCC 12, one compile of the tests_scene unity TU: 46.5 s
+# of CPU at -O2, 28.0 s at -O1 (at -O3, unit/bvh/wide_bvh_simd_test.cpp alone took 58 s
+# against 33 s at -O2). What they test keeps the shipped level, because tripla_core, the app
+# and the tools are compiled outside this directory at -O3 (which the traversal needs: the
+# release bench's primary rays on the dragon ran 0.85 of Embree at -O2 against 1.06 at -O3;
+# tests/fuzz/README.md, "CI"): the regression renders cost the same CPU from an -O1 test
+# object (ImageRegression.MatchesItsReference/*_planes: 1.84-1.89 s against 1.82-1.96 s at
+# -O2), while the tests that instantiate a traversal themselves run 0-20 % slower
+# (tripla_tests_bvh 21.5-22.4 s against 17.5-21.2 s, loaded 2-core guest). Header templates
+# a test instantiates itself (a traversal over a record) are compiled at -O1 in that test,
+# and the linker may keep that copy for the core's calls in the test binary too; with
+# -ffp-contract=off and no fast-math every level gives the same IEEE results, except where
+# GCC 12's -O3 SLP miscompile strikes (docs/numerics.md, fact 2), which -O1 avoids. The test
+# that guards against that miscompile compiles at -O3, where it can fail
+# (unit/math/CMakeLists.txt).
+add_compile_options($<$<CONFIG:Release,RelWithDebInfo>:-O1>)
 # Unity build: each test executable compiles as one translation unit (the float_bits test,
 # at its own -O3, alone), so GoogleTest, the core's headers and the templates the files share
 # are parsed and instantiated once per executable rather than once per file. Rebuilding the

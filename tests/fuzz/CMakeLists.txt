@@ -5,11 +5,11 @@
 if(NOT TRIPLA_FUZZ)
     return()
 endif()
-# 30 s: a run of the test suite's search, not a fuzzing round (those last 20 minutes and more,
-# README.md here). From the committed seeds alone, 30 s reach 98-99 % of the edges that 60 s
-# reach (gltf 5633 of 5736, exr_part 884 of 896, cli 3795 of 3824; tests/fuzz/README.md,
-# "CI"), for half of what was the sanitized suite's largest cost.
-set(TRIPLA_FUZZ_SECONDS 30 CACHE STRING "Length of each fuzz target's ctest run, in seconds")
+# 15 s: a run of the test suite's search, not a fuzzing round (those last 20 minutes and more,
+# README.md here). From the committed seeds alone, 15 s reach 95-98 % of the edges that 30 s
+# reach (gltf 7687 of 7820, exr_part 1055 of 1111, cli 2841 of 2927, exr 1547 of 1584;
+# tests/fuzz/README.md, "CI"); the four runs were a tenth of CI's time at 30 s each.
+set(TRIPLA_FUZZ_SECONDS 15 CACHE STRING "Length of each fuzz target's ctest run, in seconds")
 
 add_executable(tripla_fuzz_gltf ${PROJECT_SOURCE_DIR}/tests/unit/scene/fuzz_gltf.cpp
                                 ${PROJECT_SOURCE_DIR}/tests/unit/scene/lsan_suppressions.cpp)
