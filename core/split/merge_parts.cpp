@@ -57,6 +57,7 @@ void check_same_render(const PartInfo& a, const PartInfo& b) {
     differ("exposure", a.exposure, b.exposure);
     differ("instancing", a.instancing, b.instancing);
     differ("bvh quality", a.bvh_quality, b.bvh_quality);
+    differ("light pick", a.light_pick, b.light_pick);
 }
 
 /// Pixels whose R, G or B is not finite. tripla writes none (app/exposure_check.h), so such

@@ -114,6 +114,7 @@ RenderPart render_part(const RenderResult& r, const RenderProvenance& prov) {
     info.shading = prov.shading;
     info.instancing = prov.instancing;
     info.bvh_quality = prov.bvh_quality;
+    info.light_pick = prov.light_pick;
     char ev[64];
     std::snprintf(ev, sizeof ev, "%a", prov.exposure_ev);
     info.exposure = ev;
@@ -163,7 +164,8 @@ std::vector<ImageAttribute> part_metadata(const PartInfo& i) {
             {"tripla:shading", i.shading},
             {"tripla:exposure", i.exposure},
             {"tripla:instancing", i.instancing},
-            {"tripla:bvh_quality", i.bvh_quality}};
+            {"tripla:bvh_quality", i.bvh_quality},
+            {"tripla:light_pick", i.light_pick}};
 }
 
 void write_render_part(const std::filesystem::path& path, const RenderPart& part, bool overwrite) {
@@ -192,6 +194,7 @@ PartInfo part_info(const RenderPart& part) {
     i.exposure = get_optional_string(part, "tripla:exposure");
     i.instancing = get_optional_string(part, "tripla:instancing");
     i.bvh_quality = get_optional_string(part, "tripla:bvh_quality");
+    i.light_pick = get_optional_string(part, "tripla:light_pick");
     const std::string resolution = get_string(part, "tripla:resolution");
     if (std::sscanf(resolution.c_str(), "%u x %u", &i.width, &i.height) != 2)
         fail(part, "tripla:resolution \"" + resolution + "\" is not \"W x H\"");

@@ -18,12 +18,13 @@
 ///   tripla:max_depth, tripla:threads, tripla:load_ms, tripla:build_ms, tripla:render_ms
 ///   (floats), tripla:rays (string "camera,bounce,shadow", 64-bit counts), tripla:parts
 ///   (the number of renders merged into this image; 1 for a render), tripla:light_units,
-///   tripla:shading, tripla:exposure, tripla:instancing and tripla:bvh_quality (strings: the
+///   tripla:shading, tripla:exposure, tripla:instancing, tripla:bvh_quality and tripla:light_pick (strings: the
 ///   --light-units mode, the --shading convention, the --exposure EV as a hex float, the
 ///   --instancing mode: instances trace through transformed rays, copies through world-space
 ///   triangles, so the two round differently and their images differ; the --bvh-quality:
 ///   another tree visits triangles in another order, and of two triangles at exactly the
-///   same distance the one visited last is hit). In a merged image the
+///   same distance the one visited last is hit; the --light-pick: the same expected image with
+///   other noise, so parts of both would mix two renders). In a merged image the
 ///   times and rays are sums over its parts (their work) and threads the most any part had.
 /// Values only; thread safe.
 #include <cstdint>
@@ -54,6 +55,7 @@ struct RenderProvenance {
     double exposure_ev = 0;                   ///< --exposure (image/exposure.h)
     std::string instancing = "auto";          ///< --instancing auto|off (scene/instances.h)
     std::string bvh_quality = "fast";         ///< --bvh-quality fast|high (render_options.h)
+    std::string light_pick = "auto";          ///< --light-pick auto|alias|bvh (render/light_pick.h)
 };
 
 struct EnvironmentMap;
@@ -72,8 +74,9 @@ struct PartInfo {
     /// tripla:shading: glTF's or Cycles' BRDF and spot falloff; empty in older parts.
     std::string shading;
     /// tripla:instancing: "auto" or "off" (--instancing), tripla:bvh_quality: "fast" or
-    /// "high" (--bvh-quality); empty in older parts.
-    std::string instancing, bvh_quality;
+    /// "high" (--bvh-quality), tripla:light_pick: "auto", "alias" or "bvh" (--light-pick); empty
+    /// in older parts.
+    std::string instancing, bvh_quality, light_pick;
     std::uint32_t seed = 0, max_depth = 0;
     std::uint32_t width = 0, height = 0;  ///< the full image
     PixelRegion region;

@@ -303,7 +303,7 @@ RenderPart with_attribute(RenderPart part, const std::string& key, const std::st
 }
 }  // namespace
 
-TEST(MergeParts, RefusesOtherInstancingOrBvhQualityAndNonFiniteRadiance) {
+TEST(MergeParts, RefusesOtherInstancingBvhQualityOrLightPickAndNonFiniteRadiance) {
     const char* name = "cornell-box.gltf";
     RenderOptions o = whole(2);
     o.aovs = {};
@@ -311,10 +311,13 @@ TEST(MergeParts, RefusesOtherInstancingOrBvhQualityAndNonFiniteRadiance) {
     const RenderPart bottom = crop(name, o, {0, 17, 45, 34}, "bottom.exr");
     EXPECT_EQ(part_info(top).instancing, "auto");
     EXPECT_EQ(part_info(top).bvh_quality, "fast");
+    EXPECT_EQ(part_info(top).light_pick, "auto");
     expect_refused({top, with_attribute(bottom, "tripla:instancing", "off", "off.exr")},
                    {"off.exr", "instancing off differs from top.exr's auto"});
     expect_refused({top, with_attribute(bottom, "tripla:bvh_quality", "high", "high.exr")},
                    {"high.exr", "bvh quality high differs from top.exr's fast"});
+    expect_refused({top, with_attribute(bottom, "tripla:light_pick", "bvh", "bvh.exr")},
+                   {"bvh.exr", "light pick bvh differs from top.exr's auto"});
     RenderPart inf = bottom;
     inf.name = "inf.exr";
     inf.image.at(3, 2, inf.image.channel_index("G")) = INFINITY;
