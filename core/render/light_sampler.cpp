@@ -1,7 +1,10 @@
 #include "render/light_sampler.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "render/spot_falloff.h"
 #include "render/surface_attributes.h"
@@ -21,23 +24,131 @@ float range_window(float distance, float range) noexcept {
     return std::clamp(1.0f - r * r * r * r, 0.0f, 1.0f);
 }
 
+/// Two scene triangles that make one rectangle: corner + [0, 1] ex + [0, 1] ey, opposite =
+/// corner + ex + ey (the vertex of `second`).
+struct QuadPair {
+    std::uint32_t first = 0, second = 0;
+    Vec3f corner, ex, ey, opposite;
+    Vec3f corner_x, corner_y;  ///< the shared edge's vertices, corner + ex and corner + ey as stored
+};
+
+/// Whether triangles a and b share an edge (the same vertex positions) and form a
+/// rectangle facing the same way; fills q (corner: a's third vertex) if so. Rectangles to
+/// 1e-4 relative: the spherical rectangle's frame assumes right angles, and a file's
+/// rounding of its vertex positions is far below that.
+bool rectangle_of(const Triangle& a, const Triangle& b, QuadPair& q) noexcept {
+    const Vec3f va[3] = {a.v0, a.v1, a.v2}, vb[3] = {b.v0, b.v1, b.v2};
+    int shared_a[2], shared_b[2], n = 0;
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (va[i] == vb[j] && n < 2) {
+                shared_a[n] = i;
+                shared_b[n] = j;
+                ++n;
+            }
+    if (n != 2) return false;
+    const Vec3f corner = va[3 - shared_a[0] - shared_a[1]], opposite = vb[3 - shared_b[0] - shared_b[1]];
+    const Vec3f ex = va[shared_a[0]] - corner, ey = va[shared_a[1]] - corner;
+    const float lx = length(ex), ly = length(ey);
+    if (!(lx > 0.0f && ly > 0.0f)) return false;
+    const float tolerance = 1e-4f * std::max(lx, ly);
+    if (!(length(corner + ex + ey - opposite) <= tolerance)) return false;
+    if (!(std::abs(dot(ex, ey)) <= 1e-4f * lx * ly)) return false;
+    if (!(dot(cross(a.v1 - a.v0, a.v2 - a.v0), cross(b.v1 - b.v0, b.v2 - b.v0)) > 0.0f)) return false;
+    q.corner = corner;
+    q.ex = ex;
+    q.ey = ey;
+    q.opposite = opposite;
+    q.corner_x = va[shared_a[0]];
+    q.corner_y = va[shared_a[1]];
+    return true;
+}
+
+/// Emissive rectangles of two triangles: pairs of emissive triangles of one material
+/// without emission or clearcoat textures (a quad's emission must not depend on which
+/// triangle a point lies on), found through their shared edges, each triangle in one pair
+/// at most; in the order of Scene::emissive_triangles, so the result is deterministic.
+std::vector<QuadPair> find_quads(const Scene& scene) {
+    std::vector<QuadPair> quads;
+    std::map<std::array<float, 6>, std::uint32_t> open_edges;
+    std::vector<bool> paired(scene.triangles.size(), false);
+    for (std::uint32_t t : scene.emissive_triangles) {
+        const Material& m = scene.materials[scene.triangle_material[t]];
+        if (m.emissive_texture >= 0 || (m.has_clearcoat() && m.clearcoat_texture >= 0)) continue;
+        const Triangle& tri = scene.triangles[t];
+        const Vec3f v[3] = {tri.v0, tri.v1, tri.v2};
+        std::array<std::array<float, 6>, 3> keys;
+        for (int i = 0; i < 3; ++i) {
+            Vec3f p = v[i], q = v[(i + 1) % 3];
+            if (std::tie(q.x, q.y, q.z) < std::tie(p.x, p.y, p.z)) std::swap(p, q);
+            keys[static_cast<std::size_t>(i)] = {p.x, p.y, p.z, q.x, q.y, q.z};
+        }
+        for (const auto& key : keys) {
+            const auto it = open_edges.find(key);
+            if (it == open_edges.end()) continue;
+            const std::uint32_t other = it->second;
+            QuadPair q;
+            if (paired[other] || scene.triangle_material[other] != scene.triangle_material[t] ||
+                !rectangle_of(scene.triangles[other], tri, q))
+                continue;
+            q.first = other;
+            q.second = t;
+            quads.push_back(q);
+            paired[other] = paired[t] = true;
+            break;
+        }
+        if (!paired[t])
+            for (const auto& key : keys) open_edges.emplace(key, t);
+    }
+    return quads;
+}
+
 }  // namespace
 
 LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environment, LightPick pick)
     : scene_(scene) {
     std::vector<double> weights;
     entry_of_triangle_.assign(scene.triangles.size(), ~0u);
+    const std::vector<QuadPair> quads = kSampleQuads ? find_quads(scene) : std::vector<QuadPair>{};
+    std::vector<std::uint32_t> quad_of_triangle(scene.triangles.size(), ~0u);
+    for (std::uint32_t i = 0; i < quads.size(); ++i) quad_of_triangle[quads[i].first] = quad_of_triangle[quads[i].second] = i;
     for (std::uint32_t t : scene.emissive_triangles) {
+        if (entry_of_triangle_[t] != ~0u) continue;  // the second triangle of a quad
         const Triangle& tri = scene.triangles[t];
-        const float area = 0.5f * length(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
         const Material& m = scene.materials[scene.triangle_material[t]];
+        EmitterTriangle emitter;
+        const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        emitter.normal = normal;
+        emitter.spawn_normal = normalize(normal);
+        emitter.material = &m;
+        if (quad_of_triangle[t] != ~0u) {
+            const QuadPair& q = quads[quad_of_triangle[t]];
+            emitter.quad = true;
+            emitter.v0 = q.corner;
+            emitter.v1 = q.corner_x;
+            emitter.v2 = q.corner_y;
+            emitter.v3 = q.opposite;
+            emitter.ex = q.ex;
+            emitter.ey = q.ey;
+            emitter.area = length(cross(q.ex, q.ey));
+        } else {
+            emitter.v0 = tri.v0;
+            emitter.v1 = tri.v1;
+            emitter.v2 = tri.v2;
+            emitter.area = 0.5f * length(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        }
+        const float area = emitter.area;
         const double power = static_cast<double>(luminance_of(m.emissive) * area * kPi * (m.double_sided ? 2.0f : 1.0f));
         if (!(power > 0.0) || !std::isfinite(power)) continue;
         entry_of_triangle_[t] = static_cast<std::uint32_t>(entries_.size());
+        if (emitter.quad) {
+            const QuadPair& q = quads[quad_of_triangle[t]];
+            entry_of_triangle_[q.first == t ? q.second : q.first] = entry_of_triangle_[t];
+            ++quad_count_;
+        }
         entries_.push_back({Entry::Kind::triangle, t});
         area_.push_back(area);
-        const Vec3f normal = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
-        emitters_.push_back({tri.v0, tri.v1, tri.v2, normal, normalize(normal), area, &m, {}, 0.0f, false});
+        emitters_.push_back(emitter);
         weights.push_back(power);
     }
     const Vec3f diag = diagonal(scene.bounds);
@@ -75,10 +186,11 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
             // omega <= area / dmin^2 with dmin >= |p - centroid| - R (R: the farthest vertex
             // from the centroid); 1 % wider so that rounding cannot cull a triangle whose
             // computed solid angle reaches the minimum.
-            t.centroid = (t.v0 + t.v1 + t.v2) / 3.0f;
-            const float r = std::sqrt(std::max({dot(t.v0 - t.centroid, t.v0 - t.centroid),
-                                                dot(t.v1 - t.centroid, t.v1 - t.centroid),
-                                                dot(t.v2 - t.centroid, t.v2 - t.centroid)}));
+            t.centroid = t.quad ? 0.5f * (t.v1 + t.v2) : (t.v0 + t.v1 + t.v2) / 3.0f;
+            float r2 = std::max({dot(t.v0 - t.centroid, t.v0 - t.centroid), dot(t.v1 - t.centroid, t.v1 - t.centroid),
+                                 dot(t.v2 - t.centroid, t.v2 - t.centroid)});
+            if (t.quad) r2 = std::max(r2, dot(t.v3 - t.centroid, t.v3 - t.centroid));
+            const float r = std::sqrt(r2);
             float d = 1.01f * (r + std::sqrt(area_[i] / kMinSphericalSolidAngle));
             // Every vertex and the centroid lie between |p - centroid| - R and + R from p,
             // so beyond R (k + 1) / (k - 1), k^2 = kMinSphericalDistanceRatio2, the farthest is within
@@ -102,6 +214,7 @@ void LightSampler::build_light_bvh(std::span<const double> weights, LightPick pi
         if (e.kind == Entry::Kind::triangle) {
             const EmitterTriangle& t = emitters_[i];
             b.box = expand(expand(Bounds3f(t.v0), t.v1), t.v2);
+            if (t.quad) b.box = expand(b.box, t.v3);
             b.axis = t.spawn_normal;
             b.cos_theta_o = 1.0f;  // one normal
             b.cos_theta_e = 0.0f;  // emits into the hemisphere around it
@@ -188,6 +301,7 @@ float LightSampler::triangle_pick_pmf(std::uint32_t triangle, Vec3f p, Vec3f n) 
 // decides the strategy is the same bits in both: no caller's inlining can round it apart.
 [[gnu::noinline]] LightSampler::SphericalView LightSampler::spherical_view(const EmitterTriangle& tri,
                                                                          Vec3f p) const noexcept {
+    if (tri.quad) return quad_view(tri, p);
     SphericalView v;
     const Vec3f from_centroid = p - tri.centroid;
     const Vec3f to_a = tri.v0 - p, to_b = tri.v1 - p, to_c = tri.v2 - p;
@@ -222,10 +336,83 @@ BilinearWeights<float> cosine_weights(Vec3f a, Vec3f b, Vec3f c, Vec3f n) noexce
 
 bool has_normal(Vec3f n) noexcept { return n.x != 0.0f || n.y != 0.0f || n.z != 0.0f; }
 
+/// A quad's corner weights, in the order of the rectangle's (u, v) corners: v0 (0, 0),
+/// v1 (1, 0), v2 (0, 1), v3 (1, 1); floored as the triangle's.
+BilinearWeights<float> quad_cosine_weights(Vec3f a, Vec3f b, Vec3f c, Vec3f d, Vec3f n) noexcept {
+    return {std::max(0.01f, std::abs(dot(n, a))), std::max(0.01f, std::abs(dot(n, b))),
+            std::max(0.01f, std::abs(dot(n, c))), std::max(0.01f, std::abs(dot(n, d)))};
+}
+
 }  // namespace
+
+// The same rule as a triangle's: the distance ratio over the four corners and the centre,
+// then the solid angle between the bounds.
+LightSampler::SphericalView LightSampler::quad_view(const EmitterTriangle& tri, Vec3f p) const noexcept {
+    SphericalView v;
+    v.quad = true;
+    const Vec3f from_centroid = p - tri.centroid;
+    const Vec3f to_a = tri.v0 - p, to_b = tri.v1 - p, to_c = tri.v2 - p, to_d = tri.v3 - p;
+    const float a2 = dot(to_a, to_a), b2 = dot(to_b, to_b), c2 = dot(to_c, to_c), d2 = dot(to_d, to_d);
+    const float far2 = std::max({a2, b2, c2, d2});
+    const float near2 = std::min({a2, b2, c2, d2, dot(from_centroid, from_centroid)});
+    if (!(far2 > kMinSphericalDistanceRatio2 * near2)) return v;
+    v.rect = spherical_rectangle(p, tri.v0, tri.ex, tri.ey);
+    v.solid_angle = v.rect.solid_angle;
+    v.spherical = v.solid_angle >= kMinSphericalSolidAngle && v.solid_angle <= kMaxSphericalSolidAngle;
+    if (!v.spherical) return v;
+    v.a = to_a * (1.0f / std::sqrt(a2));
+    v.b = to_b * (1.0f / std::sqrt(b2));
+    v.c = to_c * (1.0f / std::sqrt(c2));
+    v.d = to_d * (1.0f / std::sqrt(d2));
+    return v;
+}
+
+SurfacePoint LightSampler::quad_point(const EmitterTriangle& tri, float u, float v) noexcept {
+    u = std::clamp(u, 0.0f, 1.0f);
+    v = std::clamp(v, 0.0f, 1.0f);
+    if (u + v <= 1.0f) return surface_point(tri.v0, tri.v1, tri.v2, u, v);
+    return surface_point(tri.v3, tri.v2, tri.v1, 1.0f - u, 1.0f - v);
+}
+
+bool LightSampler::sample_spherical_quad(std::uint32_t entry, float pmf, const SphericalView& view, Vec3f p,
+                                         Vec3f n, Vec2f u_point, LightSample& out) const noexcept {
+    const EmitterTriangle& tri = emitters_[entry];
+    SphericalUv<float> u{u_point.x, u_point.y};
+    float u_pdf = 1.0f;
+    if (has_normal(n)) {
+        const BilinearWeights<float> weights = quad_cosine_weights(view.a, view.b, view.c, view.d, n);
+        u = sample_bilinear(weights, u);
+        u_pdf = bilinear_pdf(weights, u);
+    }
+    const SphericalUv<float> local = sample_spherical_rectangle(view.rect, u);
+    const SphericalRectangle<float>& r = view.rect;
+    out.light_point = quad_point(tri, (local.x - r.x0) / (r.x1 - r.x0), (local.y - r.y0) / (r.y1 - r.y0));
+    out.point = out.light_point.p;
+    out.point_normal = tri.normal;
+    out.point_spawn_normal = tri.spawn_normal;
+    const Vec3f to = out.point - p;
+    const float d2 = dot(to, to);
+    if (!(d2 > 0.0f)) return false;
+    out.distance = std::sqrt(d2);
+    out.wi = to * (1.0f / out.distance);
+    const Material& m = *tri.material;
+    const float cos_light = dot(out.point_normal, -out.wi);
+    if (!m.double_sided && !(cos_light > 0.0f)) return false;
+    out.radiance = triangle_radiance(entry, m, 0.0f, 0.0f, out.point_normal, -out.wi);
+    out.pdf = pmf * (u_pdf / view.solid_angle);
+    out.delta = false;
+    return std::isfinite(out.pdf) && out.pdf > 0.0f;
+}
 
 float LightSampler::spherical_pdf(const SphericalView& view, Vec3f n, Vec3f wi) noexcept {
     if (!has_normal(n)) return 1.0f / view.solid_angle;
+    if (view.quad) {
+        // The point of the plane z = z0 along wi, in the rectangle's frame.
+        const SphericalRectangle<float>& r = view.rect;
+        const float t = r.z0 / dot(wi, r.z);
+        const SphericalUv<float> u = invert_spherical_rectangle_sample(r, t * dot(wi, r.x), t * dot(wi, r.y));
+        return bilinear_pdf(quad_cosine_weights(view.a, view.b, view.c, view.d, n), u) / view.solid_angle;
+    }
     const SphericalUv<float> u = invert_spherical_triangle_sample(view.a, view.b, view.c, view.solid_angle, wi);
     return bilinear_pdf(cosine_weights(view.a, view.b, view.c, n), u) / view.solid_angle;
 }
@@ -302,10 +489,12 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
         const EmitterTriangle& tri = emitters_[picked.entry];
         if (may_sample_by_solid_angle(tri, p)) {
             const SphericalView view = spherical_view(tri, p);
-            if (view.spherical) return sample_spherical(picked.entry, picked.pmf, view, p, n, u_point, out);
+            if (view.spherical)
+                return view.quad ? sample_spherical_quad(picked.entry, picked.pmf, view, p, n, u_point, out)
+                                 : sample_spherical(picked.entry, picked.pmf, view, p, n, u_point, out);
         }
-        const Vec2f b = sample_uniform_triangle(u_point);
-        out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
+        const Vec2f b = tri.quad ? u_point : sample_uniform_triangle(u_point);
+        out.light_point = tri.quad ? quad_point(tri, b.x, b.y) : surface_point(tri.v0, tri.v1, tri.v2, b.x, b.y);
         out.point = out.light_point.p;
         out.point_normal = tri.normal;
         out.point_spawn_normal = tri.spawn_normal;
@@ -319,6 +508,7 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
         if (!m.double_sided && !(cos_light > 0.0f)) return false;
         const float abs_cos = std::abs(cos_light);
         if (!(abs_cos > 0.0f)) return false;
+        // A quad's material has no emission texture: the barycentrics are not read.
         out.radiance = triangle_radiance(picked.entry, m, b.x, b.y, out.point_normal, -out.wi);
         // (pmf / area) * d2 / |cos|, in this order: pdf_triangle() repeats it.
         out.pdf = picked.pmf / tri.area * d2 / abs_cos;

@@ -25,6 +25,13 @@
 /// and the reference point only, so pdf_triangle() makes it again and returns the pdf of
 /// the strategy sample() used.
 ///
+/// Two emissive triangles of one untextured material that share an edge and form a
+/// rectangle are one light (a "quad"): picked once with the pair's power, sampled by area
+/// over both, or by solid angle as one spherical rectangle (sampling/spherical_rectangle.h,
+/// Urena et al. 2013, warped bilinearly toward the cosine at the receiver like a triangle),
+/// by the same rule as a triangle (its four corners and centre for the distances).
+/// pdf_triangle() for a point on either triangle returns the quad's pdf.
+///
 /// Units: PunctualLight::intensity is radiant intensity (W/sr, point and spot) or
 /// irradiance (W/m², directional) in the renderer's RGB units, converted from the file's
 /// candela or lux at load (scene/light_units.h). Spot cone and range attenuation follow the
@@ -43,6 +50,7 @@
 #include "render/light_pick.h"
 #include "render/surface.h"
 #include "sampling/alias_table.h"
+#include "sampling/spherical_rectangle.h"
 #include "scene/scene.h"
 
 namespace tripla {
@@ -96,6 +104,12 @@ public:
     /// area sample's instructions).
     static constexpr float kMinSphericalDistanceRatio2 = 3.0f;
 
+    /// Whether emissive rectangles made of two triangles are sampled as one light; measured,
+    /// docs/rendering.md ("Area lights").
+    static constexpr bool kSampleQuads = true;
+    /// How many lights are quads (two scene triangles each).
+    std::uint32_t quad_count() const noexcept { return quad_count_; }
+
     /// Whether sample() and pdf_triangle() use the solid angle strategy for this scene
     /// triangle seen from p (false for a triangle that is not a light).
     bool samples_by_solid_angle(std::uint32_t triangle, Vec3f p) const noexcept;
@@ -126,9 +140,13 @@ private:
     };
     /// What sampling an emissive triangle reads, gathered once per entry: its vertices, unit
     /// normal (computed as sample() did per call, so the values are the same bits), and
-    /// material.
+    /// material. A quad is the rectangle v0 + [0, 1] ex + [0, 1] ey, ex = v1 - v0,
+    /// ey = v2 - v0, v3 = its fourth corner; its two scene triangles are (v0, v1, v2) and
+    /// (v3, v2, v1).
     struct EmitterTriangle {
         Vec3f v0, v1, v2;
+        Vec3f v3, ex, ey;
+        bool quad = false;
         Vec3f normal;
         Vec3f spawn_normal;  ///< normalize(normal)
         float area = 0;
@@ -143,8 +161,11 @@ private:
     /// solid angle, and whether sample() samples it by solid angle there.
     struct SphericalView {
         Vec3f a, b, c;
+        Vec3f d;  ///< a quad: a, b, c, d toward v0, v1, v2, v3
+        SphericalRectangle<float> rect;  ///< a quad's
         float solid_angle = 0;
         bool spherical = false;
+        bool quad = false;
     };
     /// False when spherical_view would surely pick the area strategy: far away (the bound in
     /// the constructor) or behind a one-sided emitter, which then carries no light. One dot
@@ -176,7 +197,14 @@ private:
     /// pick()'s probability of entry `e` at (p, n).
     float pick_pmf(std::uint32_t e, Vec3f p, Vec3f n) const noexcept;
 
+    /// A quad's point at (u, v) of its rectangle, on the scene triangle that holds it.
+    static SurfacePoint quad_point(const EmitterTriangle& tri, float u, float v) noexcept;
+    SphericalView quad_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
+    bool sample_spherical_quad(std::uint32_t entry, float pmf, const SphericalView& view, Vec3f p, Vec3f n,
+                               Vec2f u_point, LightSample& out) const noexcept;
+
     const Scene& scene_;
+    std::uint32_t quad_count_ = 0;
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
