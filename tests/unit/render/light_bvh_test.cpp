@@ -310,12 +310,14 @@ std::uint32_t triangle_at(const Scene& s, Vec3f q) {
 
 TEST(LightSampler, AutomaticPickUsesTheBvhAboveTheLightCount) {
     Scene s = many_triangle_lights();
+    const std::vector<std::uint32_t> all = s.emissive_triangles;
     EXPECT_TRUE(LightSampler(s).uses_light_bvh());
     EXPECT_FALSE(LightSampler(s, nullptr, LightPick::alias_table).uses_light_bvh());
     s.emissive_triangles.resize(LightSampler::kLightBvhMinLights);
     EXPECT_FALSE(LightSampler(s).uses_light_bvh());
     EXPECT_TRUE(LightSampler(s, nullptr, LightPick::light_bvh).uses_light_bvh());
-    s.emissive_triangles.resize(LightSampler::kLightBvhMinLights + 1);
+    // (The next triangle of the list: a triangle listed twice is one light.)
+    s.emissive_triangles.assign(all.begin(), all.begin() + LightSampler::kLightBvhMinLights + 1);
     EXPECT_TRUE(LightSampler(s).uses_light_bvh());
 }
 
