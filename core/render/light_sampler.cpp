@@ -38,6 +38,11 @@ struct QuadPair {
 /// rounding of its vertex positions is far below that.
 bool rectangle_of(const Triangle& a, const Triangle& b, QuadPair& q) noexcept {
     const Vec3f va[3] = {a.v0, a.v1, a.v2}, vb[3] = {b.v0, b.v1, b.v2};
+    // A triangle with two equal vertices (degenerate in the file, or collapsed by float
+    // rounding far from the origin) is no half of a rectangle; rejecting it first also keeps
+    // the shared indices below distinct, so 3 - i - j names the third vertex.
+    const auto degenerate = [](const Vec3f (&v)[3]) { return v[0] == v[1] || v[1] == v[2] || v[0] == v[2]; };
+    if (degenerate(va) || degenerate(vb)) return false;
     int shared_a[2], shared_b[2], n = 0;
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)

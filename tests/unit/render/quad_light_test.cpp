@@ -63,6 +63,24 @@ TEST(QuadLight, TwoTrianglesOfARectangleAreOneLight) {
     EXPECT_EQ(LightSampler(quad_light(kSquare, true)).quad_count(), 0u);
 }
 
+// A degenerate emissive triangle (two equal vertices) that shares an edge with another is
+// no quad (an index past the vertex arrays before: AddressSanitizer reported it on a scene
+// moved 1e4 times its size away, where rounding collapses vertices).
+TEST(QuadLight, DegenerateTriangleSharingAnEdgeIsNoQuad) {
+    // (c00, c00, c11) shares the diagonal (c00, c11) with (c00, c10, c11), and c00 of the
+    // first matches two of its vertices; in either order, and with the equal vertices placed
+    // anywhere in the triangle.
+    const Vec3f c00 = kSquare.c00, c11 = kSquare.c11();
+    const Triangle degenerate[3] = {{c00, c00, c11}, {c11, c00, c00}, {c00, c11, c00}};
+    for (const Triangle& d : degenerate)
+        for (int order = 0; order < 2; ++order) {
+            Scene s = quad_light(kSquare);
+            s.triangles[1] = d;
+            if (order) std::swap(s.triangles[0], s.triangles[1]);
+            EXPECT_EQ(LightSampler(s).quad_count(), 0u) << order;
+        }
+}
+
 TEST(SphericalRectangle, SolidAngleIsTwoTrianglesAndInverseUndoesTheMap) {
     const Vec3d p{0.1, 0.2, 0.0};
     const Vec3d s{-1, -0.5, 1.3}, ex{1.7, 0, 0.4}, ey{0, 1.1, 0};
