@@ -391,7 +391,17 @@ bool LightSampler::sample_spherical_quad(std::uint32_t entry, float pmf, const S
     }
     const SphericalUv<float> local = sample_spherical_rectangle(view.rect, u);
     const SphericalRectangle<float>& r = view.rect;
-    out.light_point = quad_point(tri, (local.x - r.x0) / (r.x1 - r.x0), (local.y - r.y0) / (r.y1 - r.y0));
+    // A quad's material has no emission texture: the barycentrics are not read.
+    return finish_spherical_sample(
+        entry, quad_point(tri, (local.x - r.x0) / (r.x1 - r.x0), (local.y - r.y0) / (r.y1 - r.y0)), 0.0f, 0.0f,
+        pmf, u_pdf, view.solid_angle, p, out);
+}
+
+bool LightSampler::finish_spherical_sample(std::uint32_t entry, const SurfacePoint& point, float b1, float b2,
+                                           float pmf, float u_pdf, float solid_angle, Vec3f p,
+                                           LightSample& out) const noexcept {
+    const EmitterTriangle& tri = emitters_[entry];
+    out.light_point = point;
     out.point = out.light_point.p;
     out.point_normal = tri.normal;
     out.point_spawn_normal = tri.spawn_normal;
@@ -403,8 +413,8 @@ bool LightSampler::sample_spherical_quad(std::uint32_t entry, float pmf, const S
     const Material& m = *tri.material;
     const float cos_light = dot(out.point_normal, -out.wi);
     if (!m.double_sided && !(cos_light > 0.0f)) return false;
-    out.radiance = triangle_radiance(entry, m, 0.0f, 0.0f, out.point_normal, -out.wi);
-    out.pdf = pmf * (u_pdf / view.solid_angle);
+    out.radiance = triangle_radiance(entry, m, b1, b2, out.point_normal, -out.wi);
+    out.pdf = pmf * (u_pdf / solid_angle);
     out.delta = false;
     return std::isfinite(out.pdf) && out.pdf > 0.0f;
 }
@@ -467,22 +477,8 @@ bool LightSampler::sample_spherical(std::uint32_t entry, float pmf, const Spheri
         b1 /= sum;
         b2 = 1.0f - b1;
     }
-    out.light_point = surface_point(tri.v0, tri.v1, tri.v2, b1, b2);
-    out.point = out.light_point.p;
-    out.point_normal = tri.normal;
-    out.point_spawn_normal = tri.spawn_normal;
-    const Vec3f to = out.point - p;
-    const float d2 = dot(to, to);
-    if (!(d2 > 0.0f)) return false;
-    out.distance = std::sqrt(d2);
-    out.wi = to * (1.0f / out.distance);
-    const Material& m = *tri.material;
-    const float cos_light = dot(out.point_normal, -out.wi);
-    if (!m.double_sided && !(cos_light > 0.0f)) return false;
-    out.radiance = triangle_radiance(entry, m, b1, b2, out.point_normal, -out.wi);
-    out.pdf = pmf * (u_pdf / view.solid_angle);
-    out.delta = false;
-    return std::isfinite(out.pdf) && out.pdf > 0.0f;
+    return finish_spherical_sample(entry, surface_point(tri.v0, tri.v1, tri.v2, b1, b2), b1, b2, pmf, u_pdf,
+                                   view.solid_angle, p, out);
 }
 
 bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {

@@ -202,6 +202,10 @@ private:
     SphericalView quad_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
     bool sample_spherical_quad(std::uint32_t entry, float pmf, const SphericalView& view, Vec3f p, Vec3f n,
                                Vec2f u_point, LightSample& out) const noexcept;
+    /// The rest of a solid-angle sample once its point on the emitter is chosen: direction,
+    /// distance, the emitter's side, radiance, and pdf = pmf x (u_pdf / solid_angle).
+    bool finish_spherical_sample(std::uint32_t entry, const SurfacePoint& point, float b1, float b2, float pmf,
+                                 float u_pdf, float solid_angle, Vec3f p, LightSample& out) const noexcept;
 
     const Scene& scene_;
     std::uint32_t quad_count_ = 0;
