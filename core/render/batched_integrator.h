@@ -26,6 +26,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "geom/spawn.h"
+#include "geom/spawn_lanes.h"
 #include "math/frame.h"
 #include "render/accel.h"
 #include "render/camera_rays.h"
@@ -42,6 +44,7 @@
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "render/trace_batch.h"
+#include "sampling/sobol_lanes.h"
 #include "shading/bsdf_gltf.h"
 
 namespace tripla {
@@ -216,7 +219,11 @@ private:
 
     /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
     /// each stage runs over the lanes still active. The per-path loop's body from the hit on,
-    /// stage for stage (render/integrator.h).
+    /// stage for stage (render/integrator.h). The sampler's draws are made for the 8 lanes at
+    /// once (sampling/sobol_lanes.h); the frame transform, the geometry test, the throughput,
+    /// Russian roulette and the spawned origin of the last stage run on rows of 8 floats
+    /// (lane_frame_to_world, geom/spawn_lanes.h), each lane with the scalar code's
+    /// operations in its order.
     template <class Timer>
     void shade_group(PathStream& stream, const std::uint32_t* index, int count, bool aovs, PathCounters& counters,
                      Timer& timer) const {
@@ -224,7 +231,9 @@ private:
         ShadingFrame sf[lanes];
         Vec3f wo_local[lanes];
         Spectrum reflectance[lanes];
-        bool active[lanes];
+        PathState* path[lanes];
+        SobolSampler* samplers[lanes] = {};
+        unsigned active = 0;  // bit l: lane l's path goes on past the depth limit
         StreamCounters& sc = stream.counters;
 
         // Surface data, emission, the depth limit.
@@ -233,6 +242,7 @@ private:
         for (int l = 0; l < count; ++l) {
             const std::uint32_t i = index[l];
             PathState& p = stream.slots[stream.live[i]];
+            path[l] = &p;
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
             sh[l] = make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]);
@@ -258,29 +268,33 @@ private:
                     p.L += p.throughput * emitted * power_heuristic(p.prev_bsdf_pdf, light_pdf);
                 }
             }
-            active[l] = ++p.depth <= options_.max_depth;
-            if (!active[l]) {
+            if (++p.depth > options_.max_depth) {
                 stream.ended[i] = 1;
                 continue;
             }
+            active |= 1u << l;
+            samplers[l] = &p.sampler;
             wo_local[l] = sf[l].frame.to_local(wo);
         }
-        int live = 0;
-        for (int l = 0; l < count; ++l) live += active[l];
-        if (live == 0) return;
+        if (active == 0) return;
+        const int live = std::popcount(active);
 
-        // Next-event estimation: one light sample per lane, its shadow ray queued.
+        // Next-event estimation: one light sample per lane, its shadow ray queued. Both draws
+        // are made whether or not there are lights (the sampler's dimensions).
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(live);
+        float u_select[2][lanes], u_point[2][lanes];
+        timer.sample([&] {
+            draw_lanes(samplers, active, u_select);
+            draw_lanes(samplers, active, u_point);
+        });
         for (int l = 0; l < count; ++l) {
-            if (!active[l]) continue;
-            const std::uint32_t i = index[l];
-            PathState& p = stream.slots[stream.live[i]];
-            // Both draws are made whether or not there are lights (the sampler's dimensions).
-            const Vec2f u_select = timer.sample([&] { return p.sampler.get_2d(); });
-            const Vec2f u_point = timer.sample([&] { return p.sampler.get_2d(); });
+            if (!(active >> l & 1u)) continue;
+            PathState& p = *path[l];
             LightSample ls;
-            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, u_select, u_point, ls)) continue;
+            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, {u_select[0][l], u_select[1][l]},
+                                                   {u_point[0][l], u_point[1][l]}, ls))
+                continue;
             const Vec3f wi_local = sf[l].frame.to_local(ls.wi);
             if (!reflects_above_geometry(sf[l], ls.wi)) continue;
             const B bsdf(reflectance[l]);
@@ -288,7 +302,7 @@ private:
             if (is_black(f)) continue;
             ++counters.shadow_rays;
             PendingShadow& pending = stream.shadows[stream.shadow_count];
-            pending.slot = stream.live[i];
+            pending.slot = stream.live[index[l]];
             if (ls.delta) {
                 pending.contribution = p.throughput * f * ls.radiance / ls.pdf;
             } else {
@@ -298,40 +312,113 @@ private:
             stream.shadow_rays[stream.shadow_count++] = shadow_ray(sh[l], ls);
         }
 
-        // The BSDF sample, the throughput, Russian roulette and the next ray.
+        // The BSDF sample, the throughput, Russian roulette and the next ray. LambertBsdf
+        // reads two of the BSDF draw's three components (the lobe choice is unused), so two
+        // are made; the draw is one pattern either way.
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(live);
+        float u_bsdf[2][lanes];
+        timer.sample([&] { draw_lanes(samplers, active, u_bsdf); });
+        // Rows of 8 lanes; idle lanes hold zeros and their results are not read.
+        Vec3Lanes wi_local{}, frame_x{}, frame_y{}, frame_z{}, ng{}, point{}, error{}, spawn_n{};
+        alignas(32) float bsdf_pdf[lanes] = {};
+        unsigned going = 0;  // lanes whose BSDF sample continues the path
         for (int l = 0; l < count; ++l) {
-            if (!active[l]) continue;
-            const std::uint32_t i = index[l];
-            PathState& p = stream.slots[stream.live[i]];
-            const Vec3f u = timer.sample([&] { return p.sampler.get_3d(); });
+            if (!(active >> l & 1u)) continue;
             const B bsdf(reflectance[l]);
-            const BsdfSample bs = bsdf.sample(wo_local[l], {u.x, u.y}, u.z);
+            const BsdfSample bs = bsdf.sample(wo_local[l], {u_bsdf[0][l], u_bsdf[1][l]}, 0.0f);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) {
-                stream.ended[i] = 1;
+                stream.ended[index[l]] = 1;
                 continue;
             }
-            const Vec3f wi = sf[l].frame.to_world(bs.wi);
-            if (!reflects_above_geometry(sf[l], wi)) {
-                stream.ended[i] = 1;
+            going |= 1u << l;
+            put_lane(wi_local, l, bs.wi);
+            bsdf_pdf[l] = bs.pdf;
+            put_lane(frame_x, l, sf[l].frame.x);
+            put_lane(frame_y, l, sf[l].frame.y);
+            put_lane(frame_z, l, sf[l].frame.z);
+            put_lane(ng, l, sf[l].ng);
+            put_lane(point, l, sh[l].point.p);
+            put_lane(error, l, sh[l].point.error);
+            put_lane(spawn_n, l, sh[l].spawn_normal);
+        }
+        Vec3Lanes wi;
+        lane_frame_to_world(frame_x, frame_y, frame_z, wi_local, wi);
+        // reflects_above_geometry: dot(wi, ng) > 0.
+        alignas(32) float wi_ng[lanes];
+        for (int l = 0; l < lanes; ++l) wi_ng[l] = wi.x[l] * ng.x[l] + wi.y[l] * ng.y[l] + wi.z[l] * ng.z[l];
+        // The throughput (LambertBsdf's weight is its reflectance) and the survival
+        // probability of Russian roulette, on rows.
+        Vec3Lanes throughput{};
+        alignas(32) float survive[lanes];
+        unsigned roulette = 0;  // lanes that draw for Russian roulette
+        for (int l = 0; l < count; ++l) {
+            if (!(going >> l & 1u)) continue;
+            if (!(wi_ng[l] > 0.0f)) {
+                going &= ~(1u << l);
+                stream.ended[index[l]] = 1;
                 continue;
             }
-            p.throughput *= bs.weight;
-            p.prev_bsdf_pdf = bs.pdf;
-            p.prev_delta = bs.is_delta;
+            const Spectrum t = path[l]->throughput;
+            throughput.x[l] = t.r;
+            throughput.y[l] = t.g;
+            throughput.z[l] = t.b;
+            wi_local.x[l] = reflectance[l].r;  // the weight, in the row free now
+            wi_local.y[l] = reflectance[l].g;
+            wi_local.z[l] = reflectance[l].b;
+            if (path[l]->depth >= 3) roulette |= 1u << l;
+        }
+        for (int l = 0; l < lanes; ++l) {
+            throughput.x[l] *= wi_local.x[l];
+            throughput.y[l] *= wi_local.y[l];
+            throughput.z[l] *= wi_local.z[l];
+            // std::min(1, std::max(0.05, max_component(t))), as the per-path loop writes it.
+            const float m0 = throughput.x[l] > throughput.y[l] ? throughput.x[l] : throughput.y[l];
+            const float m = m0 > throughput.z[l] ? m0 : throughput.z[l];
+            // std::max(a, b) is (a < b) ? b : a, std::min(a, b) is (b < a) ? b : a.
+            const float at_least = 0.05f < m ? m : 0.05f;
+            survive[l] = at_least < 1.0f ? at_least : 1.0f;
+        }
+        float u_roulette[1][lanes];
+        if (roulette) timer.sample([&] { draw_lanes(samplers, roulette, u_roulette); });
+        Vec3Lanes origin;
+        offset_ray_origins_normalized(point, error, spawn_n, wi, origin);
+        for (int l = 0; l < count; ++l) {
+            if (!(going >> l & 1u)) continue;
+            const std::uint32_t i = index[l];
+            PathState& p = *path[l];
+            Spectrum t{throughput.x[l], throughput.y[l], throughput.z[l]};
+            p.prev_bsdf_pdf = bsdf_pdf[l];
+            p.prev_delta = false;  // LambertBsdf samples are never delta
             p.prev_p = sh[l].point.p;
             p.prev_n = sf[l].frame.z;
-            if (p.depth >= 3) {
-                const float survive = std::min(1.0f, std::max(0.05f, max_component(p.throughput)));
-                if (timer.sample([&] { return p.sampler.get_1d(); }) >= survive) {
+            if (roulette >> l & 1u) {
+                if (u_roulette[0][l] >= survive[l]) {
                     stream.ended[i] = 1;
+                    p.throughput = t;
                     continue;
                 }
-                p.throughput = p.throughput / survive;
+                t = t / survive[l];
             }
-            stream.rays[i] = Ray{offset_ray_origin_normalized(sh[l].point, sh[l].spawn_normal, wi), 0.0f, wi, INFINITY};
+            p.throughput = t;
+            stream.rays[i] = Ray{{origin.x[l], origin.y[l], origin.z[l]}, 0.0f, {wi.x[l], wi.y[l], wi.z[l]}, INFINITY};
             ++counters.bounce_rays;
+        }
+    }
+
+    static void put_lane(Vec3Lanes& rows, int l, Vec3f v) noexcept {
+        rows.x[l] = v.x;
+        rows.y[l] = v.y;
+        rows.z[l] = v.z;
+    }
+
+    /// Frame::to_world on rows: w.x * x + w.y * y + w.z * z, per axis in that order.
+    static void lane_frame_to_world(const Vec3Lanes& x, const Vec3Lanes& y, const Vec3Lanes& z, const Vec3Lanes& w,
+                                    Vec3Lanes& out) noexcept {
+        for (int l = 0; l < lanes; ++l) {
+            out.x[l] = w.x[l] * x.x[l] + w.y[l] * y.x[l] + w.z[l] * z.x[l];
+            out.y[l] = w.x[l] * x.y[l] + w.y[l] * y.y[l] + w.z[l] * z.y[l];
+            out.z[l] = w.x[l] * x.z[l] + w.y[l] * y.z[l] + w.z[l] * z.z[l];
         }
     }
 

@@ -282,6 +282,19 @@ public:
     /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
     std::uint32_t patterns_used() const noexcept { return pattern_; }
 
+    /// For drawing several samplers' patterns in one pass (sampling/sobol_lanes.h): the
+    /// sample index, bit-reversed, and the next draw taken, its pattern's four seed words
+    /// {shuffle, component 0, 1, 2} returned (in the cache, or made into `scratch` and
+    /// memoised as seeds_of does). The draw's value is then the lane's of draw_lanes.
+    std::uint32_t sample_index_reversed() const noexcept { return sample_index_reversed_; }
+    [[gnu::always_inline]] const std::uint32_t* take_pattern_seed_words(std::uint32_t* scratch) noexcept {
+        const std::uint32_t k = pattern_++;
+        if (cache_ && k < cache_->filled_) return &cache_->words_[4 * k];
+        const Seeds s = seeds_of(k);
+        std::memcpy(scratch, &s, sizeof s);
+        return scratch;
+    }
+
 private:
     using Seeds = SobolSeedCache::Seeds;
     static_assert(sizeof(Seeds) == 16 && sizeof(detail::SobolSeedPair) == 2 * sizeof(Seeds));
@@ -348,9 +361,10 @@ private:
     std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
     std::uint32_t pattern_ = 0;
     SobolSeedCache* cache_;
-    /// Components 0-3 of patterns block_first_ and block_first_ + 1. Initially none: 2 puts
-    /// pattern 0 outside the block (0 - 2 wraps to 2^32 - 2).
-    std::uint32_t block_first_ = 2;
+    /// Components 0-3 of patterns block_first_ and block_first_ + 1. Initially none: 2^32 - 2
+    /// puts every pattern below it outside the block (k - block_first_ wraps to k + 2), also
+    /// the patterns a sampler reaches by take_pattern_seed_words without filling the block.
+    std::uint32_t block_first_ = 0xfffffffeu;
     alignas(32) float block_[8];
 };
 

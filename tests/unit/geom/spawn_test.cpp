@@ -2,6 +2,7 @@
 // surface they leave, for every record, near and far from the origin, in all directions
 // including grazing ones.
 #include "geom/spawn.h"
+#include "geom/spawn_lanes.h"
 
 #include <gtest/gtest.h>
 
@@ -151,6 +152,72 @@ TEST(StepAwayFromSurface, EqualsNextFloatUpAndDown) {
                 ++cases;
             }
     EXPECT_EQ(cases, 16 * 7 * 3);
+}
+
+// The 8-lane origin (geom/spawn_lanes.h) against the scalar one lane by lane: random points,
+// error bounds, normals and directions on both sides, with points on the axes (zero error,
+// the floor term), at both zeros and at the largest floats, and lanes whose every input is
+// zero (an idle lane of a shading group).
+TEST(SpawnLanes, EqualsTheScalarOriginInEveryLane) {
+    const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+    const float specials[] = {0.0f, -0.0f, 1.0f, -3.0f, 1e30f, -std::numeric_limits<float>::max(), 1e-38f};
+    int lanes = 0, below = 0;
+    for (std::uint32_t i = 0; i < 4000; ++i) {
+        const auto f = [i](std::uint32_t k) {
+            return static_cast<float>(static_cast<std::int32_t>((i * 2654435761u + k * 40503u) % 2001u) - 1000) / 97.0f;
+        };
+        Vec3Lanes p, error, n, w, out;
+        SurfacePoint sp[8];
+        Vec3f nl[8], wl[8];
+        for (int l = 0; l < 8; ++l) {
+            const std::uint32_t k = 13u * static_cast<std::uint32_t>(l);
+            sp[l] = {{f(k + 1) * 100.0f, f(k + 2), f(k + 3) * 0.01f}, {f(k + 4) * 1e-6f, 0.0f, std::abs(f(k + 5)) * 1e-7f}};
+            if ((i + static_cast<std::uint32_t>(l)) % 5 == 0) {  // on an axis plane, zero error
+                sp[l].p[static_cast<int>(i % 3)] = specials[(i / 3 + static_cast<std::uint32_t>(l)) % 7];
+                sp[l].error = {};
+            }
+            nl[l] = normalize(Vec3f{f(k + 6), f(k + 7), f(k + 8) + 0.5f});
+            wl[l] = {f(k + 9), f(k + 10), f(k + 11)};
+            if (l == 7 && i % 4 == 0) sp[l] = {}, nl[l] = {}, wl[l] = {};  // an idle lane
+            p.x[l] = sp[l].p.x, p.y[l] = sp[l].p.y, p.z[l] = sp[l].p.z;
+            error.x[l] = sp[l].error.x, error.y[l] = sp[l].error.y, error.z[l] = sp[l].error.z;
+            n.x[l] = nl[l].x, n.y[l] = nl[l].y, n.z[l] = nl[l].z;
+            w.x[l] = wl[l].x, w.y[l] = wl[l].y, w.z[l] = wl[l].z;
+        }
+        offset_ray_origins_normalized(p, error, n, w, out);
+        for (int l = 0; l < 8; ++l) {
+            const Vec3f want = offset_ray_origin_normalized(sp[l], nl[l], wl[l]);
+            ASSERT_EQ(bits(out.x[l]), bits(want.x)) << i << " lane " << l;
+            ASSERT_EQ(bits(out.y[l]), bits(want.y)) << i << " lane " << l;
+            ASSERT_EQ(bits(out.z[l]), bits(want.z)) << i << " lane " << l;
+            below += dot(wl[l], nl[l]) < 0.0f ? 1 : 0;
+            ++lanes;
+        }
+    }
+    EXPECT_GT(below, lanes / 4);
+}
+
+// The 8-lane rounding step against the 4-lane one on the special values of the test above.
+TEST(SpawnLanes, StepAwayEqualsTheFourLaneStep) {
+    const float values[] = {0.0f, -0.0f, 1.0f, -1.0f, 0x1p-149f, -0x1p-149f, 0x1p-126f, -0x1p-126f,
+                            std::numeric_limits<float>::max(), -std::numeric_limits<float>::max(), inf, -inf,
+                            std::numeric_limits<float>::quiet_NaN(), 3.5e-20f, -123456.7f, 8388608.0f};
+    const float aways[] = {1.0f, -1.0f, 0.0f, -0.0f, 1e-30f, -inf, std::numeric_limits<float>::quiet_NaN()};
+    const auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+    int cases = 0;
+    for (const float away : aways) {
+        for (int start = 0; start < 16; start += 8) {
+            alignas(32) float v[8], a[8], r[8];
+            for (int l = 0; l < 8; ++l) v[l] = values[start + l], a[l] = l % 2 ? away : -away;
+            _mm256_store_ps(r, detail::step_away_from_surface_x8(_mm256_load_ps(v), _mm256_load_ps(a)));
+            for (int l = 0; l < 8; ++l) {
+                const Vec3f want = step_away_from_surface({v[l], 0.0f, 0.0f}, {a[l], 0.0f, 0.0f});
+                ASSERT_EQ(bits(r[l]), bits(want.x)) << "p " << v[l] << " away " << a[l];
+                ++cases;
+            }
+        }
+    }
+    EXPECT_EQ(cases, 7 * 16);
 }
 
 }  // namespace

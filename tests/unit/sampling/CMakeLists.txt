@@ -1,5 +1,6 @@
 tripla_add_tests(tripla_tests_sampling LABEL quick TIMEOUT 60 SOURCES
     sampler_test.cpp
+    sobol_lanes_test.cpp
     warp_test.cpp
     alias_table_test.cpp
     distribution_2d_test.cpp

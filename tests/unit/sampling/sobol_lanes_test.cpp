@@ -1,0 +1,114 @@
+// draw_lanes (sampling/sobol_lanes.h) against eight scalar samplers: each lane's draw is the
+// one its own sampler's get_1d / get_2d / get_3d makes, bit for bit, for many (pixel, sample)
+// pairs and dimensions, with and without seed caches, lanes at different dimensions, and
+// lanes that draw nothing.
+#include "sampling/sobol_lanes.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace tripla {
+namespace {
+
+std::uint32_t bits(float v) { return std::bit_cast<std::uint32_t>(v); }
+
+// A group of 8 paths as the batched integrator has them: lane l samples pixel `pixel[l]`,
+// sample `sample[l]`; the lane samplers and their scalar twins share no cache, so a cache
+// bug shows as a difference. Returns the number of lane draws compared.
+int compare_group(std::uint32_t trial, bool caches) {
+    std::vector<std::unique_ptr<SobolSeedCache>> lane_caches, twin_caches;
+    std::vector<SobolSampler> lane, twin;
+    for (int l = 0; l < 8; ++l) {
+        // Pairs of lanes share a pixel (several samples of a pixel are in flight at once).
+        const std::uint64_t pixel = detail::mix32(trial * 4u + static_cast<std::uint32_t>(l / 2)) % 70000u;
+        const std::uint32_t sample = trial < 64 ? trial + static_cast<std::uint32_t>(l) : detail::mix32(~trial + l);
+        lane_caches.push_back(std::make_unique<SobolSeedCache>());
+        twin_caches.push_back(std::make_unique<SobolSeedCache>());
+        lane.emplace_back(pixel, sample, 7u, caches ? lane_caches.back().get() : nullptr);
+        twin.emplace_back(pixel, sample, 7u, caches ? twin_caches.back().get() : nullptr);
+    }
+    SobolSampler* samplers[8];
+    for (int l = 0; l < 8; ++l) samplers[l] = &lane[static_cast<std::size_t>(l)];
+    // Lanes start at different dimensions (paths of different depths).
+    for (int l = 0; l < 8; ++l)
+        for (std::uint32_t k = 0; k < (trial + static_cast<std::uint32_t>(l)) % 5; ++k) {
+            lane[static_cast<std::size_t>(l)].get_1d();
+            twin[static_cast<std::size_t>(l)].get_1d();
+        }
+    int compared = 0;
+    for (std::uint32_t draw = 0; draw < 40; ++draw) {
+        const unsigned active = (detail::mix32(trial * 977u + draw) | (draw % 3 == 0 ? 0xffu : 0u)) & 0xffu;
+        float one[1][8], two[2][8], three[3][8];
+        const int components = static_cast<int>(draw % 3) + 1;
+        if (components == 1) draw_lanes(samplers, active, one);
+        if (components == 2) draw_lanes(samplers, active, two);
+        if (components == 3) draw_lanes(samplers, active, three);
+        for (int l = 0; l < 8; ++l) {
+            SobolSampler& t = twin[static_cast<std::size_t>(l)];
+            if (!(active >> l & 1u)) {
+                EXPECT_EQ(lane[static_cast<std::size_t>(l)].patterns_used(), t.patterns_used());
+                continue;
+            }
+            if (components == 1) {
+                EXPECT_EQ(bits(one[0][l]), bits(t.get_1d())) << trial << " draw " << draw << " lane " << l;
+            } else if (components == 2) {
+                const Vec2f v = t.get_2d();
+                EXPECT_EQ(bits(two[0][l]), bits(v.x)) << trial << " draw " << draw << " lane " << l;
+                EXPECT_EQ(bits(two[1][l]), bits(v.y)) << trial << " draw " << draw << " lane " << l;
+            } else {
+                const Vec3f v = t.get_3d();
+                EXPECT_EQ(bits(three[0][l]), bits(v.x)) << trial << " draw " << draw << " lane " << l;
+                EXPECT_EQ(bits(three[1][l]), bits(v.y)) << trial << " draw " << draw << " lane " << l;
+                EXPECT_EQ(bits(three[2][l]), bits(v.z)) << trial << " draw " << draw << " lane " << l;
+            }
+            EXPECT_EQ(lane[static_cast<std::size_t>(l)].patterns_used(), t.patterns_used());
+            ++compared;
+        }
+        // Now and then a scalar draw between lane draws, as the camera's jitter is.
+        if (draw % 7 == 3) {
+            for (int l = 0; l < 8; ++l) {
+                EXPECT_EQ(bits(lane[static_cast<std::size_t>(l)].get_1d()), bits(twin[static_cast<std::size_t>(l)].get_1d()));
+            }
+        }
+    }
+    return compared;
+}
+
+TEST(SobolLanes, DrawsEqualEightScalarSamplers) {
+    int compared = 0;
+    for (std::uint32_t trial = 0; trial < 300; ++trial) compared += compare_group(trial, trial % 2 == 0);
+    EXPECT_GT(compared, 300 * 40 * 4);  // about 5 of 8 lanes draw on average
+}
+
+// Samples of one pixel one after another through one cache each side, as the stream's
+// per-pixel caches are used: the later samples read the seeds the first one memoised, and
+// draws beyond the cache's capacity are hashed.
+TEST(SobolLanes, SharedCacheAcrossSamplesAndPastItsCapacity) {
+    SobolSeedCache lane_cache, twin_cache;
+    for (std::uint32_t sample = 0; sample < 6; ++sample) {
+        std::vector<SobolSampler> lane, twin;
+        for (int l = 0; l < 8; ++l) {
+            lane.emplace_back(1234u, sample * 8u + static_cast<std::uint32_t>(l), 3u, &lane_cache);
+            twin.emplace_back(1234u, sample * 8u + static_cast<std::uint32_t>(l), 3u, &twin_cache);
+        }
+        SobolSampler* samplers[8];
+        for (int l = 0; l < 8; ++l) samplers[l] = &lane[static_cast<std::size_t>(l)];
+        const std::uint32_t draws = sample == 5 ? SobolSeedCache::capacity + 20 : 30;
+        for (std::uint32_t d = 0; d < draws; ++d) {
+            float v[2][8];
+            draw_lanes(samplers, 0xffu, v);
+            for (int l = 0; l < 8; ++l) {
+                const Vec2f t = twin[static_cast<std::size_t>(l)].get_2d();
+                ASSERT_EQ(bits(v[0][l]), bits(t.x)) << "sample " << sample << " draw " << d << " lane " << l;
+                ASSERT_EQ(bits(v[1][l]), bits(t.y)) << "sample " << sample << " draw " << d << " lane " << l;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace tripla
