@@ -21,6 +21,7 @@
 #include "bvh/bvh_stats.h"
 #include "bvh/collapse_wide.h"
 #include "bvh/traverse_instances.h"
+#include "bvh/traverse_stream.h"
 #include "bvh/traverse_wide.h"
 #include "geom/triangle.h"
 #include "io/elapsed.h"
@@ -111,6 +112,18 @@ public:
             TraversalCounters c;
             return trace_wide<R, width, Query::Any, Stats::Off>(proto.wide, proto.leaves, to_object(inst, ray, t), h, c);
         });
+    }
+
+    /// blocked[i] = occluded(rays[i]) for a batch of rays (render/trace_batch.h): a scene
+    /// without instances traces the batch with the stream kernel of 8-ray packets
+    /// (bvh/traverse_stream.h, the same hit/miss as the one-ray query ray by ray), one with
+    /// instances ray by ray.
+    void occluded_batch(std::span<const Ray> rays, std::span<std::uint8_t> blocked) const {
+        if (top_.empty()) {
+            occluded_stream<R, StreamKernel::packet>(world_.wide, world_.leaves, rays, blocked);
+            return;
+        }
+        for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = occluded(rays[i]) ? 1 : 0;
     }
 
     const AccelReport& report() const noexcept { return report_; }

@@ -106,7 +106,9 @@ public:
             y = y0 + p / tile_width;
         };
         for (;;) {
-            // Refill: the tile's next (pixel, sample)s, as far as the ring has room.
+            // Refill: the tile's next (pixel, sample)s, as far as the ring has room; their
+            // camera jitters drawn 8 lanes at a time.
+            const std::size_t first_new = stream.live.size();
             while (!stream.free_slots.empty() && next < total && next - committed < ring_size) {
                 std::uint32_t x, y, s;
                 pixel_of(next, x, y, s);
@@ -116,10 +118,21 @@ public:
                 p.restart(next, SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
                                              &stream.seed_caches[next / sample_count].cache));
                 ++next;
-                const Vec2f jitter = timer.sample([&] { return p.sampler.get_2d(); });
-                stream.rays.push_back(camera.generate(x, y, jitter.x, jitter.y));
                 stream.live.push_back(slot);
                 ++counters.camera_rays;
+            }
+            stream.rays.resize(stream.live.size());
+            for (std::size_t g = first_new; g < stream.live.size(); g += lanes) {
+                const int count = static_cast<int>(std::min<std::size_t>(lanes, stream.live.size() - g));
+                SobolSampler* samplers[lanes] = {};
+                for (int l = 0; l < count; ++l) samplers[l] = &stream.slots[stream.live[g + l]].sampler;
+                float jitter[2][lanes];
+                timer.sample([&] { draw_lanes(samplers, (1u << count) - 1u, jitter); });
+                for (int l = 0; l < count; ++l) {
+                    std::uint32_t x, y, s;
+                    pixel_of(stream.slots[stream.live[g + l]].sequence, x, y, s);
+                    stream.rays[g + l] = camera.generate(x, y, jitter[0][l], jitter[1][l]);
+                }
             }
             const std::size_t n = stream.live.size();
             if (n == 0) break;

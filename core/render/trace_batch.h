@@ -1,9 +1,11 @@
 #pragma once
 /// The batched integrator's two traversal calls (render/batched_integrator.h): the closest
-/// hits of a batch of rays and the occlusion of a batch of shadow rays. For now each loops
-/// over the single-ray queries of render/accel.h; stream traversal kernels that trace a
-/// batch together replace the loop body here and nowhere else. The results are those of the
-/// single-ray queries, ray for ray, so images do not depend on which traversal runs.
+/// hits of a batch of rays and the occlusion of a batch of shadow rays. The occlusion batch
+/// runs the stream kernel of bvh/traverse_stream.h (its any-hit answer is the one-ray
+/// query's, ray for ray). The closest hits stay the one-ray query's, ray by ray: the stream
+/// kernels may name the other triangle of a tie at exactly equal t (their contract), and a
+/// different triangle would change a path's bits against the per-path loop. So images do not
+/// depend on which traversal runs.
 #include <cstdint>
 #include <span>
 
@@ -29,10 +31,11 @@ void trace_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<Bat
     }
 }
 
-/// blocked[i] = whether anything blocks rays[i] within [t_min, t_max]; same sizes.
+/// blocked[i] = whether anything blocks rays[i] within [t_min, t_max]; same sizes. The
+/// stream kernel's any-hit answers are the one-ray query's (Accel::occluded_batch).
 template <PackedRecord R>
-void occluded_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<std::uint8_t> blocked) noexcept {
-    for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = accel.occluded(rays[i]) ? 1 : 0;
+void occluded_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<std::uint8_t> blocked) {
+    accel.occluded_batch(rays, blocked);
 }
 
 }  // namespace tripla
