@@ -301,29 +301,31 @@ private:
             draw_lanes(samplers, active, u_select);
             draw_lanes(samplers, active, u_point);
         });
+        LightSample ls[lanes];
+        unsigned queued = 0;  // lanes whose light sample gets a shadow ray
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
             PathState& p = *path[l];
-            LightSample ls;
             if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, {u_select[0][l], u_select[1][l]},
-                                                   {u_point[0][l], u_point[1][l]}, ls))
+                                                   {u_point[0][l], u_point[1][l]}, ls[l]))
                 continue;
-            const Vec3f wi_local = sf[l].frame.to_local(ls.wi);
-            if (!reflects_above_geometry(sf[l], ls.wi)) continue;
+            const Vec3f wi_local = sf[l].frame.to_local(ls[l].wi);
+            if (!reflects_above_geometry(sf[l], ls[l].wi)) continue;
             const B bsdf(reflectance[l]);
             const Spectrum f = bsdf.eval(wo_local[l], wi_local);
             if (is_black(f)) continue;
             ++counters.shadow_rays;
-            PendingShadow& pending = stream.shadows[stream.shadow_count];
+            queued |= 1u << l;
+            PendingShadow& pending = stream.shadows[stream.shadow_count + static_cast<std::uint32_t>(std::popcount(queued)) - 1];
             pending.slot = stream.live[index[l]];
-            if (ls.delta) {
-                pending.contribution = p.throughput * f * ls.radiance / ls.pdf;
+            if (ls[l].delta) {
+                pending.contribution = p.throughput * f * ls[l].radiance / ls[l].pdf;
             } else {
-                const float w = power_heuristic(ls.pdf, bsdf.pdf(wo_local[l], wi_local));
-                pending.contribution = p.throughput * f * ls.radiance * (w / ls.pdf);
+                const float w = power_heuristic(ls[l].pdf, bsdf.pdf(wo_local[l], wi_local));
+                pending.contribution = p.throughput * f * ls[l].radiance * (w / ls[l].pdf);
             }
-            stream.shadow_rays[stream.shadow_count++] = shadow_ray(sh[l], ls);
         }
+        if (queued) queue_shadow_rays(stream, sh, ls, queued);
 
         // The BSDF sample, the throughput, Russian roulette and the next ray. LambertBsdf
         // reads two of the BSDF draw's three components (the lobe choice is unused), so two
@@ -435,22 +437,39 @@ private:
         }
     }
 
-    /// The per-path loop's shadow ray (PathIntegrator::visible): both ends offset off their
-    /// surfaces.
-    static Ray shadow_ray(const SurfaceHit& sh, const LightSample& ls) noexcept {
-        Ray shadow;
-        shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
-        shadow.t_min = 0.0f;
-        if (std::isinf(ls.distance)) {
-            shadow.d = ls.wi;
-            shadow.t_max = INFINITY;
-        } else {
-            const Vec3f target =
-                ls.delta ? ls.point : offset_ray_origin_normalized(ls.light_point, ls.point_spawn_normal, -ls.wi);
-            shadow.d = target - shadow.o;
-            shadow.t_max = 1.0f;
+    /// The per-path loop's shadow rays (PathIntegrator::visible) of the lanes in `queued`, in
+    /// lane order after the bounce's earlier ones: both ends offset off their surfaces, the
+    /// offsets of the 8 lanes at once (geom/spawn_lanes.h; idle lanes spawn from zeros).
+    static void queue_shadow_rays(PathStream& stream, const SurfaceHit* sh, const LightSample* ls,
+                                  unsigned queued) noexcept {
+        Vec3Lanes p{}, error{}, n{}, w{}, light_p{}, light_error{}, light_n{}, back{}, origin, target;
+        for (int l = 0; l < lanes; ++l) {
+            if (!(queued >> l & 1u)) continue;
+            put_lane(p, l, sh[l].point.p);
+            put_lane(error, l, sh[l].point.error);
+            put_lane(n, l, sh[l].spawn_normal);
+            put_lane(w, l, ls[l].wi);
+            put_lane(light_p, l, ls[l].light_point.p);
+            put_lane(light_error, l, ls[l].light_point.error);
+            put_lane(light_n, l, ls[l].point_spawn_normal);
+            put_lane(back, l, -ls[l].wi);
         }
-        return shadow;
+        offset_ray_origins_normalized(p, error, n, w, origin);
+        offset_ray_origins_normalized(light_p, light_error, light_n, back, target);
+        for (int l = 0; l < lanes; ++l) {
+            if (!(queued >> l & 1u)) continue;
+            Ray& shadow = stream.shadow_rays[stream.shadow_count++];
+            shadow.o = {origin.x[l], origin.y[l], origin.z[l]};
+            shadow.t_min = 0.0f;
+            if (std::isinf(ls[l].distance)) {
+                shadow.d = ls[l].wi;
+                shadow.t_max = INFINITY;
+            } else {
+                const Vec3f to = ls[l].delta ? ls[l].point : Vec3f{target.x[l], target.y[l], target.z[l]};
+                shadow.d = to - shadow.o;
+                shadow.t_max = 1.0f;
+            }
+        }
     }
 
     /// PathIntegrator::add_environment.

@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "math/bounds.h"
 #include "render/integrator_choice.h"
 #include "scene/gltf_load.h"
 #include "shading/bsdf_gltf.h"
@@ -138,6 +139,29 @@ TEST(BatchedRender, TexturedSceneSameBits) {
     o.environment = {1.0f, 0.9f, 0.8f};
     o.aovs.albedo = true;
     expect_same_image(s, o, "textured sphere");
+}
+
+// Delta lights: a point light inside the box (shadow rays end at the light's position, not
+// at an offset surface point) and a directional light (shadow rays of infinite length), with
+// the box's own area light: the three kinds of shadow ray in the same lane groups.
+TEST(BatchedRender, PunctualLightsSameBits) {
+    Scene s = batched_scene("cornell-box.gltf");
+    Bounds3f box;
+    for (const Triangle& t : s.triangles) box = expand(expand(expand(box, t.v0), t.v1), t.v2);
+    const Vec3f centre = 0.5f * (box.lo + box.hi);
+    PunctualLight point;
+    point.type = PunctualLight::Type::point;
+    point.position = {centre.x, centre.y, centre.z};
+    point.intensity = 0.5f;
+    PunctualLight sun;
+    sun.type = PunctualLight::Type::directional;
+    sun.direction = {0.267, -0.534, -0.802};
+    sun.intensity = 2.0f;
+    s.lights.push_back(point);
+    s.lights.push_back(sun);
+    RenderOptions o = test::small_render(16, 16, 4, 2, 4);
+    o.max_depth = 4;
+    expect_same_image(s, o, "point and directional lights");
 }
 
 TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
