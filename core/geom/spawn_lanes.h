@@ -7,15 +7,11 @@
 /// (tests/unit/geom/spawn_test.cpp, SpawnLanes.*). Thread safe (pure functions).
 #include <immintrin.h>
 
+#include "geom/lane_rows.h"
 #include "geom/spawn.h"
 #include "math/error_bounds.h"
 
 namespace tripla {
-
-/// Three rows of 8 lanes: x[l], y[l], z[l] are lane l's vector.
-struct alignas(32) Vec3Lanes {
-    float x[8], y[8], z[8];
-};
 
 namespace detail {
 

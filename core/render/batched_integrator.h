@@ -28,11 +28,16 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
+#include <new>
+#include <type_traits>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "geom/lane_rows.h"
 #include "geom/spawn.h"
 #include "geom/spawn_lanes.h"
 #include "math/frame.h"
@@ -240,10 +245,11 @@ private:
     template <class Timer>
     void shade_group(PathStream& stream, const std::uint32_t* index, int count, bool aovs, PathCounters& counters,
                      Timer& timer) const {
-        SurfaceHit sh[lanes];
-        ShadingFrame sf[lanes];
-        Vec3f wo_local[lanes];
-        Spectrum reflectance[lanes];
+        ShadingLanes& g = stream.lanes;
+        SurfaceHit* const sh = g.sh;
+        ShadingFrame* const sf = g.sf;
+        Vec3f* const wo_local = g.wo_local;
+        Spectrum* const reflectance = g.reflectance;
         PathState* path[lanes];
         SobolSampler* samplers[lanes] = {};
         unsigned active = 0;  // bit l: lane l's path goes on past the depth limit
@@ -258,7 +264,9 @@ private:
             path[l] = &p;
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
-            sh[l] = make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]);
+            // Made in place (a prvalue initialises the object: no 170-byte copy).
+            ::new (static_cast<void*>(&sh[l]))
+                SurfaceHit(make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]));
             const Material& material = *sh[l].material;
             const std::optional<GltfMaterialParams>& constant =
                 constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
@@ -301,7 +309,7 @@ private:
             draw_lanes(samplers, active, u_select);
             draw_lanes(samplers, active, u_point);
         });
-        LightSample ls[lanes];
+        LightSample* const ls = g.ls;  // sample() sets every field it returns true with
         unsigned queued = 0;  // lanes whose light sample gets a shadow ray
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
@@ -325,7 +333,7 @@ private:
                 pending.contribution = p.throughput * f * ls[l].radiance * (w / ls[l].pdf);
             }
         }
-        if (queued) queue_shadow_rays(stream, sh, ls, queued);
+        if (queued) queue_shadow_rays(stream, queued);
 
         // The BSDF sample, the throughput, Russian roulette and the next ray. LambertBsdf
         // reads two of the BSDF draw's three components (the lobe choice is unused), so two
@@ -334,9 +342,10 @@ private:
         sc.lanes_active += static_cast<std::uint64_t>(live);
         float u_bsdf[2][lanes];
         timer.sample([&] { draw_lanes(samplers, active, u_bsdf); });
-        // Rows of 8 lanes; idle lanes hold zeros and their results are not read.
-        Vec3Lanes wi_local{}, frame_x{}, frame_y{}, frame_z{}, ng{}, point{}, error{}, spawn_n{};
-        alignas(32) float bsdf_pdf[lanes] = {};
+        // Rows of 8 lanes (ShadingLanes: idle lanes' results are not read).
+        Vec3Lanes &wi_local = g.wi_local, &frame_x = g.frame_x, &frame_y = g.frame_y, &frame_z = g.frame_z, &ng = g.ng,
+                  &point = g.point, &error = g.error, &spawn_n = g.spawn_n;
+        float* const bsdf_pdf = g.bsdf_pdf;
         unsigned going = 0;  // lanes whose BSDF sample continues the path
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
@@ -349,23 +358,22 @@ private:
             going |= 1u << l;
             put_lane(wi_local, l, bs.wi);
             bsdf_pdf[l] = bs.pdf;
-            put_lane(frame_x, l, sf[l].frame.x);
-            put_lane(frame_y, l, sf[l].frame.y);
-            put_lane(frame_z, l, sf[l].frame.z);
-            put_lane(ng, l, sf[l].ng);
-            put_lane(point, l, sh[l].point.p);
-            put_lane(error, l, sh[l].point.error);
-            put_lane(spawn_n, l, sh[l].spawn_normal);
         }
-        Vec3Lanes wi;
+        transpose_fields(sf, offsetof(ShadingFrame, frame),
+                         {frame_x.x, frame_x.y, frame_x.z, frame_y.x, frame_y.y, frame_y.z, frame_z.x, frame_z.y});
+        // From frame.y.z: the eight floats up to the end of the ShadingFrame.
+        transpose_fields(sf, offsetof(ShadingFrame, frame) + 5 * sizeof(float),
+                         {nullptr, nullptr, nullptr, frame_z.z, ng.x, ng.y, ng.z, nullptr});
+        hit_rows(sh, point, error, spawn_n);
+        Vec3Lanes& wi = g.wi;
         lane_frame_to_world(frame_x, frame_y, frame_z, wi_local, wi);
         // reflects_above_geometry: dot(wi, ng) > 0.
-        alignas(32) float wi_ng[lanes];
+        float* const wi_ng = g.wi_ng;
         for (int l = 0; l < lanes; ++l) wi_ng[l] = wi.x[l] * ng.x[l] + wi.y[l] * ng.y[l] + wi.z[l] * ng.z[l];
         // The throughput (LambertBsdf's weight is its reflectance) and the survival
         // probability of Russian roulette, on rows.
-        Vec3Lanes throughput{};
-        alignas(32) float survive[lanes];
+        Vec3Lanes &throughput = g.throughput, &weight = g.weight;
+        float* const survive = g.survive;
         unsigned roulette = 0;  // lanes that draw for Russian roulette
         for (int l = 0; l < count; ++l) {
             if (!(going >> l & 1u)) continue;
@@ -378,15 +386,15 @@ private:
             throughput.x[l] = t.r;
             throughput.y[l] = t.g;
             throughput.z[l] = t.b;
-            wi_local.x[l] = reflectance[l].r;  // the weight, in the row free now
-            wi_local.y[l] = reflectance[l].g;
-            wi_local.z[l] = reflectance[l].b;
+            weight.x[l] = reflectance[l].r;
+            weight.y[l] = reflectance[l].g;
+            weight.z[l] = reflectance[l].b;
             if (path[l]->depth >= 3) roulette |= 1u << l;
         }
         for (int l = 0; l < lanes; ++l) {
-            throughput.x[l] *= wi_local.x[l];
-            throughput.y[l] *= wi_local.y[l];
-            throughput.z[l] *= wi_local.z[l];
+            throughput.x[l] *= weight.x[l];
+            throughput.y[l] *= weight.y[l];
+            throughput.z[l] *= weight.z[l];
             // std::min(1, std::max(0.05, max_component(t))), as the per-path loop writes it.
             const float m0 = throughput.x[l] > throughput.y[l] ? throughput.x[l] : throughput.y[l];
             const float m = m0 > throughput.z[l] ? m0 : throughput.z[l];
@@ -396,7 +404,7 @@ private:
         }
         float u_roulette[1][lanes];
         if (roulette) timer.sample([&] { draw_lanes(samplers, roulette, u_roulette); });
-        Vec3Lanes origin;
+        Vec3Lanes& origin = g.origin;
         offset_ray_origins_normalized(point, error, spawn_n, wi, origin);
         for (int l = 0; l < count; ++l) {
             if (!(going >> l & 1u)) continue;
@@ -421,6 +429,37 @@ private:
         }
     }
 
+    /// rows[r][l] = float r of lanes[l] from byte `offset` on (geom/lane_rows.h): each of the
+    /// 8 structures must hold 8 floats from there, which the static_asserts below check for
+    /// the fields read.
+    template <class T>
+    static void transpose_fields(const T* lanes_of, std::size_t offset, std::initializer_list<float*> rows) noexcept {
+        const float* from[lanes];
+        for (int l = 0; l < lanes; ++l)
+            from[l] = reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(&lanes_of[l]) + offset);
+        float* to[lanes] = {};
+        int r = 0;
+        for (float* row : rows) to[r++] = row;
+        transpose_lanes(from, to);
+    }
+    static_assert(std::is_standard_layout_v<SurfaceHit> && std::is_standard_layout_v<LightSample> &&
+                  std::is_standard_layout_v<ShadingFrame>);
+    static_assert(offsetof(SurfaceHit, point) + sizeof(SurfacePoint) == offsetof(SurfaceHit, ng) &&
+                  offsetof(SurfaceHit, spawn_normal) + 8 * sizeof(float) <= sizeof(SurfaceHit));
+    static_assert(offsetof(LightSample, wi) + 8 * sizeof(float) <= sizeof(LightSample) &&
+                  offsetof(LightSample, light_point) + 8 * sizeof(float) <= sizeof(LightSample) &&
+                  offsetof(LightSample, point_spawn_normal) + 8 * sizeof(float) <= sizeof(LightSample));
+    static_assert(offsetof(ShadingFrame, frame) == 0 && sizeof(Frame) == 9 * sizeof(float) &&
+                  offsetof(ShadingFrame, ng) == sizeof(Frame) && 13 * sizeof(float) <= sizeof(ShadingFrame));
+    static_assert(sizeof(SurfacePoint) == 6 * sizeof(float) && sizeof(Vec3f) == 3 * sizeof(float));
+
+    /// The hit points, their error bounds and spawn normals of the 8 lanes, as rows.
+    static void hit_rows(const SurfaceHit* sh, Vec3Lanes& point, Vec3Lanes& error, Vec3Lanes& spawn_n) noexcept {
+        transpose_fields(sh, offsetof(SurfaceHit, point),
+                         {point.x, point.y, point.z, error.x, error.y, error.z});
+        transpose_fields(sh, offsetof(SurfaceHit, spawn_normal), {spawn_n.x, spawn_n.y, spawn_n.z});
+    }
+
     static void put_lane(Vec3Lanes& rows, int l, Vec3f v) noexcept {
         rows.x[l] = v.x;
         rows.y[l] = v.y;
@@ -440,19 +479,24 @@ private:
     /// The per-path loop's shadow rays (PathIntegrator::visible) of the lanes in `queued`, in
     /// lane order after the bounce's earlier ones: both ends offset off their surfaces, the
     /// offsets of the 8 lanes at once (geom/spawn_lanes.h; idle lanes spawn from zeros).
-    static void queue_shadow_rays(PathStream& stream, const SurfaceHit* sh, const LightSample* ls,
-                                  unsigned queued) noexcept {
-        Vec3Lanes p{}, error{}, n{}, w{}, light_p{}, light_error{}, light_n{}, back{}, origin, target;
+    static void queue_shadow_rays(PathStream& stream, unsigned queued) noexcept {
+        ShadingLanes& g = stream.lanes;
+        const SurfaceHit* sh = g.sh;
+        const LightSample* ls = g.ls;
+        // The BSDF stage's rows are free until it runs.
+        Vec3Lanes &p = g.point, &error = g.error, &n = g.spawn_n, &w = g.to_light, &light_p = g.light_p,
+                  &light_error = g.light_error, &light_n = g.light_n, &back = g.back, &origin = g.shadow_origin,
+                  &target = g.shadow_target;
+        // Every lane's fields into rows (a lane not queued moves its own stale values).
+        hit_rows(sh, p, error, n);
+        transpose_fields(ls, offsetof(LightSample, wi), {w.x, w.y, w.z});
+        transpose_fields(ls, offsetof(LightSample, light_point),
+                         {light_p.x, light_p.y, light_p.z, light_error.x, light_error.y, light_error.z});
+        transpose_fields(ls, offsetof(LightSample, point_spawn_normal), {light_n.x, light_n.y, light_n.z});
         for (int l = 0; l < lanes; ++l) {
-            if (!(queued >> l & 1u)) continue;
-            put_lane(p, l, sh[l].point.p);
-            put_lane(error, l, sh[l].point.error);
-            put_lane(n, l, sh[l].spawn_normal);
-            put_lane(w, l, ls[l].wi);
-            put_lane(light_p, l, ls[l].light_point.p);
-            put_lane(light_error, l, ls[l].light_point.error);
-            put_lane(light_n, l, ls[l].point_spawn_normal);
-            put_lane(back, l, -ls[l].wi);
+            back.x[l] = -w.x[l];
+            back.y[l] = -w.y[l];
+            back.z[l] = -w.z[l];
         }
         offset_ray_origins_normalized(p, error, n, w, origin);
         offset_ray_origins_normalized(light_p, light_error, light_n, back, target);

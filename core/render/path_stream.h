@@ -9,7 +9,10 @@
 
 #include "color/spectrum.h"
 #include "geom/ray.h"
+#include "geom/spawn_lanes.h"
 #include "render/integrator.h"
+#include "render/light_sampler.h"
+#include "render/surface.h"
 #include "render/trace_batch.h"
 #include "sampling/sampler.h"
 
@@ -74,6 +77,27 @@ struct StreamCounters {
     }
 };
 
+/// One shading group's values per lane (render/batched_integrator.h, shade_group), kept
+/// with the stream so that a group neither constructs eight of each (a SurfaceHit has
+/// default members to set, a LightSample too) nor zeroes its rows: every lane a stage reads
+/// was written by the stage before, and the rows' idle lanes hold an earlier group's values,
+/// which the 8-lane arithmetic runs on and nothing reads.
+struct ShadingLanes {
+    SurfaceHit sh[8];
+    ShadingFrame sf[8];
+    Vec3f wo_local[8];
+    Spectrum reflectance[8];
+    LightSample ls[8];
+    /// The BSDF stage's rows: its sample, the frame, the geometric normal, the hit point,
+    /// its error bound and spawn normal, the world direction, the throughput, the origin.
+    Vec3Lanes wi_local, frame_x, frame_y, frame_z, ng, point, error, spawn_n, wi, weight, throughput, origin;
+    alignas(32) float bsdf_pdf[8] = {};
+    alignas(32) float wi_ng[8] = {};
+    alignas(32) float survive[8] = {};
+    /// The shadow rays' rows: both ends' points, error bounds, spawn normals and directions.
+    Vec3Lanes light_p, light_error, light_n, back, shadow_origin, shadow_target, to_light;
+};
+
 struct PathStream {
     /// The paths' states, each in its slot while it is in flight (a path never moves: the
     /// stages pass slot numbers, and compaction moves only those and the rays).
@@ -100,6 +124,7 @@ struct PathStream {
     /// and the stream runs samples of several pixels at once.
     std::vector<PaddedSeedCache> seed_caches;
     StreamCounters counters;
+    ShadingLanes lanes;
 };
 
 }  // namespace tripla

@@ -220,5 +220,28 @@ TEST(SpawnLanes, StepAwayEqualsTheFourLaneStep) {
     EXPECT_EQ(cases, 7 * 16);
 }
 
+// The 8 x 8 transpose (geom/lane_rows.h) moves each value bit for bit, NaN payloads and
+// both zeros included, and leaves a row whose destination is null unwritten.
+TEST(LaneRows, TransposeMovesEveryValue) {
+    float lane_values[8][10];
+    const float* lanes[8];
+    for (int l = 0; l < 8; ++l) {
+        for (int k = 0; k < 10; ++k)
+            lane_values[l][k] = std::bit_cast<float>(0x7fc00001u + static_cast<std::uint32_t>(100 * l + k));
+        lane_values[l][1] = l % 2 ? -0.0f : 0.0f;
+        lane_values[l][2] = static_cast<float>(l);
+        lanes[l] = &lane_values[l][1];  // unaligned on purpose
+    }
+    alignas(32) float rows[8][8] = {};
+    float* out[8];
+    for (int r = 0; r < 8; ++r) out[r] = r == 5 ? nullptr : rows[r];
+    transpose_lanes(lanes, out);
+    for (int r = 0; r < 8; ++r)
+        for (int l = 0; l < 8; ++l) {
+            const std::uint32_t want = r == 5 ? 0u : std::bit_cast<std::uint32_t>(lane_values[l][1 + r]);
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(rows[r][l]), want) << "row " << r << " lane " << l;
+        }
+}
+
 }  // namespace
 }  // namespace tripla
