@@ -145,23 +145,32 @@ TEST(BatchedRender, TexturedSceneSameBits) {
 // at an offset surface point) and a directional light (shadow rays of infinite length), with
 // the box's own area light: the three kinds of shadow ray in the same lane groups.
 TEST(BatchedRender, PunctualLightsSameBits) {
-    Scene s = batched_scene("cornell-box.gltf");
+    const Scene& box_only = batched_scene("cornell-box.gltf");
     Bounds3f box;
-    for (const Triangle& t : s.triangles) box = expand(expand(expand(box, t.v0), t.v1), t.v2);
+    for (const Triangle& t : box_only.triangles) box = expand(expand(expand(box, t.v0), t.v1), t.v2);
     const Vec3f centre = 0.5f * (box.lo + box.hi);
     PunctualLight point;
     point.type = PunctualLight::Type::point;
     point.position = {centre.x, centre.y, centre.z};
     point.intensity = 0.5f;
+    // Travelling into the box through its open front (the camera looks down +z at it).
     PunctualLight sun;
     sun.type = PunctualLight::Type::directional;
-    sun.direction = {0.267, -0.534, -0.802};
+    sun.direction = {0.1, -0.3, 0.9487};
     sun.intensity = 2.0f;
-    s.lights.push_back(point);
-    s.lights.push_back(sun);
+    Scene with_point = box_only;
+    with_point.lights.push_back(point);
+    Scene with_both = with_point;
+    with_both.lights.push_back(sun);
     RenderOptions o = test::small_render(16, 16, 4, 2, 4);
     o.max_depth = 4;
-    expect_same_image(s, o, "point and directional lights");
+    // Each light carries light into the picture.
+    const RenderResult box_image = render_by(box_only, o, IntegratorKind::path);
+    const RenderResult point_image = render_by(with_point, o, IntegratorKind::path);
+    const RenderResult both_image = render_by(with_both, o, IntegratorKind::path);
+    EXPECT_GT(bits_differ(point_image.rgb, box_image.rgb), 16u * 16u);
+    EXPECT_GT(bits_differ(both_image.rgb, point_image.rgb), 16u * 16u / 4u);
+    expect_same_image(with_both, o, "point and directional lights");
 }
 
 TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
