@@ -17,8 +17,11 @@
 /// then its light sample once the shadow ray is settled, then the next vertex); and the film
 /// gets each pixel's samples in index order, through a ring of results indexed by the
 /// path's place in the tile (tests/unit/render/batched_render_test.cpp).
-/// The lane stages are loops over 8 lanes that call the per-path loop's scalar functions
-/// (GCC does not vectorise them); the measured cost against the per-path loop is in
+/// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h),
+/// the spawned origins of shadow and bounce rays and the last stage's frame transform,
+/// throughput and roulette on rows of 8 floats; surface data, light sampling and the BSDF
+/// sample stay per lane (scalar functions). The shadow rays go through the stream kernel
+/// (render/trace_batch.h). The measured cost against the per-path loop is in
 /// render/integrator_choice.h (kAutoPicksBatched).
 /// One instance per render; render_tile is reentrant (each call gets its thread's stream).
 #include <oneapi/tbb/blocked_range.h>

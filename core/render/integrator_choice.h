@@ -16,10 +16,13 @@
 namespace tripla {
 
 /// The measurement behind `auto` (docs/performance.md, "Batched integrator"): whether the
-/// batched integrator rendered the supported scenes faster than the per-path loop. It did
-/// not: at equal spp, CPU time 0.96-1.09 of the per-path loop's on the Cornell box, the
-/// furnace and the engine under an area light, 1 and 2 threads (tools/bench_integrator).
-/// The stream's traversal is the single-ray one so far; its shading stages are scalar.
+/// batched integrator rendered the supported scenes faster than the per-path loop. Not by a
+/// margin the shared machine resolves: at equal spp its CPU time is 0.88-0.93 of the
+/// per-path loop's on the Cornell box with 1 thread but 0.96-1.03 with 2, 0.94-1.05 on the
+/// furnace and 0.95-1.07 on the engine under an area light (tools/bench_integrator, medians
+/// of 7 and 11 alternating runs), and it executes 4 % more instructions on the Cornell box
+/// (callgrind). No scene class is faster in every measurement, so `auto` keeps the per-path
+/// loop.
 inline constexpr bool kAutoPicksBatched = false;
 
 struct IntegratorChoice {
