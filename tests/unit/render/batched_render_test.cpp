@@ -151,7 +151,7 @@ TEST(BatchedRender, PunctualLightsSameBits) {
     const Vec3f centre = 0.5f * (box.lo + box.hi);
     PunctualLight point;
     point.type = PunctualLight::Type::point;
-    point.position = {centre.x, centre.y, centre.z};
+    point.position = {static_cast<double>(centre.x), static_cast<double>(centre.y), static_cast<double>(centre.z)};
     point.intensity = 0.5f;
     // Travelling into the box through its open front (the camera looks down +z at it).
     PunctualLight sun;
