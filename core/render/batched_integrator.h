@@ -17,8 +17,11 @@
 /// then its light sample once the shadow ray is settled, then the next vertex); and the film
 /// gets each pixel's samples in index order, through a ring of results indexed by the
 /// path's place in the tile (tests/unit/render/batched_render_test.cpp).
-/// The lane stages are loops over 8 lanes that call the per-path loop's scalar functions
-/// (GCC does not vectorise them); the measured cost against the per-path loop is in
+/// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h),
+/// the spawned origins of shadow and bounce rays and the last stage's frame transform,
+/// throughput and roulette on rows of 8 floats; surface data, light sampling and the BSDF
+/// sample stay per lane (scalar functions). The shadow rays go through the stream kernel
+/// (render/trace_batch.h). The measured cost against the per-path loop is in
 /// render/integrator_choice.h (kAutoPicksBatched).
 /// One instance per render; render_tile is reentrant (each call gets its thread's stream).
 #include <oneapi/tbb/blocked_range.h>
@@ -26,13 +29,20 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
+#include <new>
+#include <type_traits>
 #include <optional>
 #include <span>
 #include <vector>
 
+#include "geom/lane_rows.h"
 #include "geom/spawn.h"
+#include "geom/spawn_lanes.h"
 #include "math/frame.h"
 #include "render/accel.h"
 #include "render/camera_rays.h"
@@ -42,6 +52,7 @@
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "render/trace_batch.h"
+#include "sampling/sobol_lanes.h"
 #include "shading/bsdf_gltf.h"
 
 namespace tripla {
@@ -103,7 +114,9 @@ public:
             y = y0 + p / tile_width;
         };
         for (;;) {
-            // Refill: the tile's next (pixel, sample)s, as far as the ring has room.
+            // Refill: the tile's next (pixel, sample)s, as far as the ring has room; their
+            // camera jitters drawn 8 lanes at a time.
+            const std::size_t first_new = stream.live.size();
             while (!stream.free_slots.empty() && next < total && next - committed < ring_size) {
                 std::uint32_t x, y, s;
                 pixel_of(next, x, y, s);
@@ -113,10 +126,21 @@ public:
                 p.restart(next, SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
                                              &stream.seed_caches[next / sample_count].cache));
                 ++next;
-                const Vec2f jitter = timer.sample([&] { return p.sampler.get_2d(); });
-                stream.rays.push_back(camera.generate(x, y, jitter.x, jitter.y));
                 stream.live.push_back(slot);
                 ++counters.camera_rays;
+            }
+            stream.rays.resize(stream.live.size());
+            for (std::size_t g = first_new; g < stream.live.size(); g += lanes) {
+                const int count = static_cast<int>(std::min<std::size_t>(lanes, stream.live.size() - g));
+                SobolSampler* samplers[lanes] = {};
+                for (int l = 0; l < count; ++l) samplers[l] = &stream.slots[stream.live[g + l]].sampler;
+                float jitter[2][lanes];
+                timer.sample([&] { draw_lanes(samplers, (1u << count) - 1u, jitter); });
+                for (int l = 0; l < count; ++l) {
+                    std::uint32_t x, y, s;
+                    pixel_of(stream.slots[stream.live[g + l]].sequence, x, y, s);
+                    stream.rays[g + l] = camera.generate(x, y, jitter[0][l], jitter[1][l]);
+                }
             }
             const std::size_t n = stream.live.size();
             if (n == 0) break;
@@ -216,15 +240,22 @@ private:
 
     /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
     /// each stage runs over the lanes still active. The per-path loop's body from the hit on,
-    /// stage for stage (render/integrator.h).
+    /// stage for stage (render/integrator.h). The sampler's draws are made for the 8 lanes at
+    /// once (sampling/sobol_lanes.h); the frame transform, the geometry test, the throughput,
+    /// Russian roulette and the spawned origin of the last stage run on rows of 8 floats
+    /// (lane_frame_to_world, geom/spawn_lanes.h), each lane with the scalar code's
+    /// operations in its order.
     template <class Timer>
     void shade_group(PathStream& stream, const std::uint32_t* index, int count, bool aovs, PathCounters& counters,
                      Timer& timer) const {
-        SurfaceHit sh[lanes];
-        ShadingFrame sf[lanes];
-        Vec3f wo_local[lanes];
-        Spectrum reflectance[lanes];
-        bool active[lanes];
+        ShadingLanes& g = stream.lanes;
+        SurfaceHit* const sh = g.sh;
+        ShadingFrame* const sf = g.sf;
+        Vec3f* const wo_local = g.wo_local;
+        Spectrum* const reflectance = g.reflectance;
+        PathState* path[lanes];
+        SobolSampler* samplers[lanes] = {};
+        unsigned active = 0;  // bit l: lane l's path goes on past the depth limit
         StreamCounters& sc = stream.counters;
 
         // Surface data, emission, the depth limit.
@@ -233,9 +264,12 @@ private:
         for (int l = 0; l < count; ++l) {
             const std::uint32_t i = index[l];
             PathState& p = stream.slots[stream.live[i]];
+            path[l] = &p;
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
-            sh[l] = make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]);
+            // Made in place (a prvalue initialises the object: no 170-byte copy).
+            ::new (static_cast<void*>(&sh[l]))
+                SurfaceHit(make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]));
             const Material& material = *sh[l].material;
             const std::optional<GltfMaterialParams>& constant =
                 constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
@@ -258,99 +292,231 @@ private:
                     p.L += p.throughput * emitted * power_heuristic(p.prev_bsdf_pdf, light_pdf);
                 }
             }
-            active[l] = ++p.depth <= options_.max_depth;
-            if (!active[l]) {
+            if (++p.depth > options_.max_depth) {
                 stream.ended[i] = 1;
                 continue;
             }
+            active |= 1u << l;
+            samplers[l] = &p.sampler;
             wo_local[l] = sf[l].frame.to_local(wo);
         }
-        int live = 0;
-        for (int l = 0; l < count; ++l) live += active[l];
-        if (live == 0) return;
+        if (active == 0) return;
+        const int live = std::popcount(active);
 
-        // Next-event estimation: one light sample per lane, its shadow ray queued.
+        // Next-event estimation: one light sample per lane, its shadow ray queued. Both draws
+        // are made whether or not there are lights (the sampler's dimensions).
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(live);
+        float u_select[2][lanes], u_point[2][lanes];
+        timer.sample([&] {
+            draw_lanes(samplers, active, u_select);
+            draw_lanes(samplers, active, u_point);
+        });
+        LightSample* const ls = g.ls;  // sample() sets every field it returns true with
+        unsigned queued = 0;  // lanes whose light sample gets a shadow ray
         for (int l = 0; l < count; ++l) {
-            if (!active[l]) continue;
-            const std::uint32_t i = index[l];
-            PathState& p = stream.slots[stream.live[i]];
-            // Both draws are made whether or not there are lights (the sampler's dimensions).
-            const Vec2f u_select = timer.sample([&] { return p.sampler.get_2d(); });
-            const Vec2f u_point = timer.sample([&] { return p.sampler.get_2d(); });
-            LightSample ls;
-            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, u_select, u_point, ls)) continue;
-            const Vec3f wi_local = sf[l].frame.to_local(ls.wi);
-            if (!reflects_above_geometry(sf[l], ls.wi)) continue;
+            if (!(active >> l & 1u)) continue;
+            PathState& p = *path[l];
+            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, {u_select[0][l], u_select[1][l]},
+                                                   {u_point[0][l], u_point[1][l]}, ls[l]))
+                continue;
+            const Vec3f wi_local = sf[l].frame.to_local(ls[l].wi);
+            if (!reflects_above_geometry(sf[l], ls[l].wi)) continue;
             const B bsdf(reflectance[l]);
             const Spectrum f = bsdf.eval(wo_local[l], wi_local);
             if (is_black(f)) continue;
             ++counters.shadow_rays;
-            PendingShadow& pending = stream.shadows[stream.shadow_count];
-            pending.slot = stream.live[i];
-            if (ls.delta) {
-                pending.contribution = p.throughput * f * ls.radiance / ls.pdf;
+            queued |= 1u << l;
+            PendingShadow& pending = stream.shadows[stream.shadow_count + static_cast<std::uint32_t>(std::popcount(queued)) - 1];
+            pending.slot = stream.live[index[l]];
+            if (ls[l].delta) {
+                pending.contribution = p.throughput * f * ls[l].radiance / ls[l].pdf;
             } else {
-                const float w = power_heuristic(ls.pdf, bsdf.pdf(wo_local[l], wi_local));
-                pending.contribution = p.throughput * f * ls.radiance * (w / ls.pdf);
+                const float w = power_heuristic(ls[l].pdf, bsdf.pdf(wo_local[l], wi_local));
+                pending.contribution = p.throughput * f * ls[l].radiance * (w / ls[l].pdf);
             }
-            stream.shadow_rays[stream.shadow_count++] = shadow_ray(sh[l], ls);
         }
+        if (queued) queue_shadow_rays(stream, queued);
 
-        // The BSDF sample, the throughput, Russian roulette and the next ray.
+        // The BSDF sample, the throughput, Russian roulette and the next ray. LambertBsdf
+        // reads two of the BSDF draw's three components (the lobe choice is unused), so two
+        // are made; the draw is one pattern either way.
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(live);
+        float u_bsdf[2][lanes];
+        timer.sample([&] { draw_lanes(samplers, active, u_bsdf); });
+        // Rows of 8 lanes (ShadingLanes: idle lanes' results are not read).
+        Vec3Lanes &wi_local = g.wi_local, &frame_x = g.frame_x, &frame_y = g.frame_y, &frame_z = g.frame_z, &ng = g.ng,
+                  &point = g.point, &error = g.error, &spawn_n = g.spawn_n;
+        float* const bsdf_pdf = g.bsdf_pdf;
+        unsigned going = 0;  // lanes whose BSDF sample continues the path
         for (int l = 0; l < count; ++l) {
-            if (!active[l]) continue;
-            const std::uint32_t i = index[l];
-            PathState& p = stream.slots[stream.live[i]];
-            const Vec3f u = timer.sample([&] { return p.sampler.get_3d(); });
+            if (!(active >> l & 1u)) continue;
             const B bsdf(reflectance[l]);
-            const BsdfSample bs = bsdf.sample(wo_local[l], {u.x, u.y}, u.z);
+            const BsdfSample bs = bsdf.sample(wo_local[l], {u_bsdf[0][l], u_bsdf[1][l]}, 0.0f);
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) {
-                stream.ended[i] = 1;
+                stream.ended[index[l]] = 1;
                 continue;
             }
-            const Vec3f wi = sf[l].frame.to_world(bs.wi);
-            if (!reflects_above_geometry(sf[l], wi)) {
-                stream.ended[i] = 1;
+            going |= 1u << l;
+            put_lane(wi_local, l, bs.wi);
+            bsdf_pdf[l] = bs.pdf;
+        }
+        transpose_fields(sf, offsetof(ShadingFrame, frame),
+                         {frame_x.x, frame_x.y, frame_x.z, frame_y.x, frame_y.y, frame_y.z, frame_z.x, frame_z.y});
+        // From frame.y.z: the eight floats up to the end of the ShadingFrame.
+        transpose_fields(sf, offsetof(ShadingFrame, frame) + 5 * sizeof(float),
+                         {nullptr, nullptr, nullptr, frame_z.z, ng.x, ng.y, ng.z, nullptr});
+        hit_rows(sh, point, error, spawn_n);
+        Vec3Lanes& wi = g.wi;
+        lane_frame_to_world(frame_x, frame_y, frame_z, wi_local, wi);
+        // reflects_above_geometry: dot(wi, ng) > 0.
+        float* const wi_ng = g.wi_ng;
+        for (int l = 0; l < lanes; ++l) wi_ng[l] = wi.x[l] * ng.x[l] + wi.y[l] * ng.y[l] + wi.z[l] * ng.z[l];
+        // The throughput (LambertBsdf's weight is its reflectance) and the survival
+        // probability of Russian roulette, on rows.
+        Vec3Lanes &throughput = g.throughput, &weight = g.weight;
+        float* const survive = g.survive;
+        unsigned roulette = 0;  // lanes that draw for Russian roulette
+        for (int l = 0; l < count; ++l) {
+            if (!(going >> l & 1u)) continue;
+            if (!(wi_ng[l] > 0.0f)) {
+                going &= ~(1u << l);
+                stream.ended[index[l]] = 1;
                 continue;
             }
-            p.throughput *= bs.weight;
-            p.prev_bsdf_pdf = bs.pdf;
-            p.prev_delta = bs.is_delta;
+            const Spectrum t = path[l]->throughput;
+            throughput.x[l] = t.r;
+            throughput.y[l] = t.g;
+            throughput.z[l] = t.b;
+            weight.x[l] = reflectance[l].r;
+            weight.y[l] = reflectance[l].g;
+            weight.z[l] = reflectance[l].b;
+            if (path[l]->depth >= 3) roulette |= 1u << l;
+        }
+        for (int l = 0; l < lanes; ++l) {
+            throughput.x[l] *= weight.x[l];
+            throughput.y[l] *= weight.y[l];
+            throughput.z[l] *= weight.z[l];
+            // std::min(1, std::max(0.05, max_component(t))), as the per-path loop writes it.
+            const float m0 = throughput.x[l] > throughput.y[l] ? throughput.x[l] : throughput.y[l];
+            const float m = m0 > throughput.z[l] ? m0 : throughput.z[l];
+            // std::max(a, b) is (a < b) ? b : a, std::min(a, b) is (b < a) ? b : a.
+            const float at_least = 0.05f < m ? m : 0.05f;
+            survive[l] = at_least < 1.0f ? at_least : 1.0f;
+        }
+        float u_roulette[1][lanes];
+        if (roulette) timer.sample([&] { draw_lanes(samplers, roulette, u_roulette); });
+        Vec3Lanes& origin = g.origin;
+        offset_ray_origins_normalized(point, error, spawn_n, wi, origin);
+        for (int l = 0; l < count; ++l) {
+            if (!(going >> l & 1u)) continue;
+            const std::uint32_t i = index[l];
+            PathState& p = *path[l];
+            Spectrum t{throughput.x[l], throughput.y[l], throughput.z[l]};
+            p.prev_bsdf_pdf = bsdf_pdf[l];
+            p.prev_delta = false;  // LambertBsdf samples are never delta
             p.prev_p = sh[l].point.p;
             p.prev_n = sf[l].frame.z;
-            if (p.depth >= 3) {
-                const float survive = std::min(1.0f, std::max(0.05f, max_component(p.throughput)));
-                if (timer.sample([&] { return p.sampler.get_1d(); }) >= survive) {
+            if (roulette >> l & 1u) {
+                if (u_roulette[0][l] >= survive[l]) {
                     stream.ended[i] = 1;
+                    p.throughput = t;
                     continue;
                 }
-                p.throughput = p.throughput / survive;
+                t = t / survive[l];
             }
-            stream.rays[i] = Ray{offset_ray_origin_normalized(sh[l].point, sh[l].spawn_normal, wi), 0.0f, wi, INFINITY};
+            p.throughput = t;
+            stream.rays[i] = Ray{{origin.x[l], origin.y[l], origin.z[l]}, 0.0f, {wi.x[l], wi.y[l], wi.z[l]}, INFINITY};
             ++counters.bounce_rays;
         }
     }
 
-    /// The per-path loop's shadow ray (PathIntegrator::visible): both ends offset off their
-    /// surfaces.
-    static Ray shadow_ray(const SurfaceHit& sh, const LightSample& ls) noexcept {
-        Ray shadow;
-        shadow.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ls.wi);
-        shadow.t_min = 0.0f;
-        if (std::isinf(ls.distance)) {
-            shadow.d = ls.wi;
-            shadow.t_max = INFINITY;
-        } else {
-            const Vec3f target =
-                ls.delta ? ls.point : offset_ray_origin_normalized(ls.light_point, ls.point_spawn_normal, -ls.wi);
-            shadow.d = target - shadow.o;
-            shadow.t_max = 1.0f;
+    /// rows[r][l] = float r of lanes[l] from byte `offset` on (geom/lane_rows.h): each of the
+    /// 8 structures must hold 8 floats from there, which the static_asserts below check for
+    /// the fields read.
+    template <class T>
+    static void transpose_fields(const T* lanes_of, std::size_t offset, std::initializer_list<float*> rows) noexcept {
+        const float* from[lanes];
+        for (int l = 0; l < lanes; ++l)
+            from[l] = reinterpret_cast<const float*>(reinterpret_cast<const unsigned char*>(&lanes_of[l]) + offset);
+        float* to[lanes] = {};
+        int r = 0;
+        for (float* row : rows) to[r++] = row;
+        transpose_lanes(from, to);
+    }
+    static_assert(std::is_standard_layout_v<SurfaceHit> && std::is_standard_layout_v<LightSample> &&
+                  std::is_standard_layout_v<ShadingFrame>);
+    static_assert(offsetof(SurfaceHit, point) + sizeof(SurfacePoint) == offsetof(SurfaceHit, ng) &&
+                  offsetof(SurfaceHit, spawn_normal) + 8 * sizeof(float) <= sizeof(SurfaceHit));
+    static_assert(offsetof(LightSample, wi) + 8 * sizeof(float) <= sizeof(LightSample) &&
+                  offsetof(LightSample, light_point) + 8 * sizeof(float) <= sizeof(LightSample) &&
+                  offsetof(LightSample, point_spawn_normal) + 8 * sizeof(float) <= sizeof(LightSample));
+    static_assert(offsetof(ShadingFrame, frame) == 0 && sizeof(Frame) == 9 * sizeof(float) &&
+                  offsetof(ShadingFrame, ng) == sizeof(Frame) && 13 * sizeof(float) <= sizeof(ShadingFrame));
+    static_assert(sizeof(SurfacePoint) == 6 * sizeof(float) && sizeof(Vec3f) == 3 * sizeof(float));
+
+    /// The hit points, their error bounds and spawn normals of the 8 lanes, as rows.
+    static void hit_rows(const SurfaceHit* sh, Vec3Lanes& point, Vec3Lanes& error, Vec3Lanes& spawn_n) noexcept {
+        transpose_fields(sh, offsetof(SurfaceHit, point),
+                         {point.x, point.y, point.z, error.x, error.y, error.z});
+        transpose_fields(sh, offsetof(SurfaceHit, spawn_normal), {spawn_n.x, spawn_n.y, spawn_n.z});
+    }
+
+    static void put_lane(Vec3Lanes& rows, int l, Vec3f v) noexcept {
+        rows.x[l] = v.x;
+        rows.y[l] = v.y;
+        rows.z[l] = v.z;
+    }
+
+    /// Frame::to_world on rows: w.x * x + w.y * y + w.z * z, per axis in that order.
+    static void lane_frame_to_world(const Vec3Lanes& x, const Vec3Lanes& y, const Vec3Lanes& z, const Vec3Lanes& w,
+                                    Vec3Lanes& out) noexcept {
+        for (int l = 0; l < lanes; ++l) {
+            out.x[l] = w.x[l] * x.x[l] + w.y[l] * y.x[l] + w.z[l] * z.x[l];
+            out.y[l] = w.x[l] * x.y[l] + w.y[l] * y.y[l] + w.z[l] * z.y[l];
+            out.z[l] = w.x[l] * x.z[l] + w.y[l] * y.z[l] + w.z[l] * z.z[l];
         }
-        return shadow;
+    }
+
+    /// The per-path loop's shadow rays (PathIntegrator::visible) of the lanes in `queued`, in
+    /// lane order after the bounce's earlier ones: both ends offset off their surfaces, the
+    /// offsets of the 8 lanes at once (geom/spawn_lanes.h; idle lanes spawn from zeros).
+    static void queue_shadow_rays(PathStream& stream, unsigned queued) noexcept {
+        ShadingLanes& g = stream.lanes;
+        const SurfaceHit* sh = g.sh;
+        const LightSample* ls = g.ls;
+        // The BSDF stage's rows are free until it runs.
+        Vec3Lanes &p = g.point, &error = g.error, &n = g.spawn_n, &w = g.to_light, &light_p = g.light_p,
+                  &light_error = g.light_error, &light_n = g.light_n, &back = g.back, &origin = g.shadow_origin,
+                  &target = g.shadow_target;
+        // Every lane's fields into rows (a lane not queued moves its own stale values).
+        hit_rows(sh, p, error, n);
+        transpose_fields(ls, offsetof(LightSample, wi), {w.x, w.y, w.z});
+        transpose_fields(ls, offsetof(LightSample, light_point),
+                         {light_p.x, light_p.y, light_p.z, light_error.x, light_error.y, light_error.z});
+        transpose_fields(ls, offsetof(LightSample, point_spawn_normal), {light_n.x, light_n.y, light_n.z});
+        for (int l = 0; l < lanes; ++l) {
+            back.x[l] = -w.x[l];
+            back.y[l] = -w.y[l];
+            back.z[l] = -w.z[l];
+        }
+        offset_ray_origins_normalized(p, error, n, w, origin);
+        offset_ray_origins_normalized(light_p, light_error, light_n, back, target);
+        for (int l = 0; l < lanes; ++l) {
+            if (!(queued >> l & 1u)) continue;
+            Ray& shadow = stream.shadow_rays[stream.shadow_count++];
+            shadow.o = {origin.x[l], origin.y[l], origin.z[l]};
+            shadow.t_min = 0.0f;
+            if (std::isinf(ls[l].distance)) {
+                shadow.d = ls[l].wi;
+                shadow.t_max = INFINITY;
+            } else {
+                const Vec3f to = ls[l].delta ? ls[l].point : Vec3f{target.x[l], target.y[l], target.z[l]};
+                shadow.d = to - shadow.o;
+                shadow.t_max = 1.0f;
+            }
+        }
     }
 
     /// PathIntegrator::add_environment.

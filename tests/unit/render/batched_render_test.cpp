@@ -13,6 +13,7 @@
 #include <map>
 #include <string>
 
+#include "math/bounds.h"
 #include "render/integrator_choice.h"
 #include "scene/gltf_load.h"
 #include "shading/bsdf_gltf.h"
@@ -138,6 +139,38 @@ TEST(BatchedRender, TexturedSceneSameBits) {
     o.environment = {1.0f, 0.9f, 0.8f};
     o.aovs.albedo = true;
     expect_same_image(s, o, "textured sphere");
+}
+
+// Delta lights: a point light inside the box (shadow rays end at the light's position, not
+// at an offset surface point) and a directional light (shadow rays of infinite length), with
+// the box's own area light: the three kinds of shadow ray in the same lane groups.
+TEST(BatchedRender, PunctualLightsSameBits) {
+    const Scene& box_only = batched_scene("cornell-box.gltf");
+    Bounds3f box;
+    for (const Triangle& t : box_only.triangles) box = expand(expand(expand(box, t.v0), t.v1), t.v2);
+    const Vec3f centre = 0.5f * (box.lo + box.hi);
+    PunctualLight point;
+    point.type = PunctualLight::Type::point;
+    point.position = {static_cast<double>(centre.x), static_cast<double>(centre.y), static_cast<double>(centre.z)};
+    point.intensity = 0.5f;
+    // Travelling into the box through its open front (the camera looks down +z at it).
+    PunctualLight sun;
+    sun.type = PunctualLight::Type::directional;
+    sun.direction = {0.1, -0.3, 0.9487};
+    sun.intensity = 2.0f;
+    Scene with_point = box_only;
+    with_point.lights.push_back(point);
+    Scene with_both = with_point;
+    with_both.lights.push_back(sun);
+    RenderOptions o = test::small_render(16, 16, 4, 2, 4);
+    o.max_depth = 4;
+    // Each light carries light into the picture.
+    const RenderResult box_image = render_by(box_only, o, IntegratorKind::path);
+    const RenderResult point_image = render_by(with_point, o, IntegratorKind::path);
+    const RenderResult both_image = render_by(with_both, o, IntegratorKind::path);
+    EXPECT_GT(bits_differ(point_image.rgb, box_image.rgb), 16u * 16u);
+    EXPECT_GT(bits_differ(both_image.rgb, point_image.rgb), 16u * 16u / 4u);
+    expect_same_image(with_both, o, "point and directional lights");
 }
 
 TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
