@@ -45,6 +45,7 @@
 #include "geom/spawn_lanes.h"
 #include "math/frame.h"
 #include "render/accel.h"
+#include "render/shading_tables.h"
 #include "render/camera_rays.h"
 #include "render/integrator.h"
 #include "render/light_sampler.h"
@@ -72,23 +73,8 @@ public:
 
     BatchedIntegrator(const Scene& scene, const Accel<R>& accel, const LightSampler& lights,
                       const RenderOptions& options)
-        : scene_(scene), accel_(accel), lights_(lights), options_(options) {
-        // The per-path integrator's tables, made the same way (render/integrator.h).
-        constant_params_.resize(scene.materials.size());
-        for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-            const Material& m = scene.materials[i];
-            if (scene.vertex_color.empty() && m.base_color_texture < 0 && m.metallic_roughness_texture < 0 &&
-                m.transmission_texture < 0 && m.clearcoat_texture < 0 && m.clearcoat_roughness_texture < 0 &&
-                m.sheen_color_texture < 0 && m.sheen_roughness_texture < 0)
-                constant_params_[i] = resolve_material(m, scene.textures, SurfaceUvs{});
-        }
-        normals_.resize(scene.triangles.size());
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scene.triangles.size(), 4096),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t i = r.begin(); i < r.end(); ++i)
-                                  normals_[i] = triangle_normals(scene.triangles[i]);
-                          });
-    }
+        : scene_(scene), accel_(accel), lights_(lights), options_(options),
+          normals_(triangle_normal_table(scene)), constant_params_(constant_material_params(scene)) {}
 
     /// Renders samples [sample_first, sample_first + sample_count) of every pixel of `tile`
     /// (full-image coordinates), calling commit(x, y, L, first) once per (pixel, sample) in

@@ -29,6 +29,7 @@
 #include "render/light_sampler.h"
 #include "render/normal_mapped_hit.h"
 #include "render/phase_timer.h"
+#include "render/shading_tables.h"
 #include "render/render_options.h"
 #include "render/surface.h"
 #include "sampling/sampler.h"
@@ -73,25 +74,8 @@ public:
         for (const Material& m : scene.materials)
             has_mask_ = has_mask_ || m.alpha_mode == AlphaMode::mask || m.alpha_mode == AlphaMode::blend;
         has_normal_maps_ = !scene.vertex_tangent.empty();
-        // A material that reads no texture, in a scene without vertex colours, resolves to
-        // the same parameters at every point: made once here (resolve_material multiplies
-        // by white, exactly), not at every path vertex.
-        constant_params_.resize(scene.materials.size());
-        for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-            const Material& m = scene.materials[i];
-            if (scene.vertex_color.empty() && m.base_color_texture < 0 && m.metallic_roughness_texture < 0 &&
-                m.transmission_texture < 0 && m.clearcoat_texture < 0 && m.clearcoat_roughness_texture < 0 &&
-                m.sheen_color_texture < 0 && m.sheen_roughness_texture < 0)
-                constant_params_[i] = resolve_material(m, scene.textures, SurfaceUvs{});
-        }
-        // 24 bytes per triangle for the render (render_plan.cpp's per-triangle allowance
-        // covers it: it is sized by the BVH build's peak, whose temporaries are gone by now).
-        normals_.resize(scene.triangles.size());
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, scene.triangles.size(), 4096),
-                          [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t i = r.begin(); i < r.end(); ++i)
-                                  normals_[i] = triangle_normals(scene.triangles[i]);
-                          });
+        constant_params_ = constant_material_params(scene);
+        normals_ = triangle_normal_table(scene);
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
