@@ -52,6 +52,11 @@ add_test(NAME tripla_layers_check_fails
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh
                  ${PROJECT_SOURCE_DIR}/tools/check_layers.py)
 set_tests_properties(tripla_layers_check_fails PROPERTIES LABELS quick TIMEOUT 30)
+# The peer race table's arithmetic (slope fit, the reference's share of the relMSE removed,
+# the efficiency ratio) on numbers with known answers; no renderer runs, about 0.2 s of CPU.
+add_test(NAME tripla_peer_race_table_math
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/peer_race/race_table_test.py)
+set_tests_properties(tripla_peer_race_table_math PROPERTIES LABELS quick TIMEOUT 30)
 # EXT_mesh_gpu_instancing and EXT_texture_webp on the command line (gpu_instancing_test.sh;
 # scenes from gpu_instancing_gen.py). The allowance is the peak RSS beyond --max-memory that
 # no estimate counts, tripla's code and libraries: 7-10 MB without OpenImageIO, 139 MB with

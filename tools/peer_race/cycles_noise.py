@@ -14,8 +14,8 @@ averaged over the seeds, with the reference's share of the noise removed (x 1 / 
 ref_spp): the reference has the same per-sample variance). So the numbers compare noise
 per sample. The two references are checked to agree first (per-channel image means within
 --mean-tolerance; a scene that does not agree is reported and its noise is still printed,
-marked). Wall times of whole processes are printed beside them (tripla: its own render
-time from the log; Cycles: the render call, cycles_render.py's "cycles_render_s").
+marked). Render times are printed beside them (tripla: its own render time from its --report;
+Cycles: its log line "Render time (without synchronization)").
 Writes a Markdown table to stdout and everything to --json.
 """
 import argparse
@@ -28,6 +28,8 @@ import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import race  # noqa: E402
 
 
 def run(cmd, log=None, env=None):
@@ -50,19 +52,18 @@ def diff(image_diff, test, ref):
 
 
 def tripla(a, scene, w, h, spp, seed, extra, out):
-    cmd = [a.tripla, scene, '--spp', str(spp), '--width', str(w), '--height', str(h), '--threads',
-           str(a.threads), '--seed', str(seed), '--max-depth', str(a.max_bounces + 1), '-o', out, '--force'] + extra
-    text, wall = run(cmd, out + '.log')
-    m = re.search(r'render\s+([\d.]+)\s*(ms|s)\b', text)
-    render_s = (float(m.group(1)) / (1000.0 if m.group(2) == 'ms' else 1.0)) if m else wall
-    return render_s
+    return race.tripla_render(a.tripla, scene, w, h, spp, seed, a.max_bounces + 1, a.threads, out, extra)['render_s']
 
 
-def cycles(a, scene, w, h, spp, seed, out):
-    cmd = [a.blender, '-b', '--factory-startup', '--python-exit-code', '1', '-P',
+def cycles_render(blender, scene, w, h, spp, seed, threads, max_bounces, out):
+    """One Cycles render (cycles_render.py inside Blender); its seconds: render_s, Cycles' own
+    log line "Render time (without synchronization)" (printed with --debug-cycles: the path
+    tracing without the scene sync, so without the import and BVH build); call_s, the render
+    call (sync and BVH build included); wall_s, the whole Blender process."""
+    cmd = [blender, '-b', '--factory-startup', '--debug-cycles', '--python-exit-code', '1', '-P',
            os.path.join(HERE, 'cycles_render.py'), '--', os.path.abspath(scene), out, '--width', str(w),
-           '--height', str(h), '--spp', str(spp), '--seed', str(seed), '--threads', str(a.threads),
-           '--max-bounces', str(a.max_bounces)]
+           '--height', str(h), '--spp', str(spp), '--seed', str(seed), '--threads', str(threads),
+           '--max-bounces', str(max_bounces)]
     # Debian's Blender embeds the system Python 3.11 but looks for its standard library
     # along PATH: a python3.11 of pyenv or a venv first on PATH hides the system numpy,
     # which Blender's glTF importer needs.
@@ -70,8 +71,15 @@ def cycles(a, scene, w, h, spp, seed, out):
     for k in ('PYTHONHOME', 'PYTHONPATH', 'VIRTUAL_ENV'):
         env.pop(k, None)
     text, wall = run(cmd, out + '.log', env)
-    m = re.search(r'cycles_render_s ([\d.]+)', text)
-    return float(m.group(1)) if m else wall
+    call = re.search(r'cycles_render_s ([\d.]+)', text)
+    own = re.search(r'Render time \(without synchronization\): ([\d.]+)', text)
+    if not call or not own:
+        sys.exit('%s: no render time in Blender\'s log (%s.log)' % (' '.join(cmd), out))
+    return {'render_s': float(own.group(1)), 'call_s': float(call.group(1)), 'wall_s': wall, 'command': ' '.join(cmd)}
+
+
+def cycles(a, scene, w, h, spp, seed, out):
+    return cycles_render(a.blender, scene, w, h, spp, seed, a.threads, a.max_bounces, out)['render_s']
 
 
 def main():

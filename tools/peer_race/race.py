@@ -58,6 +58,36 @@ def diff(image_diff, test, ref):
     return m
 
 
+def tripla_render(tripla, scene, width, height, spp, seed, max_depth, threads, out, extra=()):
+    """One tripla render; its whole-process wall and CPU seconds and its own render and BVH
+    build seconds (from its --report JSON, written beside the image)."""
+    cmd = [tripla, scene, '--spp', str(spp), '--seed', str(seed), '--width', str(width), '--height', str(height),
+           '--max-depth', str(max_depth), '--threads', str(threads), '-o', out, '--force', '--report',
+           out + '.json', *extra]
+    _, wall, cpu = run(cmd)
+    with open(out + '.json') as f:
+        report = json.load(f)
+    return {'wall_s': wall, 'cpu_s': cpu, 'render_s': report['time_ms']['render'] / 1e3,
+            'build_s': report['time_ms']['build'] / 1e3, 'command': shlex.join(cmd)}
+
+
+def mitsuba_render(python, xml, spp, seed, threads, out, variant='scalar_rgb', env=None):
+    """One Mitsuba render through mitsuba_render.py (the venv's python; env: the environment
+    llvm_ad_rgb needs); whole-process wall and CPU seconds and Mitsuba's load and render seconds."""
+    cmd = [python, os.path.join(HERE, 'mitsuba_render.py'), xml, out, '--spp', str(spp), '--seed', str(seed),
+           '--threads', str(threads), '--variant', variant]
+    p, wall, cpu = run(cmd, env=env)
+    r = json.loads(p.stdout.strip().splitlines()[-1])
+    return {'wall_s': wall, 'cpu_s': cpu, 'render_s': r['render_s'], 'load_s': r['load_s'], 'command': shlex.join(cmd)}
+
+
+def to_mitsuba(scene, out_dir, width, height, spp, max_depth):
+    """Converts the glTF to out_dir/scene.xml (gltf_to_mitsuba.py); tripla's max_depth."""
+    run([sys.executable, os.path.join(HERE, 'gltf_to_mitsuba.py'), scene, out_dir, '--width', str(width),
+         '--height', str(height), '--spp', str(spp), '--max-depth', str(max_depth)])
+    return os.path.join(out_dir, 'scene.xml')
+
+
 class Race:
     def __init__(self, a):
         self.a = a
@@ -65,29 +95,17 @@ class Race:
 
     def tripla(self, scene, spp, seed, out):
         s = self.scene_args[scene['name']]
-        cmd = [self.a.tripla, scene['path'], '--spp', str(spp), '--seed', str(seed), '--width', str(s['width']),
-               '--height', str(s['height']), '--max-depth', str(self.a.max_depth), '--threads',
-               str(self.a.threads), '-o', out, '--force', '--report', out + '.json']
-        _, wall, cpu = run(cmd)
-        with open(out + '.json') as f:
-            report = json.load(f)
-        return {'wall_s': wall, 'cpu_s': cpu, 'render_s': report['time_ms']['render'] / 1e3,
-                'build_s': report['time_ms']['build'] / 1e3, 'command': shlex.join(cmd)}
+        return tripla_render(self.a.tripla, scene['path'], s['width'], s['height'], spp, seed, self.a.max_depth,
+                             self.a.threads, out)
 
     def mitsuba(self, scene, spp, seed, out):
         xml = os.path.join(self.a.work_dir, scene['name'], 'scene.xml')
-        cmd = [self.a.python, os.path.join(HERE, 'mitsuba_render.py'), xml, out, '--spp', str(spp),
-               '--seed', str(seed), '--threads', str(self.a.threads)]
-        p, wall, cpu = run(cmd)
-        r = json.loads(p.stdout.strip().splitlines()[-1])
-        return {'wall_s': wall, 'cpu_s': cpu, 'render_s': r['render_s'], 'load_s': r['load_s'], 'command': shlex.join(cmd)}
+        return mitsuba_render(self.a.python, xml, spp, seed, self.a.threads, out)
 
     def race_scene(self, scene):
         a, name = self.a, scene['name']
         d = os.path.join(a.work_dir, name)
-        run([sys.executable, os.path.join(HERE, 'gltf_to_mitsuba.py'), scene['path'], d, '--width',
-             str(scene['width']), '--height', str(scene['height']), '--spp', str(a.spp), '--max-depth',
-             str(a.max_depth)])
+        to_mitsuba(scene['path'], d, scene['width'], scene['height'], a.spp, a.max_depth)
         ref = os.path.join(d, f'mitsuba_ref_{a.ref_spp}.exr')
         if a.reuse_reference and os.path.exists(ref) and os.path.exists(ref + '.json'):
             print(f'{name}: reusing the Mitsuba reference {ref}', flush=True)
