@@ -59,7 +59,8 @@ def cycles_render(blender, scene, w, h, spp, seed, threads, max_bounces, out):
     """One Cycles render (cycles_render.py inside Blender); its seconds: render_s, Cycles' own
     log line "Render time (without synchronization)" (printed with --debug-cycles: the path
     tracing without the scene sync, so without the import and BVH build); call_s, the render
-    call (sync and BVH build included); wall_s, the whole Blender process."""
+    call (sync and BVH build included); wall_s and cpu_s, the whole Blender process's wall and
+    CPU (user + system) time."""
     cmd = [blender, '-b', '--factory-startup', '--debug-cycles', '--python-exit-code', '1', '-P',
            os.path.join(HERE, 'cycles_render.py'), '--', os.path.abspath(scene), out, '--width', str(w),
            '--height', str(h), '--spp', str(spp), '--seed', str(seed), '--threads', str(threads),
@@ -70,12 +71,16 @@ def cycles_render(blender, scene, w, h, spp, seed, threads, max_bounces, out):
     env = dict(os.environ, PATH='/usr/bin:/bin:' + os.environ.get('PATH', ''))
     for k in ('PYTHONHOME', 'PYTHONPATH', 'VIRTUAL_ENV'):
         env.pop(k, None)
-    text, wall = run(cmd, out + '.log', env)
+    proc, wall, cpu = race.run(cmd, env=env)
+    text = proc.stdout + proc.stderr
+    with open(out + '.log', 'w') as f:
+        f.write(' '.join(cmd) + '\n' + text)
     call = re.search(r'cycles_render_s ([\d.]+)', text)
     own = re.search(r'Render time \(without synchronization\): ([\d.]+)', text)
     if not call or not own:
         sys.exit('%s: no render time in Blender\'s log (%s.log)' % (' '.join(cmd), out))
-    return {'render_s': float(own.group(1)), 'call_s': float(call.group(1)), 'wall_s': wall, 'command': ' '.join(cmd)}
+    return {'render_s': float(own.group(1)), 'call_s': float(call.group(1)), 'wall_s': wall, 'cpu_s': cpu,
+            'command': ' '.join(cmd)}
 
 
 def cycles(a, scene, w, h, spp, seed, out):

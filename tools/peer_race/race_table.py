@@ -246,7 +246,7 @@ def race_scene(a, rs, scene, tripla_hash):
 
 # --- output -----------------------------------------------------------------------------------
 
-def markdown(results, meta, spps):
+def markdown(results, meta, spps, failed=()):
     cols = ' / '.join(map(str, spps))
     out = ['relMSE against the renderer\'s own reference (reference share removed), mean of seeds %s; slope of '
            'log relMSE on log spp; medians of %d alternating runs of the render time and of the whole process\'s '
@@ -284,6 +284,7 @@ def markdown(results, meta, spps):
                 ' / '.join('%.2f' % c['efficiency_wall'][str(s)] for s in spps), ', '.join(met)))
         if 'mitsuba_unsupported' in e:
             out.append('| %s | Mitsuba 3 | not convertible: %s | - | - | - |' % (name, e['mitsuba_unsupported']))
+    out += ['| %s | - | failed: %s | - | - | - |' % (f['scene'], f['error'].strip().splitlines()[0]) for f in failed]
     out += ['', '%s; %d threads; tripla %s (binary %s); %s; Mitsuba %s; %s UTC; load average %s at the start, %s at the '
             'end.' % (meta['machine'], meta['threads'], meta['tripla_revision'], meta['tripla_hash'], meta['blender'],
                       meta['mitsuba'], meta['date_utc'], meta['load_average_at_start'], meta.get('load_average_at_end')),
@@ -357,7 +358,7 @@ def main():
     p.add_argument('--mean-tolerance', type=float, default=0.01, help='per-channel image mean ratio allowed (0.01)')
     p.add_argument('--work-dir', default='build/race_table', help='references and renders, kept for the next run')
     p.add_argument('--fresh', action='store_true', help="render the test images again even if this tripla's are kept")
-    p.add_argument('--json', default=None, help='default: WORK_DIR/race_table.json')
+    p.add_argument('--json', default=None, help='default: tools/peer_race/results/race_table_GIT_YYYYMMDD.json')
     p.add_argument('--markdown', default=None, help='default: WORK_DIR/race_table.md')
     a = p.parse_args()
     a.spp = sorted(set(a.spp))
@@ -370,7 +371,8 @@ def main():
         if not os.path.isfile(getattr(a, opt)):
             p.error('--%s %s: no such file' % (opt.replace('_', '-'), getattr(a, opt)))
     os.makedirs(a.work_dir, exist_ok=True)
-    a.json = a.json or os.path.join(a.work_dir, 'race_table.json')
+    a.json = a.json or os.path.join(HERE, 'results', 'race_table_%s_%s.json' % (
+        race.git_revision(), time.strftime('%Y%m%d', time.gmtime())))
     a.markdown = a.markdown or os.path.join(a.work_dir, 'race_table.md')
     scenes = [parse_scene(s, a.work_dir) for s in a.scene]
     rs = Renderers(a)
@@ -389,15 +391,15 @@ def main():
         except SystemExit as e:  # a render that failed: the other scenes still run
             log('%s: failed: %s' % (s['name'], e))
             failed.append({'scene': s['path'], 'error': str(e)})
-            continue
-        meta['tripla_revision'] = tripla_revision(results[0]['references']['tripla']['file'] + '.json')
+        if results:
+            meta['tripla_revision'] = tripla_revision(results[0]['references']['tripla']['file'] + '.json')
         # written after every scene, so that a long run shows its finished scenes
         meta['load_average_at_end'] = [round(x, 2) for x in os.getloadavg()]
         with open(a.json, 'w') as f:
             json.dump({'meta': meta, 'scenes': results, 'failed': failed}, f, indent=1)
         with open(a.markdown, 'w') as f:
-            f.write(markdown(results, meta, a.spp))
-    print(markdown(results, meta, a.spp))
+            f.write(markdown(results, meta, a.spp, failed))
+    print(markdown(results, meta, a.spp, failed))
     for f in failed:
         print('race_table: %s failed: %s' % (f['scene'], f['error'].splitlines()[0]), file=sys.stderr)
     sys.exit(1 if failed else 0)
