@@ -286,8 +286,9 @@ def markdown(results, meta, spps, failed=()):
             out.append('| %s | Mitsuba 3 | not convertible: %s | - | - | - |' % (name, e['mitsuba_unsupported']))
     out += ['| %s | - | failed: %s | - | - | - |' % (f['scene'], f['error'].strip().splitlines()[0]) for f in failed]
     out += ['', '%s; %d threads; tripla %s (binary %s); %s; Mitsuba %s; %s UTC; load average %s at the start, %s at the '
-            'end.' % (meta['machine'], meta['threads'], meta['tripla_revision'], meta['tripla_hash'], meta['blender'],
-                      meta['mitsuba'], meta['date_utc'], meta['load_average_at_start'], meta.get('load_average_at_end')),
+            'end; %.0f s.' % (meta['machine'], meta['threads'], meta['tripla_revision'], meta['tripla_hash'],
+                              meta['blender'], meta['mitsuba'], meta['date_utc'], meta['load_average_at_start'],
+                              meta.get('load_average_at_end'), meta.get('elapsed_s', 0)),
             '', '`%s`' % meta['command'], '']
     return '\n'.join(out)
 
@@ -383,7 +384,7 @@ def main():
                 seeds=a.seeds, runs=a.runs, spp=a.spp, ref_spp=a.ref_spp, peer_ref_spp=a.peer_ref_spp,
                 max_depth=a.max_depth, date_utc=time.strftime('%Y-%m-%d %H:%M', time.gmtime()),
                 load_average_at_start=[round(x, 2) for x in os.getloadavg()], platform=platform.platform())
-    results, failed = [], []
+    results, failed, started = [], [], time.perf_counter()
     meta['tripla_revision'] = 'unknown'
     for s in scenes:
         try:
@@ -395,6 +396,7 @@ def main():
             meta['tripla_revision'] = tripla_revision(results[0]['references']['tripla']['file'] + '.json')
         # written after every scene, so that a long run shows its finished scenes
         meta['load_average_at_end'] = [round(x, 2) for x in os.getloadavg()]
+        meta['elapsed_s'] = round(time.perf_counter() - started, 1)
         with open(a.json, 'w') as f:
             json.dump({'meta': meta, 'scenes': results, 'failed': failed}, f, indent=1)
         with open(a.markdown, 'w') as f:
