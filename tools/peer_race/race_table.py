@@ -293,16 +293,16 @@ def markdown(results, meta, spps, failed=()):
     return '\n'.join(out)
 
 
-def parse_scene(spec, work_dir):
+def parse_scene(spec, work_dir, parser):
     path, sep, size = spec.rpartition(':')
     try:
         w, h = (int(v) for v in size.split('x'))
         if not sep or w <= 0 or h <= 0:
             raise ValueError
     except ValueError:
-        sys.exit("race_table: --scene %s: expected PATH:WIDTHxHEIGHT" % spec)
+        parser.error('--scene %s: expected PATH:WIDTHxHEIGHT' % spec)
     if not os.path.isfile(path):
-        sys.exit('race_table: --scene %s: no such file' % path)
+        parser.error('--scene %s: no such file' % path)
     name = os.path.splitext(os.path.basename(path))[0]
     return {'name': name, 'path': path, 'width': w, 'height': h,
             'dir': os.path.join(work_dir, '%s_%dx%d_%s' % (name, w, h, file_hash(path, 8)))}
@@ -371,11 +371,11 @@ def main():
     for opt in ('tripla', 'image_diff', 'python'):
         if not os.path.isfile(getattr(a, opt)):
             p.error('--%s %s: no such file' % (opt.replace('_', '-'), getattr(a, opt)))
+    scenes = [parse_scene(s, a.work_dir, p) for s in a.scene]
     os.makedirs(a.work_dir, exist_ok=True)
     a.json = a.json or os.path.join(HERE, 'results', 'race_table_%s_%s.json' % (
         race.git_revision(), time.strftime('%Y%m%d', time.gmtime())))
     a.markdown = a.markdown or os.path.join(a.work_dir, 'race_table.md')
-    scenes = [parse_scene(s, a.work_dir) for s in a.scene]
     rs = Renderers(a)
     tripla_hash = file_hash(a.tripla)
     meta = dict(versions(a), command=shlex.join([os.path.relpath(sys.argv[0])] + sys.argv[1:]),
