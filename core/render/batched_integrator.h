@@ -51,6 +51,7 @@
 #include "render/light_sampler.h"
 #include "render/path_stream.h"
 #include "render/render_options.h"
+#include "render/russian_roulette.h"
 #include "render/surface.h"
 #include "render/trace_batch.h"
 #include "sampling/sobol_lanes.h"
@@ -378,18 +379,14 @@ private:
             weight.x[l] = reflectance[l].r;
             weight.y[l] = reflectance[l].g;
             weight.z[l] = reflectance[l].b;
-            if (path[l]->depth >= 3) roulette |= 1u << l;
+            if (russian_roulette_applies(path[l]->depth)) roulette |= 1u << l;
         }
         for (int l = 0; l < lanes; ++l) {
             throughput.x[l] *= weight.x[l];
             throughput.y[l] *= weight.y[l];
             throughput.z[l] *= weight.z[l];
-            // std::min(1, std::max(0.05, max_component(t))), as the per-path loop writes it.
-            const float m0 = throughput.x[l] > throughput.y[l] ? throughput.x[l] : throughput.y[l];
-            const float m = m0 > throughput.z[l] ? m0 : throughput.z[l];
-            // std::max(a, b) is (a < b) ? b : a, std::min(a, b) is (b < a) ? b : a.
-            const float at_least = 0.05f < m ? m : 0.05f;
-            survive[l] = at_least < 1.0f ? at_least : 1.0f;
+            // The per-path loop's rule, the same function: the same bits.
+            survive[l] = russian_roulette_survival({throughput.x[l], throughput.y[l], throughput.z[l]});
         }
         float u_roulette[1][lanes];
         if (roulette) timer.sample([&] { draw_lanes(samplers, roulette, u_roulette); });

@@ -1,8 +1,8 @@
 #pragma once
 /// Unidirectional path tracing with next-event estimation and multiple importance sampling
 /// (Veach 1997, ch. 9, power heuristic with beta = 2) between BSDF sampling and light
-/// sampling; Russian roulette from the fourth vertex on (pbrt-v4 sec. 13.1.5: survival
-/// probability max component of the throughput, at least 5 %).
+/// sampling; Russian roulette from the fourth vertex on (render/russian_roulette.h: survival
+/// probability the square root of the throughput's largest component, at least 5 %).
 ///
 /// Emission is counted once: a light reached by BSDF sampling contributes with the MIS
 /// weight of the BSDF strategy (in full at the camera vertex), and next-event estimation
@@ -31,6 +31,7 @@
 #include "render/phase_timer.h"
 #include "render/shading_tables.h"
 #include "render/render_options.h"
+#include "render/russian_roulette.h"
 #include "render/surface.h"
 #include "sampling/sampler.h"
 #include "shading/bsdf_gltf.h"
@@ -163,8 +164,8 @@ public:
             prev_delta = bs.is_delta;
             prev_p = sh.point.p;
             prev_n = sf.frame.z;  // what sample_lights passed the light sampler at this vertex
-            if (depth >= 3) {
-                const float survive = std::min(1.0f, std::max(0.05f, max_component(throughput)));
+            if (russian_roulette_applies(depth)) {
+                const float survive = russian_roulette_survival(throughput);
                 if (timer.sample([&] { return sampler.get_1d(); }) >= survive) break;
                 throughput = throughput / survive;
             }
