@@ -10,10 +10,11 @@
 /// With q = throughput, a path of albedo 0.5 has q = 0.125 at the fourth vertex (87 % of
 /// the paths end there and the survivors carry 8x their weight); the square root gives
 /// q = 0.35 there. Measured (docs/rendering.md, "Russian roulette"; relMSE per sample
-/// against a high-spp reference, CPU time, both at 64 spp): the Cornell box 0.78x the
-/// noise for 1.04x the time, engine-lit 0.87x for 1.03x; starting later (the fifth or
-/// sixth vertex) cut the noise further but cost as much time as it saved. Blender Cycles
-/// 3.4 uses the same square root (its kernel's path_state_continuation_probability).
+/// against a high-spp reference at 64 spp, against the rule before): the Cornell box 0.78x
+/// the noise for 1.08x the instructions, engine-lit 0.87x for 1.01x; starting the square
+/// root one or two vertices later cut the noise further but cost about as much time as it
+/// saved. Blender Cycles 3.4 uses the same square root (its kernel's
+/// path_state_continuation_probability), from the second vertex on.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
