@@ -15,6 +15,7 @@ tripla=$2
 scenes=$3
 allowance_mib=$4
 . "$(dirname "$0")/check_lib.sh"
+. "$(dirname "$0")/peak_rss_lib.sh"
 gen() { python3 "$(dirname "$0")/gpu_instancing_gen.py" "$1" "$work"; }
 out=$work/out.d
 mkdir "$out"
@@ -23,29 +24,6 @@ hang=${TRIPLA_TEST_HANG_SECONDS:-60}
 # the load frees its transient arrays of a million instances, so the quarantine is kept small.
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}quarantine_size_mb=32"
 
-# bounded WANT_EXIT TEXT BUDGET_MIB ARGS...: tripla under /usr/bin/time -v with --max-memory;
-# the exit code, TEXT in the output, a refusal on one line, and the peak RSS.
-bounded() {
-    local want=$1 text=$2 budget=$3
-    shift 3
-    checks=$((checks + 1))
-    timeout "$hang" /usr/bin/time -v -o "$work/time" "$tripla" "$@" --max-memory "${budget}M" >"$work/out" 2>"$work/err"
-    local got=$?
-    if [ "$got" -ne "$want" ] || ! grep -qF -- "$text" "$work/err" "$work/out"; then
-        fail "$* --max-memory ${budget}M -> exit $got (want $want, text '$text'), output:"
-        cat "$work/err" "$work/out"
-        return
-    fi
-    if [ "$want" -eq 1 ] && [ "$(wc -l <"$work/err")" -ne 1 ]; then
-        fail "$*: the refusal is not one line:"
-        cat "$work/err"
-    fi
-    local rss_kib
-    rss_kib=$(sed -n 's/^\s*Maximum resident set size (kbytes): //p' "$work/time")
-    if [ -z "$rss_kib" ] || [ "$rss_kib" -gt $(((budget + allowance_mib) * 1024)) ]; then
-        fail "$* --max-memory ${budget}M: peak RSS ${rss_kib:-?} KiB, over ${budget} MiB + the ${allowance_mib} MiB allowance"
-    fi
-}
 # same A B: the two images' pixels are equal (idiff from openimageio-tools).
 same() { check "$1 and $2 differ: $(idiff -fail 0 -warn 0 "$1" "$2" 2>&1 | tail -1)" idiff -fail 0 -warn 0 -q "$1" "$2"; }
 
