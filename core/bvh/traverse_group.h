@@ -34,6 +34,7 @@
 #include <type_traits>
 
 #include "bvh/collapse_wide.h"
+#include "bvh/ray_set_stack.h"
 #include "bvh/slab_test.h"
 #include "bvh/trace_query.h"
 #include "bvh/traverse_packet.h"
@@ -126,9 +127,19 @@ GroupMask<G> trace_group(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, 
         float t_entry;        ///< the smallest entry distance over `rays`
         Mask rays;
     };
-    constexpr std::uint32_t stack_capacity = 7 * bvh_max_depth + 1;
-    Entry stack[stack_capacity];
-    std::uint32_t stack_size = 0;
+    detail::RaySetStack<Entry> stack;
+    // A popped entry keeps its rays still live whose hit is not nearer than its smallest entry
+    // (the box test's widening).
+    const auto keep = [&](const Entry& e) {
+        Mask kept = e.rays & live;
+        if constexpr (Q == Query::Closest) {
+            for (Mask m = kept; m != 0; m &= m - 1) {
+                const int j = std::countr_zero(m);
+                if (!(e.t_entry <= t_max[j] * detail::slab_far_scale)) kept &= ~bit(j);
+            }
+        }
+        return kept;
+    };
     const float inf = std::numeric_limits<float>::infinity();
 
     std::uint32_t current = 0;
@@ -155,58 +166,18 @@ GroupMask<G> trace_group(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, 
         }
         alignas(32) float near_entry[8];
         L::store(near_entry, nearest);
-        Entry next{0, 0, 0.0f, 0};
-        bool have_next = any_child != 0;
-        if (have_next) {
-            int i = std::countr_zero(any_child);
-            next = Entry{node.child[i], node.packs[i], near_entry[i], child_rays[i]};
-            if ((any_child & (any_child - 1)) != 0) {
-                if constexpr (Q == Query::Any) {
-                    for (unsigned c = any_child & (any_child - 1); c != 0; c &= c - 1) {
-                        i = std::countr_zero(c);
-                        stack[stack_size++] = Entry{node.child[i], node.packs[i], near_entry[i], child_rays[i]};
-                    }
-                } else {
-                    // Insertion sort of the hit children by smallest entry, farthest first.
-                    Entry sorted[8];
-                    int n = 0;
-                    for (unsigned c = any_child; c != 0; c &= c - 1) {
-                        i = std::countr_zero(c);
-                        const Entry item{node.child[i], node.packs[i], near_entry[i], child_rays[i]};
-                        int k = n++;
-                        for (; k > 0 && sorted[k - 1].t_entry < item.t_entry; --k) sorted[k] = sorted[k - 1];
-                        sorted[k] = item;
-                    }
-                    for (int k = 0; k < n - 1; ++k) stack[stack_size++] = sorted[k];
-                    next = sorted[n - 1];
-                }
-                TRIPLA_ASSERT(stack_size <= stack_capacity);
-            }
+        Entry hit[8];
+        int n = 0;
+        for (unsigned c = any_child; c != 0; c &= c - 1) {
+            const int i = std::countr_zero(c);
+            hit[n++] = Entry{node.child[i], node.packs[i], near_entry[i], child_rays[i]};
         }
-        // Leaves are tested until a node is next (as trace_wide).
-        for (;;) {
-            if (!have_next) {
-                if (stack_size == 0) goto done;
-                next = stack[--stack_size];
-                Mask keep = next.rays & live;
-                if constexpr (Q == Query::Closest) {
-                    for (Mask m = keep; m != 0; m &= m - 1) {
-                        const int j = std::countr_zero(m);
-                        if (!(next.t_entry <= t_max[j] * detail::slab_far_scale)) keep &= ~bit(j);
-                    }
-                }
-                next.rays = keep;
-                if (keep == 0) continue;
-            }
-            have_next = false;
-            if (next.packs == 0) break;
-            leaf(next.child, next.packs, next.rays);
-            if (Q == Query::Any && live == 0) goto done;
-        }
+        Entry next{};
+        const bool have_next = stack.template take_nearest<Q>(hit, n, [&](int k) { return hit[k].t_entry; }, next);
+        if (!stack.template next_node<Q>(next, have_next, keep, leaf, live)) break;
         current = next.child;
         current_rays = next.rays;
     }
-done:
     for (Mask m = found; m != 0; m &= m - 1) {
         const int j = std::countr_zero(m);
         hits[j].id = leaves.lane_ids[hit_lane[j]];

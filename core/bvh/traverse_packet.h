@@ -34,6 +34,7 @@
 #include <type_traits>
 
 #include "bvh/collapse_wide.h"
+#include "bvh/ray_set_stack.h"
 #include "bvh/slab_test.h"
 #include "bvh/trace_query.h"
 #include "bvh/traverse_wide.h"
@@ -265,11 +266,14 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
         std::uint32_t packs;   ///< 0 for a node
         unsigned rays;         ///< the rays that entered it
     };
-    constexpr std::uint32_t stack_capacity = 7 * bvh_max_depth + 1;
-    Entry stack[stack_capacity];
-    std::uint32_t stack_size = 0;
-
+    detail::RaySetStack<Entry> stack;
+    // A popped entry keeps its rays still live whose hit is not nearer than the box (the box
+    // test's widening).
     const F far_scale = L::set1(detail::slab_far_scale);
+    const auto keep = [&](const Entry& e) {
+        return e.rays & live & L::mask(L::le(e.t_entry, L::mul(t_max, far_scale)));
+    };
+
     std::uint32_t current = 0;
     unsigned current_rays = live;
     for (;;) {
@@ -340,44 +344,11 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
             test_children.template operator()<false>();
         }
         Entry next{};
-        bool have_next = n != 0;
-        if (n == 1) {
-            next = hit[0];
-        } else if (n > 1) {
-            if constexpr (Q == Query::Any) {
-                next = hit[0];
-                for (int k = 1; k < n; ++k) stack[stack_size++] = hit[k];
-            } else {
-                // Insertion sort of the hit children by key, farthest first.
-                int order[8];
-                for (int k = 0; k < n; ++k) {
-                    int j = k;
-                    for (; j > 0 && key[order[j - 1]] < key[k]; --j) order[j] = order[j - 1];
-                    order[j] = k;
-                }
-                for (int k = 0; k < n - 1; ++k) stack[stack_size++] = hit[order[k]];
-                next = hit[order[n - 1]];
-            }
-            TRIPLA_ASSERT(stack_size <= stack_capacity);
-        }
-        // Leaves are tested until a node is next (as trace_wide).
-        for (;;) {
-            if (!have_next) {
-                if (stack_size == 0) goto done;
-                next = stack[--stack_size];
-                // Drop the rays whose hit is nearer than the box (the box test's widening).
-                next.rays &= live & L::mask(L::le(next.t_entry, L::mul(t_max, far_scale)));
-                if (next.rays == 0) continue;
-            }
-            have_next = false;
-            if (next.packs == 0) break;
-            leaf(next.child, next.packs, next.rays);
-            if (Q == Query::Any && live == 0) goto done;
-        }
+        const bool have_next = stack.template take_nearest<Q>(hit, n, [&](int k) { return key[k]; }, next);
+        if (!stack.template next_node<Q>(next, have_next, keep, leaf, live)) break;
         current = next.child;
         current_rays = next.rays;
     }
-done:
     if constexpr (vector_state) {
         L::store(tmax, t_max);
         L::store(hit_beta, beta_v);
