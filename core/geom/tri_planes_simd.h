@@ -264,12 +264,7 @@ inline __m256 PlanesPack<W>::packet_lanes(int k, const RayPacket8& rays, __m256 
     const F gamma = L::add(L::add(L::add(L::mul(L::broadcast(&ng_x[k]), px), L::mul(L::broadcast(&ng_y[k]), py)),
                                   L::mul(L::broadcast(&ng_z[k]), pz)),
                            L::broadcast(&d_gamma[k]));
-    const F zero = L::set1(0.0f);
-    const F one = L::set1(1.0f);
-    const F inside =
-        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
-    out = PacketLaneHits{t, beta, gamma};
-    return L::both(in_range, inside);
+    return packet_hit_lanes(in_range, t, beta, gamma, out);
 }
 
 }  // namespace tripla

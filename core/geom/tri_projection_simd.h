@@ -195,12 +195,7 @@ inline __m256 ProjectionPack<W>::packet_lanes(int lane, const RayPacket8& rays, 
                           L::broadcast(&b_d[lane]));
     const F gamma = L::add(L::add(L::mul(L::broadcast(&c_u[lane]), p_u), L::mul(L::broadcast(&c_v[lane]), p_v)),
                            L::broadcast(&c_d[lane]));
-    const F zero = L::set1(0.0f);
-    const F one = L::set1(1.0f);
-    const F inside =
-        L::both(L::both(L::ge(beta, zero), L::ge(gamma, zero)), L::le(L::add(beta, gamma), one));
-    out = PacketLaneHits{t, beta, gamma};
-    return L::both(in_range, inside);
+    return packet_hit_lanes(in_range, t, beta, gamma, out);
 }
 
 }  // namespace tripla
