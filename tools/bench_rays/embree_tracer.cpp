@@ -26,6 +26,19 @@ struct EmbreeTracer::Impl {
     /// Bytes Embree holds (its memory monitor: BVHs, its copies of the transforms, and the
     /// vertex and index buffers it allocated for us), updated from any thread.
     std::atomic<std::int64_t> bytes{0};
+
+    /// A closest-hit query's result (one lane's fields, from an RTCRayHit or a packet) as a
+    /// HitRecord: a miss, or the tripla Scene's triangle (the first triangle of the top-level
+    /// geometry or of the instance's prototype, plus primID) with Embree's t, u, v.
+    HitRecord closest(float tfar, unsigned geom_id, unsigned inst_id, unsigned prim_id, float u,
+                      float v) const noexcept {
+        if (geom_id == RTC_INVALID_GEOMETRY_ID) return HitRecord{};
+        const unsigned top = inst_id != RTC_INVALID_GEOMETRY_ID ? inst_id : geom_id;
+        return HitRecord{tfar, first_triangle[top] + prim_id, u, v};
+    }
+    HitRecord closest(const RTCRayHit& rh) const noexcept {
+        return closest(rh.ray.tfar, rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.hit.u, rh.hit.v);
+    }
 };
 
 namespace {
@@ -66,6 +79,34 @@ RTCDevice new_device(std::atomic<std::int64_t>& bytes) {
     if (!device) throw std::runtime_error("embree: rtcNewDevice failed");
     rtcSetDeviceMemoryMonitorFunction(device, count_bytes, &bytes);
     return device;
+}
+
+/// The ray as Embree reads it: time 0, every mask bit, no flags.
+void fill_ray(const Ray& r, RTCRay& ray) {
+    ray.org_x = r.o.x;
+    ray.org_y = r.o.y;
+    ray.org_z = r.o.z;
+    ray.tnear = r.t_min;
+    ray.dir_x = r.d.x;
+    ray.dir_y = r.d.y;
+    ray.dir_z = r.d.z;
+    ray.time = 0.0f;
+    ray.tfar = r.t_max;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+}
+
+/// A closest-hit query's hit before the call: Embree writes it only where it finds one.
+void clear_hit(RTCHit& hit) {
+    hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    hit.primID = RTC_INVALID_GEOMETRY_ID;
+    hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+/// An occlusion query's result: Embree marks an occluded ray by setting tfar to -inf.
+HitRecord occlusion_of(float tfar) {
+    return tfar == -std::numeric_limits<float>::infinity() ? HitRecord::occluded() : HitRecord{};
 }
 
 }  // namespace
@@ -132,30 +173,11 @@ void EmbreeTracer::intersect(const std::vector<Ray>& rays, std::size_t begin, st
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     for (std::size_t i = begin; i < end; ++i) {
-        const Ray& r = rays[i];
         RTCRayHit rh;
-        rh.ray.org_x = r.o.x;
-        rh.ray.org_y = r.o.y;
-        rh.ray.org_z = r.o.z;
-        rh.ray.tnear = r.t_min;
-        rh.ray.dir_x = r.d.x;
-        rh.ray.dir_y = r.d.y;
-        rh.ray.dir_z = r.d.z;
-        rh.ray.time = 0.0f;
-        rh.ray.tfar = r.t_max;
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.id = 0;
-        rh.ray.flags = 0;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        fill_ray(rays[i], rh.ray);
+        clear_hit(rh.hit);
         rtcIntersect1(impl_->scene, &context, &rh);
-        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-            hits[i] = HitRecord{};
-            continue;
-        }
-        const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
-        hits[i] = HitRecord{rh.ray.tfar, impl_->first_triangle[top] + rh.hit.primID, rh.hit.u, rh.hit.v};
+        hits[i] = impl_->closest(rh);
     }
 }
 
@@ -164,43 +186,14 @@ void EmbreeTracer::occluded(const std::vector<Ray>& rays, std::size_t begin, std
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     for (std::size_t i = begin; i < end; ++i) {
-        const Ray& r = rays[i];
         RTCRay ray;
-        ray.org_x = r.o.x;
-        ray.org_y = r.o.y;
-        ray.org_z = r.o.z;
-        ray.tnear = r.t_min;
-        ray.dir_x = r.d.x;
-        ray.dir_y = r.d.y;
-        ray.dir_z = r.d.z;
-        ray.time = 0.0f;
-        ray.tfar = r.t_max;
-        ray.mask = 0xFFFFFFFFu;
-        ray.id = 0;
-        ray.flags = 0;
+        fill_ray(rays[i], ray);
         rtcOccluded1(impl_->scene, &context, &ray);
-        // Embree marks an occluded ray by setting tfar to -inf.
-        hits[i] = ray.tfar == -std::numeric_limits<float>::infinity() ? HitRecord::occluded()
-                                                                       : HitRecord{};
+        hits[i] = occlusion_of(ray.tfar);
     }
 }
 
 namespace {
-
-void fill_ray(const Ray& r, RTCRay& ray) {
-    ray.org_x = r.o.x;
-    ray.org_y = r.o.y;
-    ray.org_z = r.o.z;
-    ray.tnear = r.t_min;
-    ray.dir_x = r.d.x;
-    ray.dir_y = r.d.y;
-    ray.dir_z = r.d.z;
-    ray.time = 0.0f;
-    ray.tfar = r.t_max;
-    ray.mask = 0xFFFFFFFFu;
-    ray.id = 0;
-    ray.flags = 0;
-}
 
 RTCIntersectContext context_with(bool coherent) {
     RTCIntersectContext context;
@@ -247,22 +240,11 @@ void EmbreeTracer::intersect_1m(const std::vector<Ray>& rays, std::size_t begin,
     for (std::size_t b = begin; b < end; b += chunk) {
         const std::size_t n = std::min(chunk, end - b);
         for (std::size_t j = 0; j < n; ++j) {
-            RTCRayHit& rh = batch[j];
-            fill_ray(rays[b + j], rh.ray);
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+            fill_ray(rays[b + j], batch[j].ray);
+            clear_hit(batch[j].hit);
         }
         rtcIntersect1M(impl_->scene, &context, batch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
-        for (std::size_t j = 0; j < n; ++j) {
-            const RTCRayHit& rh = batch[j];
-            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
-                hits[b + j] = HitRecord{};
-                continue;
-            }
-            const unsigned top = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
-            hits[b + j] = HitRecord{rh.ray.tfar, impl_->first_triangle[top] + rh.hit.primID, rh.hit.u, rh.hit.v};
-        }
+        for (std::size_t j = 0; j < n; ++j) hits[b + j] = impl_->closest(batch[j]);
     }
 }
 
@@ -274,9 +256,7 @@ void EmbreeTracer::occluded_1m(const std::vector<Ray>& rays, std::size_t begin, 
         const std::size_t n = std::min(chunk, end - b);
         for (std::size_t j = 0; j < n; ++j) fill_ray(rays[b + j], batch[j]);
         rtcOccluded1M(impl_->scene, &context, batch.data(), static_cast<unsigned>(n), sizeof(RTCRay));
-        for (std::size_t j = 0; j < n; ++j)
-            hits[b + j] = batch[j].tfar == -std::numeric_limits<float>::infinity() ? HitRecord::occluded()
-                                                                                  : HitRecord{};
+        for (std::size_t j = 0; j < n; ++j) hits[b + j] = occlusion_of(batch[j].tfar);
     }
 }
 
@@ -294,15 +274,9 @@ void EmbreeTracer::intersect_8(const std::vector<Ray>& rays, std::size_t begin, 
             p.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
         }
         rtcIntersect8(valid, impl_->scene, &context, &p);
-        for (std::size_t j = 0; j < n; ++j) {
-            if (p.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) {
-                hits[b + j] = HitRecord{};
-                continue;
-            }
-            const unsigned top =
-                p.hit.instID[0][j] != RTC_INVALID_GEOMETRY_ID ? p.hit.instID[0][j] : p.hit.geomID[j];
-            hits[b + j] = HitRecord{p.ray.tfar[j], impl_->first_triangle[top] + p.hit.primID[j], p.hit.u[j], p.hit.v[j]};
-        }
+        for (std::size_t j = 0; j < n; ++j)
+            hits[b + j] = impl_->closest(p.ray.tfar[j], p.hit.geomID[j], p.hit.instID[0][j], p.hit.primID[j],
+                                         p.hit.u[j], p.hit.v[j]);
     }
 }
 
@@ -315,8 +289,7 @@ void EmbreeTracer::occluded_8(const std::vector<Ray>& rays, std::size_t begin, s
         const std::size_t n = std::min<std::size_t>(8, end - b);
         fill_packet(rays, b, n, p, valid);
         rtcOccluded8(valid, impl_->scene, &context, &p);
-        for (std::size_t j = 0; j < n; ++j)
-            hits[b + j] = p.tfar[j] == -std::numeric_limits<float>::infinity() ? HitRecord::occluded() : HitRecord{};
+        for (std::size_t j = 0; j < n; ++j) hits[b + j] = occlusion_of(p.tfar[j]);
     }
 }
 
