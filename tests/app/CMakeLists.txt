@@ -16,6 +16,16 @@ set_tests_properties(tripla_slurm_cluster PROPERTIES LABELS slow TIMEOUT 1500 SK
 add_test(NAME tripla_image_diff_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_diff_test.sh $<TARGET_FILE:tripla>
                                             $<TARGET_FILE:tripla_image_diff> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_image_diff_cli PROPERTIES LABELS quick TIMEOUT 120)
+# The tools' bad command lines: exit 2 and one line (tools/cli/parse_command_line.h), for each
+# tool this build has (the benchmarks, the study and gen_env only with TRIPLA_BUILD_TOOLS).
+set(_cli_tools $<TARGET_FILE:tripla_image_diff>)
+foreach(_tool tripla_bench_rays tripla_gen_env tripla_study)
+    if(TARGET ${_tool})
+        list(APPEND _cli_tools $<TARGET_FILE:${_tool}>)
+    endif()
+endforeach()
+add_test(NAME tripla_tools_bad_command_line COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools_cli_test.sh ${_cli_tools})
+set_tests_properties(tripla_tools_bad_command_line PROPERTIES LABELS quick TIMEOUT 60)
 # tripla must not link OpenImageIO (its ~260 libraries cost 0.4 s of start-up); it
 # is dlopen'ed from libtripla_oiio.so on first use. readelf must list tripla's other needs
 # (libtbb), so a broken readelf cannot pass the test.

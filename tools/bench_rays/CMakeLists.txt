@@ -1,7 +1,7 @@
 add_executable(tripla_bench_rays main.cpp bench_scene.cpp hit_agreement.cpp tracers.cpp run_instances.cpp
                                  ray_io.cpp ray_gen.cpp leaf_order.cpp)
 target_link_libraries(tripla_bench_rays PRIVATE tripla_core tripla_warnings TBB::tbb
-                                                nlohmann_json::nlohmann_json CLI11::CLI11)
+                                                nlohmann_json::nlohmann_json tripla_tool_cli)
 if(embree_FOUND)
     target_sources(tripla_bench_rays PRIVATE embree_tracer.cpp embree_topology.cpp)
     target_link_libraries(tripla_bench_rays PRIVATE embree)

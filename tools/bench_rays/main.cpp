@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "parse_command_line.h"
 #include "bench_options.h"
 #include "bench_scene.h"
 #include "leaf_order.h"
@@ -469,7 +470,7 @@ int main(int argc, char** argv) {
     app.add_flag("--instances", opt.instances,
                  "load meshes drawn by several nodes as instances and time tripla's two-level BVH "
                  "against Embree's instances (no --hits, --compare, --dump-tris)");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit_code = tripla::tools::parse_command_line(app, argc, argv, "tripla_bench_rays")) return *exit_code;
     for (int i = 0; i < argc; ++i) opt.command += (i ? " " : "") + std::string(argv[i]);
     try {
         return opt.instances ? tripla::bench::run_instances(opt) : tripla::bench::run(opt);

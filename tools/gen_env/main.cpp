@@ -19,6 +19,7 @@
 #include <numbers>
 #include <string>
 
+#include "parse_command_line.h"
 #include "image/exr_io.h"
 #include "render/env_map_light.h"
 
@@ -86,7 +87,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 1e9))
         ->capture_default_str();
     app.add_flag("-f,--force", force, "replace an existing file");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit_code = tripla::tools::parse_command_line(app, argc, argv, "tripla_gen_env")) return *exit_code;
     if (height == 0) height = width / 2;
 
     Sky sky{};

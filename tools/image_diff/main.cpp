@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "parse_command_line.h"
 #include "image/box_downsample.h"
 #include "image/exr_io.h"
 #include "image/image_metrics.h"
@@ -196,12 +197,6 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 1.0));
     app.add_flag("--allow-nonfinite", a.allow_nonfinite, "do not fail on NaN/Inf pixels");
     app.add_flag("-f,--force", a.force, "replace an existing --error-png");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        // --help prints and succeeds; every other parse error is a usage error, exit 2.
-        const int code = app.exit(e);
-        return code == 0 ? 0 : 2;
-    }
+    if (const auto exit_code = tripla::tools::parse_command_line(app, argc, argv, "tripla_image_diff")) return *exit_code;
     return run(a);
 }

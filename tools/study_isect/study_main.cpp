@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "parse_command_line.h"
 #include "image/atomic_file.h"
 #include "render/machine_info.h"
 #include "study.h"
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
     app.add_option("--seed", seed, "seed of the random triangles and rays")->capture_default_str();
     app.add_flag("--quick", quick, "fewer rays and shorter runs (a smoke test, not for the README)");
     app.add_flag("--no-plot", no_plot, "skip the matplotlib plot");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit_code = tripla::tools::parse_command_line(app, argc, argv, "tripla_study")) return *exit_code;
     if (quick) {
         speed.min_seconds = 0.02;
         speed.large_rays = 1 << 14;
