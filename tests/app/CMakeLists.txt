@@ -34,8 +34,8 @@ add_test(NAME tripla_does_not_link_openimageio
                  check $<TARGET_FILE:tripla>)
 set_tests_properties(tripla_does_not_link_openimageio PROPERTIES LABELS quick TIMEOUT 30)
 # The hostile inputs, one entry per item (tests/app/hostile_input_test.sh; inputs from
-# hostile_gen.py). Item 5 kills renders at several moments and item 4 loads a 2048² texture,
-# so those two are slow; the rest take a second or two.
+# hostile_gen.py). Item 5 interrupts two renders after a second each and item 4 loads a 2048²
+# texture, so those two are slow; the rest take a second or two.
 set(_hostile_items
     01_nested_json 02_unbounded_read 03_scene_hash 04_memory_budget 05_temporaries
     06_distinct_outputs 07_outputs_checked_first 08_failed_write 09_force_regular_only
@@ -71,16 +71,24 @@ set_tests_properties(tripla_peer_race_table_math PROPERTIES LABELS quick TIMEOUT
 # scenes from gpu_instancing_gen.py). The allowance is the peak RSS beyond --max-memory that
 # no estimate counts, tripla's code and libraries: 7-10 MB without OpenImageIO, 139 MB with
 # it (ASan + UBSan: 25 and 218 MB), measured with /usr/bin/time -v on the 2-core AMD EPYC guest.
+# `million` is left out of the sanitized suite: a sanitizer finds a memory or UB error on a path,
+# not at its millionth instance (tests/CMakeLists.txt), and the sanitized suite runs the same
+# extension with 300 instances here (`equivalent`) and renders 100000 instances of nodes within
+# a --max-memory budget (tripla_hostile3_memory_07_many_nodes); the GCC suite runs it.
 if(TRIPLA_SANITIZE)
     set(_gpu_instancing_allowance 320)
+    set(_gpu_instancing_items equivalent webp)
 else()
     set(_gpu_instancing_allowance 160)
+    set(_gpu_instancing_items million equivalent webp)
 endif()
-foreach(_item million equivalent webp)
+foreach(_item IN LISTS _gpu_instancing_items)
     add_test(NAME tripla_gpu_instancing_${_item}
              COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpu_instancing_test.sh ${_item} $<TARGET_FILE:tripla>
                      ${PROJECT_SOURCE_DIR}/scenes ${_gpu_instancing_allowance})
 endforeach()
-set_tests_properties(tripla_gpu_instancing_million PROPERTIES LABELS "slow;regression" TIMEOUT 300)
+if(NOT TRIPLA_SANITIZE)
+    set_tests_properties(tripla_gpu_instancing_million PROPERTIES LABELS "slow;regression" TIMEOUT 300)
+endif()
 set_tests_properties(tripla_gpu_instancing_equivalent tripla_gpu_instancing_webp PROPERTIES
                      LABELS "quick;regression" TIMEOUT 120)

@@ -70,7 +70,7 @@ case $item in
     expect 1 "render needs an estimated" "$cornell" -o "$out/x.exr" --width 32768 --height 32768 --max-memory 8G
     no_outputs
     ;;
-05)  # Temporary files: none left by SIGINT, SIGTERM, SIGKILL or a file-size limit.
+05)  # Temporary files: none left by SIGINT, SIGTERM or a file-size limit.
     # Run in the background without `timeout`, so that the signal reaches tripla itself.
     for sig in INT TERM; do
         "$tripla" "$cornell" -o "$out/s.exr" --spp 1000000 --width 64 2>"$work/err" &
@@ -84,29 +84,9 @@ case $item in
         check "SIG$sig message: $(cat "$work/err")" grep -q "(SIG$sig); unfinished outputs discarded" "$work/err"
         no_outputs
     done
-    # SIGKILL at three moments of a render whose outputs take a while to encode and write
-    # (on the 2-core build machine about 3 s of rendering, then 2 s of encoding and writing):
-    # rendering, encoding, writing. A kill at each step of the commit itself is
-    # tests/hostile/outputs_test.sh 03, which stops the process there deterministically.
-    for delay in 1 3.5 5; do
-        "$tripla" "$cornell" -o "$out/k.exr" --spp 1 --width 1024 --height 1024 \
-            --aov albedo,normal,depth --preview "$out/k.png" --report "$out/k.json" 2>/dev/null &
-        pid=$!
-        sleep $delay
-        kill -KILL $pid 2>/dev/null
-        wait $pid 2>/dev/null
-        # Either everything was committed before the kill, or nothing exists, or (killed
-        # inside the commit) hidden .NAME.tripla-* names that the next run on the same
-        # outputs settles: then all three exist.
-        left=$(ls -A "$out" | tr '\n' ' ')
-        if grep -q '\.tripla-' <<<"$left"; then
-            "$tripla" "$cornell" -o "$out/k.exr" --preview "$out/k.png" --report "$out/k.json" --spp 1 --width 16 \
-                >/dev/null 2>&1
-            left=$(ls -A "$out" | tr '\n' ' ')
-        fi
-        check "SIGKILL after ${delay}s left: $left" test -z "$left" -o "$left" = "k.exr k.json k.png "
-        rm -f "$out"/*
-    done
+    # SIGKILL: tests/hostile/outputs_test.sh 03, at every step of the commit (the process
+    # stopped there deterministically) and at moments spread over a render with AOVs, a
+    # report and a preview.
     # ulimit -f (in 1 KiB blocks in bash): SIGXFSZ is ignored, the write fails with a message.
     (ulimit -f 4; "$tripla" "$cornell" -o "$out/u.exr" --spp 1 --width 64 --preview "$out/u.png") \
         >"$work/log" 2>&1

@@ -157,13 +157,13 @@ case $item in
     check "two directories: $state, left '$(hidden "$out")$(hidden "$work/other")': $(cat "$work/next")" \
         test "$state" != mixed -a -z "$(hidden "$out")$(hidden "$work/other")"
     # Kills at moments spread over a longer render (about 2 s on the 2-core build machine;
-    # the commit is a small part of it).
-    outs="$out/k.exr $out/k.json"
+    # the commit is a small part of it), with AOVs, a report and a preview.
+    outs="$out/k.exr $out/k.json $out/k.png"
     for delay in 0.3 0.6 0.9 1.2 1.5 1.8; do
         rm -rf "$out" && mkdir "$out"
         make_old $outs
-        "$tripla" "$cornell" -o "$out/k.exr" --report "$out/k.json" --force --spp 1 --width 768 --height 768 \
-            --aov albedo,normal,depth 2>/dev/null &
+        "$tripla" "$cornell" -o "$out/k.exr" --report "$out/k.json" --preview "$out/k.png" --force --spp 1 \
+            --width 768 --height 768 --aov albedo,normal,depth 2>/dev/null &
         pid=$!
         sleep $delay
         kill -KILL $pid 2>/dev/null
@@ -171,7 +171,8 @@ case $item in
         state=$(set_state $outs)
         left=$(hidden "$out")
         [ "$state" = mixed ] && check "kill after ${delay}s: mixed outputs without a journal ($left)" grep -q '\.commit ' <<<"$left "
-        "$tripla" "$cornell" -o "$out/k.exr" --report "$out/k.json" --spp 1 --width 16 >"$work/next" 2>&1
+        "$tripla" "$cornell" -o "$out/k.exr" --report "$out/k.json" --preview "$out/k.png" --spp 1 --width 16 \
+            >"$work/next" 2>&1
         state=$(set_state $outs)
         check "kill after ${delay}s: then $state, left '$(hidden "$out")'" test "$state" != mixed -a -z "$(hidden "$out")"
     done
