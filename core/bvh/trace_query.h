@@ -35,4 +35,21 @@ struct TraceHit {
     std::uint32_t id = no_id;
 };
 
+/// Ties at exactly equal t. Every closest-hit traversal of the wide BVH (trace_wide and the
+/// packet, group and stream kernels) returns, of the hits with the smallest t, the one in
+/// the lowest leaf slot of WideLeaves (pack p, lane i: slot p * W + i); the pack tests take
+/// the lowest lane of a pack (closest_lane, tri_planes_simd.h), and a traversal takes a hit
+/// at exactly its current t only from a lower slot than the current hit's. So the answer is
+/// a function of the ray and the tree alone, whatever order the leaves are visited in, and
+/// the one-ray and the stream kernels name the same triangle. (The slot needs no memory
+/// read, where the triangle index would need WideLeaves::lane_ids per hit; the slot order
+/// is fixed by the tree, which every kernel of one render shares.)
+///
+/// `tie_slot` is where a traversal's tie rule starts: a hit at exactly the ray's t_max is
+/// taken only from a slot below it. no_tie_slot (every slot is below it) takes such a hit
+/// from any slot, what a lone query wants; 0 takes none, what a two-level traversal wants
+/// when a hit at that t was already found in a level ranked before this one
+/// (render/accel.h).
+inline constexpr std::uint32_t no_tie_slot = 0xFFFFFFFFu;
+
 }  // namespace tripla

@@ -19,8 +19,8 @@
 /// Result contract: ray by ray that of trace_wide (traverse_wide.h): the box test is
 /// wide_box_mask itself, with the ray's own t_min and current t_max, and the pack test the
 /// same call, so for closest hit the same hit/miss and bit-identical t, beta, gamma and
-/// triangle id, except that ties between triangles at exactly the same t may name another of
-/// them (the visiting order differs). Any hit: the same hit/miss. A ray with a non-finite
+/// triangle id, ties at exactly the same t included (the lowest leaf slot, trace_query.h,
+/// whatever the group's visiting order). Any hit: the same hit/miss. A ray with a non-finite
 /// origin or direction component never joins the group (it misses, as in trace_wide).
 /// Thread safety: reads only.
 #include <immintrin.h>
@@ -85,6 +85,7 @@ GroupMask<G> trace_group(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, 
         new (box_slots[j].bytes) BoxRay8(detail::prepare_box_ray(r));
         t_min[j] = r.t_min;
         t_max[j] = r.t_max;
+        hit_lane[j] = no_tie_slot;
         live |= bit(static_cast<int>(j));
     }
     if (live == 0) return 0;
@@ -105,10 +106,13 @@ GroupMask<G> trace_group(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, 
                 TriHit h;
                 const int lane = packs[p].intersect(frames.enter(Pack::prepare(rays[j]), p), t_max[j], h);
                 if (lane < 0) continue;
+                const std::uint32_t slot = p * 8u + static_cast<std::uint32_t>(lane);
+                // At exactly t_max the lower slot keeps the hit (as trace_wide).
+                if (Q == Query::Closest && !(h.t < t_max[j]) && slot >= hit_lane[j]) continue;
                 hits[j].t = h.t;
                 hits[j].beta = h.beta;
                 hits[j].gamma = h.gamma;
-                hit_lane[j] = p * 8u + static_cast<std::uint32_t>(lane);
+                hit_lane[j] = slot;
                 found |= bit(j);
                 if constexpr (Q == Query::Any) {
                     active &= ~bit(j);

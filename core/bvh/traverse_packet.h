@@ -14,9 +14,10 @@
 /// trace_wide's slab test lane for lane (same operations, same operand order, the same
 /// near/far choice from the direction's sign bit, the same widening slab_far_scale), and its
 /// triangle tests compute the one-ray pack test's t, beta, gamma bit for bit, so for closest
-/// hit the same hit/miss and bit-identical t, beta, gamma and triangle id; only ties between
-/// triangles at exactly the same t may resolve to another of them (the visiting order
-/// differs from the single ray's). Any hit: the same hit/miss. A ray with a non-finite
+/// hit the same hit/miss and bit-identical t, beta, gamma and triangle id, ties at exactly
+/// the same t included: they go to the lowest leaf slot (trace_query.h) in both leaf forms,
+/// so the visiting order, which differs from the single ray's, does not choose the
+/// triangle. Any hit: the same hit/miss. A ray with a non-finite
 /// origin or direction component takes no lane (it misses, as in trace_wide); NaN t_min or
 /// t_max reject through the ordered compares, as there.
 /// Order: a node's hit children are sorted by the entry distance of their first ray
@@ -162,9 +163,11 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
 
     // Hit state. Ray by ray: the arrays, t in tmax; broadcast: vectors, t in t_max.
     alignas(32) float hit_beta[8], hit_gamma[8];
+    // The slot of each ray's hit (p * 8 + lane), before a hit the tie rule's start.
     alignas(32) std::uint32_t hit_lane[8];
+    std::fill(hit_lane, hit_lane + 8, no_tie_slot);
     [[maybe_unused]] F beta_v = L::set1(0.0f), gamma_v = L::set1(0.0f);
-    [[maybe_unused]] __m256i lane_v = _mm256_setzero_si256();
+    [[maybe_unused]] __m256i lane_v = _mm256_set1_epi32(static_cast<int>(no_tie_slot));
     [[maybe_unused]] const RayPacket8 packet{{o[0], o[1], o[2]}, {d[0], d[1], d[2]}, t_min};
     // The one-ray pack rays and (hybrid) box rays, made once per packet.
     constexpr bool vector_state = Leaf != PacketLeaf::ray_by_ray;
@@ -214,10 +217,13 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
                         TriHit h;
                         const int lane = packs[p].intersect(frames.enter(preps[j], p), tmax[j], h);
                         if (lane < 0) continue;
+                        const std::uint32_t slot = p * 8u + static_cast<std::uint32_t>(lane);
+                        // At exactly t_max the lower slot keeps the hit (as trace_wide).
+                        if (Q == Query::Closest && !(h.t < tmax[j]) && slot >= hit_lane[j]) continue;
                         hits[j].t = h.t;
                         hit_beta[j] = h.beta;
                         hit_gamma[j] = h.gamma;
-                        hit_lane[j] = p * 8u + static_cast<std::uint32_t>(lane);
+                        hit_lane[j] = slot;
                         found |= 1u << j;
                         tmax[j] = h.t;
                         if constexpr (Q == Query::Any) {
@@ -232,11 +238,20 @@ unsigned trace_packet(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, con
                     // Real lanes come first in a pack (make_wide_leaves); padding ends it.
                     if (leaves.lane_ids[p * 8u + static_cast<unsigned>(k)] == TraceHit::no_id) break;
                     PacketLaneHits h{};  // (set by packet_lanes only on a hit)
-                    const F hit = L::both(packs[p].packet_lanes(k, packet, t_max, h), active_v);
-                    const unsigned bits = L::mask(hit);
+                    F hit = L::both(packs[p].packet_lanes(k, packet, t_max, h), active_v);
+                    unsigned bits = L::mask(hit);
                     if (bits == 0) continue;
-                    found |= bits;
                     const __m256i lane = _mm256_set1_epi32(static_cast<int>(p * 8u + static_cast<unsigned>(k)));
+                    if constexpr (Q == Query::Closest) {
+                        // At exactly t_max the lower slot keeps the hit (as trace_wide): a ray
+                        // loses the tie where slot >= its hit's slot, unsigned (max == slot).
+                        const F at_t_max = _mm256_cmp_ps(h.t, t_max, _CMP_EQ_OQ);
+                        const F higher = _mm256_castsi256_ps(_mm256_cmpeq_epi32(_mm256_max_epu32(lane, lane_v), lane));
+                        hit = _mm256_andnot_ps(_mm256_and_ps(at_t_max, higher), hit);
+                        bits = L::mask(hit);
+                        if (bits == 0) continue;
+                    }
+                    found |= bits;
                     lane_v = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(lane_v), _mm256_castsi256_ps(lane), hit));
                     if constexpr (Q == Query::Any) {
                         t_max = _mm256_blendv_ps(t_max, h.t, hit);

@@ -20,9 +20,10 @@
 /// Reordering", sec. 4). The results go back to each ray's own slot.
 ///
 /// Contract: ray by ray that of trace_wide (traverse_wide.h) and trace_packet: for closest
-/// hit the same hit/miss and bit-identical t, beta, gamma and triangle id, except that a tie
-/// between triangles at exactly the same t may name another of them (with that triangle's
-/// own beta, gamma); any hit: the same hit/miss. A miss writes TraceHit{} (id = no_id) or 0.
+/// hit the same hit/miss and bit-identical t, beta, gamma and triangle id, also for a tie
+/// between triangles at exactly the same t (every kernel takes the lowest leaf slot,
+/// trace_query.h, so the kernel and the order do not choose among them); any hit: the same
+/// hit/miss. A miss writes TraceHit{} (id = no_id) or 0.
 /// tests/unit/bvh/stream_traversal_test.cpp. Thread safety: reads only; a reordering call
 /// allocates its own buffers.
 #include <algorithm>

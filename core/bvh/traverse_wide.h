@@ -14,9 +14,12 @@
 /// Query::Closest writes the smallest such t (bit-identical to trace() and to brute force,
 /// since each pack lane computes exactly the scalar record's t) with its barycentrics and
 /// its triangle's index (TraceHit::id, from WideLeaves::lane_ids; trace() gives the
-/// binary leaf slot instead, which LeafRecords::tri_ids maps to the same index); ties between
-/// triangles at exactly the same t may resolve differently from trace(). Query::Any writes
-/// some accepted hit. `counters.tri_tests` counts pack lanes tested, padding included.
+/// binary leaf slot instead, which LeafRecords::tri_ids maps to the same index). Ties between
+/// triangles at exactly the same t go to the lowest leaf slot (trace_query.h, no_tie_slot;
+/// `tie_slot` below it makes a hit at exactly ray.t_max lose to an earlier level), so the
+/// packet, group and stream kernels name the same triangle; trace() and brute force may
+/// resolve them differently (their own orders). Query::Any writes some accepted hit.
+/// `counters.tri_tests` counts pack lanes tested, padding included.
 ///
 /// Box test: the slab test of traverse.h, lane for lane the same operations and the same
 /// far-distance widening detail::slab_far_scale = 1 + 2 higham_gamma(3), so it accepts
@@ -116,7 +119,8 @@ inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
 
 template <PackedRecord R, int W, Query Q, Stats S>
 bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray& ray,
-                TraceHit& hit, [[maybe_unused]] TraversalCounters& counters) noexcept {
+                TraceHit& hit, [[maybe_unused]] TraversalCounters& counters,
+                std::uint32_t tie_slot = no_tie_slot) noexcept {
     using L = detail::Lanes<W>;
     using F = typename L::F;
     using Pack = PackOf<R, W>;
@@ -143,8 +147,9 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     std::uint32_t stack_size = 0;
     float t_max = ray.t_max;
     bool found = false;
-    // The lane of the current hit (p * W + lane); its triangle is looked up once, on return.
-    std::size_t hit_lane = 0;
+    // The slot of the current hit (p * W + lane); its triangle is looked up once, on return.
+    // Before a hit, the tie rule's start (trace_query.h).
+    std::size_t hit_lane = tie_slot;
     const auto answer = [&] {
         hit.id = leaves.lane_ids[hit_lane];
         return true;
@@ -159,10 +164,14 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
             TriHit h;
             const int lane = packs[p].intersect(frames.enter(prep, p), t_max, h);
             if (lane < 0) continue;
+            const std::size_t slot = static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane);
+            // The pack test accepts t <= t_max; at exactly t_max the lower slot keeps the hit,
+            // so a tie does not depend on which leaf came first (trace_query.h).
+            if (Q == Query::Closest && !(h.t < t_max) && slot >= hit_lane) continue;
             hit.t = h.t;
             hit.beta = h.beta;
             hit.gamma = h.gamma;
-            hit_lane = static_cast<std::size_t>(p) * W + static_cast<std::size_t>(lane);
+            hit_lane = slot;
             if constexpr (Q == Query::Any) return true;
             t_max = h.t;
             found = true;

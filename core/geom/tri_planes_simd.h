@@ -83,8 +83,9 @@ struct alignas(32) PackHits {
     float gamma[W];
 };
 
-/// Of the lanes set in `mask`, the one with the smallest t (the lowest lane on ties), or -1
-/// when the mask is empty; writes `hit` only for a lane. The scalar loop over the set bits
+/// Of the lanes set in `mask`, the one with the smallest t (the lowest lane on ties: the
+/// leaf-slot order every wide traversal breaks ties by, bvh/trace_query.h), or -1 when the
+/// mask is empty; writes `hit` only for a lane. Both records' packs use it. The scalar loop over the set bits
 /// is cheaper than a horizontal minimum for the one or two hits a leaf usually has.
 template <int W>
 inline int closest_lane(unsigned mask, const PackHits<W>& lanes, TriHit& hit) noexcept {

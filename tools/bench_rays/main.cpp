@@ -74,9 +74,10 @@ std::vector<Ray> primary_in_tiles(const std::vector<Ray>& rows) {
 }
 
 /// Rays where the stream hits differ from the one-ray wide8 hits (same record): closest hit
-/// needs the same hit/miss and bit-identical t, and the same primID with bit-identical u, v
-/// unless the primIDs differ at exactly the same t (a tie, counted in `ties`); any hit the
-/// same hit/miss. Prints the first five under `what`.
+/// needs the same hit/miss and bit-identical t, and the same primID with bit-identical u, v,
+/// also where another primID has exactly the same t (every kernel breaks such a tie by the
+/// leaf slot, core/bvh/trace_query.h: another primID there is a mismatch, also counted in
+/// `ties`); any hit the same hit/miss. Prints the first five under `what`.
 std::size_t stream_mismatches(const std::vector<HitRecord>& stream, const std::vector<HitRecord>& single,
                               bool closest, const std::string& what, std::size_t& ties) {
     std::size_t bad = 0;
@@ -87,8 +88,12 @@ std::size_t stream_mismatches(const std::vector<HitRecord>& stream, const std::v
         bool same = a.hit() == b.hit();
         if (same && closest && a.hit()) {
             same = std::memcmp(&a.t, &b.t, 4) == 0;
-            if (same && a.prim != b.prim) ++ties;
-            else if (same) same = std::memcmp(&a.u, &b.u, 4) == 0 && std::memcmp(&a.v, &b.v, 4) == 0;
+            if (same && a.prim != b.prim) {
+                ++ties;
+                same = false;
+            } else if (same) {
+                same = std::memcmp(&a.u, &b.u, 4) == 0 && std::memcmp(&a.v, &b.v, 4) == 0;
+            }
         }
         if (same) continue;
         if (++bad <= 5)

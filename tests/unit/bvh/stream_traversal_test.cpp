@@ -3,9 +3,11 @@
 // camera (coherent), shadow (shortened t_max), zero-direction-component and non-finite
 // rays, in streams of N = 1, 7, 8, 9, 64 and 300 rays, for the planes and projection records.
 //
-// Closest hit: the same hit/miss and bit-identical t; the same triangle with bit-identical
-// beta, gamma, or, only where another triangle has exactly the same t (a tie, which the
-// visiting order decides), that triangle's own hit bit for bit. Any hit: the same hit/miss.
+// Closest hit: the same hit/miss, bit-identical t and the same triangle with bit-identical
+// beta, gamma, also where other triangles have exactly the same t (a tie: every kernel takes
+// the lowest leaf slot, bvh/trace_query.h, whatever order it visits the leaves in). Any hit:
+// the same hit/miss. ExactTiesGoToTheLowestLeafSlot makes every hit such a tie.
+
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -36,7 +38,6 @@ struct Built {
     Bvh bvh;
     WideBvh<8> wide;
     WideLeaves<R, 8> leaves;
-    std::vector<R> direct;  ///< records by triangle index, for the tie check
 };
 
 template <class R>
@@ -45,13 +46,11 @@ Built<R> build(const std::vector<Triangle>& tris) {
     b.bvh = build_sah(tris);
     b.wide = collapse_wide<8>(b.bvh);
     b.leaves = make_wide_leaves<R, 8>(b.wide, b.bvh.tri_ids, tris);
-    DegenerateCount degenerate;
-    for (const auto& t : tris) b.direct.push_back(R::from_vertices(t.v0, t.v1, t.v2, degenerate));
     return b;
 }
 
 struct Tally {
-    std::size_t rays = 0, hits = 0, ties = 0;
+    std::size_t rays = 0, hits = 0;
 };
 
 /// The one-ray answers: closest hit (found, hit) and any hit.
@@ -102,19 +101,10 @@ void check_kernel(const Built<R>& b, const std::vector<Ray>& rays, const Referen
         ++tally.hits;
         ASSERT_EQ(hits[i].t, want.t) << what << " kernel " << kernel << " N=" << n << " ray " << i << ": "
                                      << test::hex(ray);
-        if (hits[i].id == want.id) {
-            ASSERT_EQ(hits[i].beta, want.beta) << what << " kernel " << kernel << " ray " << i;
-            ASSERT_EQ(hits[i].gamma, want.gamma) << what << " kernel " << kernel << " ray " << i;
-            continue;
-        }
-        // A tie: the other triangle's own hit, bit for bit.
-        ++tally.ties;
-        ASSERT_LT(hits[i].id, b.direct.size()) << what << " ray " << i;
-        TriHit own;
-        ASSERT_TRUE(b.direct[hits[i].id].intersect(R::prepare(ray), ray.t_max, own)) << what << " ray " << i;
-        ASSERT_EQ(own.t, hits[i].t);
-        ASSERT_EQ(own.beta, hits[i].beta);
-        ASSERT_EQ(own.gamma, hits[i].gamma);
+        ASSERT_EQ(hits[i].id, want.id) << what << " kernel " << kernel << " order " << order << " N=" << n
+                                       << " ray " << i << ": " << test::hex(ray);
+        ASSERT_EQ(hits[i].beta, want.beta) << what << " kernel " << kernel << " ray " << i;
+        ASSERT_EQ(hits[i].gamma, want.gamma) << what << " kernel " << kernel << " ray " << i;
     }
 }
 
@@ -142,7 +132,6 @@ Tally check_all(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
 TYPED_TEST(StreamTraversal, MatchesSingleRayOnRandomRays) {
     const Tally t = check_all<TypeParam>(test::random_soup(2000, 0.2, 41), test::random_rays(600, 42), "random");
     EXPECT_GT(t.hits, t.rays / 5);
-    EXPECT_LE(t.ties * 100, t.hits);
 }
 
 TYPED_TEST(StreamTraversal, MatchesSingleRayOnCoherentCameraRays) {
@@ -179,6 +168,76 @@ TYPED_TEST(StreamTraversal, MatchesSingleRayWithZeroDirectionComponents) {
     const Tally t = check_all<TypeParam>(test::flat_grid(n), rays, "flat grid");
     EXPECT_GT(t.hits, t.rays / 4);
     check_all<TypeParam>(test::grid_as_wall(test::flat_grid(n)), test::wall_crossing_rays(n), "wall");
+}
+
+/// The oracle of the tie rule: every leaf slot in order, a hit taken only with a smaller t
+/// than the one held, so of the hits at the smallest t the lowest slot's. `ties` counts the
+/// rays whose smallest t is hit in more than one slot.
+template <class R>
+bool lowest_slot_hit(const Built<R>& b, const Ray& ray, TraceHit& best, std::size_t& ties) {
+    static_assert(R::frame == RecordFrame::global);  // the lanes' records are the scalar ones
+    bool found = false;
+    std::size_t at_best = 0;
+    for (std::size_t p = 0; p < b.leaves.packs.size(); ++p)
+        for (int i = 0; i < 8; ++i) {
+            if (b.leaves.lane_ids[p * 8 + static_cast<std::size_t>(i)] == TraceHit::no_id) continue;
+            TriHit h;
+            if (!b.leaves.packs[p].lane(i).intersect(R::prepare(ray), found ? best.t : ray.t_max, h)) continue;
+            if (found && h.t == best.t) {
+                ++at_best;
+                continue;
+            }
+            best = TraceHit{h.t, h.beta, h.gamma, b.leaves.lane_ids[p * 8 + static_cast<std::size_t>(i)]};
+            found = true;
+            at_best = 1;
+        }
+    if (at_best > 1) ++ties;
+    return found;
+}
+
+TYPED_TEST(StreamTraversal, ExactTiesGoToTheLowestLeafSlot) {
+    // Three layers of coincident triangles in the plane z = 0: a grid, the same grid with
+    // each triangle's vertices rotated (other records, the same plane), and a grid shifted
+    // by half a cell (other boxes). Both records compute t = -o_z / d_z there bit for bit
+    // in every triangle (unit normal (0, 0, +-1), d = 0), so every hit is a tie of two or
+    // more triangles in different leaves, and shared edges and corners hit at quarter steps
+    // add more. The kernels visit the leaves in different orders.
+    const int n = 10;
+    std::vector<Triangle> tris = test::flat_grid(n);
+    for (const Triangle& t : test::flat_grid(n)) tris.push_back({t.v1, t.v2, t.v0});
+    for (const Triangle& t : test::flat_grid(n))
+        tris.push_back({t.v0 + Vec3f{0.5f, 0.5f, 0}, t.v1 + Vec3f{0.5f, 0.5f, 0}, t.v2 + Vec3f{0.5f, 0.5f, 0}});
+    // Camera rays from above (packets of neighbouring pixels), rays straight down on the
+    // quarter-step lattice (edges and corners), and tilted rays from scattered origins.
+    std::vector<Ray> rays = test::camera_rays({4.0, 3.0, 7.0}, {5.0, 5.5, 0.0}, 1.0, 16, 12);
+    for (int i = 0; i <= 4 * n; i += 3)
+        for (int j = 0; j <= 4 * n; j += 2)
+            rays.push_back(Ray{{0.25f * static_cast<float>(i), 0.25f * static_cast<float>(j), 3.0f}, 0.0f,
+                               {0.0f, 0.0f, -1.0f}, std::numeric_limits<float>::infinity()});
+    test::Rng rng(50);
+    for (int k = 0; k < 200; ++k) {
+        const Vec3d o{rng.uniform(-2.0, n + 2.0), rng.uniform(-2.0, n + 2.0), rng.uniform(0.5, 4.0)};
+        const Vec3d to = Vec3d{rng.uniform(0.5, n), rng.uniform(0.5, n), 0.0} - o;
+        rays.push_back(Ray{test::to_float(o), 0.0f, test::to_float(normalize(to)), std::numeric_limits<float>::infinity()});
+    }
+    const Built<TypeParam> b = build<TypeParam>(tris);
+    std::size_t ties = 0, hits = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i) {
+        TraceHit want, got;
+        TraversalCounters counters;
+        const bool found = lowest_slot_hit(b, rays[i], want, ties);
+        const bool traced =
+            trace_wide<TypeParam, 8, Query::Closest, Stats::Off>(b.wide, b.leaves, rays[i], got, counters);
+        ASSERT_EQ(traced, found) << "ray " << i;
+        if (!found) continue;
+        ++hits;
+        ASSERT_EQ(got.t, want.t) << "ray " << i;
+        ASSERT_EQ(got.id, want.id) << "one-ray wide traversal, ray " << i << ": " << test::hex(rays[i]);
+        ASSERT_EQ(got.beta, want.beta) << "ray " << i;
+    }
+    EXPECT_GT(ties, rays.size() / 2);
+    EXPECT_GT(ties * 10, hits * 9);  // all but the hits on the shifted grid's own strip
+    check_all<TypeParam>(tris, rays, "coincident layers");
 }
 
 TYPED_TEST(StreamTraversal, NonFiniteRaysMissAmongFiniteOnes) {
