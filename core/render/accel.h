@@ -74,18 +74,26 @@ public:
         if (found) triangle = hit.id;
         if (top_.empty()) return found;
         float t_max = found ? hit.t : ray.t_max;
+        bool have_hit = found;
         return trace_instances<Query::Closest>(top_, ray, t_max, [&](std::uint32_t id, float& t) {
                    const MeshInstance& inst = instances_[id];
                    const Level& proto = prototypes_[inst.prototype];
+                   // Ties at exactly equal t across levels go to the flattened triangles, then
+                   // to the lower instance id (within a level, the lower slot: trace_query.h),
+                   // whatever order the top level enters the instances in. A hit at exactly t
+                   // in this instance wins only against a later-ranked current hit.
+                   const bool ranked_before = have_hit && (instance == kNoInstance || instance < id);
                    TraceHit h;
                    TraversalCounters c;
                    if (!trace_wide<R, width, Query::Closest, Stats::Off>(proto.wide, proto.leaves,
-                                                                         to_object(inst, ray, t), h, c))
+                                                                         to_object(inst, ray, t), h, c,
+                                                                         ranked_before ? 0u : no_tie_slot))
                        return false;
                    hit = h;
                    triangle = proto.first_triangle + h.id;
                    instance = id;
                    t = h.t;
+                   have_hit = true;
                    return true;
                }) ||
                found;
@@ -124,6 +132,20 @@ public:
             return;
         }
         for (std::size_t i = 0; i < rays.size(); ++i) blocked[i] = occluded(rays[i]) ? 1 : 0;
+    }
+
+    /// Whether the scene has instances (a two-level structure): the batch queries then go
+    /// ray by ray.
+    bool has_instances() const noexcept { return !top_.empty(); }
+
+    /// The closest hits of a batch of rays through the stream kernel K (bvh/traverse_stream.h)
+    /// for a scene without instances (asserted): hits[i] and found[i] are closest(rays[i])'s
+    /// answer bit for bit (the triangle is hits[i].id), ties at exactly equal t included,
+    /// since every kernel breaks them by the leaf slot as trace_wide does (bvh/trace_query.h).
+    template <StreamKernel K>
+    void closest_stream(std::span<const Ray> rays, std::span<TraceHit> hits, std::span<std::uint8_t> found) const {
+        TRIPLA_ASSERT(top_.empty());
+        trace_stream<R, K>(world_.wide, world_.leaves, rays, hits, found);
     }
 
     const AccelReport& report() const noexcept { return report_; }

@@ -20,8 +20,10 @@
 /// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h),
 /// the spawned origins of shadow and bounce rays and the last stage's frame transform,
 /// throughput and roulette on rows of 8 floats; surface data, light sampling and the BSDF
-/// sample stay per lane (scalar functions). The shadow rays go through the stream kernel
-/// (render/trace_batch.h). The measured cost against the per-path loop is in
+/// sample stay per lane (scalar functions). Closest hits (camera rays as 8-ray packets) and
+/// shadow rays go through the stream kernels (render/trace_batch.h), whose answers are the
+/// one-ray queries' bit for bit, exact ties included. The measured cost against the
+/// per-path loop is in
 /// render/integrator_choice.h (kAutoPicksBatched).
 /// One instance per render; render_tile is reentrant (each call gets its thread's stream).
 #include <oneapi/tbb/blocked_range.h>
@@ -136,7 +138,9 @@ public:
             stream.counters.capacity += stream_size;
             stream.hits.resize(n);
             stream.ended.assign(n, 0);
-            timer.trace([&] { trace_batch(accel_, std::span<const Ray>(stream.rays), std::span<BatchHit>(stream.hits)); });
+            timer.trace([&] {
+                trace_batch(accel_, std::span<const Ray>(stream.rays), std::span<BatchHit>(stream.hits), first_new);
+            });
 
             // Partition by shading kind: misses end here (environment), hits are shaded.
             stream.shaded.clear();

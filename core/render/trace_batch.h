@@ -1,11 +1,13 @@
 #pragma once
 /// The batched integrator's two traversal calls (render/batched_integrator.h): the closest
-/// hits of a batch of rays and the occlusion of a batch of shadow rays. The occlusion batch
-/// runs the stream kernel of bvh/traverse_stream.h (its any-hit answer is the one-ray
-/// query's, ray for ray). The closest hits stay the one-ray query's, ray by ray: the stream
-/// kernels may name the other triangle of a tie at exactly equal t (their contract), and a
-/// different triangle would change a path's bits against the per-path loop. So images do not
-/// depend on which traversal runs.
+/// hits of a batch of rays and the occlusion of a batch of shadow rays. For a scene without
+/// instances the camera rays (coherent: neighbouring samples of one pixel) and the shadow
+/// rays run the 8-ray packet kernel of bvh/traverse_stream.h, the bounce rays the one-ray
+/// kernel, each what measured fastest for them. Their answers are the one-ray queries', ray
+/// for ray and bit for bit, ties at exactly equal t included (every kernel takes the lowest
+/// leaf slot, bvh/trace_query.h), so images do not depend on which traversal runs. A scene
+/// with instances traces ray by ray (the two-level Accel::closest / occluded).
+#include <algorithm>
 #include <cstdint>
 #include <span>
 
@@ -22,13 +24,49 @@ struct BatchHit {
     bool found = false;
 };
 
-/// hits[i] = the closest hit of rays[i]; the spans have the same size.
+namespace detail {
+
+/// hits[i] = the closest hit of rays[i] through stream kernel K, in chunks whose hit
+/// buffers stay on the stack (a chunk is a multiple of every kernel's group, so the chunks
+/// make the same packets as one call would; the answers do not depend on it anyway).
+template <StreamKernel K, PackedRecord R>
+void closest_chunks(const Accel<R>& accel, std::span<const Ray> rays, std::span<BatchHit> hits) {
+    constexpr std::size_t chunk = 64;
+    TraceHit found_hits[chunk];
+    std::uint8_t found[chunk];
+    for (std::size_t b = 0; b < rays.size(); b += chunk) {
+        const std::size_t n = std::min(chunk, rays.size() - b);
+        accel.template closest_stream<K>(rays.subspan(b, n), std::span<TraceHit>(found_hits, n),
+                                         std::span<std::uint8_t>(found, n));
+        for (std::size_t i = 0; i < n; ++i) {
+            BatchHit& h = hits[b + i];
+            h.hit = found_hits[i];
+            h.triangle = found_hits[i].id;
+            h.instance = kNoInstance;
+            h.found = found[i] != 0;
+        }
+    }
+}
+
+}  // namespace detail
+
+/// hits[i] = the closest hit of rays[i]; the spans have the same size. rays[first_camera..)
+/// are camera rays, traced as 8-ray packets (bvh/traverse_packet.h; consecutive camera rays
+/// are samples of one pixel or its neighbours); the rays before them are bounce rays, traced
+/// one by one (trace_wide): over the three scenes of tools/bench_integrator the packet,
+/// group8 and group16 kernels were no faster on them (group16 about 1 % ahead on one scene,
+/// 1-4 % behind on the others; incoherent rays share few nodes, docs/performance.md
+/// "Rendering in streams").
 template <PackedRecord R>
-void trace_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<BatchHit> hits) noexcept {
-    for (std::size_t i = 0; i < rays.size(); ++i) {
+void trace_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<BatchHit> hits,
+                 std::size_t first_camera) {
+    TRIPLA_ASSERT(first_camera <= rays.size());
+    const std::size_t bounce = accel.has_instances() ? rays.size() : first_camera;
+    for (std::size_t i = 0; i < bounce; ++i) {
         BatchHit& h = hits[i];
         h.found = accel.closest(rays[i], h.hit, h.triangle, h.instance);
     }
+    detail::closest_chunks<StreamKernel::packet>(accel, rays.subspan(bounce), hits.subspan(bounce));
 }
 
 /// blocked[i] = whether anything blocks rays[i] within [t_min, t_max]; same sizes. The

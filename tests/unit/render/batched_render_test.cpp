@@ -173,6 +173,44 @@ TEST(BatchedRender, PunctualLightsSameBits) {
     expect_same_image(with_both, o, "point and directional lights");
 }
 
+// Exact ties: every triangle of the Cornell box twice, the copy in another colour and
+// grown 1.5x about its centroid within its plane (so that it lands in other leaves than the
+// original; on the axis-aligned walls both compute the same t bit for bit: unit normal
+// along an axis, d exact), so that the walls' hits are ties of triangles in different
+// leaves and which one a traversal names shows in the picture. The batched integrator's
+// stream kernels (packets for camera rays) must name the per-path loop's triangle.
+TEST(BatchedRender, CoincidentTrianglesSameBits) {
+    Scene s = batched_scene("cornell-box.gltf");
+    const std::size_t n = s.triangles.size();
+    ASSERT_EQ(s.triangle_material.size(), n);
+    std::vector<std::uint32_t> copy_material(s.materials.size());
+    for (std::size_t m = 0; m < copy_material.size(); ++m) {
+        Material other = s.materials[m];
+        other.base_color = Vec3f{other.base_color.z, 0.9f, other.base_color.x};
+        copy_material[m] = static_cast<std::uint32_t>(s.materials.size());
+        s.materials.push_back(other);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        const Triangle t = s.triangles[i];
+        const Vec3f c = (t.v0 + t.v1 + t.v2) / 3.0f;
+        s.triangles.push_back({c + 1.5f * (t.v0 - c), c + 1.5f * (t.v1 - c), c + 1.5f * (t.v2 - c)});
+        s.triangle_material.push_back(copy_material[s.triangle_material[i]]);
+        if (!s.raysmd_prim_id.empty()) s.raysmd_prim_id.push_back(s.raysmd_prim_id[i]);
+        if (!s.triangle_vertices.empty()) s.triangle_vertices.push_back(s.triangle_vertices[i]);
+    }
+    s.emissive_triangles.clear();
+    for (std::uint32_t i = 0; i < s.triangles.size(); ++i) {
+        const Vec3f e = s.materials[s.triangle_material[i]].emissive;
+        if (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f) s.emissive_triangles.push_back(i);
+    }
+    RenderOptions o = test::small_render(24, 24, 4, 2, 4);
+    o.max_depth = 3;
+    // The copies are named somewhere (the picture changes with their colour).
+    const RenderResult single = render_by(batched_scene("cornell-box.gltf"), o, IntegratorKind::path);
+    EXPECT_GT(bits_differ(render_by(s, o, IntegratorKind::path).rgb, single.rgb), 24u * 24u / 4u);
+    expect_same_image(s, o, "coincident copies");
+}
+
 TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
     Scene metal = batched_scene("cornell-box.gltf");
     metal.materials[0].metallic = 1.0f;

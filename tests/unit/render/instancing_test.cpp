@@ -200,6 +200,40 @@ TEST(InstancedAccel, FindsTheFlattenedHitsWithTheSameShading) {
     });
 }
 
+// Exact ties across levels: three instances of one square at the same place, and in the
+// second scene the same square once more as a flattened mesh. Integer translations make
+// the object rays exact, so every level hits at the same t bit for bit. The tie goes to
+// the flattened triangles, else to the lowest instance id, whatever order the top level
+// enters the instances in (render/accel.h).
+TEST(InstancedAccel, ExactTiesGoToTheFlattenedTrianglesThenTheLowestInstance) {
+    for (const bool with_flattened : {false, true}) {
+        test::TestGltf g;
+        const int shared = g.mesh_of(test::kSquare, {0, 1, 2, 0, 2, 3});
+        for (int i = 0; i < 3; ++i) g.root({{"mesh", shared}, {"translation", {2, 3, 0}}});
+        if (with_flattened) g.root({{"mesh", g.mesh_of(test::kSquare, {0, 1, 2, 0, 2, 3})}, {"translation", {2, 3, 0}}});
+        const Scene s = g.load(with(Instancing::automatic));
+        ASSERT_EQ(s.instances.size(), 3u);
+        ASSERT_EQ(world_triangle_count(s), with_flattened ? 2u : 0u);
+        ShippedRecords::for_each([&]<class R>() {
+            SCOPED_TRACE(std::string(R::name()) + (with_flattened ? " with the flattened copy" : ""));
+            const Accel<R> accel(s);
+            int hits = 0;
+            for (int i = 1; i < 8; ++i)
+                for (int j = 1; j < 8; ++j) {
+                    const Vec3f o{2.0f + 0.125f * static_cast<float>(i), 3.0f + 0.125f * static_cast<float>(j), 4.0f};
+                    for (const Vec3f d : {Vec3f{0, 0, -1}, Vec3f{0.0625f, -0.125f, -1}}) {
+                        TraceHit hit;
+                        std::uint32_t triangle = 0, instance = 0;
+                        if (!accel.closest(Ray{o, 0.0f, d, INFINITY}, hit, triangle, instance)) continue;
+                        ++hits;
+                        EXPECT_EQ(instance, with_flattened ? kNoInstance : 0u) << i << " " << j;
+                    }
+                }
+            EXPECT_GT(hits, 60);  // of 98 rays (some tilted ones pass the square)
+        });
+    }
+}
+
 // The loader's budget and plan_render's estimate count each prototype once plus a small
 // record per instance (copied, 100k triangles x 5,000 nodes would be estimated, and held, as
 // 5.2 GB).
