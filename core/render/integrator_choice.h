@@ -17,12 +17,12 @@ namespace tripla {
 
 /// The measurement behind `auto` (docs/performance.md, "Batched integrator"): whether the
 /// batched integrator rendered the supported scenes faster than the per-path loop. Not by a
-/// margin the shared machine resolves: at equal spp its CPU time is 0.88-0.93 of the
-/// per-path loop's on the Cornell box with 1 thread but 0.96-1.03 with 2, 0.94-1.05 on the
-/// furnace and 0.95-1.07 on the engine under an area light (tools/bench_integrator, medians
-/// of 7 and 11 alternating runs), and it executes 4 % more instructions on the Cornell box
-/// (callgrind). No scene class is faster in every measurement, so `auto` keeps the per-path
-/// loop.
+/// margin the shared machine resolves: with camera rays in 8-ray packets, at equal spp its
+/// CPU time is 0.87 of the per-path loop's on the Cornell box with 1 thread and 0.98 with 2,
+/// 0.99 / 0.93 on the furnace and 0.93 / 0.96 on the engine under an area light
+/// (tools/bench_integrator, medians of 7 alternating runs), but single runs still go
+/// either way (batched slower in 1-3 of the 7 runs of every scene and thread count). No
+/// scene class is faster in every run, so `auto` keeps the per-path loop.
 inline constexpr bool kAutoPicksBatched = false;
 
 struct IntegratorChoice {
