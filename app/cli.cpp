@@ -173,8 +173,8 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
         ->capture_default_str();
     std::string light_pick = "auto";
     app.add_option("--light-pick", light_pick,
-                   "how next-event estimation picks a light: auto = a light BVH when the scene has many lights, "
-                   "alias = by power from one table, bvh = by power, orientation and distance from a light BVH")
+                   "how next-event estimation picks a light: auto = a light BVH where its pick differs enough from "
+                   "the power pick to pay, alias = by power (one CDF over the lights in mesh order), bvh = by power, orientation and distance from a light BVH")
         ->check(CLI::IsMember({std::string("auto"), std::string("alias"), std::string("bvh")}))
         ->capture_default_str();
     app.add_flag("--info", o.info, "print a summary of the scene and exit");
@@ -253,7 +253,7 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     o.light_units = *parse_light_units(light_units);
     o.instancing = instancing == "off" ? Instancing::flatten : Instancing::automatic;
     r.bvh_quality = bvh_quality == "high" ? BvhQuality::high : BvhQuality::fast;
-    r.light_pick = light_pick == "alias" ? LightPick::alias_table
+    r.light_pick = light_pick == "alias" ? LightPick::power
                    : light_pick == "bvh" ? LightPick::light_bvh
                                          : LightPick::automatic;
     o.shading = *parse_shading_convention(shading);

@@ -132,7 +132,7 @@ int render_scene(const tripla::app::CliOptions& o) {
     provenance.exposure_ev = o.exposure_ev;
     provenance.instancing = o.instancing == tripla::Instancing::flatten ? "off" : "auto";
     provenance.bvh_quality = o.render.bvh_quality == tripla::BvhQuality::high ? "high" : "fast";
-    provenance.light_pick = o.render.light_pick == tripla::LightPick::alias_table ? "alias"
+    provenance.light_pick = o.render.light_pick == tripla::LightPick::power ? "alias"
                             : o.render.light_pick == tripla::LightPick::light_bvh ? "bvh"
                                                                                   : "auto";
 

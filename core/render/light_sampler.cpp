@@ -183,8 +183,8 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
             weights.push_back(power);
         }
     }
-    if (!weights.empty()) table_ = AliasTable(std::span<const double>(weights));
-    if (environment_entry) environment_pmf_ = table_.pmf(static_cast<std::uint32_t>(entries_.size() - 1));
+    if (!weights.empty()) power_cdf_ = DiscreteCdf(std::span<const double>(weights));
+    if (environment_entry) environment_pmf_ = power_cdf_.pmf(static_cast<std::uint32_t>(entries_.size() - 1));
     for (std::uint32_t i = 0; i < entries_.size(); ++i)
         if (entries_[i].kind == Entry::Kind::triangle) {
             EmitterTriangle& t = emitters_[i];
@@ -248,14 +248,21 @@ void LightSampler::build_light_bvh(std::span<const double> weights, LightPick pi
         bounded.push_back(b);
         bounded_power += weights[i];
     }
-    use_bvh_ = pick == LightPick::light_bvh ||
-               (pick == LightPick::automatic && bounded.size() > kLightBvhMinLights);
-    if (!use_bvh_ || bounded.empty()) {
-        use_bvh_ = false;
-        return;
-    }
+    if (bounded.empty() || pick == LightPick::power) return;
     bvh_ = LightBvh(bounded);
-    // The infinite lights keep the share of the power estimate the alias table gives them.
+    if (pick == LightPick::automatic) {
+        if (bounded.size() > 1) {
+            std::vector<double> bounded_weights;
+            for (std::uint32_t e : entry_of_bvh_light_) bounded_weights.push_back(weights[e]);
+            divergence_ = divergence_at_receivers(bounded_weights, bounded_power);
+        }
+        if (!(divergence_ > kLightBvhMinDivergence)) {
+            bvh_ = LightBvh();
+            return;
+        }
+    }
+    use_bvh_ = true;
+    // The infinite lights keep the share of the power estimate the power pick gives them.
     infinite_probability_ = infinite_power / (infinite_power + bounded_power);
     bvh_probability_ = static_cast<float>(1.0 - infinite_probability_);
     double cumulative = 0;
@@ -268,15 +275,64 @@ void LightSampler::build_light_bvh(std::span<const double> weights, LightPick pi
     if (!infinite_cdf_.empty()) infinite_cdf_.back() = 1.0;
 }
 
+double LightSampler::divergence_at_receivers(std::span<const double> bounded_weights, double bounded_power) const {
+    // Receivers: the scene's triangles that do not emit, picked in proportion to their area
+    // by evenly spaced numbers (a monotone pick: spread over the mesh in its order), each at
+    // the barycentrics of a Halton point (bases 2 and 3). All numbers are fixed, and the
+    // loop runs in one order: the result is a function of the scene alone.
+    std::vector<double> areas(scene_.triangles.size(), 0.0);
+    for (std::uint32_t t = 0; t < scene_.triangles.size(); ++t) {
+        if (entry_of_triangle_[t] != ~0u) continue;
+        const Triangle& tri = scene_.triangles[t];
+        const double a = static_cast<double>(length(cross(tri.v1 - tri.v0, tri.v2 - tri.v0)));
+        if (std::isfinite(a)) areas[t] = a;
+    }
+    double total_area = 0;
+    for (double a : areas) total_area += a;
+    if (!(total_area > 0.0) || !std::isfinite(total_area)) return 0.0;
+    const DiscreteCdf receivers{std::span<const double>(areas)};
+    const auto radical_inverse = [](std::uint32_t i, std::uint32_t base) {
+        double inv = 1.0 / base, f = inv, r = 0;
+        for (; i > 0; i /= base, f *= inv) r += f * (i % base);
+        return r;
+    };
+    double sum = 0;
+    std::uint32_t probes = 0;
+    for (std::uint32_t k = 0; k < kDivergenceProbes; ++k) {
+        const Triangle& tri = scene_.triangles[receivers.sample((k + 0.5) / kDivergenceProbes).index];
+        const Vec2f b = sample_uniform_triangle(
+            {static_cast<float>(radical_inverse(k + 1, 2)), static_cast<float>(radical_inverse(k + 1, 3))});
+        const Vec3f p = tri.v0 + b.x * (tri.v1 - tri.v0) + b.y * (tri.v2 - tri.v0);
+        Vec3f n = normalize(cross(tri.v1 - tri.v0, tri.v2 - tri.v0));
+        // A receiver may be lit from its back (two-sided, or seen through): the side the
+        // BVH finds light on.
+        if (!(bvh_.sample(p, n, 0.5).pmf > 0.0f)) n = -n;
+        double ratio = 0;
+        std::uint32_t picks = 0;
+        for (std::uint32_t j = 0; j < kDivergencePicksPerProbe; ++j) {
+            // E over the BVH's picks of p_bvh / p_power = sum_i p_bvh^2 / p_power.
+            const LightBvh::Pick pick = bvh_.sample(p, n, (j + 0.5) / kDivergencePicksPerProbe);
+            if (!(pick.pmf > 0.0f)) continue;
+            ratio += static_cast<double>(pick.pmf) * bounded_power / bounded_weights[pick.light];
+            ++picks;
+        }
+        if (picks == 0) continue;  // no light reaches this point: neither pick matters there
+        sum += ratio / picks - 1.0;
+        ++probes;
+    }
+    return probes > 0 ? sum / probes : 0.0;
+}
+
 bool LightSampler::pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexcept {
+    // Both dimensions in one number (the sampler's floats are multiples of 2^-24): u.x
+    // decides, and u.y's digits below it keep the choice exact where u.x alone has too few
+    // (a CDF of many small steps; the BVH's walk, which rescales u at every level).
+    double u = static_cast<double>(u_select.x) + static_cast<double>(u_select.y) * 0x1p-24;
     if (!use_bvh_) {
-        const AliasTable::Sample s = table_.sample(u_select);
+        const DiscreteCdf::Sample s = power_cdf_.sample(u);
         out = {s.index, s.pmf};
         return true;
     }
-    // Both dimensions in one number (the sampler's floats are multiples of 2^-24), so that
-    // the walk down the tree, which rescales u at every level, has digits to the leaf.
-    double u = static_cast<double>(u_select.x) + static_cast<double>(u_select.y) * 0x1p-24;
     if (u < infinite_probability_) {
         u /= infinite_probability_;
         std::size_t k = 0;
@@ -292,7 +348,7 @@ bool LightSampler::pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexc
 }
 
 float LightSampler::pick_pmf(std::uint32_t e, Vec3f p, Vec3f n) const noexcept {
-    if (!use_bvh_) return table_.pmf(e);
+    if (!use_bvh_) return power_cdf_.pmf(e);
     const std::uint32_t light = bvh_light_of_entry_[e];
     return light == ~0u ? 0.0f : bvh_probability_ * bvh_.pmf(p, n, light);
 }
@@ -482,7 +538,7 @@ bool LightSampler::sample_spherical(std::uint32_t entry, float pmf, const Spheri
 }
 
 bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept {
-    if (table_.empty()) return false;
+    if (power_cdf_.empty()) return false;
     Pick picked;
     if (!pick(p, n, u_select, picked)) return false;
     const Entry& e = entries_[picked.entry];

@@ -1,8 +1,10 @@
 #pragma once
 /// Chooses a light for next-event estimation and samples a point or direction on it.
 /// Lights: emissive triangles (area lights) and KHR_lights_punctual point,
-/// spot and directional lights. One alias table over all of them, proportional to an
-/// estimate of emitted power: luminance(emissive factor) x area x pi (x 2 double sided)
+/// spot and directional lights. One CDF over all of them in their order (emissive triangles
+/// in mesh order, then punctual lights, then the environment), inverted with one number
+/// (sampling/discrete_cdf.h) so that stratified numbers map to runs of neighbouring lights,
+/// proportional to an estimate of emitted power: luminance(emissive factor) x area x pi (x 2 double sided)
 /// for triangles, 4 pi I luminance(color) for point and spot lights, and
 /// pi r^2 E luminance(color) for directional lights, r = radius of the scene's bounds.
 /// Any positive weights are unbiased; power-proportional ones put samples where the light
@@ -12,7 +14,7 @@
 /// triangles and point and spot lights are its leaves, picked by an importance that bounds
 /// power x cosines / squared distance from the shading point, and directional lights and
 /// the environment ("infinite" lights, without bounds) keep the share of the total power
-/// estimate the alias table would give them. The pick's probability then depends on the
+/// estimate the power pick would give them. The pick's probability then depends on the
 /// point and its normal; pdf_triangle() walks the tree to the triangle again to get it.
 ///
 /// A picked triangle is sampled by solid angle (sampling/spherical_triangle.h: Arvo's map,
@@ -49,7 +51,7 @@
 #include "render/light_bvh.h"
 #include "render/light_pick.h"
 #include "render/surface.h"
-#include "sampling/alias_table.h"
+#include "sampling/discrete_cdf.h"
 #include "sampling/spherical_rectangle.h"
 #include "scene/scene.h"
 
@@ -71,18 +73,30 @@ struct LightSample {
 class LightSampler {
 public:
     /// `environment`, if given and not black, is sampled too; it must outlive the sampler.
-    /// `pick` chooses between the alias table and the light BVH (render/light_pick.h).
+    /// `pick` chooses between the power pick and the light BVH (render/light_pick.h).
     explicit LightSampler(const Scene& scene, const EnvironmentLight* environment = nullptr,
                           LightPick pick = LightPick::automatic);
 
-    bool empty() const noexcept { return table_.empty(); }
+    bool empty() const noexcept { return power_cdf_.empty(); }
 
-    /// LightPick::automatic uses the light BVH when the scene has more than this many lights
-    /// with bounds (emissive triangles, point and spot lights). Measured, docs/rendering.md
-    /// ("Many lights"): at 2 emitter triangles the BVH's pick costs more than it saves.
-    static constexpr std::uint32_t kLightBvhMinLights = 8;
+    /// LightPick::automatic uses the light BVH when, at probe points spread over the scene's
+    /// receivers, the BVH's pick differs from the power pick by more than this chi-square
+    /// divergence (light_bvh_divergence()). Why this measure: if the BVH's pmf were
+    /// proportional to each light's contribution, the power pick's second moment would be
+    /// 1 + D times the BVH's, so D is the noise the BVH can save; its walk costs 1.4-2x the
+    /// power pick's render time, so it pays only where D is well above 1. Calibrated by
+    /// relMSE x CPU time (notes: furnace D = 0.05, many-lights D = 9).
+    static constexpr double kLightBvhMinDivergence = 1.0;
+    /// How many probe points, and how many BVH picks at each, estimate the divergence.
+    static constexpr std::uint32_t kDivergenceProbes = 256;
+    static constexpr std::uint32_t kDivergencePicksPerProbe = 8;
     /// Whether this sampler picks with the light BVH.
     bool uses_light_bvh() const noexcept { return use_bvh_; }
+    /// The automatic rule's measure: the mean over the probes of sum_i p_bvh(i)^2 / p_power(i)
+    /// - 1 over the lights with bounds, estimated from the BVH's own picks with fixed
+    /// numbers (so the same for any thread count and in every part of a split render);
+    /// 0 with fewer than two such lights, without receivers, or when `pick` was not automatic.
+    double light_bvh_divergence() const noexcept { return divergence_; }
     /// The probability that sample(p, n, ...) picks emissive triangle `triangle` (0 for a
     /// triangle that is not a light); the pmf factor of pdf_triangle().
     float triangle_pick_pmf(std::uint32_t triangle, Vec3f p, Vec3f n) const noexcept;
@@ -192,8 +206,10 @@ private:
     };
     bool pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexcept;
     /// Fills the light BVH and the infinite lights' table from the entries' power weights,
-    /// when `pick` asks for the BVH.
+    /// when `pick` asks for the BVH (or is automatic and the divergence says it pays).
     void build_light_bvh(std::span<const double> weights, LightPick pick);
+    /// light_bvh_divergence() of the built bvh_ for the bounded lights' power weights.
+    double divergence_at_receivers(std::span<const double> bounded_weights, double bounded_power) const;
     /// pick()'s probability of entry `e` at (p, n).
     float pick_pmf(std::uint32_t e, Vec3f p, Vec3f n) const noexcept;
 
@@ -213,7 +229,8 @@ private:
     std::vector<float> area_;                  ///< per entry (triangles only)
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
-    AliasTable table_;
+    DiscreteCdf power_cdf_;
+    double divergence_ = 0;
     // The light BVH and the infinite lights beside it (used when use_bvh_).
     bool use_bvh_ = false;
     LightBvh bvh_;

@@ -10,10 +10,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <random>
 #include <vector>
 
 #include "render/light_sampler.h"
+#include "scene/gltf_load.h"
 #include "sampling/sampler.h"
 #include "unit/sampling/chi_square.h"
 
@@ -308,17 +311,33 @@ std::uint32_t triangle_at(const Scene& s, Vec3f q) {
     return best;
 }
 
-TEST(LightSampler, AutomaticPickUsesTheBvhAboveTheLightCount) {
-    Scene s = many_triangle_lights();
-    const std::vector<std::uint32_t> all = s.emissive_triangles;
-    EXPECT_TRUE(LightSampler(s).uses_light_bvh());
-    EXPECT_FALSE(LightSampler(s, nullptr, LightPick::alias_table).uses_light_bvh());
-    s.emissive_triangles.resize(LightSampler::kLightBvhMinLights);
-    EXPECT_FALSE(LightSampler(s).uses_light_bvh());
+TEST(LightSampler, AutomaticPickChoosesTheBvhWhereItPays) {
+    // The room of 160 lights: each point sees a few lights near it, the BVH pays. The
+    // furnace (an emitting sphere around a sphere): every light sees every receiver point
+    // alike, the BVH's walk costs twice the render for little less noise. The Cornell box:
+    // one quad, one light.
+    const Scene many = load_gltf(TRIPLA_SOURCE_DIR "/scenes/many-lights.gltf");
+    const Scene furnace = load_gltf(TRIPLA_SOURCE_DIR "/scenes/furnace.gltf");
+    const Scene cornell = load_gltf(TRIPLA_SOURCE_DIR "/scenes/cornell-box.gltf");
+    const LightSampler many_auto(many), furnace_auto(furnace), cornell_auto(cornell);
+    RecordProperty("divergence_many_lights", std::to_string(many_auto.light_bvh_divergence()));
+    RecordProperty("divergence_furnace", std::to_string(furnace_auto.light_bvh_divergence()));
+    std::printf("divergence: many-lights %.4g, furnace %.4g, cornell %.4g\n", many_auto.light_bvh_divergence(),
+                furnace_auto.light_bvh_divergence(), cornell_auto.light_bvh_divergence());
+    EXPECT_TRUE(many_auto.uses_light_bvh());
+    EXPECT_FALSE(furnace_auto.uses_light_bvh());
+    EXPECT_FALSE(cornell_auto.uses_light_bvh());
+    EXPECT_GT(many_auto.light_bvh_divergence(), LightSampler::kLightBvhMinDivergence);
+    EXPECT_LT(furnace_auto.light_bvh_divergence(), LightSampler::kLightBvhMinDivergence);
+    // A function of the scene alone.
+    EXPECT_EQ(LightSampler(many).light_bvh_divergence(), many_auto.light_bvh_divergence());
+}
+
+TEST(LightSampler, ForcedPicksIgnoreTheDivergence) {
+    const Scene s = many_triangle_lights();
+    EXPECT_FALSE(LightSampler(s, nullptr, LightPick::power).uses_light_bvh());
     EXPECT_TRUE(LightSampler(s, nullptr, LightPick::light_bvh).uses_light_bvh());
-    // (The next triangle of the list: a triangle listed twice is one light.)
-    s.emissive_triangles.assign(all.begin(), all.begin() + LightSampler::kLightBvhMinLights + 1);
-    EXPECT_TRUE(LightSampler(s).uses_light_bvh());
+    EXPECT_EQ(LightSampler(s, nullptr, LightPick::power).light_bvh_divergence(), 0.0);
 }
 
 TEST(LightSampler, BvhPdfTriangleReturnsThePdfOfEverySample) {
@@ -392,7 +411,7 @@ TEST(LightSampler, BvhKeepsTheInfiniteLightsPowerShare) {
     sun.direction = {0, -1, 0};
     sun.intensity = 0.3f;
     s.lights = {sun};
-    const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::alias_table);
+    const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::power);
     ASSERT_TRUE(bvh.uses_light_bvh());
     const Vec3f p{0.2f, 0.1f, -0.3f}, n{0, 1, 0};
     const int m = 40000;
@@ -435,7 +454,7 @@ std::pair<double, double> irradiance(const LightSampler& lights, Vec3f p, Vec3f 
 
 TEST(LightSampler, BvhAndAliasTableEstimateTheSameIrradiance) {
     const Scene s = many_triangle_lights();
-    const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::alias_table);
+    const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::power);
     double total_bvh_error = 0, total_alias_error = 0;
     for (const Receiver r : {Receiver{{0, 0, 0}, {0, 1, 0}}, Receiver{{1, 2, 0.5f}, {0.6f, 0, 0.8f}},
                              Receiver{{-1.5f, 1.2f, 1}, {0, -1, 0}}}) {

@@ -144,3 +144,52 @@ TEST(SpotFalloff, LightSamplerUsesTheLightsModel) {
 
 }  // namespace
 }  // namespace tripla
+
+namespace tripla {
+namespace {
+
+/// `count` small one-sided triangles facing down, the i-th (in emissive_triangles order)
+/// over x in [i, i + 0.5], of varied power.
+Scene row_of_triangle_lights(std::uint32_t count) {
+    Scene s;
+    for (std::uint32_t i = 0; i < count; ++i) {
+        const float x = static_cast<float>(i);
+        s.triangles.push_back(Triangle{{x, 0, 2}, {x, 0.5f, 2}, {x + 0.5f, 0, 2}});
+        s.triangle_material.push_back(i);
+        s.triangle_vertices.push_back({3 * i, 3 * i + 1, 3 * i + 2});
+        for (int k = 0; k < 3; ++k) s.vertex_normal.push_back({0, 0, -1});
+        Material m;
+        const float e = 0.5f + static_cast<float>((i * 7) % 11);
+        m.emissive = {e, e, e};
+        s.materials.push_back(m);
+        s.emissive_triangles.push_back(i);
+    }
+    return s;
+}
+
+TEST(LightSampler, PowerPickIsMonotoneInTheSelectNumber) {
+    // The power pick inverts a CDF in the lights' order: a larger select number never picks
+    // an earlier light, so stratified numbers cover the lights in order (an alias table
+    // sends neighbouring numbers to unrelated lights).
+    const Scene s = row_of_triangle_lights(40);
+    const LightSampler lights(s, nullptr, LightPick::power);
+    ASSERT_FALSE(lights.uses_light_bvh());
+    int previous = -1;
+    std::vector<int> picked(40, 0);
+    for (int k = 0; k < 4096; ++k) {
+        LightSample ls;
+        const Vec2f u_select{(static_cast<float>(k) + 0.5f) / 4096.0f, 0.37f};
+        ASSERT_TRUE(lights.sample({20, 0.2f, 0}, {0, 0, 1}, u_select, {0.3f, 0.3f}, ls));
+        const int light = static_cast<int>(std::floor(ls.point.x));
+        ASSERT_LE(previous, light) << "select number " << u_select.x;
+        previous = light;
+        ++picked[static_cast<std::size_t>(light)];
+        // The pick's probability is the one the MIS side gets back.
+        EXPECT_EQ(ls.pdf, lights.pdf_triangle(static_cast<std::uint32_t>(light), {20, 0.2f, 0}, {0, 0, 1},
+                                              ls.point, ls.point_normal));
+    }
+    for (int count : picked) EXPECT_GT(count, 0);
+}
+
+}  // namespace
+}  // namespace tripla
