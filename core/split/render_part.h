@@ -55,7 +55,7 @@ struct RenderProvenance {
     double exposure_ev = 0;                   ///< --exposure (image/exposure.h)
     std::string instancing = "auto";          ///< --instancing auto|off (scene/instances.h)
     std::string bvh_quality = "fast";         ///< --bvh-quality fast|high (render_options.h)
-    std::string light_pick = "auto";          ///< --light-pick auto|alias|bvh (render/light_pick.h)
+    std::string light_pick = "auto";          ///< --light-pick auto|alias|bvh (render/light_pick.h; alias: the power pick)
 };
 
 struct EnvironmentMap;

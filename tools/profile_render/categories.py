@@ -9,7 +9,7 @@ import sys
 CATEGORIES = [
     ('trace (BVH traversal + triangle tests)', r'trace_wide|trace<|traverse|::intersect|Accel<.*>::(closest|occluded)'),
     ('sampler (Sobol draws)', r'SobolSampler|sobol'),
-    ('light sampling', r'LightSampler|AliasTable'),
+    ('light sampling', r'LightSampler|DiscreteCdf'),
     ('spawn (ray origin offset)', r'offset_ray_origin|nextafter'),
     ('film', r'Film::'),
     ('shade (integrator, hit data, BSDF, camera)', r'PathIntegrator|make_surface_hit|make_shading_frame|Bsdf|bsdf|'

@@ -4,7 +4,7 @@
 // power check against a pmf 5 % wrong), lights that cannot reach a point are never picked,
 // and a tree that the cost would make deep still fits every trail in 64 bits. Then the light sampler
 // with the BVH: pdf_triangle() gives back every sample's pdf, and its irradiance estimate
-// agrees with the alias table's.
+// agrees with the power pick's; and --light-pick auto's choice by the divergence of the two.
 #include "render/light_bvh.h"
 
 #include <gtest/gtest.h>
@@ -401,8 +401,8 @@ TEST(LightSampler, BvhPickProbabilitiesAndMissesSumToOne) {
 }
 
 // A directional light beside the BVH's triangles keeps the share of the power estimate the
-// alias table gives it: the triangles' pick probabilities sum to 1 minus it, and the share
-// of delta samples matches the alias table's.
+// power pick gives it: the triangles' pick probabilities sum to 1 minus it, and the share
+// of delta samples matches the power pick's.
 TEST(LightSampler, BvhKeepsTheInfiniteLightsPowerShare) {
     Scene s = many_triangle_lights();
     s.bounds = {{-3, 0, -3}, {3, 3, 3}};
@@ -452,7 +452,7 @@ std::pair<double, double> irradiance(const LightSampler& lights, Vec3f p, Vec3f 
     return {mean, std::sqrt(std::max(0.0, sum2 / count - mean * mean) / count)};
 }
 
-TEST(LightSampler, BvhAndAliasTableEstimateTheSameIrradiance) {
+TEST(LightSampler, BvhAndPowerPickEstimateTheSameIrradiance) {
     const Scene s = many_triangle_lights();
     const LightSampler bvh(s, nullptr, LightPick::light_bvh), alias(s, nullptr, LightPick::power);
     double total_bvh_error = 0, total_alias_error = 0;
