@@ -84,8 +84,9 @@ public:
     /// divergence (light_bvh_divergence()). Why this measure: if the BVH's pmf were
     /// proportional to each light's contribution, the power pick's second moment would be
     /// 1 + D times the BVH's, so D is the noise the BVH can save; its walk costs 1.4-2x the
-    /// power pick's render time, so it pays only where D is well above 1. Calibrated by
-    /// relMSE x CPU time (notes: furnace D = 0.05, many-lights D = 9).
+    /// power pick's render time, so it pays only where D is well above 1. Measured by relMSE
+    /// x CPU time, docs/rendering.md ("Many lights"): the furnace (D = 0.33) loses 1.6-3.1x
+    /// with the BVH, scenes/materials.gltf (D = 1.3) gains 1.2-1.6x, many-lights (D = 8.8) 1.5x.
     static constexpr double kLightBvhMinDivergence = 1.0;
     /// How many probe points, and how many BVH picks at each, estimate the divergence.
     static constexpr std::uint32_t kDivergenceProbes = 256;
