@@ -31,7 +31,9 @@ target_link_libraries(tripla_tests_regression PRIVATE tripla_regression_support)
 tripla_add_tests(tripla_tests_render_statistics LABEL slow TIMEOUT 300
     SANITIZED_SUBSET "Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes:Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes_local"
     SOURCES statistics_test.cpp)
-target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_support)
+target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_support nlohmann_json::nlohmann_json)
+# The furnace with flat facets is written from the source tree's scenes/furnace.gltf.
+target_compile_definitions(tripla_tests_render_statistics PRIVATE TRIPLA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Blender's exports against Cycles (blender_case.h; README.md, "Blender scenes"). The files
 # are committed: no Blender is needed to build or run these.

@@ -6,13 +6,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "regression_case.h"
 #include "scene_edit.h"
 #include "geom/records.h"
+#include "scene/gltf_load.h"
+
+#include <nlohmann/json.hpp>
 
 namespace tripla::regression {
 namespace {
@@ -42,7 +49,12 @@ struct Estimate {
 // scenes/README.md, furnace: every camera sample that hits the emitter sees radiance 1 and
 // albedo 0 (black base colour); one that hits the sphere sees, in expectation, albedo x 1 =
 // 0.5 and albedo 0.5. So D = radiance - (1 - albedo), per pixel and channel, has expectation
-// exactly 0 in every pixel, silhouette pixels included. Independent seeds give independent
+// exactly 0 in every pixel, silhouette pixels included -- for the sphere's flat facets, a
+// convex polyhedron from which every bounce ray reaches the emitter. With the file's
+// smooth normals it is not exact: a direction drawn about the shading normal that lies
+// below the facet is lost (the geometry test), which measured D = -2.2e-4 (t = -8 to -9 over
+// 40 seeds x 16 spp, for every light pick), and 0 within 1 standard error with flat facets.
+// Hence the furnace as loaded without its NORMAL attributes (glTF: flat normals). Independent seeds give independent
 // (Owen-scrambled) renders, so the spread of the per-seed image means gives an honest
 // standard error, also for quasi-Monte Carlo samples, whose in-pixel spread would not.
 Estimate furnace_deviation(const Scene& scene, IsectKind isect) {
@@ -64,11 +76,31 @@ Estimate furnace_deviation(const Scene& scene, IsectKind isect) {
     return {mean, std::sqrt(var / kSeeds)};
 }
 
+/// scenes/furnace.gltf without its vertex normals, written into the test's working
+/// directory and loaded as a file, so that the loader gives every facet its flat normal.
+const Scene& flat_faceted_furnace() {
+    static const Scene scene = [] {
+        const std::filesystem::path source = std::filesystem::path(TRIPLA_SOURCE_DIR) / "scenes" / "furnace.gltf";
+        std::ifstream in(source);
+        nlohmann::json gltf = nlohmann::json::parse(in);
+        for (auto& mesh : gltf.at("meshes"))
+            for (auto& primitive : mesh.at("primitives")) primitive.at("attributes").erase("NORMAL");
+        // One file per process: ctest runs the suite's tests as processes side by side.
+        const std::filesystem::path flat =
+            std::filesystem::current_path() / ("furnace_flat_facets." + std::to_string(::getpid()) + ".gltf");
+        std::ofstream(flat) << gltf.dump();
+        Scene loaded = load_gltf(flat);
+        std::filesystem::remove(flat);
+        return loaded;
+    }();
+    return scene;
+}
+
 class FurnaceStatistics : public ::testing::TestWithParam<IsectKind> {};
 
 // 5 standard errors: with 15 degrees of freedom, |t| > 5 has probability 1.6e-4.
 TEST_P(FurnaceStatistics, MatchesItsAnalyticRadiance) {
-    const Estimate e = furnace_deviation(cached_scene("furnace.gltf"), GetParam());
+    const Estimate e = furnace_deviation(flat_faceted_furnace(), GetParam());
     // The bound must be able to fail: a 0.5 % bias is > 5 standard errors.
     ASSERT_LT(e.standard_error, 1e-3);
     EXPECT_LT(std::abs(e.mean), 5 * e.standard_error)
@@ -78,7 +110,7 @@ TEST_P(FurnaceStatistics, MatchesItsAnalyticRadiance) {
 // The same statistic catches an emitter 2 % too bright (expected D = 0.02 on emitter pixels,
 // 0.01 on the sphere).
 TEST_P(FurnaceStatistics, TwoPercentBrighterEmitterIsCaught) {
-    const Estimate e = furnace_deviation(scaled_lights(cached_scene("furnace.gltf"), 1.02f), GetParam());
+    const Estimate e = furnace_deviation(scaled_lights(flat_faceted_furnace(), 1.02f), GetParam());
     EXPECT_GT(std::abs(e.mean), 5 * e.standard_error)
         << "mean " << e.mean << ", standard error " << e.standard_error;
 }
