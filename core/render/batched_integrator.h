@@ -149,7 +149,7 @@ public:
                     stream.shaded.push_back(k);
                 } else {
                     PathState& p = stream.slots[stream.live[k]];
-                    add_environment(stream.rays[k].d, p.throughput, p.prev_delta, p.prev_bsdf_pdf, p.L);
+                    add_escaped_environment(lights_, stream.rays[k].d, p.throughput, p.prev_delta, p.prev_bsdf_pdf, p.L);
                     stream.ended[k] = 1;
                 }
             }
@@ -503,20 +503,6 @@ private:
                 shadow.d = to - shadow.o;
                 shadow.t_max = 1.0f;
             }
-        }
-    }
-
-    /// PathIntegrator::add_environment.
-    void add_environment(Vec3f d, Spectrum throughput, bool prev_delta, float prev_bsdf_pdf,
-                         Spectrum& L) const noexcept {
-        const EnvironmentLight* env = lights_.environment();
-        if (!env) return;
-        const Spectrum Le = env->eval(d);
-        if (is_black(Le)) return;
-        if (prev_delta) {
-            L += throughput * Le;
-        } else {
-            L += throughput * Le * power_heuristic(prev_bsdf_pdf, lights_.pdf_environment(d));
         }
     }
 

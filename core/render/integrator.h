@@ -66,6 +66,22 @@ inline float power_heuristic(float pdf_a, float pdf_b) noexcept {
     return a > 0.0f ? a / (a + b) : 0.0f;
 }
 
+/// An escaped ray's environment radiance, MIS-weighted against next-event estimation's
+/// environment samples (in full after a delta bounce or at the camera vertex, which passes
+/// prev_delta); both integrators add it through this one function, so their bits agree.
+inline void add_escaped_environment(const LightSampler& lights, Vec3f d, Spectrum throughput,
+                                    bool prev_delta, float prev_bsdf_pdf, Spectrum& L) noexcept {
+    const EnvironmentLight* env = lights.environment();
+    if (!env) return;
+    const Spectrum Le = env->eval(d);
+    if (is_black(Le)) return;
+    if (prev_delta) {
+        L += throughput * Le;
+    } else {
+        L += throughput * Le * power_heuristic(prev_bsdf_pdf, lights.pdf_environment(d));
+    }
+}
+
 template <PackedRecord R, Bsdf B>
 class PathIntegrator {
 public:
@@ -99,7 +115,7 @@ public:
             TraceHit th;
             std::uint32_t tri = 0, instance = kNoInstance;
             if (!timer.trace([&] { return accel_.closest(ray, th, tri, instance); })) {
-                add_environment(ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
+                add_escaped_environment(lights_, ray.d, throughput, prev_delta, prev_bsdf_pdf, L);
                 break;
             }
             SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma, normals_[tri]);
@@ -180,19 +196,6 @@ public:
     }
 
 private:
-    /// An escaped ray's environment radiance, MIS-weighted against NEE's environment samples.
-    void add_environment(Vec3f d, Spectrum throughput, bool prev_delta, float prev_bsdf_pdf,
-                         Spectrum& L) const noexcept {
-        const EnvironmentLight* env = lights_.environment();
-        if (!env) return;
-        const Spectrum Le = env->eval(d);
-        if (is_black(Le)) return;
-        if (prev_delta) {
-            L += throughput * Le;
-        } else {
-            L += throughput * Le * power_heuristic(prev_bsdf_pdf, lights_.pdf_environment(d));
-        }
-    }
 
     /// Next-event estimation: one light sample, MIS-weighted against the BSDF strategy
     /// unless the light is a delta light.
