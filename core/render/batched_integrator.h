@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "geom/lane_rows.h"
+#include "geom/lane_scatter.h"
 #include "geom/spawn.h"
 #include "geom/spawn_lanes.h"
 #include "math/frame.h"
@@ -53,11 +54,15 @@
 #include "render/light_sampler.h"
 #include "render/path_stream.h"
 #include "render/render_options.h"
+#include "render/roulette_lanes.h"
 #include "render/russian_roulette.h"
 #include "render/surface.h"
+#include "render/surface_attributes.h"
+#include "render/surface_lanes.h"
 #include "render/trace_batch.h"
 #include "sampling/sobol_lanes.h"
 #include "shading/bsdf_gltf.h"
+#include "shading/lambert_lanes.h"
 
 namespace tripla {
 
@@ -249,26 +254,78 @@ private:
         unsigned active = 0;  // bit l: lane l's path goes on past the depth limit
         StreamCounters& sc = stream.counters;
 
-        // Surface data, emission, the depth limit.
+        // Surface data on rows (render/surface_lanes.h): the point, the normals, wo and the
+        // shading frame of the 8 lanes at once; a hit through an instance by the scalar
+        // function, put into the rows. The uv sets, the vertex colour and the material per lane.
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(count);
+        SurfaceGeometryLanes& geo = g.geometry;
+        std::uint32_t triangle[lanes];
+        alignas(32) float beta[lanes], gamma[lanes];
+        unsigned instanced = 0;
+        for (int l = 0; l < count; ++l) {
+            const BatchHit& h = stream.hits[index[l]];
+            const Vec3f d = stream.rays[index[l]].d;
+            triangle[l] = h.triangle;
+            beta[l] = h.hit.beta;
+            gamma[l] = h.hit.gamma;
+            put_lane(g.ray_d, l, d);
+            if (h.instance != kNoInstance) instanced |= 1u << l;
+        }
+        const unsigned hit_lanes = (1u << count) - 1u;
+        surface_geometry_x8(scene_, normals_.data(), triangle, beta, gamma, hit_lanes & ~instanced, geo);
+        for (int l = 0; l < count; ++l) {
+            const std::uint32_t i = index[l];
+            const BatchHit& h = stream.hits[i];
+            if (instanced >> l & 1u) {
+                // Made in place (a prvalue initialises the object: no 170-byte copy).
+                ::new (static_cast<void*>(&sh[l])) SurfaceHit(
+                    make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]));
+                put_lane(geo.p, l, sh[l].point.p);
+                put_lane(geo.error, l, sh[l].point.error);
+                put_lane(geo.ng, l, sh[l].ng);
+                put_lane(geo.spawn_n, l, sh[l].spawn_normal);
+                put_lane(geo.ns, l, sh[l].ns);
+                continue;
+            }
+            // make_surface_hit's other fields (its geometry comes from the rows below).
+            const TriangleVertices& iv = scene_.triangle_vertices[h.triangle];
+            sh[l].uvs = interpolate_uvs(scene_, iv, h.hit.beta, h.hit.gamma);
+            sh[l].uv = sh[l].uvs.set[0];
+            sh[l].vertex_color = interpolate_color(scene_, iv, h.hit.beta, h.hit.gamma);
+            sh[l].triangle = h.triangle;
+            sh[l].material = &scene_.materials[scene_.triangle_material[h.triangle]];
+            sh[l].instance = nullptr;
+        }
+        Vec3Lanes &wo_rows = g.wo, &wo_local_rows = g.wo_local_rows;
+        ShadingFrameLanes& frame = g.frame;
+        outgoing_x8(g.ray_d, wo_rows);
+        shading_frame_x8(geo.ns, geo.ng, wo_rows, frame, wo_local_rows);
+        // The rows into each lane's SurfaceHit and ShadingFrame, which the per-lane stages read.
+        lanes_from_rows(sh, offsetof(SurfaceHit, point),
+                        {geo.p.x, geo.p.y, geo.p.z, geo.error.x, geo.error.y, geo.error.z, geo.ng.x, geo.ng.y});
+        lanes_from_rows(sh, offsetof(SurfaceHit, ng) + sizeof(float),
+                        {geo.ng.y, geo.ng.z, geo.spawn_n.x, geo.spawn_n.y, geo.spawn_n.z, geo.ns.x, geo.ns.y, geo.ns.z});
+        lanes_from_rows(sf, offsetof(ShadingFrame, frame),
+                        {frame.x.x, frame.x.y, frame.x.z, frame.y.x, frame.y.y, frame.y.z, frame.z.x, frame.z.y});
+        lanes_from_rows(sf, offsetof(ShadingFrame, frame) + 4 * sizeof(float),
+                        {frame.y.y, frame.y.z, frame.z.x, frame.z.y, frame.z.z, frame.ng.x, frame.ng.y, frame.ng.z});
+
+        // Emission, the depth limit.
         for (int l = 0; l < count; ++l) {
             const std::uint32_t i = index[l];
             PathState& p = stream.slots[stream.live[i]];
             path[l] = &p;
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
-            // Made in place (a prvalue initialises the object: no 170-byte copy).
-            ::new (static_cast<void*>(&sh[l]))
-                SurfaceHit(make_surface_hit(scene_, h.triangle, h.instance, h.hit.beta, h.hit.gamma, normals_[h.triangle]));
+            sf[l].used_geometric_fallback = (frame.fallback >> l & 1u) != 0;
             const Material& material = *sh[l].material;
             const std::optional<GltfMaterialParams>& constant =
                 constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
             reflectance[l] = constant ? constant->base_color
                                       : resolve_material(material, scene_.textures, sh[l].uvs, sh[l].vertex_color)
                                             .base_color;
-            const Vec3f wo = -normalize(ray.d);
-            sf[l] = make_shading_frame(sh[l].ns, sh[l].ng, wo);
+            const Vec3f wo{wo_rows.x[l], wo_rows.y[l], wo_rows.z[l]};
             if (aovs && p.depth == 0) {
                 p.first.albedo = reflectance[l];
                 p.first.normal = sf[l].frame.z;
@@ -289,7 +346,7 @@ private:
             }
             active |= 1u << l;
             samplers[l] = &p.sampler;
-            wo_local[l] = sf[l].frame.to_local(wo);
+            wo_local[l] = {wo_local_rows.x[l], wo_local_rows.y[l], wo_local_rows.z[l]};
         }
         if (active == 0) return;
         const int live = std::popcount(active);
@@ -337,33 +394,34 @@ private:
         float u_bsdf[2][lanes];
         timer.sample([&] { draw_lanes(samplers, active, u_bsdf); });
         // Rows of 8 lanes (ShadingLanes: idle lanes' results are not read).
-        Vec3Lanes &wi_local = g.wi_local, &frame_x = g.frame_x, &frame_y = g.frame_y, &frame_z = g.frame_z, &ng = g.ng,
-                  &point = g.point, &error = g.error, &spawn_n = g.spawn_n;
-        float* const bsdf_pdf = g.bsdf_pdf;
+        Vec3Lanes& wi_local = g.wi_local;
         unsigned going = 0;  // lanes whose BSDF sample continues the path
+        float* const bsdf_pdf = g.bsdf_pdf;
+        {
+            // LambertBsdf::sample on the 8 lanes (shading/lambert_lanes.h).
+            __m256 x, y, z, pdf;
+            const unsigned sampled = lambert_sample_x8(_mm256_load_ps(wo_local_rows.z), _mm256_loadu_ps(u_bsdf[0]),
+                                                       _mm256_loadu_ps(u_bsdf[1]), x, y, z, pdf);
+            _mm256_store_ps(wi_local.x, x);
+            _mm256_store_ps(wi_local.y, y);
+            _mm256_store_ps(wi_local.z, z);
+            _mm256_store_ps(bsdf_pdf, pdf);
+            going = active & sampled;
+        }
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
-            const B bsdf(reflectance[l]);
-            const BsdfSample bs = bsdf.sample(wo_local[l], {u_bsdf[0][l], u_bsdf[1][l]}, 0.0f);
-            if (!(bs.pdf > 0.0f) || is_black(bs.weight)) {
+            // The scalar test: !(bs.pdf > 0) || is_black(bs.weight), the weight the reflectance.
+            if (!(going >> l & 1u) || is_black(reflectance[l])) {
+                going &= ~(1u << l);
                 stream.ended[index[l]] = 1;
-                continue;
             }
-            going |= 1u << l;
-            put_lane(wi_local, l, bs.wi);
-            bsdf_pdf[l] = bs.pdf;
         }
-        transpose_fields(sf, offsetof(ShadingFrame, frame),
-                         {frame_x.x, frame_x.y, frame_x.z, frame_y.x, frame_y.y, frame_y.z, frame_z.x, frame_z.y});
-        // From frame.y.z: the eight floats up to the end of the ShadingFrame.
-        transpose_fields(sf, offsetof(ShadingFrame, frame) + 5 * sizeof(float),
-                         {nullptr, nullptr, nullptr, frame_z.z, ng.x, ng.y, ng.z, nullptr});
-        hit_rows(sh, point, error, spawn_n);
+        // The frame, the face-forwarded geometric normal and the hit's rows from the
+        // surface stage.
+        const Vec3Lanes &point = geo.p, &error = geo.error, &spawn_n = geo.spawn_n;
         Vec3Lanes& wi = g.wi;
-        lane_frame_to_world(frame_x, frame_y, frame_z, wi_local, wi);
-        // reflects_above_geometry: dot(wi, ng) > 0.
-        float* const wi_ng = g.wi_ng;
-        for (int l = 0; l < lanes; ++l) wi_ng[l] = wi.x[l] * ng.x[l] + wi.y[l] * ng.y[l] + wi.z[l] * ng.z[l];
+        frame_to_world_x8(frame, wi_local, wi);
+        const unsigned above = reflects_above_geometry_x8(frame, wi);
         // The throughput (LambertBsdf's weight is its reflectance) and the survival
         // probability of Russian roulette, on rows.
         Vec3Lanes &throughput = g.throughput, &weight = g.weight;
@@ -371,7 +429,7 @@ private:
         unsigned roulette = 0;  // lanes that draw for Russian roulette
         for (int l = 0; l < count; ++l) {
             if (!(going >> l & 1u)) continue;
-            if (!(wi_ng[l] > 0.0f)) {
+            if (!(above >> l & 1u)) {
                 going &= ~(1u << l);
                 stream.ended[index[l]] = 1;
                 continue;
@@ -385,13 +443,7 @@ private:
             weight.z[l] = reflectance[l].b;
             if (russian_roulette_applies(path[l]->depth)) roulette |= 1u << l;
         }
-        for (int l = 0; l < lanes; ++l) {
-            throughput.x[l] *= weight.x[l];
-            throughput.y[l] *= weight.y[l];
-            throughput.z[l] *= weight.z[l];
-            // The per-path loop's rule, the same function: the same bits.
-            survive[l] = russian_roulette_survival({throughput.x[l], throughput.y[l], throughput.z[l]});
-        }
+        throughput_and_survival_x8(throughput, weight, survive);
         float u_roulette[1][lanes];
         if (roulette) timer.sample([&] { draw_lanes(samplers, roulette, u_roulette); });
         Vec3Lanes& origin = g.origin;
@@ -432,8 +484,23 @@ private:
         for (float* row : rows) to[r++] = row;
         transpose_lanes(from, to);
     }
+    /// The inverse: float r of lanes_of[l] from byte `offset` on = rows[r][l]
+    /// (geom/lane_scatter.h); each of the 8 structures must have room for 8 floats from there.
+    template <class T>
+    static void lanes_from_rows(T* lanes_of, std::size_t offset, std::initializer_list<const float*> rows) noexcept {
+        float* to[lanes];
+        for (int l = 0; l < lanes; ++l)
+            to[l] = reinterpret_cast<float*>(reinterpret_cast<unsigned char*>(&lanes_of[l]) + offset);
+        const float* from[lanes] = {};
+        int r = 0;
+        for (const float* row : rows) from[r++] = row;
+        transpose_rows_to_lanes(from, to);
+    }
     static_assert(std::is_standard_layout_v<SurfaceHit> && std::is_standard_layout_v<LightSample> &&
                   std::is_standard_layout_v<ShadingFrame>);
+    static_assert(offsetof(SurfaceHit, spawn_normal) == offsetof(SurfaceHit, ng) + sizeof(Vec3f) &&
+                  offsetof(SurfaceHit, ns) == offsetof(SurfaceHit, spawn_normal) + sizeof(Vec3f) &&
+                  offsetof(SurfaceHit, ns) + sizeof(Vec3f) <= offsetof(SurfaceHit, uv));
     static_assert(offsetof(SurfaceHit, point) + sizeof(SurfacePoint) == offsetof(SurfaceHit, ng) &&
                   offsetof(SurfaceHit, spawn_normal) + 8 * sizeof(float) <= sizeof(SurfaceHit));
     static_assert(offsetof(LightSample, wi) + 8 * sizeof(float) <= sizeof(LightSample) &&
@@ -454,16 +521,6 @@ private:
         rows.x[l] = v.x;
         rows.y[l] = v.y;
         rows.z[l] = v.z;
-    }
-
-    /// Frame::to_world on rows: w.x * x + w.y * y + w.z * z, per axis in that order.
-    static void lane_frame_to_world(const Vec3Lanes& x, const Vec3Lanes& y, const Vec3Lanes& z, const Vec3Lanes& w,
-                                    Vec3Lanes& out) noexcept {
-        for (int l = 0; l < lanes; ++l) {
-            out.x[l] = w.x[l] * x.x[l] + w.y[l] * y.x[l] + w.z[l] * z.x[l];
-            out.y[l] = w.x[l] * x.y[l] + w.y[l] * y.y[l] + w.z[l] * z.y[l];
-            out.z[l] = w.x[l] * x.z[l] + w.y[l] * y.z[l] + w.z[l] * z.z[l];
-        }
     }
 
     /// The per-path loop's shadow rays (PathIntegrator::visible) of the lanes in `queued`, in

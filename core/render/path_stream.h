@@ -13,6 +13,7 @@
 #include "render/integrator.h"
 #include "render/light_sampler.h"
 #include "render/surface.h"
+#include "render/surface_lanes.h"
 #include "render/trace_batch.h"
 #include "sampling/sampler.h"
 
@@ -96,6 +97,11 @@ struct ShadingLanes {
     alignas(32) float survive[8] = {};
     /// The shadow rays' rows: both ends' points, error bounds, spawn normals and directions.
     Vec3Lanes light_p, light_error, light_n, back, shadow_origin, shadow_target, to_light;
+    /// The surface stage's rows (render/surface_lanes.h): the rays' directions, the hits'
+    /// geometry, wo, the shading frames and wo in them; the BSDF stage reads them too.
+    Vec3Lanes ray_d, wo, wo_local_rows;
+    SurfaceGeometryLanes geometry;
+    ShadingFrameLanes frame;
 };
 
 struct PathStream {

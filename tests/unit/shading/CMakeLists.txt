@@ -1,5 +1,6 @@
 tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SOURCES
     frame_test.cpp
+    lambert_lanes_test.cpp
     ggx_test.cpp
     bsdf_gltf_test.cpp
     bsdf_layers_test.cpp
