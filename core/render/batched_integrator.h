@@ -17,10 +17,12 @@
 /// then its light sample once the shadow ray is settled, then the next vertex); and the film
 /// gets each pixel's samples in index order, through a ring of results indexed by the
 /// path's place in the tile (tests/unit/render/batched_render_test.cpp).
-/// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h),
-/// the spawned origins of shadow and bounce rays and the last stage's frame transform,
-/// throughput and roulette on rows of 8 floats; surface data, light sampling and the BSDF
-/// sample stay per lane (scalar functions). Closest hits (camera rays as 8-ray packets) and
+/// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h);
+/// the hit's point, normals and shading frame (render/surface_lanes.h), the BSDF sample
+/// (shading/lambert_lanes.h), the frame transform, throughput and roulette
+/// (render/roulette_lanes.h) and the spawned origins of shadow and bounce rays on rows of 8
+/// floats; the uv sets, textures, emission and light sampling stay per lane (scalar
+/// functions). Closest hits (camera rays as 8-ray packets) and
 /// shadow rays go through the stream kernels (render/trace_batch.h), whose answers are the
 /// one-ray queries' bit for bit, exact ties included. The measured cost against the
 /// per-path loop is in
@@ -237,10 +239,11 @@ private:
     /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
     /// each stage runs over the lanes still active. The per-path loop's body from the hit on,
     /// stage for stage (render/integrator.h). The sampler's draws are made for the 8 lanes at
-    /// once (sampling/sobol_lanes.h); the frame transform, the geometry test, the throughput,
-    /// Russian roulette and the spawned origin of the last stage run on rows of 8 floats
-    /// (lane_frame_to_world, geom/spawn_lanes.h), each lane with the scalar code's
-    /// operations in its order.
+    /// once (sampling/sobol_lanes.h); the surface geometry and shading frame, the BSDF
+    /// sample, the frame transform, the geometry test, the throughput, Russian roulette and
+    /// the spawned origin of the last stage run on rows of 8 floats (render/surface_lanes.h,
+    /// shading/lambert_lanes.h, render/roulette_lanes.h, geom/spawn_lanes.h), each lane with
+    /// the scalar code's operations in its order.
     template <class Timer>
     void shade_group(PathStream& stream, const std::uint32_t* index, int count, bool aovs, PathCounters& counters,
                      Timer& timer) const {
