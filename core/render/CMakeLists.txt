@@ -4,6 +4,7 @@ target_sources(tripla_core PRIVATE
     surface.cpp
     surface_attributes.cpp
     light_sampler.cpp
+    light_sampler_lanes.cpp
     light_bounds.cpp
     light_bvh.cpp
     env_map_light.cpp

@@ -18,11 +18,11 @@
 /// gets each pixel's samples in index order, through a ring of results indexed by the
 /// path's place in the tile (tests/unit/render/batched_render_test.cpp).
 /// The sampler's draws are made for the 8 lanes of a group at once (sampling/sobol_lanes.h);
-/// the hit's point, normals and shading frame (render/surface_lanes.h), the BSDF sample
-/// (shading/lambert_lanes.h), the frame transform, throughput and roulette
-/// (render/roulette_lanes.h) and the spawned origins of shadow and bounce rays on rows of 8
-/// floats; the uv sets, textures, emission and light sampling stay per lane (scalar
-/// functions). Closest hits (camera rays as 8-ray packets) and
+/// the hit's point, normals and shading frame (render/surface_lanes.h), the area lights'
+/// samples (LightSampler::sample_lanes), the BSDF sample (shading/lambert_lanes.h), the
+/// frame transform, throughput and roulette (render/roulette_lanes.h) and the spawned
+/// origins of shadow and bounce rays on rows of 8 floats; the uv sets, textures, emission
+/// and the light pick stay per lane (scalar functions). Closest hits (camera rays as 8-ray packets) and
 /// shadow rays go through the stream kernels (render/trace_batch.h), whose answers are the
 /// one-ray queries' bit for bit, exact ties included. The measured cost against the
 /// per-path loop is in
@@ -364,13 +364,16 @@ private:
             draw_lanes(samplers, active, u_point);
         });
         LightSample* const ls = g.ls;  // sample() sets every field it returns true with
+        unsigned lit = 0;     // lanes whose light sample carries light
+        if (!lights_.empty()) {
+            // The 8 lanes' light samples at once (LightSampler::sample_lanes: sample()'s bits),
+            // from the rows the lanes' SurfaceHits and ShadingFrames were filled from.
+            lit = lights_.sample_lanes(geo.p, frame.z, u_select, u_point, active, g.ls);
+        }
         unsigned queued = 0;  // lanes whose light sample gets a shadow ray
         for (int l = 0; l < count; ++l) {
-            if (!(active >> l & 1u)) continue;
+            if (!(lit >> l & 1u)) continue;
             PathState& p = *path[l];
-            if (lights_.empty() || !lights_.sample(sh[l].point.p, sf[l].frame.z, {u_select[0][l], u_select[1][l]},
-                                                   {u_point[0][l], u_point[1][l]}, ls[l]))
-                continue;
             const Vec3f wi_local = sf[l].frame.to_local(ls[l].wi);
             if (!reflects_above_geometry(sf[l], ls[l].wi)) continue;
             const B bsdf(reflectance[l]);

@@ -204,6 +204,9 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
             d = std::min(d, 1.01f * r * (k + 1.0f) / (k - 1.0f));
             t.cull_distance2 = std::isfinite(d * d) ? d * d : INFINITY;
             t.one_sided = !t.material->double_sided;
+            const Material& m = *t.material;
+            t.plain = m.emissive_texture < 0 && !m.has_clearcoat();
+            if (m.is_emissive()) t.emission = Spectrum{m.emissive.x, m.emissive.y, m.emissive.z};
         }
     build_light_bvh(weights, pick);
 }

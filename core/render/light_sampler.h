@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "color/spectrum.h"
+#include "geom/lane_rows.h"
 #include "math/vec2.h"
 #include "render/env_map_light.h"
 #include "render/light_bvh.h"
@@ -134,6 +135,17 @@ public:
     /// light (back side of a one-sided emitter, outside a spot cone, ...).
     bool sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept;
 
+    /// sample() of 8 lanes at once (render/light_sampler_lanes.cpp): for each lane l in
+    /// `active`, what sample(p_l, n_l, (u_select[0][l], u_select[1][l]), (u_point[0][l],
+    /// u_point[1][l]), out[l]) does, bit for bit; returns the lanes where it returned true.
+    /// Lanes outside `active` are not read and their out[l] is not written. The pick (the
+    /// CDF's inversion) is made per lane; the samples of quads (by solid angle or by area)
+    /// and of triangles by area, for emitters whose emission is their material's factor
+    /// (EmitterTriangle::plain), on rows of 8 floats (math/lanes8.h); every other lane calls
+    /// sample().
+    unsigned sample_lanes(const Vec3Lanes& p, const Vec3Lanes& n, const float (&u_select)[2][8],
+                          const float (&u_point)[2][8], unsigned active, LightSample (&out)[8]) const noexcept;
+
     /// Solid angle pdf with which sample(p, n, ...) would produce the point `q` on emissive
     /// triangle `triangle`: pmf x the pdf of the strategy sample() picks for this triangle
     /// and p, by area (1 / area x d^2 / |cos at q|) or by solid angle (bilinear pdf of the
@@ -171,6 +183,10 @@ private:
         Vec3f centroid;
         float cull_distance2 = 0;
         bool one_sided = false;
+        /// No emission or clearcoat texture and no clearcoat: the emitted radiance is
+        /// `emission` (triangle_radiance's first case), so sample_lanes() needs no material.
+        bool plain = false;
+        Spectrum emission;
     };
     /// The triangle as seen from a reference point: unit directions to its vertices, its
     /// solid angle, and whether sample() samples it by solid angle there.

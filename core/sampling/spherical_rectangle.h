@@ -16,7 +16,9 @@
 /// The solid angle itself is the sum of two spherical triangles by Van Oosterom and
 /// Strackee (spherical_triangle.h), which keeps its digits for small rectangles, where the
 /// paper's sum of four angles minus 2 pi cancels; the map's angles (k, b0, b1) are the
-/// paper's. Pure functions, thread safe; templated on the scalar for double references.
+/// paper's. Pure functions, thread safe; templated on the scalar for double references and
+/// on 8 lanes (F8) for the batched integrator, branches as selects, float's acos, sin and
+/// cos the polynomials of math/poly_trig.h (spherical_triangle.h says why).
 #include <algorithm>
 #include <cmath>
 
@@ -44,7 +46,18 @@ inline T local_solid_angle(T x0, T x1, T y0, T y1, T z0) noexcept {
 }
 
 template <class T>
-inline T clamp_unit(T x) noexcept { return std::clamp(x, T(-1), T(1)); }
+inline T clamp_unit(T x) noexcept { return lane_clamp(x, T(-1), T(1)); }
+
+/// normalize(x) (math/vec.h) with the lanes' square root: the same three divisions.
+template <class T>
+inline Vec3<T> unit(Vec3<T> x) noexcept {
+    return x / lane_sqrt(dot(x, x));
+}
+
+template <class T>
+inline Vec3<T> select3(lane_mask_t<T> c, Vec3<T> a, Vec3<T> b) noexcept {
+    return {lane_select(c, a.x, b.x), lane_select(c, a.y, b.y), lane_select(c, a.z, b.z)};
+}
 
 }  // namespace spherical_rectangle_detail
 
@@ -53,16 +66,15 @@ template <class T>
 inline SphericalRectangle<T> spherical_rectangle(Vec3<T> p, Vec3<T> s, Vec3<T> ex, Vec3<T> ey) noexcept {
     using namespace spherical_rectangle_detail;
     SphericalRectangle<T> r;
-    const T ex_len = std::sqrt(dot(ex, ex)), ey_len = std::sqrt(dot(ey, ey));
+    const T ex_len = lane_sqrt(dot(ex, ex)), ey_len = lane_sqrt(dot(ey, ey));
     r.x = ex / ex_len;
     r.y = ey / ey_len;
     r.z = cross(r.x, r.y);
     const Vec3<T> d = s - p;
     r.z0 = dot(d, r.z);
-    if (r.z0 > T(0)) {
-        r.z = -r.z;
-        r.z0 = -r.z0;
-    }
+    const auto flip = r.z0 > T(0);
+    r.z = select3(flip, -r.z, r.z);
+    r.z0 = lane_select(flip, -r.z0, r.z0);
     r.x0 = dot(d, r.x);
     r.y0 = dot(d, r.y);
     r.x1 = r.x0 + ex_len;
@@ -71,9 +83,9 @@ inline SphericalRectangle<T> spherical_rectangle(Vec3<T> p, Vec3<T> s, Vec3<T> e
     // The planes through the origin and each edge (the paper's eq. 7-8).
     // (n1, through v10 and v11, enters only the paper's gamma1, which the stable solid angle
     // below replaces.)
-    const Vec3<T> n0 = normalize(cross(v00, v10));
-    const Vec3<T> n2 = normalize(cross(v11, v01)), n3 = normalize(cross(v01, v00));
-    const T g2 = std::acos(clamp_unit(-dot(n2, n3))), g3 = std::acos(clamp_unit(-dot(n3, n0)));
+    const Vec3<T> n0 = unit(cross(v00, v10));
+    const Vec3<T> n2 = unit(cross(v11, v01)), n3 = unit(cross(v01, v00));
+    const T g2 = trig_acos(clamp_unit(-dot(n2, n3))), g3 = trig_acos(clamp_unit(-dot(n3, n0)));
     r.b0 = n0.z;
     r.b1 = n2.z;
     r.k = T(2) * T(3.14159265358979323846) - g2 - g3;
@@ -86,19 +98,20 @@ inline SphericalRectangle<T> spherical_rectangle(Vec3<T> p, Vec3<T> s, Vec3<T> e
 template <class T>
 inline SphericalUv<T> sample_spherical_rectangle(const SphericalRectangle<T>& r, SphericalUv<T> u) noexcept {
     // Eq. 17-19: the angle au of the sub-rectangle's solid angle, then its x.
+    using namespace spherical_rectangle_detail;
     const T au = u.x * r.solid_angle + r.k;
-    const T fu = (std::cos(au) * r.b0 - r.b1) / std::sin(au);
-    T cu = T(1) / std::sqrt(fu * fu + r.b0 * r.b0);
-    if (!(fu > T(0))) cu = -cu;
-    cu = std::clamp(cu, T(-1), T(1));
-    T xu = -(cu * r.z0) / std::sqrt(std::max(T(1) - cu * cu, T(1e-30)));
-    xu = std::clamp(xu, r.x0, r.x1);
+    const T fu = (trig_cos(au) * r.b0 - r.b1) / trig_sin(au);
+    T cu = T(1) / lane_sqrt(fu * fu + r.b0 * r.b0);
+    cu = lane_select(!(fu > T(0)), -cu, cu);
+    cu = clamp_unit(cu);
+    T xu = -(cu * r.z0) / lane_sqrt(lane_max(T(1) - cu * cu, T(1e-30)));
+    xu = lane_clamp(xu, r.x0, r.x1);
     // Sec. 4.2: h = y / sqrt(d^2 + y^2) is linear in the solid angle along the strip at xu.
     const T dd = xu * xu + r.z0 * r.z0;
-    const T h0 = r.y0 / std::sqrt(dd + r.y0 * r.y0), h1 = r.y1 / std::sqrt(dd + r.y1 * r.y1);
+    const T h0 = r.y0 / lane_sqrt(dd + r.y0 * r.y0), h1 = r.y1 / lane_sqrt(dd + r.y1 * r.y1);
     const T hv = h0 + u.y * (h1 - h0), hv2 = hv * hv;
-    const T yv = hv2 < T(1) ? hv * std::sqrt(dd) / std::sqrt(T(1) - hv2) : r.y1;
-    return {xu, std::clamp(yv, r.y0, r.y1)};
+    const T yv = lane_select(hv2 < T(1), hv * lane_sqrt(dd) / lane_sqrt(T(1) - hv2), r.y1);
+    return {xu, lane_clamp(yv, r.y0, r.y1)};
 }
 
 /// The u that sample_spherical_rectangle maps to local point (x, y) of the rectangle.

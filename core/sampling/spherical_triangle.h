@@ -20,10 +20,15 @@
 /// as printed are off by up to 57 % of it (docs/rendering.md, "Area lights").
 ///
 /// Templated on the scalar so the tests can run the same formulas in double as a
-/// reference. Pure functions, thread safe.
+/// reference, and on 8 lanes (math/lanes8.h: F8), so that the batched integrator's light
+/// samples are the per-path loop's bit for bit: every branch is a select (both sides are
+/// computed; the one not taken is not read), and float's transcendental functions are the
+/// polynomials of math/poly_trig.h, double's std's. Pure functions, thread safe.
 #include <algorithm>
 #include <cmath>
 
+#include "math/lanes8.h"
+#include "math/poly_trig.h"
 #include "math/vec.h"
 
 namespace tripla {
@@ -36,13 +41,13 @@ struct SphericalUv {
 /// x / |x| as one division and three products (normalize divides three times).
 template <class T>
 inline Vec3<T> unit_direction(Vec3<T> x) noexcept {
-    return x * (T(1) / std::sqrt(dot(x, x)));
+    return x * (T(1) / lane_sqrt(dot(x, x)));
 }
 
 namespace spherical_detail {
 
 template <class T>
-inline T safe_sqrt_t(T x) noexcept { return std::sqrt(std::max(x, T(0))); }
+inline T safe_sqrt_t(T x) noexcept { return lane_sqrt(lane_max(x, T(0))); }
 
 /// 1 - dot(x, y) for unit x and y, as |x - y|^2 / 2: no cancellation when x is near y.
 template <class T>
@@ -72,7 +77,7 @@ struct SolidAngleTerms {
 
 template <class T>
 inline SolidAngleTerms<T> spherical_triangle_solid_angle_terms(Vec3<T> a, Vec3<T> b, Vec3<T> c) noexcept {
-    return {std::abs(dot(a, cross(b - a, c - a))), T(1) + dot(a, b) + dot(b, c) + dot(c, a)};
+    return {lane_abs(dot(a, cross(b - a, c - a))), T(1) + dot(a, b) + dot(b, c) + dot(c, a)};
 }
 
 /// The solid angle itself, 2 atan2(triple, den): unlike Girard's alpha + beta + gamma - pi
@@ -81,7 +86,7 @@ inline SolidAngleTerms<T> spherical_triangle_solid_angle_terms(Vec3<T> a, Vec3<T
 template <class T>
 inline T spherical_triangle_solid_angle(Vec3<T> a, Vec3<T> b, Vec3<T> c) noexcept {
     const SolidAngleTerms<T> t = spherical_triangle_solid_angle_terms(a, b, c);
-    return T(2) * std::atan2(t.triple, t.den);
+    return T(2) * trig_atan2(t.triple, t.den);
 }
 
 /// Arvo's map from u in [0,1]^2 to a direction in the triangle (a, b, c); `area` is its
@@ -94,10 +99,10 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     // (a.b)(a.c) and |(a x b) x (a x c)| = |a.(b x c)|; a x b is taken as a x (b - a).
     const Vec3<T> n_ab = cross(a, b - a), n_ac = cross(a, c - a);
     const T norms2 = dot(n_ab, n_ab) * dot(n_ac, n_ac);
-    if (!(norms2 > T(0))) return b;
-    const T inv_norms = T(1) / std::sqrt(norms2);
-    const T cos_alpha = std::clamp(dot(n_ab, n_ac) * inv_norms, T(-1), T(1));
-    const T sin_alpha = std::abs(dot(a, cross(b - a, c - a))) * inv_norms;
+    const auto degenerate = !(norms2 > T(0));  // then b
+    const T inv_norms = T(1) / lane_sqrt(norms2);
+    const T cos_alpha = lane_clamp(dot(n_ab, n_ac) * inv_norms, T(-1), T(1));
+    const T sin_alpha = lane_abs(dot(a, cross(b - a, c - a))) * inv_norms;
     const T one_minus_cos_c = one_minus_dot(a, b);  // c: the side ab, opposite vertex c
 
     // Arvo's Fig. 2: with A' = u.x area, s = sin(A' - alpha), t = cos(A' - alpha),
@@ -111,7 +116,7 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     // and alpha's sine and cosine (alpha > A'/2 in any spherical triangle), so one sincos
     // is the only transcendental call.
     const T half = T(0.5) * u.x * area;
-    const T sin_half = std::sin(half), cos_half = std::cos(half);
+    const T sin_half = trig_sin(half), cos_half = trig_cos(half);
     const T sin_ah = sin_alpha * cos_half - cos_alpha * sin_half;  // sin(alpha - h)
     const T cos_ah = cos_alpha * cos_half + sin_alpha * sin_half;  // cos(alpha - h)
     const T s = sin_half * cos_ah - cos_half * sin_ah;             // sin(A' - alpha)
@@ -120,7 +125,7 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     const T v = T(2) * sin_half * cos_ah - sin_alpha * one_minus_cos_c;
     const T den = (v * s + u_ * t) * sin_alpha;
     const T one_minus_q_num = v * T(2) * sin_half * sin_half + u_ * (T(2) * sin_half * cos_half);
-    const T one_minus_q = den != T(0) ? std::clamp(one_minus_q_num / den, T(0), T(2)) : T(0);
+    const T one_minus_q = lane_select(den != T(0), lane_clamp(one_minus_q_num / den, T(0), T(2)), T(0));
     const T q = T(1) - one_minus_q;
     const T sin_b = safe_sqrt_t(one_minus_q * (T(2) - one_minus_q));
     const Vec3<T> c_prime = q * a + sin_b * orthogonal_direction(c, a);
@@ -131,7 +136,8 @@ inline Vec3<T> sample_spherical_triangle(Vec3<T> a, Vec3<T> b, Vec3<T> c, T area
     const T z = T(1) - one_minus_z;
     const T sin_z = safe_sqrt_t(one_minus_z * (T(2) - one_minus_z));
     // Unit to rounding: the sum of orthogonal unit vectors weighted by a cosine and a sine.
-    return z * b + sin_z * orthogonal_direction(c_prime, b);
+    const Vec3<T> w = z * b + sin_z * orthogonal_direction(c_prime, b);
+    return {lane_select(degenerate, b.x, w.x), lane_select(degenerate, b.y, w.y), lane_select(degenerate, b.z, w.z)};
 }
 
 /// The inverse of sample_spherical_triangle: the u that maps to unit direction w inside
@@ -175,9 +181,8 @@ namespace spherical_detail {
 /// that has no division by b - a.
 template <class T>
 inline T sample_linear(T xi, T a, T b) noexcept {
-    const T den = a + std::sqrt((T(1) - xi) * a * a + xi * b * b);
-    if (!(den > T(0))) return xi;
-    return std::min(xi * (a + b) / den, T(1));
+    const T den = a + lane_sqrt((T(1) - xi) * a * a + xi * b * b);
+    return lane_select(!(den > T(0)), xi, lane_min(xi * (a + b) / den, T(1)));
 }
 
 /// Its CDF: x ((2 - x) a + x b) / (a + b).

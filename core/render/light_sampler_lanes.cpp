@@ -1,0 +1,209 @@
+// LightSampler::sample_lanes: next-event estimation's light samples of 8 paths at once.
+//
+// Each lane makes the IEEE operations of sample() for its light in sample()'s order, so its
+// result has the same bits (tests/unit/render/light_lanes_test.cpp): the spherical
+// rectangle's construction and map are the same templates (sampling/spherical_rectangle.h,
+// with the same polynomial acos, sin and cos, math/poly_trig.h), and the few lines of
+// sample(), quad_view(), quad_point() and finish_spherical_sample() are written again below
+// on rows, a select for each branch. Both strategies (solid angle and area) are computed for
+// every lane and each lane keeps its own: a branch per lane would cost more than the
+// arithmetic of the strategy it skips.
+#include <cmath>
+
+#include "math/error_bounds.h"
+#include "math/lanes8.h"
+#include "render/light_sampler.h"
+#include "sampling/spherical_rectangle.h"
+
+namespace tripla {
+namespace light_lanes_detail {
+
+using V8 = Vec3<F8>;
+
+V8 load_row(const Vec3Lanes& r) noexcept { return {F8::load(r.x), F8::load(r.y), F8::load(r.z)}; }
+
+V8 select_row(M8 c, V8 a, V8 b) noexcept {
+    return {lane_select(c, a.x, b.x), lane_select(c, a.y, b.y), lane_select(c, a.z, b.z)};
+}
+
+V8 abs_row(V8 a) noexcept { return {lane_abs(a.x), lane_abs(a.y), lane_abs(a.z)}; }
+
+/// surface_point (geom/spawn.h) on rows.
+void surface_point_rows(V8 v0, V8 v1, V8 v2, F8 b1, F8 b2, V8& p, V8& error) noexcept {
+    const F8 b0 = F8(1.0f) - b1 - b2;
+    p = b0 * v0 + b1 * v1 + b2 * v2;
+    const V8 sum = abs_row(b0 * v0) + abs_row(b1 * v1) + abs_row(b2 * v2);
+    error = F8(2.0f * higham_gamma(7)) * sum;
+}
+
+/// One light's values for the rows: a lane's picked emitter, or a copy for lanes that do
+/// not use the rows.
+struct EmitterRows {
+    Vec3Lanes v0, v1, v2, v3, ex, ey, normal, centroid;
+    alignas(32) float cull_distance2[8], area[8], pmf[8], one_sided[8], quad[8];
+};
+
+void put(Vec3Lanes& rows, int l, Vec3f v) noexcept {
+    rows.x[l] = v.x;
+    rows.y[l] = v.y;
+    rows.z[l] = v.z;
+}
+
+}  // namespace light_lanes_detail
+
+using namespace light_lanes_detail;
+
+unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_rows, const float (&u_select)[2][8],
+                                    const float (&u_point)[2][8], unsigned active,
+                                    LightSample (&out)[8]) const noexcept {
+    if (power_cdf_.empty()) return 0;
+    unsigned ok = 0;     // lanes whose sample carries light
+    unsigned rows = 0;   // lanes sampled on the rows
+    std::uint32_t entry_of[8] = {};
+    EmitterRows e;
+    const EmitterTriangle* first = nullptr;
+    for (int l = 0; l < 8; ++l) {
+        if (!(active >> l & 1u)) continue;
+        const Vec3f p{p_rows.x[l], p_rows.y[l], p_rows.z[l]};
+        const Vec3f n{n_rows.x[l], n_rows.y[l], n_rows.z[l]};
+        Pick picked;
+        if (!pick(p, n, {u_select[0][l], u_select[1][l]}, picked)) continue;
+        const EmitterTriangle& tri = emitters_[picked.entry];
+        // A triangle (not a quad) that sample() takes by solid angle: per lane.
+        const bool rows_lane = entries_[picked.entry].kind == Entry::Kind::triangle && tri.plain &&
+                               (tri.quad || !may_sample_by_solid_angle(tri, p) || !spherical_view(tri, p).spherical);
+        if (!rows_lane) {
+            if (sample(p, n, {u_select[0][l], u_select[1][l]}, {u_point[0][l], u_point[1][l]}, out[l])) ok |= 1u << l;
+            continue;
+        }
+        rows |= 1u << l;
+        entry_of[l] = picked.entry;
+        if (!first) first = &tri;
+        put(e.v0, l, tri.v0);
+        put(e.v1, l, tri.v1);
+        put(e.v2, l, tri.v2);
+        put(e.v3, l, tri.v3);
+        put(e.ex, l, tri.ex);
+        put(e.ey, l, tri.ey);
+        put(e.normal, l, tri.normal);
+        put(e.centroid, l, tri.centroid);
+        e.cull_distance2[l] = tri.cull_distance2;
+        e.area[l] = tri.area;
+        e.pmf[l] = picked.pmf;
+        e.one_sided[l] = tri.one_sided ? 1.0f : 0.0f;
+        e.quad[l] = tri.quad ? 1.0f : 0.0f;
+    }
+    if (!rows) return ok;
+    // The other lanes run on the first row lane's light (values nobody reads, but finite).
+    for (int l = 0; l < 8; ++l) {
+        if (rows >> l & 1u) continue;
+        const EmitterTriangle& tri = *first;
+        put(e.v0, l, tri.v0);
+        put(e.v1, l, tri.v1);
+        put(e.v2, l, tri.v2);
+        put(e.v3, l, tri.v3);
+        put(e.ex, l, tri.ex);
+        put(e.ey, l, tri.ey);
+        put(e.normal, l, tri.normal);
+        put(e.centroid, l, tri.centroid);
+        e.cull_distance2[l] = tri.cull_distance2;
+        e.area[l] = tri.area;
+        e.pmf[l] = 1.0f;
+        e.one_sided[l] = 0.0f;
+        e.quad[l] = 0.0f;
+    }
+
+    const V8 p = load_row(p_rows), n = load_row(n_rows);
+    const V8 v0 = load_row(e.v0), v1 = load_row(e.v1), v2 = load_row(e.v2), v3 = load_row(e.v3);
+    const V8 normal = load_row(e.normal);
+    const M8 quad = F8::load(e.quad) != F8(0.0f);
+    const M8 one_sided = F8::load(e.one_sided) != F8(0.0f);
+
+    // may_sample_by_solid_angle.
+    const V8 from_centroid = p - load_row(e.centroid);
+    const F8 fc2 = dot(from_centroid, from_centroid);
+    const M8 may = (fc2 <= F8::load(e.cull_distance2)) && (!one_sided || dot(normal, p - v0) > F8(0.0f));
+    // quad_view: the distance ratio over the four corners and the centre, the solid angle.
+    const V8 to_a = v0 - p, to_b = v1 - p, to_c = v2 - p, to_d = v3 - p;
+    const F8 a2 = dot(to_a, to_a), b2 = dot(to_b, to_b), c2 = dot(to_c, to_c), d2 = dot(to_d, to_d);
+    const F8 far2 = lane_max(lane_max(lane_max(a2, b2), c2), d2);
+    const F8 near2 = lane_min(lane_min(lane_min(lane_min(a2, b2), c2), d2), fc2);
+    const M8 spread = far2 > F8(kMinSphericalDistanceRatio2) * near2;
+    const SphericalRectangle<F8> rect = spherical_rectangle(p, v0, load_row(e.ex), load_row(e.ey));
+    const M8 spherical = quad && may && spread && rect.solid_angle >= F8(kMinSphericalSolidAngle) &&
+                         rect.solid_angle <= F8(kMaxSphericalSolidAngle);
+
+    // sample_spherical_quad: the corners' cosine weights, the bilinear warp, the map.
+    const F8 ux{_mm256_loadu_ps(u_point[0])}, uy{_mm256_loadu_ps(u_point[1])};
+    const V8 a = to_a * (F8(1.0f) / lane_sqrt(a2)), b = to_b * (F8(1.0f) / lane_sqrt(b2));
+    const V8 c = to_c * (F8(1.0f) / lane_sqrt(c2)), d = to_d * (F8(1.0f) / lane_sqrt(d2));
+    const BilinearWeights<F8> weights{lane_max(F8(0.01f), lane_abs(dot(n, a))), lane_max(F8(0.01f), lane_abs(dot(n, b))),
+                                      lane_max(F8(0.01f), lane_abs(dot(n, c))), lane_max(F8(0.01f), lane_abs(dot(n, d)))};
+    const M8 has_normal = n.x != F8(0.0f) || n.y != F8(0.0f) || n.z != F8(0.0f);
+    const SphericalUv<F8> warped = sample_bilinear(weights, SphericalUv<F8>{ux, uy});
+    const SphericalUv<F8> u{lane_select(has_normal, warped.x, ux), lane_select(has_normal, warped.y, uy)};
+    const F8 u_pdf = lane_select(has_normal, bilinear_pdf(weights, u), F8(1.0f));
+    const SphericalUv<F8> local = sample_spherical_rectangle(rect, u);
+    const F8 su = (local.x - rect.x0) / (rect.x1 - rect.x0), sv = (local.y - rect.y0) / (rect.y1 - rect.y0);
+
+    // The area strategy's (u, v): a quad's u_point, a triangle's sample_uniform_triangle.
+    const M8 upper = uy > ux;
+    const F8 t_b0 = lane_select(upper, F8(0.5f) * ux, ux - F8(0.5f) * uy);
+    const F8 t_b1 = lane_select(upper, uy - F8(0.5f) * ux, F8(0.5f) * uy);
+    const F8 tri_u = t_b1, tri_v = lane_max(F8(1.0f) - t_b0 - t_b1, F8(0.0f));
+
+    // quad_point (clamped, on the scene triangle that holds (u, v)) or surface_point.
+    const F8 qu = lane_clamp(lane_select(spherical, su, ux), F8(0.0f), F8(1.0f));
+    const F8 qv = lane_clamp(lane_select(spherical, sv, uy), F8(0.0f), F8(1.0f));
+    const M8 lower = qu + qv <= F8(1.0f);
+    const M8 first_half = !quad || lower;
+    const V8 pa = select_row(first_half, v0, v3), pb = select_row(first_half, v1, v2), pc = select_row(first_half, v2, v1);
+    const F8 pu = lane_select(quad, lane_select(lower, qu, F8(1.0f) - qu), tri_u);
+    const F8 pv = lane_select(quad, lane_select(lower, qv, F8(1.0f) - qv), tri_v);
+    V8 point, error;
+    surface_point_rows(pa, pb, pc, pu, pv, point, error);
+
+    // finish_spherical_sample and the area strategy's end: direction, side, pdf.
+    const V8 to = point - p;
+    const F8 dist2 = dot(to, to);
+    const F8 distance = lane_sqrt(dist2);
+    const V8 wi = select_row(spherical, to * (F8(1.0f) / distance), to / distance);
+    const F8 cos_light = dot(normal, -wi);
+    const F8 abs_cos = lane_abs(cos_light);
+    const F8 pmf = F8::load(e.pmf);
+    const F8 pdf = lane_select(spherical, pmf * (u_pdf / rect.solid_angle), pmf / F8::load(e.area) * dist2 / abs_cos);
+    const M8 lit = dist2 > F8(0.0f) && (!one_sided || cos_light > F8(0.0f)) && (spherical || abs_cos > F8(0.0f)) &&
+                   lane_abs(pdf) < F8(INFINITY) && pdf > F8(0.0f);
+    ok |= lit.bits() & rows;
+
+    alignas(32) float row[10][8];
+    point.x.store(row[0]);
+    point.y.store(row[1]);
+    point.z.store(row[2]);
+    error.x.store(row[3]);
+    error.y.store(row[4]);
+    error.z.store(row[5]);
+    wi.x.store(row[6]);
+    wi.y.store(row[7]);
+    wi.z.store(row[8]);
+    distance.store(row[9]);
+    alignas(32) float pdf_row[8];
+    pdf.store(pdf_row);
+    for (int l = 0; l < 8; ++l) {
+        if (!(rows >> l & 1u)) continue;
+        const EmitterTriangle& tri = emitters_[entry_of[l]];
+        LightSample& s = out[l];
+        s.light_point = {{row[0][l], row[1][l], row[2][l]}, {row[3][l], row[4][l], row[5][l]}};
+        s.point = s.light_point.p;
+        s.point_normal = tri.normal;
+        s.point_spawn_normal = tri.spawn_normal;
+        s.distance = row[9][l];
+        s.wi = {row[6][l], row[7][l], row[8][l]};
+        s.radiance = tri.emission;
+        s.pdf = pdf_row[l];
+        s.delta = false;
+    }
+    return ok;
+}
+
+}  // namespace tripla
