@@ -5,9 +5,12 @@
 // rectangle's construction and map are the same templates (sampling/spherical_rectangle.h,
 // with the same polynomial acos, sin and cos, math/poly_trig.h), and the few lines of
 // sample(), quad_view(), quad_point() and finish_spherical_sample() are written again below
-// on rows, a select for each branch. Both strategies (solid angle and area) are computed for
-// every lane and each lane keeps its own: a branch per lane would cost more than the
-// arithmetic of the strategy it skips.
+// on rows, a select for each branch. The area strategy is computed for every lane, the
+// solid angle strategy for all 8 when any lane takes it (a rectangle seen from near it),
+// and each lane keeps its own: on the Cornell box almost every receiver takes the area
+// strategy (the distance ratio), where making the rectangle for 8 lanes anyway cost more
+// than the scalar code saved (notes: 2 acos and 4 atan2 per group).
+#include <bit>
 #include <cmath>
 
 #include "math/error_bounds.h"
@@ -36,19 +39,6 @@ void surface_point_rows(V8 v0, V8 v1, V8 v2, F8 b1, F8 b2, V8& p, V8& error) noe
     error = F8(2.0f * higham_gamma(7)) * sum;
 }
 
-/// One light's values for the rows: a lane's picked emitter, or a copy for lanes that do
-/// not use the rows.
-struct EmitterRows {
-    Vec3Lanes v0, v1, v2, v3, ex, ey, normal, centroid;
-    alignas(32) float cull_distance2[8], area[8], pmf[8], one_sided[8], quad[8];
-};
-
-void put(Vec3Lanes& rows, int l, Vec3f v) noexcept {
-    rows.x[l] = v.x;
-    rows.y[l] = v.y;
-    rows.z[l] = v.z;
-}
-
 }  // namespace light_lanes_detail
 
 using namespace light_lanes_detail;
@@ -57,11 +47,10 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
                                     const float (&u_point)[2][8], unsigned active,
                                     LightSample (&out)[8]) const noexcept {
     if (power_cdf_.empty()) return 0;
-    unsigned ok = 0;     // lanes whose sample carries light
-    unsigned rows = 0;   // lanes sampled on the rows
+    unsigned ok = 0;    // lanes whose sample carries light
+    unsigned rows = 0;  // lanes sampled on the rows
     std::uint32_t entry_of[8] = {};
-    EmitterRows e;
-    const EmitterTriangle* first = nullptr;
+    float pmf_of[8] = {};
     for (int l = 0; l < 8; ++l) {
         if (!(active >> l & 1u)) continue;
         const Vec3f p{p_rows.x[l], p_rows.y[l], p_rows.z[l]};
@@ -78,73 +67,87 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
         }
         rows |= 1u << l;
         entry_of[l] = picked.entry;
-        if (!first) first = &tri;
-        put(e.v0, l, tri.v0);
-        put(e.v1, l, tri.v1);
-        put(e.v2, l, tri.v2);
-        put(e.v3, l, tri.v3);
-        put(e.ex, l, tri.ex);
-        put(e.ey, l, tri.ey);
-        put(e.normal, l, tri.normal);
-        put(e.centroid, l, tri.centroid);
-        e.cull_distance2[l] = tri.cull_distance2;
-        e.area[l] = tri.area;
-        e.pmf[l] = picked.pmf;
-        e.one_sided[l] = tri.one_sided ? 1.0f : 0.0f;
-        e.quad[l] = tri.quad ? 1.0f : 0.0f;
+        pmf_of[l] = picked.pmf;
     }
     if (!rows) return ok;
-    // The other lanes run on the first row lane's light (values nobody reads, but finite).
-    for (int l = 0; l < 8; ++l) {
-        if (rows >> l & 1u) continue;
-        const EmitterTriangle& tri = *first;
-        put(e.v0, l, tri.v0);
-        put(e.v1, l, tri.v1);
-        put(e.v2, l, tri.v2);
-        put(e.v3, l, tri.v3);
-        put(e.ex, l, tri.ex);
-        put(e.ey, l, tri.ey);
-        put(e.normal, l, tri.normal);
-        put(e.centroid, l, tri.centroid);
-        e.cull_distance2[l] = tri.cull_distance2;
-        e.area[l] = tri.area;
-        e.pmf[l] = 1.0f;
-        e.one_sided[l] = 0.0f;
-        e.quad[l] = 0.0f;
-    }
+    // The lights' values as rows: broadcast when every row lane picked the same light (a
+    // scene with one emitter, or neighbouring paths' stratified picks), else gathered; the
+    // lanes not on the rows take the first row lane's light (values nobody reads).
+    const std::uint32_t first = entry_of[std::countr_zero(rows)];
+    bool uniform = true;
+    for (int l = 0; l < 8; ++l)
+        if (!(rows >> l & 1u)) {
+            entry_of[l] = first;
+            pmf_of[l] = pmf_of[std::countr_zero(rows)];
+        } else if (entry_of[l] != first) {
+            uniform = false;
+        }
+    const auto vec_row = [&](Vec3f EmitterTriangle::*field) -> V8 {
+        if (uniform) {
+            const Vec3f v = emitters_[first].*field;
+            return {F8(v.x), F8(v.y), F8(v.z)};
+        }
+        alignas(32) float x[8], y[8], z[8];
+        for (int l = 0; l < 8; ++l) {
+            const Vec3f v = emitters_[entry_of[l]].*field;
+            x[l] = v.x, y[l] = v.y, z[l] = v.z;
+        }
+        return {F8::load(x), F8::load(y), F8::load(z)};
+    };
+    const auto float_row = [&](auto value) -> F8 {
+        if (uniform) return F8(value(emitters_[first]));
+        alignas(32) float x[8];
+        for (int l = 0; l < 8; ++l) x[l] = value(emitters_[entry_of[l]]);
+        return F8::load(x);
+    };
 
     const V8 p = load_row(p_rows), n = load_row(n_rows);
-    const V8 v0 = load_row(e.v0), v1 = load_row(e.v1), v2 = load_row(e.v2), v3 = load_row(e.v3);
-    const V8 normal = load_row(e.normal);
-    const M8 quad = F8::load(e.quad) != F8(0.0f);
-    const M8 one_sided = F8::load(e.one_sided) != F8(0.0f);
+    const V8 v0 = vec_row(&EmitterTriangle::v0), v1 = vec_row(&EmitterTriangle::v1), v2 = vec_row(&EmitterTriangle::v2);
+    const V8 v3 = vec_row(&EmitterTriangle::v3), normal = vec_row(&EmitterTriangle::normal);
+    const M8 quad = float_row([](const EmitterTriangle& t) { return t.quad ? 1.0f : 0.0f; }) != F8(0.0f);
+    const M8 one_sided = float_row([](const EmitterTriangle& t) { return t.one_sided ? 1.0f : 0.0f; }) != F8(0.0f);
+    const F8 cull_distance2 = float_row([](const EmitterTriangle& t) { return t.cull_distance2; });
+    const F8 area = float_row([](const EmitterTriangle& t) { return t.area; });
+    const F8 pmf = F8::load(pmf_of);
 
     // may_sample_by_solid_angle.
-    const V8 from_centroid = p - load_row(e.centroid);
+    const V8 from_centroid = p - vec_row(&EmitterTriangle::centroid);
     const F8 fc2 = dot(from_centroid, from_centroid);
-    const M8 may = (fc2 <= F8::load(e.cull_distance2)) && (!one_sided || dot(normal, p - v0) > F8(0.0f));
+    const M8 may = (fc2 <= cull_distance2) && (!one_sided || dot(normal, p - v0) > F8(0.0f));
     // quad_view: the distance ratio over the four corners and the centre, the solid angle.
     const V8 to_a = v0 - p, to_b = v1 - p, to_c = v2 - p, to_d = v3 - p;
     const F8 a2 = dot(to_a, to_a), b2 = dot(to_b, to_b), c2 = dot(to_c, to_c), d2 = dot(to_d, to_d);
     const F8 far2 = lane_max(lane_max(lane_max(a2, b2), c2), d2);
     const F8 near2 = lane_min(lane_min(lane_min(lane_min(a2, b2), c2), d2), fc2);
     const M8 spread = far2 > F8(kMinSphericalDistanceRatio2) * near2;
-    const SphericalRectangle<F8> rect = spherical_rectangle(p, v0, load_row(e.ex), load_row(e.ey));
-    const M8 spherical = quad && may && spread && rect.solid_angle >= F8(kMinSphericalSolidAngle) &&
-                         rect.solid_angle <= F8(kMaxSphericalSolidAngle);
-
-    // sample_spherical_quad: the corners' cosine weights, the bilinear warp, the map.
+    // The solid angle strategy: its rectangle (quad_view) only when some lane may take it,
+    // the map (sample_spherical_quad) only when some lane does; the others keep defaults,
+    // which the selects below do not take.
+    M8 spherical = quad && may && spread;
     const F8 ux{_mm256_loadu_ps(u_point[0])}, uy{_mm256_loadu_ps(u_point[1])};
-    const V8 a = to_a * (F8(1.0f) / lane_sqrt(a2)), b = to_b * (F8(1.0f) / lane_sqrt(b2));
-    const V8 c = to_c * (F8(1.0f) / lane_sqrt(c2)), d = to_d * (F8(1.0f) / lane_sqrt(d2));
-    const BilinearWeights<F8> weights{lane_max(F8(0.01f), lane_abs(dot(n, a))), lane_max(F8(0.01f), lane_abs(dot(n, b))),
-                                      lane_max(F8(0.01f), lane_abs(dot(n, c))), lane_max(F8(0.01f), lane_abs(dot(n, d)))};
-    const M8 has_normal = n.x != F8(0.0f) || n.y != F8(0.0f) || n.z != F8(0.0f);
-    const SphericalUv<F8> warped = sample_bilinear(weights, SphericalUv<F8>{ux, uy});
-    const SphericalUv<F8> u{lane_select(has_normal, warped.x, ux), lane_select(has_normal, warped.y, uy)};
-    const F8 u_pdf = lane_select(has_normal, bilinear_pdf(weights, u), F8(1.0f));
-    const SphericalUv<F8> local = sample_spherical_rectangle(rect, u);
-    const F8 su = (local.x - rect.x0) / (rect.x1 - rect.x0), sv = (local.y - rect.y0) / (rect.y1 - rect.y0);
+    F8 su, sv, u_pdf, solid_angle(1.0f);
+    if (lane_any(spherical)) {
+        const SphericalRectangle<F8> rect =
+            spherical_rectangle(p, v0, vec_row(&EmitterTriangle::ex), vec_row(&EmitterTriangle::ey));
+        solid_angle = rect.solid_angle;
+        spherical = spherical && rect.solid_angle >= F8(kMinSphericalSolidAngle) &&
+                    rect.solid_angle <= F8(kMaxSphericalSolidAngle);
+        if (lane_any(spherical)) {
+            // The corners' cosine weights, the bilinear warp, the map.
+            const V8 a = to_a * (F8(1.0f) / lane_sqrt(a2)), b = to_b * (F8(1.0f) / lane_sqrt(b2));
+            const V8 c = to_c * (F8(1.0f) / lane_sqrt(c2)), d = to_d * (F8(1.0f) / lane_sqrt(d2));
+            const BilinearWeights<F8> weights{
+                lane_max(F8(0.01f), lane_abs(dot(n, a))), lane_max(F8(0.01f), lane_abs(dot(n, b))),
+                lane_max(F8(0.01f), lane_abs(dot(n, c))), lane_max(F8(0.01f), lane_abs(dot(n, d)))};
+            const M8 has_normal = n.x != F8(0.0f) || n.y != F8(0.0f) || n.z != F8(0.0f);
+            const SphericalUv<F8> warped = sample_bilinear(weights, SphericalUv<F8>{ux, uy});
+            const SphericalUv<F8> u{lane_select(has_normal, warped.x, ux), lane_select(has_normal, warped.y, uy)};
+            u_pdf = lane_select(has_normal, bilinear_pdf(weights, u), F8(1.0f));
+            const SphericalUv<F8> local = sample_spherical_rectangle(rect, u);
+            su = (local.x - rect.x0) / (rect.x1 - rect.x0);
+            sv = (local.y - rect.y0) / (rect.y1 - rect.y0);
+        }
+    }
 
     // The area strategy's (u, v): a quad's u_point, a triangle's sample_uniform_triangle.
     const M8 upper = uy > ux;
@@ -170,8 +173,7 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     const V8 wi = select_row(spherical, to * (F8(1.0f) / distance), to / distance);
     const F8 cos_light = dot(normal, -wi);
     const F8 abs_cos = lane_abs(cos_light);
-    const F8 pmf = F8::load(e.pmf);
-    const F8 pdf = lane_select(spherical, pmf * (u_pdf / rect.solid_angle), pmf / F8::load(e.area) * dist2 / abs_cos);
+    const F8 pdf = lane_select(spherical, pmf * (u_pdf / solid_angle), pmf / area * dist2 / abs_cos);
     const M8 lit = dist2 > F8(0.0f) && (!one_sided || cos_light > F8(0.0f)) && (spherical || abs_cos > F8(0.0f)) &&
                    lane_abs(pdf) < F8(INFINITY) && pdf > F8(0.0f);
     ok |= lit.bits() & rows;
