@@ -18,7 +18,9 @@ struct Vec3 {
     constexpr explicit operator Vec3<U>() const noexcept {
         return {static_cast<U>(x), static_cast<U>(y), static_cast<U>(z)};
     }
-    friend constexpr bool operator==(const Vec3&, const Vec3&) = default;
+    // Not declared constexpr (a defaulted comparison is constexpr where it can be): for a
+    // lane type (math/lanes8.h: F8) == is a mask, and clang rejects a constexpr one there.
+    friend bool operator==(const Vec3&, const Vec3&) = default;
 };
 
 using Vec3f = Vec3<float>;

@@ -208,6 +208,25 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
             t.plain = m.emissive_texture < 0 && !m.has_clearcoat();
             if (m.is_emissive()) t.emission = Spectrum{m.emissive.x, m.emissive.y, m.emissive.z};
         }
+    lane_emitters_.assign(entries_.size(), {});
+    for (std::uint32_t i = 0; i < entries_.size(); ++i) {
+        if (entries_[i].kind != Entry::Kind::triangle) continue;
+        const EmitterTriangle& t = emitters_[i];
+        float* f = lane_emitters_[i].f;
+        const auto put = [f](int at, Vec3f v) { f[at] = v.x, f[at + 1] = v.y, f[at + 2] = v.z; };
+        put(LaneEmitter::v0, t.v0);
+        put(LaneEmitter::v1, t.v1);
+        put(LaneEmitter::v2, t.v2);
+        put(LaneEmitter::v3, t.v3);
+        put(LaneEmitter::ex, t.ex);
+        put(LaneEmitter::ey, t.ey);
+        put(LaneEmitter::normal, t.normal);
+        put(LaneEmitter::centroid, t.centroid);
+        f[LaneEmitter::cull_distance2] = t.cull_distance2;
+        f[LaneEmitter::area] = t.area;
+        f[LaneEmitter::quad] = t.quad ? 1.0f : 0.0f;
+        f[LaneEmitter::one_sided] = t.one_sided ? 1.0f : 0.0f;
+    }
     build_light_bvh(weights, pick);
 }
 

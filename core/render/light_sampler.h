@@ -245,6 +245,16 @@ private:
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
+    /// An emitter's values as sample_lanes() reads them: 32 floats, so that 8 lanes' records
+    /// become rows by four 8 x 8 transposes (geom/lane_rows.h) instead of 27 gathers of 8.
+    struct alignas(32) LaneEmitter {
+        /// v0, v1, v2, v3, ex, ey, normal, centroid (3 floats each), cull_distance2, area,
+        /// quad and one_sided (1 or 0), 4 unused.
+        float f[32] = {};
+        static constexpr int v0 = 0, v1 = 3, v2 = 6, v3 = 9, ex = 12, ey = 15, normal = 18, centroid = 21,
+                             cull_distance2 = 24, area = 25, quad = 26, one_sided = 27;
+    };
+    std::vector<LaneEmitter> lane_emitters_;  ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     DiscreteCdf power_cdf_;
     double divergence_ = 0;

@@ -13,6 +13,7 @@
 #include <bit>
 #include <cmath>
 
+#include "geom/lane_rows.h"
 #include "math/error_bounds.h"
 #include "math/lanes8.h"
 #include "render/light_sampler.h"
@@ -71,7 +72,8 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     }
     if (!rows) return ok;
     // The lights' values as rows: broadcast when every row lane picked the same light (a
-    // scene with one emitter, or neighbouring paths' stratified picks), else gathered; the
+    // scene with one emitter, or neighbouring paths' stratified picks), else transposed
+    // from the lanes' LaneEmitter records; the
     // lanes not on the rows take the first row lane's light (values nobody reads).
     const std::uint32_t first = entry_of[std::countr_zero(rows)];
     bool uniform = true;
@@ -82,36 +84,30 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
         } else if (entry_of[l] != first) {
             uniform = false;
         }
-    const auto vec_row = [&](Vec3f EmitterTriangle::*field) -> V8 {
-        if (uniform) {
-            const Vec3f v = emitters_[first].*field;
-            return {F8(v.x), F8(v.y), F8(v.z)};
+    alignas(32) float records[32][8];
+    if (!uniform)
+        for (int k = 0; k < 4; ++k) {
+            const float* from[8];
+            float* to[8];
+            for (int l = 0; l < 8; ++l) from[l] = lane_emitters_[entry_of[l]].f + 8 * k;
+            for (int r = 0; r < 8; ++r) to[r] = records[8 * k + r];
+            transpose_lanes(from, to);
         }
-        alignas(32) float x[8], y[8], z[8];
-        for (int l = 0; l < 8; ++l) {
-            const Vec3f v = emitters_[entry_of[l]].*field;
-            x[l] = v.x, y[l] = v.y, z[l] = v.z;
-        }
-        return {F8::load(x), F8::load(y), F8::load(z)};
-    };
-    const auto float_row = [&](auto value) -> F8 {
-        if (uniform) return F8(value(emitters_[first]));
-        alignas(32) float x[8];
-        for (int l = 0; l < 8; ++l) x[l] = value(emitters_[entry_of[l]]);
-        return F8::load(x);
-    };
+    const float* const one = lane_emitters_[first].f;
+    const auto float_row = [&](int at) -> F8 { return uniform ? F8(one[at]) : F8::load(records[at]); };
+    const auto vec_row = [&](int at) -> V8 { return {float_row(at), float_row(at + 1), float_row(at + 2)}; };
 
     const V8 p = load_row(p_rows), n = load_row(n_rows);
-    const V8 v0 = vec_row(&EmitterTriangle::v0), v1 = vec_row(&EmitterTriangle::v1), v2 = vec_row(&EmitterTriangle::v2);
-    const V8 v3 = vec_row(&EmitterTriangle::v3), normal = vec_row(&EmitterTriangle::normal);
-    const M8 quad = float_row([](const EmitterTriangle& t) { return t.quad ? 1.0f : 0.0f; }) != F8(0.0f);
-    const M8 one_sided = float_row([](const EmitterTriangle& t) { return t.one_sided ? 1.0f : 0.0f; }) != F8(0.0f);
-    const F8 cull_distance2 = float_row([](const EmitterTriangle& t) { return t.cull_distance2; });
-    const F8 area = float_row([](const EmitterTriangle& t) { return t.area; });
+    const V8 v0 = vec_row(LaneEmitter::v0), v1 = vec_row(LaneEmitter::v1), v2 = vec_row(LaneEmitter::v2);
+    const V8 v3 = vec_row(LaneEmitter::v3), normal = vec_row(LaneEmitter::normal);
+    const M8 quad = float_row(LaneEmitter::quad) != F8(0.0f);
+    const M8 one_sided = float_row(LaneEmitter::one_sided) != F8(0.0f);
+    const F8 cull_distance2 = float_row(LaneEmitter::cull_distance2);
+    const F8 area = float_row(LaneEmitter::area);
     const F8 pmf = F8::load(pmf_of);
 
     // may_sample_by_solid_angle.
-    const V8 from_centroid = p - vec_row(&EmitterTriangle::centroid);
+    const V8 from_centroid = p - vec_row(LaneEmitter::centroid);
     const F8 fc2 = dot(from_centroid, from_centroid);
     const M8 may = (fc2 <= cull_distance2) && (!one_sided || dot(normal, p - v0) > F8(0.0f));
     // quad_view: the distance ratio over the four corners and the centre, the solid angle.
@@ -128,7 +124,7 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     F8 su, sv, u_pdf, solid_angle(1.0f);
     if (lane_any(spherical)) {
         const SphericalRectangle<F8> rect =
-            spherical_rectangle(p, v0, vec_row(&EmitterTriangle::ex), vec_row(&EmitterTriangle::ey));
+            spherical_rectangle(p, v0, vec_row(LaneEmitter::ex), vec_row(LaneEmitter::ey));
         solid_angle = rect.solid_angle;
         spherical = spherical && rect.solid_angle >= F8(kMinSphericalSolidAngle) &&
                     rect.solid_angle <= F8(kMaxSphericalSolidAngle);
