@@ -8,8 +8,8 @@
 // on rows, a select for each branch. The area strategy is computed for every lane, the
 // solid angle strategy for all 8 when any lane takes it (a rectangle seen from near it),
 // and each lane keeps its own: on the Cornell box almost every receiver takes the area
-// strategy (the distance ratio), where making the rectangle for 8 lanes anyway cost more
-// than the scalar code saved (notes: 2 acos and 4 atan2 per group).
+// strategy (the distance ratio), where making the rectangle (2 acos and 4 atan2) for every
+// group anyway cost more than the lanes saved.
 #include <bit>
 #include <cmath>
 
@@ -42,11 +42,10 @@ void surface_point_rows(V8 v0, V8 v1, V8 v2, F8 b1, F8 b2, V8& p, V8& error) noe
 
 }  // namespace light_lanes_detail
 
-using namespace light_lanes_detail;
-
 unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_rows, const float (&u_select)[2][8],
                                     const float (&u_point)[2][8], unsigned active,
                                     LightSample (&out)[8]) const noexcept {
+    using namespace light_lanes_detail;
     if (power_cdf_.empty()) return 0;
     unsigned ok = 0;    // lanes whose sample carries light
     unsigned rows = 0;  // lanes sampled on the rows
@@ -73,8 +72,8 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     if (!rows) return ok;
     // The lights' values as rows: broadcast when every row lane picked the same light (a
     // scene with one emitter, or neighbouring paths' stratified picks), else transposed
-    // from the lanes' LaneEmitter records; the
-    // lanes not on the rows take the first row lane's light (values nobody reads).
+    // from the lanes' LaneEmitter records; the lanes not on the rows take the first row
+    // lane's light (values nobody reads).
     const std::uint32_t first = entry_of[std::countr_zero(rows)];
     bool uniform = true;
     for (int l = 0; l < 8; ++l)
