@@ -46,6 +46,7 @@
 #include <vector>
 
 #include "color/spectrum.h"
+#include "geom/lane_rows.h"
 #include "math/vec2.h"
 #include "render/env_map_light.h"
 #include "render/light_bvh.h"
@@ -134,6 +135,17 @@ public:
     /// light (back side of a one-sided emitter, outside a spot cone, ...).
     bool sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, LightSample& out) const noexcept;
 
+    /// sample() of 8 lanes at once (render/light_sampler_lanes.cpp): for each lane l in
+    /// `active`, what sample(p_l, n_l, (u_select[0][l], u_select[1][l]), (u_point[0][l],
+    /// u_point[1][l]), out[l]) does, bit for bit; returns the lanes where it returned true.
+    /// Lanes outside `active` are not read and their out[l] is not written. The pick (the
+    /// CDF's inversion) is made per lane; the samples of quads (by solid angle or by area)
+    /// and of triangles by area, for emitters whose emission is their material's factor
+    /// (EmitterTriangle::plain), on rows of 8 floats (math/lanes8.h); every other lane calls
+    /// sample().
+    unsigned sample_lanes(const Vec3Lanes& p, const Vec3Lanes& n, const float (&u_select)[2][8],
+                          const float (&u_point)[2][8], unsigned active, LightSample (&out)[8]) const noexcept;
+
     /// Solid angle pdf with which sample(p, n, ...) would produce the point `q` on emissive
     /// triangle `triangle`: pmf x the pdf of the strategy sample() picks for this triangle
     /// and p, by area (1 / area x d^2 / |cos at q|) or by solid angle (bilinear pdf of the
@@ -171,6 +183,10 @@ private:
         Vec3f centroid;
         float cull_distance2 = 0;
         bool one_sided = false;
+        /// No emission or clearcoat texture and no clearcoat: the emitted radiance is
+        /// `emission` (triangle_radiance's first case), so sample_lanes() needs no material.
+        bool plain = false;
+        Spectrum emission;
     };
     /// The triangle as seen from a reference point: unit directions to its vertices, its
     /// solid angle, and whether sample() samples it by solid angle there.
@@ -229,6 +245,16 @@ private:
     std::vector<Entry> entries_;
     std::vector<float> area_;                  ///< per entry (triangles only)
     std::vector<EmitterTriangle> emitters_;    ///< per entry (triangles only)
+    /// An emitter's values as sample_lanes() reads them: 32 floats, so that 8 lanes' records
+    /// become rows by four 8 x 8 transposes (geom/lane_rows.h) instead of 27 gathers of 8.
+    struct alignas(32) LaneEmitter {
+        /// v0, v1, v2, v3, ex, ey, normal, centroid (3 floats each), cull_distance2, area,
+        /// quad and one_sided (1 or 0), 4 unused.
+        float f[32] = {};
+        static constexpr int v0 = 0, v1 = 3, v2 = 6, v3 = 9, ex = 12, ey = 15, normal = 18, centroid = 21,
+                             cull_distance2 = 24, area = 25, quad = 26, one_sided = 27;
+    };
+    std::vector<LaneEmitter> lane_emitters_;  ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
     DiscreteCdf power_cdf_;
     double divergence_ = 0;
