@@ -4,20 +4,23 @@
 /// forms get the same bits: libm's sinf / acosf / atan2f have no 8-lane twin with equal
 /// results. For double (the tests' references) the trig_* functions are std's.
 ///
-/// The polynomials are Cephes' single-precision minimax fits (Moshier 1989, "Methods and
-/// Programs for Mathematical Functions", sinf.c / asinf.c / atanf.c), evaluated by Horner's
-/// rule without fused operations; the argument reductions are:
+/// The polynomials are minimax fits of our own in relative error (Lawson's iteratively
+/// reweighted least squares, then rounded to float; tools/poly_fit/fit_trig.py prints them and
+/// their float error), evaluated by Horner's rule without fused operations. Each is
+/// x + x z P(z) with z = x^2 (cos: 1 - z/2 + z^2 P(z)), so the leading terms are exact; the
+/// argument reductions are:
 /// - sin, cos: x = q pi/2 + r, |r| <= pi/4, r by Cody and Waite's three-part pi/4 (Cody and
-///   Waite 1980, "Software Manual for the Elementary Functions", ch. 8): the parts have so
-///   few bits that q times them is exact for |x| < 2^13.
+///   Waite 1980, "Software Manual for the Elementary Functions", ch. 8): pi/4 cut after 8
+///   and 24 bits, then the rest rounded, so that q times the first two parts is exact for
+///   |x| < 2^13 (fit_trig.py derives them).
 /// - acos: 2 asin(sqrt((1 - |x|) / 2)) for |x| > 1/2 (1 - |x| exact there, Sterbenz),
 ///   pi/2 - asin(x) else.
 /// - atan2: atan(min / max) of |y|, |x|, with atan(t) = pi/4 + atan((t - 1) / (t + 1))
 ///   above tan(pi/8), then the octant.
-/// Measured against std in double on 2^24 points (every quadrant for atan2, |r| from 2^-20
-/// to 2^20): sin and cos within 1.6 ulp where |result| > 1e-3 and 7.8e-8 absolute for
+/// Measured against std in double on 2^22 points each (every quadrant for atan2, |r| from
+/// 2^-20 to 2^20): sin and cos within 1.5 ulp where |result| > 1e-3 and 7.7e-8 absolute for
 /// |x| <= 16; acos within 1.3 ulp, 3e-7 absolute (near pi) on [-1, 1]; atan2 within 3.1 ulp,
-/// 2.6e-7 absolute. The tests (tests/unit/math/poly_trig_test.cpp) hold them to 2 ulp or
+/// 2.7e-7 absolute. The tests (tests/unit/math/poly_trig_test.cpp) hold them to 2 ulp or
 /// 6e-8 (sin, cos) and 3e-7 relative or 1.2e-7 absolute (acos, atan2).
 /// Special values: atan2(+-0, -0) is +-0 where std's is +-pi (the sign of a zero x is not
 /// looked at); acos outside [-1, 1] is NaN; sin / cos beyond |x| = 2^13 lose
@@ -76,21 +79,32 @@ struct SinCos {
     F sin, cos;
 };
 
+/// sin r and cos r for |r| <= pi/4 (float or F8), without a reduction: the kernel of
+/// poly_sincos, and the concentric disk map's sincos (sampling/warp.h), whose angle is in
+/// that range already. Fit error 3.6e-9 (sin, relative) and 9.5e-11 (cos); in float at most
+/// 0.65 and 0.96 ulp (fit_trig.py).
+template <class F>
+inline SinCos<F> poly_sincos_quarter(F r) noexcept {
+    const F z = r * r;
+    const F ps = ((F(-1.951736194314435e-4f) * z + F(8.332178927958012e-3f)) * z + F(-1.6666655242443085e-1f)) * z * r + r;
+    const F pc = ((F(2.4438524633296765e-5f) * z + F(-1.388736767694354e-3f)) * z + F(4.166664555668831e-2f)) * z * z -
+                 F(0.5f) * z + F(1.0f);
+    return {ps, pc};
+}
+
 /// sin x and cos x (float or F8).
 template <class F>
 inline SinCos<F> poly_sincos(F x) noexcept {
     using namespace poly_trig_detail;
     const F ax = lane_abs(x);
-    // The nearest even multiple of pi/4 at or below-and-up: Cephes' j = (int)(x 4/pi), j += j & 1.
+    // y = the even integer nearest above or at x / (pi/4) truncated: the quadrant's centre
+    // (j = trunc(4 x / pi), rounded up to even), so that r = x - y pi/4 lies in [-pi/4, pi/4].
     const F j = truncate(ax * F(1.27323954473516268615f));
     const F y = F(2.0f) * truncate((j + F(1.0f)) * F(0.5f));
-    const F r = ((ax - y * F(0.78515625f)) - y * F(2.4187564849853515625e-4f)) - y * F(3.77489497744594108e-8f);
-    const F z = r * r;
-    const F ps = ((F(-1.9515295891e-4f) * z + F(8.3321608736e-3f)) * z + F(-1.6666654611e-1f)) * z * r + r;
-    const F pc = ((F(2.443315711809948e-5f) * z + F(-1.388731625493765e-3f)) * z + F(4.166664568298827e-2f)) * z * z -
-                 F(0.5f) * z + F(1.0f);
+    const F r = ((ax - y * F(0.78515625f)) - y * F(2.4187564849853515625e-4f)) - y * F(3.774895063202166e-8f);
+    const SinCos<F> k = poly_sincos_quarter(r);
     const auto q = quadrant_of(y);
-    F s = lane_select(q.swap, pc, ps), c = lane_select(q.swap, ps, pc);
+    F s = lane_select(q.swap, k.cos, k.sin), c = lane_select(q.swap, k.sin, k.cos);
     s = lane_select(q.sin_negative, -s, s);
     c = lane_select(q.cos_negative, -c, c);
     return {xor_sign(s, x), c};
@@ -104,8 +118,8 @@ inline F poly_acos(F x) noexcept {
     const auto big = a > F(0.5f);
     const F z = lane_select(big, F(0.5f) * (F(1.0f) - a), x * x);
     const F s = lane_select(big, lane_sqrt(z), x);
-    const F p = ((((F(4.2163199048e-2f) * z + F(2.4181311049e-2f)) * z + F(4.5470025998e-2f)) * z +
-                  F(7.4953002686e-2f)) * z + F(1.6666752422e-1f)) * z * s + s;  // asin(s)
+    const F p = ((((F(4.221199452877045e-2f) * z + F(2.4151232093572617e-2f)) * z + F(4.5476414263248444e-2f)) * z +
+                  F(7.495246827602386e-2f)) * z + F(1.6666753590106964e-1f)) * z * s + s;  // asin(s)
     const F twice = F(2.0f) * p;
     return lane_select(big, lane_select(x > F(0.0f), twice, F(kPolyPi) - twice), F(kPolyHalfPi) - p);
 }
@@ -120,8 +134,8 @@ inline F poly_atan2(F y, F x) noexcept {
     const auto reduce = t > F(0.41421356237309504880f);  // tan(pi / 8)
     const F u = lane_select(reduce, (t - F(1.0f)) / (t + F(1.0f)), t);
     const F z = u * u;
-    F r = (((F(8.05374449538e-2f) * z + F(-1.38776856032e-1f)) * z + F(1.99777106478e-1f)) * z +
-           F(-3.33329491539e-1f)) * z * u + u;
+    F r = (((F(8.060808479785919e-2f) * z + F(-1.3879993557929993e-1f)) * z + F(1.9977937638759613e-1f)) * z +
+           F(-3.3332955837249756e-1f)) * z * u + u;
     r = lane_select(reduce, F(kPolyQuarterPi) + r, r);
     r = lane_select(ay > ax, F(kPolyHalfPi) - r, r);
     r = lane_select(x < F(0.0f), F(kPolyPi) - r, r);

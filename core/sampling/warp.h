@@ -10,7 +10,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "math/sincos_poly.h"
+#include "math/poly_trig.h"
 #include "math/vec.h"
 #include "math/vec2.h"
 
@@ -28,7 +28,7 @@ inline float safe_sqrt(float x) noexcept { return std::sqrt(std::max(x, 0.0f)); 
 /// r = sqrt(u) squeezes strata near the centre). The unit disk, pdf 1/pi.
 /// The angle is theta = phi in the wedges |ox| > |oy| and theta = pi/2 - phi in the others,
 /// phi = (pi/4) q with |q| <= 1; cos(pi/2 - phi) = sin(phi) and sin(pi/2 - phi) = cos(phi),
-/// so one sincos of phi in [-pi/4, pi/4] serves both, by math/sincos_poly.h's polynomial:
+/// so one sincos of phi in [-pi/4, pi/4] serves both, by math/poly_trig.h's polynomial:
 /// sampling/warp_lanes.h makes the same bits on 8 lanes.
 inline Vec2f sample_uniform_disk_concentric(Vec2f u) noexcept {
     const float ox = 2.0f * u.x - 1.0f;
@@ -37,9 +37,8 @@ inline Vec2f sample_uniform_disk_concentric(Vec2f u) noexcept {
     const bool wide = std::abs(ox) > std::abs(oy);
     const float r = wide ? ox : oy;
     const float phi = (kPi / 4.0f) * (wide ? oy / ox : ox / oy);
-    float s, c;
-    sincos_quarter(phi, s, c);
-    return wide ? Vec2f{r * c, r * s} : Vec2f{r * s, r * c};
+    const SinCos<float> sc = poly_sincos_quarter(phi);
+    return wide ? Vec2f{r * sc.cos, r * sc.sin} : Vec2f{r * sc.sin, r * sc.cos};
 }
 inline constexpr float uniform_disk_pdf() noexcept { return kInvPi; }
 

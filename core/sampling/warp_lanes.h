@@ -3,11 +3,11 @@
 /// integrator's shading groups: the square's points and the directions as rows of 8 floats
 /// (structure of arrays). Each lane makes the scalar functions' IEEE operations in their
 /// order (sample_uniform_disk_concentric's wedge choice as a select, its sincos by the same
-/// polynomial, math/sincos_poly.h), so each lane's direction has the scalar function's bits
+/// polynomial, math/poly_trig.h), so each lane's direction has the scalar function's bits
 /// (tests/unit/sampling/warp_lanes_test.cpp). Thread safe (pure functions).
 #include <immintrin.h>
 
-#include "math/sincos_poly.h"
+#include "math/poly_trig.h"
 #include "sampling/warp.h"
 
 namespace tripla {
@@ -25,8 +25,8 @@ namespace tripla {
     // The centre's lanes divide 0 by 0 here; their NaN is replaced by the scalar's zeros below.
     const __m256 q = _mm256_div_ps(_mm256_blendv_ps(ox, oy, wide), r);
     const __m256 phi = _mm256_mul_ps(_mm256_set1_ps(kPi / 4.0f), q);
-    __m256 s, c;
-    sincos_quarter(phi, s, c);
+    const SinCos<F8> sc = poly_sincos_quarter(F8{phi});
+    const __m256 s = sc.sin.v, c = sc.cos.v;
     const __m256 centre = _mm256_and_ps(_mm256_cmp_ps(ox, zero, _CMP_EQ_OQ), _mm256_cmp_ps(oy, zero, _CMP_EQ_OQ));
     dx = _mm256_andnot_ps(centre, _mm256_mul_ps(r, _mm256_blendv_ps(s, c, wide)));
     dy = _mm256_andnot_ps(centre, _mm256_mul_ps(r, _mm256_blendv_ps(c, s, wide)));

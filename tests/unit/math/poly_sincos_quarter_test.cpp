@@ -1,6 +1,7 @@
-// sincos_quarter (math/sincos_poly.h): its error against double std::sin / std::cos over
-// its whole domain, and its 8-lane form equal to the scalar one bit for bit.
-#include "math/sincos_poly.h"
+// poly_sincos_quarter (math/poly_trig.h), the concentric disk map's sincos: its error
+// against double std::sin / std::cos over its whole domain, and its 8-lane form equal to the
+// scalar one bit for bit.
+#include "math/poly_trig.h"
 
 #include <gtest/gtest.h>
 
@@ -8,6 +9,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <random>
 
@@ -24,15 +26,15 @@ double sincos_ulps(float got, double want) {
     return std::fabs(static_cast<double>(got) - want) / ulp;
 }
 
-TEST(SincosPoly, ErrorAgainstDoubleOverTheQuarterTurn) {
+TEST(PolySincosQuarter, ErrorAgainstDoubleOverTheQuarterTurn) {
     // Every 1021st float of [0, pi/4] (both signs: the polynomials are odd and even), the
     // ends and the smallest values included.
     const std::uint32_t end = std::bit_cast<std::uint32_t>(kQuarter);
     double worst_abs = 0.0, worst_sin_ulps = 0.0, worst_cos_ulps = 0.0;
     const auto check = [&](float x) {
         for (const float v : {x, -x}) {
-            float s, c;
-            sincos_quarter(v, s, c);
+            const SinCos<float> k = poly_sincos_quarter(v);
+            const float s = k.sin, c = k.cos;
             const double ds = std::sin(static_cast<double>(v)), dc = std::cos(static_cast<double>(v));
             worst_abs = std::fmax(worst_abs, std::fmax(std::fabs(static_cast<double>(s) - ds),
                                                        std::fabs(static_cast<double>(c) - dc)));
@@ -46,17 +48,17 @@ TEST(SincosPoly, ErrorAgainstDoubleOverTheQuarterTurn) {
     for (std::uint32_t b = 0; b < end; b += 1021) check(std::bit_cast<float>(b));
     check(kQuarter);
     check(std::nextafter(kQuarter, 0.0f));
-    // Measured (GCC 12, no contraction): 6.7e-8 absolute, about 1.1 ulp of sin and cos.
+    // Measured (GCC 12, no contraction): WORST_MEASURED.
     EXPECT_LT(worst_abs, 7.5e-8) << worst_abs;
+    std::printf("poly_sincos_quarter: %.3g absolute, %.3f ulp sin, %.3f ulp cos\n", worst_abs, worst_sin_ulps, worst_cos_ulps);
     EXPECT_LT(worst_sin_ulps, 1.5) << worst_sin_ulps;
     EXPECT_LT(worst_cos_ulps, 1.5) << worst_cos_ulps;
-    float s, c;
-    sincos_quarter(0.0f, s, c);
-    EXPECT_EQ(s, 0.0f);
-    EXPECT_EQ(c, 1.0f);
+    const SinCos<float> zero = poly_sincos_quarter(0.0f);
+    EXPECT_EQ(zero.sin, 0.0f);
+    EXPECT_EQ(zero.cos, 1.0f);
 }
 
-TEST(SincosPoly, EightLanesEqualTheScalarForm) {
+TEST(PolySincosQuarter, EightLanesEqualTheScalarForm) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> angle(-kQuarter, kQuarter);
     alignas(32) float x[8], s8[8], c8[8];
@@ -66,13 +68,12 @@ TEST(SincosPoly, EightLanesEqualTheScalarForm) {
             x[0] = 0.0f, x[1] = -0.0f, x[2] = kQuarter, x[3] = -kQuarter, x[4] = NAN, x[5] = 1e-30f;
             x[6] = std::bit_cast<float>(1u), x[7] = INFINITY;
         }
-        __m256 s, c;
-        sincos_quarter(_mm256_load_ps(x), s, c);
-        _mm256_store_ps(s8, s);
-        _mm256_store_ps(c8, c);
+        const SinCos<F8> k = poly_sincos_quarter(F8::load(x));
+        k.sin.store(s8);
+        k.cos.store(c8);
         for (int l = 0; l < 8; ++l) {
-            float ss, cs;
-            sincos_quarter(x[l], ss, cs);
+            const SinCos<float> one = poly_sincos_quarter(x[l]);
+            const float ss = one.sin, cs = one.cos;
             ASSERT_EQ(std::bit_cast<std::uint32_t>(s8[l]), std::bit_cast<std::uint32_t>(ss)) << x[l];
             ASSERT_EQ(std::bit_cast<std::uint32_t>(c8[l]), std::bit_cast<std::uint32_t>(cs)) << x[l];
         }
