@@ -11,7 +11,9 @@
 /// - group8 ... group64: consecutive groups of G rays walking the tree as one filtered set of
 ///   ray ids (traverse_group.h: each ray's one-ray 8-box test, nodes and packs read once for
 ///   the group);
-/// - single: trace_wide ray by ray (the reference; with a reordering, the reordering alone).
+/// - single: trace_wide ray by ray (the reference; with a reordering, the reordering alone);
+/// - interleave4, interleave8, interleave16: trace_wide's walk for 4, 8 or 16 rays at once,
+///   one visit per ray in turn with a prefetch of the next (traverse_interleaved.h).
 /// StreamOrder::octant traces the rays grouped by direction octant (a stable counting sort,
 /// so each octant keeps the given order, e.g. the pixel order of the origins), ::morton by a
 /// full sort on (octant, Morton code of the origin in the root box): the stream reordering of
@@ -37,6 +39,7 @@
 #include "bvh/collapse_wide.h"
 #include "bvh/trace_query.h"
 #include "bvh/traverse_group.h"
+#include "bvh/traverse_interleaved.h"
 #include "bvh/traverse_packet.h"
 #include "bvh/traverse_wide.h"
 #include "geom/ray.h"
@@ -44,7 +47,25 @@
 
 namespace tripla {
 
-enum class StreamKernel { packet, packet_broadcast, packet_hybrid2, packet_hybrid4, group8, group16, group32, group64, single };
+enum class StreamKernel {
+    packet,
+    packet_broadcast,
+    packet_hybrid2,
+    packet_hybrid4,
+    group8,
+    group16,
+    group32,
+    group64,
+    single,
+    interleave4,
+    interleave8,
+    interleave16
+};
+
+/// The number of rays an interleave kernel walks at once.
+constexpr int interleave_width(StreamKernel k) {
+    return k == StreamKernel::interleave4 ? 4 : k == StreamKernel::interleave8 ? 8 : 16;
+}
 
 /// The group size of a group kernel.
 constexpr int group_size(StreamKernel k) {
@@ -105,6 +126,9 @@ void trace_run(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, const Ray*
             hits[i] = found ? h : TraceHit{};
             found_flags[i] = found;
         }
+    } else if constexpr (K == StreamKernel::interleave4 || K == StreamKernel::interleave8 ||
+                         K == StreamKernel::interleave16) {
+        trace_interleaved<R, Q, interleave_width(K)>(bvh, leaves, rays, n, hits, found_flags);
     } else if constexpr (K == StreamKernel::group8 || K == StreamKernel::group16 || K == StreamKernel::group32 ||
                          K == StreamKernel::group64) {
         constexpr int G = group_size(K);

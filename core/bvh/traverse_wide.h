@@ -67,6 +67,7 @@ struct WideBoxRay {
     std::uint32_t near_offset[3];
     std::uint32_t far_offset[3];
 
+    WideBoxRay() = default;  ///< unset (a traversal state made before its ray is known)
     [[gnu::always_inline]] explicit WideBoxRay(const BoxRay& r) noexcept {
         using L = Lanes<W>;
         constexpr std::uint32_t lo[3] = {offsetof(WideNode<W>, lo_x), offsetof(WideNode<W>, lo_y),

@@ -25,6 +25,7 @@
 #include "bvh/traverse_wide.h"
 #include "geom/triangle.h"
 #include "io/elapsed.h"
+#include "render/bounce_trace.h"
 #include "scene/scene.h"
 
 namespace tripla {
@@ -48,7 +49,9 @@ public:
     /// One BVH over the scene's flattened triangles (all of them for a scene without
     /// instances), plus one bottom-level BVH per prototype and the top level over its
     /// instances when it has any.
-    explicit Accel(const Scene& scene, const SahBuildOptions& build_options = {})
+    /// `bounce` chooses how trace_batch traces bounce rays (render/bounce_trace.h).
+    explicit Accel(const Scene& scene, const SahBuildOptions& build_options = {},
+                   BounceTrace bounce = BounceTrace::automatic)
         : instances_(scene.instances), build_options_(build_options) {
         const auto start = std::chrono::steady_clock::now();
         const std::span<const Triangle> all(scene.triangles);
@@ -63,6 +66,7 @@ public:
             scene.instances.empty() ? wide_bytes_per_tri(world_.wide, world_.leaves, scene.triangles.size())
             : scene.triangles.empty() ? 0.0
                                       : static_cast<double>(report_.bytes) / static_cast<double>(scene.triangles.size());
+        interleave_bounces_ = top_.empty() && interleave_bounces(bounce, report_.bytes);
     }
 
     /// The closest hit with t in [ray.t_min, ray.t_max]; `triangle` is the scene index and
@@ -147,6 +151,10 @@ public:
         TRIPLA_ASSERT(top_.empty());
         trace_stream<R, K>(world_.wide, world_.leaves, rays, hits, found);
     }
+
+    /// Whether the batched integrator's bounce rays go through the interleaved one-ray
+    /// kernel (render/bounce_trace.h; never for a scene with instances).
+    bool interleaves_bounces() const noexcept { return interleave_bounces_; }
 
     const AccelReport& report() const noexcept { return report_; }
 
@@ -237,6 +245,7 @@ private:
     std::span<const MeshInstance> instances_;
     SahBuildOptions build_options_;  ///< of every triangle level (the top level keeps its own)
     AccelReport report_;
+    bool interleave_bounces_ = false;
 };
 
 }  // namespace tripla

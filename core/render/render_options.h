@@ -10,6 +10,7 @@
 
 #include "color/spectrum.h"
 #include "image/film.h"
+#include "render/bounce_trace.h"
 #include "render/light_pick.h"
 
 namespace tripla {
@@ -86,6 +87,9 @@ struct RenderOptions {
     /// which cost build time and memory and pay on scenes of long, overlapping triangles.
     BvhQuality bvh_quality = BvhQuality::fast;
     IntegratorKind integrator = IntegratorKind::automatic;
+    /// How the batched integrator traces bounce rays (render/bounce_trace.h): by the BVH's
+    /// size, or forced (the tests force each). Images are the same bits either way.
+    BounceTrace bounce_trace = BounceTrace::automatic;
     /// How next-event estimation picks a light (`--light-pick`, render/light_pick.h): the
     /// images converge to the same values either way; the noise differs.
     LightPick light_pick = LightPick::automatic;

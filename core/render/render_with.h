@@ -51,7 +51,7 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
     // Two levels when the scene has instances (render/accel.h).
     SahBuildOptions build_options;
     build_options.spatial_splits = spatial_split_budget(options.bvh_quality);
-    const Accel<R> accel(scene, build_options);
+    const Accel<R> accel(scene, build_options, options.bounce_trace);
     const EnvironmentLight environment = make_environment_light(options);
     const LightSampler lights(scene, &environment, options.light_pick);
     // One integrator per render (render/integrator_choice.h); the batched one exists for

@@ -3,8 +3,8 @@
 /// hits of a batch of rays and the occlusion of a batch of shadow rays. For a scene without
 /// instances the camera rays (coherent: neighbouring samples of one pixel) and the shadow
 /// rays run the 8-ray packet kernel of bvh/traverse_stream.h, the bounce rays the one-ray
-/// kernel, each what measured fastest for them. Their answers are the one-ray queries', ray
-/// for ray and bit for bit, ties at exactly equal t included (every kernel takes the lowest
+/// kernel (interleaved on a large BVH), each what measured fastest for them. Their answers
+/// are the one-ray queries', ray for ray and bit for bit, ties at exactly equal t included (every kernel takes the lowest
 /// leaf slot, bvh/trace_query.h), so images do not depend on which traversal runs. A scene
 /// with instances traces ray by ray (the two-level Accel::closest / occluded).
 #include <algorithm>
@@ -26,12 +26,11 @@ struct BatchHit {
 
 namespace detail {
 
-/// hits[i] = the closest hit of rays[i] through stream kernel K, in chunks whose hit
-/// buffers stay on the stack (a chunk is a multiple of every kernel's group, so the chunks
-/// make the same packets as one call would; the answers do not depend on it anyway).
-template <StreamKernel K, PackedRecord R>
+/// hits[i] = the closest hit of rays[i] through stream kernel K, in chunks of `chunk` rays
+/// whose hit buffers stay on the stack (a chunk is a multiple of every kernel's group, so the
+/// chunks make the same packets as one call would; the answers do not depend on it anyway).
+template <StreamKernel K, std::size_t chunk = 64, PackedRecord R>
 void closest_chunks(const Accel<R>& accel, std::span<const Ray> rays, std::span<BatchHit> hits) {
-    constexpr std::size_t chunk = 64;
     TraceHit found_hits[chunk];
     std::uint8_t found[chunk];
     for (std::size_t b = 0; b < rays.size(); b += chunk) {
@@ -53,18 +52,25 @@ void closest_chunks(const Accel<R>& accel, std::span<const Ray> rays, std::span<
 /// hits[i] = the closest hit of rays[i]; the spans have the same size. rays[first_camera..)
 /// are camera rays, traced as 8-ray packets (bvh/traverse_packet.h; consecutive camera rays
 /// are samples of one pixel or its neighbours); the rays before them are bounce rays, traced
-/// one by one (trace_wide): over the three scenes of tools/bench_integrator the packet,
-/// group8 and group16 kernels were no faster on them (group16 about 1 % ahead on one scene,
-/// 1-4 % behind on the others; incoherent rays share few nodes, docs/performance.md
-/// "Rendering in streams").
+/// one by one (trace_wide), or, for a BVH larger than the caches, 16 at a time interleaved
+/// with prefetches (Accel::interleaves_bounces, render/bounce_trace.h). The packet, group8
+/// and group16 kernels were no faster on bounce rays (incoherent rays share few nodes,
+/// docs/performance.md "Rendering in streams"), nor was reordering them by octant or Morton
+/// code first (docs/performance.md).
 template <PackedRecord R>
 void trace_batch(const Accel<R>& accel, std::span<const Ray> rays, std::span<BatchHit> hits,
                  std::size_t first_camera) {
     TRIPLA_ASSERT(first_camera <= rays.size());
     const std::size_t bounce = accel.has_instances() ? rays.size() : first_camera;
-    for (std::size_t i = 0; i < bounce; ++i) {
-        BatchHit& h = hits[i];
-        h.found = accel.closest(rays[i], h.hit, h.triangle, h.instance);
+    if (accel.interleaves_bounces()) {
+        // One chunk of the whole stream (256 rays in the batched integrator), so that the
+        // kernel's 16 slots stay full but for the last rays.
+        detail::closest_chunks<StreamKernel::interleave16, 256>(accel, rays.first(bounce), hits.first(bounce));
+    } else {
+        for (std::size_t i = 0; i < bounce; ++i) {
+            BatchHit& h = hits[i];
+            h.found = accel.closest(rays[i], h.hit, h.triangle, h.instance);
+        }
     }
     detail::closest_chunks<StreamKernel::packet>(accel, rays.subspan(bounce), hits.subspan(bounce));
 }

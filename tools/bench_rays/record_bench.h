@@ -78,12 +78,14 @@ inline bool same_up_to_rounding(bool got, float t_got, bool want, float t_want,
 /// The stream kernels and orders of --stream-kernels: "KERNEL" (the given order) or
 /// "KERNEL-ORDER".
 inline constexpr std::string_view stream_kernel_names[] = {"packet",  "packet-bcast", "hybrid2", "hybrid4", "group8",
-                                                         "group16", "group32",      "group64", "single"};
+                                                         "group16", "group32",      "group64", "single",
+                                                         "interleave4", "interleave8", "interleave16"};
 inline constexpr StreamKernel stream_kernels[] = {StreamKernel::packet, StreamKernel::packet_broadcast,
                                                   StreamKernel::packet_hybrid2, StreamKernel::packet_hybrid4,
                                                   StreamKernel::group8, StreamKernel::group16,
                                                   StreamKernel::group32, StreamKernel::group64,
-                                                  StreamKernel::single};
+                                                  StreamKernel::single, StreamKernel::interleave4,
+                                                  StreamKernel::interleave8, StreamKernel::interleave16};
 inline constexpr std::string_view stream_order_names[] = {"given", "octant", "morton"};
 
 /// "KERNEL[-ORDER]" -> (kernel index, order index); throws std::invalid_argument.
@@ -115,6 +117,9 @@ void with_stream_kernel(std::size_t kernel, std::size_t order, F&& f) {
         case StreamKernel::group32: return with_order.template operator()<StreamKernel::group32>();
         case StreamKernel::group64: return with_order.template operator()<StreamKernel::group64>();
         case StreamKernel::single: return with_order.template operator()<StreamKernel::single>();
+        case StreamKernel::interleave4: return with_order.template operator()<StreamKernel::interleave4>();
+        case StreamKernel::interleave8: return with_order.template operator()<StreamKernel::interleave8>();
+        case StreamKernel::interleave16: return with_order.template operator()<StreamKernel::interleave16>();
     }
 }
 

@@ -125,6 +125,9 @@ Tally check_all(const std::vector<Triangle>& tris, const std::vector<Ray>& rays,
         check_kernel<R, StreamKernel::group32, StreamOrder::given>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::group64, StreamOrder::morton>(b, rays, ref, n, what, tally);
         check_kernel<R, StreamKernel::single, StreamOrder::octant>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::interleave4, StreamOrder::given>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::interleave8, StreamOrder::octant>(b, rays, ref, n, what, tally);
+        check_kernel<R, StreamKernel::interleave16, StreamOrder::morton>(b, rays, ref, n, what, tally);
     }
     return tally;
 }

@@ -13,7 +13,10 @@
 #include <map>
 #include <string>
 
+#include "geom/records.h"
 #include "math/bounds.h"
+#include "render/accel.h"
+#include "render/bounce_trace.h"
 #include "render/integrator_choice.h"
 #include "scene/gltf_load.h"
 #include "shading/bsdf_gltf.h"
@@ -209,6 +212,76 @@ TEST(BatchedRender, CoincidentTrianglesSameBits) {
     const RenderResult single = render_by(batched_scene("cornell-box.gltf"), o, IntegratorKind::path);
     EXPECT_GT(bits_differ(render_by(s, o, IntegratorKind::path).rgb, single.rgb), 24u * 24u / 4u);
     expect_same_image(s, o, "coincident copies");
+}
+
+TEST(BatchedRender, FinelySplitSceneSameBits) {
+    // The Cornell box with every triangle split 4 times into 4 (256 pieces each, ~9k
+    // triangles): a deeper tree, leaves of many packs and shared edges everywhere, so that
+    // the bounce rays' kernel (render/trace_batch.h) walks paths of different lengths and
+    // its rays finish at different turns; the pieces keep their triangle's material and
+    // vertices (the walls are flat: the same normal at every vertex).
+    const Scene& box = batched_scene("cornell-box.gltf");
+    Scene s = box;
+    s.triangles.clear();
+    s.triangle_material.clear();
+    s.raysmd_prim_id.clear();
+    s.triangle_vertices.clear();
+    for (std::size_t i = 0; i < box.triangles.size(); ++i) {
+        std::vector<Triangle> pieces{box.triangles[i]};
+        for (int level = 0; level < 4; ++level) {
+            std::vector<Triangle> finer;
+            for (const Triangle& t : pieces) {
+                const Vec3f a = 0.5f * (t.v0 + t.v1), b = 0.5f * (t.v1 + t.v2), c = 0.5f * (t.v2 + t.v0);
+                finer.insert(finer.end(), {{t.v0, a, c}, {a, t.v1, b}, {c, b, t.v2}, {a, b, c}});
+            }
+            pieces = std::move(finer);
+        }
+        for (const Triangle& t : pieces) {
+            s.triangles.push_back(t);
+            s.triangle_material.push_back(box.triangle_material[i]);
+            if (!box.raysmd_prim_id.empty()) s.raysmd_prim_id.push_back(kNoRaysPrimId);
+            if (!box.triangle_vertices.empty()) s.triangle_vertices.push_back(box.triangle_vertices[i]);
+        }
+    }
+    ASSERT_EQ(s.triangles.size(), 256 * box.triangles.size());
+    s.emissive_triangles.clear();
+    for (std::uint32_t i = 0; i < s.triangles.size(); ++i) {
+        const Vec3f e = s.materials[s.triangle_material[i]].emissive;
+        if (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f) s.emissive_triangles.push_back(i);
+    }
+    RenderOptions o = test::small_render(24, 24, 4, 2, 7);
+    o.max_depth = 4;
+    for (const BounceTrace bounce : {BounceTrace::interleaved, BounceTrace::one_ray}) {
+        o.bounce_trace = bounce;
+        expect_same_image(s, o, bounce == BounceTrace::interleaved ? "finely split box, interleaved bounces"
+                                                                   : "finely split box, one-ray bounces");
+    }
+}
+
+TEST(BatchedRender, InterleavedBounceRaysSameBitsOverDepthsAndEnvironment) {
+    // The bounce rays of the Cornell box through the interleaved kernel (forced: the box's
+    // BVH is far below the automatic choice's size), with and without an environment (rays
+    // that leave the box miss), over path depths and thread counts.
+    const Scene& box = batched_scene("cornell-box.gltf");
+    for (const std::uint32_t depth : {2u, 8u})
+        for (const std::uint32_t threads : {1u, 2u}) {
+            RenderOptions o = test::small_render(20, 16, 4, threads, 11);
+            o.max_depth = depth;
+            o.bounce_trace = BounceTrace::interleaved;
+            expect_same_image(box, o, "interleaved, depth " + std::to_string(depth));
+            o.environment = {0.3f, 0.5f, 0.7f};
+            expect_same_image(box, o, "interleaved with environment, depth " + std::to_string(depth));
+        }
+}
+
+TEST(BatchedRender, BounceRaysInterleaveOnlyPastTheCacheSizedThreshold) {
+    EXPECT_FALSE(interleave_bounces(BounceTrace::automatic, kInterleaveBounceBytes));
+    EXPECT_TRUE(interleave_bounces(BounceTrace::automatic, kInterleaveBounceBytes + 1));
+    EXPECT_TRUE(interleave_bounces(BounceTrace::interleaved, 0));
+    EXPECT_FALSE(interleave_bounces(BounceTrace::one_ray, ~std::size_t{0}));
+    const Scene& box = batched_scene("cornell-box.gltf");
+    EXPECT_FALSE(Accel<PlanesTri>(box).interleaves_bounces());
+    EXPECT_TRUE(Accel<PlanesTri>(box, {}, BounceTrace::interleaved).interleaves_bounces());
 }
 
 TEST(BatchedRender, UnsupportedSceneFallsBackToThePerPathLoop) {
