@@ -52,7 +52,7 @@ void closest_chunks(const Accel<R>& accel, std::span<const Ray> rays, std::span<
 /// hits[i] = the closest hit of rays[i]; the spans have the same size. rays[first_camera..)
 /// are camera rays, traced as 8-ray packets (bvh/traverse_packet.h; consecutive camera rays
 /// are samples of one pixel or its neighbours); the rays before them are bounce rays, traced
-/// one by one (trace_wide), or, for a BVH larger than the caches, 16 at a time interleaved
+/// one by one (trace_wide), or, for a BVH far larger than the caches, 16 at a time interleaved
 /// with prefetches (Accel::interleaves_bounces, render/bounce_trace.h). The packet, group8
 /// and group16 kernels were no faster on bounce rays (incoherent rays share few nodes,
 /// docs/performance.md "Rendering in streams"), nor was reordering them by octant or Morton
