@@ -25,8 +25,7 @@
 /// and the light pick stay per lane (scalar functions). Closest hits (camera rays as 8-ray packets) and
 /// shadow rays go through the stream kernels (render/trace_batch.h), whose answers are the
 /// one-ray queries' bit for bit, exact ties included. The measured cost against the
-/// per-path loop is in
-/// render/integrator_choice.h (kAutoPicksBatched).
+/// per-path loop is in render/integrator_choice.h.
 /// One instance per render; render_tile is reentrant (each call gets its thread's stream).
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/blocked_range2d.h>

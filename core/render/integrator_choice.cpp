@@ -16,8 +16,6 @@ IntegratorChoice choose_integrator(const Scene& scene, IntegratorKind kind, bool
     if (kind == IntegratorKind::path) return {false, {}};
     const std::string unsupported = batched_unsupported(scene, lambert);
     if (!unsupported.empty()) return {false, "batched does not support " + unsupported};
-    if (kind == IntegratorKind::batched) return {true, {}};
-    if (!kAutoPicksBatched) return {false, "auto: batched was not measured faster than the per-path loop"};
     return {true, {}};
 }
 

@@ -4,8 +4,12 @@
 /// (render/batched_integrator.h) renders scenes whose materials are all Lambertian, with no
 /// alpha mask or blend and no normal map. Asked for a scene it does not support, the
 /// batched integrator falls back to the per-path loop, and the timing report says why.
-/// `auto` picks batched only where it was measured faster than the per-path loop
-/// (kAutoPicksBatched). Both integrators give the same image, bit for bit.
+/// `auto` picks batched wherever it supports the scene: with the surface hit, the BSDF
+/// sample and the light sample on rows of 8 lanes, its process CPU time at equal spp is
+/// 0.72-0.88 of the per-path loop's on the Cornell box, the furnace and the engine under an
+/// area light, 1 and 2 threads, faster in 40 of 42 alternating runs (tools/bench_integrator,
+/// docs/performance.md "The batched integrator"). Both integrators give the same image, bit
+/// for bit.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,16 +18,6 @@
 #include "scene/scene.h"
 
 namespace tripla {
-
-/// The measurement behind `auto` (docs/performance.md, "Batched integrator"): whether the
-/// batched integrator rendered the supported scenes faster than the per-path loop. Not by a
-/// margin the shared machine resolves: with camera rays in 8-ray packets, at equal spp its
-/// CPU time is 0.87 of the per-path loop's on the Cornell box with 1 thread and 0.98 with 2,
-/// 0.99 / 0.93 on the furnace and 0.93 / 0.96 on the engine under an area light
-/// (tools/bench_integrator, medians of 7 alternating runs), but single runs still go
-/// either way (batched slower in 1-3 of the 7 runs of every scene and thread count). No
-/// scene class is faster in every run, so `auto` keeps the per-path loop.
-inline constexpr bool kAutoPicksBatched = false;
 
 struct IntegratorChoice {
     bool batched = false;

@@ -37,6 +37,8 @@ check "the report names the high BVH quality" grep -q '"quality": *"high"' "$wor
 expect 2 "--integrator" "$scenes/cornell-box.gltf" --integrator stream
 expect 0 "batched: lanes" "$scenes/cornell-box.gltf" -o "$work/batched.exr" --spp 1 --width 16 --integrator batched --report "$work/batched.json"
 check "the report names the batched integrator" grep -q '"used": *"batched"' "$work/batched.json"
+expect 0 "batched: lanes" "$scenes/cornell-box.gltf" -o "$work/auto.exr" --spp 1 --width 16 --report "$work/auto.json"
+check "auto renders a Lambertian scene batched" grep -q '"used": *"batched"' "$work/auto.json"
 check "the report gives the lane utilisation" grep -q '"lane_utilisation"' "$work/batched.json"
 expect 0 "per-path loop (batched does not support" "$scenes/materials.gltf" -o "$work/fallback.exr" --spp 1 --width 16 --integrator batched --report "$work/fallback.json"
 check "the report names the fallback" grep -q '"used": *"path"' "$work/fallback.json"

@@ -304,6 +304,18 @@ TEST(BatchedRender, ReportsFullLanesAndStream) {
     EXPECT_LE(r.stats.stream_occupancy, 1.0);
 }
 
+TEST(IntegratorChoice, AutoPicksBatchedWhereItSupportsTheScene) {
+    const RenderOptions o = test::small_render(8, 8, 1, 1, 0);
+    const RenderResult lambertian = render_by(batched_scene("cornell-box.gltf"), o, IntegratorKind::automatic);
+    EXPECT_EQ(lambertian.stats.integrator, "batched");
+    EXPECT_EQ(lambertian.stats.integrator_reason, "");
+    Scene metal = batched_scene("cornell-box.gltf");
+    metal.materials[0].metallic = 1.0f;
+    const RenderResult other = render_by(metal, o, IntegratorKind::automatic);
+    EXPECT_EQ(other.stats.integrator, "path");
+    EXPECT_NE(other.stats.integrator_reason.find("Lambertian"), std::string::npos) << other.stats.integrator_reason;
+}
+
 TEST(IntegratorChoice, NamesRoundTrip) {
     for (const IntegratorKind k : {IntegratorKind::automatic, IntegratorKind::path, IntegratorKind::batched})
         EXPECT_EQ(parse_integrator(integrator_name(k)), k);
