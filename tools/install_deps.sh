@@ -6,12 +6,12 @@ set -euo pipefail
 packages=(
     cmake ninja-build g++ pkg-config
     libtinygltf-dev libopenimageio-dev openimageio-tools libopenexr-dev
-    libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev
+    libtbb-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev
     libgmp-dev libmpfr-dev libembree-dev
     # The glTF loader's decoders of EXT_meshopt_compression (meshoptimizer 0.18) and
     # KHR_draco_mesh_compression (Draco 1.5.5).
     libmeshoptimizer-dev libdraco-dev
-    python3 python3-matplotlib
+    python3
     # glTF 2.0 fixtures (Khronos samples, malformed files) for the loader tests, and
     # 2CylinderEngine.glb, the reference scene of ../shared/RAYS.md (20 MB).
     assimp-testmodels
@@ -23,6 +23,11 @@ packages=(
     # (tests/hostile/memory_test.sh).
     time
 )
+# --plot: also python3-matplotlib, which only tools/study_isect/plot.py needs (no test): on a
+# fresh Debian 12 it brings 66 packages (numpy, scipy, sympy, the Boost and Python headers),
+# 80.6 MB to download and 503 MB installed, against 367 MB and 1555 MB for all the rest
+# (`apt-get -s -o Dir::State::status=<empty file> install`), which CI paid at every run.
+# (Google Benchmark, libbenchmark-dev, is left out: nothing includes or finds it.)
 # --fuzz: also clang-format-14 (the committed .clang-format); clang 14 itself is installed
 # always now. Not needed to build or test, so CI does without it.
 # --blender: Debian's Blender 3.4 (about 400 MB installed), which only tools/blender_scenes
@@ -32,10 +37,11 @@ packages=(
 # regenerate scenes/packed (its Draco files also need npx); the tests use the committed files.
 for option in "$@"; do
     case "$option" in
+        --plot) packages+=(python3-matplotlib) ;;
         --fuzz) packages+=(clang-format-14) ;;
         --blender) packages+=(blender) ;;
         --gltfpack) packages+=(gltfpack) ;;
-        *) echo "install_deps: unknown option '$option' (expected --fuzz, --blender or --gltfpack)" >&2; exit 1 ;;
+        *) echo "install_deps: unknown option '$option' (expected --plot, --fuzz, --blender or --gltfpack)" >&2; exit 1 ;;
     esac
 done
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Speed against error of the ray-triangle intersectors, from tripla_study's study.json.
 
-Usage: plot.py study.json speed_vs_error.png
+Usage: plot.py study.json speed_vs_error.png   (needs python3-matplotlib: tools/install_deps.sh --plot)
 x: million tests per second (L2-resident set, median, log scale); y: p99 of the absolute beta
 error on the random set (dots: scalar records, squares: SoA packs) and on far_origin 1e4
 (crosses), log scale. One point per method.
