@@ -45,15 +45,22 @@ set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 option(TRIPLA_TESTS_PER_EXECUTABLE "One ctest entry per test executable (sanitize preset)" OFF)
 
 # tripla_add_tests(<name> LABEL <quick|slow|regression> TIMEOUT <s>
-#                  [SANITIZED_SUBSET <gtest filter> | NOT_SANITIZED] SOURCES <files...>)
+#                  [SANITIZED_SUBSET <gtest filter> | NOT_SANITIZED] [SANITIZED_COST <s>]
+#                  SOURCES <files...>)
 # The statistical suites repeat one render path at many samples, seeds and offsets; a
 # sanitizer finds a memory or UB error on a path, not on its thousandth sample, and these
 # suites were most of the sanitized suite's time (CI, tests/fuzz/README.md). So under
 # TRIPLA_TESTS_PER_EXECUTABLE a suite may run only SANITIZED_SUBSET, the TESTs that take each
 # of its paths once, or (NOT_SANITIZED) not at all when its code is the quick suites' code;
 # the GCC `ci` workflow always runs every TEST.
+# SANITIZED_COST: the executable's seconds in the sanitized suite, its ctest COST. Without
+# timings of its own (a clean clone, as in CI) ctest -j2 starts the tests of the highest COST
+# first and the rest in the order they are declared, which put the three longest executables
+# (the regression suites) last, to end on one core: on the sanitized suite's times of
+# b60068c (loaded 2-core guest) its two slots end at 239 s, and at 222 s when the five longest
+# executables carry their COST (longest first; the fuzz targets' COST is higher still).
 function(tripla_add_tests name)
-    cmake_parse_arguments(arg "NOT_SANITIZED" "LABEL;TIMEOUT;SANITIZED_SUBSET" "SOURCES" ${ARGN})
+    cmake_parse_arguments(arg "NOT_SANITIZED" "LABEL;TIMEOUT;SANITIZED_SUBSET;SANITIZED_COST" "SOURCES" ${ARGN})
     if(TRIPLA_TESTS_PER_EXECUTABLE AND arg_NOT_SANITIZED)
         return()
     endif()
@@ -73,6 +80,9 @@ function(tripla_add_tests name)
         # A subset that selects nothing (a renamed TEST) would exit 0: fail it instead.
         set_tests_properties(${name} PROPERTIES LABELS ${arg_LABEL} TIMEOUT 1500
                                                 FAIL_REGULAR_EXPRESSION "\\[==========\\] 0 tests from")
+        if(arg_SANITIZED_COST)
+            set_tests_properties(${name} PROPERTIES COST ${arg_SANITIZED_COST})
+        endif()
         return()
     endif()
     gtest_discover_tests(${name}

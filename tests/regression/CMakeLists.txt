@@ -23,6 +23,7 @@ target_sources(tripla_regression_support PRIVATE scene_edit.cpp)
 # projection record; the other records, seeds and biased renders take the same paths.
 tripla_add_tests(tripla_tests_regression LABEL regression TIMEOUT 300
     SANITIZED_SUBSET "Cases/ImageRegression.MatchesItsReference/*_planes:Cases/ImageRegression.MatchesItsReference/*_projection"
+    SANITIZED_COST 24
     SOURCES regression_test.cpp)
 target_link_libraries(tripla_tests_regression PRIVATE tripla_regression_support)
 
@@ -30,6 +31,7 @@ target_link_libraries(tripla_tests_regression PRIVATE tripla_regression_support)
 # record (the one made for far scenes); the rest is the same paths at more samples.
 tripla_add_tests(tripla_tests_render_statistics LABEL slow TIMEOUT 300
     SANITIZED_SUBSET "Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes:Cases/FarFromOrigin.ImageUnchanged/*_1e4_planes_local"
+    SANITIZED_COST 32
     SOURCES statistics_test.cpp)
 target_link_libraries(tripla_tests_render_statistics PRIVATE tripla_regression_support nlohmann_json::nlohmann_json)
 # The furnace with flat facets is written from the source tree's scenes/furnace.gltf.
@@ -46,5 +48,6 @@ endif()
 # checks render the same exports again with one thing changed.
 tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300
     SANITIZED_SUBSET "Exports/BlenderScenes.MatchCycles/*:BlenderInstancing.*"
+    SANITIZED_COST 45
     SOURCES blender_test.cpp)
 target_link_libraries(tripla_tests_blender PRIVATE tripla_regression_support)

@@ -4,6 +4,7 @@
 # regression and statistics suites render with planes, projection and planes-local).
 tripla_add_tests(tripla_tests_bvh LABEL quick TIMEOUT 60
     SANITIZED_SUBSET "-Traverse/1.*:Traverse/2.*:Traverse/3.*:Traverse/5.*:Traverse/6.*:Traverse/7.*:Traverse/8.*"
+    SANITIZED_COST 37
     SOURCES
     build_sah_test.cpp
     presplit_test.cpp

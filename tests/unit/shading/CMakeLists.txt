@@ -1,4 +1,5 @@
-tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SOURCES
+tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SANITIZED_COST 28
+    SOURCES
     frame_test.cpp
     lambert_lanes_test.cpp
     ggx_test.cpp
