@@ -58,10 +58,13 @@ endif()
 # function in it), so the whole target takes one set of options: a source with options of
 # its own would leave its unity group, and compiled one by one the loader's files each
 # parsed tinygltf and nlohmann-json again under ASan, a third of the sanitized core's job
-# time (.ninja_log of a sanitize-ci build of b60068c). The same functions are instrumented as with
-# the option on each input source: a unit of the scene or image group holds that area's
-# input sources only. Not the film and the image metrics: per-sample and per-pixel
-# arithmetic, no input (they compile alone, outside the image group, above).
+# time (.ninja_log of a sanitize-ci build of b60068c). clang 14 with the sanitize-ci flags,
+# user + sys CPU s (loaded 2-core guest): the scene sources 93.9 one by one, 47.7 as one
+# unit (texture.cpp, 1 s, alone); the image group's seven 21.5 and 12.3. The same
+# functions are instrumented as with the option on each input source: a unit of the scene
+# or image group holds that area's input sources only. Not the film and the image metrics:
+# per-sample and per-pixel arithmetic, no input (they compile alone, outside the image
+# group, above).
 if(TRIPLA_FUZZ)
     # The list's patterns are globs (older clangs: regular expressions with * for .*), so the
     # characters either reads specially are escaped in the two folder names.
