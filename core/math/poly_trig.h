@@ -60,7 +60,10 @@ struct Quadrant8 {
     M8 swap, sin_negative, cos_negative;
 };
 inline Quadrant quadrant_of(float y) noexcept {
-    const auto q = static_cast<std::uint32_t>(static_cast<std::int32_t>(y)) >> 1;
+    // Converting NaN, infinity or a value past 2^31 to int is undefined in C++; CVTTPS2DQ
+    // gives 0x80000000 for them, whose q has the flags of 0: the r of such an x is NaN anyway.
+    const float in_range = y < 2147483648.0f ? y : 0.0f;
+    const auto q = static_cast<std::uint32_t>(static_cast<std::int32_t>(in_range)) >> 1;
     return {(q & 1u) != 0, (q & 2u) != 0, ((q + 1u) & 2u) != 0};
 }
 inline Quadrant8 quadrant_of(F8 y) noexcept {

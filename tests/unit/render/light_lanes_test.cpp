@@ -96,10 +96,12 @@ std::string differences(const LightSample& a, const LightSample& b) {
     return d;
 }
 
-/// A LightSample no sampler writes: every float a signalling-NaN-like pattern.
+/// A LightSample no sampler writes: every float a signalling-NaN-like pattern, and delta
+/// true (a bool must hold 0 or 1; area lights write false).
 LightSample untouched() {
     LightSample s;
     std::memset(static_cast<void*>(&s), 0x7b, sizeof s);
+    s.delta = true;
     return s;
 }
 
