@@ -61,12 +61,8 @@ void trace_interleaved(const WideBvh<8>& bvh, const WideLeaves<R, 8>& leaves, co
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
 
-    struct Entry {
-        std::uint32_t child;  ///< node index, or first pack of a leaf
-        std::uint32_t packs;  ///< 0 for a node
-        float t_entry;
-    };
-    constexpr std::uint32_t stack_capacity = (W - 1) * bvh_max_depth + 1;
+    using Entry = detail::WideStackEntry;
+    constexpr std::uint32_t stack_capacity = detail::wide_stack_capacity<W>;
     // One ray's traversal state: what trace_wide keeps in its locals.
     struct Slot {
         detail::WideBoxRay<W> box_ray;

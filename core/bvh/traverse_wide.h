@@ -116,6 +116,18 @@ inline unsigned wide_box_test(const WideNode<W>& node, const BoxRay& r,
     return wide_box_mask<W>(node, WideBoxRay<W>(r), t_min, t_max, entry);
 }
 
+/// An entry of a one-ray walk's stack: a node, or a leaf's packs, with its entry distance.
+struct WideStackEntry {
+    std::uint32_t child;  ///< node index, or first pack of a leaf
+    std::uint32_t packs;  ///< 0 for a node
+    float t_entry;
+};
+
+/// A node pushes at most W - 1 entries (the nearest child is taken at once), and the depth
+/// is at most bvh_max_depth.
+template <int W>
+inline constexpr std::uint32_t wide_stack_capacity = (W - 1) * bvh_max_depth + 1;
+
 }  // namespace detail
 
 template <PackedRecord R, int W, Query Q, Stats S>
@@ -136,14 +148,8 @@ bool trace_wide(const WideBvh<W>& bvh, const WideLeaves<R, W>& leaves, const Ray
     const WideNode<W>* nodes = bvh.nodes.data();
     const Pack* packs = leaves.packs.data();
 
-    struct Entry {
-        std::uint32_t child;  ///< node index, or first pack of a leaf
-        std::uint32_t packs;  ///< 0 for a node
-        float t_entry;
-    };
-    // A node pushes at most W - 1 entries (the nearest child is taken at once), and the depth
-    // is at most bvh_max_depth.
-    constexpr std::uint32_t stack_capacity = (W - 1) * bvh_max_depth + 1;
+    using Entry = detail::WideStackEntry;
+    constexpr std::uint32_t stack_capacity = detail::wide_stack_capacity<W>;
     Entry stack[stack_capacity];
     std::uint32_t stack_size = 0;
     float t_max = ray.t_max;
