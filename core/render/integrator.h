@@ -127,8 +127,8 @@ public:
     }
 
     Spectrum radiance(Ray ray, SobolSampler& sampler, PathCounters& counters, FirstHit* first) const {
-        NoPhaseTimer untimed;
-        return radiance(ray, sampler, counters, first, untimed);
+        PhaseTimer timer;
+        return radiance(ray, sampler, counters, first, timer);
     }
 
     /// The same with every traced ray passed through `timer` (render/phase_timer.h).

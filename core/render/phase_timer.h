@@ -12,8 +12,10 @@
 /// not work: the intervals are a few dozen cycles, the counter read in program order costs
 /// 60-80 and moves in steps of 20 on this project's virtual machine, and the shares change
 /// by 3x from run to run.
-/// Off, the integrator and render loop get NoPhaseTimer: they are templates on the timer, so
-/// the untimed code is the code without any of this.
+/// The tags are set whether or not a profile runs (nothing reads them then): they cost
+/// 0.14 % (batched) and 0.34 % (per-path loop) of a render's instructions (callgrind, Cornell
+/// box, docs/performance.md "Build and test time"), while a second, untimed instantiation of
+/// the render for every record and BSDF cost 9 % of each render unit's compile.
 /// One render per process profiles at a time (the counts are process-wide); another one
 /// started meanwhile reports no phases. The signal handler only increments lock-free atomics.
 #include <cstdint>
@@ -59,22 +61,6 @@ struct PhaseTimer {
     template <class F>
     static decltype(auto) sample(F&& f) {
         return in(Phase::sample, f);
-    }
-};
-
-/// The timer when phases are off: each call is the wrapped call.
-struct NoPhaseTimer {
-    template <class F>
-    static decltype(auto) in(Phase, F&& f) {
-        return f();
-    }
-    template <class F>
-    static decltype(auto) trace(F&& f) {
-        return f();
-    }
-    template <class F>
-    static decltype(auto) sample(F&& f) {
-        return f();
     }
 };
 

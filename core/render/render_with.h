@@ -106,16 +106,10 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
                 film.add_sample(fx, fy, L);
         });
     };
-    const bool time_phases = options.phase_times;
     const auto take_sample = [&](std::uint32_t x, std::uint32_t y, std::uint32_t s, PathCounters& c,
                                  SobolSeedCache* seeds) {
-        if (time_phases) {
-            PhaseTimer timer;
-            timer.in(Phase::shade, [&] { sample_with(x, y, s, c, seeds, timer); });
-        } else {
-            NoPhaseTimer untimed;
-            sample_with(x, y, s, c, seeds, untimed);
-        }
+        PhaseTimer timer;
+        timer.in(Phase::shade, [&] { sample_with(x, y, s, c, seeds, timer); });
     };
     // Samples [s, s + count) of every pixel of a tile by the batched integrator, each pixel's
     // samples to the film in index order.
@@ -129,15 +123,10 @@ RenderResult render_with(const Scene& scene, const RenderPlan& plan, const Rende
             else
                 film.add_sample(fx, fy, L);
         };
-        if (time_phases) {
-            PhaseTimer timer;
-            timer.in(Phase::shade, [&] {
-                batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, timer, commit);
-            });
-        } else {
-            NoPhaseTimer untimed;
-            batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, untimed, commit);
-        }
+        PhaseTimer timer;
+        timer.in(Phase::shade, [&] {
+            batched->render_tile(tile, s, count, width, camera_rays, aovs, stream, c, timer, commit);
+        });
     };
     const tbb::blocked_range2d<std::uint32_t> tiles(region.y0, region.y1, tile_size, region.x0,
                                                      region.x1, tile_size);
