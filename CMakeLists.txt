@@ -51,25 +51,27 @@ option(TRIPLA_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 # reference writer and Blender comparison (tripla_regression_refs, tripla_blender_match) are
 # run by no test, and compiling them at -O3 took 141 of the `ci` build's 481 s of job time
 # (.ninja_log, 8e633f2; docs/performance.md, "Build and test time").
-# TRIPLA_TOOLS_CHECK (the ci preset) still compiles those tools in the `tests` scope: the
-# benchmarks, the study and gen_env at -O0, a check that they compile without warnings against
-# today's core at a fraction of the cost (measure with the release or bench build); the two
-# regression tools at the tests' optimisation (tests/regression/CMakeLists.txt).
+# TRIPLA_TOOLS_CHECK (the ci preset) still checks those tools in the `tests` scope: the
+# benchmarks, the study and gen_env compiled with -fsyntax-only (parsed, their templates
+# instantiated, warnings as errors, no code generated or linked: tools/CMakeLists.txt), a
+# check that they compile against today's core at a fifth of the cost of -O0 (measure with the
+# release or bench build); the two regression tools at the tests' optimisation
+# (tests/regression/CMakeLists.txt).
 set(TRIPLA_TEST_SCOPE all CACHE STRING "What to build and test: all, or tests (what the test suite runs)")
 set_property(CACHE TRIPLA_TEST_SCOPE PROPERTY STRINGS all tests)
 if(NOT TRIPLA_TEST_SCOPE MATCHES "^(all|tests)$")
     message(FATAL_ERROR "TRIPLA_TEST_SCOPE is '${TRIPLA_TEST_SCOPE}'; expected all or tests")
 endif()
-option(TRIPLA_TOOLS_CHECK "In the tests scope, compile the tools no test runs at -O0 as a check" OFF)
+option(TRIPLA_TOOLS_CHECK "In the tests scope, check that the tools no test runs compile (-fsyntax-only)" OFF)
 # TRIPLA_BUILD_TOOLS: whether the tools no test runs are configured at all;
-# TRIPLA_TOOLS_COMPILE_OPTIONS: what they add to the build's flags.
+# TRIPLA_TOOLS_SYNTAX_ONLY: whether they are only checked, not built.
 set(TRIPLA_BUILD_TOOLS OFF)
-set(TRIPLA_TOOLS_COMPILE_OPTIONS "")
+set(TRIPLA_TOOLS_SYNTAX_ONLY OFF)
 if(TRIPLA_TEST_SCOPE STREQUAL "all")
     set(TRIPLA_BUILD_TOOLS ON)
 elseif(TRIPLA_TOOLS_CHECK)
     set(TRIPLA_BUILD_TOOLS ON)
-    set(TRIPLA_TOOLS_COMPILE_OPTIONS -O0)
+    set(TRIPLA_TOOLS_SYNTAX_ONLY ON)
 endif()
 
 find_package(PkgConfig REQUIRED)

@@ -17,10 +17,11 @@ add_test(NAME tripla_image_diff_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/image_di
                                             $<TARGET_FILE:tripla_image_diff> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(tripla_image_diff_cli PROPERTIES LABELS quick TIMEOUT 120)
 # The tools' bad command lines: exit 2 and one line (tools/cli/parse_command_line.h), for each
-# tool this build has (the benchmarks, the study and gen_env only with TRIPLA_BUILD_TOOLS).
+# tool this build has (the benchmarks, the study and gen_env only with TRIPLA_BUILD_TOOLS, and
+# not when they are only checked: TRIPLA_TOOLS_SYNTAX_ONLY builds no executable).
 set(_cli_tools $<TARGET_FILE:tripla_image_diff>)
 foreach(_tool tripla_bench_rays tripla_gen_env tripla_study)
-    if(TARGET ${_tool})
+    if(TARGET ${_tool} AND NOT TRIPLA_TOOLS_SYNTAX_ONLY)
         list(APPEND _cli_tools $<TARGET_FILE:${_tool}>)
     endif()
 endforeach()
