@@ -17,7 +17,8 @@ endforeach()
 # sources are small and each parses the same heavy headers (tinygltf with nlohmann-json,
 # TBB, OpenEXR), which was most of their compile time (docs/performance.md, "Build and test
 # time"). The units that instantiate the render loop for every record, one per BSDF
-# (render/render_bsdfs.h), stay alone so that they compile beside the rest and each other. CMake compiles a source that has options or
+# (render/render_bsdfs.h), and the one of Accel's builds and walks for every record
+# (render/accel.cpp) stay alone so that they compile beside the rest and each other. CMake compiles a source that has options or
 # definitions of its own outside its group (machine_info.cpp), so those keep exactly their
 # flags. In a fuzz build the groups form too: the coverage instrumentation is chosen by
 # translation unit (below), not by per-source options.
@@ -25,9 +26,10 @@ option(TRIPLA_CORE_UNITY "Compile the loader, the render's set-up and the image 
 # The sources of the image area that libFuzzer's coverage leaves out (below): per-sample and
 # per-pixel arithmetic, no input. In a fuzz build they compile alone, outside the image group.
 set(_core_uninstrumented_image film image_metrics box_downsample)
-# The render loop's units, one per BSDF (render/render_bsdfs.h). Named in a list, not matched:
-# a failed MATCHES clears the CMAKE_MATCH_<n> read below.
-set(_core_render_alone render/render_lambert.cpp render/render_gltf.cpp render/render_transmission.cpp)
+# The render loop's units, one per BSDF (render/render_bsdfs.h), and Accel's. Named in a list,
+# not matched: a failed MATCHES clears the CMAKE_MATCH_<n> read below.
+set(_core_render_alone render/accel.cpp render/render_lambert.cpp render/render_gltf.cpp
+                       render/render_transmission.cpp)
 if(TRIPLA_CORE_UNITY)
     set_target_properties(tripla_core PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
     get_target_property(_core_sources tripla_core SOURCES)

@@ -9,6 +9,7 @@ target_sources(tripla_core PRIVATE
     light_bvh.cpp
     env_map_light.cpp
     render.cpp
+    accel.cpp
     render_lambert.cpp
     render_gltf.cpp
     render_transmission.cpp

@@ -18,7 +18,7 @@
 #include "geom/records.h"
 #include "ray_io.h"
 #include "record_bench.h"
-#include "render/accel.h"
+#include "render/accel_members.h"  // also the records that are not shipped
 #include "scene/scene.h"
 
 namespace tripla::bench {
