@@ -9,12 +9,8 @@ namespace tripla {
 
 namespace {
 
-/// Floor on the probability of each lobe when both exist. The lobe weights below are
-/// estimates at the macro-normal; they can be 0 where the lobe is not (a black metal at
-/// normal incidence still reflects at grazing half vectors), and a lobe with probability
-/// 0 is never sampled, which would bias the estimate. 0.05 costs at most 5% of the samples
-/// of the more important lobe.
-constexpr float kMinLobeProbability = 0.05f;
+/// shading/bsdf_gltf.h says why.
+constexpr float kMinLobeProbability = kGltfMinLobeProbability;
 
 Spectrum min1(Spectrum a) noexcept {
     return {std::min(a.r, 1.0f), std::min(a.g, 1.0f), std::min(a.b, 1.0f)};

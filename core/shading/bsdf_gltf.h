@@ -72,6 +72,13 @@
 
 namespace tripla {
 
+/// Floor on the probability of each of GltfBsdf's lobes when more than one exists. The lobe
+/// weights are estimates at the macro-normal; they can be 0 where the lobe is not (a black
+/// metal at normal incidence still reflects at grazing half vectors), and a lobe with
+/// probability 0 is never sampled, which would bias the estimate. 0.05 costs at most 5% of
+/// the samples of the more important lobe.
+inline constexpr float kGltfMinLobeProbability = 0.05f;
+
 struct BsdfSample {
     Vec3f wi{0, 0, 1};
     Spectrum weight{};  // f(wo, wi) cos(theta_i) / pdf; 0 when pdf == 0
@@ -198,6 +205,23 @@ public:
         float coat = 0, sheen = 0, base = 1;
     };
     LobeProbabilities layer_probabilities(Vec3f wo) const noexcept;
+
+    /// True when the BSDF is its base lobes alone with glTF's diffuse and height-correlated
+    /// masking (no clearcoat, no sheen, no --shading cycles terms): what the 8-lane kernels of
+    /// shading/gltf_base_lanes.h compute.
+    bool base_only() const noexcept {
+        return !has_clearcoat_ && !has_sheen_ && !burley_ && !separable_masking_;
+    }
+    /// The base lobes' parameters as the constructor resolved them (clamped, alpha from the
+    /// roughness), for shading/gltf_base_lanes.h.
+    struct BaseLobes {
+        Spectrum base_color, dielectric_f0;
+        float metallic, specular, alpha;
+        bool has_specular, has_diffuse;
+    };
+    BaseLobes base_lobes() const noexcept {
+        return {base_color_, dielectric_f0_, metallic_, specular_, alpha_, has_specular_, has_diffuse_};
+    }
 
 private:
     // The metallic-roughness BRDF without layers (the class's whole BSDF when it has none).

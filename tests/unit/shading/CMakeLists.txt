@@ -2,6 +2,7 @@ tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SANITIZED_COST 28
     SOURCES
     frame_test.cpp
     lambert_lanes_test.cpp
+    gltf_base_lanes_test.cpp
     ggx_test.cpp
     bsdf_gltf_test.cpp
     bsdf_layers_test.cpp
