@@ -74,6 +74,7 @@
 #include "sampling/sobol_lanes.h"
 #include "shading/bsdf_gltf.h"
 #include "shading/bsdf_transmission.h"
+#include "shading/gltf_base_lanes.h"
 #include "shading/lambert_lanes.h"
 
 namespace tripla {
@@ -672,7 +673,47 @@ private:
         unsigned lit = 0;  // lanes whose light sample carries light
         if (!lights_.empty()) lit = lights_.sample_lanes(geo.p, frame.z, u_light[0], u_light[1], active, ls);
 
-        // Per lane: the BSDF, its weight of the light sample (a shadow ray queued), its
+        // The BSDF of each lane, made once for the light sample and the BSDF sample. A
+        // GltfBsdf of base lobes only is evaluated and sampled on rows instead
+        // (shading/gltf_base_lanes.h: GltfBsdf's bits), with the light sample's direction in
+        // the shading frame and the geometry tests on rows too (render/surface_lanes.h).
+        std::optional<B> bsdfs[lanes];
+        unsigned on_rows = 0;  // lanes whose BSDF work comes from the rows
+        GltfBaseLanes base_params;
+        for (int l = 0; l < count; ++l) {
+            if (!(active >> l & 1u)) continue;
+            const B& bsdf = bsdfs[l].emplace(params[l]);
+            if constexpr (std::is_same_v<B, GltfBsdf>) {
+                if (bsdf.base_only()) {
+                    base_params.put(l, bsdf.base_lobes());
+                    on_rows |= 1u << l;
+                }
+            }
+        }
+        GltfBaseVertexLanes base;
+        unsigned light_above = 0, sample_above = 0;  // reflects_above_geometry of the rows' lanes
+        if constexpr (std::is_same_v<B, GltfBsdf>) {
+            if (on_rows) {
+                // Frame::to_local of the light samples' directions: a dot product per axis.
+                Vec3Lanes& light_local = g.wi_local;
+                {
+                    using namespace detail;
+                    const __m256 wx = load_row(ls.wi.x), wy = load_row(ls.wi.y), wz = load_row(ls.wi.z);
+                    store_row(light_local.x,
+                              dot_x8(wx, wy, wz, load_row(frame.x.x), load_row(frame.x.y), load_row(frame.x.z)));
+                    store_row(light_local.y,
+                              dot_x8(wx, wy, wz, load_row(frame.y.x), load_row(frame.y.y), load_row(frame.y.z)));
+                    store_row(light_local.z,
+                              dot_x8(wx, wy, wz, load_row(frame.z.x), load_row(frame.z.y), load_row(frame.z.z)));
+                }
+                light_above = reflects_above_geometry_x8(frame, ls.wi);
+                gltf_base_vertex_x8(base_params, wo_local_rows, light_local, u_bsdf, base);
+                frame_to_world_x8(frame, base.wi, g.wi);
+                sample_above = reflects_above_geometry_x8(frame, g.wi);
+            }
+        }
+
+        // Per lane: the BSDF's weight of the light sample (a shadow ray queued), its
         // sample, the geometry test, the throughput and the survival probability.
         unsigned queued = 0;    // lanes whose light sample gets a shadow ray
         unsigned going = 0;     // lanes whose BSDF sample continues the path
@@ -682,17 +723,25 @@ private:
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
             PathState& p = *path[l];
-            const B bsdf(params[l]);
+            const B& bsdf = *bsdfs[l];
+            const bool rows = (on_rows >> l & 1u) != 0;
             const Vec3f wo_local{wo_local_rows.x[l], wo_local_rows.y[l], wo_local_rows.z[l]};
             if (lit >> l & 1u) {
                 const Vec3f light_wi{ls.wi.x[l], ls.wi.y[l], ls.wi.z[l]};
-                const Vec3f wi_local = sf[l].frame.to_local(light_wi);
+                Vec3f wi_local{};
                 bool agrees;
-                if constexpr (bsdf_transmits<B>)
-                    agrees = geometry_agrees_with_shading(sf[l], light_wi, wi_local.z);
-                else
-                    agrees = reflects_above_geometry(sf[l], light_wi);
-                const Spectrum f = agrees ? bsdf.eval(wo_local, wi_local) : Spectrum{};
+                Spectrum f;
+                if (rows) {
+                    agrees = (light_above >> l & 1u) != 0;
+                    f = agrees ? Spectrum{base.light_f.x[l], base.light_f.y[l], base.light_f.z[l]} : Spectrum{};
+                } else {
+                    wi_local = sf[l].frame.to_local(light_wi);
+                    if constexpr (bsdf_transmits<B>)
+                        agrees = geometry_agrees_with_shading(sf[l], light_wi, wi_local.z);
+                    else
+                        agrees = reflects_above_geometry(sf[l], light_wi);
+                    f = agrees ? bsdf.eval(wo_local, wi_local) : Spectrum{};
+                }
                 if (agrees && !is_black(f)) {
                     ++counters.shadow_rays;
                     queued |= 1u << l;
@@ -704,23 +753,36 @@ private:
                     if (ls.delta >> l & 1u) {
                         pending.contribution = p.throughput * f * radiance / light_pdf;
                     } else {
-                        const float w = power_heuristic(light_pdf, bsdf.pdf(wo_local, wi_local));
+                        const float bsdf_pdf = rows ? base.light_pdf[l] : bsdf.pdf(wo_local, wi_local);
+                        const float w = power_heuristic(light_pdf, bsdf_pdf);
                         pending.contribution = p.throughput * f * radiance * (w / light_pdf);
                     }
                 }
             }
-            const BsdfSample bs = bsdf.sample(wo_local, {u_bsdf[0][l], u_bsdf[1][l]}, u_bsdf[2][l]);
+            BsdfSample bs;
+            if (rows) {
+                bs.pdf = base.pdf[l];
+                bs.weight = {base.weight.x[l], base.weight.y[l], base.weight.z[l]};
+                bs.wi = {base.wi.x[l], base.wi.y[l], base.wi.z[l]};
+            } else {
+                bs = bsdf.sample(wo_local, {u_bsdf[0][l], u_bsdf[1][l]}, u_bsdf[2][l]);
+            }
             const std::uint32_t i = index[l];
             if (!(bs.pdf > 0.0f) || is_black(bs.weight)) {
                 stream.ended[i] = 1;
                 continue;
             }
-            wi[l] = sf[l].frame.to_world(bs.wi);
             bool agrees;
-            if constexpr (bsdf_transmits<B>)
-                agrees = geometry_agrees_with_shading(sf[l], wi[l], bs.wi.z);
-            else
-                agrees = reflects_above_geometry(sf[l], wi[l]);
+            if (rows) {
+                wi[l] = {g.wi.x[l], g.wi.y[l], g.wi.z[l]};
+                agrees = (sample_above >> l & 1u) != 0;
+            } else {
+                wi[l] = sf[l].frame.to_world(bs.wi);
+                if constexpr (bsdf_transmits<B>)
+                    agrees = geometry_agrees_with_shading(sf[l], wi[l], bs.wi.z);
+                else
+                    agrees = reflects_above_geometry(sf[l], wi[l]);
+            }
             if (!agrees) {
                 stream.ended[i] = 1;
                 continue;

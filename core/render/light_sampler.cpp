@@ -563,6 +563,11 @@ bool LightSampler::sample(Vec3f p, Vec3f n, Vec2f u_select, Vec2f u_point, Light
     if (power_cdf_.empty()) return false;
     Pick picked;
     if (!pick(p, n, u_select, picked)) return false;
+    return sample_picked(p, n, picked, u_point, out);
+}
+
+bool LightSampler::sample_picked(Vec3f p, Vec3f n, const Pick& picked, Vec2f u_point,
+                                 LightSample& out) const noexcept {
     const Entry& e = entries_[picked.entry];
     if (e.kind == Entry::Kind::triangle) {
         const EmitterTriangle& tri = emitters_[picked.entry];

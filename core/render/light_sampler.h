@@ -233,6 +233,9 @@ private:
         float pmf = 0;
     };
     bool pick(Vec3f p, Vec3f n, Vec2f u_select, Pick& out) const noexcept;
+    /// sample()'s work after its pick: the picked light's sample toward p. sample_lanes()
+    /// passes the pick it made, so a lane's light BVH is walked once, as sample() walks it.
+    bool sample_picked(Vec3f p, Vec3f n, const Pick& picked, Vec2f u_point, LightSample& out) const noexcept;
     /// Fills the light BVH and the infinite lights' table from the entries' power weights,
     /// when `pick` asks for the BVH (or is automatic and the divergence says it pays).
     void build_light_bvh(std::span<const double> weights, LightPick pick);

@@ -11,7 +11,8 @@
 // strategy (the distance ratio), where making the rectangle (2 acos and 4 atan2) for every
 // group anyway cost more than the lanes saved. The results stay rows (LightSampleLanes),
 // which next-event estimation reads as rows (render/light_contribution_lanes.h and the
-// shadow rays' offsets, render/batched_integrator.h); a lane that calls sample() puts its
+// shadow rays' offsets, render/batched_integrator.h); a lane sampled by sample_picked() (sample()
+// without its pick, which the lane made above) puts its
 // LightSample's fields into its lane of the rows.
 #include <bit>
 #include <cmath>
@@ -65,9 +66,10 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     if (power_cdf_.empty()) return 0;
     out.delta = 0;
     unsigned rows = 0;       // lanes sampled on the rows
-    unsigned per_lane = 0;   // lanes that call sample()
+    unsigned per_lane = 0;   // lanes sampled one by one (sample_picked)
     std::uint32_t entry_of[8] = {};
     float pmf_of[8] = {};
+    Pick lane_picks[8];  // the per-lane lanes' picks, which sample_picked() takes from here
     // One light picked by power: pick() returns it and its pmf for every u_select
     // (DiscreteCdf::sample: its one step ends at 1, above the u < 1 it clamps to), so the
     // lanes skip the CDF's inversion.
@@ -84,19 +86,20 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
                                (tri.quad || !may_sample_by_solid_angle(tri, p) || !spherical_view(tri, p).spherical);
         if (!rows_lane) {
             per_lane |= 1u << l;
+            lane_picks[l] = picked;
             continue;
         }
         rows |= 1u << l;
         entry_of[l] = picked.entry;
         pmf_of[l] = picked.pmf;
     }
-    // The rows' stores write all 8 lanes: the lanes that call sample() go after them.
+    // The rows' stores write all 8 lanes: the lanes sampled one by one go after them.
     unsigned ok = rows ? sample_rows(p_rows, n_rows, u_point, rows, entry_of, pmf_of, out) : 0u;
     for (int l = 0; l < 8; ++l) {
         if (!(per_lane >> l & 1u)) continue;
         LightSample s{};
-        if (sample({p_rows.x[l], p_rows.y[l], p_rows.z[l]}, {n_rows.x[l], n_rows.y[l], n_rows.z[l]},
-                   {u_select[0][l], u_select[1][l]}, {u_point[0][l], u_point[1][l]}, s)) {
+        if (sample_picked({p_rows.x[l], p_rows.y[l], p_rows.z[l]}, {n_rows.x[l], n_rows.y[l], n_rows.z[l]},
+                          lane_picks[l], {u_point[0][l], u_point[1][l]}, s)) {
             ok |= 1u << l;
             put_lane(out, l, s);
         }

@@ -12,8 +12,9 @@
 /// (GltfBsdf::base_only) are not for these kernels. Thread safe (pure functions).
 #include <immintrin.h>
 
-#include "shading/bsdf_gltf.h"
+#include "geom/lane_rows.h"
 #include "sampling/warp_lanes.h"
+#include "shading/bsdf_gltf.h"
 
 namespace tripla {
 
@@ -264,5 +265,22 @@ struct GltfSampleLanes {
                   select(p.has_specular, div(f.z, pdf), p.base.z)};
     return static_cast<unsigned>(_mm256_movemask_ps(ok));
 }
+
+/// What a base-only glTF vertex of the batched integrator needs from its BSDF, as rows: the
+/// light sample's f and pdf, and the BSDF sample.
+struct alignas(32) GltfBaseVertexLanes {
+    Vec3Lanes light_f;       // eval(wo, light_wi)
+    float light_pdf[8] = {};  // pdf(wo, light_wi)
+    Vec3Lanes wi, weight;    // sample(wo, (u[0], u[1]), u[2]): its direction and weight
+    float pdf[8] = {};        // and its pdf (0: no sample)
+    unsigned sampled = 0;    // bit l: lane l's sample has pdf > 0
+};
+
+/// For each lane l of a base-only GltfBsdf with lane l's parameters: out.light_f and
+/// out.light_pdf its eval and pdf of (wo[l], light_wi[l]), and out's sample its
+/// sample(wo[l], {u[0][l], u[1][l]}, u[2][l]) (gltf_base_sample_x8), all in the shading
+/// frame. Compiled once (shading/gltf_base_lanes.cpp), not in every record's integrator.
+void gltf_base_vertex_x8(const GltfBaseLanes& params, const Vec3Lanes& wo, const Vec3Lanes& light_wi,
+                         const float (&u)[3][8], GltfBaseVertexLanes& out) noexcept;
 
 }  // namespace tripla

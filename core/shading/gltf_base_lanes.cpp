@@ -1,0 +1,29 @@
+#include "shading/gltf_base_lanes.h"
+
+namespace tripla {
+
+namespace {
+
+V8 load_rows(const Vec3Lanes& v) noexcept { return {_mm256_load_ps(v.x), _mm256_load_ps(v.y), _mm256_load_ps(v.z)}; }
+
+void store_rows(Vec3Lanes& to, const V8& v) noexcept {
+    _mm256_store_ps(to.x, v.x);
+    _mm256_store_ps(to.y, v.y);
+    _mm256_store_ps(to.z, v.z);
+}
+
+}  // namespace
+
+void gltf_base_vertex_x8(const GltfBaseLanes& params, const Vec3Lanes& wo, const Vec3Lanes& light_wi,
+                         const float (&u)[3][8], GltfBaseVertexLanes& out) noexcept {
+    const V8 o = load_rows(wo), light = load_rows(light_wi);
+    store_rows(out.light_f, gltf_base_eval_x8(params, o, light));
+    _mm256_store_ps(out.light_pdf, gltf_base_pdf_x8(params, o, light));
+    GltfSampleLanes s;
+    out.sampled = gltf_base_sample_x8(params, o, _mm256_loadu_ps(u[0]), _mm256_loadu_ps(u[1]), _mm256_loadu_ps(u[2]), s);
+    store_rows(out.wi, s.wi);
+    store_rows(out.weight, s.weight);
+    _mm256_store_ps(out.pdf, s.pdf);
+}
+
+}  // namespace tripla
