@@ -165,8 +165,8 @@ std::optional<CliOptions> parse_cli(int argc, char** argv, int& exit_code) {
     std::string integrator(integrator_name(r.integrator));
     app.add_option("--integrator", integrator,
                    "path = one path at a time; batched = a stream of paths per thread, shaded 8 at a time; "
-                   "auto = batched where it was measured faster for the scene's materials (Lambertian or "
-                   "transmitting), else path. The same image either way")
+                   "auto = batched where it was measured faster for the scene's materials (every BSDF "
+                   "class so far), else path. The same image either way")
         ->check(CLI::IsMember({std::string(integrator_name(IntegratorKind::automatic)),
                                std::string(integrator_name(IntegratorKind::path)),
                                std::string(integrator_name(IntegratorKind::batched))}))

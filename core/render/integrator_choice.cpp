@@ -2,12 +2,19 @@
 
 namespace tripla {
 
-bool batched_pays(BsdfClass bsdf) noexcept { return bsdf != BsdfClass::gltf; }
+bool batched_pays(BsdfClass bsdf) noexcept {
+    switch (bsdf) {
+        case BsdfClass::lambert:
+        case BsdfClass::gltf:
+        case BsdfClass::gltf_transmission: return true;
+    }
+    return false;
+}
 
 IntegratorChoice choose_integrator(IntegratorKind kind, BsdfClass bsdf) {
     if (kind == IntegratorKind::path) return {false, {}};
     if (kind == IntegratorKind::automatic && !batched_pays(bsdf))
-        return {false, "auto keeps the per-path loop for the glTF BSDF, where batched was measured no faster"};
+        return {false, "auto keeps the per-path loop for this BSDF, where batched was measured no faster"};
     return {true, {}};
 }
 

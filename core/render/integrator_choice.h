@@ -17,10 +17,11 @@
 ///   (0.85-0.87 without its normal maps) and 0.96-0.98 on blender/glass.glb (one set of 7
 ///   runs on the loaded machine gave 1.27 there at 1 thread): the stream's batched
 ///   traversals pay for the long glass paths.
-/// - GltfBsdf: the BSDF's steps per lane; 1.00-1.05 on materials.gltf (with and without
-///   its alpha mask, 6 sets of runs) but 0.69-1.06 on blender/textured.glb (14 triangles
-///   under a spot light, 3 sets): no faster on the scene of the material features, so
-///   `auto` keeps the per-path loop and the report says why.
+/// - GltfBsdf: a base-only BSDF's light-sample eval and pdf and its BSDF sample on rows of 8
+///   lanes (shading/gltf_base_lanes.h), the layered ones per lane; render time 0.79-0.84 on
+///   materials.gltf and 0.66-0.69 on blender/textured.glb at 1 and 2 threads (CPU time
+///   0.82-0.89 and 0.81-0.86), 7 alternating runs each (before the rows: 1.00-1.14 on
+///   materials.gltf, where `auto` kept the per-path loop).
 /// Both integrators give the same image, bit for bit.
 #include <cstdint>
 #include <optional>

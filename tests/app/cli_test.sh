@@ -32,16 +32,18 @@ expect 0 "triangles" --info "$scenes/cornell-box.gltf"
 expect 2 "--bvh-quality" "$scenes/cornell-box.gltf" --bvh-quality best
 expect 0 "wrote" "$scenes/materials.gltf" -o "$work/hq.exr" --spp 1 --width 16 --bvh-quality high --report "$work/hq.json"
 check "the report names the high BVH quality" grep -q '"quality": *"high"' "$work/hq.json"
-# --integrator (render/integrator_choice.h): the one that rendered is in the report, and
-# where auto keeps the per-path loop (the glTF BSDF) the report says why.
+# --integrator (render/integrator_choice.h): the one that rendered is in the report; auto
+# renders batched for every BSDF class, the glTF BSDF included.
 expect 2 "--integrator" "$scenes/cornell-box.gltf" --integrator stream
 expect 0 "batched: lanes" "$scenes/cornell-box.gltf" -o "$work/batched.exr" --spp 1 --width 16 --integrator batched --report "$work/batched.json"
 check "the report names the batched integrator" grep -q '"used": *"batched"' "$work/batched.json"
 expect 0 "batched: lanes" "$scenes/cornell-box.gltf" -o "$work/auto.exr" --spp 1 --width 16 --report "$work/auto.json"
 check "auto renders a Lambertian scene batched" grep -q '"used": *"batched"' "$work/auto.json"
 check "the report gives the lane utilisation" grep -q '"lane_utilisation"' "$work/batched.json"
-expect 0 "per-path loop (auto keeps the per-path loop for the glTF BSDF" "$scenes/materials.gltf" -o "$work/fallback.exr" --spp 1 --width 16 --report "$work/fallback.json"
-check "the report names the per-path loop" grep -q '"used": *"path"' "$work/fallback.json"
+expect 0 "batched: lanes" "$scenes/materials.gltf" -o "$work/gltf_auto.exr" --spp 1 --width 16 --report "$work/gltf_auto.json"
+check "auto renders the glTF BSDF batched" grep -q '"used": *"batched"' "$work/gltf_auto.json"
+expect 0 "wrote" "$scenes/materials.gltf" -o "$work/gltf_path.exr" --spp 1 --width 16 --integrator path --report "$work/gltf_path.json"
+check "the report names the per-path loop when asked for" grep -q '"used": *"path"' "$work/gltf_path.json"
 expect 0 "batched: lanes" "$scenes/materials.gltf" -o "$work/gltf_batched.exr" --spp 1 --width 16 --integrator batched --report "$work/gltf_batched.json"
 check "batched renders the glTF BSDF when asked for" grep -q '"used": *"batched"' "$work/gltf_batched.json"
 # --light-pick (render/light_pick.h): a bad value is refused; alias and bvh are both wired

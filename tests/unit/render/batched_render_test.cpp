@@ -600,9 +600,9 @@ TEST(IntegratorChoice, AutoPicksBatchedWhereItSupportsTheScene) {
     const RenderResult lambertian = render_by(batched_scene("cornell-box.gltf"), o, IntegratorKind::automatic);
     EXPECT_EQ(lambertian.stats.integrator, "batched");
     EXPECT_EQ(lambertian.stats.integrator_reason, "");
-    // One material changed: to a transmitting one (the glTF transmission BSDF, where batched
-    // was measured faster), or to a metal (the glTF BSDF, where it was measured no faster:
-    // `auto` keeps the per-path loop and says why; asked for, batched renders it).
+    // One material changed: to a transmitting one (the glTF transmission BSDF) or to a metal
+    // (the glTF BSDF, whose base lobes run on rows): batched was measured faster for both, so
+    // `auto` picks it and gives no reason.
     struct Case {
         const char* what;
         void (*change)(Material&);
@@ -611,7 +611,7 @@ TEST(IntegratorChoice, AutoPicksBatchedWhereItSupportsTheScene) {
     };
     const Case cases[] = {
         {"glass", [](Material& m) { m.transmission = 1.0f; }, "gltf-transmission", "batched"},
-        {"metal", [](Material& m) { m.metallic = 1.0f; }, "gltf", "path"},
+        {"metal", [](Material& m) { m.metallic = 1.0f; }, "gltf", "batched"},
     };
     for (const Case& c : cases) {
         Scene s = batched_scene("cornell-box.gltf");
@@ -619,10 +619,7 @@ TEST(IntegratorChoice, AutoPicksBatchedWhereItSupportsTheScene) {
         const RenderResult r = render_by(s, o, IntegratorKind::automatic);
         EXPECT_EQ(r.stats.bsdf, c.bsdf) << c.what;
         EXPECT_EQ(r.stats.integrator, c.integrator) << c.what;
-        if (std::string(c.integrator) == "batched")
-            EXPECT_EQ(r.stats.integrator_reason, "") << c.what;
-        else
-            EXPECT_NE(r.stats.integrator_reason.find("glTF BSDF"), std::string::npos) << r.stats.integrator_reason;
+        EXPECT_EQ(r.stats.integrator_reason, "") << c.what;
         EXPECT_EQ(render_by(s, o, IntegratorKind::batched).stats.integrator, "batched") << c.what;
     }
 }
