@@ -249,15 +249,16 @@ private:
         stream.result_done[r] = 1;
     }
 
-    /// The surface stage of a shading group: each lane's SurfaceHit and ShadingFrame, and
-    /// the same values as rows (ShadingLanes: geometry, wo, frame, wo_local_rows). The point,
+    /// The surface stage of a shading group: the rows (ShadingLanes: geometry, wo, frame,
+    /// wo_local_rows) and, for the glTF body, the same values in each lane's SurfaceHit and
+    /// ShadingFrame (the Lambert body's SurfaceHits get the uv sets, vertex colour, triangle
+    /// and material but not the geometry, which it reads from the rows). The point,
     /// the normals, wo and the shading frame of the 8 lanes at once (render/surface_lanes.h);
     /// a hit through an instance by the scalar function, put into the rows. The uv sets, the
     /// vertex colour and the material per lane.
     void surface_stage(PathStream& stream, const std::uint32_t* index, int count) const {
         ShadingLanes& g = stream.lanes;
         SurfaceHit* const sh = g.sh;
-        ShadingFrame* const sf = g.sf;
         StreamCounters& sc = stream.counters;
         sc.lanes_total += lanes;
         sc.lanes_active += static_cast<std::uint64_t>(count);
@@ -304,16 +305,22 @@ private:
         ShadingFrameLanes& frame = g.frame;
         outgoing_x8(g.ray_d, wo_rows);
         shading_frame_x8(geo.ns, geo.ng, wo_rows, frame, wo_local_rows);
-        // The rows into each lane's SurfaceHit and ShadingFrame, which the per-lane stages read.
-        lanes_from_rows(sh, offsetof(SurfaceHit, point),
-                        {geo.p.x, geo.p.y, geo.p.z, geo.error.x, geo.error.y, geo.error.z, geo.ng.x, geo.ng.y});
-        lanes_from_rows(sh, offsetof(SurfaceHit, ng) + sizeof(float),
-                        {geo.ng.y, geo.ng.z, geo.spawn_n.x, geo.spawn_n.y, geo.spawn_n.z, geo.ns.x, geo.ns.y, geo.ns.z});
-        lanes_from_rows(sf, offsetof(ShadingFrame, frame),
-                        {frame.x.x, frame.x.y, frame.x.z, frame.y.x, frame.y.y, frame.y.z, frame.z.x, frame.z.y});
-        lanes_from_rows(sf, offsetof(ShadingFrame, frame) + 4 * sizeof(float),
-                        {frame.y.y, frame.y.z, frame.z.x, frame.z.y, frame.z.z, frame.ng.x, frame.ng.y, frame.ng.z});
-        for (int l = 0; l < count; ++l) sf[l].used_geometric_fallback = (frame.fallback >> l & 1u) != 0;
+        // The Lambert body reads the rows (its emissive lanes get their point and normal put
+        // into their SurfaceHit, shade_group); the glTF body's per-lane BSDFs read each
+        // lane's SurfaceHit and ShadingFrame.
+        if constexpr (!std::is_same_v<B, LambertBsdf>) {
+            ShadingFrame* const sf = g.sf;
+            // The rows into each lane's SurfaceHit and ShadingFrame, which the per-lane stages read.
+            lanes_from_rows(sh, offsetof(SurfaceHit, point),
+                            {geo.p.x, geo.p.y, geo.p.z, geo.error.x, geo.error.y, geo.error.z, geo.ng.x, geo.ng.y});
+            lanes_from_rows(sh, offsetof(SurfaceHit, ng) + sizeof(float),
+                            {geo.ng.y, geo.ng.z, geo.spawn_n.x, geo.spawn_n.y, geo.spawn_n.z, geo.ns.x, geo.ns.y, geo.ns.z});
+            lanes_from_rows(sf, offsetof(ShadingFrame, frame),
+                            {frame.x.x, frame.x.y, frame.x.z, frame.y.x, frame.y.y, frame.y.z, frame.z.x, frame.z.y});
+            lanes_from_rows(sf, offsetof(ShadingFrame, frame) + 4 * sizeof(float),
+                            {frame.y.y, frame.y.z, frame.z.x, frame.z.y, frame.z.z, frame.ng.x, frame.ng.y, frame.ng.z});
+            for (int l = 0; l < count; ++l) sf[l].used_geometric_fallback = (frame.fallback >> l & 1u) != 0;
+        }
     }
 
     /// One bounce of up to 8 paths that hit a surface (indices into the stream), in lanes:
@@ -329,8 +336,6 @@ private:
                      Timer& timer) const {
         ShadingLanes& g = stream.lanes;
         SurfaceHit* const sh = g.sh;
-        ShadingFrame* const sf = g.sf;
-        Vec3f* const wo_local = g.wo_local;
         Spectrum* const reflectance = g.reflectance;
         PathState* path[lanes];
         SobolSampler* samplers[lanes] = {};
@@ -357,21 +362,27 @@ private:
             reflectance[l] = constant ? constant->base_color
                                       : resolve_material(material, scene_.textures, sh[l].uvs, sh[l].vertex_color)
                                             .base_color;
-            const Vec3f wo{wo_rows.x[l], wo_rows.y[l], wo_rows.z[l]};
             if (aovs && p.depth == 0) {
                 p.first.albedo = reflectance[l];
-                p.first.normal = sf[l].frame.z;
+                p.first.normal = {frame.z.x[l], frame.z.y[l], frame.z.z[l]};
                 p.first.depth = h.hit.t * length(ray.d);
             }
-            add_hit_emission(scene_, lights_, material, sh[l], h.triangle, wo, p.throughput, p.prev_delta,
-                             p.prev_bsdf_pdf, p.prev_p, p.prev_n, p.L);
+            // Most hits emit nothing (add_hit_emission's own first test): only an emissive
+            // lane's SurfaceHit gets the point and geometric normal it reads from the rows
+            // (surface_stage leaves the others' geometry in the rows).
+            if (material.is_emissive()) {
+                sh[l].point = {{geo.p.x[l], geo.p.y[l], geo.p.z[l]}, {geo.error.x[l], geo.error.y[l], geo.error.z[l]}};
+                sh[l].ng = {geo.ng.x[l], geo.ng.y[l], geo.ng.z[l]};
+                const Vec3f wo{wo_rows.x[l], wo_rows.y[l], wo_rows.z[l]};
+                add_hit_emission(scene_, lights_, material, sh[l], h.triangle, wo, p.throughput, p.prev_delta,
+                                 p.prev_bsdf_pdf, p.prev_p, p.prev_n, p.L);
+            }
             if (++p.depth > options_.max_depth) {
                 stream.ended[i] = 1;
                 continue;
             }
             active |= 1u << l;
             samplers[l] = &p.sampler;
-            wo_local[l] = {wo_local_rows.x[l], wo_local_rows.y[l], wo_local_rows.z[l]};
         }
         if (active == 0) return;
         const int live = std::popcount(active);
@@ -486,8 +497,8 @@ private:
             Spectrum t{throughput.x[l], throughput.y[l], throughput.z[l]};
             p.prev_bsdf_pdf = bsdf_pdf[l];
             p.prev_delta = false;  // LambertBsdf samples are never delta
-            p.prev_p = sh[l].point.p;
-            p.prev_n = sf[l].frame.z;
+            p.prev_p = {point.x[l], point.y[l], point.z[l]};
+            p.prev_n = {frame.z.x[l], frame.z.y[l], frame.z.z[l]};
             if (roulette >> l & 1u) {
                 if (u_roulette[0][l] >= survive[l]) {
                     stream.ended[i] = 1;
@@ -557,7 +568,10 @@ private:
                 stream.ended[i] = 1;
                 continue;
             }
-            ray.o = offset_ray_origin_normalized(sh.point, sh.spawn_normal, ray.d);
+            // The surface stage's rows (the Lambert body puts no lane's geometry into sh).
+            const SurfaceGeometryLanes& geo = g.geometry;
+            const SurfacePoint point{{geo.p.x[l], geo.p.y[l], geo.p.z[l]}, {geo.error.x[l], geo.error.y[l], geo.error.z[l]}};
+            ray.o = offset_ray_origin_normalized(point, {geo.spawn_n.x[l], geo.spawn_n.y[l], geo.spawn_n.z[l]}, ray.d);
             ray.t_min = 0.0f;
             ++counters.bounce_rays;
         }
