@@ -57,6 +57,25 @@ namespace detail {
     return _mm256_cmp_ps(abs_x8(v), _mm256_set1_ps(INFINITY), _CMP_LT_OQ);
 }
 
+/// Rows x, y, z of the 8 vectors of 3 floats at from[0..7]: each lane's 3 floats by a masked
+/// load (the float after them is not read: a vector may end there), then a 4 x 8 transpose
+/// of the 8 quads (x, y, z, 0) in registers: lanes l and l + 4 share a register, unpacks pair
+/// the floats of lanes (0, 1), (2, 3) in each half, shuffles join the pairs.
+[[gnu::always_inline]] inline void rows_of_vec3s(const float* const (&from)[8], __m256& x, __m256& y,
+                                                 __m256& z) noexcept {
+    const __m128i xyz = _mm_setr_epi32(-1, -1, -1, 0);
+    const auto pair = [&](int l) {
+        return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_maskload_ps(from[l], xyz)),
+                                    _mm_maskload_ps(from[l + 4], xyz), 1);
+    };
+    const __m256 r0 = pair(0), r1 = pair(1), r2 = pair(2), r3 = pair(3);
+    const __m256 xy01 = _mm256_unpacklo_ps(r0, r1), z01 = _mm256_unpackhi_ps(r0, r1);  // x0 x1 y0 y1, z0 z1 0 0
+    const __m256 xy23 = _mm256_unpacklo_ps(r2, r3), z23 = _mm256_unpackhi_ps(r2, r3);
+    x = _mm256_shuffle_ps(xy01, xy23, 0x44);  // x0 x1 x2 x3 | x4 x5 x6 x7
+    y = _mm256_shuffle_ps(xy01, xy23, 0xee);
+    z = _mm256_shuffle_ps(z01, z23, 0x44);
+}
+
 }  // namespace detail
 
 /// For each lane l in `mask`: make_surface_hit(scene, triangle[l], beta[l], gamma[l],
@@ -67,43 +86,59 @@ inline void surface_geometry_x8(const Scene& scene, const TriangleNormals* norma
                                 const float* beta, const float* gamma, unsigned mask,
                                 SurfaceGeometryLanes& out) noexcept {
     using namespace detail;
-    Vec3Lanes v0, v1, v2, n0, n1, n2;
+    // Each lane's vectors loaded whole and made rows in registers (rows_of_vec3s): the
+    // scalar copies into rows this replaces were each read back as a row right after, a load
+    // that no store could forward to, which waited for the 8 stores.
+    const float* v0[8];
+    const float* v1[8];
+    const float* v2[8];
+    const float* n0[8];
+    const float* n1[8];
+    const float* n2[8];
+    const float* ng[8];
+    const float* spawn[8];
     for (int l = 0; l < 8; ++l) {
         const std::uint32_t t = (mask >> l & 1u) ? triangle[l] : 0u;
         const Triangle& tri = scene.triangles[t];
         const TriangleVertices& iv = scene.triangle_vertices[t];
         const TriangleNormals& tn = normals[t];
-        const Vec3f& a = scene.vertex_normal[iv[0]];
-        const Vec3f& b = scene.vertex_normal[iv[1]];
-        const Vec3f& c = scene.vertex_normal[iv[2]];
-        v0.x[l] = tri.v0.x, v0.y[l] = tri.v0.y, v0.z[l] = tri.v0.z;
-        v1.x[l] = tri.v1.x, v1.y[l] = tri.v1.y, v1.z[l] = tri.v1.z;
-        v2.x[l] = tri.v2.x, v2.y[l] = tri.v2.y, v2.z[l] = tri.v2.z;
-        n0.x[l] = a.x, n0.y[l] = a.y, n0.z[l] = a.z;
-        n1.x[l] = b.x, n1.y[l] = b.y, n1.z[l] = b.z;
-        n2.x[l] = c.x, n2.y[l] = c.y, n2.z[l] = c.z;
-        out.ng.x[l] = tn.ng.x, out.ng.y[l] = tn.ng.y, out.ng.z[l] = tn.ng.z;
-        out.spawn_n.x[l] = tn.spawn_normal.x, out.spawn_n.y[l] = tn.spawn_normal.y,
-        out.spawn_n.z[l] = tn.spawn_normal.z;
+        v0[l] = &tri.v0.x, v1[l] = &tri.v1.x, v2[l] = &tri.v2.x;
+        n0[l] = &scene.vertex_normal[iv[0]].x, n1[l] = &scene.vertex_normal[iv[1]].x,
+        n2[l] = &scene.vertex_normal[iv[2]].x;
+        ng[l] = &tn.ng.x, spawn[l] = &tn.spawn_normal.x;
+    }
+    __m256 v0x, v0y, v0z, v1x, v1y, v1z, v2x, v2y, v2z;
+    rows_of_vec3s(v0, v0x, v0y, v0z);
+    rows_of_vec3s(v1, v1x, v1y, v1z);
+    rows_of_vec3s(v2, v2x, v2y, v2z);
+    {
+        __m256 x, y, z;
+        rows_of_vec3s(ng, x, y, z);
+        store_row(out.ng.x, x), store_row(out.ng.y, y), store_row(out.ng.z, z);
+        rows_of_vec3s(spawn, x, y, z);
+        store_row(out.spawn_n.x, x), store_row(out.spawn_n.y, y), store_row(out.spawn_n.z, z);
     }
     const __m256 b1 = _mm256_loadu_ps(beta), b2 = _mm256_loadu_ps(gamma);
     // surface_point: b0 = 1 - b1 - b2 (also make_surface_hit's alpha), p = b0 v0 + b1 v1 + b2 v2,
     // error = (2 gamma_7) (|b0 v0| + |b1 v1| + |b2 v2|).
     const __m256 b0 = _mm256_sub_ps(_mm256_sub_ps(_mm256_set1_ps(1.0f), b1), b2);
     const __m256 bound = _mm256_set1_ps(2.0f * higham_gamma(7));
-    const auto point_axis = [&](const float* a, const float* b, const float* c, float* p, float* e) {
-        const __m256 ta = _mm256_mul_ps(b0, load_row(a)), tb = _mm256_mul_ps(b1, load_row(b)),
-                     tc = _mm256_mul_ps(b2, load_row(c));
+    const auto point_axis = [&](__m256 a, __m256 b, __m256 c, float* p, float* e) {
+        const __m256 ta = _mm256_mul_ps(b0, a), tb = _mm256_mul_ps(b1, b), tc = _mm256_mul_ps(b2, c);
         store_row(p, _mm256_add_ps(_mm256_add_ps(ta, tb), tc));
         store_row(e, _mm256_mul_ps(bound, _mm256_add_ps(_mm256_add_ps(abs_x8(ta), abs_x8(tb)), abs_x8(tc))));
     };
-    point_axis(v0.x, v1.x, v2.x, out.p.x, out.error.x);
-    point_axis(v0.y, v1.y, v2.y, out.p.y, out.error.y);
-    point_axis(v0.z, v1.z, v2.z, out.p.z, out.error.z);
+    point_axis(v0x, v1x, v2x, out.p.x, out.error.x);
+    point_axis(v0y, v1y, v2y, out.p.y, out.error.y);
+    point_axis(v0z, v1z, v2z, out.p.z, out.error.z);
     // The interpolated shading normal, normalised when its square length is > 0 and finite.
-    const __m256 nx = lerp3_x8(b0, load_row(n0.x), b1, load_row(n1.x), b2, load_row(n2.x));
-    const __m256 ny = lerp3_x8(b0, load_row(n0.y), b1, load_row(n1.y), b2, load_row(n2.y));
-    const __m256 nz = lerp3_x8(b0, load_row(n0.z), b1, load_row(n1.z), b2, load_row(n2.z));
+    __m256 n0x, n0y, n0z, n1x, n1y, n1z, n2x, n2y, n2z;
+    rows_of_vec3s(n0, n0x, n0y, n0z);
+    rows_of_vec3s(n1, n1x, n1y, n1z);
+    rows_of_vec3s(n2, n2x, n2y, n2z);
+    const __m256 nx = lerp3_x8(b0, n0x, b1, n1x, b2, n2x);
+    const __m256 ny = lerp3_x8(b0, n0y, b1, n1y, b2, n2y);
+    const __m256 nz = lerp3_x8(b0, n0z, b1, n1z, b2, n2z);
     const __m256 len2 = dot_x8(nx, ny, nz, nx, ny, nz);
     const __m256 usable = _mm256_and_ps(_mm256_cmp_ps(len2, _mm256_setzero_ps(), _CMP_GT_OQ), finite_x8(len2));
     const __m256 len = _mm256_sqrt_ps(len2);
