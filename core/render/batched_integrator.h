@@ -264,15 +264,28 @@ private:
         sc.lanes_active += static_cast<std::uint64_t>(count);
         SurfaceGeometryLanes& geo = g.geometry;
         std::uint32_t triangle[lanes] = {};  // idle lanes: zeros, their rows unread
-        alignas(32) float beta[lanes] = {}, gamma[lanes] = {};
+        alignas(32) float beta[lanes], gamma[lanes];
         unsigned instanced = 0;
+        // The hits' (t, beta, gamma) and the rays' directions as rows, made in registers
+        // (detail::rows_of_vec3s; idle lanes repeat lane 0's): no scalar copies into rows
+        // read back as rows at once.
+        const float* hit_of[lanes];
+        const float* d_of[lanes];
+        for (int l = 0; l < lanes; ++l) {
+            const std::uint32_t i = index[l < count ? l : 0];
+            hit_of[l] = &stream.hits[i].hit.t;
+            d_of[l] = &stream.rays[i].d.x;
+        }
+        {
+            __m256 t, b, c, x, y, z;
+            detail::rows_of_vec3s(hit_of, t, b, c);
+            detail::rows_of_vec3s(d_of, x, y, z);
+            _mm256_store_ps(beta, b), _mm256_store_ps(gamma, c);
+            _mm256_store_ps(g.ray_d.x, x), _mm256_store_ps(g.ray_d.y, y), _mm256_store_ps(g.ray_d.z, z);
+        }
         for (int l = 0; l < count; ++l) {
             const BatchHit& h = stream.hits[index[l]];
-            const Vec3f d = stream.rays[index[l]].d;
             triangle[l] = h.triangle;
-            beta[l] = h.hit.beta;
-            gamma[l] = h.hit.gamma;
-            put_lane(g.ray_d, l, d);
             if (h.instance != kNoInstance) instanced |= 1u << l;
         }
         const unsigned hit_lanes = (1u << count) - 1u;
@@ -800,6 +813,8 @@ private:
     static_assert(offsetof(ShadingFrame, frame) == 0 && sizeof(Frame) == 9 * sizeof(float) &&
                   offsetof(ShadingFrame, ng) == sizeof(Frame) && 13 * sizeof(float) <= sizeof(ShadingFrame));
     static_assert(sizeof(SurfacePoint) == 6 * sizeof(float) && sizeof(Vec3f) == 3 * sizeof(float));
+    static_assert(std::is_standard_layout_v<TraceHit> && offsetof(TraceHit, beta) == offsetof(TraceHit, t) + sizeof(float) &&
+                  offsetof(TraceHit, gamma) == offsetof(TraceHit, beta) + sizeof(float));
     static_assert(std::is_standard_layout_v<Ray> && sizeof(Ray) == 8 * sizeof(float) &&
                   offsetof(Ray, t_min) == 3 * sizeof(float) && offsetof(Ray, d) == 4 * sizeof(float) &&
                   offsetof(Ray, t_max) == 7 * sizeof(float));
