@@ -665,8 +665,7 @@ private:
         sc.lanes_active += 2 * static_cast<std::uint64_t>(live);
         float u_light[2][2][lanes], u_bsdf[3][lanes];
         timer.sample([&] {
-            draw_lanes_run(samplers, active, u_light);
-            draw_lanes(samplers, active, u_bsdf);
+            draw_lanes_successive(samplers, active, u_light[0], u_light[1], u_bsdf);
         });
         // The light samples as rows (LightSampleLanes: sample()'s bits, lane by lane).
         LightSampleLanes& ls = g.light;

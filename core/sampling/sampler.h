@@ -252,13 +252,12 @@ public:
     /// the pixel's per-draw seeds across its samples.
     SobolSampler(std::uint64_t pixel_index, std::uint32_t sample_index, std::uint32_t seed,
                  SobolSeedCache* cache = nullptr) noexcept
-        : pixel_seed_(detail::hash_combine(
-              detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
-              static_cast<std::uint32_t>(pixel_index >> 32))),
-          sample_index_reversed_(detail::reverse_bits(sample_index)),
+        : state_{detail::hash_combine(detail::hash_combine(seed, static_cast<std::uint32_t>(pixel_index)),
+                                      static_cast<std::uint32_t>(pixel_index >> 32)),
+                 detail::reverse_bits(sample_index), 0, kNoBlock},
           cache_(cache) {
-        if (cache_ && cache_->pixel_seed_ != pixel_seed_) {
-            cache_->pixel_seed_ = pixel_seed_;
+        if (cache_ && cache_->pixel_seed_ != state_.pixel_seed) {
+            cache_->pixel_seed_ = state_.pixel_seed;
             cache_->filled_ = 0;
         }
     }
@@ -280,27 +279,38 @@ public:
     }
 
     /// Number of draws made so far (the next draw uses pattern `patterns_used()`).
-    std::uint32_t patterns_used() const noexcept { return pattern_; }
+    std::uint32_t patterns_used() const noexcept { return state_.pattern; }
 
-    /// For drawing several samplers' patterns in one pass (sampling/sobol_lanes.h): the
-    /// sample index, bit-reversed, and the next draw taken, its pattern's four seed words
-    /// {shuffle, component 0, 1, 2} returned (in the cache, or made into `scratch` and
-    /// memoised as seeds_of does). The draw's value is then the lane's of draw_lanes.
-    std::uint32_t sample_index_reversed() const noexcept { return sample_index_reversed_; }
-    [[gnu::always_inline]] const std::uint32_t* take_pattern_seed_words(std::uint32_t* scratch) noexcept {
-        const std::uint32_t k = pattern_++;
-        if (cache_ && k < cache_->filled_) return &cache_->words_[4 * k];
-        const Seeds s = seeds_of(k);
-        std::memcpy(scratch, &s, sizeof s);
-        return scratch;
-    }
+    /// What a draw of several samplers at once (sampling/sobol_lanes.h) reads of each: the
+    /// pixel seed, the reversed sample index and the next pattern, in the first three words
+    /// of one aligned quad, so that the 8 lanes' are 8 loads and a transpose. (The fourth
+    /// word is the block's first pattern, which the lanes do not read.)
+    struct alignas(16) LaneWords {
+        std::uint32_t pixel_seed;
+        std::uint32_t sample_index_reversed;  ///< the index shuffle's input reversal, done once
+        std::uint32_t pattern;
+        /// Components 0-3 of patterns block_first and block_first + 1 are in block_. Initially
+        /// none: kNoBlock puts every pattern below it outside the block (k - block_first wraps
+        /// to k + 2), also the patterns a sampler reaches by skip_patterns without filling it.
+        std::uint32_t block_first;
+    };
+    const LaneWords& lane_words() const noexcept { return state_; }
+    /// Pattern k's seeds are hash_combine(hash_combine(pixel_seed, k), b) with b = kShuffleSalt
+    /// for the index shuffle and b = d for component d (make_seeds). Any constant differing
+    /// from the dimension numbers 0-3 keeps the index shuffle seed independent of the
+    /// component scramble seeds.
+    static constexpr std::uint32_t kShuffleSalt = 0xA511E9B3u;
+    /// The next `count` draws taken by their caller, who computes their values from
+    /// lane_words() (the seeds hashed as seeds_of would make them: the values do not depend
+    /// on the cache).
+    void skip_patterns(std::uint32_t count) noexcept { state_.pattern += count; }
 
 private:
     using Seeds = SobolSeedCache::Seeds;
     static_assert(sizeof(Seeds) == 16 && sizeof(detail::SobolSeedPair) == 2 * sizeof(Seeds));
 
     [[gnu::always_inline]] Seeds make_seeds(std::uint32_t pattern) const noexcept {
-        const std::uint32_t seed = detail::hash_combine(pixel_seed_, pattern);
+        const std::uint32_t seed = detail::hash_combine(state_.pixel_seed, pattern);
         Seeds s;
         s.shuffle = detail::hash_combine(seed, kShuffleSalt);
         for (int d = 0; d < 3; ++d)
@@ -328,9 +338,9 @@ private:
     /// one ahead changes none of them. (Four at a time, two passes side by side, is no
     /// faster on Cornell or engine-lit; docs/performance.md.)
     [[gnu::always_inline]] const float* draw() noexcept {
-        const std::uint32_t k = pattern_++;
-        if (k - block_first_ >= 2u) fill_block(k);  // unsigned: also k < block_first_
-        return &block_[4 * (k - block_first_)];
+        const std::uint32_t k = state_.pattern++;
+        if (k - state_.block_first >= 2u) fill_block(k);  // unsigned: also k < state_.block_first
+        return &block_[4 * (k - state_.block_first)];
     }
 
     void fill_block(std::uint32_t k) noexcept {
@@ -349,22 +359,14 @@ private:
         // are still a net, while each pattern visits them in its own order (padding). The
         // index shuffle's output reversal and the component scramble's input reversal are
         // folded into sobol_reversed.
-        detail::sobol_block(sample_index_reversed_, words, detail::kSobolInterleavedTables, block_);
-        block_first_ = k;
+        detail::sobol_block(state_.sample_index_reversed, words, detail::kSobolInterleavedTables, block_);
+        state_.block_first = k;
     }
 
-    // Any constant differing from the dimension numbers 0-3 keeps the index shuffle seed
-    // independent of the component scramble seeds.
-    static constexpr std::uint32_t kShuffleSalt = 0xA511E9B3u;
+    static constexpr std::uint32_t kNoBlock = 0xfffffffeu;
 
-    std::uint32_t pixel_seed_;
-    std::uint32_t sample_index_reversed_;  ///< the index shuffle's input reversal, done once
-    std::uint32_t pattern_ = 0;
+    LaneWords state_;
     SobolSeedCache* cache_;
-    /// Components 0-3 of patterns block_first_ and block_first_ + 1. Initially none: 2^32 - 2
-    /// puts every pattern below it outside the block (k - block_first_ wraps to k + 2), also
-    /// the patterns a sampler reaches by take_pattern_seed_words without filling the block.
-    std::uint32_t block_first_ = 0xfffffffeu;
     alignas(32) float block_[8];
 };
 

@@ -2,20 +2,27 @@
 /// One draw of up to 8 samplers at once (the batched integrator's shading groups,
 /// render/batched_integrator.h): lane l gets the next pattern of sampler l, as its own
 /// get_1d / get_2d / get_3d would return it, bit for bit. Lane = path here, where
-/// sampling/sobol_block.h puts two patterns of one path side by side: the lanes' seeds and
-/// table rows are read as 16-byte quads and turned into rows of 8 lanes (a 4 x 4 transpose
-/// in each half of an AVX register), and every other step is the same 32-bit integer
-/// operation as the scalar definition on 8 lanes (wrapping multiply, xor, add, shifts), so
-/// the values are the same (tests/unit/sampling/sobol_lanes_test.cpp).
+/// sampling/sobol_block.h puts two patterns of one path side by side: each lane's sampler
+/// state (SobolSampler::LaneWords) and table rows are read as 16-byte quads and turned into
+/// rows of 8 lanes (a 4 x 4 transpose in each half of an AVX register), and every other step
+/// is the same 32-bit integer operation as the scalar definition on 8 lanes (wrapping
+/// multiply, xor, add, shifts), so the values are the same
+/// (tests/unit/sampling/sobol_lanes_test.cpp).
 ///
 /// Why: in a shading group the scalar samplers' draws are eight dependent chains, each
 /// starting from its own sampler state in memory; here they are one chain of the same
-/// length, and a pattern's 2-3 components of 8 lanes take one pass. Draws of 1 or 2
-/// components (every draw of a Lambertian path) compute Sobol dimensions 0 and 1 with bit
-/// operations on the 8 lanes (sobol_reversed_01_x8) instead of 32 per-lane table reads and a
-/// second transpose. Thread safe (pure but for the samplers it is given).
+/// length, and a pattern's 2-3 components of 8 lanes take one pass. The patterns' seeds are
+/// hashed on the 8 lanes rather than read from the pixels' seed caches: a cached seed is
+/// three dependent loads per lane and pattern (the sampler's cache pointer, the cache's fill
+/// count, the seed words), which took 40 % of the draws' time, and its branch on the fill;
+/// the hashes are ten multiplies per pattern on 8 lanes, overlapped with the other
+/// patterns'. Draws of 1 or 2 components (every draw of a Lambertian path) compute Sobol
+/// dimensions 0 and 1 with bit operations on the 8 lanes (sobol_reversed_01_x8) instead of
+/// 32 per-lane table reads and a second transpose. Thread safe (pure but for the samplers
+/// it is given).
 #include <immintrin.h>
 
+#include <bit>
 #include <cstdint>
 
 #include "sampling/sampler.h"
@@ -64,18 +71,45 @@ namespace detail {
     dim1 = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
 }
 
-/// out[d][l] = component d (d < Components <= 3) of the pattern whose seed words
-/// {shuffle, component 0, 1, 2} are at seed_words[l], for the sample whose reversed index is
-/// lane l of `sample_index_reversed`: the value sobol_block gives that pattern.
+/// mix32 (sampling/sampler.h) on 8 lanes.
+[[gnu::always_inline]] inline __m256i mix32_x8(__m256i x) noexcept {
+    x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+    x = _mm256_mullo_epi32(x, _mm256_set1_epi32(0x7feb352d));
+    x = _mm256_xor_si256(x, _mm256_srli_epi32(x, 15));
+    x = _mm256_mullo_epi32(x, _mm256_set1_epi32(static_cast<int>(0x846ca68bu)));
+    return _mm256_xor_si256(x, _mm256_srli_epi32(x, 16));
+}
+
+/// hash_combine(a, b) on 8 lanes, given mix32(b) + 0x9e3779b9 (wrapping sums: their order
+/// does not change the bits).
+[[gnu::always_inline]] inline __m256i hash_combine_x8(__m256i a, __m256i mixed_b_plus_golden) noexcept {
+    const __m256i sum = _mm256_add_epi32(_mm256_add_epi32(mixed_b_plus_golden, _mm256_slli_epi32(a, 6)),
+                                         _mm256_srli_epi32(a, 2));
+    return mix32_x8(_mm256_xor_si256(a, sum));
+}
+
+/// hash_combine(a, b) on 8 lanes for a constant b (its mix32 made at compile time).
+[[gnu::always_inline]] inline __m256i hash_combine_x8(__m256i a, std::uint32_t b) noexcept {
+    return hash_combine_x8(a, _mm256_set1_epi32(static_cast<int>(mix32(b) + 0x9e3779b9u)));
+}
+
+/// The seeds of pattern `pattern` of each lane's pixel (SobolSampler::make_seeds on 8 lanes):
+/// seeds[0] the index shuffle's, seeds[1 + d] component d's (d < Components).
 template <int Components>
-[[gnu::always_inline]] inline void sobol_lanes(__m256i sample_index_reversed, const std::uint32_t* const seed_words[8],
-                        [[maybe_unused]] const SobolInterleavedTables& tables,
-                        float (&out)[Components][8]) noexcept {
+[[gnu::always_inline]] inline void pattern_seeds_x8(__m256i pixel_seed, __m256i pattern, __m256i (&seeds)[4]) noexcept {
+    const __m256i golden = _mm256_set1_epi32(static_cast<int>(0x9e3779b9u));
+    const __m256i seed = hash_combine_x8(pixel_seed, _mm256_add_epi32(mix32_x8(pattern), golden));
+    seeds[0] = hash_combine_x8(seed, SobolSampler::kShuffleSalt);
+    for (int d = 0; d < Components; ++d) seeds[1 + d] = hash_combine_x8(seed, static_cast<std::uint32_t>(d));
+}
+
+/// out[d][l] = component d (d < Components <= 3) of the pattern whose seeds (pattern_seeds_x8)
+/// are lane l of `seeds`, for the sample whose reversed index is lane l of
+/// `sample_index_reversed`: the value sobol_block gives that pattern.
+template <int Components>
+[[gnu::always_inline]] inline void sobol_lanes(__m256i sample_index_reversed, const __m256i (&seeds)[4],
+                                               float (&out)[Components][8]) noexcept {
     static_assert(Components >= 1 && Components <= 3);
-    __m128i quads[8];
-    for (int l = 0; l < 8; ++l) quads[l] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(seed_words[l]));
-    __m256i seeds[4];
-    transpose_quads(quads, seeds);
     // The index shuffle (Burley 2020, sec. 4), one value per lane.
     const __m256i shuffled = laine_karras_permutation_x8(sample_index_reversed, seeds[0]);
     __m256i sobol[4];
@@ -83,8 +117,10 @@ template <int Components>
         sobol_reversed_01_x8(shuffled, sobol[0], sobol[1]);
     } else {
         // sobol_reversed(y, d) for d = 0-3: per lane four 16-byte rows of the interleaved tables.
+        const SobolInterleavedTables& tables = kSobolInterleavedTables;
         alignas(32) std::uint32_t y[8];
         _mm256_store_si256(reinterpret_cast<__m256i*>(y), shuffled);
+        __m128i quads[8];
         for (int l = 0; l < 8; ++l) {
             const auto row = [&](int b) {
                 return _mm_load_si128(reinterpret_cast<const __m128i*>(tables.t[b][(y[l] >> (8 * b)) & 0xffu]));
@@ -101,8 +137,38 @@ template <int Components>
     }
 }
 
-/// Seed words for a lane that draws nothing (any readable quad).
-alignas(16) inline constexpr std::uint32_t kIdleLaneSeedWords[4] = {0, 0, 0, 0};
+/// What the lanes' draws read of their samplers, as rows: lane l of each is sampler l's
+/// LaneWords field (idle lanes: zeros).
+struct SamplerLaneRows {
+    __m256i pixel_seed, sample_index_reversed, pattern;
+};
+
+/// A lane that draws nothing reads these (any readable quad).
+inline constexpr SobolSampler::LaneWords kIdleLaneWords{0, 0, 0, 0};
+
+/// The lanes' LaneWords as rows, each active sampler read once (one quad) and its next
+/// `draws` patterns taken.
+[[gnu::always_inline]] inline SamplerLaneRows take_lane_patterns(SobolSampler* const samplers[8], unsigned active,
+                                                                 std::uint32_t draws) noexcept {
+    __m128i quads[8];
+    for (int l = 0; l < 8; ++l) {
+        const SobolSampler::LaneWords& w = (active >> l & 1u) ? samplers[l]->lane_words() : kIdleLaneWords;
+        quads[l] = _mm_load_si128(reinterpret_cast<const __m128i*>(&w));
+    }
+    __m256i rows[4];
+    transpose_quads(quads, rows);
+    for (unsigned rest = active; rest != 0; rest &= rest - 1) samplers[std::countr_zero(rest)]->skip_patterns(draws);
+    return {rows[0], rows[1], rows[2]};
+}
+
+/// Draw `k` of the lanes' patterns taken by take_lane_patterns (pattern + k of each lane).
+template <int Components>
+[[gnu::always_inline]] inline void draw_taken_lanes(const SamplerLaneRows& rows, int k,
+                                                    float (&out)[Components][8]) noexcept {
+    __m256i seeds[4];
+    pattern_seeds_x8<Components>(rows.pixel_seed, _mm256_add_epi32(rows.pattern, _mm256_set1_epi32(k)), seeds);
+    sobol_lanes<Components>(rows.sample_index_reversed, seeds, out);
+}
 
 }  // namespace detail
 
@@ -110,28 +176,26 @@ alignas(16) inline constexpr std::uint32_t kIdleLaneSeedWords[4] = {0, 0, 0, 0};
 /// each: out[k][c][l] is component c of lane l's k-th draw, what Draws successive calls of
 /// draw_lanes would give; lanes not set keep their sampler untouched (and may be null) and
 /// get unspecified values. Why several at once: a draw is one dependent chain of about a
-/// dozen multiplies (the index shuffle, then the component scramble), so successive draws
-/// in one pass overlap their chains, and each lane's sampler is read once.
+/// dozen multiplies (the seeds' hashes, the index shuffle, then the component scramble), so
+/// successive draws in one pass overlap their chains, and each lane's sampler is read once.
 template <int Components, int Draws>
 inline void draw_lanes_run(SobolSampler* const samplers[8], unsigned active,
                            float (&out)[Draws][Components][8]) noexcept {
-    alignas(32) std::uint32_t index_reversed[8];
-    alignas(16) std::uint32_t scratch[Draws][8][4];
-    const std::uint32_t* words[Draws][8];
-    for (int l = 0; l < 8; ++l) {
-        if (active >> l & 1u) {
-            SobolSampler& s = *samplers[l];
-            index_reversed[l] = s.sample_index_reversed();
-            // In pattern order, so that a sampler memoises its seeds as its own draws would.
-            for (int k = 0; k < Draws; ++k) words[k][l] = s.take_pattern_seed_words(scratch[k][l]);
-        } else {
-            index_reversed[l] = 0;
-            for (int k = 0; k < Draws; ++k) words[k][l] = detail::kIdleLaneSeedWords;
-        }
-    }
-    const __m256i index = _mm256_load_si256(reinterpret_cast<const __m256i*>(index_reversed));
-    for (int k = 0; k < Draws; ++k)
-        detail::sobol_lanes<Components>(index, words[k], detail::kSobolInterleavedTables, out[k]);
+    const detail::SamplerLaneRows rows = detail::take_lane_patterns(samplers, active, Draws);
+    for (int k = 0; k < Draws; ++k) detail::draw_taken_lanes<Components>(rows, k, out[k]);
+}
+
+/// The next sizeof...(Components) draws of samplers[l] for every lane l set in `active`, the
+/// k-th with the k-th Components and into the k-th `out` (out[c][l]: component c of lane l's
+/// draw), as successive draw_lanes calls would give them (a glTF vertex's light pick, light
+/// point and BSDF sample: draw_lanes_successive<2, 2, 3>); lanes not set as in draw_lanes_run.
+/// Each lane's sampler is read once.
+template <int... Components>
+inline void draw_lanes_successive(SobolSampler* const samplers[8], unsigned active,
+                                  float (&... out)[Components][8]) noexcept {
+    const detail::SamplerLaneRows rows = detail::take_lane_patterns(samplers, active, sizeof...(Components));
+    int k = 0;
+    (detail::draw_taken_lanes<Components>(rows, k++, out), ...);  // left to right: k = 0, 1, ...
 }
 
 /// The next draw of samplers[l] for every lane l set in `active` (bit l), Components of it

@@ -158,6 +158,79 @@ TEST(SobolLanes, RunsOfDrawsEqualSuccessiveDrawsOfEightScalarSamplers) {
     EXPECT_GT(compared, 40 * 3 * 12 * 4);
 }
 
+// draw_lanes_successive: a glTF vertex's draws (light pick, light point, BSDF sample with its
+// lobe choice: 2, 2 and 3 components) from one read of each lane's sampler, then Russian
+// roulette's for some of the lanes, against the scalar twins' get_2d, get_2d, get_3d, get_1d
+// in that order: pixels anywhere in 64 bits, lanes at different dimensions (some past the
+// seed caches' capacity), shared, private or no caches, scalar draws of the lane samplers
+// in between (their two-pattern block must not go stale), masks with idle lanes (null
+// samplers) and none.
+TEST(SobolLanes, VertexDrawsFromOneReadEqualTheScalarDrawsInOrder) {
+    int compared = 0;
+    for (std::uint32_t trial = 0; trial < 120; ++trial) {
+        // Caches: none, one per pair of lanes (pixels' samples in flight together), or one
+        // per lane; the twins have their own, so a draw that misreads or misfills a cache
+        // shows as a difference.
+        const int caching = static_cast<int>(trial % 3);
+        std::vector<std::unique_ptr<SobolSeedCache>> caches;
+        for (int c = 0; c < 16; ++c) caches.push_back(std::make_unique<SobolSeedCache>());
+        std::vector<SobolSampler> lane, twin;
+        for (int l = 0; l < 8; ++l) {
+            const std::uint32_t h = detail::mix32(trial * 8u + static_cast<std::uint32_t>(caching == 1 ? l / 2 : l));
+            const std::uint64_t pixel = trial % 4 == 0 ? (std::uint64_t{h} << 32 | detail::mix32(h)) : h % 90000u;
+            const std::uint32_t sample = trial % 5 == 0 ? detail::mix32(h + static_cast<std::uint32_t>(l))
+                                                        : static_cast<std::uint32_t>(l);
+            const std::size_t c = static_cast<std::size_t>(caching == 1 ? l / 2 : l);
+            lane.emplace_back(pixel, sample, trial, caching == 0 ? nullptr : caches[c].get());
+            twin.emplace_back(pixel, sample, trial, caching == 0 ? nullptr : caches[8 + c].get());
+        }
+        // Lanes at different depths: up to 300 patterns in, past the caches' 256.
+        for (std::size_t l = 0; l < 8; ++l) {
+            const std::uint32_t skip = detail::mix32(trial * 31u + static_cast<std::uint32_t>(l)) % (trial % 7 == 0 ? 300u : 12u);
+            for (std::uint32_t k = 0; k < skip; ++k) {
+                lane[l].get_1d();
+                twin[l].get_1d();
+            }
+        }
+        for (std::uint32_t round = 0; round < 12; ++round) {
+            const std::uint32_t h = detail::mix32(trial * 613u + round);
+            const unsigned active = round == 0 ? 0u : round == 1 ? 0xffu : h & 0xffu;
+            const unsigned roulette = active & (h >> 8);
+            SobolSampler* samplers[8] = {};
+            for (std::size_t l = 0; l < 8; ++l)
+                if (active >> l & 1u) samplers[l] = &lane[l];
+            float pick[2][8], point[2][8], bsdf[3][8], rr[1][8];
+            draw_lanes_successive(samplers, active, pick, point, bsdf);
+            draw_lanes_successive(samplers, roulette, rr);
+            for (int l = 0; l < 8; ++l) {
+                const std::size_t i = static_cast<std::size_t>(l);
+                SobolSampler& t = twin[i];
+                if (active >> l & 1u) {
+                    const Vec2f a = t.get_2d(), b = t.get_2d();
+                    const Vec3f c = t.get_3d();
+                    EXPECT_EQ(bits(pick[0][l]), bits(a.x)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(pick[1][l]), bits(a.y)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(point[0][l]), bits(b.x)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(point[1][l]), bits(b.y)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(bsdf[0][l]), bits(c.x)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(bsdf[1][l]), bits(c.y)) << trial << " round " << round << " lane " << l;
+                    EXPECT_EQ(bits(bsdf[2][l]), bits(c.z)) << trial << " round " << round << " lane " << l;
+                    ++compared;
+                }
+                if (roulette >> l & 1u) {
+                    EXPECT_EQ(bits(rr[0][l]), bits(t.get_1d())) << trial << " round " << round;
+                }
+                EXPECT_EQ(lane[i].patterns_used(), t.patterns_used()) << trial << " round " << round << " lane " << l;
+                // A scalar draw of the lane sampler now and then (the camera's is one).
+                if ((h >> (16 + l)) % 5 == 0) {
+                    EXPECT_EQ(bits(lane[i].get_1d()), bits(t.get_1d())) << trial;
+                }
+            }
+        }
+    }
+    EXPECT_GT(compared, 120 * 10 * 3);
+}
+
 // Sobol dimensions 0 and 1 by bit operations (detail::sobol_reversed_01_x8) against the
 // sampler's tables: every single-bit and every all-ones-below-k input (each column of the
 // generator matrices and their sums), and random words.
