@@ -99,8 +99,8 @@ public:
     /// Renders samples [sample_first, sample_first + sample_count) of every pixel of `tile`
     /// (full-image coordinates), calling commit(x, y, L, first) once per (pixel, sample) in
     /// the per-path loop's order: rows, then columns, then samples. `first` is null unless
-    /// `aovs`. `seeds` says whether the stream's per-pixel seed caches are used (the values
-    /// are the same either way).
+    /// `aovs`. The paths' samplers have no seed cache: every draw of this loop is a lane draw
+    /// (sampling/sobol_lanes.h), which hashes its seeds and reads no cache.
     template <class Timer, class Commit>
     void render_tile(const tbb::blocked_range2d<std::uint32_t>& tile, std::uint32_t sample_first,
                      std::uint32_t sample_count, std::uint32_t image_width, const CameraRays& camera,
@@ -110,7 +110,7 @@ public:
         const std::uint32_t tile_width = tile.cols().end() - x0;
         const std::uint32_t pixel_count = tile_width * (tile.rows().end() - y0);
         const std::uint32_t total = pixel_count * sample_count;
-        prepare(stream, pixel_count);
+        prepare(stream);
         std::uint32_t next = 0;       // the next sequence to start
         std::uint32_t committed = 0;  // every sequence below has gone to the film
         const auto pixel_of = [&](std::uint32_t sequence, std::uint32_t& x, std::uint32_t& y, std::uint32_t& s) {
@@ -129,8 +129,7 @@ public:
                 const std::uint32_t slot = stream.free_slots.back();
                 stream.free_slots.pop_back();
                 PathState& p = stream.slots[slot];
-                p.restart(next, SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed,
-                                             &stream.seed_caches[next / sample_count].cache));
+                p.restart(next, SobolSampler(static_cast<std::size_t>(y) * image_width + x, s, options_.seed));
                 ++next;
                 stream.live.push_back(slot);
                 ++counters.camera_rays;
@@ -217,7 +216,7 @@ public:
     }
 
 private:
-    void prepare(PathStream& stream, std::uint32_t pixel_count) const {
+    void prepare(PathStream& stream) const {
         stream.slots.resize(stream_size);
         stream.free_slots.clear();
         for (std::uint32_t i = stream_size; i-- > 0;) stream.free_slots.push_back(i);
@@ -233,7 +232,6 @@ private:
             stream.result_first.assign(ring_size, {});
             stream.result_done.assign(ring_size, 0);
         }
-        if (stream.seed_caches.size() < pixel_count) stream.seed_caches.resize(pixel_count);
     }
 
     /// The end of a path: its radiance (dropped if not finite, as the per-path loop does)

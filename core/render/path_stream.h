@@ -57,13 +57,6 @@ struct PendingShadow {
     Spectrum contribution{};
 };
 
-/// A seed cache padded so that consecutive caches do not start 4 KiB apart: the filled
-/// heads of the caches of a stream's few active pixels would all fall in the same L1 sets.
-struct alignas(64) PaddedSeedCache {
-    SobolSeedCache cache;
-    unsigned char pad[64];
-};
-
 /// Lane and stream counters, summed over a render's threads for the timing report.
 struct StreamCounters {
     std::uint64_t lanes_active = 0;  ///< lanes that did work in the SoA shading stages
@@ -135,9 +128,6 @@ struct PathStream {
     std::vector<Spectrum> result_L;
     std::vector<FirstHit> result_first;
     std::vector<std::uint8_t> result_done;
-    /// One seed cache per pixel of a tile (sampling/sampler.h): a cache follows one pixel,
-    /// and the stream runs samples of several pixels at once.
-    std::vector<PaddedSeedCache> seed_caches;
     StreamCounters counters;
     ShadingLanes lanes;
 };
