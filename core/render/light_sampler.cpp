@@ -226,6 +226,7 @@ LightSampler::LightSampler(const Scene& scene, const EnvironmentLight* environme
         f[LaneEmitter::area] = t.area;
         f[LaneEmitter::quad] = t.quad ? 1.0f : 0.0f;
         f[LaneEmitter::one_sided] = t.one_sided ? 1.0f : 0.0f;
+        f[LaneEmitter::plain] = t.plain ? 1.0f : 0.0f;
     }
     build_light_bvh(weights, pick);
 }

@@ -149,8 +149,9 @@ public:
     /// `active`, what sample(p_l, n_l, (u_select[0][l], u_select[1][l]), (u_point[0][l],
     /// u_point[1][l]), s) does, bit for bit, with s's fields in lane l of out's rows; returns
     /// the lanes where it returned true. Lanes outside `active` are not read; their rows, and
-    /// those of lanes without light, hold values nothing should read. The pick (the CDF's
-    /// inversion) is made per lane; the samples of quads (by solid angle or by area) and of
+    /// those of lanes without light, hold values nothing should read. The power pick (the CDF's
+    /// inversion) is made for the 8 lanes at once (DiscreteCdf::sample_lanes), the light BVH's
+    /// per lane; the samples of quads (by solid angle or by area) and of
     /// triangles by area, for emitters whose emission is their material's factor
     /// (EmitterTriangle::plain), on rows of 8 floats (math/lanes8.h), stored as rows; every
     /// other lane calls sample() and puts its result into the rows.
@@ -268,10 +269,20 @@ private:
     /// become rows by four 8 x 8 transposes (geom/lane_rows.h) instead of 27 gathers of 8.
     struct alignas(32) LaneEmitter {
         /// v0, v1, v2, v3, ex, ey, normal, centroid (3 floats each), cull_distance2, area,
-        /// quad and one_sided (1 or 0), 4 unused.
+        /// quad, one_sided and plain (1 or 0; plain: a triangle entry, EmitterTriangle::plain),
+        /// 3 unused. All 0 for an entry that is not a triangle.
         float f[32] = {};
         static constexpr int v0 = 0, v1 = 3, v2 = 6, v3 = 9, ex = 12, ey = 15, normal = 18, centroid = 21,
-                             cull_distance2 = 24, area = 25, quad = 26, one_sided = 27;
+                             cull_distance2 = 24, area = 25, quad = 26, one_sided = 27, plain = 28;
+        /// may_sample_by_solid_angle from the record's copies of the emitter's values: the same
+        /// operations on the same values, so the same answer; sample_lanes() decides which
+        /// lanes go on the rows from the record alone, the two cache lines sample_rows() reads.
+        bool may_sample_by_solid_angle(Vec3f p) const noexcept {
+            const Vec3f from_centroid = p - Vec3f{f[centroid], f[centroid + 1], f[centroid + 2]};
+            if (!(dot(from_centroid, from_centroid) <= f[cull_distance2])) return false;
+            return f[one_sided] == 0.0f || dot(Vec3f{f[normal], f[normal + 1], f[normal + 2]},
+                                               p - Vec3f{f[v0], f[v0 + 1], f[v0 + 2]}) > 0.0f;
+        }
     };
     std::vector<LaneEmitter> lane_emitters_;  ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0

@@ -14,6 +14,8 @@
 // shadow rays' offsets, render/batched_integrator.h); a lane sampled by sample_picked() (sample()
 // without its pick, which the lane made above) puts its
 // LightSample's fields into its lane of the rows.
+#include <immintrin.h>
+
 #include <bit>
 #include <cmath>
 
@@ -74,16 +76,54 @@ unsigned LightSampler::sample_lanes(const Vec3Lanes& p_rows, const Vec3Lanes& n_
     // (DiscreteCdf::sample: its one step ends at 1, above the u < 1 it clamps to), so the
     // lanes skip the CDF's inversion.
     const bool one_light = !use_bvh_ && power_cdf_.size() == 1;
+    // The power pick of all 8 lanes in one search (DiscreteCdf::sample_lanes), from pick()'s
+    // number u_select.x + u_select.y 2^-24 made in double as pick() makes it; the lanes
+    // outside `active` search for 0 (their numbers are masked out, not read as values).
+    const bool power_lanes = !use_bvh_ && !one_light;
+    std::uint32_t power_index[8];
+    float power_pmf[8];
+    if (power_lanes) {
+        // In registers and stored as two vectors, which the search's two loads read back
+        // (8 scalar stores could not be forwarded to them). Converting a float to double and
+        // scaling by 2^-24 are exact; the add rounds as pick()'s.
+        const __m256i lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+        const __m256 on = _mm256_castsi256_ps(
+            _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int>(active)), lane_bit), lane_bit));
+        const __m256 x = _mm256_and_ps(_mm256_loadu_ps(u_select[0]), on);
+        const __m256 y = _mm256_and_ps(_mm256_loadu_ps(u_select[1]), on);
+        const __m256d scale = _mm256_set1_pd(0x1p-24);
+        alignas(32) double u[8];
+        _mm256_store_pd(u, _mm256_add_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(x)),
+                                         _mm256_mul_pd(_mm256_cvtps_pd(_mm256_castps256_ps128(y)), scale)));
+        _mm256_store_pd(u + 4, _mm256_add_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(x, 1)),
+                                             _mm256_mul_pd(_mm256_cvtps_pd(_mm256_extractf128_ps(y, 1)), scale)));
+        power_cdf_.sample_lanes(u, power_index, power_pmf);
+        // The lanes' records (two cache lines each) requested before the loop below: its
+        // branches on their values (may_sample_by_solid_angle) mispredict, and after each
+        // flush the next lane's record would only then be fetched.
+        for (int l = 0; l < 8; ++l)
+            if (active >> l & 1u) {
+                const char* record = reinterpret_cast<const char*>(lane_emitters_[power_index[l]].f);
+                _mm_prefetch(record, _MM_HINT_T0);
+                _mm_prefetch(record + 64, _MM_HINT_T0);
+            }
+    }
     for (int l = 0; l < 8; ++l) {
         if (!(active >> l & 1u)) continue;
         const Vec3f p{p_rows.x[l], p_rows.y[l], p_rows.z[l]};
         const Vec3f n{n_rows.x[l], n_rows.y[l], n_rows.z[l]};
         Pick picked{0, one_light ? power_cdf_.pmf(0) : 0.0f};
-        if (!one_light && !pick(p, n, {u_select[0][l], u_select[1][l]}, picked)) continue;
-        const EmitterTriangle& tri = emitters_[picked.entry];
-        // A triangle (not a quad) that sample() takes by solid angle: per lane.
-        const bool rows_lane = entries_[picked.entry].kind == Entry::Kind::triangle && tri.plain &&
-                               (tri.quad || !may_sample_by_solid_angle(tri, p) || !spherical_view(tri, p).spherical);
+        if (power_lanes)
+            picked = {power_index[l], power_pmf[l]};
+        else if (!one_light && !pick(p, n, {u_select[0][l], u_select[1][l]}, picked))
+            continue;
+        // A triangle (not a quad) that sample() takes by solid angle: per lane. Decided from
+        // the lane's LaneEmitter (which sample_rows() reads next) unless the solid angle
+        // strategy is possible: only then the EmitterTriangle.
+        const LaneEmitter& record = lane_emitters_[picked.entry];
+        const bool rows_lane = record.f[LaneEmitter::plain] != 0.0f &&
+                               (record.f[LaneEmitter::quad] != 0.0f || !record.may_sample_by_solid_angle(p) ||
+                                !spherical_view(emitters_[picked.entry], p).spherical);
         if (!rows_lane) {
             per_lane |= 1u << l;
             lane_picks[l] = picked;

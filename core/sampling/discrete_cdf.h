@@ -43,6 +43,14 @@ public:
     /// u >= 1 gives the last index of positive weight). Requires a non-empty table.
     Sample sample(double u) const noexcept;
 
+    /// sample() of 8 numbers at once (sampling/discrete_cdf_lanes.cpp): index[l] and pmf[l]
+    /// are sample(u[l])'s, bit for bit, for every lane. The same search on AVX2 registers:
+    /// the guide table's bounds and the steps' ends gathered for 8 lanes, the ends <= u
+    /// counted (short ranges) or halved until every lane's range is empty (the answer, the
+    /// first step ending above u, is unique, so any exact search returns sample()'s index). A NaN lane gets u = 0's
+    /// answer (sample() has none for NaN). Requires a non-empty table.
+    void sample_lanes(const double (&u)[8], std::uint32_t (&index)[8], float (&pmf)[8]) const noexcept;
+
     float pmf(std::uint32_t i) const noexcept { return pmf_[i]; }
     /// The sum of the weights of the indices below i, over the total: cdf(0) = 0, cdf(n) = 1.
     double cdf(std::uint32_t i) const noexcept { return cdf_[i]; }

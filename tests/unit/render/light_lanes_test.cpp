@@ -133,8 +133,12 @@ struct Tally {
 };
 
 /// Groups of 8 receivers from `receiver`, random active masks: each lane against sample().
+/// With `edge_selects`, a third of the lanes take u_select from the pick's edges: 0 and the
+/// last float below 1 in either dimension (pick()'s u = u.x + u.y 2^-24 from 0 to just
+/// below 1).
 template <class Receiver>
-Tally compare(const LightSampler& lights, int groups, std::uint32_t seed, Receiver&& receiver) {
+Tally compare(const LightSampler& lights, int groups, std::uint32_t seed, Receiver&& receiver,
+              bool edge_selects = false) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u01(0.0f, 1.0f);
     Tally t;
@@ -148,6 +152,10 @@ Tally compare(const LightSampler& lights, int groups, std::uint32_t seed, Receiv
             n.x[l] = nl.x, n.y[l] = nl.y, n.z[l] = nl.z;
             u_select[0][l] = u01(rng), u_select[1][l] = u01(rng);
             u_point[0][l] = u01(rng), u_point[1][l] = u01(rng);
+            if (edge_selects && rng() % 3 == 0) {
+                const float edges[3] = {0.0f, 0x1.fffffep-1f, u01(rng)};
+                u_select[0][l] = edges[rng() % 3], u_select[1][l] = edges[rng() % 3];
+            }
             // The unit square's edges and corners now and then (the maps' ends).
             if (rng() % 8 == 0) u_point[0][l] = static_cast<float>(rng() % 2);
             if (rng() % 8 == 0) u_point[1][l] = static_cast<float>(rng() % 2);
@@ -277,6 +285,43 @@ TEST(LightLanes, EveryLaneEqualsTheScalarSampleWithOneLight) {
         EXPECT_EQ(t.mismatches, 0) << "light " << which;
         EXPECT_GT(t.lit, t.lanes / 5) << "light " << which;
     }
+}
+
+// Many lights, as the furnace's: an emitter sphere of 192 triangles (one-sided, facing in,
+// and two-sided halves) around the receivers, with zero-area emitters among them (weight 0:
+// never picked), and u_select at the pick's edges. The power pick is DiscreteCdf's lanes
+// search here; near triangles go per lane (solid angle), far ones on the rows.
+TEST(LightLanes, EveryLaneEqualsTheScalarSampleWithManyLightsAndEdgeSelects) {
+    Scene s;
+    s.materials = {emitter({1, 1, 1}, true), emitter({0.5f, 2, 1}, false)};
+    constexpr int kAround = 16, kUp = 6;
+    constexpr float kPi = 3.14159265f;
+    const auto at = [](int i, int j) {
+        const float phi = 2.0f * kPi * static_cast<float>(i) / kAround, theta = kPi * static_cast<float>(j) / kUp;
+        return 3.0f * Vec3f{std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)};
+    };
+    for (int j = 0; j < kUp; ++j)
+        for (int i = 0; i < kAround; ++i) {
+            const std::uint32_t m = i < kAround / 2 ? 0u : 1u;
+            // Wound so that the one-sided half faces the centre.
+            add_triangle(s, at(i, j), at(i, j + 1), at(i + 1, j + 1), m);
+            add_triangle(s, at(i, j), at(i + 1, j + 1), at(i + 1, j), m);
+            if (i == 5 && j % 2 == 0) add_triangle(s, at(i, j), at(i, j), at(i, j), 0);  // zero area
+        }
+    s.bounds = Bounds3f(Vec3f{-3, -3, -3});
+    s.bounds = expand(s.bounds, Vec3f{3, 3, 3});
+    const LightSampler lights(s, nullptr, LightPick::power);
+    ASSERT_FALSE(lights.uses_light_bvh());
+    std::uniform_real_distribution<float> inside(-2.9f, 2.9f);
+    const Tally t = compare(
+        lights, 3000, 41,
+        [&](std::mt19937& rng, Vec3f& p, Vec3f& n) {
+            p = {inside(rng), inside(rng), inside(rng)};
+            n = rng() % 10 == 0 ? Vec3f{} : random_unit(rng);
+        },
+        true);
+    EXPECT_EQ(t.mismatches, 0);
+    EXPECT_GT(t.lit, t.lanes / 4);
 }
 
 // lambert_light_contributions_x8 (render/light_contribution_lanes.h) against the per-path

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -143,6 +145,77 @@ TEST(DiscreteCdf, RejectsInvalidWeights) {
     EXPECT_THROW(DiscreteCdf(V{1, static_cast<double>(NAN)}), std::invalid_argument);
     EXPECT_THROW(DiscreteCdf(V{1, static_cast<double>(INFINITY)}), std::invalid_argument);
     EXPECT_THROW(DiscreteCdf(V{1e308, 1e308}), std::invalid_argument);  // sum overflows
+}
+
+}  // namespace
+}  // namespace tripla
+
+namespace tripla {
+namespace {
+
+/// sample_lanes against sample(), bit for bit, over the numbers in `us`, 8 at a time, each
+/// number in every lane position (the lanes' neighbours differ between the rounds).
+void expect_lanes_equal_scalar(const DiscreteCdf& t, const std::vector<double>& us) {
+    for (std::size_t start = 0; start < us.size(); ++start) {
+        double u[8];
+        for (int l = 0; l < 8; ++l) u[l] = us[(start + static_cast<std::size_t>(l) * 7) % us.size()];
+        std::uint32_t index[8];
+        float pmf[8];
+        t.sample_lanes(u, index, pmf);
+        for (int l = 0; l < 8; ++l) {
+            const DiscreteCdf::Sample s = t.sample(u[l]);
+            ASSERT_EQ(index[l], s.index) << "lane " << l << " u = " << u[l] << " of " << t.size() << " entries";
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(pmf[l]), std::bit_cast<std::uint32_t>(s.pmf)) << "lane " << l;
+        }
+    }
+}
+
+/// The edge numbers: 0, 1 - 2^-53 (the last double below 1), 1, outside [0, 1), every step's
+/// end and its neighbours, the buckets' bounds j / n and their neighbours, and random ones.
+std::vector<double> edge_and_random_numbers(const DiscreteCdf& t, unsigned seed) {
+    std::vector<double> us = {0.0, 0x1.fffffffffffffp-1, 1.0, -0.5, 2.0, 0x1p-60};
+    for (std::uint32_t i = 0; i <= t.size(); ++i) {
+        const double c = t.cdf(i);
+        us.insert(us.end(), {c, std::nextafter(c, 0.0), std::nextafter(c, 2.0)});
+        const double b = static_cast<double>(i) / t.size();
+        us.insert(us.end(), {b, std::nextafter(b, 0.0), std::nextafter(b, 2.0)});
+    }
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> d(0.0, 1.0);
+    for (int i = 0; i < 2000; ++i) us.push_back(d(rng));
+    return us;
+}
+
+TEST(DiscreteCdf, LanesEqualTheScalarSample) {
+    // One entry, a few, zero-weight runs (leading, inside, trailing), a 960-entry emitter
+    // like the furnace's, a skewed table whose buckets span many steps, and tiny weights.
+    std::vector<std::vector<double>> tables = {{2.5}, {1, 2}, {0, 0, 3, 0}, {1, 0, 0, 0, 0, 2, 0, 0}};
+    tables.push_back(random_weights(21, 960, 7));
+    tables.push_back(random_weights(22, 333, 2));
+    std::vector<double> skewed(500, 1e-9);
+    skewed[3] = 1.0, skewed[250] = 1e6, skewed[499] = 0.0;
+    tables.push_back(skewed);
+    std::vector<double> sparse(1000, 0.0);
+    sparse[0] = 1e-30, sparse[500] = 1.0, sparse[998] = 3.0;
+    tables.push_back(sparse);
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        const DiscreteCdf t(tables[k]);
+        SCOPED_TRACE(k);
+        expect_lanes_equal_scalar(t, edge_and_random_numbers(t, static_cast<unsigned>(30 + k)));
+    }
+}
+
+TEST(DiscreteCdf, LanesMapNanToTheAnswerOfZero) {
+    const std::vector<double> w = {0, 0, 1, 2};
+    const DiscreteCdf t(w);
+    const double u[8] = {std::nan(""), 0.5, 0.0, std::nan(""), 0.99, 0.25, 0.75, 0.1};
+    std::uint32_t index[8];
+    float pmf[8];
+    t.sample_lanes(u, index, pmf);
+    EXPECT_EQ(index[0], t.sample(0.0).index);
+    EXPECT_EQ(index[3], t.sample(0.0).index);
+    EXPECT_EQ(index[1], t.sample(0.5).index);
+    EXPECT_EQ(pmf[3], t.pmf(index[3]));
 }
 
 }  // namespace
