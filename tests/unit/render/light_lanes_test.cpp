@@ -135,7 +135,8 @@ struct Tally {
 /// Groups of 8 receivers from `receiver`, random active masks: each lane against sample().
 /// With `edge_selects`, a third of the lanes take u_select from the pick's edges: 0 and the
 /// last float below 1 in either dimension (pick()'s u = u.x + u.y 2^-24 from 0 to just
-/// below 1).
+/// below 1), and u.x one float step (2^-24) below 1/4 and 1/2, where equal lights' steps
+/// end and u.y's digits decide the light.
 template <class Receiver>
 Tally compare(const LightSampler& lights, int groups, std::uint32_t seed, Receiver&& receiver,
               bool edge_selects = false) {
@@ -153,8 +154,8 @@ Tally compare(const LightSampler& lights, int groups, std::uint32_t seed, Receiv
             u_select[0][l] = u01(rng), u_select[1][l] = u01(rng);
             u_point[0][l] = u01(rng), u_point[1][l] = u01(rng);
             if (edge_selects && rng() % 3 == 0) {
-                const float edges[3] = {0.0f, 0x1.fffffep-1f, u01(rng)};
-                u_select[0][l] = edges[rng() % 3], u_select[1][l] = edges[rng() % 3];
+                const float edges[5] = {0.0f, 0x1.fffffep-1f, u01(rng), 0.25f - 0x1p-24f, 0.5f - 0x1p-24f};
+                u_select[0][l] = edges[rng() % 5], u_select[1][l] = edges[rng() % 3];
             }
             // The unit square's edges and corners now and then (the maps' ends).
             if (rng() % 8 == 0) u_point[0][l] = static_cast<float>(rng() % 2);
@@ -322,6 +323,26 @@ TEST(LightLanes, EveryLaneEqualsTheScalarSampleWithManyLightsAndEdgeSelects) {
         true);
     EXPECT_EQ(t.mismatches, 0);
     EXPECT_GT(t.lit, t.lanes / 4);
+    // Four equal triangles (integer vertices: the same area, the same power) and a zero-area
+    // one: the CDF's steps end at 1/4 and 1/2 exactly, next to the edge numbers above.
+    Scene equal;
+    equal.materials = {emitter({1, 1, 1}, true)};
+    for (int k = 0; k < 4; ++k) {
+        const Vec3f o{2.0f * static_cast<float>(k) - 3.0f, 0, 2};
+        add_triangle(equal, o, o + Vec3f{1, 0, 0}, o + Vec3f{0, 1, 0}, 0);
+        if (k == 1) add_triangle(equal, o, o, o, 0);
+    }
+    equal.bounds = s.bounds;
+    const LightSampler equal_lights(equal, nullptr, LightPick::power);
+    const Tally te = compare(
+        equal_lights, 1500, 43,
+        [&](std::mt19937& rng, Vec3f& p, Vec3f& n) {
+            p = {inside(rng), inside(rng), inside(rng) - 1.0f};
+            n = random_unit(rng);
+        },
+        true);
+    EXPECT_EQ(te.mismatches, 0);
+    EXPECT_GT(te.lit, te.lanes / 4);
 }
 
 // lambert_light_contributions_x8 (render/light_contribution_lanes.h) against the per-path
