@@ -215,9 +215,15 @@ private:
     /// product each, no square root; the same bits in sample() and pdf_triangle() (the
     /// build contracts no a * b + c).
     static bool may_sample_by_solid_angle(const EmitterTriangle& tri, Vec3f p) noexcept {
-        const Vec3f from_centroid = p - tri.centroid;
-        if (!(dot(from_centroid, from_centroid) <= tri.cull_distance2)) return false;
-        return !tri.one_sided || dot(tri.normal, p - tri.v0) > 0.0f;
+        return may_sample_by_solid_angle(p, tri.centroid, tri.cull_distance2, tri.one_sided, tri.normal, tri.v0);
+    }
+    /// The test on the emitter's values, for EmitterTriangle and for LaneEmitter's copies of
+    /// them (one rule, so sample_lanes() and sample() send a lane the same way).
+    static bool may_sample_by_solid_angle(Vec3f p, Vec3f centroid, float cull_distance2, bool one_sided,
+                                          Vec3f normal, Vec3f v0) noexcept {
+        const Vec3f from_centroid = p - centroid;
+        if (!(dot(from_centroid, from_centroid) <= cull_distance2)) return false;
+        return !one_sided || dot(normal, p - v0) > 0.0f;
     }
     SphericalView spherical_view(const EmitterTriangle& tri, Vec3f p) const noexcept;
     /// Solid angle pdf (without the pmf) of direction wi under the spherical strategy.
@@ -274,15 +280,14 @@ private:
         float f[32] = {};
         static constexpr int v0 = 0, v1 = 3, v2 = 6, v3 = 9, ex = 12, ey = 15, normal = 18, centroid = 21,
                              cull_distance2 = 24, area = 25, quad = 26, one_sided = 27, plain = 28;
-        /// may_sample_by_solid_angle from the record's copies of the emitter's values: the same
-        /// operations on the same values, so the same answer; sample_lanes() decides which
+        /// may_sample_by_solid_angle on the record's copies of the emitter's values, so the same
+        /// answer; sample_lanes() decides which
         /// lanes go on the rows from the record alone, the two cache lines sample_rows() reads.
         bool may_sample_by_solid_angle(Vec3f p) const noexcept {
-            const Vec3f from_centroid = p - Vec3f{f[centroid], f[centroid + 1], f[centroid + 2]};
-            if (!(dot(from_centroid, from_centroid) <= f[cull_distance2])) return false;
-            return f[one_sided] == 0.0f || dot(Vec3f{f[normal], f[normal + 1], f[normal + 2]},
-                                               p - Vec3f{f[v0], f[v0 + 1], f[v0 + 2]}) > 0.0f;
+            return LightSampler::may_sample_by_solid_angle(p, vec3(centroid), f[cull_distance2], f[one_sided] != 0.0f,
+                                                           vec3(normal), vec3(v0));
         }
+        Vec3f vec3(int at) const noexcept { return {f[at], f[at + 1], f[at + 2]}; }
     };
     std::vector<LaneEmitter> lane_emitters_;  ///< per entry (triangles only)
     std::vector<std::uint32_t> entry_of_triangle_;  ///< scene triangle -> entry, or ~0
