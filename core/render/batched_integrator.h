@@ -369,11 +369,7 @@ private:
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
             const Material& material = *sh[l].material;
-            const std::optional<GltfMaterialParams>& constant =
-                constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
-            reflectance[l] = constant ? constant->base_color
-                                      : resolve_material(material, scene_.textures, sh[l].uvs, sh[l].vertex_color)
-                                            .base_color;
+            reflectance[l] = material_param_at(scene_, constant_params_, sh[l], &GltfMaterialParams::base_color);
             if (aovs && p.depth == 0) {
                 p.first.albedo = reflectance[l];
                 p.first.normal = {frame.z.x[l], frame.z.y[l], frame.z.z[l]};
@@ -567,10 +563,7 @@ private:
             const SurfaceHit& sh = g.sh[l];
             const Material& m = *sh.material;
             if (m.alpha_mode == AlphaMode::opaque) continue;  // never cut away
-            const std::optional<GltfMaterialParams>& constant =
-                constant_params_[static_cast<std::size_t>(sh.material - scene_.materials.data())];
-            const float alpha =
-                constant ? constant->alpha : resolve_material(m, scene_.textures, sh.uvs, sh.vertex_color).alpha;
+            const float alpha = material_param_at(scene_, constant_params_, sh, &GltfMaterialParams::alpha);
             const std::uint32_t i = index[l];
             Ray& ray = stream.rays[i];
             if (!cut_out(m, alpha, ray.o, ray.d)) continue;
@@ -650,9 +643,7 @@ private:
             const BatchHit& h = stream.hits[i];
             const Ray& ray = stream.rays[i];
             const Material& material = *sh[l].material;
-            const std::optional<GltfMaterialParams>& constant =
-                constant_params_[static_cast<std::size_t>(sh[l].material - scene_.materials.data())];
-            params[l] = constant ? *constant : resolve_material(material, scene_.textures, sh[l].uvs, sh[l].vertex_color);
+            params[l] = material_params_at(scene_, constant_params_, sh[l]);
             const Vec3f wo{wo_rows.x[l], wo_rows.y[l], wo_rows.z[l]};
             if constexpr (bsdf_transmits<B>) {
                 // The per-path loop's rule (render/integrator.h): a hit on the back of the

@@ -151,10 +151,7 @@ public:
             }
             SurfaceHit sh = make_surface_hit(scene_, tri, instance, th.beta, th.gamma, normals_[tri]);
             const Material& material = *sh.material;
-            const std::optional<GltfMaterialParams>& constant =
-                constant_params_[static_cast<std::size_t>(sh.material - scene_.materials.data())];
-            GltfMaterialParams params =
-                constant ? *constant : resolve_material(material, scene_.textures, sh.uvs, sh.vertex_color);
+            GltfMaterialParams params = material_params_at(scene_, constant_params_, sh);
             const Vec3f ns_unmapped = sh.ns;
             const bool base_mapped = has_normal_maps_ && material.normal_texture >= 0;
             if (base_mapped) apply_normal_map(scene_, sh, th.beta, th.gamma);

@@ -30,6 +30,25 @@ inline std::vector<std::optional<GltfMaterialParams>> constant_material_params(c
     return params;
 }
 
+/// The parameters of the hit's material at the hit: the entry of `constant` (made by
+/// constant_material_params) when the material has one, else resolved at the hit's uvs and
+/// vertex colour. Both integrators' one lookup.
+inline GltfMaterialParams material_params_at(const Scene& scene,
+                                             const std::vector<std::optional<GltfMaterialParams>>& constant,
+                                             const SurfaceHit& sh) {
+    const std::optional<GltfMaterialParams>& c = constant[static_cast<std::size_t>(sh.material - scene.materials.data())];
+    return c ? *c : resolve_material(*sh.material, scene.textures, sh.uvs, sh.vertex_color);
+}
+
+/// One field of material_params_at, without copying the constant entry's others (a copy of
+/// the whole set cost the batched Cornell box 0.9 % more instructions, callgrind).
+template <class T>
+T material_param_at(const Scene& scene, const std::vector<std::optional<GltfMaterialParams>>& constant,
+                    const SurfaceHit& sh, T GltfMaterialParams::*field) {
+    const std::optional<GltfMaterialParams>& c = constant[static_cast<std::size_t>(sh.material - scene.materials.data())];
+    return c ? (*c).*field : resolve_material(*sh.material, scene.textures, sh.uvs, sh.vertex_color).*field;
+}
+
 /// Per scene triangle, its normals for hit data (render/surface.h): 24 bytes per triangle
 /// for the render (render_plan.cpp's per-triangle allowance covers it: it is sized by the
 /// BVH build's peak, whose temporaries are gone by now).
