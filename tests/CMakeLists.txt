@@ -43,6 +43,11 @@ set(CMAKE_UNITY_BUILD_BATCH_SIZE 0)
 # 1500 s, far above the 16 s of sanitize-ci's longest (tripla_tests_scene), so that a slow
 # machine cannot make it fail; a hang still fails.
 option(TRIPLA_TESTS_PER_EXECUTABLE "One ctest entry per test executable (sanitize preset)" OFF)
+# The same suites compile some typed tests for fewer types there (TRIPLA_TESTS_SANITIZED_SUBSET:
+# support/record_types.h says which and why).
+if(TRIPLA_TESTS_PER_EXECUTABLE)
+    add_compile_definitions(TRIPLA_TESTS_SANITIZED_SUBSET=1)
+endif()
 
 # tripla_add_tests(<name> LABEL <quick|slow|regression> TIMEOUT <s>
 #                  [SANITIZED_SUBSET <gtest filter> | NOT_SANITIZED] [SANITIZED_COST <s>]

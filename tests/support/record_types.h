@@ -49,4 +49,21 @@ using PerPackWideConfigTypes =
 /// The pack types tested on world-space rays (a per-pack record reuses one of them).
 using PackTypeList = typename detail::PackTypes<GlobalPackedRecords>::type;
 
+/// The records the BVH traversal's typed tests walk (tests/unit/bvh). In the sanitized suite
+/// (TRIPLA_TESTS_SANITIZED_SUBSET, tests/CMakeLists.txt) only the default record and Wald's
+/// projection: every record shares the traversal templates and differs only in its leaf
+/// arithmetic, which the sanitized record and pack tests (tests/unit/geom, tests/hard) run
+/// for every record, and the `ci` workflow walks every record. Compiling the other
+/// traversals under ASan took about a third of that suite's costliest compile
+/// (tests/unit/bvh: traverse_test.cpp 27 s and wide_bvh_simd_test.cpp 36 s of clang CPU
+/// with 9 and 14 instantiations) for tests the sanitized run filtered out or repeated.
+#if TRIPLA_TESTS_SANITIZED_SUBSET
+using TraversedRecordTypes = ::testing::Types<PlanesTri, ProjectionTri>;
+using TraversedWideConfigTypes = ::testing::Types<WideConfig<PlanesTri, 8>, WideConfig<ProjectionTri, 8>,
+                                                  WideConfig<PlanesTri, 4>, WideConfig<ProjectionTri, 4>>;
+#else
+using TraversedRecordTypes = ScalarRecordTypes;
+using TraversedWideConfigTypes = GlobalWideConfigTypes;
+#endif
+
 }  // namespace tripla::test

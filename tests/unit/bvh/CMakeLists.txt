@@ -1,9 +1,9 @@
-# Sanitized, the brute-force traversal checks run for the default record and Wald's
-# projection (Traverse/0 and /4); the other records share their traversal template and
-# differ in arithmetic only, which the `ci` workflow checks for every record (the sanitized
-# regression and statistics suites render with planes, projection and planes-local).
+# Sanitized, the traversal's typed tests walk the default record and Wald's projection only
+# (test::TraversedRecordTypes, support/record_types.h): the other records share their
+# traversal templates and differ in arithmetic only, which the `ci` workflow checks for every
+# record (the sanitized regression and statistics suites render with planes, projection and
+# planes-local).
 tripla_add_tests(tripla_tests_bvh LABEL quick TIMEOUT 60
-    SANITIZED_SUBSET "-Traverse/1.*:Traverse/2.*:Traverse/3.*:Traverse/5.*:Traverse/6.*:Traverse/7.*:Traverse/8.*"
     SANITIZED_COST 37
     SOURCES
     build_sah_test.cpp

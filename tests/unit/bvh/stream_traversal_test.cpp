@@ -31,7 +31,14 @@ namespace stream_traversal {
 
 template <class R>
 class StreamTraversal : public ::testing::Test {};
+// Sanitized (TRIPLA_TESTS_SANITIZED_SUBSET, support/record_types.h) the default record alone:
+// the kernels are one template for every record, and this file's 64 traversals per record
+// were the costliest compile of the sanitized suite (66 s of clang CPU for both records).
+#if TRIPLA_TESTS_SANITIZED_SUBSET
+using Records = ::testing::Types<PlanesTri>;
+#else
 using Records = ::testing::Types<PlanesTri, ProjectionTri>;
+#endif
 TYPED_TEST_SUITE(StreamTraversal, Records);
 
 template <class R>

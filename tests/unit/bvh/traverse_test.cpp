@@ -26,8 +26,8 @@ using test::Outcome;
 
 template <class R>
 class Traverse : public ::testing::Test {};
-using Records = test::ScalarRecordTypes;
-TYPED_TEST_SUITE(Traverse, Records);
+using TraversedRecords = test::TraversedRecordTypes;
+TYPED_TEST_SUITE(Traverse, TraversedRecords);
 
 template <class R>
 std::vector<R> direct_records(const std::vector<Triangle>& tris) {

@@ -33,7 +33,7 @@ using test::Outcome;
 
 template <class C>
 class WideBvhSimd : public ::testing::Test {};
-using Configs = test::GlobalWideConfigTypes;
+using Configs = test::TraversedWideConfigTypes;
 TYPED_TEST_SUITE(WideBvhSimd, Configs);
 
 template <class R, int W>
