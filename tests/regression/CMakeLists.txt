@@ -44,10 +44,14 @@ if(TRIPLA_BUILD_TOOLS)
     add_executable(tripla_blender_match blender_match.cpp)
     target_link_libraries(tripla_blender_match PRIVATE tripla_regression_support tripla_warnings CLI11::CLI11)
 endif()
-# Sanitized: every export loaded and rendered once, and the instancing check; the bias
-# checks render the same exports again with one thing changed.
+# Sanitized: every export loaded and rendered once under each shading convention, and the
+# instancing check; not the textured scene's other two light-unit exports (the same render
+# code; the units are the loader's, which tripla_tests_scene runs sanitized) nor the
+# textured and vertex-coloured cases again under Cycles' convention (its code runs in the
+# product, duplicates and glass cases); the bias checks render the same exports again with
+# one thing changed.
 tripla_add_tests(tripla_tests_blender LABEL regression TIMEOUT 300
-    SANITIZED_SUBSET "Exports/BlenderScenes.MatchCycles/*:BlenderInstancing.*"
-    SANITIZED_COST 45
+    SANITIZED_SUBSET "Exports/BlenderScenes.MatchCycles/*:BlenderInstancing.*:-Exports/BlenderScenes.MatchCycles/textured_unitless:Exports/BlenderScenes.MatchCycles/textured_raw:Exports/BlenderScenes.MatchCycles/textured_cycles:Exports/BlenderScenes.MatchCycles/vertex_colours_cycles"
+    SANITIZED_COST 32
     SOURCES blender_test.cpp)
 target_link_libraries(tripla_tests_blender PRIVATE tripla_regression_support)
