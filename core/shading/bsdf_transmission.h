@@ -43,6 +43,9 @@ public:
     BsdfSample sample(Vec3f wo, Vec2f u2, float u1) const noexcept;
 
     float glass_weight() const noexcept { return k_; }
+    /// The two parts of the mixture, for the 8-lane kernels of shading/dielectric_lanes.h.
+    const GltfBsdf& opaque() const noexcept { return opaque_; }
+    const DielectricBsdf& glass() const noexcept { return glass_; }
 
 private:
     static GltfMaterialParams opaque_params(const GltfMaterialParams& p, float k) noexcept;

@@ -71,6 +71,8 @@ public:
     bool is_smooth() const noexcept { return smooth_; }
     bool is_thin_walled() const noexcept { return thin_walled_; }
     float eta() const noexcept { return eta_; }
+    float alpha() const noexcept { return alpha_; }
+    Spectrum transmission_tint() const noexcept { return tint_; }
 
 private:
     /// The microfacet normal of (wo, wi), in the +z hemisphere, with the relative index

@@ -9,6 +9,7 @@ tripla_add_tests(tripla_tests_shading LABEL quick TIMEOUT 60 SANITIZED_COST 20
     frame_test.cpp
     lambert_lanes_test.cpp
     gltf_base_lanes_test.cpp
+    dielectric_lanes_test.cpp
     ggx_test.cpp
     bsdf_gltf_test.cpp
     bsdf_layers_test.cpp
