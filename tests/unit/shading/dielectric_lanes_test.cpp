@@ -19,7 +19,7 @@ namespace {
 
 std::uint32_t glass_lane_bits(float v) { return std::bit_cast<std::uint32_t>(v); }
 
-float end_or_random(std::mt19937& rng, float a, float b) {
+float glass_end_or_random(std::mt19937& rng, float a, float b) {
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
     const int k = std::uniform_int_distribution<int>(0, 3)(rng);
     return k == 0 ? a : (k == 1 ? b : a + (b - a) * unit(rng));
@@ -32,11 +32,11 @@ GltfMaterialParams random_glass_material(std::mt19937& rng) {
     std::uniform_int_distribution<int> pick(0, 3);
     GltfMaterialParams p;
     p.base_color = pick(rng) == 0 ? Spectrum{1, 1, 1} : Spectrum{unit(rng), unit(rng), unit(rng)};
-    p.metallic = pick(rng) == 0 ? end_or_random(rng, 0.0f, 1.0f) : 0.0f;
+    p.metallic = pick(rng) == 0 ? glass_end_or_random(rng, 0.0f, 1.0f) : 0.0f;
     const int r = pick(rng);
-    p.roughness = r == 0 ? 0.0f : (r == 1 ? 1e-3f : end_or_random(rng, 0.0f, 1.0f));
-    p.specular = end_or_random(rng, 0.0f, 1.0f);
-    p.transmission = end_or_random(rng, 0.0f, 1.0f);
+    p.roughness = r == 0 ? 0.0f : (r == 1 ? 1e-3f : glass_end_or_random(rng, 0.0f, 1.0f));
+    p.specular = glass_end_or_random(rng, 0.0f, 1.0f);
+    p.transmission = glass_end_or_random(rng, 0.0f, 1.0f);
     const int e = pick(rng);
     p.ior = e == 0 ? 1.5f : (e == 1 ? 1.0f : 1.0f + 1.5f * unit(rng));
     p.thin_walled = pick(rng) == 0;
@@ -45,7 +45,7 @@ GltfMaterialParams random_glass_material(std::mt19937& rng) {
 }
 
 /// A unit direction on either side, at times grazing or on the plane.
-Vec3f random_direction(std::mt19937& rng) {
+Vec3f random_glass_direction(std::mt19937& rng) {
     std::uniform_real_distribution<float> signed_unit(-1.0f, 1.0f);
     std::uniform_int_distribution<int> pick(0, 7);
     Vec3f v{signed_unit(rng), signed_unit(rng), signed_unit(rng)};
@@ -60,8 +60,8 @@ Vec3f random_direction(std::mt19937& rng) {
 }
 
 /// wi for wo: random, or near wo's mirror, its refraction or the thin sheet's straight line.
-Vec3f random_wi(std::mt19937& rng, Vec3f wo, float eta, int l) {
-    const Vec3f jitter = 0.05f * random_direction(rng);
+Vec3f random_glass_wi(std::mt19937& rng, Vec3f wo, float eta, int l) {
+    const Vec3f jitter = 0.05f * random_glass_direction(rng);
     switch (l % 4) {
         case 0: return normalize(Vec3f{-wo.x, -wo.y, wo.z} + jitter);
         case 1: {
@@ -71,26 +71,26 @@ Vec3f random_wi(std::mt19937& rng, Vec3f wo, float eta, int l) {
             return normalize(-wo + jitter);
         }
         case 2: return normalize(-wo + jitter);
-        default: return random_direction(rng);
+        default: return random_glass_direction(rng);
     }
 }
 
-void put_lane(V8& rows, int l, Vec3f v) {
+void put_glass_lane(V8& rows, int l, Vec3f v) {
     alignas(32) float x[8], y[8], z[8];
     _mm256_store_ps(x, rows.x), _mm256_store_ps(y, rows.y), _mm256_store_ps(z, rows.z);
     x[l] = v.x, y[l] = v.y, z[l] = v.z;
     rows = {_mm256_load_ps(x), _mm256_load_ps(y), _mm256_load_ps(z)};
 }
 
-void put_lane(Vec3Lanes& rows, int l, Vec3f v) { rows.x[l] = v.x, rows.y[l] = v.y, rows.z[l] = v.z; }
+void put_glass_lane(Vec3Lanes& rows, int l, Vec3f v) { rows.x[l] = v.x, rows.y[l] = v.y, rows.z[l] = v.z; }
 
-Vec3f lane_of(const V8& rows, int l) {
+Vec3f glass_lane_of(const V8& rows, int l) {
     alignas(32) float x[8], y[8], z[8];
     _mm256_store_ps(x, rows.x), _mm256_store_ps(y, rows.y), _mm256_store_ps(z, rows.z);
     return {x[l], y[l], z[l]};
 }
 
-float lane_of(__m256 row, int l) {
+float glass_lane_of(__m256 row, int l) {
     alignas(32) float v[8];
     _mm256_store_ps(v, row);
     return v[l];
@@ -104,42 +104,42 @@ float lane_of(__m256 row, int l) {
         ASSERT_EQ(glass_lane_bits(a_.z), glass_lane_bits(b_.z)) << what << ".z, round " << round << " lane " << l; \
     } while (0)
 
-Vec3f rgb(Spectrum s) { return {s.r, s.g, s.b}; }
+Vec3f glass_rgb(Spectrum s) { return {s.r, s.g, s.b}; }
 
 /// Eight random transmission BSDFs on rows, with directions and draws.
-struct Group {
+struct GlassGroup {
     alignas(GltfTransmissionBsdf) unsigned char storage[8][sizeof(GltfTransmissionBsdf)];
     GltfTransmissionBsdf* bsdf[8];
     GltfTransmissionLanes params;
     V8 wo{}, wi{};
     alignas(32) float ux[8], uy[8], u1[8];
 
-    explicit Group(std::mt19937& rng) {
+    explicit GlassGroup(std::mt19937& rng) {
         std::uniform_real_distribution<float> unit(0.0f, 1.0f);
         for (int l = 0; l < 8; ++l) {
             bsdf[l] = ::new (storage[l]) GltfTransmissionBsdf(random_glass_material(rng));
             params.put(l, *bsdf[l]);
-            const Vec3f o = random_direction(rng);
-            put_lane(wo, l, o);
-            put_lane(wi, l, random_wi(rng, o, bsdf[l]->glass().eta(), l + static_cast<int>(rng() % 4)));
+            const Vec3f o = random_glass_direction(rng);
+            put_glass_lane(wo, l, o);
+            put_glass_lane(wi, l, random_glass_wi(rng, o, bsdf[l]->glass().eta(), l + static_cast<int>(rng() % 4)));
             ux[l] = unit(rng), uy[l] = unit(rng), u1[l] = unit(rng);
         }
     }
 };
 
-constexpr int kRounds = 3000;
+constexpr int kGlassRounds = 3000;
 
 TEST(DielectricLanes, EvalEqualsTheScalarDielectricInEveryLane) {
     std::mt19937 rng(23);
     int lit = 0, transmitted = 0;
-    for (int round = 0; round < kRounds; ++round) {
-        const Group g(rng);
+    for (int round = 0; round < kGlassRounds; ++round) {
+        const GlassGroup g(rng);
         const V8 f = dielectric_eval_x8(g.params.glass, g.wo, g.wi);
         for (int l = 0; l < 8; ++l) {
-            const Vec3f o = lane_of(g.wo, l), i = lane_of(g.wi, l);
+            const Vec3f o = glass_lane_of(g.wo, l), i = glass_lane_of(g.wi, l);
             const Spectrum fs = g.bsdf[l]->glass().eval(o, i);
             if (!is_black(fs)) ++lit, transmitted += o.z * i.z < 0.0f;
-            EXPECT_SAME_BITS3(lane_of(f, l), rgb(fs), "eval");
+            EXPECT_SAME_BITS3(glass_lane_of(f, l), glass_rgb(fs), "eval");
         }
     }
     EXPECT_GT(lit, 4000);
@@ -149,13 +149,13 @@ TEST(DielectricLanes, EvalEqualsTheScalarDielectricInEveryLane) {
 TEST(DielectricLanes, PdfEqualsTheScalarDielectricInEveryLane) {
     std::mt19937 rng(29);
     int positive = 0;
-    for (int round = 0; round < kRounds; ++round) {
-        const Group g(rng);
+    for (int round = 0; round < kGlassRounds; ++round) {
+        const GlassGroup g(rng);
         const __m256 pdf = dielectric_pdf_x8(g.params.glass, g.wo, g.wi);
         for (int l = 0; l < 8; ++l) {
-            const float ps = g.bsdf[l]->glass().pdf(lane_of(g.wo, l), lane_of(g.wi, l));
+            const float ps = g.bsdf[l]->glass().pdf(glass_lane_of(g.wo, l), glass_lane_of(g.wi, l));
             positive += ps > 0.0f;
-            ASSERT_EQ(glass_lane_bits(lane_of(pdf, l)), glass_lane_bits(ps)) << "pdf, round " << round << " lane " << l;
+            ASSERT_EQ(glass_lane_bits(glass_lane_of(pdf, l)), glass_lane_bits(ps)) << "pdf, round " << round << " lane " << l;
         }
     }
     EXPECT_GT(positive, 4000);
@@ -164,18 +164,18 @@ TEST(DielectricLanes, PdfEqualsTheScalarDielectricInEveryLane) {
 TEST(DielectricLanes, SampleEqualsTheScalarDielectricInEveryLane) {
     std::mt19937 rng(31);
     int samples = 0, refused = 0, delta = 0, total_internal = 0;
-    for (int round = 0; round < kRounds; ++round) {
-        const Group g(rng);
+    for (int round = 0; round < kGlassRounds; ++round) {
+        const GlassGroup g(rng);
         SampleLanes s;
         const unsigned sampled = dielectric_sample_x8(g.params.glass, g.wo, _mm256_load_ps(g.ux), _mm256_load_ps(g.uy),
                                                       _mm256_load_ps(g.u1), s);
         for (int l = 0; l < 8; ++l) {
             const DielectricBsdf& d = g.bsdf[l]->glass();
-            const Vec3f o = lane_of(g.wo, l);
+            const Vec3f o = glass_lane_of(g.wo, l);
             const BsdfSample bs = d.sample(o, {g.ux[l], g.uy[l]}, g.u1[l]);
             const bool is_sample = bs.pdf > 0.0f;
             ASSERT_EQ((sampled >> l & 1u) != 0, is_sample) << "round " << round << " lane " << l;
-            ASSERT_EQ(glass_lane_bits(lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
+            ASSERT_EQ(glass_lane_bits(glass_lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
             if (!is_sample) {
                 ++refused;
                 continue;
@@ -186,8 +186,8 @@ TEST(DielectricLanes, SampleEqualsTheScalarDielectricInEveryLane) {
             if (d.is_smooth() && !d.is_thin_walled() && bs.wi.z * o.z > 0.0f &&
                 fresnel_dielectric(o.z, d.eta()) == 1.0f)
                 ++total_internal;
-            EXPECT_SAME_BITS3(lane_of(s.wi, l), bs.wi, "sample wi");
-            EXPECT_SAME_BITS3(lane_of(s.weight, l), rgb(bs.weight), "sample weight");
+            EXPECT_SAME_BITS3(glass_lane_of(s.wi, l), bs.wi, "sample wi");
+            EXPECT_SAME_BITS3(glass_lane_of(s.weight, l), glass_rgb(bs.weight), "sample weight");
         }
     }
     EXPECT_GT(samples, 10000);
@@ -199,8 +199,8 @@ TEST(DielectricLanes, SampleEqualsTheScalarDielectricInEveryLane) {
 TEST(GltfTransmissionLanes, EvalPdfAndSampleEqualTheScalarBsdfInEveryLane) {
     std::mt19937 rng(37);
     int samples = 0, refused = 0, delta = 0, opaque = 0, lit = 0, rows = 0;
-    for (int round = 0; round < kRounds; ++round) {
-        const Group g(rng);
+    for (int round = 0; round < kGlassRounds; ++round) {
+        const GlassGroup g(rng);
         const V8 f = gltf_transmission_eval_x8(g.params, g.wo, g.wi);
         const __m256 pdf = gltf_transmission_pdf_x8(g.params, g.wo, g.wi);
         SampleLanes s;
@@ -210,15 +210,15 @@ TEST(GltfTransmissionLanes, EvalPdfAndSampleEqualTheScalarBsdfInEveryLane) {
             const GltfTransmissionBsdf& b = *g.bsdf[l];
             ASSERT_TRUE(gltf_transmission_on_rows(b));
             ++rows;
-            const Vec3f o = lane_of(g.wo, l), i = lane_of(g.wi, l);
+            const Vec3f o = glass_lane_of(g.wo, l), i = glass_lane_of(g.wi, l);
             const Spectrum fs = b.eval(o, i);
             lit += !is_black(fs);
-            EXPECT_SAME_BITS3(lane_of(f, l), rgb(fs), "eval");
-            ASSERT_EQ(glass_lane_bits(lane_of(pdf, l)), glass_lane_bits(b.pdf(o, i))) << "pdf, round " << round << " lane " << l;
+            EXPECT_SAME_BITS3(glass_lane_of(f, l), glass_rgb(fs), "eval");
+            ASSERT_EQ(glass_lane_bits(glass_lane_of(pdf, l)), glass_lane_bits(b.pdf(o, i))) << "pdf, round " << round << " lane " << l;
             const BsdfSample bs = b.sample(o, {g.ux[l], g.uy[l]}, g.u1[l]);
             const bool is_sample = bs.pdf > 0.0f;
             ASSERT_EQ((sampled >> l & 1u) != 0, is_sample) << "round " << round << " lane " << l;
-            ASSERT_EQ(glass_lane_bits(lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
+            ASSERT_EQ(glass_lane_bits(glass_lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
             if (!is_sample) {
                 ++refused;
                 continue;
@@ -227,11 +227,11 @@ TEST(GltfTransmissionLanes, EvalPdfAndSampleEqualTheScalarBsdfInEveryLane) {
             opaque += !(g.u1[l] < b.glass_weight());
             ASSERT_EQ((s.delta >> l & 1u) != 0, bs.is_delta) << "round " << round << " lane " << l;
             delta += bs.is_delta;
-            EXPECT_SAME_BITS3(lane_of(s.wi, l), bs.wi, "sample wi");
-            EXPECT_SAME_BITS3(lane_of(s.weight, l), rgb(bs.weight), "sample weight");
+            EXPECT_SAME_BITS3(glass_lane_of(s.wi, l), bs.wi, "sample wi");
+            EXPECT_SAME_BITS3(glass_lane_of(s.weight, l), glass_rgb(bs.weight), "sample weight");
         }
     }
-    EXPECT_EQ(rows, 8 * kRounds);
+    EXPECT_EQ(rows, 8 * kGlassRounds);
     EXPECT_GT(samples, 10000);
     EXPECT_GT(opaque, 3000);
     EXPECT_GT(delta, 2000);
@@ -242,21 +242,21 @@ TEST(GltfTransmissionLanes, EvalPdfAndSampleEqualTheScalarBsdfInEveryLane) {
 TEST(GltfTransmissionLanes, VertexRowsAreTheKernelsResults) {
     std::mt19937 rng(41);
     for (int round = 0; round < 200; ++round) {
-        const Group g(rng);
-        const Group light(rng);  // its wo rows serve as the light directions
+        const GlassGroup g(rng);
+        const GlassGroup light(rng);  // its wo rows serve as the light directions
         Vec3Lanes wo, light_wi;
         float u[3][8];
         for (int l = 0; l < 8; ++l) {
-            put_lane(wo, l, lane_of(g.wo, l));
-            put_lane(light_wi, l, lane_of(light.wo, l));
+            put_glass_lane(wo, l, glass_lane_of(g.wo, l));
+            put_glass_lane(light_wi, l, glass_lane_of(light.wo, l));
             u[0][l] = g.ux[l], u[1][l] = g.uy[l], u[2][l] = g.u1[l];
         }
         GltfTransmissionVertexLanes out;
         gltf_transmission_vertex_x8(g.params, wo, light_wi, u, out);
         for (int l = 0; l < 8; ++l) {
             const GltfTransmissionBsdf& b = *g.bsdf[l];
-            const Vec3f o = lane_of(g.wo, l), i = lane_of(light.wo, l);
-            EXPECT_SAME_BITS3((Vec3f{out.light_f.x[l], out.light_f.y[l], out.light_f.z[l]}), rgb(b.eval(o, i)), "light f");
+            const Vec3f o = glass_lane_of(g.wo, l), i = glass_lane_of(light.wo, l);
+            EXPECT_SAME_BITS3((Vec3f{out.light_f.x[l], out.light_f.y[l], out.light_f.z[l]}), glass_rgb(b.eval(o, i)), "light f");
             ASSERT_EQ(glass_lane_bits(out.light_pdf[l]), glass_lane_bits(b.pdf(o, i))) << "round " << round << " lane " << l;
             const BsdfSample bs = b.sample(o, {g.ux[l], g.uy[l]}, g.u1[l]);
             ASSERT_EQ((out.sampled >> l & 1u) != 0, bs.pdf > 0.0f) << "round " << round << " lane " << l;
@@ -264,10 +264,12 @@ TEST(GltfTransmissionLanes, VertexRowsAreTheKernelsResults) {
             if (!(bs.pdf > 0.0f)) continue;
             ASSERT_EQ((out.delta >> l & 1u) != 0, bs.is_delta) << "round " << round << " lane " << l;
             EXPECT_SAME_BITS3((Vec3f{out.wi.x[l], out.wi.y[l], out.wi.z[l]}), bs.wi, "sample wi");
-            EXPECT_SAME_BITS3((Vec3f{out.weight.x[l], out.weight.y[l], out.weight.z[l]}), rgb(bs.weight), "sample weight");
+            EXPECT_SAME_BITS3((Vec3f{out.weight.x[l], out.weight.y[l], out.weight.z[l]}), glass_rgb(bs.weight), "sample weight");
         }
     }
 }
+
+#undef EXPECT_SAME_BITS3
 
 }  // namespace
 }  // namespace tripla
