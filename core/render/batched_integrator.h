@@ -75,6 +75,7 @@
 #include "shading/bsdf_gltf.h"
 #include "shading/bsdf_transmission.h"
 #include "shading/gltf_base_lanes.h"
+#include "shading/dielectric_lanes.h"
 #include "shading/lambert_lanes.h"
 
 namespace tripla {
@@ -692,9 +693,13 @@ private:
         // GltfBsdf of base lobes only is evaluated and sampled on rows instead
         // (shading/gltf_base_lanes.h: GltfBsdf's bits), with the light sample's direction in
         // the shading frame and the geometry tests on rows too (render/surface_lanes.h).
+        // A GltfTransmissionBsdf whose opaque part is its base lobes is on rows as well
+        // (shading/dielectric_lanes.h: its bits, the delta lobes among them); its geometry
+        // tests stay per lane (geometry_agrees_with_shading).
         std::optional<B> bsdfs[lanes];
         unsigned on_rows = 0;  // lanes whose BSDF work comes from the rows
         GltfBaseLanes base_params;
+        GltfTransmissionLanes glass_params;
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
             const B& bsdf = bsdfs[l].emplace(params[l]);
@@ -703,11 +708,16 @@ private:
                     base_params.put(l, bsdf.base_lobes());
                     on_rows |= 1u << l;
                 }
+            } else if constexpr (std::is_same_v<B, GltfTransmissionBsdf>) {
+                if (gltf_transmission_on_rows(bsdf)) {
+                    glass_params.put(l, bsdf);
+                    on_rows |= 1u << l;
+                }
             }
         }
-        GltfBaseVertexLanes base;
+        std::conditional_t<bsdf_transmits<B>, GltfTransmissionVertexLanes, GltfBaseVertexLanes> base;
         unsigned light_above = 0, sample_above = 0;  // reflects_above_geometry of the rows' lanes
-        if constexpr (std::is_same_v<B, GltfBsdf>) {
+        if constexpr (std::is_same_v<B, GltfBsdf> || std::is_same_v<B, GltfTransmissionBsdf>) {
             if (on_rows) {
                 // Frame::to_local of the light samples' directions: a dot product per axis.
                 Vec3Lanes& light_local = g.wi_local;
@@ -721,10 +731,15 @@ private:
                     store_row(light_local.z,
                               dot_x8(wx, wy, wz, load_row(frame.z.x), load_row(frame.z.y), load_row(frame.z.z)));
                 }
-                light_above = reflects_above_geometry_x8(frame, ls.wi);
-                gltf_base_vertex_x8(base_params, wo_local_rows, light_local, u_bsdf, base);
-                frame_to_world_x8(frame, base.wi, g.wi);
-                sample_above = reflects_above_geometry_x8(frame, g.wi);
+                if constexpr (bsdf_transmits<B>) {
+                    gltf_transmission_vertex_x8(glass_params, wo_local_rows, light_local, u_bsdf, base);
+                    frame_to_world_x8(frame, base.wi, g.wi);
+                } else {
+                    light_above = reflects_above_geometry_x8(frame, ls.wi);
+                    gltf_base_vertex_x8(base_params, wo_local_rows, light_local, u_bsdf, base);
+                    frame_to_world_x8(frame, base.wi, g.wi);
+                    sample_above = reflects_above_geometry_x8(frame, g.wi);
+                }
             }
         }
 
@@ -747,7 +762,10 @@ private:
                 bool agrees;
                 Spectrum f;
                 if (rows) {
-                    agrees = (light_above >> l & 1u) != 0;
+                    if constexpr (bsdf_transmits<B>)
+                        agrees = geometry_agrees_with_shading(sf[l], light_wi, g.wi_local.z[l]);
+                    else
+                        agrees = (light_above >> l & 1u) != 0;
                     f = agrees ? Spectrum{base.light_f.x[l], base.light_f.y[l], base.light_f.z[l]} : Spectrum{};
                 } else {
                     wi_local = sf[l].frame.to_local(light_wi);
@@ -779,6 +797,7 @@ private:
                 bs.pdf = base.pdf[l];
                 bs.weight = {base.weight.x[l], base.weight.y[l], base.weight.z[l]};
                 bs.wi = {base.wi.x[l], base.wi.y[l], base.wi.z[l]};
+                if constexpr (bsdf_transmits<B>) bs.is_delta = (base.delta >> l & 1u) != 0;
             } else {
                 bs = bsdf.sample(wo_local, {u_bsdf[0][l], u_bsdf[1][l]}, u_bsdf[2][l]);
             }
@@ -790,7 +809,10 @@ private:
             bool agrees;
             if (rows) {
                 wi[l] = {g.wi.x[l], g.wi.y[l], g.wi.z[l]};
-                agrees = (sample_above >> l & 1u) != 0;
+                if constexpr (bsdf_transmits<B>)
+                    agrees = geometry_agrees_with_shading(sf[l], wi[l], bs.wi.z);
+                else
+                    agrees = (sample_above >> l & 1u) != 0;
             } else {
                 wi[l] = sf[l].frame.to_world(bs.wi);
                 if constexpr (bsdf_transmits<B>)
