@@ -181,49 +181,58 @@ struct HalfVector {
 }
 
 /// DielectricBsdf::sample: its direction, weight, pdf and delta lanes; the mask is pdf > 0.
+/// Only the lanes of `needed` are wanted: the rough or the smooth interface's work is
+/// skipped when none of them has it (the selects drop the other lanes' values anyway).
 [[gnu::always_inline]] inline __m256 glass_sample(const Glass& g, const V8& wo, __m256 ux, __m256 uy, __m256 u1,
-                                                  SampleLanes& out) noexcept {
+                                                  __m256 needed, SampleLanes& out) noexcept {
     const __m256 zero = zero8(), one = splat(1.0f);
     const __m256 o_above = gt(wo.z, zero);
     const __m256 etap = select(o_above, g.eta, div(one, g.eta));
 
-    // The rough interface: a visible normal from wo's side, reflection with probability F.
-    const V8 wm = ggx_sample_vndf(select3(o_above, wo, neg3(wo)), g.alpha, ux, uy);
-    const __m256 wo_m = dot(wo, wm);
-    const __m256 f = glass_fresnel(g, wo_m);
-    const __m256 twice = mul(splat(2.0f), wo_m);
-    const V8 r{sub(mul(twice, wm.x), wo.x), sub(mul(twice, wm.y), wo.y), sub(mul(twice, wm.z), wo.z)};
-    const __m256 r_ok = gt(mul(r.z, wo.z), zero);
-    V8 t;
-    __m256 t_ok = refract_x8(wo, select3(gt(wo_m, zero), wm, neg3(wm)), etap, t);
-    t_ok = and8(t_ok, lt(mul(t.z, wo.z), zero));
-    const __m256 pick_r = lt(u1, f);
-    const V8 rough_wi = select3(pick_r, r, select3(g.thin, V8{r.x, r.y, neg8(r.z)}, t));
-    const __m256 rough_ok = and8(nonzero(wo.z), select(or8(pick_r, g.thin), r_ok, t_ok));
-    V8 rough_f;
-    __m256 rough_pdf;
-    glass_eval_pdf(g, wo, rough_wi, rough_f, rough_pdf);
-    const __m256 rough_sampled = and8(rough_ok, gt(rough_pdf, zero));
+    V8 rough_wi{zero, zero, zero}, rough_weight{zero, zero, zero};
+    __m256 rough_pdf = zero, rough_sampled = zero;
+    if (_mm256_movemask_ps(and_not8(needed, g.smooth)) != 0) {
+        // The rough interface: a visible normal from wo's side, reflection with probability F.
+        const V8 wm = ggx_sample_vndf(select3(o_above, wo, neg3(wo)), g.alpha, ux, uy);
+        const __m256 wo_m = dot(wo, wm);
+        const __m256 f = glass_fresnel(g, wo_m);
+        const __m256 twice = mul(splat(2.0f), wo_m);
+        const V8 r{sub(mul(twice, wm.x), wo.x), sub(mul(twice, wm.y), wo.y), sub(mul(twice, wm.z), wo.z)};
+        const __m256 r_ok = gt(mul(r.z, wo.z), zero);
+        V8 t;
+        __m256 t_ok = refract_x8(wo, select3(gt(wo_m, zero), wm, neg3(wm)), etap, t);
+        t_ok = and8(t_ok, lt(mul(t.z, wo.z), zero));
+        const __m256 pick_r = lt(u1, f);
+        rough_wi = select3(pick_r, r, select3(g.thin, V8{r.x, r.y, neg8(r.z)}, t));
+        const __m256 rough_ok = and8(nonzero(wo.z), select(or8(pick_r, g.thin), r_ok, t_ok));
+        V8 rough_f;
+        glass_eval_pdf(g, wo, rough_wi, rough_f, rough_pdf);
+        rough_sampled = and8(rough_ok, gt(rough_pdf, zero));
+        rough_weight = {div(rough_f.x, rough_pdf), div(rough_f.y, rough_pdf), div(rough_f.z, rough_pdf)};
+    }
 
-    // The smooth interface: the mirror with probability F, else straight through a thin
-    // sheet or refracted with the radiance scaling.
-    const __m256 fs = fresnel_dielectric_x8(select(g.thin, abs8(wo.z), wo.z), g.eta);
-    const __m256 mirror = lt(u1, fs);
-    V8 st;
-    const V8 n{zero, zero, select(o_above, one, splat(-1.0f))};
-    const __m256 st_ok = refract_x8(wo, n, etap, st);
-    const __m256 etap2 = mul(etap, etap);
-    const V8 smooth_wi = select3(mirror, V8{neg8(wo.x), neg8(wo.y), wo.z}, select3(g.thin, neg3(wo), st));
-    const V8 through{div(g.tint.x, etap2), div(g.tint.y, etap2), div(g.tint.z, etap2)};
-    const V8 smooth_weight = select3(mirror, V8{one, one, one}, select3(g.thin, g.tint, through));
-    const __m256 smooth_pdf = select(mirror, fs, sub(one, fs));
-    const __m256 smooth_ok = and8(nonzero(wo.z), or8(or8(mirror, g.thin), st_ok));
-    const __m256 smooth_sampled = and8(smooth_ok, gt(smooth_pdf, zero));
+    V8 smooth_wi{zero, zero, zero}, smooth_weight{zero, zero, zero};
+    __m256 smooth_pdf = zero, smooth_sampled = zero;
+    if (_mm256_movemask_ps(and8(needed, g.smooth)) != 0) {
+        // The smooth interface: the mirror with probability F, else straight through a thin
+        // sheet or refracted with the radiance scaling.
+        const __m256 fs = fresnel_dielectric_x8(select(g.thin, abs8(wo.z), wo.z), g.eta);
+        const __m256 mirror = lt(u1, fs);
+        V8 st;
+        const V8 n{zero, zero, select(o_above, one, splat(-1.0f))};
+        const __m256 st_ok = refract_x8(wo, n, etap, st);
+        const __m256 etap2 = mul(etap, etap);
+        smooth_wi = select3(mirror, V8{neg8(wo.x), neg8(wo.y), wo.z}, select3(g.thin, neg3(wo), st));
+        const V8 through{div(g.tint.x, etap2), div(g.tint.y, etap2), div(g.tint.z, etap2)};
+        smooth_weight = select3(mirror, V8{one, one, one}, select3(g.thin, g.tint, through));
+        smooth_pdf = select(mirror, fs, sub(one, fs));
+        const __m256 smooth_ok = and8(nonzero(wo.z), or8(or8(mirror, g.thin), st_ok));
+        smooth_sampled = and8(smooth_ok, gt(smooth_pdf, zero));
+    }
 
     const __m256 sampled = select(g.smooth, smooth_sampled, rough_sampled);
     out.wi = select3(g.smooth, smooth_wi, rough_wi);
     out.pdf = and8(sampled, select(g.smooth, smooth_pdf, rough_pdf));
-    const V8 rough_weight{div(rough_f.x, rough_pdf), div(rough_f.y, rough_pdf), div(rough_f.z, rough_pdf)};
     out.weight = select3(g.smooth, smooth_weight, rough_weight);
     out.delta = static_cast<unsigned>(_mm256_movemask_ps(and8(g.smooth, sampled)));
     return sampled;
@@ -236,11 +245,15 @@ struct HalfVector {
     const __m256 zero = zero8(), one = splat(1.0f);
     const __m256 has_opaque = lt(k, one), has_glass = gt(k, zero);
     const __m256 one_minus_k = sub(one, k);
-    const V8 fo = base_eval(opaque, wo, wi);
-    const __m256 po = base_pdf(opaque, specular_probability(opaque, wo.z), wo, wi);
-    V8 fg;
-    __m256 pg;
-    glass_eval_pdf(g, wo, wi, fg, pg);
+    // A part no lane adds is not evaluated (the selects below drop its values anyway): a
+    // group of opaque lanes (k = 0) pays for no glass, a group of clear glass for no base.
+    V8 fo{zero, zero, zero}, fg{zero, zero, zero};
+    __m256 po = zero, pg = zero;
+    if (_mm256_movemask_ps(has_opaque) != 0) {
+        fo = base_eval(opaque, wo, wi);
+        po = base_pdf(opaque, specular_probability(opaque, wo.z), wo, wi);
+    }
+    if (_mm256_movemask_ps(has_glass) != 0) glass_eval_pdf(g, wo, wi, fg, pg);
     const V8 fo_k = scale3(one_minus_k, fo), fg_k = scale3(k, fg);
     f = {select(has_opaque, add(zero, fo_k.x), zero), select(has_opaque, add(zero, fo_k.y), zero),
          select(has_opaque, add(zero, fo_k.z), zero)};
@@ -257,12 +270,16 @@ struct HalfVector {
     const __m256 zero = zero8(), one = splat(1.0f), below_one = splat(0x1.fffffep-1f);
     const __m256 pick_glass = lt(u1, k);
     // std::min(x, b) = b < x ? b : x, which MINPS(b, x) is.
-    SampleLanes gs;
-    const __m256 g_ok = glass_sample(g, wo, ux, uy, _mm256_min_ps(below_one, div(u1, k)), gs);
-    GltfSampleLanes os;
-    const unsigned o_bits = gltf_base_sample_x8(p.opaque, wo, ux, uy,
-                                                _mm256_min_ps(below_one, div(sub(u1, k), sub(one, k))), os);
-    const __m256 o_ok = lanes_of(o_bits);
+    // Each lobe's sample only where some lane picks it (the selects drop the others).
+    const int glass_picks = _mm256_movemask_ps(pick_glass);
+    SampleLanes gs{{zero, zero, zero}, {zero, zero, zero}, zero};
+    __m256 g_ok = zero;
+    if (glass_picks != 0) g_ok = glass_sample(g, wo, ux, uy, _mm256_min_ps(below_one, div(u1, k)), pick_glass, gs);
+    GltfSampleLanes os{{zero, zero, zero}, {zero, zero, zero}, zero};
+    __m256 o_ok = zero;
+    if (glass_picks != 0xff)
+        o_ok = lanes_of(gltf_base_sample_x8(p.opaque, wo, ux, uy,
+                                            _mm256_min_ps(below_one, div(sub(u1, k), sub(one, k))), os));
     const __m256 delta = and8(pick_glass, g.smooth);
     const V8 wi = select3(pick_glass, gs.wi, os.wi);
     const __m256 candidate = select(pick_glass, g_ok, o_ok);
@@ -298,7 +315,8 @@ __m256 dielectric_pdf_x8(const DielectricLanes& params, const V8& wo, const V8& 
 
 unsigned dielectric_sample_x8(const DielectricLanes& params, const V8& wo, __m256 ux, __m256 uy, __m256 u1,
                               SampleLanes& out) noexcept {
-    return static_cast<unsigned>(_mm256_movemask_ps(glass_sample(load_glass(params), wo, ux, uy, u1, out)));
+    const __m256 every_lane = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    return static_cast<unsigned>(_mm256_movemask_ps(glass_sample(load_glass(params), wo, ux, uy, u1, every_lane, out)));
 }
 
 V8 gltf_transmission_eval_x8(const GltfTransmissionLanes& params, const V8& wo, const V8& wi) noexcept {
