@@ -411,8 +411,10 @@ private:
         // The lanes' throughputs and reflectances (LambertBsdf's weight) as rows, for the light
         // samples' contributions and the BSDF stage.
         Vec3Lanes &throughput = g.throughput, &weight = g.weight;
+        unsigned reflecting = active;  // lanes whose reflectance is not black
         for (int l = 0; l < count; ++l) {
             if (!(active >> l & 1u)) continue;
+            if (is_black(reflectance[l])) reflecting &= ~(1u << l);
             const Spectrum t = path[l]->throughput;
             throughput.x[l] = t.r;
             throughput.y[l] = t.g;
@@ -426,8 +428,12 @@ private:
             // The 8 lanes' light samples at once, as rows (LightSampler::sample_lanes: sample()'s
             // bits), from the surface stage's rows; the geometry test, the BSDF and the
             // contribution on the rows too (render/light_contribution_lanes.h).
+            // A lane of black reflectance is left out: LambertBsdf::eval is then black in every
+            // direction (0 times a finite cosine term), so the per-path loop queues no shadow
+            // ray for it whatever the light sample is (an emitter's own surface, often black,
+            // is most of the furnace's hits).
             LightSampleLanes& ls = g.light;
-            const unsigned lit = lights_.sample_lanes(geo.p, frame.z, u_select, u_point, active, ls);
+            const unsigned lit = lights_.sample_lanes(geo.p, frame.z, u_select, u_point, reflecting, ls);
             if (lit) queued = lambert_light_contributions_x8(frame, wo_local_rows.z, weight, throughput, ls, lit,
                                                              g.contribution);
         }
