@@ -25,14 +25,6 @@ using namespace gltf_lanes;
 /// x != 0 with NaN true: the lanes where the scalar `x == 0.0f` test fails.
 [[gnu::always_inline]] inline __m256 nonzero(__m256 x) noexcept { return _mm256_cmp_ps(x, zero8(), _CMP_NEQ_UQ); }
 
-V8 load_rows(const Vec3Lanes& v) noexcept { return {_mm256_load_ps(v.x), _mm256_load_ps(v.y), _mm256_load_ps(v.z)}; }
-
-void store_rows(Vec3Lanes& to, const V8& v) noexcept {
-    _mm256_store_ps(to.x, v.x);
-    _mm256_store_ps(to.y, v.y);
-    _mm256_store_ps(to.z, v.z);
-}
-
 /// fresnel_dielectric on four lanes in double: clamp, the side's relative index, Snell's
 /// sin^2, the two amplitude ratios; the lanes of total internal reflection in `tir`.
 [[gnu::always_inline]] inline __m128 fresnel_x4(__m128 cos_i, __m128 eta, int& tir) noexcept {

@@ -2,17 +2,8 @@
 
 namespace tripla {
 
-namespace {
-
-V8 load_rows(const Vec3Lanes& v) noexcept { return {_mm256_load_ps(v.x), _mm256_load_ps(v.y), _mm256_load_ps(v.z)}; }
-
-void store_rows(Vec3Lanes& to, const V8& v) noexcept {
-    _mm256_store_ps(to.x, v.x);
-    _mm256_store_ps(to.y, v.y);
-    _mm256_store_ps(to.z, v.z);
-}
-
-}  // namespace
+using gltf_lanes::load_rows;
+using gltf_lanes::store_rows;
 
 void gltf_base_vertex_x8(const GltfBaseLanes& params, const Vec3Lanes& wo, const Vec3Lanes& light_wi,
                          const float (&u)[3][8], GltfBaseVertexLanes& out) noexcept {

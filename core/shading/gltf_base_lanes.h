@@ -43,6 +43,15 @@ struct V8 {
 namespace gltf_lanes {
 
 [[gnu::always_inline]] inline __m256 splat(float v) noexcept { return _mm256_set1_ps(v); }
+/// A Vec3Lanes (aligned rows) into registers and back.
+[[gnu::always_inline]] inline V8 load_rows(const Vec3Lanes& v) noexcept {
+    return {_mm256_load_ps(v.x), _mm256_load_ps(v.y), _mm256_load_ps(v.z)};
+}
+[[gnu::always_inline]] inline void store_rows(Vec3Lanes& to, const V8& v) noexcept {
+    _mm256_store_ps(to.x, v.x);
+    _mm256_store_ps(to.y, v.y);
+    _mm256_store_ps(to.z, v.z);
+}
 [[gnu::always_inline]] inline __m256 add(__m256 a, __m256 b) noexcept { return _mm256_add_ps(a, b); }
 [[gnu::always_inline]] inline __m256 sub(__m256 a, __m256 b) noexcept { return _mm256_sub_ps(a, b); }
 [[gnu::always_inline]] inline __m256 mul(__m256 a, __m256 b) noexcept { return _mm256_mul_ps(a, b); }
