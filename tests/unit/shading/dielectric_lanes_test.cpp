@@ -106,6 +106,18 @@ float glass_lane_of(__m256 row, int l) {
 
 Vec3f glass_rgb(Spectrum s) { return {s.r, s.g, s.b}; }
 
+/// Lane l of a lane sample against the scalar sample bs: the same "sampled" bit and pdf bits,
+/// and where it sampled the same delta bit, direction and weight bits.
+void expect_lane_sample(const SampleLanes& s, unsigned sampled, int l, const BsdfSample& bs, int round) {
+    const bool is_sample = bs.pdf > 0.0f;
+    ASSERT_EQ((sampled >> l & 1u) != 0, is_sample) << "round " << round << " lane " << l;
+    ASSERT_EQ(glass_lane_bits(glass_lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
+    if (!is_sample) return;
+    ASSERT_EQ((s.delta >> l & 1u) != 0, bs.is_delta) << "round " << round << " lane " << l;
+    EXPECT_SAME_BITS3(glass_lane_of(s.wi, l), bs.wi, "sample wi");
+    EXPECT_SAME_BITS3(glass_lane_of(s.weight, l), glass_rgb(bs.weight), "sample weight");
+}
+
 /// Eight random transmission BSDFs on rows, with directions and draws.
 struct GlassGroup {
     alignas(GltfTransmissionBsdf) unsigned char storage[8][sizeof(GltfTransmissionBsdf)];
@@ -173,21 +185,16 @@ TEST(DielectricLanes, SampleEqualsTheScalarDielectricInEveryLane) {
             const DielectricBsdf& d = g.bsdf[l]->glass();
             const Vec3f o = glass_lane_of(g.wo, l);
             const BsdfSample bs = d.sample(o, {g.ux[l], g.uy[l]}, g.u1[l]);
-            const bool is_sample = bs.pdf > 0.0f;
-            ASSERT_EQ((sampled >> l & 1u) != 0, is_sample) << "round " << round << " lane " << l;
-            ASSERT_EQ(glass_lane_bits(glass_lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
-            if (!is_sample) {
+            ASSERT_NO_FATAL_FAILURE(expect_lane_sample(s, sampled, l, bs, round));
+            if (!(bs.pdf > 0.0f)) {
                 ++refused;
                 continue;
             }
             ++samples;
-            ASSERT_EQ((s.delta >> l & 1u) != 0, bs.is_delta) << "round " << round << " lane " << l;
             delta += bs.is_delta;
             if (d.is_smooth() && !d.is_thin_walled() && bs.wi.z * o.z > 0.0f &&
                 fresnel_dielectric(o.z, d.eta()) == 1.0f)
                 ++total_internal;
-            EXPECT_SAME_BITS3(glass_lane_of(s.wi, l), bs.wi, "sample wi");
-            EXPECT_SAME_BITS3(glass_lane_of(s.weight, l), glass_rgb(bs.weight), "sample weight");
         }
     }
     EXPECT_GT(samples, 10000);
@@ -216,19 +223,14 @@ TEST(GltfTransmissionLanes, EvalPdfAndSampleEqualTheScalarBsdfInEveryLane) {
             EXPECT_SAME_BITS3(glass_lane_of(f, l), glass_rgb(fs), "eval");
             ASSERT_EQ(glass_lane_bits(glass_lane_of(pdf, l)), glass_lane_bits(b.pdf(o, i))) << "pdf, round " << round << " lane " << l;
             const BsdfSample bs = b.sample(o, {g.ux[l], g.uy[l]}, g.u1[l]);
-            const bool is_sample = bs.pdf > 0.0f;
-            ASSERT_EQ((sampled >> l & 1u) != 0, is_sample) << "round " << round << " lane " << l;
-            ASSERT_EQ(glass_lane_bits(glass_lane_of(s.pdf, l)), glass_lane_bits(bs.pdf)) << "round " << round << " lane " << l;
-            if (!is_sample) {
+            ASSERT_NO_FATAL_FAILURE(expect_lane_sample(s, sampled, l, bs, round));
+            if (!(bs.pdf > 0.0f)) {
                 ++refused;
                 continue;
             }
             ++samples;
             opaque += !(g.u1[l] < b.glass_weight());
-            ASSERT_EQ((s.delta >> l & 1u) != 0, bs.is_delta) << "round " << round << " lane " << l;
             delta += bs.is_delta;
-            EXPECT_SAME_BITS3(glass_lane_of(s.wi, l), bs.wi, "sample wi");
-            EXPECT_SAME_BITS3(glass_lane_of(s.weight, l), glass_rgb(bs.weight), "sample weight");
         }
     }
     EXPECT_EQ(rows, 8 * kGlassRounds);
